@@ -1,0 +1,6 @@
+add_subdirectory(geometry)
+foreach(module messages agent)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,28 @@
+add_library(cuvtrack_geometry
+  car.cpp
+  convex_polygon.cpp
+  cuv_cell.cpp
+  diagram.cpp
+  environment.cpp
+  internal/labelled_polygon.cpp
+  uncertainty.cpp
+  uv_cell.cpp
+  voronoi.cpp
+)
+target_include_directories(cuvtrack_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cuvtrack_geometry PUBLIC Eigen3::Eigen PRIVATE cuvtrack_warnings)
+
+cuvtrack_add_test(geometry_test
+  test/car_test.cpp
+  test/convex_polygon_test.cpp
+  test/cuv_cell_test.cpp
+  test/environment_test.cpp
+  test/uncertainty_test.cpp
+  test/voronoi_test.cpp
+)
+target_link_libraries(geometry_test PRIVATE cuvtrack_geometry)
+
+if(CUVTRACK_BENCHMARKS)
+  add_executable(cuv_cell_bench bench/cuv_cell_bench.cpp)
+  target_link_libraries(cuv_cell_bench PRIVATE cuvtrack_geometry benchmark::benchmark cuvtrack_warnings)
+endif()

@@ -1,0 +1,310 @@
+#include "core/geometry/convex_polygon.h"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace cuvtrack::geometry {
+namespace {
+
+const Vec2& Next(const Polygon& p, std::size_t k) { return p[(k + 1) % p.size()]; }
+
+/// Distance from x to the segment [a, b].
+double SegmentDistance(const Vec2& x, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double len2 = d.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((x - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * d - x).norm();
+}
+
+/// Outward unit normal of edge (a, b) of a CCW polygon.
+Vec2 OutwardNormal(const Vec2& a, const Vec2& b) {
+  const Vec2 d = (b - a).normalized();
+  return Vec2(d.y(), -d.x());
+}
+
+}  // namespace
+
+double SignedArea(const Polygon& polygon) {
+  double twice = 0.0;
+  for (std::size_t k = 0; k < polygon.size(); ++k) twice += Cross(polygon[k], Next(polygon, k));
+  return 0.5 * twice;
+}
+
+double Area(const Polygon& polygon) { return std::abs(SignedArea(polygon)); }
+
+Vec2 Centroid(const Polygon& polygon) {
+  assert(!polygon.empty());
+  // Relative to the first vertex, so that far-from-origin polygons lose no precision.
+  const Vec2 origin = polygon.front();
+  Vec2 moment = Vec2::Zero();
+  double twice_area = 0.0;
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2 a = polygon[k] - origin;
+    const Vec2 b = Next(polygon, k) - origin;
+    const double w = Cross(a, b);
+    twice_area += w;
+    moment += w * (a + b);
+  }
+  if (twice_area == 0.0) {
+    Vec2 mean = Vec2::Zero();
+    for (const Vec2& v : polygon) mean += v;
+    return mean / static_cast<double>(polygon.size());
+  }
+  return origin + moment / (3.0 * twice_area);
+}
+
+double Diameter(const Polygon& polygon) {
+  double best = 0.0;
+  for (std::size_t a = 0; a < polygon.size(); ++a)
+    for (std::size_t b = a + 1; b < polygon.size(); ++b) best = std::max(best, (polygon[a] - polygon[b]).norm());
+  return best;
+}
+
+bool Contains(const Polygon& polygon, const Vec2& x, double tolerance) {
+  if (polygon.size() < 3) {
+    for (std::size_t k = 0; k < polygon.size(); ++k)
+      if (SegmentDistance(x, polygon[k], Next(polygon, k)) <= tolerance) return true;
+    return false;
+  }
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2& a = polygon[k];
+    const Vec2& b = Next(polygon, k);
+    const Vec2 d = b - a;
+    const double len = d.norm();
+    if (len == 0.0) continue;
+    // Signed distance of x to the left of edge a→b, negative outside.
+    if (Cross(d, x - a) / len < -tolerance) return false;
+  }
+  return true;
+}
+
+Polygon ClipByHalfPlane(const Polygon& polygon, const Vec2& normal, double offset) {
+  Polygon out;
+  out.reserve(polygon.size() + 1);
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2& a = polygon[k];
+    const Vec2& b = Next(polygon, k);
+    const double fa = normal.dot(a) - offset;
+    const double fb = normal.dot(b) - offset;
+    if (fa <= 0.0) out.push_back(a);
+    if ((fa < 0.0 && fb > 0.0) || (fa > 0.0 && fb < 0.0)) {
+      const double t = fa / (fa - fb);
+      out.push_back(a + t * (b - a));
+    }
+  }
+  // Drop exact repeats created when a vertex lies on the line.
+  Polygon unique;
+  unique.reserve(out.size());
+  for (const Vec2& v : out)
+    if (unique.empty() || v != unique.back()) unique.push_back(v);
+  while (unique.size() > 1 && unique.front() == unique.back()) unique.pop_back();
+  return unique;
+}
+
+Polygon ConvexHull(std::vector<Vec2> points) {
+  std::sort(points.begin(), points.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return points;
+  Polygon hull(2 * points.size());
+  std::size_t k = 0;
+  const auto turn = [&](const Vec2& o, const Vec2& a, const Vec2& b) { return Cross(a - o, b - o); };
+  for (const Vec2& p : points) {  // lower chain
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], p) <= 0.0) --k;
+    hull[k++] = p;
+  }
+  const std::size_t lower = k + 1;
+  for (auto it = points.rbegin() + 1; it != points.rend(); ++it) {  // upper chain
+    while (k >= lower && turn(hull[k - 2], hull[k - 1], *it) <= 0.0) --k;
+    hull[k++] = *it;
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+Polygon Intersect(const Polygon& p, const Polygon& q) {
+  Polygon out = p;
+  for (std::size_t k = 0; k < q.size() && !out.empty(); ++k) {
+    const Vec2 n = OutwardNormal(q[k], Next(q, k));
+    out = ClipByHalfPlane(out, n, n.dot(q[k]));
+  }
+  return out;
+}
+
+namespace {
+
+/// True when some edge normal of `a` separates a from b by more than `tolerance`.
+bool HasSeparatingEdge(const Polygon& a, const Polygon& b, double tolerance) {
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const Vec2& u = a[k];
+    const Vec2& v = Next(a, k);
+    if (u == v) continue;
+    const Vec2 n = OutwardNormal(u, v);
+    const double limit = n.dot(u) + tolerance;
+    bool all_beyond = true;
+    for (const Vec2& x : b) {
+      if (n.dot(x) <= limit) {
+        all_beyond = false;
+        break;
+      }
+    }
+    if (all_beyond) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool Intersects(const Polygon& p, const Polygon& q, double tolerance) {
+  if (p.empty() || q.empty()) return false;
+  if (p.size() < 3 || q.size() < 3) return Distance(p, q) <= tolerance;
+  return !HasSeparatingEdge(p, q, tolerance) && !HasSeparatingEdge(q, p, tolerance);
+}
+
+Vec2 ClosestPoint(const Polygon& polygon, const Vec2& x) {
+  assert(!polygon.empty());
+  if (polygon.size() >= 3 && Contains(polygon, x)) return x;
+  Vec2 best = polygon.front();
+  double best_d = (best - x).squaredNorm();
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2& a = polygon[k];
+    const Vec2 d = Next(polygon, k) - a;
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((x - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const Vec2 y = a + t * d;
+    const double dist = (y - x).squaredNorm();
+    if (dist < best_d) {
+      best_d = dist;
+      best = y;
+    }
+  }
+  return best;
+}
+
+double Distance(const Polygon& p, const Polygon& q) {
+  assert(!p.empty() && !q.empty());
+  if (p.size() >= 3 && q.size() >= 3 && Intersects(p, q)) return 0.0;
+  // Disjoint convex sets: the distance is attained between a vertex of one and the other.
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec2& v : p) best = std::min(best, (ClosestPoint(q, v) - v).norm());
+  for (const Vec2& v : q) best = std::min(best, (ClosestPoint(p, v) - v).norm());
+  return best;
+}
+
+double DirectedHausdorff(const Polygon& a, const Polygon& b) {
+  double worst = 0.0;
+  for (const Vec2& v : a) worst = std::max(worst, (ClosestPoint(b, v) - v).norm());
+  return worst;
+}
+
+Polygon Erode(const Polygon& polygon, double d) {
+  Polygon out = polygon;
+  for (std::size_t k = 0; k < polygon.size() && !out.empty(); ++k) {
+    const Vec2& a = polygon[k];
+    const Vec2& b = Next(polygon, k);
+    if (a == b) continue;
+    const Vec2 n = OutwardNormal(a, b);
+    out = ClipByHalfPlane(out, n, n.dot(a) - d);
+  }
+  return out.size() >= 3 ? out : Polygon{};
+}
+
+Polygon DilateBySquare(const Polygon& polygon, double margin) {
+  std::vector<Vec2> points;
+  points.reserve(4 * polygon.size());
+  for (const Vec2& v : polygon) {
+    points.emplace_back(v.x() - margin, v.y() - margin);
+    points.emplace_back(v.x() + margin, v.y() - margin);
+    points.emplace_back(v.x() + margin, v.y() + margin);
+    points.emplace_back(v.x() - margin, v.y() + margin);
+  }
+  return ConvexHull(std::move(points));
+}
+
+std::optional<Vec2> WeightedCentroid(const Polygon& polygon, std::span<const Vec2> points,
+                                     std::span<const double> weights) {
+  assert(points.size() == weights.size());
+  double total = 0.0;
+  Vec2 moment = Vec2::Zero();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!Contains(polygon, points[k])) continue;
+    total += weights[k];
+    moment += weights[k] * points[k];
+  }
+  if (total == 0.0) return std::nullopt;
+  return moment / total;
+}
+
+namespace {
+
+/// Dunavant's seven-point rule, exact for polynomials of degree 5 on a triangle:
+/// barycentric coordinates (a, b, b) with permutations, weights summing to 1.
+struct TrianglePoint {
+  double l1, l2, l3, weight;
+};
+constexpr double kA1 = 0.059715871789770, kB1 = 0.470142064105115, kW1 = 0.132394152788506;
+constexpr double kA2 = 0.797426985353087, kB2 = 0.101286507323456, kW2 = 0.125939180544827;
+constexpr std::array<TrianglePoint, 7> kDunavant5 = {{
+    {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, 0.225},
+    {kA1, kB1, kB1, kW1}, {kB1, kA1, kB1, kW1}, {kB1, kB1, kA1, kW1},
+    {kA2, kB2, kB2, kW2}, {kB2, kA2, kB2, kW2}, {kB2, kB2, kA2, kW2},
+}};
+
+void IntegrateTriangle(const Vec2& a, const Vec2& b, const Vec2& c, int depth,
+                       const std::function<double(const Vec2&)>& density, double& mass, Vec2& moment) {
+  if (depth > 0) {
+    const Vec2 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+    IntegrateTriangle(a, ab, ca, depth - 1, density, mass, moment);
+    IntegrateTriangle(ab, b, bc, depth - 1, density, mass, moment);
+    IntegrateTriangle(ca, bc, c, depth - 1, density, mass, moment);
+    IntegrateTriangle(ab, bc, ca, depth - 1, density, mass, moment);
+    return;
+  }
+  const double area = 0.5 * std::abs(Cross(b - a, c - a));
+  for (const TrianglePoint& q : kDunavant5) {
+    const Vec2 x = q.l1 * a + q.l2 * b + q.l3 * c;
+    const double w = q.weight * area * density(x);
+    mass += w;
+    moment += w * x;
+  }
+}
+
+}  // namespace
+
+std::optional<Vec2> WeightedCentroid(const Polygon& polygon, const std::function<double(const Vec2&)>& density,
+                                     int subdivisions) {
+  if (polygon.size() < 3) return std::nullopt;
+  double mass = 0.0;
+  Vec2 moment = Vec2::Zero();
+  for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
+    IntegrateTriangle(polygon[0], polygon[k], polygon[k + 1], subdivisions, density, mass, moment);
+  if (mass == 0.0) return std::nullopt;
+  return moment / mass;
+}
+
+bool IsConvexCcw(const Polygon& polygon) {
+  if (polygon.size() < 3) return false;
+  for (const Vec2& v : polygon)
+    if (!v.allFinite()) return false;
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2& a = polygon[k];
+    const Vec2& b = Next(polygon, k);
+    const Vec2& c = polygon[(k + 2) % polygon.size()];
+    if (Cross(b - a, c - b) <= 0.0) return false;
+  }
+  // Turning left at every vertex could still wind twice; the area sign rules that out
+  // together with a total turning check: a simple convex polygon has angle sum 2π.
+  double turning = 0.0;
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2 u = Next(polygon, k) - polygon[k];
+    const Vec2 w = polygon[(k + 2) % polygon.size()] - Next(polygon, k);
+    turning += std::atan2(Cross(u, w), u.dot(w));
+  }
+  return std::abs(turning - 2.0 * std::numbers::pi) < 1e-6;
+}
+
+}  // namespace cuvtrack::geometry

@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// The convex uncertain Voronoi (CUV) cell of Def. 2, C_i = conv(U_i), computed exactly by
+/// corner enumeration (DESIGN.md §3): U_i is E minus convex "bites" bounded by hyperbola
+/// branches, so conv(U_i) is the hull of U_i's corners (corners of E in U_i, wall–branch and
+/// branch–branch intersections in U_i), each found in closed form.
+
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "core/geometry/environment.h"
+#include "core/geometry/types.h"
+
+namespace cuvtrack::geometry {
+
+/// Tuning of the CUV construction.
+struct CuvOptions {
+  /// Candidate corners violating a constraint by at most this fraction of diam(E) are kept,
+  /// and the hull is dilated by it, so rounding errs outward (C_i ⊇ U_i). The result lies
+  /// within about 2 · tolerance · diam(E) of conv(U_i).
+  double tolerance_fraction = 1e-9;
+};
+
+/// The cell and what shaped it.
+struct CuvCell {
+  Polygon polygon;                ///< C_i ⊆ E, CCW.
+  std::vector<int> cuv_neighbors; ///< Def. 3: ids j whose UV edge E_i(j) lies on ∂U_i, ascending.
+  std::vector<int> ball_overlaps; ///< Ids j with ‖q̂_i − q̂_j‖ ≤ ρ_i + ρ_j (constraint vacuous).
+};
+
+/// C_i of `self` against the given other robots only (the UV constraints of exactly those).
+/// The result is exact for that set; with a subset of the team it is a superset of the true cell.
+[[nodiscard]] CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimate& self,
+                                            std::span<const RobotEstimate> others, const CuvOptions& options = {});
+
+/// C_i of robots[index] against the whole team: the reference cell.
+[[nodiscard]] CuvCell ComputeCuvCell(const Environment& environment, std::span<const RobotEstimate> robots,
+                                     std::size_t index, const CuvOptions& options = {});
+
+/// The paper's construction (Alg. 1 with Prop. 1): C_i against the Voronoi neighbours of i only.
+[[nodiscard]] CuvCell ComputePaperCuvCell(const Environment& environment, std::span<const RobotEstimate> robots,
+                                          std::size_t index, const CuvOptions& options = {});
+
+/// Answers "which robots have their estimate within `radius` of mine?" (a local range query,
+/// e.g. by radio); must include at least every such robot, never `self`.
+using NeighborhoodQuery = std::function<std::vector<RobotEstimate>(double radius)>;
+
+/// A cell built from local information, and how far the robot had to look.
+struct LocalCuvCell {
+  CuvCell cell;
+  double discovery_radius = 0.0;  ///< Final query radius 2 R, R = max_{x ∈ C_i} ‖x − q̂_i‖.
+  int rounds = 0;                 ///< Number of range queries made.
+};
+
+/// Local discovery rule (DESIGN.md §3). If robot k's constraint is active at x ∈ U_i then
+/// ‖q̂_k − q̂_i‖ ≤ ‖x − q̂_i‖ + ‖x − q̂_k‖ ≤ 2‖x − q̂_i‖ ≤ 2R for any R bounding a superset of
+/// U_i. Start from the robots within `initial_radius`, build the cell, query 2R, and repeat
+/// until no new robot appears; R never grows, so this terminates, and the result equals
+/// ComputeCuvCell against the whole team.
+[[nodiscard]] LocalCuvCell ComputeLocalCuvCell(const Environment& environment, const RobotEstimate& self,
+                                               const NeighborhoodQuery& query, double initial_radius,
+                                               const CuvOptions& options = {});
+
+}  // namespace cuvtrack::geometry

@@ -1,0 +1,53 @@
+#include "core/geometry/environment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/geometry/convex_polygon.h"
+
+namespace cuvtrack::geometry {
+namespace {
+
+void CheckVerticesUsable(const std::vector<Vec2>& vertices) {
+  if (vertices.size() < 3)
+    throw std::invalid_argument("needs at least 3 vertices, got " + std::to_string(vertices.size()));
+  for (std::size_t k = 0; k < vertices.size(); ++k) {
+    if (!vertices[k].allFinite()) throw std::invalid_argument("vertex " + std::to_string(k) + " is not finite");
+    for (std::size_t m = 0; m < k; ++m)
+      if (vertices[m] == vertices[k])
+        throw std::invalid_argument("vertices " + std::to_string(m) + " and " + std::to_string(k) + " coincide");
+  }
+}
+
+/// Removes vertices whose neighbours are collinear with them (within a relative tolerance).
+Polygon DropCollinear(const Polygon& polygon, double scale) {
+  Polygon out;
+  const std::size_t n = polygon.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2& prev = polygon[(k + n - 1) % n];
+    const Vec2& next = polygon[(k + 1) % n];
+    if (std::abs(Cross(polygon[k] - prev, next - polygon[k])) > 1e-12 * scale * scale) out.push_back(polygon[k]);
+  }
+  return out;
+}
+
+}  // namespace
+
+Environment::Environment(std::vector<Vec2> vertices) {
+  CheckVerticesUsable(vertices);
+  const double scale = Diameter(vertices);
+  const double area = SignedArea(vertices);
+  if (std::abs(area) <= 1e-12 * scale * scale) throw std::invalid_argument("has zero area");
+  if (area < 0.0) std::reverse(vertices.begin(), vertices.end());
+  polygon_ = DropCollinear(vertices, scale);
+  if (!IsConvexCcw(polygon_)) throw std::invalid_argument("is not convex");
+  diameter_ = Diameter(polygon_);
+}
+
+bool Environment::Contains(const Vec2& x) const {
+  return geometry::Contains(polygon_, x, 1e-12 * diameter_);
+}
+
+}  // namespace cuvtrack::geometry

@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// The convex task environment E.
+
+#include <vector>
+
+#include "core/geometry/types.h"
+
+namespace cuvtrack::geometry {
+
+/// A validated convex environment polygon E. Construction throws std::invalid_argument when
+/// the vertices are not finite, fewer than three, repeated, of zero area, or not convex.
+/// Either orientation is accepted; collinear vertices are dropped; the stored polygon is CCW.
+class Environment {
+ public:
+  explicit Environment(std::vector<Vec2> vertices);
+
+  /// E as a counter-clockwise convex polygon.
+  [[nodiscard]] const Polygon& polygon() const { return polygon_; }
+  /// Largest vertex-to-vertex distance; the scale for every tolerance.
+  [[nodiscard]] double diameter() const { return diameter_; }
+  /// x ∈ E (closed), with a tolerance of 1e-12 · diameter for points on walls.
+  [[nodiscard]] bool Contains(const Vec2& x) const;
+
+ private:
+  Polygon polygon_;
+  double diameter_ = 0.0;
+};
+
+}  // namespace cuvtrack::geometry
