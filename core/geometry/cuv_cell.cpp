@@ -36,11 +36,15 @@ Vec2 Gradient(const Constraint& c, const Vec2& x) {
   return g;
 }
 
-/// A point where one or two constraints are active, and which ones.
+/// A point where one or two constraints are active, and which ones (indices into the
+/// constraint list; -1 for none). Wall points remember their segment so they can be polished.
 struct Candidate {
   Vec2 x;
-  int first;
-  int second;  // -1 when only one constraint (a wall–branch point) or none (a corner of E)
+  int first = -1;
+  int second = -1;
+  Vec2 wall_start = Vec2::Zero();
+  Vec2 wall_direction = Vec2::Zero();
+  double t = 0.0;
 };
 
 /// Newton steps on the unsquared equations g_j = 0 (along the wall) — a few flops that remove
@@ -75,13 +79,14 @@ Vec2 PolishPair(const Constraint& cj, const Constraint& ck, Vec2 x) {
 }
 
 /// Intersections of the segment s + t·d, t ∈ [0, 1], with the branch of c.
-void WallBranchPoints(const Constraint& c, const Vec2& s, const Vec2& d, std::vector<Candidate>& out) {
+void WallBranchPoints(const Constraint& c, int index, const Vec2& s, const Vec2& d, std::vector<Candidate>& out) {
   const double alpha = c.p.dot(s) - c.h;
   const double beta = c.p.dot(d);
   constexpr double kSlack = 1e-9;
   const auto keep = [&](double t) {
     if (t < -kSlack || t > 1.0 + kSlack) return;
-    out.push_back({PolishOnSegment(c, s, d, t), c.id, -1});
+    const double clamped = std::clamp(t, 0.0, 1.0);
+    out.push_back({s + clamped * d, index, -1, s, d, clamped});
   };
   if (c.a == 0.0) {  // the bisector line: alpha + beta t = 0
     if (beta != 0.0) keep(-alpha / beta);
@@ -96,10 +101,10 @@ void WallBranchPoints(const Constraint& c, const Vec2& s, const Vec2& d, std::ve
 }
 
 /// Points on both branches: x = u + v·r from the two linear relations, then ‖x‖ = r.
-void BranchBranchPoints(const Constraint& cj, const Constraint& ck, std::vector<Candidate>& out) {
+void BranchBranchPoints(const Constraint& cj, int j, const Constraint& ck, int k, std::vector<Candidate>& out) {
   const double det = Cross(cj.p, ck.p);
   const auto push = [&](const Vec2& x) {
-    if (x.allFinite()) out.push_back({PolishPair(cj, ck, x), cj.id, ck.id});
+    if (x.allFinite()) out.push_back({x, j, k});
   };
   if (std::abs(det) > 1e-12 * cj.p.norm() * ck.p.norm()) {
     const auto solve = [&](double bj, double bk) {
@@ -129,9 +134,23 @@ void BranchBranchPoints(const Constraint& cj, const Constraint& ck, std::vector<
   if (across > 0.0) push(along * n - across * perpendicular);
 }
 
-bool Satisfies(const std::vector<Constraint>& constraints, const Vec2& x, double tolerance) {
-  for (const Constraint& c : constraints)
-    if (Residual(c, x) > tolerance) return false;
+/// The candidate moved onto its constraint(s) exactly, as far as rounding allows.
+Vec2 Polish(const std::vector<Constraint>& constraints, const Candidate& candidate) {
+  if (candidate.first < 0) return candidate.x;  // a corner of E
+  const Constraint& first = constraints[static_cast<std::size_t>(candidate.first)];
+  if (candidate.second < 0) return PolishOnSegment(first, candidate.wall_start, candidate.wall_direction, candidate.t);
+  return PolishPair(first, constraints[static_cast<std::size_t>(candidate.second)], candidate.x);
+}
+
+/// x satisfies every constraint up to `tolerance`. `order` lists the constraints nearest
+/// first: their bites are the largest, so violations are found after few square roots.
+bool Satisfies(const std::vector<Constraint>& constraints, const std::vector<std::size_t>& order, const Vec2& x,
+               double tolerance) {
+  const double r = x.norm();
+  for (std::size_t k : order) {
+    const Constraint& c = constraints[k];
+    if (r - (x - c.p).norm() - c.a > tolerance) return false;
+  }
   return true;
 }
 
@@ -174,19 +193,32 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
     const Vec2& s = walls[k];
     const Vec2 d = walls[(k + 1) % walls.size()] - s;
     candidates.push_back({s, -1, -1});
-    for (const Constraint& c : constraints) WallBranchPoints(c, s, d, candidates);
+    for (std::size_t j = 0; j < constraints.size(); ++j)
+      WallBranchPoints(constraints[j], static_cast<int>(j), s, d, candidates);
   }
   for (std::size_t j = 0; j < constraints.size(); ++j)
     for (std::size_t k = j + 1; k < constraints.size(); ++k)
-      BranchBranchPoints(constraints[j], constraints[k], candidates);
+      BranchBranchPoints(constraints[j], static_cast<int>(j), constraints[k], static_cast<int>(k), candidates);
 
+  // Most candidates lie far outside U_i: reject them on the raw root, polish only survivors.
+  const double screening = std::max(1e-6 * environment.diameter(), 1e3 * tolerance);
+  std::vector<std::size_t> nearest_first(constraints.size());
+  for (std::size_t k = 0; k < nearest_first.size(); ++k) nearest_first[k] = k;
+  std::sort(nearest_first.begin(), nearest_first.end(), [&](std::size_t l, std::size_t r) {
+    return constraints[l].p.squaredNorm() - constraints[l].a * constraints[l].a <
+           constraints[r].p.squaredNorm() - constraints[r].a * constraints[r].a;
+  });
   std::vector<Vec2> corners;
   std::set<int> active;
-  for (const Candidate& candidate : candidates) {
-    if (!Contains(walls, candidate.x, tolerance) || !Satisfies(constraints, candidate.x, tolerance)) continue;
+  for (Candidate& candidate : candidates) {
+    if (!Contains(walls, candidate.x, screening) || !Satisfies(constraints, nearest_first, candidate.x, screening))
+      continue;
+    candidate.x = Polish(constraints, candidate);
+    if (!Contains(walls, candidate.x, tolerance) || !Satisfies(constraints, nearest_first, candidate.x, tolerance))
+      continue;
     corners.push_back(candidate.x);
-    if (candidate.first >= 0) active.insert(candidate.first);
-    if (candidate.second >= 0) active.insert(candidate.second);
+    if (candidate.first >= 0) active.insert(constraints[static_cast<std::size_t>(candidate.first)].id);
+    if (candidate.second >= 0) active.insert(constraints[static_cast<std::size_t>(candidate.second)].id);
   }
   // q̂_i is always interior to U_i, so the hull is never degenerate.
   corners.push_back(Vec2::Zero());

@@ -1,5 +1,6 @@
 #include "core/geometry/diagram.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -7,6 +8,34 @@
 #include "core/geometry/voronoi.h"
 
 namespace cuvtrack::geometry {
+namespace {
+
+/// Robots within `radius` of robots[index], plus every robot whose ball overlaps its ball (those
+/// are reported as overlaps however far their centres are).
+NeighborhoodQuery RangeQuery(std::span<const RobotEstimate> robots, std::size_t index) {
+  return [robots, index](double radius) {
+    const RobotEstimate& self = robots[index];
+    std::vector<RobotEstimate> near;
+    for (std::size_t j = 0; j < robots.size(); ++j) {
+      if (j == index) continue;
+      const double distance = (robots[j].position - self.position).norm();
+      if (distance <= radius || distance <= self.rho + robots[j].rho) near.push_back(robots[j]);
+    }
+    return near;
+  };
+}
+
+/// Distance to the farthest Voronoi neighbour: the first range query of the local rule.
+double VoronoiNeighborReach(std::span<const RobotEstimate> robots, std::size_t index,
+                            const std::vector<int>& neighbor_ids) {
+  double reach = 0.0;
+  for (const RobotEstimate& r : robots)
+    if (std::binary_search(neighbor_ids.begin(), neighbor_ids.end(), r.id))
+      reach = std::max(reach, (r.position - robots[index].position).norm());
+  return reach;
+}
+
+}  // namespace
 
 std::vector<RobotCells> ComputeDiagram(const Environment& environment, std::span<const RobotEstimate> robots,
                                        double b_buffer, const CuvOptions& options) {
@@ -17,7 +46,9 @@ std::vector<RobotCells> ComputeDiagram(const Environment& environment, std::span
   cells.reserve(robots.size());
   for (std::size_t i = 0; i < robots.size(); ++i) {
     VoronoiCell voronoi = ComputeVoronoiCell(environment, robots, i);
-    CuvCell cuv = ComputeCuvCell(environment, robots, i, options);
+    CuvCell cuv = ComputeLocalCuvCell(environment, robots[i], RangeQuery(robots, i),
+                                      VoronoiNeighborReach(robots, i, voronoi.neighbors), options)
+                      .cell;
     RobotCells out;
     out.id = robots[i].id;
     out.rho = robots[i].rho;

@@ -24,8 +24,9 @@ struct RobotCells {
   std::vector<int> ball_overlaps;
 };
 
-/// Validates the team (ValidateRobots), then computes V_i, C_i (exact, whole team), M_i for
-/// every robot. Throws std::invalid_argument on bad input or b_buffer < 0.
+/// Validates the team (ValidateRobots), then computes V_i, C_i and M_i for every robot. C_i
+/// comes from the local discovery rule (ComputeLocalCuvCell, first query at the farthest
+/// Voronoi neighbour), which equals the whole-team cell at O(local) cost per robot. Throws std::invalid_argument on bad input or b_buffer < 0.
 [[nodiscard]] std::vector<RobotCells> ComputeDiagram(const Environment& environment,
                                                      std::span<const RobotEstimate> robots, double b_buffer,
                                                      const CuvOptions& options = {});
