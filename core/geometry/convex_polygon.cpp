@@ -82,7 +82,25 @@ bool Contains(const Polygon& polygon, const Vec2& x, double tolerance) {
   return true;
 }
 
-Polygon ClipByHalfPlane(const Polygon& polygon, const Vec2& normal, double offset) {
+namespace {
+
+/// Moves x onto the line through `on` with normal n: exactly for axis-aligned lines (walls),
+/// by orthogonal projection (within an ulp) otherwise.
+Vec2 SnapToLine(Vec2 x, const Vec2& normal, const Vec2& on) {
+  if (normal.y() == 0.0) {
+    x.x() = on.x();
+  } else if (normal.x() == 0.0) {
+    x.y() = on.y();
+  } else {
+    x -= (normal.dot(x - on) / normal.squaredNorm()) * normal;
+  }
+  return x;
+}
+
+/// One Sutherland–Hodgman pass keeping n·x ≤ offset. With `snap_anchor` (a point on the cut
+/// line), crossing points are put on the line (SnapToLine) so that clipped cells share the
+/// clipping polygon's edges exactly.
+Polygon Clip(const Polygon& polygon, const Vec2& normal, double offset, const Vec2* snap_anchor) {
   Polygon out;
   out.reserve(polygon.size() + 1);
   for (std::size_t k = 0; k < polygon.size(); ++k) {
@@ -92,8 +110,9 @@ Polygon ClipByHalfPlane(const Polygon& polygon, const Vec2& normal, double offse
     const double fb = normal.dot(b) - offset;
     if (fa <= 0.0) out.push_back(a);
     if ((fa < 0.0 && fb > 0.0) || (fa > 0.0 && fb < 0.0)) {
-      const double t = fa / (fa - fb);
-      out.push_back(a + t * (b - a));
+      Vec2 x = a + (fa / (fa - fb)) * (b - a);
+      if (snap_anchor != nullptr) x = SnapToLine(x, normal, *snap_anchor);
+      out.push_back(x);
     }
   }
   // Drop exact repeats created when a vertex lies on the line.
@@ -103,6 +122,12 @@ Polygon ClipByHalfPlane(const Polygon& polygon, const Vec2& normal, double offse
     if (unique.empty() || v != unique.back()) unique.push_back(v);
   while (unique.size() > 1 && unique.front() == unique.back()) unique.pop_back();
   return unique;
+}
+
+}  // namespace
+
+Polygon ClipByHalfPlane(const Polygon& polygon, const Vec2& normal, double offset) {
+  return Clip(polygon, normal, offset, nullptr);
 }
 
 Polygon ConvexHull(std::vector<Vec2> points) {
@@ -129,8 +154,10 @@ Polygon ConvexHull(std::vector<Vec2> points) {
 Polygon Intersect(const Polygon& p, const Polygon& q) {
   Polygon out = p;
   for (std::size_t k = 0; k < q.size() && !out.empty(); ++k) {
-    const Vec2 n = OutwardNormal(q[k], Next(q, k));
-    out = ClipByHalfPlane(out, n, n.dot(q[k]));
+    // The unnormalised normal keeps axis-aligned edges exact.
+    const Vec2 d = Next(q, k) - q[k];
+    const Vec2 n(d.y(), -d.x());
+    out = Clip(out, n, n.dot(q[k]), &q[k]);
   }
   return out;
 }

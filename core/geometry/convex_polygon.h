@@ -37,7 +37,8 @@ namespace cuvtrack::geometry {
 /// Fewer than three distinct non-collinear points give the degenerate hull (0–2 points).
 [[nodiscard]] Polygon ConvexHull(std::vector<Vec2> points);
 
-/// P ∩ Q for convex P and Q (clip P by every edge half-plane of Q).
+/// P ∩ Q for convex P and Q (clip P by every edge half-plane of Q). New vertices are snapped
+/// onto Q's edge lines, so clipping to an axis-aligned environment gives exact wall coordinates.
 [[nodiscard]] Polygon Intersect(const Polygon& p, const Polygon& q);
 
 /// True when the closed convex polygons P and Q share a point (separating-axis test);

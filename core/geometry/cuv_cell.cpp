@@ -223,9 +223,11 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
   // q̂_i is always interior to U_i, so the hull is never degenerate.
   corners.push_back(Vec2::Zero());
 
-  Polygon hull = Intersect(DilateBySquare(ConvexHull(std::move(corners)), tolerance), walls);
+  Polygon hull = DilateBySquare(ConvexHull(std::move(corners)), tolerance);
   for (Vec2& v : hull) v += self.position;
-  cell.polygon = std::move(hull);
+  // Clip in world coordinates so that the cell's wall vertices lie exactly on E's walls; the
+  // final hull drops collinear or rounding-reflex vertices, which only ever enlarges the cell.
+  cell.polygon = ConvexHull(Intersect(hull, environment.polygon()));
   cell.cuv_neighbors.assign(active.begin(), active.end());
   return cell;
 }

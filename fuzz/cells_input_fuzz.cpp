@@ -1,0 +1,27 @@
+/// @file
+/// Fuzz target: the `cuv cells` parser either accepts a scenario, and then the diagram can be
+/// computed without error, or throws InputError with a one-line message naming the problem.
+
+#include <cstdint>
+#include <cstdlib>
+#include <string_view>
+
+#include "core/geometry/diagram.h"
+#include "harness/cli/cells_input.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace cuvtrack;
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  try {
+    const cli::CellsInput input = cli::ParseCellsInput(text);
+    if (input.robots.size() > 64) return 0;  // keep each run fast; size is not what is fuzzed
+    const auto cells = geometry::ComputeDiagram(input.environment, input.robots, input.b_buffer);
+    if (cells.size() != input.robots.size()) std::abort();
+    for (const auto& cell : cells)
+      if (cell.cuv.size() < 3) std::abort();
+  } catch (const cli::InputError& e) {
+    const std::string_view message = e.what();
+    if (message.empty() || message.find('\n') != std::string_view::npos) std::abort();
+  }
+  return 0;
+}
