@@ -1,0 +1,133 @@
+#include "core/phd/phd_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace cuvtrack::phd {
+
+std::vector<ExactSum> PartialNormalizers(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan,
+                                         std::span<const int> ids, std::span<const double> weights) {
+  std::vector<ExactSum> sums(scan.measurements.size());
+  for (const int id : ids) {
+    if (id < 0 || static_cast<std::size_t>(id) >= weights.size() || id >= grid.size()) {
+      throw std::invalid_argument("PartialNormalizers: ids must index the weights");
+    }
+    const Vec2 x = grid.Position(id);
+    const double w = weights[static_cast<std::size_t>(id)];
+    for (std::size_t k = 0; k < scan.measurements.size(); ++k) {
+      sums[k].Add(sensor.Psi(scan.measurements[k], x, scan.position) * w);
+    }
+  }
+  return sums;
+}
+
+std::vector<double> Normalizers(const SensorModel& sensor, const SensorScan& scan, std::span<const ExactSum> sums) {
+  if (sums.size() != scan.measurements.size()) {
+    throw std::invalid_argument("Normalizers: sums must hold one sum per measurement");
+  }
+  std::vector<double> eta;
+  eta.reserve(sums.size());
+  for (std::size_t k = 0; k < sums.size(); ++k) {
+    ExactSum total = sums[k];
+    total.Add(sensor.ClutterDensity(scan.measurements[k]));
+    eta.push_back(total.Round());
+  }
+  return eta;
+}
+
+double UpdatedWeight(const SensorModel& sensor, const SensorScan& scan, std::span<const double> normalizers,
+                     const Vec2& x, double weight) {
+  if (normalizers.size() != scan.measurements.size()) {
+    throw std::invalid_argument("UpdatedWeight: normalizers must hold one eta per measurement");
+  }
+  const double pd = sensor.DetectionProbability(x, scan.position);
+  if (pd == 0.0) return weight;
+  std::vector<double> psi;
+  psi.reserve(normalizers.size());
+  for (const Measurement& z : scan.measurements) psi.push_back(sensor.Psi(z, x, scan.position));
+  return UpdatedWeightFromPsi(pd, psi, normalizers, weight);
+}
+
+double UpdatedWeightFromPsi(double detection_probability, std::span<const double> psi,
+                            std::span<const double> normalizers, double weight) {
+  if (detection_probability == 0.0) return weight;
+  double updated = (1.0 - detection_probability) * weight;
+  for (std::size_t k = 0; k < normalizers.size(); ++k) {
+    if (normalizers[k] == 0.0) continue;
+    updated += psi[k] * weight / normalizers[k];
+  }
+  return updated;
+}
+
+std::vector<int> FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan) {
+  return grid.IdsInDisc(scan.position, sensor.params().range);
+}
+
+void ApplyScan(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, std::span<double> weights) {
+  if (weights.size() != static_cast<std::size_t>(grid.size())) {
+    throw std::invalid_argument("ApplyScan: weights must hold one weight per particle");
+  }
+  const std::vector<int> ids = FieldOfViewIds(grid, sensor, scan);
+  const std::size_t measurements = scan.measurements.size();
+  // p_d and ψ once per (particle, measurement), for both the normalizers and the update.
+  std::vector<double> pd(ids.size());
+  std::vector<double> psi(ids.size() * measurements);
+  std::vector<ExactSum> sums(measurements);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const Vec2 x = grid.Position(ids[k]);
+    const double w = weights[static_cast<std::size_t>(ids[k])];
+    pd[k] = sensor.DetectionProbability(x, scan.position);
+    for (std::size_t z = 0; z < measurements; ++z) {
+      psi[k * measurements + z] = sensor.Psi(scan.measurements[z], x, scan.position);
+      sums[z].Add(psi[k * measurements + z] * w);
+    }
+  }
+  const std::vector<double> eta = Normalizers(sensor, scan, sums);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    auto& w = weights[static_cast<std::size_t>(ids[k])];
+    w = UpdatedWeightFromPsi(pd[k], std::span<const double>(psi).subspan(k * measurements, measurements), eta, w);
+  }
+}
+
+double ExpectedCount(std::span<const double> weights) { return ExactTotal(weights); }
+
+PhdFilter::PhdFilter(const PhdParams& params)
+    : params_(params),
+      grid_(params.grid),
+      target_(params.target, grid_),
+      sensor_(params.sensor, grid_.resolution()) {
+  if (!std::isfinite(params.initial_weight) || params.initial_weight < 0.0) {
+    throw std::invalid_argument("PhdParams: initial_weight must be finite and >= 0");
+  }
+  weights_.assign(static_cast<std::size_t>(grid_.size()), params.initial_weight);
+}
+
+void PhdFilter::set_weights(std::vector<double> weights) {
+  if (weights.size() != static_cast<std::size_t>(grid_.size())) {
+    throw std::invalid_argument("PhdFilter::set_weights: weights must hold one weight per particle");
+  }
+  weights_ = std::move(weights);
+}
+
+void PhdFilter::Predict() { weights_ = target_.Predict(weights_); }
+
+void PhdFilter::Update(std::span<const SensorScan> scans) {
+  std::vector<const SensorScan*> order;
+  order.reserve(scans.size());
+  for (const SensorScan& scan : scans) order.push_back(&scan);
+  std::sort(order.begin(), order.end(), [](const SensorScan* a, const SensorScan* b) { return a->robot_id < b->robot_id; });
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    if (order[k - 1]->robot_id == order[k]->robot_id) {
+      throw std::invalid_argument("PhdFilter::Update: scans must have distinct robot ids");
+    }
+  }
+  for (const SensorScan* scan : order) ApplyScan(grid_, sensor_, *scan, weights_);
+}
+
+void PhdFilter::Step(std::span<const SensorScan> scans) {
+  Predict();
+  Update(scans);
+}
+
+}  // namespace cuvtrack::phd

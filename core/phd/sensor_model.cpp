@@ -1,0 +1,120 @@
+#include "core/phd/sensor_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/phd/random.h"
+
+namespace cuvtrack::phd {
+namespace {
+
+void Require(bool condition, const char* message) {
+  if (!condition) throw std::invalid_argument(message);
+}
+
+bool Finite(double x) { return std::isfinite(x); }
+
+void Validate(const SensorParams& p, double cell_size) {
+  Require(Finite(p.range) && p.range > 0.0, "SensorParams: range must be finite and > 0");
+  Require(Finite(p.range_sigma) && p.range_sigma > 0.0, "SensorParams: range_sigma must be finite and > 0");
+  Require(Finite(p.bearing_sigma) && p.bearing_sigma > 0.0, "SensorParams: bearing_sigma must be finite and > 0");
+  Require(Finite(p.clutter_rate) && p.clutter_rate >= 0.0, "SensorParams: clutter_rate must be finite and >= 0");
+  Require(Finite(cell_size) && cell_size > 0.0, "SensorModel: cell_size must be finite and > 0");
+  const auto& r = p.detection_table_range;
+  const auto& pd = p.detection_table_probability;
+  Require(r.size() >= 2 && r.size() == pd.size(),
+          "SensorParams: detection_table_range and detection_table_probability need equal sizes >= 2");
+  Require(r.front() == 0.0, "SensorParams: detection_table_range must start at 0");
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    Require(Finite(r[k]) && (k == 0 || r[k] > r[k - 1]), "SensorParams: detection_table_range must increase strictly");
+    Require(pd[k] >= 0.0 && pd[k] <= 1.0, "SensorParams: detection_table_probability must lie in [0, 1]");
+  }
+}
+
+double Gaussian(double error, double sigma) {
+  const double t = error / sigma;
+  return std::exp(-0.5 * t * t) / (sigma * std::sqrt(2.0 * std::numbers::pi));
+}
+
+}  // namespace
+
+double WrapAngle(double angle) {
+  const double two_pi = 2.0 * std::numbers::pi;
+  double wrapped = std::remainder(angle, two_pi);  // in [−π, π]
+  if (wrapped <= -std::numbers::pi) wrapped += two_pi;
+  return wrapped;
+}
+
+SensorModel::SensorModel(const SensorParams& params, double cell_size) : params_(params) {
+  Validate(params, cell_size);
+  const double scale = params.range / params.detection_table_range.back();
+  table_range_.reserve(params.detection_table_range.size());
+  for (const double r : params.detection_table_range) table_range_.push_back(r * scale);
+  table_range_.back() = params.range;
+  if (params.grid_spread_in_likelihood) {
+    cell_variance_ = cell_size * cell_size / 12.0;
+    half_cell_ = 0.5 * cell_size;
+  }
+}
+
+double SensorModel::DetectionProbability(double range) const {
+  if (!(range >= 0.0) || range > params_.range) return 0.0;
+  const auto upper = std::upper_bound(table_range_.begin(), table_range_.end(), range);
+  if (upper == table_range_.end()) return params_.detection_table_probability.back();
+  const auto k = static_cast<std::size_t>(upper - table_range_.begin());
+  const double r0 = table_range_[k - 1];
+  const double r1 = table_range_[k];
+  const double p0 = params_.detection_table_probability[k - 1];
+  const double p1 = params_.detection_table_probability[k];
+  return p0 + (p1 - p0) * ((range - r0) / (r1 - r0));
+}
+
+double SensorModel::DetectionProbability(const Vec2& x, const Vec2& q) const {
+  return DetectionProbability((x - q).norm());
+}
+
+double SensorModel::Likelihood(const Measurement& z, const Vec2& x, const Vec2& q) const {
+  const Vec2 d = x - q;
+  const double range = d.norm();
+  const double bearing = std::atan2(d.y(), d.x());
+  const double sigma_r = std::sqrt(params_.range_sigma * params_.range_sigma + cell_variance_);
+  const double lever = std::max(range, half_cell_);
+  const double tangential = lever > 0.0 ? cell_variance_ / (lever * lever) : 0.0;
+  const double sigma_b = std::sqrt(params_.bearing_sigma * params_.bearing_sigma + tangential);
+  return Gaussian(z.range - range, sigma_r) * Gaussian(WrapAngle(z.bearing - bearing), sigma_b);
+}
+
+double SensorModel::Psi(const Measurement& z, const Vec2& x, const Vec2& q) const {
+  const double pd = DetectionProbability(x, q);
+  return pd == 0.0 ? 0.0 : Likelihood(z, x, q) * pd;
+}
+
+double SensorModel::ClutterDensity(const Measurement& z) const {
+  if (!(z.range >= 0.0 && z.range <= params_.range)) return 0.0;
+  return params_.clutter_rate / (2.0 * std::numbers::pi * params_.range);
+}
+
+std::vector<Measurement> SensorModel::Simulate(const Vec2& q, std::span<const Vec2> targets,
+                                               std::mt19937_64& rng) const {
+  std::vector<Measurement> scan;
+  for (const Vec2& x : targets) {
+    const Vec2 d = x - q;
+    const double range = d.norm();
+    if (range > params_.range) continue;
+    if (!(UniformUnit(rng) < DetectionProbability(range))) continue;
+    const double noisy_range = range + params_.range_sigma * StandardNormal(rng);
+    const double noisy_bearing = std::atan2(d.y(), d.x()) + params_.bearing_sigma * StandardNormal(rng);
+    scan.push_back({noisy_range, WrapAngle(noisy_bearing)});
+  }
+  const int clutter = Poisson(rng, params_.clutter_rate);
+  for (int k = 0; k < clutter; ++k) {
+    const double range = UniformReal(rng, 0.0, params_.range);
+    const double bearing = UniformReal(rng, -std::numbers::pi, std::numbers::pi);
+    scan.push_back({range, WrapAngle(bearing)});
+  }
+  return scan;
+}
+
+}  // namespace cuvtrack::phd

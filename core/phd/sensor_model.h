@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// Sensor models of the PHD update, eqs. (10b)–(10d): detection p_d, likelihood g, clutter c,
+/// and measurement simulation.
+
+#include <random>
+#include <span>
+#include <vector>
+
+#include "core/phd/particle_grid.h"
+
+namespace cuvtrack::phd {
+
+/// A range-bearing measurement z = (r, b): range r in m, bearing b in rad in (−π, π],
+/// measured from the world x-axis (robots are holonomic points without a heading; a robot's
+/// sensor frame is its position with the world orientation).
+struct Measurement {
+  /// r in m.
+  double range = 0.0;
+  /// b in rad, (−π, π].
+  double bearing = 0.0;
+  friend bool operator==(const Measurement&, const Measurement&) = default;
+};
+
+/// Parameters of the isotropic range-bearing sensor.
+struct SensorParams {
+  /// Sensing range R in m: p_d = 0 beyond it. Default 6 m (paper, Sec. 5.2).
+  double range = 6.0;
+  /// Range noise σ_r in m. Default 0.02 m (ours, DESIGN.md §6).
+  double range_sigma = 0.02;
+  /// Bearing noise σ_b in rad. Default 2° (ours, DESIGN.md §6).
+  double bearing_sigma = 2.0 * 3.14159265358979323846 / 180.0;
+  /// Expected clutter count λ per scan. Default 0.04 (ours, DESIGN.md §6).
+  double clutter_rate = 0.04;
+  /// Ranges of the p_d table, for a sensor whose range is the last entry; scaled by
+  /// R / r_last. Default r = 0, 2.36, 2.5, …, 5.0 m (ours, DESIGN.md §6).
+  std::vector<double> detection_table_range = {0.0,  2.36, 2.5,  2.75, 3.0,  3.25, 3.5,
+                                               3.75, 4.0,  4.25, 4.5,  4.75, 5.0};
+  /// p_d at those ranges. Default 0.99, 0.99, 0.9365, …, 0.4682 (ours, DESIGN.md §6).
+  std::vector<double> detection_table_probability = {0.99,   0.99,   0.9365, 0.8514, 0.7804, 0.7204, 0.6689,
+                                                     0.6243, 0.5853, 0.5509, 0.5203, 0.4929, 0.4682};
+  /// Add the spread of a target inside a grid cell to the filter's likelihood (see
+  /// SensorModel::Likelihood). Default true (ours: with σ_r = 0.02 m on a 1 m grid the raw
+  /// likelihood at cell centres is ≈ 0 and the filter would ignore its measurements).
+  bool grid_spread_in_likelihood = true;
+};
+
+/// The isotropic range-bearing sensor at position q.
+///
+/// - Detection: p_d(x | q) = P(‖x − q‖), P the piecewise-linear interpolation of the table
+///   (ranges scaled to R) for ‖x − q‖ ≤ R and 0 beyond (the field of view is the closed disc).
+/// - Measurement: z = (‖x − q‖ + σ_r n₁, wrap(atan2(x − q) + σ_b n₂)), n₁, n₂ ~ N(0, 1).
+/// - Clutter: Poisson(λ) false alarms per scan, uniform over the field of view in measurement
+///   coordinates, (r, b) ∈ [0, R) × [−π, π); their PHD is c(z | q) = λ / (2π R) for r ∈ [0, R]
+///   and 0 otherwise.
+/// - ψ_{z,q}(x) = g(z | x, q) p_d(x | q), eq. (10d).
+class SensorModel {
+ public:
+  /// `cell_size` h is the grid resolution used for the filter's likelihood spread (ignored when
+  /// grid_spread_in_likelihood is false).
+  /// @throws std::invalid_argument naming the parameter for R ≤ 0, σ ≤ 0, λ < 0, a table that
+  /// is not strictly increasing from 0 with probabilities in [0, 1] and at least two entries,
+  /// h ≤ 0, or non-finite values.
+  SensorModel(const SensorParams& params, double cell_size);
+
+  /// The parameters.
+  [[nodiscard]] const SensorParams& params() const { return params_; }
+
+  /// p_d at range r = ‖x − q‖.
+  [[nodiscard]] double DetectionProbability(double range) const;
+
+  /// p_d(x | q).
+  [[nodiscard]] double DetectionProbability(const Vec2& x, const Vec2& q) const;
+
+  /// g(z | x, q) = N(r_z − r̂; σ_r′) · N(wrap(b_z − b̂); σ_b′), r̂ = ‖x − q‖, b̂ = atan2(x − q),
+  /// N(e; σ) = exp(−e²/(2σ²)) / (σ√(2π)). With the grid spread, σ_r′² = σ_r² + h²/12 and
+  /// σ_b′² = σ_b² + h²/(12 max(r̂, h/2)²): the measurement density of a target uniform in a
+  /// cell of side h, matched in its first two moments (h²/12 is the variance of the uniform
+  /// cell along any direction); without it σ′ = σ.
+  [[nodiscard]] double Likelihood(const Measurement& z, const Vec2& x, const Vec2& q) const;
+
+  /// ψ_{z,q}(x) = g(z | x, q) p_d(x | q), eq. (10d); 0 outside the field of view.
+  [[nodiscard]] double Psi(const Measurement& z, const Vec2& x, const Vec2& q) const;
+
+  /// c(z | q) = λ / (2π R) for 0 ≤ r_z ≤ R, else 0.
+  [[nodiscard]] double ClutterDensity(const Measurement& z) const;
+
+  /// One scan from a sensor at the true position q: for every target in order, if
+  /// ‖x − q‖ ≤ R and u < p_d, a noisy measurement; then Poisson(λ) clutter points. Draw order:
+  /// per target within range one uniform (detection) and, if detected, two normals (range,
+  /// bearing); then the clutter count and two uniforms (range, bearing) per clutter point.
+  /// Detections come first, in target order, then clutter. Same seed ⇒ bitwise identical scan.
+  [[nodiscard]] std::vector<Measurement> Simulate(const Vec2& q, std::span<const Vec2> targets,
+                                                  std::mt19937_64& rng) const;
+
+ private:
+  SensorParams params_;
+  std::vector<double> table_range_;  // scaled to R
+  double cell_variance_ = 0.0;       // h²/12 or 0
+  double half_cell_ = 0.0;
+};
+
+/// b wrapped to (−π, π].
+[[nodiscard]] double WrapAngle(double angle);
+
+}  // namespace cuvtrack::phd

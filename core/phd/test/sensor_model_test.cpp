@@ -1,0 +1,156 @@
+#include "core/phd/sensor_model.h"
+
+#include <bit>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/phd/random.h"
+
+namespace cuvtrack::phd {
+namespace {
+
+TEST(SensorModel, DetectionTableIsScaledToTheRange) {
+  const SensorModel sensor(SensorParams{}, 1.0);  // R = 6 m, table for 5 m: scale 1.2
+  EXPECT_DOUBLE_EQ(sensor.DetectionProbability(0.0), 0.99);
+  EXPECT_DOUBLE_EQ(sensor.DetectionProbability(2.36 * 1.2), 0.99);
+  EXPECT_NEAR(sensor.DetectionProbability(0.5 * (2.36 + 2.5) * 1.2), 0.5 * (0.99 + 0.9365), 1e-12);
+  EXPECT_DOUBLE_EQ(sensor.DetectionProbability(3.0 * 1.2), 0.7804);
+  EXPECT_DOUBLE_EQ(sensor.DetectionProbability(6.0), 0.4682);
+  EXPECT_EQ(sensor.DetectionProbability(std::nextafter(6.0, 7.0)), 0.0);
+  EXPECT_EQ(sensor.DetectionProbability(-1.0), 0.0);
+  EXPECT_DOUBLE_EQ(sensor.DetectionProbability(Vec2(3, 4), Vec2(0, 0)), sensor.DetectionProbability(5.0));
+}
+
+TEST(SensorModel, ClutterDensityIntegratesToTheRate) {
+  const SensorModel sensor(SensorParams{}, 1.0);
+  const double c = sensor.ClutterDensity({1.0, 0.3});
+  EXPECT_NEAR(c * 2.0 * std::numbers::pi * 6.0, 0.04, 1e-15);
+  EXPECT_EQ(sensor.ClutterDensity({6.5, 0.0}), 0.0);
+}
+
+TEST(SensorModel, LikelihoodIsANormalizedDensityInMeasurementSpace) {
+  SensorParams p;
+  p.range_sigma = 0.1;
+  p.bearing_sigma = 0.05;
+  p.grid_spread_in_likelihood = false;
+  const SensorModel sensor(p, 1.0);
+  const Vec2 q(1.0, 2.0);
+  const Vec2 x(4.0, 6.0);  // range 5, bearing atan2(4, 3)
+  double integral = 0.0;
+  const double dr = 0.002;
+  const double db = 0.001;
+  for (double r = 4.0; r < 6.0; r += dr) {
+    for (double b = 0.7; b < 1.15; b += db) integral += sensor.Likelihood({r, b}, x, q) * dr * db;
+  }
+  EXPECT_NEAR(integral, 1.0, 1e-3);
+  EXPECT_NEAR(sensor.Psi({5.0, std::atan2(4.0, 3.0)}, x, q),
+              sensor.DetectionProbability(5.0) / (2.0 * std::numbers::pi * 0.1 * 0.05), 1e-9);
+}
+
+TEST(SensorModel, GridSpreadWidensTheLikelihood) {
+  const SensorModel raw([] {
+    SensorParams p;
+    p.grid_spread_in_likelihood = false;
+    return p;
+  }(), 1.0);
+  const SensorModel spread(SensorParams{}, 1.0);
+  const Vec2 q(0, 0);
+  const Measurement z{3.0, 0.0};
+  // A particle half a cell away in range: hopeless for σ_r = 2 cm, plausible with the spread.
+  EXPECT_LT(raw.Likelihood(z, Vec2(3.5, 0.0), q), 1e-100);
+  EXPECT_GT(spread.Likelihood(z, Vec2(3.5, 0.0), q), 0.1 * spread.Likelihood(z, Vec2(3.0, 0.0), q));
+}
+
+TEST(SensorModel, SimulationIsDeterministicAndWithinTheFieldOfView) {
+  SensorParams p;
+  p.clutter_rate = 2.0;
+  const SensorModel sensor(p, 1.0);
+  const std::vector<Vec2> targets = {{1, 1}, {3, 2}, {20, 20}, {-2, 4}};
+  std::mt19937_64 a(42);
+  std::mt19937_64 b(42);
+  for (int k = 0; k < 100; ++k) {
+    const std::vector<Measurement> za = sensor.Simulate(Vec2(0.5, 0.5), targets, a);
+    const std::vector<Measurement> zb = sensor.Simulate(Vec2(0.5, 0.5), targets, b);
+    ASSERT_EQ(za.size(), zb.size());
+    for (std::size_t i = 0; i < za.size(); ++i) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(za[i].range), std::bit_cast<std::uint64_t>(zb[i].range));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(za[i].bearing), std::bit_cast<std::uint64_t>(zb[i].bearing));
+      EXPECT_LE(za[i].bearing, std::numbers::pi);
+      EXPECT_GT(za[i].bearing, -std::numbers::pi);
+      EXPECT_LT(za[i].range, 6.5);
+    }
+  }
+}
+
+TEST(SensorModel, DetectionsMatchTheTargets) {
+  SensorParams p;
+  p.clutter_rate = 0.0;
+  p.detection_table_probability.assign(p.detection_table_range.size(), 1.0);
+  const SensorModel sensor(p, 1.0);
+  std::mt19937_64 rng(1);
+  const std::vector<Measurement> z = sensor.Simulate(Vec2(0, 0), std::vector<Vec2>{{3, 4}, {10, 0}}, rng);
+  ASSERT_EQ(z.size(), 1u);
+  EXPECT_NEAR(z[0].range, 5.0, 0.2);
+  EXPECT_NEAR(z[0].bearing, std::atan2(4.0, 3.0), 0.2);
+}
+
+TEST(SensorModel, RejectsBadParameters) {
+  SensorParams p;
+  p.range = 0.0;
+  EXPECT_THROW(SensorModel(p, 1.0), std::invalid_argument);
+  p = SensorParams{};
+  p.detection_table_range = {0.0, 2.0, 1.0};
+  p.detection_table_probability = {1.0, 1.0, 1.0};
+  EXPECT_THROW(SensorModel(p, 1.0), std::invalid_argument);
+  p = SensorParams{};
+  p.detection_table_probability.back() = 1.5;
+  EXPECT_THROW(SensorModel(p, 1.0), std::invalid_argument);
+  p = SensorParams{};
+  p.clutter_rate = -0.1;
+  EXPECT_THROW(SensorModel(p, 1.0), std::invalid_argument);
+  EXPECT_THROW(SensorModel(SensorParams{}, 0.0), std::invalid_argument);
+}
+
+TEST(Random, DrawsHaveTheRightMoments) {
+  std::mt19937_64 rng(5);
+  const int n = 200000;
+  double sum = 0.0;
+  double sum_squares = 0.0;
+  double uniform_sum = 0.0;
+  double poisson_sum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double x = StandardNormal(rng);
+    sum += x;
+    sum_squares += x * x;
+    const double u = UniformUnit(rng);
+    EXPECT_GE(u, 0.0);
+    EXPECT_LT(u, 1.0);
+    uniform_sum += u;
+    poisson_sum += Poisson(rng, 3.5);
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_NEAR(sum_squares / n, 1.0, 0.02);
+  EXPECT_NEAR(uniform_sum / n, 0.5, 0.005);
+  EXPECT_NEAR(poisson_sum / n, 3.5, 0.03);
+  double large = 0.0;
+  for (int k = 0; k < 200; ++k) large += Poisson(rng, 1000.0);
+  EXPECT_NEAR(large / 200, 1000.0, 10.0);
+  EXPECT_EQ(Poisson(rng, 0.0), 0);
+  EXPECT_THROW((void)Poisson(rng, -1.0), std::invalid_argument);
+}
+
+TEST(Random, SequenceIsFixedBySeed) {
+  std::mt19937_64 rng(2026);
+  // mt19937_64's sequence is standardized, and the draws are ours, so these bits are fixed.
+  const double u = UniformUnit(rng);
+  std::mt19937_64 again(2026);
+  EXPECT_EQ(u, static_cast<double>(again() >> 11) / 9007199254740992.0);
+}
+
+}  // namespace
+}  // namespace cuvtrack::phd
