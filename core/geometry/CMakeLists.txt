@@ -12,7 +12,7 @@ add_library(cuvtrack_geometry
 target_include_directories(cuvtrack_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cuvtrack_geometry PUBLIC Eigen3::Eigen PRIVATE cuvtrack_warnings)
 
-cuvtrack_add_test(geometry_test
+cuvtrack_add_test(geometry_test unit
   test/car_test.cpp
   test/convex_polygon_test.cpp
   test/cuv_cell_test.cpp

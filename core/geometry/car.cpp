@@ -11,7 +11,8 @@ std::optional<Polygon> ComputeCar(const Polygon& voronoi_cell, double b, double 
   if (!std::isfinite(b) || b < 0.0) throw std::invalid_argument("b: must be finite and non-negative");
   if (!std::isfinite(b_buffer) || b_buffer < 0.0)
     throw std::invalid_argument("b_buffer: must be finite and non-negative");
-  Polygon car = Erode(voronoi_cell, b + b_buffer);
+  // Erosion can leave near-duplicate vertices; dropping them shrinks the CAR, which is safe.
+  Polygon car = RemoveNearlyCollinear(Erode(voronoi_cell, b + b_buffer), 1e-12 * Diameter(voronoi_cell));
   if (car.size() < 3 || Area(car) <= 0.0) return std::nullopt;
   return car;
 }

@@ -313,6 +313,30 @@ std::optional<Vec2> WeightedCentroid(const Polygon& polygon, const std::function
   return moment / mass;
 }
 
+Polygon RemoveNearlyCollinear(Polygon polygon, double tolerance) {
+  bool changed = true;
+  while (changed && polygon.size() >= 3) {
+    changed = false;
+    std::size_t k = 0;
+    while (k < polygon.size() && polygon.size() >= 3) {
+      const std::size_t n = polygon.size();
+      const Vec2& a = polygon[(k + n - 1) % n];
+      const Vec2& v = polygon[k];
+      const Vec2& b = polygon[(k + 1) % n];
+      const double chord = (b - a).norm();
+      // How far v bulges outward (to the right of a→b for a CCW polygon).
+      const double height = chord > 0.0 ? -Cross(b - a, v - a) / chord : (v - a).norm();
+      if (height < tolerance) {  // flat, duplicate, or reflex
+        polygon.erase(polygon.begin() + static_cast<std::ptrdiff_t>(k));
+        changed = true;
+      } else {
+        ++k;
+      }
+    }
+  }
+  return polygon.size() >= 3 ? polygon : Polygon{};
+}
+
 bool IsConvexCcw(const Polygon& polygon) {
   if (polygon.size() < 3) return false;
   for (const Vec2& v : polygon)

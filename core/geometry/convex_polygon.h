@@ -72,6 +72,13 @@ namespace cuvtrack::geometry {
                                                    const std::function<double(const Vec2&)>& density,
                                                    int subdivisions = 2);
 
+/// Drops, until none is left, every vertex that lies within `tolerance` of the chord of its
+/// neighbours or turns the wrong way (rounding). Removes near-duplicate vertices, whose edge
+/// direction is meaningless and would make containment tests wrong far away along that edge's
+/// line. P moves inward by at most `tolerance` (only where it was that flat) and never shrinks
+/// elsewhere; a result with fewer than three vertices is returned empty.
+[[nodiscard]] Polygon RemoveNearlyCollinear(Polygon polygon, double tolerance);
+
 /// True when P has ≥ 3 vertices, all finite, is strictly convex and counter-clockwise.
 [[nodiscard]] bool IsConvexCcw(const Polygon& polygon);
 

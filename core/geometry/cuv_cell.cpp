@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
+#include <utility>
+
+#include <Eigen/Geometry>
 
 #include "core/geometry/convex_polygon.h"
 #include "core/geometry/internal/quadratic.h"
@@ -62,7 +64,7 @@ Vec2 PolishOnSegment(const Constraint& c, const Vec2& s, const Vec2& d, double t
 }
 
 Vec2 PolishPair(const Constraint& cj, const Constraint& ck, Vec2 x) {
-  for (int iteration = 0; iteration < 2; ++iteration) {
+  for (int iteration = 0; iteration < 4; ++iteration) {
     const Vec2 gj = Gradient(cj, x);
     const Vec2 gk = Gradient(ck, x);
     const double det = Cross(gj, gk);
@@ -100,38 +102,29 @@ void WallBranchPoints(const Constraint& c, int index, const Vec2& s, const Vec2&
     if (alpha + beta * roots.t[k] >= -kSlack * (std::abs(alpha) + std::abs(beta))) keep(roots.t[k]);
 }
 
-/// Points on both branches: x = u + v·r from the two linear relations, then ‖x‖ = r.
+/// Points on both branches. In (x₁, x₂, r) the two relations p·x − a·r = h are two planes;
+/// their intersection is a line X₀ + τ·n (n = row_j × row_k, X₀ the minimum-norm point), and
+/// the cone x₁² + x₂² = r² cuts it in a quadratic in τ. Unlike solving for x in terms of r,
+/// this stays well-conditioned when the foci are (nearly) collinear with q̂_i.
 void BranchBranchPoints(const Constraint& cj, int j, const Constraint& ck, int k, std::vector<Candidate>& out) {
-  const double det = Cross(cj.p, ck.p);
-  const auto push = [&](const Vec2& x) {
-    if (x.allFinite()) out.push_back({x, j, k});
-  };
-  if (std::abs(det) > 1e-12 * cj.p.norm() * ck.p.norm()) {
-    const auto solve = [&](double bj, double bk) {
-      return Vec2((bj * ck.p.y() - bk * cj.p.y()) / det, (cj.p.x() * bk - ck.p.x() * bj) / det);
-    };
-    const Vec2 u = solve(cj.h, ck.h);
-    const Vec2 v = solve(cj.a, ck.a);
-    const internal::QuadraticRoots roots = internal::SolveQuadratic(v.squaredNorm() - 1.0, 2.0 * u.dot(v), u.squaredNorm());
-    for (std::size_t k = 0; k < roots.count; ++k)
-      if (roots.t[k] >= 0.0) push(u + v * roots.t[k]);
-    return;
+  using Vec3 = Eigen::Vector3d;
+  const Vec3 raw_j(cj.p.x(), cj.p.y(), -cj.a);
+  const Vec3 raw_k(ck.p.x(), ck.p.y(), -ck.a);
+  const Vec3 row_j = raw_j / raw_j.norm();
+  const Vec3 row_k = raw_k / raw_k.norm();
+  const double b_j = cj.h / raw_j.norm();
+  const double b_k = ck.h / raw_k.norm();
+  const Vec3 n = row_j.cross(row_k);
+  const double n2 = n.squaredNorm();  // = 1 − (row_j·row_k)² for unit rows
+  if (n2 < 1e-24) return;             // (nearly) the same relation: nested or identical branches
+  const double c = row_j.dot(row_k);
+  const Vec3 x0 = ((b_j - c * b_k) / n2) * row_j + ((b_k - c * b_j) / n2) * row_k;
+  const auto lorentz = [](const Vec3& u, const Vec3& v) { return u.x() * v.x() + u.y() * v.y() - u.z() * v.z(); };
+  const internal::QuadraticRoots roots = internal::SolveQuadratic(lorentz(n, n), 2.0 * lorentz(x0, n), lorentz(x0, x0));
+  for (std::size_t m = 0; m < roots.count; ++m) {
+    const Vec3 point = x0 + roots.t[m] * n;
+    if (point.z() >= 0.0 && point.allFinite()) out.push_back({Vec2(point.x(), point.y()), j, k});
   }
-  // Collinear foci, p_k = λ p_j: λ(h_j + a_j r) = h_k + a_k r fixes r; then a line meets a circle.
-  const double lambda = ck.p.dot(cj.p) / cj.p.squaredNorm();
-  const double denominator = lambda * cj.a - ck.a;
-  if (denominator == 0.0) return;  // parallel relations: nested or identical branches meet nowhere
-  const double r = (ck.h - lambda * cj.h) / denominator;
-  if (!(r >= 0.0)) return;
-  const double pj = cj.p.norm();
-  const Vec2 n = cj.p / pj;
-  const double along = (cj.h + cj.a * r) / pj;
-  const double across2 = r * r - along * along;
-  if (across2 < -1e-12 * r * r) return;
-  const double across = std::sqrt(std::max(0.0, across2));
-  const Vec2 perpendicular(-n.y(), n.x());
-  push(along * n + across * perpendicular);
-  if (across > 0.0) push(along * n - across * perpendicular);
 }
 
 /// The candidate moved onto its constraint(s) exactly, as far as rounding allows.
@@ -142,16 +135,56 @@ Vec2 Polish(const std::vector<Constraint>& constraints, const Candidate& candida
   return PolishPair(first, constraints[static_cast<std::size_t>(candidate.second)], candidate.x);
 }
 
-/// x satisfies every constraint up to `tolerance`. `order` lists the constraints nearest
-/// first: their bites are the largest, so violations are found after few square roots.
+/// x satisfies every constraint up to a distance `tolerance`: a violation g(x) > 0 is judged by
+/// its first-order distance g/‖∇g‖ to the branch, since ‖∇g‖ → 0 in the thin bite of nearly
+/// touching balls and a residual test would keep points far outside U_i. `order` lists the
+/// constraints nearest first: their bites are the largest, so violations show up early.
+/// Constraint `skip` is not checked.
 bool Satisfies(const std::vector<Constraint>& constraints, const std::vector<std::size_t>& order, const Vec2& x,
-               double tolerance) {
+               double tolerance, std::size_t skip = static_cast<std::size_t>(-1)) {
   const double r = x.norm();
   for (std::size_t k : order) {
+    if (k == skip) continue;
     const Constraint& c = constraints[k];
-    if (r - (x - c.p).norm() - c.a > tolerance) return false;
+    const double s = (x - c.p).norm();
+    const double g = r - s - c.a;
+    if (g <= 0.0) continue;
+    if (g > 2.0 * tolerance || s == 0.0) return false;  // ‖∇g‖ ≤ 2
+    Vec2 gradient = -(x - c.p) / s;
+    if (r > 0.0) gradient += x / r;
+    if (g > tolerance * gradient.norm()) return false;
   }
   return true;
+}
+
+/// Def. 3: constraint j is a CUV neighbour when its UV edge bounds U_i along an arc of positive
+/// length, not only at a point where several branches meet. The corners of U_i on branch j,
+/// ordered by angle about q̂_i (a branch is a graph over that angle and spans less than π), cut
+/// it into arcs; an arc lies on ∂U_i exactly when its middle point is in U_i. The middle point
+/// is where the ray through the chord midpoint meets the branch: t = h / (u·p − a).
+bool BoundsAnArc(const std::vector<Constraint>& constraints, const std::vector<std::size_t>& order, std::size_t j,
+                 const std::vector<Candidate>& accepted, const Polygon& walls, double tolerance, double min_arc) {
+  const Constraint& c = constraints[j];
+  const int index = static_cast<int>(j);
+  std::vector<std::pair<double, Vec2>> on_branch;
+  for (const Candidate& candidate : accepted)
+    if (candidate.first == index || candidate.second == index)
+      on_branch.emplace_back(std::atan2(Cross(c.p, candidate.x), c.p.dot(candidate.x)), candidate.x);
+  std::sort(on_branch.begin(), on_branch.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+  for (std::size_t k = 0; k + 1 < on_branch.size(); ++k) {
+    const Vec2& from = on_branch[k].second;
+    const Vec2& to = on_branch[k + 1].second;
+    if ((to - from).norm() <= min_arc) continue;
+    const Vec2 middle = 0.5 * (from + to);
+    if (middle.norm() == 0.0) continue;
+    const Vec2 u = middle.normalized();
+    const double facing = u.dot(c.p) - c.a;
+    if (facing <= 0.0) continue;
+    const Vec2 on_arc = (c.h / facing) * u;
+    // on_arc is on branch j by construction; near-touching balls make its own residual noise.
+    if (Contains(walls, on_arc, tolerance) && Satisfies(constraints, order, on_arc, tolerance, j)) return true;
+  }
+  return false;
 }
 
 std::vector<RobotEstimate> SortedById(std::span<const RobotEstimate> robots) {
@@ -202,33 +235,36 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
 
   // Most candidates lie far outside U_i: reject them on the raw root, polish only survivors.
   const double screening = std::max(1e-6 * environment.diameter(), 1e3 * tolerance);
+  const double min_arc = 1e-9 * environment.diameter();
   std::vector<std::size_t> nearest_first(constraints.size());
   for (std::size_t k = 0; k < nearest_first.size(); ++k) nearest_first[k] = k;
   std::sort(nearest_first.begin(), nearest_first.end(), [&](std::size_t l, std::size_t r) {
     return constraints[l].p.squaredNorm() - constraints[l].a * constraints[l].a <
            constraints[r].p.squaredNorm() - constraints[r].a * constraints[r].a;
   });
-  std::vector<Vec2> corners;
-  std::set<int> active;
+  std::vector<Candidate> accepted;
   for (Candidate& candidate : candidates) {
     if (!Contains(walls, candidate.x, screening) || !Satisfies(constraints, nearest_first, candidate.x, screening))
       continue;
     candidate.x = Polish(constraints, candidate);
-    if (!Contains(walls, candidate.x, tolerance) || !Satisfies(constraints, nearest_first, candidate.x, tolerance))
-      continue;
-    corners.push_back(candidate.x);
-    if (candidate.first >= 0) active.insert(constraints[static_cast<std::size_t>(candidate.first)].id);
-    if (candidate.second >= 0) active.insert(constraints[static_cast<std::size_t>(candidate.second)].id);
+    if (Contains(walls, candidate.x, tolerance) && Satisfies(constraints, nearest_first, candidate.x, tolerance))
+      accepted.push_back(candidate);
   }
+  std::vector<Vec2> corners;
+  corners.reserve(accepted.size() + 1);
+  for (const Candidate& candidate : accepted) corners.push_back(candidate.x);
+  for (std::size_t j = 0; j < constraints.size(); ++j)
+    if (BoundsAnArc(constraints, nearest_first, j, accepted, walls, tolerance, min_arc))
+      cell.cuv_neighbors.push_back(constraints[j].id);
   // q̂_i is always interior to U_i, so the hull is never degenerate.
   corners.push_back(Vec2::Zero());
 
-  Polygon hull = DilateBySquare(ConvexHull(std::move(corners)), tolerance);
+  // Dilate, drop the near-duplicate vertices the dilation leaves (the margin absorbs that),
+  // then clip in world coordinates so that the wall vertices lie exactly on E's walls. Walls
+  // carry no margin, so after the clip only exact repeats and rounding-reflex vertices go.
+  Polygon hull = RemoveNearlyCollinear(DilateBySquare(ConvexHull(std::move(corners)), tolerance), 0.1 * tolerance);
   for (Vec2& v : hull) v += self.position;
-  // Clip in world coordinates so that the cell's wall vertices lie exactly on E's walls; the
-  // final hull drops collinear or rounding-reflex vertices, which only ever enlarges the cell.
-  cell.polygon = ConvexHull(Intersect(hull, environment.polygon()));
-  cell.cuv_neighbors.assign(active.begin(), active.end());
+  cell.polygon = RemoveNearlyCollinear(Intersect(hull, environment.polygon()), 1e-15 * environment.diameter());
   return cell;
 }
 

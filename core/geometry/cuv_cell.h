@@ -20,7 +20,7 @@ struct CuvOptions {
   /// Candidate corners violating a constraint by at most this fraction of diam(E) are kept,
   /// and the hull is dilated by it, so rounding errs outward (C_i ⊇ U_i). The result lies
   /// within about 2 · tolerance · diam(E) of conv(U_i).
-  double tolerance_fraction = 1e-9;
+  double tolerance_fraction = 1e-8;
 };
 
 /// The cell and what shaped it.

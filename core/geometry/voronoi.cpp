@@ -27,6 +27,8 @@ VoronoiCell ComputeVoronoiCell(const Environment& environment, std::span<const R
     const Vec2 normal = robots[j].position - self;
     cell = internal::ClipLabelled(cell, normal, normal.dot(0.5 * (self + robots[j].position)), static_cast<int>(j));
   }
+  // Cocircular sites leave near-duplicate vertices whose edge direction is rounding noise.
+  cell = internal::RemoveNearlyCollinear(std::move(cell), 1e-12 * environment.diameter());
   VoronoiCell out;
   out.polygon = internal::Points(cell);
   const double min_edge = 1e-9 * environment.diameter();

@@ -27,6 +27,10 @@ using LabelledPolygon = std::vector<LabelledVertex>;
 [[nodiscard]] LabelledPolygon ClipLabelled(const LabelledPolygon& polygon, const Vec2& normal, double offset,
                                            int label);
 
+/// RemoveNearlyCollinear for labelled polygons: a dropped vertex merges its two edges into one
+/// that keeps the label of the longer.
+[[nodiscard]] LabelledPolygon RemoveNearlyCollinear(LabelledPolygon polygon, double tolerance);
+
 /// The vertices only.
 [[nodiscard]] Polygon Points(const LabelledPolygon& polygon);
 

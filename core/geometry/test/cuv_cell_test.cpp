@@ -12,6 +12,8 @@ namespace cuvtrack::geometry {
 namespace {
 
 const Environment kBox({{-5, -5}, {5, -5}, {5, 5}, {-5, 5}});
+/// The documented guarantee: C_i lies within 2 · tolerance_fraction · diam(E) of conv(U_i).
+const double kTight = 2.0 * CuvOptions{}.tolerance_fraction * kBox.diameter();
 
 TEST(CuvCell, TwoRobotsMatchTheHyperbolaInClosedForm) {
   // Foci (∓1, 0), a = (ρ_1 + ρ_2)/2 = 0.25, c = 1: the branch meets y = ±5 at
@@ -19,10 +21,10 @@ TEST(CuvCell, TwoRobotsMatchTheHyperbolaInClosedForm) {
   const std::vector<RobotEstimate> robots = {{1, {-1, 0}, 0.25}, {2, {1, 0}, 0.25}};
   const CuvCell cell = ComputeCuvCell(kBox, robots, 0);
   const double corner = 0.25 * std::sqrt(1.0 + 25.0 / (1.0 - 0.0625));
-  EXPECT_NEAR(Area(cell.polygon), 10.0 * (corner + 5.0), 1e-6);
+  EXPECT_NEAR(Area(cell.polygon), 10.0 * (corner + 5.0), 10.0 * kTight);
   double max_x = -10.0;
   for (const Vec2& v : cell.polygon) max_x = std::max(max_x, v.x());
-  EXPECT_NEAR(max_x, corner, 1e-7);
+  EXPECT_NEAR(max_x, corner, kTight);
   EXPECT_GE(max_x, corner);  // conservative: never smaller
   EXPECT_EQ(cell.cuv_neighbors, std::vector<int>{2});
   EXPECT_TRUE(cell.ball_overlaps.empty());
@@ -33,8 +35,8 @@ TEST(CuvCell, ZeroRadiiGiveTheVoronoiCell) {
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const CuvCell cuv = ComputeCuvCell(kBox, robots, i);
     const VoronoiCell voronoi = ComputeVoronoiCell(kBox, robots, i);
-    EXPECT_LE(DirectedHausdorff(cuv.polygon, voronoi.polygon), 1e-7);
-    EXPECT_LE(DirectedHausdorff(voronoi.polygon, cuv.polygon), 1e-7);
+    EXPECT_LE(DirectedHausdorff(cuv.polygon, voronoi.polygon), kTight);
+    EXPECT_LE(DirectedHausdorff(voronoi.polygon, cuv.polygon), 1e-12);
     EXPECT_EQ(cuv.cuv_neighbors, voronoi.neighbors);
   }
 }

@@ -1,0 +1,9 @@
+# RapidCheck property suites (ctest label `property`). RC_PARAMS is honoured; see
+# rapidcheck_defaults.cpp for the default case count and how to replay a failure.
+
+add_library(cuvtrack_property_support STATIC generators.cpp oracles.cpp)
+target_include_directories(cuvtrack_property_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cuvtrack_property_support PUBLIC cuvtrack_geometry rapidcheck PRIVATE cuvtrack_warnings)
+
+cuvtrack_add_test(geometry_properties property geometry_properties_test.cpp rapidcheck_defaults.cpp)
+target_link_libraries(geometry_properties PRIVATE cuvtrack_property_support rapidcheck_gtest)
