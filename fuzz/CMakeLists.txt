@@ -4,7 +4,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "CUVTRACK_FUZZERS needs clang (use the `fuzz` preset)")
 endif()
 
-set(CUVTRACK_FUZZ_SECONDS 15 CACHE STRING "Seconds each fuzz target runs under ctest")
+set(CUVTRACK_FUZZ_SECONDS 12 CACHE STRING "Seconds each fuzz target runs under ctest")
 
 # Adds a fuzz target `name` from `source`, linked to `libraries`, with seed corpus `corpus`.
 function(cuvtrack_add_fuzzer name source corpus)
@@ -23,3 +23,5 @@ endfunction()
 cuvtrack_add_fuzzer(fuzz_message_decode message_decode_fuzz.cpp message_decode cuvtrack_messages)
 cuvtrack_add_fuzzer(fuzz_cells_input cells_input_fuzz.cpp cells_input cuvtrack_cli)
 cuvtrack_add_fuzzer(fuzz_cuv_cell cuv_cell_fuzz.cpp cuv_cell cuvtrack_geometry)
+cuvtrack_add_fuzzer(fuzz_scenario_parse scenario_parse_fuzz.cpp scenario_parse cuvtrack_network)
+cuvtrack_add_fuzzer(fuzz_schedule schedule_fuzz.cpp schedule cuvtrack_network)

@@ -1,0 +1,89 @@
+#pragma once
+/// @file
+/// The agent interface: a deterministic reactor (DESIGN.md §5).
+///
+/// An agent consumes one event at a time (the start tick or a message) and returns the
+/// messages it sends in response. It never blocks, sleeps, reads a clock, spawns a thread or
+/// touches global state; "waiting for a reply" is explicit state reported by waiting_for().
+/// Nothing here knows about the harness, so the same agents run in a ROS node.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/messages/message.h"
+
+namespace cuvtrack::agent {
+
+/// Messages an agent sends in response to one event, in sending order.
+using Outbox = std::vector<messages::Message>;
+
+/// "I cannot proceed until `peer` sends me a message of `kind`."
+struct Wait {
+  int peer = 0;
+  messages::Kind kind = messages::Kind::kReply;
+  [[nodiscard]] bool operator==(const Wait&) const = default;
+};
+
+/// A robot's protocol logic. Implementations are value-like: Clone() copies the whole state.
+class Agent {
+ public:
+  virtual ~Agent() = default;
+
+  /// This robot's id.
+  [[nodiscard]] virtual int id() const = 0;
+
+  /// The start tick: begin the protocol.
+  [[nodiscard]] virtual Outbox OnStart() = 0;
+
+  /// One message addressed to this robot. Throws std::invalid_argument when `message.to` is
+  /// not this robot (misuse by the caller); unexpected but well-addressed messages are
+  /// tolerated and ignored.
+  [[nodiscard]] virtual Outbox OnMessage(const messages::Message& message) = 0;
+
+  /// Messages this robot is blocked on, ascending by peer; empty when it is not blocked.
+  [[nodiscard]] virtual std::vector<Wait> waiting_for() const = 0;
+
+  /// True when the robot has completed its part of the protocol (it may still answer others).
+  [[nodiscard]] virtual bool finished() const = 0;
+
+  /// A deep copy.
+  [[nodiscard]] virtual std::unique_ptr<Agent> Clone() const = 0;
+
+  /// Appends a canonical encoding of the complete state: two agents with equal encodings
+  /// react identically to every future event.
+  virtual void AppendState(std::string* out) const = 0;
+
+ protected:
+  Agent() = default;
+  Agent(const Agent&) = default;
+  Agent& operator=(const Agent&) = default;
+};
+
+/// Sorted-vector id sets, the canonical representation of every set in agent state.
+namespace ids {
+
+/// True when the sorted `set` contains `id`.
+[[nodiscard]] bool Contains(std::span<const std::int32_t> set, std::int32_t id);
+
+/// Inserts `id` into the sorted `set` unless present; returns true when inserted.
+bool Insert(std::vector<std::int32_t>* set, std::int32_t id);
+
+/// Removes `id` from the sorted `set` if present; returns true when removed.
+bool Erase(std::vector<std::int32_t>* set, std::int32_t id);
+
+/// The sorted, duplicate-free copy of `values`.
+[[nodiscard]] std::vector<std::int32_t> Canonical(std::vector<std::int32_t> values);
+
+}  // namespace ids
+
+/// Builds a message from this agent (`from`) to `to`; a helper for implementations.
+[[nodiscard]] messages::Message MakeMessage(messages::Kind kind, int from, int to, int session,
+                                            std::vector<std::int32_t> ids = {}, geometry::Polygon region = {});
+
+/// Throws std::invalid_argument unless `message` is addressed to `self`.
+void CheckAddressedTo(const messages::Message& message, int self);
+
+}  // namespace cuvtrack::agent

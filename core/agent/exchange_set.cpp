@@ -1,0 +1,80 @@
+#include "core/agent/exchange_set.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/geometry/convex_polygon.h"
+#include "core/geometry/cuv_cell.h"
+#include "core/geometry/voronoi.h"
+
+namespace cuvtrack::agent {
+
+bool RegionMeetsCell(const geometry::Polygon& region, const geometry::Polygon& cell) {
+  return !region.empty() && !cell.empty() && geometry::Intersects(region, cell);
+}
+
+std::vector<std::int32_t> BruteForceExchangeSet(std::span<const int> ids, std::span<const geometry::Polygon> cells,
+                                                const geometry::Polygon& region) {
+  if (ids.size() != cells.size()) throw std::invalid_argument("BruteForceExchangeSet: ids and cells differ in length");
+  std::vector<std::int32_t> result;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (RegionMeetsCell(region, cells[k])) result.push_back(ids[k]);
+  }
+  std::sort(result.begin(), result.end());
+  return result;
+}
+
+geometry::Polygon DiscPolygon(const geometry::Vec2& center, double radius, int sides) {
+  if (!(radius >= 0.0) || !std::isfinite(radius)) throw std::invalid_argument("DiscPolygon: radius must be >= 0");
+  if (sides < 3) throw std::invalid_argument("DiscPolygon: sides must be >= 3");
+  // A regular n-gon with apothem r has circumradius r / cos(π/n).
+  const double circumradius = radius / std::cos(std::numbers::pi / sides);
+  geometry::Polygon polygon;
+  polygon.reserve(static_cast<std::size_t>(sides));
+  for (int k = 0; k < sides; ++k) {
+    const double angle = 2.0 * std::numbers::pi * k / sides;
+    polygon.emplace_back(center.x() + circumradius * std::cos(angle), center.y() + circumradius * std::sin(angle));
+  }
+  return polygon;
+}
+
+geometry::Polygon ExpandPolygon(const geometry::Polygon& polygon, double distance, int sides) {
+  if (!(distance >= 0.0) || !std::isfinite(distance)) throw std::invalid_argument("ExpandPolygon: distance must be >= 0");
+  if (distance == 0.0) return polygon;
+  std::vector<geometry::Vec2> points;
+  points.reserve(polygon.size() * static_cast<std::size_t>(sides));
+  for (const geometry::Vec2& v : polygon) {
+    for (const geometry::Vec2& p : DiscPolygon(v, distance, sides)) points.push_back(p);
+  }
+  return geometry::ConvexHull(std::move(points));
+}
+
+TeamGeometry ComputeTeamGeometry(const geometry::Environment& environment,
+                                 std::span<const geometry::RobotEstimate> robots) {
+  geometry::ValidateRobots(environment, robots);
+  TeamGeometry team;
+  const std::size_t n = robots.size();
+  team.ids.reserve(n);
+  for (const geometry::RobotEstimate& r : robots) team.ids.push_back(r.id);
+  for (std::size_t i = 0; i < n; ++i) {
+    team.cuv.push_back(geometry::ComputeCuvCell(environment, robots, i).polygon);
+    const std::vector<int> voronoi = geometry::ComputeVoronoiCell(environment, robots, i).neighbors;
+    team.voronoi_neighbors.emplace_back(voronoi.begin(), voronoi.end());
+  }
+  const double tolerance = 1e-9 * environment.diameter();
+  team.overlap_neighbors.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (geometry::Intersects(team.cuv[i], team.cuv[j], tolerance)) {
+        team.overlap_neighbors[i].push_back(team.ids[j]);
+        team.overlap_neighbors[j].push_back(team.ids[i]);
+      }
+    }
+  }
+  for (auto& list : team.overlap_neighbors) std::sort(list.begin(), list.end());
+  return team;
+}
+
+}  // namespace cuvtrack::agent

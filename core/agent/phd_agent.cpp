@@ -1,0 +1,768 @@
+#include "core/agent/phd_agent.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/agent/exchange_set.h"
+#include "core/geometry/cuv_cell.h"
+#include "core/messages/wire.h"
+#include "core/phd/particle_grid.h"
+
+namespace cuvtrack::agent {
+
+using messages::Kind;
+using messages::Message;
+
+static_assert(messages::kExactSumLimbs == static_cast<std::uint32_t>(phd::ExactSum::kLimbs));
+
+namespace {
+
+constexpr double kTravelMargin = 1e-6;
+constexpr double kResolutionMargin = 1e-9;
+constexpr double kRangeMargin = 1e-9;
+
+// Index of `id` in the sorted `ids`, or nullopt.
+std::optional<std::size_t> Find(std::span<const std::int32_t> ids, std::int32_t id) {
+  const auto it = std::lower_bound(ids.begin(), ids.end(), id);
+  if (it == ids.end() || *it != id) return std::nullopt;
+  return static_cast<std::size_t>(it - ids.begin());
+}
+
+// Particles of `cell` whose position no lower overlap cell contains (the lowest-id holder).
+std::vector<std::int32_t> Designate(const phd::ParticleGrid& grid, std::span<const std::int32_t> ids,
+                                    std::span<const geometry::Polygon> lower_cells) {
+  std::vector<RowSpans> spans;
+  for (const geometry::Polygon& cell : lower_cells) spans.push_back(ComputeRowSpans(grid, cell));
+  std::vector<std::int32_t> designated;
+  designated.reserve(ids.size());
+  for (const std::int32_t id : ids) {
+    const int column = grid.Column(id);
+    const int row = grid.Row(id);
+    if (std::none_of(spans.begin(), spans.end(), [&](const RowSpans& s) { return s.Holds(column, row); })) {
+      designated.push_back(id);
+    }
+  }
+  return designated;
+}
+
+// For each element of the sorted `wanted`, its index in the sorted `ids` (or npos), by one merge.
+std::vector<std::size_t> Slots(std::span<const int> wanted, std::span<const std::int32_t> ids) {
+  std::vector<std::size_t> slots(wanted.size(), std::string::npos);
+  std::size_t k = 0;
+  for (std::size_t w = 0; w < wanted.size(); ++w) {
+    while (k < ids.size() && ids[k] < wanted[w]) ++k;
+    if (k < ids.size() && ids[k] == wanted[w]) slots[w] = k;
+  }
+  return slots;
+}
+
+std::vector<std::int32_t> IdsIn(const phd::ParticleGrid& grid, const geometry::Polygon& polygon) {
+  return CellIds(grid, polygon);
+}
+
+// Spans from an id list (degenerate polygons): per row the smallest and largest column.
+RowSpans SpansFromIds(const phd::ParticleGrid& grid, std::span<const int> ids) {
+  RowSpans spans;
+  if (ids.empty()) return spans;
+  spans.first_row = grid.Row(ids.front());
+  for (const int id : ids) {
+    const auto k = static_cast<std::size_t>(grid.Row(id) - spans.first_row);
+    if (spans.spans.size() <= k) spans.spans.resize(k + 1, {1, 0});
+    auto& [lo, hi] = spans.spans[k];
+    if (lo > hi) {
+      lo = hi = grid.Column(id);
+    } else {
+      lo = std::min(lo, grid.Column(id));
+      hi = std::max(hi, grid.Column(id));
+    }
+  }
+  return spans;
+}
+
+void WriteIds(messages::ByteWriter& w, std::span<const std::int32_t> ids) { w.I32List(ids); }
+
+void WriteValues(messages::ByteWriter& w, std::span<const double> values) {
+  w.U32(static_cast<std::uint32_t>(values.size()));
+  for (const double v : values) w.F64(v);
+}
+
+void WriteSums(messages::ByteWriter& w, std::span<const phd::ExactSum> sums) {
+  w.U32(static_cast<std::uint32_t>(sums.size()));
+  for (const phd::ExactSum& sum : sums) {
+    const messages::ExactSumPayload payload = ToPayload(sum);
+    w.U8(payload.flags);
+    w.U8(static_cast<std::uint8_t>(payload.limbs.size()));
+    for (const messages::ExactSumLimb& limb : payload.limbs) {
+      w.U8(limb.index);
+      w.U64(static_cast<std::uint64_t>(limb.value));
+    }
+  }
+}
+
+// True when p lies strictly inside the convex CCW polygon (exact orientation tests).
+bool StrictlyInside(const geometry::Polygon& polygon, const geometry::Vec2& p) {
+  if (polygon.size() < 3) return false;
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    if (phd::Orientation(polygon[k], polygon[(k + 1) % polygon.size()], p) <= 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+RowSpans ComputeRowSpans(const phd::ParticleGrid& grid, const geometry::Polygon& polygon) {
+  if (polygon.size() < 3) return SpansFromIds(grid, grid.IdsInPolygon(polygon));
+  geometry::Vec2 lo = polygon.front();
+  geometry::Vec2 hi = lo;
+  double scale = 1.0;
+  for (const geometry::Vec2& p : polygon) {
+    if (!p.allFinite()) throw std::invalid_argument("ComputeRowSpans: polygon vertices must be finite");
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    scale = std::max({scale, std::abs(p.x()), std::abs(p.y())});
+  }
+  const double epsilon = 1e-9 * scale;
+  const double h = grid.resolution();
+  const geometry::Vec2 origin = grid.params().origin;
+  const int first_row = std::clamp(static_cast<int>(std::floor((lo.y() - origin.y()) / h - 0.5)) - 1, 0, grid.rows());
+  const int last_row = std::clamp(static_cast<int>(std::ceil((hi.y() - origin.y()) / h - 0.5)) + 1, -1, grid.rows() - 1);
+  RowSpans spans;
+  spans.first_row = first_row;
+  for (int row = first_row; row <= last_row; ++row) {
+    const double y = grid.Position(grid.Id(0, row)).y();
+    // Crossings of the line with the edges: the sign tests are exact, so "no crossing" is.
+    double a = std::numeric_limits<double>::infinity();
+    double b = -a;
+    for (std::size_t k = 0; k < polygon.size(); ++k) {
+      const geometry::Vec2& p = polygon[k];
+      const geometry::Vec2& q = polygon[(k + 1) % polygon.size()];
+      const double dp = p.y() - y;
+      const double dq = q.y() - y;
+      if ((dp > 0.0 && dq > 0.0) || (dp < 0.0 && dq < 0.0)) continue;
+      if (dp == 0.0 && dq == 0.0) {
+        a = std::min({a, p.x(), q.x()});
+        b = std::max({b, p.x(), q.x()});
+        continue;
+      }
+      const double x = dp == 0.0 ? p.x() : dq == 0.0 ? q.x() : p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
+      a = std::min(a, x);
+      b = std::max(b, x);
+    }
+    std::pair<int, int> span{1, 0};
+    if (a <= b) {
+      const auto column_of = [&](double x) { return static_cast<int>(std::floor((x - origin.x()) / h - 0.5)); };
+      const int first = std::clamp(column_of(a - epsilon) - 1, 0, grid.columns());
+      const int last = std::clamp(column_of(b + epsilon) + 2, -1, grid.columns() - 1);
+      const auto inside = [&](int column) {
+        const geometry::Vec2 x = grid.Position(grid.Id(column, row));
+        if (x.x() >= a + epsilon && x.x() <= b - epsilon) return true;
+        if (x.x() < a - epsilon || x.x() > b + epsilon) return false;
+        return phd::ContainsClosed(polygon, x);
+      };
+      int left = first;
+      while (left <= last && !inside(left)) ++left;
+      int right = last;
+      while (right >= left && !inside(right)) --right;
+      if (left <= right) span = {left, right};
+    }
+    spans.spans.push_back(span);
+  }
+  return spans;
+}
+
+std::vector<std::int32_t> CellIds(const phd::ParticleGrid& grid, const geometry::Polygon& polygon) {
+  const RowSpans spans = ComputeRowSpans(grid, polygon);
+  std::vector<std::int32_t> ids;
+  for (std::size_t k = 0; k < spans.spans.size(); ++k) {
+    const int row = spans.first_row + static_cast<int>(k);
+    for (int column = spans.spans[k].first; column <= spans.spans[k].second; ++column) ids.push_back(grid.Id(column, row));
+  }
+  return ids;
+}
+
+PhdContext::PhdContext(const phd::PhdParams& p)
+    : params(p), grid(p.grid), target(p.target, grid), sensor(p.sensor, grid.resolution()) {
+  if (!std::isfinite(p.initial_weight) || p.initial_weight < 0.0) {
+    throw std::invalid_argument("PhdContext: initial_weight must be finite and >= 0");
+  }
+}
+
+messages::ExactSumPayload ToPayload(const phd::ExactSum& sum) {
+  const phd::ExactSum::Canonical c = sum.ToCanonical();
+  messages::ExactSumPayload payload;
+  payload.flags = static_cast<std::uint8_t>((c.has_nan ? 1 : 0) | (c.has_positive_infinity ? 2 : 0) |
+                                            (c.has_negative_infinity ? 4 : 0));
+  for (std::size_t k = 0; k < c.limbs.size(); ++k) {
+    if (c.limbs[k] != 0) payload.limbs.push_back(messages::ExactSumLimb{static_cast<std::uint8_t>(k), c.limbs[k]});
+  }
+  return payload;
+}
+
+phd::ExactSum FromPayload(const messages::ExactSumPayload& payload) {
+  phd::ExactSum::Canonical c;
+  c.has_nan = (payload.flags & 1) != 0;
+  c.has_positive_infinity = (payload.flags & 2) != 0;
+  c.has_negative_infinity = (payload.flags & 4) != 0;
+  for (const messages::ExactSumLimb& limb : payload.limbs) {
+    if (limb.index >= c.limbs.size()) throw std::invalid_argument("FromPayload: limb index out of range");
+    c.limbs[limb.index] = limb.value;
+  }
+  return phd::ExactSum(c);
+}
+
+std::vector<double> ScanValues(const phd::SensorScan& scan) {
+  std::vector<double> values = {scan.position.x(), scan.position.y()};
+  for (const phd::Measurement& z : scan.measurements) {
+    values.push_back(z.range);
+    values.push_back(z.bearing);
+  }
+  return values;
+}
+
+phd::SensorScan ScanFromValues(int robot_id, std::span<const double> values) {
+  if (values.size() < 2 || values.size() % 2 != 0) throw std::invalid_argument("ScanFromValues: need (x, y) and (r, b) pairs");
+  phd::SensorScan scan;
+  scan.robot_id = robot_id;
+  scan.position = geometry::Vec2(values[0], values[1]);
+  for (std::size_t k = 2; k < values.size(); k += 2) scan.measurements.push_back(phd::Measurement{values[k], values[k + 1]});
+  return scan;
+}
+
+geometry::Polygon ExpandedCell(const PhdContext& context, const geometry::Polygon& cell) {
+  if (context.target.kernel_radius_cells() == 0) return cell;
+  const double margin =
+      context.target.max_travel() * (1.0 + kTravelMargin) + kResolutionMargin * context.grid.resolution();
+  return ExpandPolygon(cell, margin);
+}
+
+geometry::Polygon FieldOfViewPolygon(const PhdContext& context, const geometry::Vec2& position) {
+  return DiscPolygon(position, context.sensor.params().range * (1.0 + kRangeMargin));
+}
+
+PhdAgent::PhdAgent(PhdAgentConfig config)
+    : id_(config.id),
+      context_(std::move(config.context)),
+      variant_(config.variant),
+      steps_(std::move(config.steps)),
+      record_history_(config.record_history) {
+  if (!context_ || !steps_) throw std::invalid_argument("PhdAgent: context and steps are required");
+  ids_ = IdsIn(context_->grid, config.initial_cell);
+  weights_.assign(ids_.size(), context_->params.initial_weight);
+  designated_ = Designate(context_->grid, ids_, config.initial_lower_overlap_cells);
+  snapshots_[0] = Snapshot{ids_, weights_, designated_, {}};
+  for (const PhdStepPlan& plan : *steps_) {
+    if (!plan.scan_holders.empty()) ++expected_normalizations_;
+  }
+}
+
+const PhdStepPlan& PhdAgent::Plan(int epoch) const { return (*steps_)[static_cast<std::size_t>(epoch - 1)]; }
+
+void PhdAgent::Send(Outbox* out, Message message) {
+  ++traffic_.messages;
+  traffic_.bytes += static_cast<std::int64_t>(messages::EncodedSize(message));
+  out->push_back(std::move(message));
+}
+
+Outbox PhdAgent::OnStart() {
+  Outbox out;
+  if (phase_ != Phase::kIdle) return out;
+  epoch_ = 1;
+  StartEpoch(&out);
+  Advance(&out);
+  return out;
+}
+
+void PhdAgent::StartEpoch(Outbox* out) {
+  if (epoch_ > static_cast<int>(steps_->size())) {
+    phase_ = Phase::kDone;
+    return;
+  }
+  const PhdStepPlan& plan = Plan(epoch_);
+  for (const std::int32_t k : plan.scan_holders) {
+    if (k == id_) continue;
+    Message m = MakeMessage(Kind::kScan, id_, k, epoch_);
+    m.values = ScanValues(plan.scan);
+    Send(out, std::move(m));
+  }
+  const phd::ParticleGrid& grid = context_->grid;
+  cell_ids_ = IdsIn(grid, plan.cell);
+  // N_r: every in-grid source of the kernel around P_r^t; T = N_r minus what r holds. Marks
+  // live in the id window [lo, lo + size) that can hold sources (radius r rows either side).
+  requested_.clear();
+  if (!cell_ids_.empty()) {
+    const int reach = context_->target.kernel_radius_cells() * (grid.columns() + 1);
+    const int lo = std::max(0, cell_ids_.front() - reach);
+    const int hi = std::min(grid.size() - 1, cell_ids_.back() + reach);
+    std::vector<char> needed(static_cast<std::size_t>(hi - lo + 1), 0);
+    for (const std::int32_t id : cell_ids_) {
+      for (const phd::KernelOffset& o : context_->target.kernel()) {
+        const int column = grid.Column(id) - o.dx;
+        const int row = grid.Row(id) - o.dy;
+        if (grid.InGrid(column, row)) needed[static_cast<std::size_t>(grid.Id(column, row) - lo)] = 1;
+      }
+    }
+    for (const std::int32_t id : ids_) {
+      if (id >= lo && id <= hi) needed[static_cast<std::size_t>(id - lo)] = 0;
+    }
+    for (std::size_t k = 0; k < needed.size(); ++k) {
+      if (needed[k] != 0) requested_.push_back(static_cast<std::int32_t>(k) + lo);
+    }
+  }
+  record_ = PhdStepRecord{};
+  record_.requested = static_cast<std::int64_t>(requested_.size());
+  gathered_.clear();
+  awaiting_ = plan.suppliers;
+  for (const std::int32_t k : plan.suppliers) Send(out, MakeMessage(Kind::kRequest, id_, k, epoch_, requested_));
+  phase_ = Phase::kGather;
+}
+
+void PhdAgent::Advance(Outbox* out) {
+  while (true) {
+    if (phase_ == Phase::kGather) {
+      if (!awaiting_.empty()) return;
+      Predict();
+      phase_ = Phase::kUpdate;
+      scan_index_ = 0;
+      partial_sent_ = false;
+      if (Plan(epoch_).local_update) ApplyLocalShortcut();
+    } else if (phase_ == Phase::kUpdate) {
+      if (!UpdateStep(out)) return;
+      FinishEpoch(out);
+    } else {
+      return;
+    }
+  }
+}
+
+void PhdAgent::Predict() {
+  const phd::ParticleGrid& grid = context_->grid;
+  // The prior on the id window that holds every source of P_r^t (as in StartEpoch).
+  const int reach = context_->target.kernel_radius_cells() * (grid.columns() + 1);
+  const int lo = cell_ids_.empty() ? 0 : std::max(0, cell_ids_.front() - reach);
+  const int hi = cell_ids_.empty() ? -1 : std::min(grid.size() - 1, cell_ids_.back() + reach);
+  const auto n = static_cast<std::size_t>(hi - lo + 1);
+  const auto slot = [lo](int id) { return static_cast<std::size_t>(id - lo); };
+  std::vector<double> prior(n, 0.0);
+  std::vector<char> have(n, 0);
+  for (std::size_t k = 0; k < ids_.size(); ++k) {
+    if (ids_[k] < lo || ids_[k] > hi) continue;
+    prior[slot(ids_[k])] = weights_[k];
+    have[slot(ids_[k])] = 1;
+  }
+  std::stable_sort(gathered_.begin(), gathered_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t k = 0; k < gathered_.size(); ++k) {
+    const auto [id, weight] = gathered_[k];
+    if (k > 0 && gathered_[k - 1].first == id) {
+      ++record_.duplicates;
+      continue;
+    }
+    ++record_.received;
+    if (!Find(requested_, id) || id < lo || id > hi) {
+      ++record_.unexpected;
+      continue;
+    }
+    prior[slot(id)] = weight;
+    have[slot(id)] = 1;
+  }
+  for (const std::int32_t id : requested_) {
+    if (have[slot(id)] == 0) ++record_.missing;
+  }
+  gathered_.clear();
+  std::vector<double> predicted;
+  predicted.reserve(cell_ids_.size());
+  const auto lookup = [&prior, &slot](int source) { return prior[slot(source)]; };
+  for (const std::int32_t id : cell_ids_) predicted.push_back(context_->target.PredictAt(id, lookup));
+  ids_ = cell_ids_;
+  weights_ = std::move(predicted);
+  designated_ = Designate(grid, ids_, Plan(epoch_).lower_overlap_cells);
+}
+
+bool PhdAgent::UpdateStep(Outbox* out) {
+  const PhdStepPlan& plan = Plan(epoch_);
+  const phd::ParticleGrid& grid = context_->grid;
+  const phd::SensorModel& sensor = context_->sensor;
+  while (scan_index_ < plan.holder_scans.size()) {
+    const std::int32_t s = plan.holder_scans[scan_index_];
+    const auto key = std::make_pair(epoch_, s);
+    const auto scan_it = scans_in_.find(key);
+    if (s != id_ && scan_it == scans_in_.end()) return false;
+    const phd::SensorScan& scan = s == id_ ? plan.scan : scan_it->second;
+    const std::size_t nz = scan.measurements.size();
+    if (!partial_sent_) {
+      // p_d and ψ of every held particle in F_s, once: the same calls ApplyScan makes.
+      const std::vector<int> fov = phd::FieldOfViewIds(grid, sensor, scan);
+      const std::vector<std::size_t> slots = Slots(fov, ids_);
+      const std::vector<std::size_t> designated = Slots(fov, designated_);
+      fov_slots_.clear();
+      fov_pd_.clear();
+      fov_psi_.clear();
+      std::vector<phd::ExactSum> sums(nz);
+      for (std::size_t f = 0; f < fov.size(); ++f) {
+        if (slots[f] == std::string::npos) continue;
+        const geometry::Vec2 x = grid.Position(fov[f]);
+        const double w = weights_[slots[f]];
+        fov_slots_.push_back(slots[f]);
+        const double pd = sensor.DetectionProbability(x, scan.position);
+        fov_pd_.push_back(pd);
+        for (std::size_t z = 0; z < nz; ++z) {
+          // SensorModel::Psi's expression, with p_d computed once.
+          fov_psi_.push_back(pd == 0.0 ? 0.0 : sensor.Likelihood(scan.measurements[z], x, scan.position) * pd);
+          if (designated[f] != std::string::npos) sums[z].Add(fov_psi_.back() * w);
+        }
+      }
+      partial_sent_ = true;
+      if (s == id_) {
+        partials_in_[key] = std::move(sums);
+        TryNormalize(epoch_, out);
+      } else {
+        Message m = MakeMessage(Kind::kPartial, id_, s, epoch_);
+        for (const phd::ExactSum& sum : sums) m.sums.push_back(ToPayload(sum));
+        Send(out, std::move(m));
+      }
+    }
+    std::vector<double> eta;
+    if (s == id_) {
+      const auto it = own_normalizers_.find(epoch_);
+      if (it == own_normalizers_.end()) return false;
+      eta = std::move(it->second);
+      own_normalizers_.erase(it);
+    } else {
+      const auto it = normalizers_in_.find(key);
+      if (it == normalizers_in_.end()) return false;
+      eta = std::move(it->second);
+      normalizers_in_.erase(it);
+    }
+    if (eta.size() == nz) {
+      for (std::size_t f = 0; f < fov_slots_.size(); ++f) {
+        double& w = weights_[fov_slots_[f]];
+        w = phd::UpdatedWeightFromPsi(fov_pd_[f], std::span<const double>(fov_psi_).subspan(f * nz, nz), eta, w);
+      }
+    }
+    if (s != id_) scans_in_.erase(key);
+    ++scan_index_;
+    partial_sent_ = false;
+  }
+  return true;
+}
+
+void PhdAgent::ApplyLocalShortcut() {
+  const PhdStepPlan& plan = Plan(epoch_);
+  const phd::ParticleGrid& grid = context_->grid;
+  const std::vector<int> fov = phd::FieldOfViewIds(grid, context_->sensor, plan.scan);
+  std::vector<int> held;
+  for (const int id : fov) {
+    if (Find(ids_, id)) held.push_back(id);
+  }
+  std::vector<double> dense(static_cast<std::size_t>(grid.size()), 0.0);
+  for (std::size_t k = 0; k < ids_.size(); ++k) dense[static_cast<std::size_t>(ids_[k])] = weights_[k];
+  const std::vector<phd::ExactSum> sums = phd::PartialNormalizers(grid, context_->sensor, plan.scan, held, dense);
+  const std::vector<double> eta = phd::Normalizers(context_->sensor, plan.scan, sums);
+  for (const int id : held) {
+    const std::size_t k = *Find(ids_, id);
+    weights_[k] = phd::UpdatedWeight(context_->sensor, plan.scan, eta, grid.Position(id), weights_[k]);
+  }
+}
+
+void PhdAgent::TryNormalize(int epoch, Outbox* out) {
+  if (epoch < 1 || epoch > static_cast<int>(steps_->size()) || ids::Contains(normalized_epochs_, epoch)) return;
+  const PhdStepPlan& plan = Plan(epoch);
+  if (plan.scan_holders.empty()) return;
+  for (const std::int32_t k : plan.scan_holders) {
+    if (!partials_in_.contains({epoch, k})) return;
+  }
+  std::vector<phd::ExactSum> merged(plan.scan.measurements.size());
+  for (const std::int32_t k : plan.scan_holders) {
+    const auto it = partials_in_.find({epoch, k});
+    for (std::size_t z = 0; z < merged.size() && z < it->second.size(); ++z) merged[z].Add(it->second[z]);
+    partials_in_.erase(it);
+  }
+  std::vector<double> eta = phd::Normalizers(context_->sensor, plan.scan, merged);
+  for (const std::int32_t k : plan.scan_holders) {
+    if (k == id_) continue;
+    Message m = MakeMessage(Kind::kNormalizer, id_, k, epoch);
+    m.values = eta;
+    Send(out, std::move(m));
+  }
+  ids::Insert(&normalized_epochs_, epoch);
+  if (ids::Contains(plan.scan_holders, id_)) own_normalizers_[epoch] = std::move(eta);
+}
+
+void PhdAgent::FinishEpoch(Outbox* out) {
+  if (record_history_) {
+    record_.ids = ids_;
+    record_.weights = weights_;
+    record_.designated = designated_;
+    history_.push_back(std::move(record_));
+  }
+  record_ = PhdStepRecord{};
+  snapshots_[epoch_] = Snapshot{ids_, weights_, designated_, {}};
+  for (auto it = held_requests_.begin(); it != held_requests_.end();) {
+    if (it->first.first == epoch_ + 1) {
+      Reply(it->first.first, it->first.second, it->second, out);
+      it = held_requests_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  ++epoch_;
+  PruneSnapshots();
+  StartEpoch(out);
+}
+
+void PhdAgent::Reply(int epoch, std::int32_t to, const std::vector<std::int32_t>& requested, Outbox* out) {
+  const bool current = variant_ == PhdVariant::kPaperNoBarrier;
+  const auto snapshot = snapshots_.find(epoch - 1);
+  if (!current && snapshot == snapshots_.end()) return;
+  const std::vector<std::int32_t>& ids = current ? ids_ : snapshot->second.ids;
+  const std::vector<double>& weights = current ? weights_ : snapshot->second.weights;
+  const std::vector<std::int32_t>& designated = current ? designated_ : snapshot->second.designated;
+  Message m = MakeMessage(Kind::kReply, id_, to, epoch);
+  std::size_t d = 0;
+  std::size_t k = 0;
+  for (const std::int32_t id : requested) {
+    while (d < designated.size() && designated[d] < id) ++d;
+    if (d == designated.size()) break;
+    if (designated[d] != id) continue;
+    while (k < ids.size() && ids[k] < id) ++k;
+    if (k == ids.size() || ids[k] != id) continue;  // designated ⊆ ids, so never taken
+    m.ids.push_back(id);
+    m.values.push_back(weights[k]);
+  }
+  Send(out, std::move(m));
+  if (!current) {
+    ids::Insert(&snapshot->second.served, to);
+    PruneSnapshots();
+  }
+}
+
+void PhdAgent::PruneSnapshots() {
+  const int last = static_cast<int>(steps_->size());
+  for (auto it = snapshots_.begin(); it != snapshots_.end();) {
+    const int next = it->first + 1;
+    const std::vector<std::int32_t>& customers = next <= last ? Plan(next).customers : it->second.served;
+    const bool needed = !std::includes(it->second.served.begin(), it->second.served.end(), customers.begin(), customers.end());
+    if (!needed) {
+      it = snapshots_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void PhdAgent::OnRequest(const Message& message, Outbox* out) {
+  const int epoch = message.session;
+  std::vector<std::int32_t> requested = ids::Canonical(message.ids);
+  if (variant_ == PhdVariant::kPaperNoBarrier || snapshots_.contains(epoch - 1)) {
+    Reply(epoch, message.from, requested, out);
+  } else if (epoch - 1 >= epoch_ && epoch <= static_cast<int>(steps_->size())) {
+    held_requests_[{epoch, message.from}] = std::move(requested);
+  }
+}
+
+void PhdAgent::OnReply(const Message& message) {
+  if (phase_ != Phase::kGather || message.session != epoch_ || message.values.size() != message.ids.size()) return;
+  if (!ids::Erase(&awaiting_, message.from)) return;
+  for (std::size_t k = 0; k < message.ids.size(); ++k) gathered_.emplace_back(message.ids[k], message.values[k]);
+}
+
+Outbox PhdAgent::OnMessage(const Message& message) {
+  CheckAddressedTo(message, id_);
+  Outbox out;
+  const int epoch = message.session;
+  const auto key = std::make_pair(epoch, message.from);
+  switch (message.kind) {
+    case Kind::kRequest:
+      OnRequest(message, &out);
+      break;
+    case Kind::kReply:
+      OnReply(message);
+      break;
+    case Kind::kScan:
+      if (epoch >= epoch_ && message.values.size() >= 2 && message.values.size() % 2 == 0) {
+        scans_in_[key] = ScanFromValues(message.from, message.values);
+      }
+      break;
+    case Kind::kPartial:
+      if (!ids::Contains(normalized_epochs_, epoch)) {
+        try {
+          std::vector<phd::ExactSum> sums;
+          for (const messages::ExactSumPayload& p : message.sums) sums.push_back(FromPayload(p));
+          partials_in_[key] = std::move(sums);
+        } catch (const std::invalid_argument&) {
+          break;
+        }
+        TryNormalize(epoch, &out);
+      }
+      break;
+    case Kind::kNormalizer:
+      if (epoch >= epoch_) normalizers_in_[key] = message.values;
+      break;
+    default:
+      break;
+  }
+  Advance(&out);
+  return out;
+}
+
+std::vector<Wait> PhdAgent::waiting_for() const {
+  std::vector<Wait> waits;
+  const auto missing_partials = [this, &waits](int epoch) {
+    for (const std::int32_t k : Plan(epoch).scan_holders) {
+      if (k != id_ && !partials_in_.contains({epoch, k})) waits.push_back(Wait{k, Kind::kPartial});
+    }
+  };
+  if (phase_ == Phase::kGather) {
+    for (const std::int32_t k : awaiting_) waits.push_back(Wait{k, Kind::kReply});
+  } else if (phase_ == Phase::kUpdate && scan_index_ < Plan(epoch_).holder_scans.size()) {
+    const std::int32_t s = Plan(epoch_).holder_scans[scan_index_];
+    if (s == id_) {
+      missing_partials(epoch_);
+    } else {
+      waits.push_back(Wait{s, scans_in_.contains({epoch_, s}) ? Kind::kNormalizer : Kind::kScan});
+    }
+  } else if (phase_ == Phase::kDone) {
+    for (int e = 1; e <= static_cast<int>(steps_->size()); ++e) {
+      if (!Plan(e).scan_holders.empty() && !ids::Contains(normalized_epochs_, e)) missing_partials(e);
+    }
+  }
+  std::sort(waits.begin(), waits.end(), [](const Wait& a, const Wait& b) {
+    return a.peer != b.peer ? a.peer < b.peer : static_cast<int>(a.kind) < static_cast<int>(b.kind);
+  });
+  waits.erase(std::unique(waits.begin(), waits.end()), waits.end());
+  return waits;
+}
+
+bool PhdAgent::finished() const { return phase_ == Phase::kDone && normalized_epochs_.size() == expected_normalizations_; }
+
+void PhdAgent::AppendState(std::string* out) const {
+  messages::ByteWriter w(out);
+  w.I32(id_);
+  w.U8(static_cast<std::uint8_t>(variant_));
+  w.U8(static_cast<std::uint8_t>(phase_));
+  w.I32(epoch_);
+  WriteIds(w, ids_);
+  WriteValues(w, weights_);
+  WriteIds(w, designated_);
+  WriteIds(w, cell_ids_);
+  w.U32(static_cast<std::uint32_t>(snapshots_.size()));
+  for (const auto& [epoch, s] : snapshots_) {
+    w.I32(epoch);
+    WriteIds(w, s.ids);
+    WriteValues(w, s.weights);
+    WriteIds(w, s.designated);
+    WriteIds(w, s.served);
+  }
+  WriteIds(w, requested_);
+  WriteIds(w, awaiting_);
+  w.U32(static_cast<std::uint32_t>(gathered_.size()));
+  for (const auto& [id, weight] : gathered_) {
+    w.I32(id);
+    w.F64(weight);
+  }
+  w.U32(static_cast<std::uint32_t>(held_requests_.size()));
+  for (const auto& [key, requested] : held_requests_) {
+    w.I32(key.first);
+    w.I32(key.second);
+    WriteIds(w, requested);
+  }
+  w.U64(scan_index_);
+  w.U8(partial_sent_ ? 1 : 0);
+  w.U32(static_cast<std::uint32_t>(scans_in_.size()));
+  for (const auto& [key, scan] : scans_in_) {
+    w.I32(key.first);
+    w.I32(key.second);
+    WriteValues(w, ScanValues(scan));
+  }
+  w.U32(static_cast<std::uint32_t>(normalizers_in_.size()));
+  for (const auto& [key, eta] : normalizers_in_) {
+    w.I32(key.first);
+    w.I32(key.second);
+    WriteValues(w, eta);
+  }
+  w.U32(static_cast<std::uint32_t>(partials_in_.size()));
+  for (const auto& [key, sums] : partials_in_) {
+    w.I32(key.first);
+    w.I32(key.second);
+    WriteSums(w, sums);
+  }
+  w.U32(static_cast<std::uint32_t>(own_normalizers_.size()));
+  for (const auto& [epoch, eta] : own_normalizers_) {
+    w.I32(epoch);
+    WriteValues(w, eta);
+  }
+  WriteIds(w, normalized_epochs_);
+  // The history is what the harness checks, so paths with different histories stay apart.
+  w.U32(static_cast<std::uint32_t>(history_.size()));
+  for (const PhdStepRecord& r : history_) {
+    WriteValues(w, r.weights);
+    for (const std::int64_t c : {r.requested, r.received, r.duplicates, r.missing, r.unexpected}) w.U64(static_cast<std::uint64_t>(c));
+  }
+}
+
+std::vector<PhdAgentConfig> ComputePhdPlans(std::shared_ptr<const PhdContext> context,
+                                            const geometry::Environment& environment,
+                                            const std::vector<std::vector<PhdRobotStep>>& team, PhdVariant variant) {
+  if (!context) throw std::invalid_argument("ComputePhdPlans: context is required");
+  if (team.size() < 2) throw std::invalid_argument("ComputePhdPlans: need epoch 0 and at least one filter step");
+  const std::size_t n = team[0].size();
+  std::vector<int> ids;
+  for (const PhdRobotStep& r : team[0]) ids.push_back(r.estimate.id);
+  std::vector<TeamGeometry> geometry;
+  for (const std::vector<PhdRobotStep>& epoch : team) {
+    if (epoch.size() != n) throw std::invalid_argument("ComputePhdPlans: every epoch must list the same robots");
+    std::vector<geometry::RobotEstimate> estimates;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (epoch[k].estimate.id != ids[k]) throw std::invalid_argument("ComputePhdPlans: robot ids differ between epochs");
+      estimates.push_back(epoch[k].estimate);
+    }
+    geometry.push_back(ComputeTeamGeometry(environment, estimates));
+  }
+  const auto lower_cells = [&](const TeamGeometry& g, std::size_t k) {
+    std::vector<geometry::Polygon> cells;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (ids[j] < ids[k] && ids::Contains(g.overlap_neighbors[k], ids[j])) cells.push_back(g.cuv[j]);
+    }
+    return cells;
+  };
+  const std::size_t epochs = team.size() - 1;
+  std::vector<std::vector<PhdStepPlan>> plans(n, std::vector<PhdStepPlan>(epochs));
+  for (std::size_t e = 1; e <= epochs; ++e) {
+    const TeamGeometry& now = geometry[e];
+    const TeamGeometry& before = geometry[e - 1];
+    for (std::size_t k = 0; k < n; ++k) {
+      PhdStepPlan& plan = plans[k][e - 1];
+      plan.cell = now.cuv[k];
+      plan.lower_overlap_cells = lower_cells(now, k);
+      plan.suppliers = BruteForceExchangeSet(ids, before.cuv, ExpandedCell(*context, now.cuv[k]));
+      ids::Erase(&plan.suppliers, ids[k]);
+      plan.scan = phd::SensorScan{ids[k], team[e][k].estimate.position, team[e][k].measurements};
+      const geometry::Polygon fov = FieldOfViewPolygon(*context, team[e][k].estimate.position);
+      plan.local_update = variant == PhdVariant::kPaperLocalShortcut &&
+                          std::all_of(fov.begin(), fov.end(), [&](const geometry::Vec2& p) { return StrictlyInside(now.cuv[k], p); });
+      if (!plan.local_update) plan.scan_holders = BruteForceExchangeSet(ids, now.cuv, fov);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      for (std::size_t j = 0; j < n; ++j) {
+        if (ids::Contains(plans[j][e - 1].suppliers, ids[k])) plans[k][e - 1].customers.push_back(ids[j]);
+        if (ids::Contains(plans[j][e - 1].scan_holders, ids[k])) plans[k][e - 1].holder_scans.push_back(ids[j]);
+      }
+      std::sort(plans[k][e - 1].customers.begin(), plans[k][e - 1].customers.end());
+      std::sort(plans[k][e - 1].holder_scans.begin(), plans[k][e - 1].holder_scans.end());
+    }
+  }
+  std::vector<PhdAgentConfig> configs;
+  for (std::size_t k = 0; k < n; ++k) {
+    configs.push_back(PhdAgentConfig{.id = ids[k],
+                                     .context = context,
+                                     .variant = variant,
+                                     .initial_cell = geometry[0].cuv[k],
+                                     .initial_lower_overlap_cells = lower_cells(geometry[0], k),
+                                     .steps = std::make_shared<const std::vector<PhdStepPlan>>(std::move(plans[k])),
+                                     .record_history = true});
+  }
+  return configs;
+}
+
+}  // namespace cuvtrack::agent

@@ -1,0 +1,283 @@
+#pragma once
+/// @file
+/// The distributed PHD filter (Sec. 4, Alg. 4–6) as a deterministic agent, fixed so that the
+/// union of the robots' particles equals the centralized filter (phd::PhdFilter) bit for bit
+/// under every delivery order.
+///
+/// Ownership. Robot r holds P_r^t = {j : x_j ∈ C_r^t} (closed cell, phd::ContainsClosed), so
+/// particles in overlaps are held by several robots; all copies agree. For sums, each particle
+/// has one designated holder, the lowest-id robot whose cell contains it; r decides this from
+/// the cells of its overlap neighbours with lower ids.
+///
+/// One filter step t (epoch t), per robot r:
+///  1. Gather (Alg. 4 and Alg. 5 lines 1–9 in one round). The prediction of P_r^t needs the
+///     posterior of step t−1 on N_r = {j − o : j ∈ P_r^t, o ∈ kernel}, which lies in the
+///     expanded cell C̃_r = conv(C_r ⊕ B(v_max Δt)). r sends T = N_r \ P_r^{t−1} (particle
+///     ids) to every supplier k ∈ E_r(C̃_r) over the cells C^{t−1}; k answers with the ids of
+///     T it is designated for at t−1 and their weights, so every particle of T arrives exactly
+///     once. Suppliers answer from their epoch-(t−1) snapshot (a double-buffered prior): a
+///     request of epoch t that arrives before k has finished step t−1 is held, and the
+///     snapshot is kept until every customer of epoch t is served.
+///  2. Predict (Alg. 5 lines 12–13): v̄_j = TargetModel::PredictAt(j, prior) for j ∈ P_r^t
+///     only. Every holder computes its copies from full support, so the write-back of
+///     lines 14–16 is not needed (and would be wrong outside C_r).
+///  3. Update (Alg. 6 without the local shortcut, order of Sec. 4.4 across all robots whose
+///     fields of view meet the cell). r walks the scans s whose disc F_s meets C_r^t in
+///     ascending robot id; for each it computes the partial normalizers
+///     S_z^r = Σ_{j designated, x_j ∈ F_s} fl(ψ_z(x_j) w_j) (exact, phd::ExactSum), sends them
+///     to s, waits for η_z = fl(c(z) + Σ_r S_z^r) from s and applies (10b) to every copy it
+///     holds in F_s. As scan owner, r sends its scan to its holders E_r(F_r) at the start of
+///     the epoch, merges their partial sums when all have arrived and sends η back.
+///
+/// Messages: kRequest (ids = T), kReply (ids, values = weights), kScan (values = q̂, z),
+/// kPartial (sums), kNormalizer (values = η); session = the epoch.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/agent/agent.h"
+#include "core/geometry/environment.h"
+#include "core/phd/exact_sum.h"
+#include "core/phd/phd_filter.h"
+
+namespace cuvtrack::agent {
+
+/// Which protocol runs: the fixed one, or one of the paper's slips as printed.
+enum class PhdVariant : std::uint8_t {
+  /// Epoch snapshots, exact id regions, no shortcut (ships).
+  kFixed = 0,
+  /// Alg. 4/5 without a barrier: suppliers answer from their current, single-buffered store,
+  /// which may already hold the next prediction and have dropped C_k^{t−1} \ C_k^t.
+  kPaperNoBarrier = 1,
+  /// Alg. 6 line 1: a robot with F_r ⊂ int(C_r) updates its own copies alone, ignoring copies
+  /// in overlapping cells and the update order.
+  kPaperLocalShortcut = 2,
+};
+
+/// The immutable models every agent of a team shares.
+struct PhdContext {
+  /// @throws std::invalid_argument for invalid parameters (as phd::PhdFilter).
+  explicit PhdContext(const phd::PhdParams& params);
+  phd::PhdParams params;     ///< As given.
+  phd::ParticleGrid grid;    ///< The particle grid (stable ids).
+  phd::TargetModel target;   ///< f, p_s, b of (10a).
+  phd::SensorModel sensor;   ///< p_d, g, c of (10b)–(10d).
+};
+
+/// What robot r knows about one epoch: its cell, who it exchanges with, and its scan. In a
+/// deployment each list is learnt by FindExgSet (Alg. 3) over the regions named here; the
+/// harness computes them centrally (ComputePhdPlans), each agent reading only its own row.
+struct PhdStepPlan {
+  /// C_r^t.
+  geometry::Polygon cell;
+  /// C_m^t of the overlap neighbours m < r (decides the designated holder).
+  std::vector<geometry::Polygon> lower_overlap_cells;
+  /// E_r(C̃_r^t) over the cells C^{t−1}, without r, ascending: whom r asks for the prior.
+  std::vector<std::int32_t> suppliers;
+  /// {k ≠ r : r ∈ suppliers of k}, ascending: who asks r.
+  std::vector<std::int32_t> customers;
+  /// Z_r^t and the sensor position q̂_r^t (robot_id = r).
+  phd::SensorScan scan;
+  /// E_r(F_r) over the cells C^t (r included when F_r meets C_r), ascending: who sends r a
+  /// partial normalizer. Empty when r takes the local shortcut.
+  std::vector<std::int32_t> scan_holders;
+  /// {s : r ∈ scan_holders of s}, ascending: the scans r applies, in this order.
+  std::vector<std::int32_t> holder_scans;
+  /// kPaperLocalShortcut and F_r ⊂ int(C_r): update alone (Alg. 6 lines 1–2).
+  bool local_update = false;
+};
+
+/// A robot's configuration: its id, the shared models, the initial ownership and the plans of
+/// epochs 1 … T.
+struct PhdAgentConfig {
+  int id = 0;
+  std::shared_ptr<const PhdContext> context;
+  PhdVariant variant = PhdVariant::kFixed;
+  /// C_r^0 and the lower overlap cells at epoch 0: every held particle starts at the
+  /// initial weight.
+  geometry::Polygon initial_cell;
+  std::vector<geometry::Polygon> initial_lower_overlap_cells;
+  /// Epochs 1 … T.
+  std::shared_ptr<const std::vector<PhdStepPlan>> steps;
+  /// Keep each epoch's posterior in history() (the harness checks them); off for long runs.
+  bool record_history = true;
+};
+
+/// The robot's particles after one epoch, and how its gather went.
+struct PhdStepRecord {
+  /// P_r^t ascending.
+  std::vector<std::int32_t> ids;
+  /// The posterior weights w_j^t, parallel to ids.
+  std::vector<double> weights;
+  /// Designated subset of ids, ascending.
+  std::vector<std::int32_t> designated;
+  /// |T| requested, ids received, ids received twice or more, requested ids never received,
+  /// and ids received that were not requested.
+  std::int64_t requested = 0;   ///< |T|.
+  std::int64_t received = 0;    ///< Distinct ids received.
+  std::int64_t duplicates = 0;  ///< Extra copies received (0 when each arrives once).
+  std::int64_t missing = 0;     ///< Ids of T never received.
+  std::int64_t unexpected = 0;  ///< Ids received outside T.
+};
+
+/// What one robot has sent so far: Σ messages and Σ wire bytes (messages::EncodedSize).
+struct PhdTraffic {
+  std::int64_t messages = 0;  ///< Messages sent.
+  std::int64_t bytes = 0;  ///< Wire bytes.
+};
+
+/// One robot of the distributed PHD filter; see the file comment for the protocol.
+class PhdAgent final : public Agent {
+ public:
+  /// @throws std::invalid_argument for a null context or steps.
+  explicit PhdAgent(PhdAgentConfig config);
+
+  [[nodiscard]] int id() const override { return id_; }
+  [[nodiscard]] Outbox OnStart() override;
+  [[nodiscard]] Outbox OnMessage(const messages::Message& message) override;
+  [[nodiscard]] std::vector<Wait> waiting_for() const override;
+  [[nodiscard]] bool finished() const override;
+  [[nodiscard]] std::unique_ptr<Agent> Clone() const override { return std::make_unique<PhdAgent>(*this); }
+  void AppendState(std::string* out) const override;
+
+  /// Epochs completed so far (0 … T).
+  [[nodiscard]] int completed_epochs() const { return epoch_ - 1; }
+  /// Records of epochs 1 … completed_epochs() (empty unless record_history).
+  [[nodiscard]] const std::vector<PhdStepRecord>& history() const { return history_; }
+  /// The current particles, ids ascending.
+  [[nodiscard]] const std::vector<std::int32_t>& particle_ids() const { return ids_; }
+  /// Their weights, parallel to particle_ids().
+  [[nodiscard]] const std::vector<double>& particle_weights() const { return weights_; }
+  /// Messages and bytes sent.
+  [[nodiscard]] const PhdTraffic& traffic() const { return traffic_; }
+
+ private:
+  enum class Phase : std::uint8_t { kIdle = 0, kGather = 1, kUpdate = 2, kDone = 3 };
+
+  // Posterior of one epoch, kept while customers may still ask for it.
+  struct Snapshot {
+    std::vector<std::int32_t> ids;
+    std::vector<double> weights;
+    std::vector<std::int32_t> designated;
+    std::vector<std::int32_t> served;
+  };
+
+  [[nodiscard]] const PhdStepPlan& Plan(int epoch) const;
+  void Send(Outbox* out, messages::Message message);
+  void StartEpoch(Outbox* out);
+  void Advance(Outbox* out);
+  void Predict();
+  bool UpdateStep(Outbox* out);
+  void FinishEpoch(Outbox* out);
+  void ApplyLocalShortcut();
+  void TryNormalize(int epoch, Outbox* out);
+  void Reply(int epoch, std::int32_t to, const std::vector<std::int32_t>& requested, Outbox* out);
+  void OnRequest(const messages::Message& message, Outbox* out);
+  void OnReply(const messages::Message& message);
+  void PruneSnapshots();
+
+  int id_ = 0;
+  std::shared_ptr<const PhdContext> context_;
+  PhdVariant variant_ = PhdVariant::kFixed;
+  std::shared_ptr<const std::vector<PhdStepPlan>> steps_;
+  bool record_history_ = true;
+
+  Phase phase_ = Phase::kIdle;
+  int epoch_ = 0;  // the epoch being worked on, 1 … T; T + 1 when done
+  // Current store: posterior of epoch_ − 1 until the prediction, then epoch_'s weights.
+  std::vector<std::int32_t> ids_;
+  std::vector<double> weights_;
+  std::vector<std::int32_t> designated_;
+  std::vector<std::int32_t> cell_ids_;  // P_r^{epoch_}, computed when the epoch starts
+  std::map<int, Snapshot> snapshots_;  // by epoch (posterior of that epoch)
+  // Gather of epoch_.
+  std::vector<std::int32_t> requested_;
+  std::vector<std::int32_t> awaiting_;  // suppliers not yet answered
+  std::vector<std::pair<std::int32_t, double>> gathered_;  // ascending by id once complete
+  PhdStepRecord record_;
+  // Requests of epochs whose snapshot does not exist yet: (epoch, from) → ids.
+  std::map<std::pair<int, std::int32_t>, std::vector<std::int32_t>> held_requests_;
+  // Update of epoch_: position in holder_scans and whether its partial sums went out.
+  std::size_t scan_index_ = 0;
+  bool partial_sent_ = false;
+  // The current scan's held particles in F_s (indices into ids_), p_d and ψ (row-major by
+  // particle, then measurement), computed with the partial sums and reused by the update;
+  // a function of the state above, so not part of AppendState.
+  std::vector<std::size_t> fov_slots_;
+  std::vector<double> fov_pd_;
+  std::vector<double> fov_psi_;
+  // Inbox by (epoch, sender).
+  std::map<std::pair<int, std::int32_t>, phd::SensorScan> scans_in_;
+  std::map<std::pair<int, std::int32_t>, std::vector<double>> normalizers_in_;
+  std::map<std::pair<int, std::int32_t>, std::vector<phd::ExactSum>> partials_in_;
+  // Own η not yet applied by this robot: epoch → η; epochs whose η went out, ascending.
+  std::map<int, std::vector<double>> own_normalizers_;
+  std::vector<std::int32_t> normalized_epochs_;
+  std::size_t expected_normalizations_ = 0;
+  std::vector<PhdStepRecord> history_;
+  PhdTraffic traffic_;
+};
+
+/// The particles of a convex polygon row by row: for each grid row j ≥ first_row the column
+/// interval [lo_j, hi_j] (empty when lo_j > hi_j) with ContainsClosed(polygon, x_id) exactly.
+/// A closed convex set meets a row line in one segment, so each row's set is an interval; the
+/// ends come from the floating-point crossings of the row with the edges, and only the columns
+/// within 10⁻⁹ (1 + max |coordinate|) of an end are decided by the exact predicate.
+struct RowSpans {
+  int first_row = 0;                       ///< Row of spans[0].
+  std::vector<std::pair<int, int>> spans;  ///< (lo_j, hi_j) for rows first_row, first_row + 1, …
+  /// x_(column, row) ∈ polygon.
+  [[nodiscard]] bool Holds(int column, int row) const {
+    const int k = row - first_row;
+    return k >= 0 && k < static_cast<int>(spans.size()) && column >= spans[static_cast<std::size_t>(k)].first &&
+           column <= spans[static_cast<std::size_t>(k)].second;
+  }
+};
+
+/// RowSpans of `polygon` (CCW convex, or degenerate: then via ParticleGrid::IdsInPolygon).
+[[nodiscard]] RowSpans ComputeRowSpans(const phd::ParticleGrid& grid, const geometry::Polygon& polygon);
+
+/// The ids of RowSpans, ascending: equal to grid.IdsInPolygon(polygon), faster.
+[[nodiscard]] std::vector<std::int32_t> CellIds(const phd::ParticleGrid& grid, const geometry::Polygon& polygon);
+
+/// Converts an exact sum to its wire form and back (the non-zero limbs of the canonical form).
+[[nodiscard]] messages::ExactSumPayload ToPayload(const phd::ExactSum& sum);
+/// @throws std::invalid_argument if the payload is not a canonical sum.
+[[nodiscard]] phd::ExactSum FromPayload(const messages::ExactSumPayload& payload);
+
+/// A scan as message values (q̂_x, q̂_y, r_1, b_1, …) and back.
+[[nodiscard]] std::vector<double> ScanValues(const phd::SensorScan& scan);
+/// @throws std::invalid_argument for an odd or short value list.
+[[nodiscard]] phd::SensorScan ScanFromValues(int robot_id, std::span<const double> values);
+
+/// C̃_r = conv(C_r ⊕ B(ε)), ε = v_max Δt (1 + 10⁻⁶) + 10⁻⁹ h: contains every source x − o of
+/// the motion kernel for x ∈ C_r; C_r itself for static targets.
+[[nodiscard]] geometry::Polygon ExpandedCell(const PhdContext& context, const geometry::Polygon& cell);
+
+/// A convex polygon containing the closed sensor disc F_r = B(q̂, R) with a relative margin
+/// of 10⁻⁹ (so every particle phd::FieldOfViewIds returns lies inside).
+[[nodiscard]] geometry::Polygon FieldOfViewPolygon(const PhdContext& context, const geometry::Vec2& position);
+
+/// One robot's estimate and scan at one epoch, the input of ComputePhdPlans.
+struct PhdRobotStep {
+  geometry::RobotEstimate estimate;             ///< id, q̂, ρ.
+  std::vector<phd::Measurement> measurements;   ///< Z_r (ignored at epoch 0).
+};
+
+/// The centralized stand-in for Alg. 1 and Alg. 3: every robot's PhdAgentConfig from the team
+/// at epochs 0 … T (`team[e]`, the same ids in the same order at every epoch; epoch 0 scans
+/// are ignored). Cells are the exact CUV cells (geometry::ComputeCuvCell), exchange sets the
+/// brute-force E_r(S) (agent::BruteForceExchangeSet, which FindExgSet is verified to match).
+/// @throws std::invalid_argument for fewer than two epochs or mismatched teams.
+[[nodiscard]] std::vector<PhdAgentConfig> ComputePhdPlans(std::shared_ptr<const PhdContext> context,
+                                                          const geometry::Environment& environment,
+                                                          const std::vector<std::vector<PhdRobotStep>>& team,
+                                                          PhdVariant variant);
+
+}  // namespace cuvtrack::agent

@@ -1,0 +1,119 @@
+#include "core/agent/sequential_exchange_agent.h"
+
+#include "core/messages/wire.h"
+
+namespace cuvtrack::agent {
+
+using messages::Kind;
+using messages::Message;
+
+SequentialExchangeAgent::SequentialExchangeAgent(SequentialConfig config)
+    : id_(config.id), variant_(config.variant), exchange_set_(ids::Canonical(std::move(config.exchange_set))) {
+  ids::Insert(&exchange_set_, id_);
+  pending_ = exchange_set_;
+}
+
+void SequentialExchangeAgent::Send(Outbox* out, Kind kind, std::int32_t to) const {
+  // A reply carries this robot's data; here the data is its id.
+  std::vector<std::int32_t> payload;
+  if (kind == Kind::kReply) payload.push_back(id_);
+  out->push_back(MakeMessage(kind, id_, to, id_, std::move(payload)));
+}
+
+Outbox SequentialExchangeAgent::OnStart() {
+  if (started_) return {};
+  started_ = true;
+  return Step();
+}
+
+Outbox SequentialExchangeAgent::Step() {
+  Outbox out;
+  if (!started_) return out;
+  while (!pending_.empty()) {
+    const std::int32_t m = pending_.front();
+    if (m == id_) {
+      if (!turn_started_) {
+        turn_started_ = true;
+        for (const std::int32_t j : exchange_set_) {
+          if (j == id_) continue;
+          awaiting_.push_back(j);
+          Send(&out, Kind::kRequest, j);
+        }
+      }
+      if (!awaiting_.empty()) return out;
+      turn_over_ = true;
+      for (const std::int32_t j : queriers_) Send(&out, Kind::kTurnDone, j);
+      queriers_.clear();
+      pending_.erase(pending_.begin());
+      continue;
+    }
+    if (variant_ == SequentialVariant::kPaper) {
+      if (!ids::Erase(&held_, m)) return out;  // line 8: wait for r_min's request
+      Send(&out, Kind::kReply, m);
+    } else {
+      if (!ids::Contains(turn_done_, m)) {
+        if (ids::Insert(&queried_, m)) Send(&out, Kind::kTurnQuery, m);
+        return out;
+      }
+    }
+    pending_.erase(pending_.begin());
+  }
+  return out;
+}
+
+Outbox SequentialExchangeAgent::OnMessage(const Message& message) {
+  CheckAddressedTo(message, id_);
+  const std::int32_t from = message.from;
+  Outbox out;
+  switch (message.kind) {
+    case Kind::kRequest:
+      if (variant_ == SequentialVariant::kFixed) {
+        Send(&out, Kind::kReply, from);
+        return out;
+      }
+      ids::Insert(&held_, from);
+      return Step();
+    case Kind::kReply:
+      if (!ids::Erase(&awaiting_, from)) return out;
+      ids::Insert(&received_, from);
+      return Step();
+    case Kind::kTurnQuery:
+      if (variant_ != SequentialVariant::kFixed) return out;
+      if (turn_over_) {
+        Send(&out, Kind::kTurnDone, from);
+      } else {
+        ids::Insert(&queriers_, from);
+      }
+      return out;
+    case Kind::kTurnDone:
+      if (variant_ != SequentialVariant::kFixed) return out;
+      ids::Insert(&turn_done_, from);
+      return Step();
+    default:
+      return out;
+  }
+}
+
+std::vector<Wait> SequentialExchangeAgent::waiting_for() const {
+  std::vector<Wait> waits;
+  if (!started_ || pending_.empty()) return waits;
+  const std::int32_t m = pending_.front();
+  if (m == id_) {
+    for (const std::int32_t j : awaiting_) waits.push_back(Wait{j, Kind::kReply});
+  } else {
+    waits.push_back(Wait{m, variant_ == SequentialVariant::kPaper ? Kind::kRequest : Kind::kTurnDone});
+  }
+  return waits;
+}
+
+void SequentialExchangeAgent::AppendState(std::string* out) const {
+  messages::ByteWriter w(out);
+  w.I32(id_);
+  w.U8(static_cast<std::uint8_t>(variant_));
+  w.U8(static_cast<std::uint8_t>((started_ ? 1 : 0) | (turn_started_ ? 2 : 0) | (turn_over_ ? 4 : 0)));
+  for (const auto* list : {&exchange_set_, &pending_, &awaiting_, &received_, &held_, &queried_, &turn_done_, &queriers_}) {
+    w.I32List(*list);
+  }
+}
+
+}  // namespace cuvtrack::agent

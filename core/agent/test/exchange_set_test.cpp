@@ -1,0 +1,52 @@
+#include "core/agent/exchange_set.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/geometry/convex_polygon.h"
+
+namespace cuvtrack::agent {
+namespace {
+
+using geometry::Polygon;
+using geometry::Vec2;
+
+Polygon Square(double x0, double y0, double side) {
+  return {Vec2(x0, y0), Vec2(x0 + side, y0), Vec2(x0 + side, y0 + side), Vec2(x0, y0 + side)};
+}
+
+TEST(ExchangeSetTest, BruteForceListsCellsMeetingTheRegion) {
+  const std::vector<int> ids = {5, 1, 3};
+  const std::vector<Polygon> cells = {Square(0, 0, 1), Square(3, 0, 1), Square(1, 0, 1)};  // 5 and 3 touch
+  EXPECT_EQ(BruteForceExchangeSet(ids, cells, Square(0.5, 0.5, 0.2)), (std::vector<std::int32_t>{5}));
+  EXPECT_EQ(BruteForceExchangeSet(ids, cells, Square(0.9, 0.2, 0.2)), (std::vector<std::int32_t>{3, 5}));
+  EXPECT_EQ(BruteForceExchangeSet(ids, cells, Square(0.5, 0.5, 3.0)), (std::vector<std::int32_t>{1, 3, 5}));
+  EXPECT_TRUE(BruteForceExchangeSet(ids, cells, Polygon{}).empty());
+  EXPECT_THROW((void)BruteForceExchangeSet(std::vector<int>{1}, cells, Square(0, 0, 1)), std::invalid_argument);
+}
+
+TEST(ExchangeSetTest, DiscPolygonContainsTheDisc) {
+  const Polygon disc = DiscPolygon(Vec2(1, 2), 0.5, 12);
+  ASSERT_EQ(disc.size(), 12u);
+  EXPECT_TRUE(geometry::IsConvexCcw(disc));
+  for (int k = 0; k < 360; ++k) {
+    const double a = k * 3.14159265358979 / 180.0;
+    EXPECT_TRUE(geometry::Contains(disc, Vec2(1 + 0.5 * std::cos(a), 2 + 0.5 * std::sin(a)), 1e-12));
+  }
+  EXPECT_THROW((void)DiscPolygon(Vec2(0, 0), -1.0), std::invalid_argument);
+  EXPECT_THROW((void)DiscPolygon(Vec2(0, 0), 1.0, 2), std::invalid_argument);
+}
+
+TEST(ExchangeSetTest, ExpandPolygonContainsTheMinkowskiSum) {
+  const Polygon square = Square(0, 0, 1);
+  const Polygon grown = ExpandPolygon(square, 0.25);
+  EXPECT_TRUE(geometry::IsConvexCcw(grown));
+  EXPECT_TRUE(geometry::Contains(grown, Vec2(-0.25, 0.5), 1e-12));
+  EXPECT_TRUE(geometry::Contains(grown, Vec2(1 + 0.25 / std::sqrt(2.0), 1 + 0.25 / std::sqrt(2.0)), 1e-12));
+  EXPECT_FALSE(geometry::Contains(grown, Vec2(-0.3, 0.5)));
+  EXPECT_EQ(ExpandPolygon(square, 0.0).size(), 4u);
+}
+
+}  // namespace
+}  // namespace cuvtrack::agent

@@ -1,0 +1,140 @@
+#include "core/messages/message.h"
+
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/messages/wire.h"
+
+namespace cuvtrack::messages {
+namespace {
+
+Message Sample() {
+  Message m;
+  m.kind = Kind::kExgVisit;
+  m.from = 3;
+  m.to = 7;
+  m.session = 3;
+  m.ids = {0, 3, 5};
+  m.region = {geometry::Vec2(0, 0), geometry::Vec2(1.5, 0), geometry::Vec2(0.25, 2)};
+  return m;
+}
+
+TEST(MessageTest, RoundTrips) {
+  const Message m = Sample();
+  const DecodeResult decoded = Decode(Encode(m));
+  ASSERT_TRUE(decoded) << decoded.error;
+  EXPECT_EQ(*decoded.message, m);
+}
+
+TEST(MessageTest, RoundTripsEveryKind) {
+  for (std::uint8_t k = 1; k <= kMaxKind; ++k) {
+    Message m;
+    m.kind = static_cast<Kind>(k);
+    const DecodeResult decoded = Decode(Encode(m));
+    ASSERT_TRUE(decoded) << decoded.error;
+    EXPECT_EQ(decoded.message->kind, m.kind);
+    EXPECT_EQ(KindFromName(KindName(m.kind)), m.kind);
+  }
+  EXPECT_FALSE(KindFromName("nope").has_value());
+}
+
+TEST(MessageTest, LayoutIsFixed) {
+  // 4 magic + version + kind + 3×4 addresses + 4 + 3×4 ids + 4 + 3×16 vertices.
+  EXPECT_EQ(Encode(Sample()).size(), 4u + 1 + 1 + 12 + 4 + 12 + 4 + 48);
+  const std::vector<std::uint8_t> bytes = Encode(Sample());
+  EXPECT_EQ(bytes[4], kWireVersion);
+  EXPECT_EQ(bytes[5], static_cast<std::uint8_t>(Kind::kExgVisit));
+}
+
+TEST(MessageTest, EveryTruncationIsRejected) {
+  const std::vector<std::uint8_t> bytes = Encode(Sample());
+  for (std::size_t n = 0; n < bytes.size(); ++n) {
+    const DecodeResult decoded = Decode(std::span(bytes.data(), n));
+    EXPECT_FALSE(decoded) << "prefix of length " << n;
+    EXPECT_FALSE(decoded.error.empty());
+  }
+}
+
+TEST(MessageTest, RejectsBadHeaderKindAndTrailingBytes) {
+  std::vector<std::uint8_t> bytes = Encode(Sample());
+  std::vector<std::uint8_t> bad = bytes;
+  bad[0] = 'X';
+  EXPECT_EQ(Decode(bad).error, "bad magic (not a cuvtrack message)");
+  bad = bytes;
+  bad[4] = 2;
+  EXPECT_EQ(Decode(bad).error, "unsupported version 2 (expected 1)");
+  bad = bytes;
+  bad[5] = 0;
+  EXPECT_EQ(Decode(bad).error, "unknown kind 0");
+  bad[5] = kMaxKind + 1;
+  EXPECT_FALSE(Decode(bad));
+  bad = bytes;
+  bad.push_back(0);
+  EXPECT_EQ(Decode(bad).error, "1 trailing bytes");
+}
+
+TEST(MessageTest, HugeCountsAreRejectedBeforeAllocating) {
+  std::string bytes;
+  ByteWriter w(&bytes);
+  for (const char c : std::string("CUVM")) w.U8(static_cast<std::uint8_t>(c));
+  w.U8(kWireVersion);
+  w.U8(static_cast<std::uint8_t>(Kind::kReply));
+  w.I32(0);
+  w.I32(1);
+  w.I32(0);
+  w.U32(kMaxIds);  // within the limit, but the bytes are not there
+  const std::vector<std::uint8_t> v(bytes.begin(), bytes.end());
+  EXPECT_EQ(Decode(v).error, "truncated ids (need 262144 bytes, have 0)");
+  std::vector<std::uint8_t> over = v;
+  ASSERT_EQ(over.size(), 22u);
+  for (std::size_t k = 18; k < 22; ++k) over[k] = 0xff;  // the id count
+  EXPECT_EQ(Decode(over).error, "id count 4294967295 exceeds the limit 65536");
+}
+
+TEST(MessageTest, NonFiniteCoordinatesAreRejected) {
+  Message m = Sample();
+  m.region[1].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)Encode(m), std::invalid_argument);
+  std::vector<std::uint8_t> bytes = Encode(Sample());
+  // Overwrite the first vertex's x with +inf.
+  const std::size_t x0 = bytes.size() - 48;
+  const std::uint64_t inf = 0x7ff0000000000000ULL;
+  for (int k = 0; k < 8; ++k) bytes[x0 + k] = static_cast<std::uint8_t>(inf >> (8 * k));
+  EXPECT_EQ(Decode(bytes).error, "vertex 0 is not finite");
+}
+
+TEST(MessageTest, RandomBytesNeverCrash) {
+  std::mt19937_64 rng(42);
+  const std::vector<std::uint8_t> valid = Encode(Sample());
+  int accepted = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::vector<std::uint8_t> bytes = valid;
+    const int flips = 1 + static_cast<int>(rng() % 4);
+    for (int f = 0; f < flips; ++f) bytes[rng() % bytes.size()] = static_cast<std::uint8_t>(rng());
+    bytes.resize(rng() % (bytes.size() + 8), static_cast<std::uint8_t>(rng()));
+    const DecodeResult decoded = Decode(bytes);
+    if (decoded) {
+      ++accepted;
+      EXPECT_EQ(Encode(*decoded.message), bytes) << "accepted bytes must re-encode identically";
+    } else {
+      EXPECT_FALSE(decoded.error.empty());
+    }
+  }
+  EXPECT_GT(accepted, 0);
+}
+
+TEST(MessageTest, PayloadHashIsStable) {
+  // Pinned: traces written by one build must replay on another.
+  EXPECT_EQ(PayloadHash(Sample()), PayloadHash(Sample()));
+  Message other = Sample();
+  other.ids.push_back(9);
+  EXPECT_NE(PayloadHash(other), PayloadHash(Sample()));
+  EXPECT_EQ(Fnv1a64(std::string("a")), 0xaf63dc4c8601ec8cULL);
+}
+
+}  // namespace
+}  // namespace cuvtrack::messages

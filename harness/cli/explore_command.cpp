@@ -1,0 +1,229 @@
+#include "harness/cli/explore_command.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <span>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "harness/network/explorer.h"
+#include "harness/network/protocol_model.h"
+#include "harness/network/scenario.h"
+#include "harness/network/trace.h"
+
+namespace cuvtrack::cli {
+namespace {
+
+using nlohmann::ordered_json;
+namespace net = cuvtrack::network;
+
+constexpr const char* kDescription =
+    "Run a scenario's protocol over the virtual network under many delivery orders (schedules) and "
+    "check every property the scenario names; deadlocks are always checked.";
+
+constexpr const char* kFooter = R"(Strategies:
+  lockstep    rounds; messages of round k are delivered in round k+1 in (from, to) order; one run
+  random      uniformly random delivery order, seeds derived from --seed; --schedules runs
+  pct         probabilistic concurrency testing (Burckhardt et al. 2010), bug depth --depth
+  exhaustive  every delivery order up to commuting deliveries (sleep sets + state caching);
+              --schedules is the budget; "complete": true when nothing was cut off
+
+Faults (random, pct, lockstep): --faults drop=P,dup=P,delay=P[,seed=N], rates in [0, 1].
+
+Output: a summary, or with --json one object {"strategy", "schedules_run", "distinct_traces",
+"complete", "properties", "violations": [{"property", "schedule", "trace", ...}],
+"deadlocks": [{"cycle", "trace", ...}], "elapsed_s"}. Failing runs are shrunk to a short
+schedule (explicit choices, then lowest channel first); with --trace-out DIR each is written
+as DIR/<deadlock|violation>-<k>.jsonl, replayable with 'cuv replay'.
+
+Exit codes: 0 no violation and no deadlock; 1 at least one; 2 bad input (one error line).)";
+
+class BadInput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
+  net::ExploreOptions o;
+  const std::optional<net::Strategy> strategy = net::StrategyFromName(options.strategy);
+  if (!strategy) throw BadInput("--strategy: unknown strategy '" + options.strategy + "' (expected lockstep, random, pct, exhaustive)");
+  o.strategy = *strategy;
+  o.schedules = options.schedules != 0 ? options.schedules : o.strategy == net::Strategy::kExhaustive ? 1'000'000 : 100;
+  o.seed = options.seed;
+  o.depth = options.depth;
+  try {
+    o.faults = net::ParseFaultSpec(options.faults);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(e.what());
+  }
+  if (o.strategy == net::Strategy::kExhaustive && o.faults.any()) {
+    throw BadInput("--faults: cannot be combined with --strategy exhaustive");
+  }
+  return o;
+}
+
+ordered_json FaultsJson(const net::Report& report) {
+  ordered_json faults = ordered_json::array();
+  for (const net::TraceEntry& e : report.faults) {
+    faults.push_back({{"index", e.index}, {"action", std::string(net::ActionName(e.action))}, {"from", e.from},
+                      {"to", e.to}, {"kind", std::string(messages::KindName(e.kind))}});
+  }
+  return faults;
+}
+
+ordered_json WaitsJson(const net::Deadlock& deadlock) {
+  ordered_json waits = ordered_json::array();
+  for (const net::WaitEdge& w : deadlock.waits) {
+    waits.push_back({{"robot", w.waiter}, {"waits_for", w.wait.peer}, {"kind", std::string(messages::KindName(w.wait.kind))}});
+  }
+  return waits;
+}
+
+// Writes one report's trace; returns its path ("" when no directory was given).
+std::string WriteTrace(const std::string& directory, const std::string& name, const net::Scenario& scenario,
+                       const net::ExploreOptions& options, const net::Report& report) {
+  if (directory.empty()) return "";
+  nlohmann::json header;
+  header["scenario"] = scenario.source;
+  header["strategy"] = std::string(net::StrategyName(options.strategy));
+  header["seed"] = options.seed;
+  header["schedule_index"] = report.schedule_index;
+  header["property"] = report.property;
+  header["finding"] = report.detail;
+  header["choices"] = net::FormatSchedule(report.choices);
+  const std::string path = (std::filesystem::path(directory) / (name + ".jsonl")).string();
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  file << net::FormatTrace(header, report.run.trace);
+  if (!file) throw std::runtime_error("cannot write " + path);
+  return path;
+}
+
+ordered_json PathOrNull(const std::string& path) { return path.empty() ? ordered_json(nullptr) : ordered_json(path); }
+
+void PrintReport(std::ostream& out, const char* label, const net::Report& report, const std::string& path) {
+  out << label << ": " << report.detail << '\n';
+  out << "  shrunk schedule (" << report.choices.size() << " choices, then lowest channel first): "
+      << (report.choices.empty() ? "(none)" : net::FormatSchedule(report.choices)) << '\n';
+  for (const net::TraceEntry& e : report.faults) {
+    out << "  needs fault #" << e.index << ": " << net::ActionName(e.action) << ' ' << messages::KindName(e.kind) << ' '
+        << e.from << ">" << e.to << '\n';
+  }
+  constexpr std::size_t kShown = 40;
+  const std::span<const net::Step> steps(report.run.schedule);
+  out << "  interleaving (" << steps.size() << " steps): " << net::FormatSchedule(steps.first(std::min(kShown, steps.size())))
+      << (steps.size() > kShown ? " ..." : "") << '\n';
+  if (!path.empty()) out << "  trace: " << path << '\n';
+}
+
+int Run(const ExploreCommandOptions& options, std::ostream& out) {
+  const auto start = std::chrono::steady_clock::now();
+  const net::ExploreOptions explore_options = ToExploreOptions(options);
+  net::Scenario scenario = [&] {
+    try {
+      return net::ReadScenario(options.scenario_path);
+    } catch (const net::ScenarioError& e) {
+      throw BadInput(e.what());
+    }
+  }();
+  const net::Model model = net::BuildModel(scenario);
+  if (!options.trace_out.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(options.trace_out, ec);
+    if (ec) throw BadInput("--trace-out: cannot create directory " + options.trace_out + " (" + ec.message() + ")");
+  }
+  const net::ExploreResult result = net::Explore(model, explore_options);
+
+  ordered_json violations = ordered_json::array();
+  ordered_json deadlocks = ordered_json::array();
+  std::vector<std::string> violation_paths;
+  std::vector<std::string> deadlock_paths;
+  for (std::size_t k = 0; k < result.violations.size(); ++k) {
+    const net::Report& r = result.violations[k];
+    violation_paths.push_back(WriteTrace(options.trace_out, "violation-" + std::to_string(k), scenario, explore_options, r));
+    violations.push_back({{"property", r.property}, {"schedule", net::FormatSchedule(r.choices)},
+                          {"trace", PathOrNull(violation_paths.back())}, {"detail", r.detail},
+                          {"schedule_index", r.schedule_index}, {"faults", FaultsJson(r)}});
+  }
+  for (std::size_t k = 0; k < result.deadlocks.size(); ++k) {
+    const net::Report& r = result.deadlocks[k];
+    deadlock_paths.push_back(WriteTrace(options.trace_out, "deadlock-" + std::to_string(k), scenario, explore_options, r));
+    deadlocks.push_back({{"cycle", r.run.deadlock->cycle}, {"trace", PathOrNull(deadlock_paths.back())},
+                         {"waits", WaitsJson(*r.run.deadlock)}, {"unfinished", r.run.deadlock->unfinished},
+                         {"schedule", net::FormatSchedule(r.choices)}, {"schedule_index", r.schedule_index},
+                         {"detail", r.detail}, {"faults", FaultsJson(r)}});
+  }
+  const bool failed = !result.violations.empty() || !result.deadlocks.empty();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options.json) {
+    ordered_json doc;
+    doc["strategy"] = std::string(net::StrategyName(result.strategy));
+    doc["schedules_run"] = result.schedules_run;
+    doc["distinct_traces"] = result.distinct_traces;
+    doc["complete"] = result.complete;
+    doc["properties"] = scenario.properties;
+    doc["violations"] = violations;
+    doc["deadlocks"] = deadlocks;
+    doc["elapsed_s"] = elapsed;
+    doc["protocol"] = std::string(net::ProtocolName(scenario.protocol));
+    doc["seed"] = explore_options.seed;
+    if (result.strategy == net::Strategy::kExhaustive) {
+      doc["states"] = result.states;
+      doc["transitions"] = result.transitions;
+    }
+    out << doc.dump() << '\n';
+  } else {
+    out << "explore: " << net::ProtocolName(scenario.protocol) << ", strategy " << net::StrategyName(result.strategy) << ", "
+        << result.schedules_run << " schedules, " << result.distinct_traces << " distinct traces, complete: "
+        << (result.complete ? "yes" : "no") << ", " << elapsed << " s\n";
+    std::string names;
+    for (const std::string& p : scenario.properties) {
+      if (!names.empty()) names += ", ";
+      names += p;
+    }
+    out << "properties: " << names << '\n';
+    for (std::size_t k = 0; k < result.deadlocks.size(); ++k) PrintReport(out, "DEADLOCK", result.deadlocks[k], deadlock_paths[k]);
+    for (std::size_t k = 0; k < result.violations.size(); ++k) PrintReport(out, "VIOLATION", result.violations[k], violation_paths[k]);
+    out << (failed ? "FAILED" : "OK: no violation, no deadlock") << '\n';
+  }
+  out << std::flush;
+  return failed ? kExitFailure : kExitOk;
+}
+
+}  // namespace
+
+int RunExplore(const ExploreCommandOptions& options, std::ostream& out, std::ostream& err) {
+  try {
+    return Run(options, out);
+  } catch (const BadInput& e) {
+    PrintError(err, e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    PrintError(err, std::string("internal error: ") + e.what());
+    return kExitFailure;
+  }
+}
+
+void AddExploreCommand(CLI::App& app, CommandResult& result) {
+  CLI::App* explore = app.add_subcommand("explore", kDescription);
+  auto options = std::make_shared<ExploreCommandOptions>();
+  explore->add_option("SCENARIO", options->scenario_path, "Scenario JSON file (see the README)")->required();
+  explore->add_option("--strategy", options->strategy, "lockstep, random, pct or exhaustive")
+      ->required()
+      ->type_name("NAME");
+  explore->add_option("--schedules", options->schedules, "Schedules to run (exhaustive: the budget); default 100, exhaustive 1000000")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  explore->add_option("--seed", options->seed, "Seed of the random and pct schedules (default 1)")->type_name("S");
+  explore->add_option("--depth", options->depth, "PCT bug depth d >= 1 (default 3)")->type_name("D")->check(CLI::PositiveNumber);
+  explore->add_option("--faults", options->faults, "Fault rates, e.g. drop=0.05,dup=0.01,delay=0.2[,seed=N]")->type_name("SPEC");
+  explore->add_option("--trace-out", options->trace_out, "Write the trace of every failing run into this directory")->type_name("DIR");
+  explore->add_flag("--json", options->json, "Print one JSON object instead of the summary");
+  explore->footer(kFooter);
+  explore->callback([options, &result] { result.exit_code = RunExplore(*options, std::cout, std::cerr); });
+}
+
+}  // namespace cuvtrack::cli

@@ -1,0 +1,35 @@
+set(CUV_CLI_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+set(CUV_EXAMPLES_DIR "${PROJECT_SOURCE_DIR}/scenarios/examples")
+
+# In-process tests of the parser, the JSON output and the SVG drawing.
+cuvtrack_add_test(cli_unit_test unit
+  cells_input_test.cpp
+  cells_output_test.cpp
+  svg_diagram_test.cpp
+)
+target_link_libraries(cli_unit_test PRIVATE cuvtrack_cli)
+target_compile_definitions(cli_unit_test PRIVATE
+  CUV_CLI_TEST_DATA_DIR="${CUV_CLI_TEST_DATA_DIR}" CUV_EXAMPLES_DIR="${CUV_EXAMPLES_DIR}")
+
+# End-to-end tests that run the built `cuv` binary as a child process.
+cuvtrack_add_test(cli_integration_test integration
+  cli_integration_test.cpp
+  run_process.cpp
+)
+target_link_libraries(cli_integration_test PRIVATE cuvtrack_cli)
+target_include_directories(cli_integration_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(cli_integration_test PRIVATE
+  CUV_BINARY="$<TARGET_FILE:cuv>"
+  CUV_CLI_TEST_DATA_DIR="${CUV_CLI_TEST_DATA_DIR}" CUV_EXAMPLES_DIR="${CUV_EXAMPLES_DIR}")
+add_dependencies(cli_integration_test cuv)
+
+# End-to-end tests of `cuv explore` and `cuv replay` on the shipped scenarios.
+cuvtrack_add_test(explore_integration_test integration
+  explore_integration_test.cpp
+  run_process.cpp
+)
+target_link_libraries(explore_integration_test PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(explore_integration_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(explore_integration_test PRIVATE
+  CUV_BINARY="$<TARGET_FILE:cuv>" CUV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(explore_integration_test cuv)

@@ -1,0 +1,32 @@
+add_library(cuvtrack_network
+  deadlock.cpp
+  explorer.cpp
+  phd_model.cpp
+  protocol_model.cpp
+  run.cpp
+  scenario.cpp
+  scheduler.cpp
+  trace.cpp
+  world.cpp
+)
+target_include_directories(cuvtrack_network PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cuvtrack_network
+  PUBLIC cuvtrack_agent cuvtrack_phd_agent nlohmann_json::nlohmann_json
+  PRIVATE Boost::headers cuvtrack_warnings)
+
+cuvtrack_add_test(network_test unit
+  test/deadlock_test.cpp
+  test/explorer_test.cpp
+  test/paper_counterexamples_test.cpp
+  test/scenario_test.cpp
+  test/scheduler_test.cpp
+  test/trace_test.cpp
+  test/world_test.cpp
+)
+target_link_libraries(network_test PRIVATE cuvtrack_network)
+target_compile_definitions(network_test PRIVATE CUV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+if(CUVTRACK_BENCHMARKS)
+  add_executable(explore_bench bench/explore_bench.cpp)
+  target_link_libraries(explore_bench PRIVATE cuvtrack_network benchmark::benchmark cuvtrack_warnings)
+endif()

@@ -1,0 +1,357 @@
+#include "harness/network/explorer.h"
+
+#include <algorithm>
+#include <array>
+#include <set>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "core/messages/wire.h"
+
+namespace cuvtrack::network {
+namespace {
+
+constexpr std::array<std::string_view, 4> kStrategyNames = {"lockstep", "random", "pct", "exhaustive"};
+constexpr const char* kStepLimit = "step_limit";
+
+// The property a failing run is filed under.
+std::string FailureProperty(const RunOutcome& run) {
+  if (run.deadlock) return kDeadlockFree;
+  if (!run.violations.empty()) return run.violations.front().property;
+  return kStepLimit;
+}
+
+bool SameFailure(const RunOutcome& original, const RunOutcome& candidate) {
+  if (!candidate.failed()) return false;
+  if (original.deadlock) return candidate.deadlock.has_value();
+  if (original.step_limit_hit) return candidate.step_limit_hit;
+  const std::string& property = original.violations.front().property;
+  return std::any_of(candidate.violations.begin(), candidate.violations.end(),
+                     [&](const Finding& f) { return f.property == property; });
+}
+
+std::string Join(const std::vector<int>& ids, const char* separator) {
+  std::string out;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (k > 0) out += separator;
+    out += std::to_string(ids[k]);
+  }
+  return out;
+}
+
+// Where reports are filed: one per distinct failure signature, up to max_reports per kind.
+class Collector {
+ public:
+  Collector(const Model& model, const ExploreOptions& options, ExploreResult* result)
+      : model_(model), options_(options), result_(result) {}
+
+  void Consider(const RunOutcome& run, std::uint64_t schedule_index) {
+    if (!run.failed()) return;
+    std::vector<Report>& reports = run.deadlock ? result_->deadlocks : result_->violations;
+    if (reports.size() >= options_.max_reports) return;
+    // One report per distinct failure, before and after shrinking (shrinking is the costly part).
+    if (attempts_ >= 4 * options_.max_reports || !keys_.insert(DescribeFailure(run)).second) return;
+    ++attempts_;
+    Report report;
+    report.property = FailureProperty(run);
+    report.schedule_index = schedule_index;
+    report.choices = options_.shrink ? Shrink(model_, run, options_.max_steps) : run.schedule;
+    report.run = Replay(model_, report.choices, /*strict=*/false, options_.max_steps);
+    if (!SameFailure(run, report.run)) {  // cannot happen for a deterministic model; stay safe
+      report.choices = run.schedule;
+      report.run = run;
+    }
+    report.detail = DescribeFailure(report.run);
+    if (report.detail != DescribeFailure(run) && !keys_.insert(report.detail).second) return;
+    for (const TraceEntry& e : report.run.trace) {
+      if (e.action != Action::kDeliver) report.faults.push_back(e);
+    }
+    reports.push_back(std::move(report));
+  }
+
+ private:
+  const Model& model_;
+  const ExploreOptions& options_;
+  ExploreResult* result_;
+  std::set<std::string> keys_;
+  std::size_t attempts_ = 0;
+};
+
+void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResult* result) {
+  Collector collector(model, options, result);
+  std::set<std::uint64_t> hashes;
+  std::int64_t expected_steps = 1;
+  if (options.strategy == Strategy::kPct) {
+    LockstepPolicy lockstep;
+    expected_steps = std::max<std::int64_t>(1, RunWithPolicy(model, lockstep, nullptr, options.max_steps).trace.size());
+  }
+  const std::uint64_t runs = options.strategy == Strategy::kLockstep ? 1 : options.schedules;
+  const std::uint64_t fault_seed = options.faults.seed.value_or(options.seed);
+  for (std::uint64_t k = 0; k < runs; ++k) {
+    const std::uint64_t seed = Mix64(options.seed + k);
+    LockstepPolicy lockstep;
+    RandomPolicy random(seed);
+    PctPolicy pct(seed, options.depth, expected_steps);
+    Policy* policy = options.strategy == Strategy::kLockstep ? static_cast<Policy*>(&lockstep)
+                     : options.strategy == Strategy::kRandom ? static_cast<Policy*>(&random)
+                                                             : static_cast<Policy*>(&pct);
+    FaultInjector faults(options.faults, Mix64(fault_seed ^ 0xfa17fa17fa17fa17ULL) + k);
+    const RunOutcome run = RunWithPolicy(model, *policy, options.faults.any() ? &faults : nullptr, options.max_steps);
+    hashes.insert(TraceHash(run.trace));
+    ++result->schedules_run;
+    collector.Consider(run, k);
+  }
+  result->distinct_traces = hashes.size();
+  result->complete = false;
+}
+
+// ---- exhaustive search ------------------------------------------------------------------
+
+struct StateKey {
+  std::uint64_t a = 0;
+  std::uint64_t b = 0;
+  [[nodiscard]] bool operator==(const StateKey&) const = default;
+};
+
+struct StateKeyHash {
+  std::size_t operator()(const StateKey& k) const { return static_cast<std::size_t>(k.a ^ (k.b * 0x9e3779b97f4a7c15ULL)); }
+};
+
+StateKey KeyOf(const World& world, std::string* scratch) {
+  scratch->clear();
+  world.AppendState(scratch);
+  // Two independent 64-bit hashes: a false match needs a 128-bit collision.
+  return StateKey{messages::Fnv1a64(*scratch), Mix64(messages::Fnv1a64(*scratch, 0x84222325cbf29ce4ULL))};
+}
+
+bool SortedContains(const std::vector<ChannelKey>& set, const ChannelKey& key) {
+  return std::binary_search(set.begin(), set.end(), key);
+}
+
+bool IsSubset(const std::vector<ChannelKey>& a, const std::vector<ChannelKey>& b) {
+  return std::includes(b.begin(), b.end(), a.begin(), a.end());
+}
+
+struct Frame {
+  World world;
+  std::vector<ChannelKey> enabled;
+  std::vector<ChannelKey> sleep;  // sorted
+  std::size_t next = 0;
+  Step via;
+  std::uint64_t trace_hash = 0;
+};
+
+std::uint64_t ExtendHash(std::uint64_t hash, const TraceEntry& e) {
+  std::string bytes;
+  messages::ByteWriter w(&bytes);
+  w.I32(e.from);
+  w.I32(e.to);
+  w.U64(e.hash);
+  return messages::Fnv1a64(bytes, hash);
+}
+
+class ExhaustiveSearch {
+ public:
+  ExhaustiveSearch(const Model& model, const ExploreOptions& options, ExploreResult* result)
+      : model_(model), options_(options), result_(result), collector_(model, options, result) {}
+
+  void Run() {
+    const bool sleep_sets = options_.reduction != Reduction::kNone;
+    const bool cache = options_.reduction == Reduction::kSleepSetsStateCache;
+    Push(Frame{.world = model_.initial, .enabled = {}, .sleep = {}, .next = 0, .via = {}, .trace_hash = 0xcbf29ce484222325ULL});
+    bool budget_hit = false;
+    while (!stack_.empty()) {
+      if (executions_ + merged_ >= options_.schedules) {
+        budget_hit = true;
+        break;
+      }
+      Frame& top = stack_.back();
+      while (top.next < top.enabled.size() && SortedContains(top.sleep, top.enabled[top.next])) ++top.next;
+      if (top.next == top.enabled.size()) {
+        stack_.pop_back();
+        continue;
+      }
+      const ChannelKey t = top.enabled[top.next++];
+      Frame child{.world = top.world, .enabled = {}, .sleep = {}, .next = 0, .via = Step{t, Action::kDeliver}, .trace_hash = 0};
+      child.trace_hash = ExtendHash(top.trace_hash, child.world.Apply(child.via));
+      ++transitions_;
+      if (sleep_sets) {
+        for (const ChannelKey& u : top.sleep) {
+          if (u.to != t.to) child.sleep.push_back(u);  // deliveries to different robots commute
+        }
+        top.sleep.insert(std::upper_bound(top.sleep.begin(), top.sleep.end(), t), t);
+      }
+      if (cache && Merged(child)) {
+        ++merged_;
+        continue;
+      }
+      Push(std::move(child));
+    }
+    result_->schedules_run = executions_;
+    result_->transitions = transitions_;
+    result_->merged = merged_;
+    result_->distinct_traces = hashes_.size();
+    result_->states = visited_.size();
+    result_->complete = !budget_hit;
+  }
+
+ private:
+  // True when the child's state was explored before with a sleep set no larger than now.
+  bool Merged(const Frame& child) {
+    const StateKey key = KeyOf(child.world, &scratch_);
+    auto [it, inserted] = visited_.try_emplace(key, child.sleep);
+    if (inserted) return false;
+    if (IsSubset(it->second, child.sleep)) return true;
+    std::vector<ChannelKey> both;
+    std::set_intersection(it->second.begin(), it->second.end(), child.sleep.begin(), child.sleep.end(), std::back_inserter(both));
+    it->second = std::move(both);
+    return false;
+  }
+
+  void Push(Frame frame) {
+    const bool limit = static_cast<std::int64_t>(stack_.size()) >= options_.max_steps;
+    if (frame.world.Quiescent() || limit) {
+      ++executions_;
+      hashes_.insert(frame.trace_hash);
+      RunOutcome outcome;
+      if (limit && !frame.world.Quiescent()) {
+        outcome.step_limit_hit = true;
+      } else {
+        CheckEnd(model_, frame.world, &outcome);
+      }
+      if (outcome.failed()) {
+        std::vector<Step> schedule;
+        for (std::size_t k = 1; k < stack_.size(); ++k) schedule.push_back(stack_[k].via);
+        schedule.push_back(frame.via);
+        collector_.Consider(Replay(model_, schedule, /*strict=*/true, options_.max_steps), executions_ - 1);
+      }
+      return;
+    }
+    frame.world.Enabled(&frame.enabled);
+    stack_.push_back(std::move(frame));
+  }
+
+  const Model& model_;
+  const ExploreOptions& options_;
+  ExploreResult* result_;
+  Collector collector_;
+  std::vector<Frame> stack_;
+  std::unordered_map<StateKey, std::vector<ChannelKey>, StateKeyHash> visited_;
+  std::set<std::uint64_t> hashes_;
+  std::uint64_t executions_ = 0;
+  std::uint64_t merged_ = 0;
+  std::uint64_t transitions_ = 0;
+  std::string scratch_;
+};
+
+// Paths from `world` to a quiescent state, memoized by state.
+double CountPaths(const World& world, std::unordered_map<StateKey, double, StateKeyHash>* memo, std::string* scratch) {
+  if (world.Quiescent()) return 1;
+  const StateKey key = KeyOf(world, scratch);
+  if (const auto it = memo->find(key); it != memo->end()) return it->second;
+  double total = 0;
+  for (const ChannelKey& c : world.Enabled()) {
+    World next = world;
+    (void)next.Apply(Step{c, Action::kDeliver});
+    total += CountPaths(next, memo, scratch);
+  }
+  (*memo)[key] = total;
+  return total;
+}
+
+std::string DescribeWait(const WaitEdge& w) {
+  return std::to_string(w.waiter) + " waits for " + std::string(messages::KindName(w.wait.kind)) + " from " +
+         std::to_string(w.wait.peer);
+}
+
+}  // namespace
+
+std::string_view StrategyName(Strategy strategy) { return kStrategyNames.at(static_cast<std::size_t>(strategy)); }
+
+std::optional<Strategy> StrategyFromName(std::string_view name) {
+  for (std::size_t k = 0; k < kStrategyNames.size(); ++k) {
+    if (kStrategyNames[k] == name) return static_cast<Strategy>(k);
+  }
+  return std::nullopt;
+}
+
+ExploreResult Explore(const Model& model, const ExploreOptions& options) {
+  if (options.schedules == 0) throw std::invalid_argument("--schedules must be positive");
+  if (options.depth < 1) throw std::invalid_argument("--depth must be >= 1");
+  if (options.strategy == Strategy::kExhaustive && options.faults.any()) {
+    throw std::invalid_argument("--faults cannot be combined with --strategy exhaustive");
+  }
+  ExploreResult result;
+  result.strategy = options.strategy;
+  if (options.strategy == Strategy::kExhaustive) {
+    ExhaustiveSearch(model, options, &result).Run();
+  } else {
+    RunPolicies(model, options, &result);
+  }
+  return result;
+}
+
+double CountInterleavings(const Model& model) {
+  std::unordered_map<StateKey, double, StateKeyHash> memo;
+  std::string scratch;
+  return CountPaths(model.initial, &memo, &scratch);
+}
+
+std::vector<Step> Shrink(const Model& model, const RunOutcome& failing, std::int64_t max_steps, int max_tests) {
+  int tests = 0;
+  auto fails = [&](const std::vector<Step>& candidate) {
+    ++tests;
+    return SameFailure(failing, Replay(model, candidate, /*strict=*/false, max_steps));
+  };
+  std::vector<Step> current = failing.schedule;
+  if (fails({})) return {};
+  std::size_t n = 2;
+  while (current.size() >= 2 && tests < max_tests) {
+    const std::size_t chunk = (current.size() + n - 1) / n;
+    bool reduced = false;
+    for (std::size_t start = 0; start < current.size() && tests < max_tests; start += chunk) {
+      std::vector<Step> complement(current.begin(), current.begin() + static_cast<std::ptrdiff_t>(start));
+      complement.insert(complement.end(), current.begin() + static_cast<std::ptrdiff_t>(std::min(start + chunk, current.size())),
+                        current.end());
+      if (fails(complement)) {
+        current = std::move(complement);
+        n = std::max<std::size_t>(n - 1, 2);
+        reduced = true;
+        break;
+      }
+    }
+    if (!reduced) {
+      if (n >= current.size()) break;
+      n = std::min(current.size(), 2 * n);
+    }
+  }
+  if (current.size() == 1 && fails({})) current.clear();
+  return current;
+}
+
+std::string DescribeFailure(const RunOutcome& outcome) {
+  if (outcome.deadlock) {
+    const Deadlock& d = *outcome.deadlock;
+    std::string text = "deadlock: ";
+    if (d.cycle.empty()) {
+      text += "no cycle; robots " + Join(d.unfinished, ", ") + " wait for robots that will never send";
+    } else {
+      std::vector<int> closed = d.cycle;
+      closed.push_back(d.cycle.front());
+      text += "cycle " + Join(closed, " -> ");
+    }
+    std::string waits;
+    for (const WaitEdge& w : d.waits) {
+      if (!waits.empty()) waits += ", ";
+      waits += DescribeWait(w);
+    }
+    return text + " (" + waits + ")";
+  }
+  if (!outcome.violations.empty()) {
+    return outcome.violations.front().property + ": " + outcome.violations.front().detail;
+  }
+  if (outcome.step_limit_hit) return "step limit reached with messages still in flight";
+  return "no failure";
+}
+
+}  // namespace cuvtrack::network

@@ -1,0 +1,91 @@
+#pragma once
+/// @file
+/// Running a model under many schedules: lockstep, random, PCT and exhaustive search, with
+/// failing schedules shrunk to short interleavings.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "harness/network/run.h"
+#include "harness/network/scheduler.h"
+
+namespace cuvtrack::network {
+
+/// How schedules are chosen.
+enum class Strategy : std::uint8_t { kLockstep, kRandom, kPct, kExhaustive };
+
+/// "lockstep", "random", "pct", "exhaustive".
+[[nodiscard]] std::string_view StrategyName(Strategy strategy);
+/// The strategy with that name, or nullopt.
+[[nodiscard]] std::optional<Strategy> StrategyFromName(std::string_view name);
+
+/// Which redundancy the exhaustive search removes.
+enum class Reduction : std::uint8_t {
+  kNone,                 ///< Every delivery order (a baseline for counting).
+  kSleepSets,            ///< Godefroid's sleep sets: deliveries to different robots commute.
+  kSleepSetsStateCache,  ///< Sleep sets plus visited-state matching (the default).
+};
+
+/// Knobs of Explore.
+struct ExploreOptions {
+  Strategy strategy = Strategy::kRandom;
+  /// random/pct: schedules to run; exhaustive: budget of explored leaves (complete runs and
+  /// paths merged into visited states). Lockstep runs once.
+  std::uint64_t schedules = 100;
+  std::uint64_t seed = 1;
+  int depth = 3;            ///< PCT bug depth d.
+  FaultSpec faults;         ///< Not allowed with exhaustive (Explore throws).
+  Reduction reduction = Reduction::kSleepSetsStateCache;
+  std::int64_t max_steps = 1'000'000;  ///< Per run.
+  bool shrink = true;
+  std::size_t max_reports = 8;  ///< Distinct findings kept per kind.
+};
+
+/// A failing run, shrunk.
+struct Report {
+  std::string property;              ///< kDeadlockFree for deadlocks, "step_limit" for runaway runs.
+  std::string detail;                ///< One line.
+  std::uint64_t schedule_index = 0;  ///< Which explored schedule failed first.
+  std::vector<Step> choices;         ///< The shrunk schedule: explicit choices, then FirstEnabled.
+  RunOutcome run;                    ///< The full run of `choices` (its schedule replays strictly).
+  std::vector<TraceEntry> faults;    ///< The fault steps of `run`, i.e. the faults it needs.
+};
+
+/// What Explore found.
+struct ExploreResult {
+  Strategy strategy = Strategy::kRandom;
+  /// Runs executed; for exhaustive search, complete interleavings reached (paths merged into
+  /// an explored state are counted in `merged` instead).
+  std::uint64_t schedules_run = 0;
+  std::uint64_t distinct_traces = 0;
+  bool complete = false;  ///< Exhaustive search covered every interleaving within the budget.
+  std::uint64_t states = 0;       ///< Exhaustive: distinct states stored (state cache only).
+  std::uint64_t transitions = 0;  ///< Exhaustive: deliveries executed by the search.
+  std::uint64_t merged = 0;       ///< Exhaustive: paths cut because their state was explored.
+  std::vector<Report> violations;
+  std::vector<Report> deadlocks;
+};
+
+/// Runs `model` under the strategy. Throws std::invalid_argument on faults with exhaustive
+/// search, schedules == 0 or depth < 1.
+[[nodiscard]] ExploreResult Explore(const Model& model, const ExploreOptions& options);
+
+/// The number of distinct delivery orders (maximal interleavings) of `model`, counted without
+/// enumerating them: paths through the state graph, memoized per state. A double, since the
+/// count outgrows 64 bits quickly (exact below 2^53).
+[[nodiscard]] double CountInterleavings(const Model& model);
+
+/// Delta debugging (Zeller's ddmin) over the steps of `failing`: the smallest sub-schedule
+/// found whose lenient replay fails in the same way (same property, or any deadlock).
+/// Runs at most `max_tests` replays.
+[[nodiscard]] std::vector<Step> Shrink(const Model& model, const RunOutcome& failing, std::int64_t max_steps,
+                                       int max_tests = 4000);
+
+/// One line describing how a run failed, e.g. "deadlock: cycle 0 -> 1 -> 0 (0 waits for reply
+/// from 1, 1 waits for reply from 0)".
+[[nodiscard]] std::string DescribeFailure(const RunOutcome& outcome);
+
+}  // namespace cuvtrack::network

@@ -1,0 +1,83 @@
+#include "harness/network/run.h"
+
+#include <stdexcept>
+
+#include "core/messages/wire.h"
+
+namespace cuvtrack::network {
+
+void CheckEnd(const Model& model, const World& world, RunOutcome* outcome) {
+  outcome->deadlock = FindDeadlock(world);
+  if (!outcome->deadlock && model.check) outcome->violations = model.check(world);
+}
+
+namespace {
+
+void Record(World& world, const Step& step, RunOutcome* outcome) {
+  outcome->trace.push_back(world.Apply(step));
+  outcome->schedule.push_back(step);
+}
+
+void Finish(const Model& model, const World& world, RunOutcome* outcome) {
+  if (world.Quiescent()) {
+    CheckEnd(model, world, outcome);
+  } else {
+    outcome->step_limit_hit = true;
+  }
+}
+
+}  // namespace
+
+RunOutcome RunWithPolicy(const Model& model, Policy& policy, FaultInjector* faults, std::int64_t max_steps) {
+  World world = model.initial;
+  RunOutcome outcome;
+  std::vector<ChannelKey> enabled;
+  while (!world.Quiescent() && world.steps() < max_steps) {
+    world.Enabled(&enabled);
+    const ChannelKey channel = policy.Choose(world, enabled);
+    const Action action = faults != nullptr ? faults->Decide(world, channel) : Action::kDeliver;
+    Record(world, Step{channel, action}, &outcome);
+  }
+  Finish(model, world, &outcome);
+  return outcome;
+}
+
+RunOutcome Replay(const Model& model, std::span<const Step> schedule, bool strict, std::int64_t max_steps) {
+  World world = model.initial;
+  RunOutcome outcome;
+  for (std::size_t k = 0; k < schedule.size() && world.steps() < max_steps; ++k) {
+    const Step& step = schedule[k];
+    if (!world.IsEnabled(step.channel)) {
+      if (strict) {
+        throw std::invalid_argument("step " + std::to_string(k) + " (" + std::to_string(step.channel.from) + ">" +
+                                    std::to_string(step.channel.to) + ") has nothing in flight");
+      }
+      continue;
+    }
+    Record(world, step, &outcome);
+  }
+  if (!strict) {
+    FirstEnabledPolicy first;
+    std::vector<ChannelKey> enabled;
+    while (!world.Quiescent() && world.steps() < max_steps) {
+      world.Enabled(&enabled);
+      Record(world, Step{first.Choose(world, enabled), Action::kDeliver}, &outcome);
+    }
+  }
+  Finish(model, world, &outcome);
+  return outcome;
+}
+
+std::uint64_t TraceHash(std::span<const TraceEntry> trace) {
+  std::string bytes;
+  messages::ByteWriter w(&bytes);
+  for (const TraceEntry& e : trace) {
+    w.U8(static_cast<std::uint8_t>(e.action));
+    w.I32(e.from);
+    w.I32(e.to);
+    w.U64(e.hash);
+  }
+  return messages::Fnv1a64(bytes);
+}
+
+}  // namespace cuvtrack::network

@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// One run of a model under one schedule, and what it found.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "harness/network/deadlock.h"
+#include "harness/network/scheduler.h"
+#include "harness/network/world.h"
+
+namespace cuvtrack::network {
+
+/// A property that failed at the end of a run.
+struct Finding {
+  std::string property;  ///< e.g. "exchange_set_exact".
+  std::string detail;    ///< One line, e.g. "robot 3 found [0,3] but E_3(S) = [0,2,3]".
+  [[nodiscard]] bool operator==(const Finding&) const = default;
+};
+
+/// What the harness verifies: the initial world and the checks of the final state.
+struct Model {
+  World initial;
+  std::vector<std::string> properties;  ///< Names of what `check` verifies.
+  /// Checks a quiescent world in which every robot finished; returns the failures.
+  std::function<std::vector<Finding>(const World&)> check;
+};
+
+/// Name under which deadlocks are reported among the properties.
+inline constexpr const char* kDeadlockFree = "deadlock_free";
+
+/// How a run ended and everything needed to reproduce it.
+struct RunOutcome {
+  std::vector<Step> schedule;      ///< Exactly the steps applied.
+  std::vector<TraceEntry> trace;   ///< One entry per step.
+  std::optional<Deadlock> deadlock;
+  std::vector<Finding> violations;
+  bool step_limit_hit = false;     ///< Stopped after max_steps with messages still in flight.
+
+  /// True when the run deadlocked, violated a property or hit the step limit.
+  [[nodiscard]] bool failed() const { return deadlock.has_value() || !violations.empty() || step_limit_hit; }
+};
+
+/// Checks a quiescent `world`: a deadlock when some robot is unfinished, else the model's
+/// properties. Fills `outcome->deadlock` / `outcome->violations`.
+void CheckEnd(const Model& model, const World& world, RunOutcome* outcome);
+
+/// Runs `model` to quiescence (or `max_steps`), asking `policy` for every step and, when
+/// given, `faults` whether that step is a fault.
+[[nodiscard]] RunOutcome RunWithPolicy(const Model& model, Policy& policy, FaultInjector* faults, std::int64_t max_steps);
+
+/// Replays `schedule`. Strict: every step must be applicable (throws std::invalid_argument
+/// naming the first that is not) and the run stops where the schedule ends. Lenient: steps
+/// whose channel is empty are skipped, and after the schedule the run is completed with
+/// FirstEnabledPolicy, which is what shrinking needs.
+[[nodiscard]] RunOutcome Replay(const Model& model, std::span<const Step> schedule, bool strict, std::int64_t max_steps);
+
+/// FNV-1a over the trace entries: equal hashes for equal interleavings.
+[[nodiscard]] std::uint64_t TraceHash(std::span<const TraceEntry> trace);
+
+}  // namespace cuvtrack::network

@@ -1,0 +1,110 @@
+#pragma once
+/// @file
+/// Who goes next: scheduling policies for single runs, the fault injector, and the portable
+/// random draws they use (std::uniform_int_distribution is implementation-defined, so output
+/// that must be byte-identical everywhere never goes through it).
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "harness/network/world.h"
+
+namespace cuvtrack::network {
+
+/// SplitMix64 finaliser: derives independent seeds (seed of schedule k = Mix(seed + k)).
+[[nodiscard]] std::uint64_t Mix64(std::uint64_t x);
+
+/// Uniform integer in [0, bound) by rejecting the top partial block of 2^64, then taking
+/// the remainder; the same numbers on every platform. Precondition: bound > 0.
+[[nodiscard]] std::uint64_t BoundedDraw(std::mt19937_64& rng, std::uint64_t bound);
+
+/// Uniform double in [0, 1) from the top 53 bits of one draw.
+[[nodiscard]] double UnitDraw(std::mt19937_64& rng);
+
+/// Chooses the channel to deliver from next. Policies are deterministic given their seed.
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  /// One of `enabled` (ascending, never empty).
+  [[nodiscard]] virtual ChannelKey Choose(const World& world, std::span<const ChannelKey> enabled) = 0;
+};
+
+/// Rounds: the messages in flight when a round starts are delivered in canonical (channel,
+/// FIFO) order; whatever they cause is delivered in the next round. Round 0 is the starts.
+class LockstepPolicy final : public Policy {
+ public:
+  [[nodiscard]] ChannelKey Choose(const World& world, std::span<const ChannelKey> enabled) override;
+
+ private:
+  std::vector<ChannelKey> round_;  // remaining deliveries of this round, reversed
+};
+
+/// Uniformly random among the enabled channels.
+class RandomPolicy final : public Policy {
+ public:
+  explicit RandomPolicy(std::uint64_t seed) : rng_(seed) {}
+  [[nodiscard]] ChannelKey Choose(const World& world, std::span<const ChannelKey> enabled) override;
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+/// Probabilistic concurrency testing (Burckhardt et al., ASPLOS 2010), with channels in the
+/// role of threads: each channel gets a random priority when first seen (all above d), the
+/// highest-priority enabled channel runs, and at d − 1 random change points among the first
+/// `expected_steps` steps the running channel drops to priority d − i. Finds every bug of
+/// depth d with probability at least 1 / (n k^(d−1)).
+class PctPolicy final : public Policy {
+ public:
+  /// Throws std::invalid_argument when depth < 1 or expected_steps < 1.
+  PctPolicy(std::uint64_t seed, int depth, std::int64_t expected_steps);
+  [[nodiscard]] ChannelKey Choose(const World& world, std::span<const ChannelKey> enabled) override;
+
+ private:
+  std::mt19937_64 rng_;
+  int depth_;
+  std::vector<std::int64_t> change_points_;  // ascending step indices
+  std::map<ChannelKey, std::uint64_t> priority_;
+  std::int64_t step_ = 0;
+};
+
+/// Smallest enabled channel: the canonical completion of a partial schedule.
+class FirstEnabledPolicy final : public Policy {
+ public:
+  [[nodiscard]] ChannelKey Choose(const World&, std::span<const ChannelKey> enabled) override { return enabled.front(); }
+};
+
+/// Fault rates, off by default. Grammar: `drop=P,dup=P,delay=P[,seed=N]`, P ∈ [0, 1].
+struct FaultSpec {
+  double drop = 0.0;
+  double duplicate = 0.0;
+  double delay = 0.0;
+  std::optional<std::uint64_t> seed;  ///< Defaults to the run's seed.
+
+  /// True when any rate is positive.
+  [[nodiscard]] bool any() const { return drop > 0.0 || duplicate > 0.0 || delay > 0.0; }
+};
+
+/// Parses the `--faults` grammar. Throws std::invalid_argument with a one-line message
+/// naming the offending item (unknown key, bad number, rate outside [0, 1]).
+[[nodiscard]] FaultSpec ParseFaultSpec(const std::string& text);
+
+/// Turns a chosen delivery into a fault with the configured rates (checked in the order
+/// drop, dup, delay; delay only when the channel holds another message to overtake it).
+class FaultInjector {
+ public:
+  FaultInjector(const FaultSpec& spec, std::uint64_t seed) : spec_(spec), rng_(seed) {}
+  /// The action for delivering from `channel` now.
+  [[nodiscard]] Action Decide(const World& world, const ChannelKey& channel);
+
+ private:
+  FaultSpec spec_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace cuvtrack::network

@@ -1,0 +1,117 @@
+#include "harness/network/explorer.h"
+
+#include <gtest/gtest.h>
+
+#include "harness/network/test/test_models.h"
+#include "harness/network/trace.h"
+
+namespace cuvtrack::network {
+namespace {
+
+const std::vector<std::vector<int>> kAllToAll4 = {{0, 1, 2, 3}, {0, 1, 2, 3}, {0, 1, 2, 3}, {0, 1, 2, 3}};
+// Asymmetric: 0 ∈ E_1 but 1 ∉ E_0; 3 ∈ E_2 but 2 ∉ E_3.
+const std::vector<std::vector<int>> kAsymmetric = {{0, 2}, {0, 1}, {1, 2, 3}, {0, 3}};
+
+ExploreOptions Options(Strategy strategy, std::uint64_t schedules) {
+  ExploreOptions o;
+  o.strategy = strategy;
+  o.schedules = schedules;
+  o.seed = 11;
+  return o;
+}
+
+TEST(ExplorerTest, NaiveBlockingDeadlockIsFoundAndShrunk) {
+  const Model model = BuildModel(testing::LineScenario("naive_blocking", kAllToAll4));
+  const ExploreResult result = Explore(model, Options(Strategy::kRandom, 50));
+  EXPECT_EQ(result.schedules_run, 50u);
+  ASSERT_FALSE(result.deadlocks.empty());
+  const Report& report = result.deadlocks.front();
+  ASSERT_TRUE(report.run.deadlock.has_value());
+  EXPECT_GE(report.run.deadlock->cycle.size(), 2u);
+  EXPECT_LE(report.choices.size(), 2u);  // the canonical completion deadlocks by itself
+  EXPECT_LE(report.run.trace.size(), 8u);
+  EXPECT_NE(report.detail.find("cycle 0 -> 1 -> 0"), std::string::npos) << report.detail;
+}
+
+TEST(ExplorerTest, FixedSequentialPassesExhaustiveSearch) {
+  const Model model = BuildModel(testing::LineScenario("sequential", kAsymmetric));
+  const ExploreResult result = Explore(model, Options(Strategy::kExhaustive, 1'000'000));
+  EXPECT_TRUE(result.complete);
+  EXPECT_TRUE(result.deadlocks.empty());
+  EXPECT_TRUE(result.violations.empty());
+  EXPECT_EQ(result.schedules_run, 1u);  // every interleaving ends in the same state
+  EXPECT_GT(result.states, 10u);
+}
+
+TEST(ExplorerTest, PaperSequentialDeadlocksWithAsymmetricSets) {
+  const Model model = BuildModel(testing::LineScenario("sequential_paper", kAsymmetric));
+  const ExploreResult result = Explore(model, Options(Strategy::kExhaustive, 1'000'000));
+  EXPECT_TRUE(result.complete);
+  ASSERT_FALSE(result.deadlocks.empty());
+  EXPECT_TRUE(result.deadlocks.front().run.deadlock.has_value());
+}
+
+TEST(ExplorerTest, ReductionsFindTheSameOutcomesWithFewerRuns) {
+  const Model model = BuildModel(testing::LineScenario("sequential_paper", {{0, 1, 2}, {0, 1, 2}, {1, 2}}));
+  std::vector<ExploreResult> results;
+  for (const Reduction r : {Reduction::kNone, Reduction::kSleepSets, Reduction::kSleepSetsStateCache}) {
+    ExploreOptions o = Options(Strategy::kExhaustive, 10'000'000);
+    o.reduction = r;
+    o.max_reports = 100;
+    results.push_back(Explore(model, o));
+    EXPECT_TRUE(results.back().complete);
+  }
+  EXPECT_GT(results[0].schedules_run, results[1].schedules_run);
+  EXPECT_GE(results[1].schedules_run, results[2].schedules_run);
+  EXPECT_GT(results[0].transitions, results[1].transitions);
+  EXPECT_GE(results[1].transitions, results[2].transitions);
+  EXPECT_EQ(results[0].deadlocks.size(), results[1].deadlocks.size());
+  EXPECT_EQ(results[1].deadlocks.size(), results[2].deadlocks.size());
+  // Without reduction, every complete interleaving is executed once.
+  EXPECT_EQ(static_cast<double>(results[0].schedules_run), CountInterleavings(model));
+}
+
+TEST(ExplorerTest, SameSeedGivesByteIdenticalTraces) {
+  const Model model = BuildModel(testing::LineScenario("naive_blocking", kAllToAll4));
+  for (const Strategy s : {Strategy::kRandom, Strategy::kPct}) {
+    ExploreOptions o = Options(s, 20);
+    o.shrink = false;
+    const ExploreResult a = Explore(model, o);
+    const ExploreResult b = Explore(model, o);
+    ASSERT_EQ(a.deadlocks.size(), b.deadlocks.size());
+    ASSERT_FALSE(a.deadlocks.empty());
+    for (std::size_t k = 0; k < a.deadlocks.size(); ++k) {
+      EXPECT_EQ(FormatTrace({}, a.deadlocks[k].run.trace), FormatTrace({}, b.deadlocks[k].run.trace));
+    }
+    EXPECT_EQ(a.distinct_traces, b.distinct_traces);
+  }
+}
+
+TEST(ExplorerTest, FaultsAreNamedInTheReport) {
+  const Model model = BuildModel(testing::LineScenario("sequential", kAllToAll4));
+  ExploreOptions o = Options(Strategy::kRandom, 30);
+  o.faults = ParseFaultSpec("drop=0.2");
+  const ExploreResult result = Explore(model, o);
+  ASSERT_FALSE(result.deadlocks.empty());
+  for (const Report& r : result.deadlocks) {
+    ASSERT_FALSE(r.faults.empty()) << "the fixed protocol only fails through a fault";
+    EXPECT_EQ(r.faults.front().action, Action::kDrop);
+  }
+  o.strategy = Strategy::kExhaustive;
+  EXPECT_THROW((void)Explore(model, o), std::invalid_argument);
+}
+
+TEST(ExplorerTest, ShrinkKeepsTheFailure) {
+  const Model model = BuildModel(testing::LineScenario("sequential_paper", kAsymmetric));
+  RandomPolicy policy(3);
+  const RunOutcome run = RunWithPolicy(model, policy, nullptr, 10000);
+  ASSERT_TRUE(run.deadlock.has_value());
+  const std::vector<Step> shrunk = Shrink(model, run, 10000);
+  EXPECT_LE(shrunk.size(), run.schedule.size());
+  EXPECT_TRUE(Replay(model, shrunk, false, 10000).deadlock.has_value());
+  // Strict replay of the full schedule reproduces the trace exactly.
+  EXPECT_EQ(Replay(model, run.schedule, true, 10000).trace, run.trace);
+}
+
+}  // namespace
+}  // namespace cuvtrack::network

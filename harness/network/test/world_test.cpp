@@ -1,0 +1,91 @@
+#include "harness/network/world.h"
+
+#include <gtest/gtest.h>
+
+#include "core/agent/naive_blocking_agent.h"
+
+namespace cuvtrack::network {
+namespace {
+
+using messages::Kind;
+using messages::kHarnessId;
+
+World Pair() {
+  std::vector<std::unique_ptr<agent::Agent>> agents;
+  agents.push_back(std::make_unique<agent::NaiveBlockingAgent>(agent::NaiveBlockingConfig{.id = 4, .targets = {}}));
+  agents.push_back(std::make_unique<agent::NaiveBlockingAgent>(agent::NaiveBlockingConfig{.id = 1, .targets = {4}}));
+  return World(std::move(agents));
+}
+
+TEST(WorldTest, StartsAreInFlightAndAgentsSorted) {
+  const World world = Pair();
+  EXPECT_EQ(world.Enabled(), (std::vector<ChannelKey>{{kHarnessId, 1}, {kHarnessId, 4}}));
+  EXPECT_EQ(world.agents().front()->id(), 1);
+  EXPECT_EQ(world.Head({kHarnessId, 4}).kind, Kind::kStart);
+  EXPECT_THROW((void)world.Head({1, 4}), std::invalid_argument);
+  EXPECT_THROW((void)world.agent(2), std::invalid_argument);
+}
+
+TEST(WorldTest, DeliveringRecordsTheEntryAndPostsReplies) {
+  World world = Pair();
+  const TraceEntry start = world.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  EXPECT_EQ(start.index, 0);
+  EXPECT_EQ(start.kind, Kind::kStart);
+  EXPECT_EQ(world.Pending({1, 4}), 1u);
+  const TraceEntry request = world.Apply(Step{{1, 4}, Action::kDeliver});
+  EXPECT_EQ(request.kind, Kind::kRequest);
+  EXPECT_EQ(request.hash, messages::PayloadHash(agent::MakeMessage(Kind::kRequest, 1, 4, 1)));
+  EXPECT_EQ(world.Head({4, 1}).kind, Kind::kReply);  // 4 has not started: it serves at once
+  EXPECT_THROW((void)world.Apply(Step{{1, 4}, Action::kDeliver}), std::invalid_argument);
+}
+
+TEST(WorldTest, FaultActions) {
+  World dropped = Pair();
+  (void)dropped.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  (void)dropped.Apply(Step{{1, 4}, Action::kDrop});
+  EXPECT_TRUE(dropped.IsEnabled({kHarnessId, 4}));
+  EXPECT_FALSE(dropped.IsEnabled({1, 4}));
+
+  World duplicated = Pair();
+  (void)duplicated.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  (void)duplicated.Apply(Step{{1, 4}, Action::kDuplicate});
+  EXPECT_EQ(duplicated.Pending({1, 4}), 1u);  // the original stays
+  EXPECT_EQ(duplicated.Pending({4, 1}), 1u);  // the copy was served
+}
+
+TEST(WorldTest, CopiesAreIndependentAndStatesCanonical) {
+  World a = Pair();
+  World b = a;
+  std::string sa;
+  std::string sb;
+  a.AppendState(&sa);
+  b.AppendState(&sb);
+  EXPECT_EQ(sa, sb);
+  (void)b.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  EXPECT_FALSE(a.agent(1).finished());
+  std::string sb2;
+  b.AppendState(&sb2);
+  EXPECT_NE(sa, sb2);
+  // Different orders of independent deliveries reach the same state.
+  World x = Pair();
+  World y = Pair();
+  (void)x.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  (void)x.Apply(Step{{kHarnessId, 4}, Action::kDeliver});
+  (void)y.Apply(Step{{kHarnessId, 4}, Action::kDeliver});
+  (void)y.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  std::string sx;
+  std::string sy;
+  x.AppendState(&sx);
+  y.AppendState(&sy);
+  EXPECT_EQ(sx, sy);
+}
+
+TEST(WorldTest, RejectsRepeatedIds) {
+  std::vector<std::unique_ptr<agent::Agent>> agents;
+  agents.push_back(std::make_unique<agent::NaiveBlockingAgent>(agent::NaiveBlockingConfig{.id = 1, .targets = {}}));
+  agents.push_back(std::make_unique<agent::NaiveBlockingAgent>(agent::NaiveBlockingConfig{.id = 1, .targets = {}}));
+  EXPECT_THROW(World(std::move(agents)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cuvtrack::network

@@ -1,0 +1,122 @@
+#include "harness/network/trace.h"
+
+#include <charconv>
+#include <cinttypes>
+#include <cstdio>
+#include <stdexcept>
+
+#include "core/messages/message.h"
+
+namespace cuvtrack::network {
+namespace {
+
+[[noreturn]] void Fail(std::size_t line, const std::string& field, const std::string& problem) {
+  throw std::invalid_argument("line " + std::to_string(line) + ": " + (field.empty() ? "" : field + ": ") + problem);
+}
+
+std::int64_t IntField(const nlohmann::json& object, const char* name, std::size_t line) {
+  const auto it = object.find(name);
+  if (it == object.end()) Fail(line, name, "missing");
+  if (!it->is_number_integer()) Fail(line, name, "not an integer");
+  return it->get<std::int64_t>();
+}
+
+std::string StringField(const nlohmann::json& object, const char* name, std::size_t line) {
+  const auto it = object.find(name);
+  if (it == object.end()) Fail(line, name, "missing");
+  if (!it->is_string()) Fail(line, name, "not a string");
+  return it->get<std::string>();
+}
+
+int Checked32(std::int64_t value, const char* name, std::size_t line) {
+  if (value < INT32_MIN || value > INT32_MAX) Fail(line, name, "out of range");
+  return static_cast<int>(value);
+}
+
+TraceEntry ParseEntry(const nlohmann::json& object, std::size_t line) {
+  if (!object.is_object()) Fail(line, "", "not a JSON object");
+  TraceEntry e;
+  e.index = IntField(object, "index", line);
+  const std::optional<Action> action = ActionFromName(StringField(object, "action", line));
+  if (!action) Fail(line, "action", "unknown action");
+  e.action = *action;
+  e.from = Checked32(IntField(object, "from", line), "from", line);
+  e.to = Checked32(IntField(object, "to", line), "to", line);
+  const std::optional<messages::Kind> kind = messages::KindFromName(StringField(object, "kind", line));
+  if (!kind) Fail(line, "kind", "unknown kind");
+  e.kind = *kind;
+  e.session = Checked32(IntField(object, "session", line), "session", line);
+  const std::string hash = StringField(object, "hash", line);
+  const auto [ptr, ec] = std::from_chars(hash.data(), hash.data() + hash.size(), e.hash, 16);
+  if (hash.size() != 16 || ec != std::errc() || ptr != hash.data() + hash.size()) Fail(line, "hash", "not 16 hex digits");
+  return e;
+}
+
+}  // namespace
+
+std::string FormatTraceEntry(const TraceEntry& e) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer,
+                "{\"index\":%" PRId64 ",\"action\":\"%s\",\"from\":%d,\"to\":%d,\"kind\":\"%s\",\"session\":%d,\"hash\":\"%016" PRIx64 "\"}",
+                e.index, std::string(ActionName(e.action)).c_str(), e.from, e.to, std::string(messages::KindName(e.kind)).c_str(),
+                e.session, e.hash);
+  return buffer;
+}
+
+std::string FormatTrace(nlohmann::json header, std::span<const TraceEntry> entries) {
+  header["cuv_trace"] = kTraceVersion;
+  std::string text = header.dump() + "\n";
+  for (const TraceEntry& e : entries) text += FormatTraceEntry(e) + "\n";
+  return text;
+}
+
+std::vector<Step> TraceFile::Schedule() const {
+  std::vector<Step> schedule;
+  schedule.reserve(entries.size());
+  for (const TraceEntry& e : entries) schedule.push_back(Step{ChannelKey{e.from, e.to}, e.action});
+  return schedule;
+}
+
+TraceFile ParseTrace(std::string_view text) {
+  TraceFile file;
+  std::size_t line_number = 0;
+  std::size_t position = 0;
+  while (position < text.size()) {
+    std::size_t end = text.find('\n', position);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(position, end - position);
+    position = end + 1;
+    ++line_number;
+    if (line.empty()) continue;
+    nlohmann::json object;
+    try {
+      object = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::parse_error&) {
+      Fail(line_number, "", "not valid JSON");
+    }
+    if (line_number == 1) {
+      if (!object.is_object()) Fail(1, "", "the header is not a JSON object");
+      if (IntField(object, "cuv_trace", 1) != kTraceVersion) Fail(1, "cuv_trace", "unsupported trace version");
+      file.header = std::move(object);
+      continue;
+    }
+    TraceEntry entry = ParseEntry(object, line_number);
+    if (entry.index != static_cast<std::int64_t>(file.entries.size())) Fail(line_number, "index", "out of sequence");
+    file.entries.push_back(entry);
+  }
+  if (line_number == 0) Fail(1, "", "empty trace");
+  return file;
+}
+
+std::string FormatSchedule(std::span<const Step> schedule) {
+  std::string text;
+  for (const Step& s : schedule) {
+    if (!text.empty()) text += ' ';
+    const std::string link = s.channel.from == messages::kHarnessId ? "start>" + std::to_string(s.channel.to)
+                                                                     : std::to_string(s.channel.from) + ">" + std::to_string(s.channel.to);
+    text += s.action == Action::kDeliver ? link : std::string(ActionName(s.action)) + "(" + link + ")";
+  }
+  return text;
+}
+
+}  // namespace cuvtrack::network

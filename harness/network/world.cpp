@@ -1,0 +1,152 @@
+#include "harness/network/world.h"
+
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+
+#include "core/messages/wire.h"
+
+namespace cuvtrack::network {
+namespace {
+constexpr std::array<std::string_view, 4> kActionNames = {"deliver", "drop", "dup", "delay"};
+}  // namespace
+
+std::string_view ActionName(Action action) { return kActionNames.at(static_cast<std::size_t>(action)); }
+
+std::optional<Action> ActionFromName(std::string_view name) {
+  for (std::size_t k = 0; k < kActionNames.size(); ++k) {
+    if (kActionNames[k] == name) return static_cast<Action>(k);
+  }
+  return std::nullopt;
+}
+
+World::World(std::vector<std::unique_ptr<agent::Agent>> agents) : agents_(std::move(agents)) {
+  for (const auto& a : agents_) {
+    if (!a) throw std::invalid_argument("World: null agent");
+  }
+  std::sort(agents_.begin(), agents_.end(), [](const auto& a, const auto& b) { return a->id() < b->id(); });
+  for (std::size_t k = 0; k < agents_.size(); ++k) {
+    const int id = agents_[k]->id();
+    if (k > 0 && agents_[k - 1]->id() == id) throw std::invalid_argument("World: repeated robot id " + std::to_string(id));
+    if (id == messages::kHarnessId) throw std::invalid_argument("World: robot id -1 is reserved for the harness");
+    channels_[ChannelKey{messages::kHarnessId, id}].push_back(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, id, id));
+  }
+}
+
+World::World(const World& other) : channels_(other.channels_), steps_(other.steps_) {
+  agents_.reserve(other.agents_.size());
+  for (const auto& a : other.agents_) agents_.push_back(a->Clone());
+}
+
+World& World::operator=(const World& other) {
+  if (this != &other) {
+    World copy(other);
+    *this = std::move(copy);
+  }
+  return *this;
+}
+
+std::vector<ChannelKey> World::Enabled() const {
+  std::vector<ChannelKey> keys;
+  Enabled(&keys);
+  return keys;
+}
+
+void World::Enabled(std::vector<ChannelKey>* out) const {
+  out->clear();
+  for (const auto& [key, queue] : channels_) out->push_back(key);
+}
+
+bool World::IsEnabled(const ChannelKey& channel) const { return channels_.contains(channel); }
+
+std::size_t World::Pending(const ChannelKey& channel) const {
+  const auto it = channels_.find(channel);
+  return it == channels_.end() ? 0 : it->second.size();
+}
+
+const messages::Message& World::Head(const ChannelKey& channel) const {
+  const auto it = channels_.find(channel);
+  if (it == channels_.end()) {
+    throw std::invalid_argument("no message in flight from " + std::to_string(channel.from) + " to " +
+                                std::to_string(channel.to));
+  }
+  return it->second.front();
+}
+
+std::size_t World::IndexOf(int id) const {
+  const auto it = std::lower_bound(agents_.begin(), agents_.end(), id, [](const auto& a, int v) { return a->id() < v; });
+  if (it == agents_.end() || (*it)->id() != id) throw std::invalid_argument("no robot " + std::to_string(id));
+  return static_cast<std::size_t>(it - agents_.begin());
+}
+
+const agent::Agent& World::agent(int id) const { return *agents_[IndexOf(id)]; }
+
+void World::Post(int sender, agent::Outbox outbox) {
+  for (messages::Message& m : outbox) {
+    if (m.from != sender) {
+      throw std::runtime_error("robot " + std::to_string(sender) + " sent a message in the name of " + std::to_string(m.from));
+    }
+    if (m.to == sender) throw std::runtime_error("robot " + std::to_string(sender) + " sent a message to itself");
+    try {
+      (void)IndexOf(m.to);
+    } catch (const std::invalid_argument&) {
+      throw std::runtime_error("robot " + std::to_string(sender) + " sent a message to unknown robot " + std::to_string(m.to));
+    }
+    channels_[ChannelKey{m.from, m.to}].push_back(std::move(m));
+  }
+}
+
+TraceEntry World::Apply(const Step& step) {
+  const auto it = channels_.find(step.channel);
+  if (it == channels_.end()) {
+    throw std::invalid_argument("step on an empty channel " + std::to_string(step.channel.from) + ">" +
+                                std::to_string(step.channel.to));
+  }
+  std::vector<messages::Message>& queue = it->second;
+  TraceEntry entry;
+  entry.index = steps_++;
+  entry.action = step.action;
+  entry.from = step.channel.from;
+  entry.to = step.channel.to;
+  entry.kind = queue.front().kind;
+  entry.session = queue.front().session;
+  entry.hash = messages::PayloadHash(queue.front());
+
+  messages::Message message;
+  switch (step.action) {
+    case Action::kDrop:
+      queue.erase(queue.begin());
+      break;
+    case Action::kDelay:
+      std::rotate(queue.begin(), queue.begin() + 1, queue.end());
+      break;
+    case Action::kDeliver:
+      message = std::move(queue.front());
+      queue.erase(queue.begin());
+      break;
+    case Action::kDuplicate:
+      message = queue.front();
+      break;
+  }
+  if (queue.empty()) channels_.erase(it);
+  if (step.action == Action::kDeliver || step.action == Action::kDuplicate) {
+    agent::Agent& receiver = *agents_[IndexOf(message.to)];
+    agent::Outbox out = message.kind == messages::Kind::kStart ? receiver.OnStart() : receiver.OnMessage(message);
+    Post(receiver.id(), std::move(out));
+  }
+  return entry;
+}
+
+void World::AppendState(std::string* out) const {
+  for (const auto& a : agents_) a->AppendState(out);
+  messages::ByteWriter w(out);
+  w.U32(static_cast<std::uint32_t>(channels_.size()));
+  for (const auto& [key, queue] : channels_) {
+    w.I32(key.from);
+    w.I32(key.to);
+    w.U32(static_cast<std::uint32_t>(queue.size()));
+    for (const messages::Message& m : queue) messages::AppendEncoded(m, out);
+  }
+}
+
+}  // namespace cuvtrack::network

@@ -1,0 +1,112 @@
+#pragma once
+/// @file
+/// The virtual network: agents plus the messages in flight between them, one FIFO channel per
+/// ordered pair of robots. Nothing moves unless a caller applies a Step, so whoever chooses
+/// the steps (a scheduler, a replay, a model checker) controls the interleaving completely.
+
+#include <compare>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/agent/agent.h"
+#include "core/messages/message.h"
+
+namespace cuvtrack::network {
+
+/// A directed link; `from` is messages::kHarnessId for the start events the harness injects.
+struct ChannelKey {
+  int from = 0;  ///< Sender id, or messages::kHarnessId.
+  int to = 0;    ///< Receiver id.
+  auto operator<=>(const ChannelKey&) const = default;
+};
+
+/// What a step does to the head message of its channel. Only kDeliver happens without faults.
+enum class Action : std::uint8_t {
+  kDeliver = 0,    ///< Hand the head to its receiver.
+  kDrop = 1,       ///< Discard the head (fault).
+  kDuplicate = 2,  ///< Hand a copy of the head to its receiver and keep the head (fault).
+  kDelay = 3,      ///< Move the head behind the other messages of its channel (fault).
+};
+
+/// "deliver", "drop", "dup", "delay".
+[[nodiscard]] std::string_view ActionName(Action action);
+/// The Action with that name, or nullopt.
+[[nodiscard]] std::optional<Action> ActionFromName(std::string_view name);
+
+/// One scheduling decision.
+struct Step {
+  ChannelKey channel;                ///< Whose head message it acts on.
+  Action action = Action::kDeliver;  ///< What it does to it.
+  [[nodiscard]] bool operator==(const Step&) const = default;
+};
+
+/// What a step did: the record that goes into a trace.
+struct TraceEntry {
+  std::int64_t index = 0;                        ///< Position in the run, from 0.
+  Action action = Action::kDeliver;              ///< What the step did.
+  int from = 0;                                  ///< Channel sender.
+  int to = 0;                                    ///< Channel receiver.
+  messages::Kind kind = messages::Kind::kStart;  ///< Kind of the message acted on.
+  int session = 0;                               ///< Its session.
+  std::uint64_t hash = 0;  ///< messages::PayloadHash of the message acted on.
+  [[nodiscard]] bool operator==(const TraceEntry&) const = default;
+};
+
+/// Agents and in-flight messages. Copying a World deep-copies every agent (Agent::Clone).
+class World {
+ public:
+  /// Takes the team; every robot gets its start event in flight. Throws std::invalid_argument
+  /// on a null agent or a repeated id.
+  explicit World(std::vector<std::unique_ptr<agent::Agent>> agents);
+  World(const World& other);
+  World& operator=(const World& other);
+  World(World&&) noexcept = default;
+  World& operator=(World&&) noexcept = default;
+  ~World() = default;
+
+  /// Channels with a message in flight, ascending.
+  [[nodiscard]] std::vector<ChannelKey> Enabled() const;
+  /// Appends the enabled channels (ascending) to `out` after clearing it; no allocation when
+  /// `out` has capacity.
+  void Enabled(std::vector<ChannelKey>* out) const;
+  /// True when `channel` has a message in flight.
+  [[nodiscard]] bool IsEnabled(const ChannelKey& channel) const;
+  /// Messages in flight on `channel`.
+  [[nodiscard]] std::size_t Pending(const ChannelKey& channel) const;
+  /// The next message of `channel`. Throws std::invalid_argument when it has none.
+  [[nodiscard]] const messages::Message& Head(const ChannelKey& channel) const;
+  /// True when nothing is in flight.
+  [[nodiscard]] bool Quiescent() const { return channels_.empty(); }
+
+  /// Applies one step and returns its record. Throws std::invalid_argument when the channel
+  /// has nothing in flight, and std::runtime_error when an agent addresses an unknown robot
+  /// or sends in another robot's name.
+  TraceEntry Apply(const Step& step);
+
+  /// The agents, ascending by id.
+  [[nodiscard]] const std::vector<std::unique_ptr<agent::Agent>>& agents() const { return agents_; }
+  /// The agent with that id. Throws std::invalid_argument when there is none.
+  [[nodiscard]] const agent::Agent& agent(int id) const;
+  /// Steps applied so far.
+  [[nodiscard]] std::int64_t steps() const { return steps_; }
+
+  /// Appends a canonical encoding of the whole state (agents and channels, not the step
+  /// count): equal encodings mean equal futures.
+  void AppendState(std::string* out) const;
+
+ private:
+  [[nodiscard]] std::size_t IndexOf(int id) const;
+  void Post(int sender, agent::Outbox outbox);
+
+  std::vector<std::unique_ptr<agent::Agent>> agents_;
+  // Non-empty channels only. Channels hold a few messages, so a vector (cheap to copy, which
+  // the exhaustive search does at every step) beats a deque.
+  std::map<ChannelKey, std::vector<messages::Message>> channels_;
+  std::int64_t steps_ = 0;
+};
+
+}  // namespace cuvtrack::network
