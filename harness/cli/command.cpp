@@ -33,4 +33,16 @@ int RunApp(CLI::App& app, int argc, const char* const* argv, const CommandResult
   return result.exit_code;
 }
 
+int RunReportingErrors(const std::function<int()>& body, std::ostream& err) {
+  try {
+    return body();
+  } catch (const BadInput& e) {
+    PrintError(err, e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    PrintError(err, std::string("internal error: ") + e.what());
+    return kExitFailure;
+  }
+}
+
 }  // namespace cuvtrack::cli

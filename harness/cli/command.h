@@ -3,7 +3,9 @@
 /// What every `cuv` subcommand shares: exit codes, one-line error reporting, and the driver
 /// that parses the command line and maps CLI11's own exit codes onto ours.
 
+#include <functional>
 #include <ostream>
+#include <stdexcept>
 #include <string_view>
 
 #include <CLI/CLI.hpp>
@@ -28,6 +30,16 @@ struct CommandResult {
 /// the message (e.g. quoted from an input file) become spaces, because callers rely on one
 /// stderr line per failure.
 void PrintError(std::ostream& err, std::string_view message);
+
+/// Bad input found while running a subcommand: reported as one error line, kExitBadInput.
+class BadInput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs `body` and turns what escapes it into an exit code: BadInput gives one error line and
+/// kExitBadInput, any other exception an "internal error" line and kExitFailure.
+[[nodiscard]] int RunReportingErrors(const std::function<int()>& body, std::ostream& err);
 
 /// Parses the command line and runs the selected subcommand. `--help` prints to stdout and
 /// gives kExitOk; every usage error gives one error line on stderr and kExitBadInput.

@@ -42,11 +42,6 @@ as DIR/<deadlock|violation>-<k>.jsonl, replayable with 'cuv replay'.
 
 Exit codes: 0 no violation and no deadlock; 1 at least one; 2 bad input (one error line).)";
 
-class BadInput : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
   net::ExploreOptions o;
   const std::optional<net::Strategy> strategy = net::StrategyFromName(options.strategy);
@@ -196,15 +191,7 @@ int Run(const ExploreCommandOptions& options, std::ostream& out) {
 }  // namespace
 
 int RunExplore(const ExploreCommandOptions& options, std::ostream& out, std::ostream& err) {
-  try {
-    return Run(options, out);
-  } catch (const BadInput& e) {
-    PrintError(err, e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    PrintError(err, std::string("internal error: ") + e.what());
-    return kExitFailure;
-  }
+  return RunReportingErrors([&] { return Run(options, out); }, err);
 }
 
 void AddExploreCommand(CLI::App& app, CommandResult& result) {

@@ -27,11 +27,6 @@ constexpr const char* kFooter = R"(The trace's header embeds the scenario, so th
 Exit codes: 0 reproduced exactly; 1 diverged (the step and both versions are printed);
 2 bad input (unreadable or malformed trace, one error line).)";
 
-class BadInput : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 struct Divergence {
   std::int64_t index = -1;  // -1: the outcome differs
   std::string recorded;
@@ -118,15 +113,7 @@ int Run(const ReplayCommandOptions& options, std::ostream& out) {
 }  // namespace
 
 int RunReplay(const ReplayCommandOptions& options, std::ostream& out, std::ostream& err) {
-  try {
-    return Run(options, out);
-  } catch (const BadInput& e) {
-    PrintError(err, e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    PrintError(err, std::string("internal error: ") + e.what());
-    return kExitFailure;
-  }
+  return RunReportingErrors([&] { return Run(options, out); }, err);
 }
 
 void AddReplayCommand(CLI::App& app, CommandResult& result) {

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "harness/network/explorer.h"
+#include "properties/explore_assertions.h"
 #include "properties/phd/phd_generators.h"
 
 namespace cuvtrack::properties {
@@ -18,19 +19,8 @@ namespace {
 using network::Strategy;
 
 network::ExploreResult ExploreCase(const network::PhdScenario& scenario, Strategy strategy, std::uint64_t schedules,
-                                   std::uint64_t seed) {
-  const network::Model model = network::BuildPhdModel(scenario);
-  network::ExploreOptions options;
-  options.strategy = strategy;
-  options.schedules = schedules;
-  options.seed = seed;
-  options.max_reports = 1;
-  return network::Explore(model, options);
-}
-
-void AssertClean(const network::ExploreResult& result) {
-  if (!result.deadlocks.empty()) RC_FAIL(result.deadlocks.front().detail);
-  if (!result.violations.empty()) RC_FAIL(result.violations.front().property + ": " + result.violations.front().detail);
+                            std::uint64_t seed) {
+  return ExploreModel(network::BuildPhdModel(scenario), strategy, schedules, seed);
 }
 
 // Detections actually reach the filter (otherwise the update would be vacuous).

@@ -10,6 +10,7 @@
 #include <rapidcheck/gtest.h>
 
 #include "harness/network/explorer.h"
+#include "properties/explore_assertions.h"
 #include "harness/network/protocol_model.h"
 #include "properties/protocol/protocol_generators.h"
 
@@ -20,19 +21,8 @@ using network::Protocol;
 using network::Strategy;
 
 network::ExploreResult ExploreSets(const ExchangeSets& sets, Protocol protocol, Strategy strategy, std::uint64_t schedules,
-                                   std::uint64_t seed) {
-  const network::Model model = network::BuildModel(SetsScenario(sets, protocol));
-  network::ExploreOptions options;
-  options.strategy = strategy;
-  options.schedules = schedules;
-  options.seed = seed;
-  options.max_reports = 1;
-  return network::Explore(model, options);
-}
-
-void AssertClean(const network::ExploreResult& result) {
-  if (!result.deadlocks.empty()) RC_FAIL(result.deadlocks.front().detail);
-  if (!result.violations.empty()) RC_FAIL(result.violations.front().detail);
+                            std::uint64_t seed) {
+  return ExploreModel(network::BuildModel(SetsScenario(sets, protocol)), strategy, schedules, seed);
 }
 
 RC_GTEST_PROP(SequentialProperties, FixedPassesExhaustiveSearchUpTo5Robots, ()) {
