@@ -1,5 +1,7 @@
 #include "core/geometry/convex_polygon.h"
 
+#include "core/geometry/internal/flat_vertices.h"
+
 #include <algorithm>
 #include <array>
 #include <cassert>
@@ -314,27 +316,9 @@ std::optional<Vec2> WeightedCentroid(const Polygon& polygon, const std::function
 }
 
 Polygon RemoveNearlyCollinear(Polygon polygon, double tolerance) {
-  bool changed = true;
-  while (changed && polygon.size() >= 3) {
-    changed = false;
-    std::size_t k = 0;
-    while (k < polygon.size() && polygon.size() >= 3) {
-      const std::size_t n = polygon.size();
-      const Vec2& a = polygon[(k + n - 1) % n];
-      const Vec2& v = polygon[k];
-      const Vec2& b = polygon[(k + 1) % n];
-      const double chord = (b - a).norm();
-      // How far v bulges outward (to the right of a→b for a CCW polygon).
-      const double height = chord > 0.0 ? -Cross(b - a, v - a) / chord : (v - a).norm();
-      if (height < tolerance) {  // flat, duplicate, or reflex
-        polygon.erase(polygon.begin() + static_cast<std::ptrdiff_t>(k));
-        changed = true;
-      } else {
-        ++k;
-      }
-    }
-  }
-  return polygon.size() >= 3 ? polygon : Polygon{};
+  internal::DropFlatVertices(
+      polygon, tolerance, [](const Vec2& v) -> const Vec2& { return v; }, [](const Vec2&, const Vec2&) {});
+  return polygon;
 }
 
 bool IsConvexCcw(const Polygon& polygon) {

@@ -1,5 +1,7 @@
 #include "core/geometry/internal/labelled_polygon.h"
 
+#include "core/geometry/internal/flat_vertices.h"
+
 namespace cuvtrack::geometry::internal {
 
 LabelledPolygon LabelAsWalls(const Polygon& polygon) {
@@ -36,29 +38,15 @@ LabelledPolygon ClipLabelled(const LabelledPolygon& polygon, const Vec2& normal,
 }
 
 LabelledPolygon RemoveNearlyCollinear(LabelledPolygon polygon, double tolerance) {
-  bool changed = true;
-  while (changed && polygon.size() >= 3) {
-    changed = false;
-    std::size_t k = 0;
-    while (k < polygon.size() && polygon.size() >= 3) {
-      const std::size_t n = polygon.size();
-      LabelledVertex& before = polygon[(k + n - 1) % n];
-      const Vec2& a = before.point;
-      const Vec2& v = polygon[k].point;
-      const Vec2& b = polygon[(k + 1) % n].point;
-      const Vec2 chord = b - a;
-      const double length = chord.norm();
-      const double height = length > 0.0 ? -(chord.x() * (v - a).y() - chord.y() * (v - a).x()) / length : (v - a).norm();
-      if (height < tolerance) {
-        if ((b - v).norm() > (v - a).norm()) before.edge_label = polygon[k].edge_label;
-        polygon.erase(polygon.begin() + static_cast<std::ptrdiff_t>(k));
-        changed = true;
-      } else {
-        ++k;
-      }
-    }
-  }
-  return polygon.size() >= 3 ? polygon : LabelledPolygon{};
+  DropFlatVertices(
+      polygon, tolerance, [](const LabelledVertex& v) -> const Vec2& { return v.point; },
+      [&polygon](LabelledVertex& before, const LabelledVertex& dropped) {
+        // The merged edge keeps the label of the longer of the two it replaces.
+        const std::size_t k = static_cast<std::size_t>(&dropped - polygon.data());
+        const Vec2& after = polygon[(k + 1) % polygon.size()].point;
+        if ((after - dropped.point).norm() > (dropped.point - before.point).norm()) before.edge_label = dropped.edge_label;
+      });
+  return polygon;
 }
 
 Polygon Points(const LabelledPolygon& polygon) {
