@@ -5,6 +5,8 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 set(CUVTRACK_FUZZ_SECONDS 12 CACHE STRING "Seconds each fuzz target runs under ctest")
+# A fixed libFuzzer seed makes the CI pass reproducible; set 0 for a fresh random seed.
+set(CUVTRACK_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed for the ctest runs")
 
 # Adds a fuzz target `name` from `source`, linked to `libraries`, with seed corpus `corpus`.
 function(cuvtrack_add_fuzzer name source corpus)
@@ -16,7 +18,7 @@ function(cuvtrack_add_fuzzer name source corpus)
   set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${corpus})
   add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
-                   sh -c "mkdir -p '${work}' && exec '$<TARGET_FILE:${name}>' -max_total_time=${CUVTRACK_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${work}' '${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus}'")
+                   sh -c "mkdir -p '${work}' && exec '$<TARGET_FILE:${name}>' -max_total_time=${CUVTRACK_FUZZ_SECONDS} -seed=${CUVTRACK_FUZZ_SEED} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${work}' '${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus}'")
   set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 300)
 endfunction()
 

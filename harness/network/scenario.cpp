@@ -319,6 +319,8 @@ json ParseStrict(std::string_view text) {
     document = json::parse(text, callback);
   } catch (const json::parse_error& e) {
     throw ScenarioError("", std::string("not valid JSON (") + e.what() + ")");
+  } catch (const json::out_of_range& e) {  // e.g. a number literal that overflows a double
+    throw ScenarioError("", std::string("not valid JSON (") + e.what() + ")");
   }
   if (!duplicate.empty()) throw ScenarioError(duplicate, "duplicate key");
   return document;

@@ -55,6 +55,11 @@ TEST(ScenarioTest, ErrorsNameTheField) {
             "exchange_sets[0].set[0]: no robot 5");
 }
 
+TEST(ScenarioTest, NumberOverflowIsBadInputNotACrash) {
+  // Found by fuzz_scenario_parse: nlohmann throws out_of_range for literals beyond a double.
+  EXPECT_THROW((void)ParseScenario("[1e400]"), ScenarioError);
+}
+
 TEST(ScenarioTest, GeneratorIsDeterministic) {
   const std::string text = R"({"environment": [[0,0],[10,0],[10,10],[0,10]],
     "generator": {"count": 8, "seed": 3, "rho": [0.1, 0.3], "sensor_range": [1, 2]},
