@@ -1,13 +1,16 @@
 /// @file
 /// Fuzz target: the `cuv cells` parser either accepts a scenario, and then the diagram can be
-/// computed without error, or throws InputError with a one-line message naming the problem.
+/// computed without error, or throws InputError whose message `cuv` prints as one line naming the problem.
 
 #include <cstdint>
 #include <cstdlib>
+#include <sstream>
+#include <string>
 #include <string_view>
 
 #include "core/geometry/diagram.h"
 #include "harness/cli/cells_input.h"
+#include "harness/cli/command.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace cuvtrack;
@@ -20,8 +23,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& cell : cells)
       if (cell.cuv.size() < 3) std::abort();
   } catch (const cli::InputError& e) {
-    const std::string_view message = e.what();
-    if (message.empty() || message.find('\n') != std::string_view::npos) std::abort();
+    // The message may quote input verbatim (a key with a line break); `cuv` prints it through
+    // PrintError, which must make it exactly one line.
+    std::ostringstream printed;
+    cli::PrintError(printed, e.what());
+    const std::string line = printed.str();
+    if (std::string_view(e.what()).empty() || line.find('\n') != line.size() - 1) std::abort();
   }
   return 0;
 }
