@@ -1,5 +1,5 @@
 add_subdirectory(geometry)
-foreach(module messages agent phd metrics)
+foreach(module messages agent phd metrics control)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

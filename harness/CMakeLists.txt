@@ -1,4 +1,4 @@
-foreach(module network)
+foreach(module network plot sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

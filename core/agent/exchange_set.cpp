@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
 #include "core/geometry/convex_polygon.h"
 #include "core/geometry/cuv_cell.h"
 #include "core/geometry/voronoi.h"
@@ -51,22 +53,24 @@ geometry::Polygon ExpandPolygon(const geometry::Polygon& polygon, double distanc
   return geometry::ConvexHull(std::move(points));
 }
 
-TeamGeometry ComputeTeamGeometry(const geometry::Environment& environment,
-                                 std::span<const geometry::RobotEstimate> robots) {
-  geometry::ValidateRobots(environment, robots);
-  TeamGeometry team;
-  const std::size_t n = robots.size();
-  team.ids.reserve(n);
-  for (const geometry::RobotEstimate& r : robots) team.ids.push_back(r.id);
-  for (std::size_t i = 0; i < n; ++i) {
-    team.cuv.push_back(geometry::ComputeCuvCell(environment, robots, i).polygon);
-    const std::vector<int> voronoi = geometry::ComputeVoronoiCell(environment, robots, i).neighbors;
-    team.voronoi_neighbors.emplace_back(voronoi.begin(), voronoi.end());
+TeamGeometry MakeTeamGeometry(std::vector<int> ids, std::vector<geometry::Polygon> cuv,
+                              std::vector<std::vector<std::int32_t>> voronoi_neighbors, double environment_diameter) {
+  const std::size_t n = ids.size();
+  if (cuv.size() != n || voronoi_neighbors.size() != n) {
+    throw std::invalid_argument("MakeTeamGeometry: ids, cells and neighbour lists differ in length");
   }
-  const double tolerance = 1e-9 * environment.diameter();
+  TeamGeometry team{std::move(ids), std::move(cuv), std::move(voronoi_neighbors), {}};
+  // Bounding boxes first: most pairs of a large team are far apart.
+  std::vector<Eigen::AlignedBox2d> boxes(n);
+  const double tolerance = 1e-9 * environment_diameter;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const geometry::Vec2& v : team.cuv[i]) boxes[i].extend(v);
+  }
   team.overlap_neighbors.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
+      if (boxes[i].isEmpty() || boxes[j].isEmpty()) continue;
+      if (boxes[i].exteriorDistance(boxes[j]) > tolerance) continue;
       if (geometry::Intersects(team.cuv[i], team.cuv[j], tolerance)) {
         team.overlap_neighbors[i].push_back(team.ids[j]);
         team.overlap_neighbors[j].push_back(team.ids[i]);
@@ -75,6 +79,22 @@ TeamGeometry ComputeTeamGeometry(const geometry::Environment& environment,
   }
   for (auto& list : team.overlap_neighbors) std::sort(list.begin(), list.end());
   return team;
+}
+
+TeamGeometry ComputeTeamGeometry(const geometry::Environment& environment,
+                                 std::span<const geometry::RobotEstimate> robots) {
+  geometry::ValidateRobots(environment, robots);
+  const std::size_t n = robots.size();
+  std::vector<int> ids;
+  std::vector<geometry::Polygon> cuv;
+  std::vector<std::vector<std::int32_t>> voronoi_neighbors;
+  for (std::size_t i = 0; i < n; ++i) {
+    ids.push_back(robots[i].id);
+    cuv.push_back(geometry::ComputeCuvCell(environment, robots, i).polygon);
+    const std::vector<int> voronoi = geometry::ComputeVoronoiCell(environment, robots, i).neighbors;
+    voronoi_neighbors.emplace_back(voronoi.begin(), voronoi.end());
+  }
+  return MakeTeamGeometry(std::move(ids), std::move(cuv), std::move(voronoi_neighbors), environment.diameter());
 }
 
 }  // namespace cuvtrack::agent

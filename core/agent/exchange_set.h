@@ -42,6 +42,13 @@ struct TeamGeometry {
   std::vector<std::vector<std::int32_t>> overlap_neighbors;  ///< {j ≠ i : C_i ∩ C_j ≠ ∅}.
 };
 
+/// TeamGeometry from cells computed elsewhere (e.g. geometry::ComputeDiagram), with the
+/// overlap lists of ComputeTeamGeometry (tolerance 1e-9 · diameter). The lists are parallel
+/// to `ids`. Throws std::invalid_argument when their lengths differ.
+[[nodiscard]] TeamGeometry MakeTeamGeometry(std::vector<int> ids, std::vector<geometry::Polygon> cuv,
+                                            std::vector<std::vector<std::int32_t>> voronoi_neighbors,
+                                            double environment_diameter);
+
 /// Computes TeamGeometry. Overlap uses a tolerance of 1e-9 · diam(E) so that touching cells
 /// count as neighbours (extra edges only cost messages; a missing one could lose a robot).
 /// Throws std::invalid_argument on an invalid team (geometry::ValidateRobots).

@@ -245,19 +245,38 @@ PhdAgent::PhdAgent(PhdAgentConfig config)
     : id_(config.id),
       context_(std::move(config.context)),
       variant_(config.variant),
-      steps_(std::move(config.steps)),
       record_history_(config.record_history) {
-  if (!context_ || !steps_) throw std::invalid_argument("PhdAgent: context and steps are required");
+  if (!context_ || !config.steps) throw std::invalid_argument("PhdAgent: context and steps are required");
   ids_ = IdsIn(context_->grid, config.initial_cell);
   weights_.assign(ids_.size(), context_->params.initial_weight);
   designated_ = Designate(context_->grid, ids_, config.initial_lower_overlap_cells);
   snapshots_[0] = Snapshot{ids_, weights_, designated_, {}};
-  for (const PhdStepPlan& plan : *steps_) {
-    if (!plan.scan_holders.empty()) ++expected_normalizations_;
-  }
+  for (const PhdStepPlan& plan : *config.steps) AppendStep(plan);
 }
 
-const PhdStepPlan& PhdAgent::Plan(int epoch) const { return (*steps_)[static_cast<std::size_t>(epoch - 1)]; }
+const PhdStepPlan& PhdAgent::Plan(int epoch) const { return *plans_[static_cast<std::size_t>(epoch - first_plan_epoch_)]; }
+
+void PhdAgent::AppendStep(PhdStepPlan plan) {
+  if (!plan.scan_holders.empty()) ++expected_normalizations_;
+  plans_.push_back(std::make_shared<const PhdStepPlan>(std::move(plan)));
+}
+
+void PhdAgent::ForgetOldPlans() {
+  // Still needed: the current epoch's plan, the plan after each kept snapshot (its customers),
+  // and the plans of own scans whose normalizers have not gone out yet.
+  int keep_from = epoch_;
+  if (!snapshots_.empty()) keep_from = std::min(keep_from, snapshots_.begin()->first + 1);
+  for (int e = first_plan_epoch_; e < keep_from; ++e) {
+    if (!Plan(e).scan_holders.empty() && !ids::Contains(normalized_epochs_, e)) {
+      keep_from = e;
+      break;
+    }
+  }
+  keep_from = std::min(keep_from, planned_epochs() + 1);
+  if (keep_from <= first_plan_epoch_) return;
+  plans_.erase(plans_.begin(), plans_.begin() + (keep_from - first_plan_epoch_));
+  first_plan_epoch_ = keep_from;
+}
 
 void PhdAgent::Send(Outbox* out, Message message) {
   ++traffic_.messages;
@@ -267,15 +286,18 @@ void PhdAgent::Send(Outbox* out, Message message) {
 
 Outbox PhdAgent::OnStart() {
   Outbox out;
-  if (phase_ != Phase::kIdle) return out;
-  epoch_ = 1;
+  if (phase_ == Phase::kIdle) {
+    epoch_ = 1;
+  } else if (phase_ != Phase::kDone || epoch_ > planned_epochs()) {
+    return out;
+  }
   StartEpoch(&out);
   Advance(&out);
   return out;
 }
 
 void PhdAgent::StartEpoch(Outbox* out) {
-  if (epoch_ > static_cast<int>(steps_->size())) {
+  if (epoch_ > planned_epochs()) {
     phase_ = Phase::kDone;
     return;
   }
@@ -466,7 +488,7 @@ void PhdAgent::ApplyLocalShortcut() {
 }
 
 void PhdAgent::TryNormalize(int epoch, Outbox* out) {
-  if (epoch < 1 || epoch > static_cast<int>(steps_->size()) || ids::Contains(normalized_epochs_, epoch)) return;
+  if (epoch < first_plan_epoch_ || epoch > planned_epochs() || ids::Contains(normalized_epochs_, epoch)) return;
   const PhdStepPlan& plan = Plan(epoch);
   if (plan.scan_holders.empty()) return;
   for (const std::int32_t k : plan.scan_holders) {
@@ -508,6 +530,7 @@ void PhdAgent::FinishEpoch(Outbox* out) {
   }
   ++epoch_;
   PruneSnapshots();
+  ForgetOldPlans();
   StartEpoch(out);
 }
 
@@ -538,11 +561,12 @@ void PhdAgent::Reply(int epoch, std::int32_t to, const std::vector<std::int32_t>
 }
 
 void PhdAgent::PruneSnapshots() {
-  const int last = static_cast<int>(steps_->size());
+  // The snapshot of the last planned epoch stays: a streamed plan may bring customers for it.
+  const int last = planned_epochs();
   for (auto it = snapshots_.begin(); it != snapshots_.end();) {
     const int next = it->first + 1;
-    const std::vector<std::int32_t>& customers = next <= last ? Plan(next).customers : it->second.served;
-    const bool needed = !std::includes(it->second.served.begin(), it->second.served.end(), customers.begin(), customers.end());
+    const bool needed = next > last || !std::includes(it->second.served.begin(), it->second.served.end(),
+                                                      Plan(next).customers.begin(), Plan(next).customers.end());
     if (!needed) {
       it = snapshots_.erase(it);
     } else {
@@ -556,7 +580,7 @@ void PhdAgent::OnRequest(const Message& message, Outbox* out) {
   std::vector<std::int32_t> requested = ids::Canonical(message.ids);
   if (variant_ == PhdVariant::kPaperNoBarrier || snapshots_.contains(epoch - 1)) {
     Reply(epoch, message.from, requested, out);
-  } else if (epoch - 1 >= epoch_ && epoch <= static_cast<int>(steps_->size())) {
+  } else if (epoch - 1 >= epoch_ && epoch <= planned_epochs()) {
     held_requests_[{epoch, message.from}] = std::move(requested);
   }
 }
@@ -623,7 +647,7 @@ std::vector<Wait> PhdAgent::waiting_for() const {
       waits.push_back(Wait{s, scans_in_.contains({epoch_, s}) ? Kind::kNormalizer : Kind::kScan});
     }
   } else if (phase_ == Phase::kDone) {
-    for (int e = 1; e <= static_cast<int>(steps_->size()); ++e) {
+    for (int e = first_plan_epoch_; e <= planned_epochs(); ++e) {
       if (!Plan(e).scan_holders.empty() && !ids::Contains(normalized_epochs_, e)) missing_partials(e);
     }
   }
@@ -701,64 +725,77 @@ void PhdAgent::AppendState(std::string* out) const {
   }
 }
 
+std::vector<geometry::Polygon> LowerOverlapCells(const TeamGeometry& team, std::size_t k) {
+  std::vector<geometry::Polygon> cells;
+  for (std::size_t j = 0; j < team.ids.size(); ++j) {
+    if (team.ids[j] < team.ids[k] && ids::Contains(team.overlap_neighbors[k], team.ids[j])) cells.push_back(team.cuv[j]);
+  }
+  return cells;
+}
+
+std::vector<PhdStepPlan> ComputePhdStepPlans(const PhdContext& context, const TeamGeometry& before, const TeamGeometry& now,
+                                             std::span<const PhdRobotStep> step, PhdVariant variant) {
+  const std::size_t n = now.ids.size();
+  if (before.ids != now.ids || step.size() != n) {
+    throw std::invalid_argument("ComputePhdStepPlans: every epoch must list the same robots");
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (step[k].estimate.id != now.ids[k]) throw std::invalid_argument("ComputePhdStepPlans: robot ids differ between epochs");
+  }
+  const std::vector<int>& ids = now.ids;
+  std::vector<PhdStepPlan> plans(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    PhdStepPlan& plan = plans[k];
+    plan.cell = now.cuv[k];
+    plan.lower_overlap_cells = LowerOverlapCells(now, k);
+    plan.suppliers = BruteForceExchangeSet(ids, before.cuv, ExpandedCell(context, now.cuv[k]));
+    ids::Erase(&plan.suppliers, ids[k]);
+    plan.scan = phd::SensorScan{ids[k], step[k].estimate.position, step[k].measurements};
+    const geometry::Polygon fov = FieldOfViewPolygon(context, step[k].estimate.position);
+    plan.local_update = variant == PhdVariant::kPaperLocalShortcut &&
+                        std::all_of(fov.begin(), fov.end(), [&](const geometry::Vec2& p) { return StrictlyInside(now.cuv[k], p); });
+    if (!plan.local_update) plan.scan_holders = BruteForceExchangeSet(ids, now.cuv, fov);
+  }
+  // Inverse lists by a pass over the forward ones (ids ascend within each list, and robots are
+  // visited in id order, so the inverse lists come out ascending after one sort).
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ids[a] < ids[b]; });
+  const auto index_of = [&](std::int32_t id) {
+    const auto it = std::lower_bound(order.begin(), order.end(), id, [&](std::size_t a, std::int32_t v) { return ids[a] < v; });
+    return *it;
+  };
+  for (const std::size_t j : order) {
+    for (const std::int32_t k : plans[j].suppliers) plans[index_of(k)].customers.push_back(ids[j]);
+    for (const std::int32_t k : plans[j].scan_holders) plans[index_of(k)].holder_scans.push_back(ids[j]);
+  }
+  return plans;
+}
+
 std::vector<PhdAgentConfig> ComputePhdPlans(std::shared_ptr<const PhdContext> context,
                                             const geometry::Environment& environment,
                                             const std::vector<std::vector<PhdRobotStep>>& team, PhdVariant variant) {
   if (!context) throw std::invalid_argument("ComputePhdPlans: context is required");
   if (team.size() < 2) throw std::invalid_argument("ComputePhdPlans: need epoch 0 and at least one filter step");
   const std::size_t n = team[0].size();
-  std::vector<int> ids;
-  for (const PhdRobotStep& r : team[0]) ids.push_back(r.estimate.id);
   std::vector<TeamGeometry> geometry;
   for (const std::vector<PhdRobotStep>& epoch : team) {
-    if (epoch.size() != n) throw std::invalid_argument("ComputePhdPlans: every epoch must list the same robots");
     std::vector<geometry::RobotEstimate> estimates;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (epoch[k].estimate.id != ids[k]) throw std::invalid_argument("ComputePhdPlans: robot ids differ between epochs");
-      estimates.push_back(epoch[k].estimate);
-    }
+    for (const PhdRobotStep& r : epoch) estimates.push_back(r.estimate);
     geometry.push_back(ComputeTeamGeometry(environment, estimates));
   }
-  const auto lower_cells = [&](const TeamGeometry& g, std::size_t k) {
-    std::vector<geometry::Polygon> cells;
-    for (std::size_t j = 0; j < n; ++j) {
-      if (ids[j] < ids[k] && ids::Contains(g.overlap_neighbors[k], ids[j])) cells.push_back(g.cuv[j]);
-    }
-    return cells;
-  };
-  const std::size_t epochs = team.size() - 1;
-  std::vector<std::vector<PhdStepPlan>> plans(n, std::vector<PhdStepPlan>(epochs));
-  for (std::size_t e = 1; e <= epochs; ++e) {
-    const TeamGeometry& now = geometry[e];
-    const TeamGeometry& before = geometry[e - 1];
-    for (std::size_t k = 0; k < n; ++k) {
-      PhdStepPlan& plan = plans[k][e - 1];
-      plan.cell = now.cuv[k];
-      plan.lower_overlap_cells = lower_cells(now, k);
-      plan.suppliers = BruteForceExchangeSet(ids, before.cuv, ExpandedCell(*context, now.cuv[k]));
-      ids::Erase(&plan.suppliers, ids[k]);
-      plan.scan = phd::SensorScan{ids[k], team[e][k].estimate.position, team[e][k].measurements};
-      const geometry::Polygon fov = FieldOfViewPolygon(*context, team[e][k].estimate.position);
-      plan.local_update = variant == PhdVariant::kPaperLocalShortcut &&
-                          std::all_of(fov.begin(), fov.end(), [&](const geometry::Vec2& p) { return StrictlyInside(now.cuv[k], p); });
-      if (!plan.local_update) plan.scan_holders = BruteForceExchangeSet(ids, now.cuv, fov);
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      for (std::size_t j = 0; j < n; ++j) {
-        if (ids::Contains(plans[j][e - 1].suppliers, ids[k])) plans[k][e - 1].customers.push_back(ids[j]);
-        if (ids::Contains(plans[j][e - 1].scan_holders, ids[k])) plans[k][e - 1].holder_scans.push_back(ids[j]);
-      }
-      std::sort(plans[k][e - 1].customers.begin(), plans[k][e - 1].customers.end());
-      std::sort(plans[k][e - 1].holder_scans.begin(), plans[k][e - 1].holder_scans.end());
-    }
+  std::vector<std::vector<PhdStepPlan>> plans(n);
+  for (std::size_t e = 1; e < team.size(); ++e) {
+    std::vector<PhdStepPlan> step = ComputePhdStepPlans(*context, geometry[e - 1], geometry[e], team[e], variant);
+    for (std::size_t k = 0; k < n; ++k) plans[k].push_back(std::move(step[k]));
   }
   std::vector<PhdAgentConfig> configs;
   for (std::size_t k = 0; k < n; ++k) {
-    configs.push_back(PhdAgentConfig{.id = ids[k],
+    configs.push_back(PhdAgentConfig{.id = geometry[0].ids[k],
                                      .context = context,
                                      .variant = variant,
                                      .initial_cell = geometry[0].cuv[k],
-                                     .initial_lower_overlap_cells = lower_cells(geometry[0], k),
+                                     .initial_lower_overlap_cells = LowerOverlapCells(geometry[0], k),
                                      .steps = std::make_shared<const std::vector<PhdStepPlan>>(std::move(plans[k])),
                                      .record_history = true});
   }

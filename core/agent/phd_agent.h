@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "core/agent/agent.h"
+#include "core/agent/exchange_set.h"
 #include "core/geometry/environment.h"
 #include "core/phd/exact_sum.h"
 #include "core/phd/phd_filter.h"
@@ -148,6 +149,12 @@ class PhdAgent final : public Agent {
 
   /// Epochs completed so far (0 … T).
   [[nodiscard]] int completed_epochs() const { return epoch_ - 1; }
+  /// Epochs planned so far: 1 … planned_epochs() (T of the configuration plus AppendStep's).
+  [[nodiscard]] int planned_epochs() const { return first_plan_epoch_ + static_cast<int>(plans_.size()) - 1; }
+  /// Streams the plan of epoch planned_epochs() + 1, for closed loops where the next cell
+  /// depends on this step's estimate. A robot that has run out of plans is finished() and
+  /// keeps serving requests; the next tick (kStart) makes it start the new epoch.
+  void AppendStep(PhdStepPlan plan);
   /// Records of epochs 1 … completed_epochs() (empty unless record_history).
   [[nodiscard]] const std::vector<PhdStepRecord>& history() const { return history_; }
   /// The current particles, ids ascending.
@@ -169,6 +176,7 @@ class PhdAgent final : public Agent {
   };
 
   [[nodiscard]] const PhdStepPlan& Plan(int epoch) const;
+  void ForgetOldPlans();
   void Send(Outbox* out, messages::Message message);
   void StartEpoch(Outbox* out);
   void Advance(Outbox* out);
@@ -185,7 +193,10 @@ class PhdAgent final : public Agent {
   int id_ = 0;
   std::shared_ptr<const PhdContext> context_;
   PhdVariant variant_ = PhdVariant::kFixed;
-  std::shared_ptr<const std::vector<PhdStepPlan>> steps_;
+  // Plans of epochs first_plan_epoch_ …; older ones are dropped once nothing can need them
+  // (a long closed-loop run would otherwise keep every cell it ever had).
+  std::vector<std::shared_ptr<const PhdStepPlan>> plans_;
+  int first_plan_epoch_ = 1;
   bool record_history_ = true;
 
   Phase phase_ = Phase::kIdle;
@@ -269,6 +280,19 @@ struct PhdRobotStep {
   geometry::RobotEstimate estimate;             ///< id, q̂, ρ.
   std::vector<phd::Measurement> measurements;   ///< Z_r (ignored at epoch 0).
 };
+
+/// C_m of the overlap neighbours m of robot k (index into team) with lower ids: what
+/// PhdStepPlan::lower_overlap_cells and PhdAgentConfig::initial_lower_overlap_cells hold.
+[[nodiscard]] std::vector<geometry::Polygon> LowerOverlapCells(const TeamGeometry& team, std::size_t k);
+
+/// One epoch of ComputePhdPlans: every robot's PhdStepPlan (in team order) from the team
+/// geometry of the previous epoch (`before`, for the suppliers of the prior) and of this one
+/// (`now`), and this epoch's estimates and scans (`step`, team order). Streamed to running
+/// agents with PhdAgent::AppendStep in closed loops.
+/// @throws std::invalid_argument when the three list different robots.
+[[nodiscard]] std::vector<PhdStepPlan> ComputePhdStepPlans(const PhdContext& context, const TeamGeometry& before,
+                                                           const TeamGeometry& now, std::span<const PhdRobotStep> step,
+                                                           PhdVariant variant);
 
 /// The centralized stand-in for Alg. 1 and Alg. 3: every robot's PhdAgentConfig from the team
 /// at epochs 0 … T (`team[e]`, the same ids in the same order at every epoch; epoch 0 scans

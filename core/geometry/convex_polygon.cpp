@@ -304,15 +304,33 @@ void IntegrateTriangle(const Vec2& a, const Vec2& b, const Vec2& c, int depth,
 
 }  // namespace
 
+DensityMoments IntegrateDensity(const Polygon& polygon, const std::function<double(const Vec2&)>& density,
+                                int subdivisions) {
+  DensityMoments m;
+  for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
+    IntegrateTriangle(polygon[0], polygon[k], polygon[k + 1], subdivisions, density, m.mass, m.moment);
+  return m;
+}
+
 std::optional<Vec2> WeightedCentroid(const Polygon& polygon, const std::function<double(const Vec2&)>& density,
                                      int subdivisions) {
   if (polygon.size() < 3) return std::nullopt;
-  double mass = 0.0;
-  Vec2 moment = Vec2::Zero();
-  for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
-    IntegrateTriangle(polygon[0], polygon[k], polygon[k + 1], subdivisions, density, mass, moment);
-  if (mass == 0.0) return std::nullopt;
-  return moment / mass;
+  const DensityMoments m = IntegrateDensity(polygon, density, subdivisions);
+  if (m.mass == 0.0) return std::nullopt;
+  return m.moment / m.mass;
+}
+
+DeepestPointResult DeepestPoint(const Polygon& polygon) {
+  if (polygon.size() < 3 || !(Area(polygon) > 0.0)) return {polygon.empty() ? Vec2::Zero() : Centroid(polygon), 0.0};
+  const double diameter = Diameter(polygon);
+  double lo = 0.0;  // Erode(P, lo) is non-empty
+  double hi = diameter;
+  while (hi - lo > 1e-9 * diameter) {
+    const double mid = 0.5 * (lo + hi);
+    (Erode(polygon, mid).size() >= 3 ? lo : hi) = mid;
+  }
+  const Polygon core = Erode(polygon, lo);
+  return {core.size() >= 3 ? Centroid(core) : Centroid(polygon), lo};
 }
 
 Polygon RemoveNearlyCollinear(Polygon polygon, double tolerance) {

@@ -58,6 +58,16 @@ namespace cuvtrack::geometry {
 /// half-planes each moved inward by d. Exact for convex P. May be empty.
 [[nodiscard]] Polygon Erode(const Polygon& polygon, double d);
 
+/// The centre of a largest disc inside a convex P and its radius (the Chebyshev centre): the
+/// depth d* = max_x min_edges d(x, edge line) by bisection on Erode(P, d) ≠ ∅ to a relative
+/// 10⁻⁹ of P's diameter, the point the centroid of Erode(P, d*). {Centroid(P), 0} for a P
+/// without area.
+struct DeepestPointResult {
+  Vec2 point = Vec2::Zero();  ///< A point of depth ≥ d* − 10⁻⁹ diam(P).
+  double depth = 0.0;         ///< d*, from below.
+};
+[[nodiscard]] DeepestPointResult DeepestPoint(const Polygon& polygon);
+
 /// Points of P dilated outward by at least `margin` (Minkowski sum with a square of half-side
 /// margin), used to make approximate hulls conservative.
 [[nodiscard]] Polygon DilateBySquare(const Polygon& polygon, double margin);
@@ -65,6 +75,17 @@ namespace cuvtrack::geometry {
 /// Σ w_k x_k / Σ w_k over the points x_k inside P; nullopt when that weight is zero.
 [[nodiscard]] std::optional<Vec2> WeightedCentroid(const Polygon& polygon, std::span<const Vec2> points,
                                                    std::span<const double> weights);
+
+/// ∫_P φ and ∫_P x φ.
+struct DensityMoments {
+  double mass = 0.0;            ///< ∫_P φ(x) dx.
+  Vec2 moment = Vec2::Zero();   ///< ∫_P x φ(x) dx.
+};
+
+/// DensityMoments of φ over P by the quadrature of WeightedCentroid (zero for fewer than three
+/// vertices).
+[[nodiscard]] DensityMoments IntegrateDensity(const Polygon& polygon, const std::function<double(const Vec2&)>& density,
+                                              int subdivisions = 2);
 
 /// ∫_P x φ(x) dx / ∫_P φ(x) dx by a degree-5 seven-point rule on a fan triangulation, each
 /// triangle split into 4^subdivisions; nullopt when ∫_P φ = 0 or P is empty.

@@ -6,13 +6,19 @@ add_library(cuvtrack_cli STATIC
   cells_output.cpp
   command.cpp
   explore_command.cpp
+  json_input.cpp
+  ospa_command.cpp
   replay_command.cpp
+  run_command.cpp
+  sweep_command.cpp
   svg_diagram.cpp
 )
 target_include_directories(cuvtrack_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cuvtrack_cli
-  PUBLIC cuvtrack_geometry cuvtrack_network CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC cuvtrack_geometry cuvtrack_network cuvtrack_plot CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::CAIRO cuvtrack_warnings)
+
+target_link_libraries(cuvtrack_cli PUBLIC cuvtrack_metrics cuvtrack_sim)
 
 add_executable(cuv main.cpp)
 target_link_libraries(cuv PRIVATE cuvtrack_cli cuvtrack_warnings)

@@ -12,13 +12,13 @@
 /// Every robot gives exactly one of `rho` (ρ ≥ 0) or `covariance` (a symmetric positive
 /// semi-definite 2×2 matrix, ρ = c·sqrt(λ_max)); `c` > 0 defaults to 3 and `b_buffer` ≥ 0 to 0.
 
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/geometry/environment.h"
 #include "core/geometry/types.h"
+#include "harness/cli/json_input.h"
 
 namespace cuvtrack::cli {
 
@@ -28,22 +28,6 @@ struct CellsInput {
   std::vector<geometry::RobotEstimate> robots;  ///< In input order, ρ resolved.
   double c = 3.0;
   double b_buffer = 0.0;
-};
-
-/// Bad input, located by a field path such as `robots[1].covariance` (empty for the document
-/// as a whole). what() is `<field>: <problem>`, or the problem alone when there is no field.
-class InputError : public std::runtime_error {
- public:
-  InputError(std::string field, std::string problem);
-
-  /// The offending field, e.g. `robots[1].covariance`; empty for the whole document.
-  [[nodiscard]] const std::string& field() const { return field_; }
-  /// What is wrong with it, e.g. `not positive semi-definite`.
-  [[nodiscard]] const std::string& problem() const { return problem_; }
-
- private:
-  std::string field_;
-  std::string problem_;
 };
 
 /// The keys of the top-level object, in documentation order.

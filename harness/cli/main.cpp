@@ -9,7 +9,10 @@
 #include "harness/cli/cells_command.h"
 #include "harness/cli/command.h"
 #include "harness/cli/explore_command.h"
+#include "harness/cli/ospa_command.h"
 #include "harness/cli/replay_command.h"
+#include "harness/cli/run_command.h"
+#include "harness/cli/sweep_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"cuvtrack: the convex uncertain Voronoi diagram and its distributed algorithms, verified.", "cuv"};
@@ -20,6 +23,9 @@ int main(int argc, char** argv) {
   cuvtrack::cli::CommandResult result;
   cuvtrack::cli::AddCellsCommand(app, result);
   cuvtrack::cli::AddExploreCommand(app, result);
+  cuvtrack::cli::AddOspaCommand(app, result);
   cuvtrack::cli::AddReplayCommand(app, result);
+  cuvtrack::cli::AddRunCommand(app, result);
+  cuvtrack::cli::AddSweepCommand(app, result);
   return cuvtrack::cli::RunApp(app, argc, argv, result);
 }

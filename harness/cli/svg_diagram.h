@@ -10,6 +10,7 @@
 #include "core/geometry/diagram.h"
 #include "core/geometry/environment.h"
 #include "core/geometry/types.h"
+#include "harness/plot/image.h"
 
 namespace cuvtrack::cli {
 
@@ -29,8 +30,8 @@ struct SvgStyle {
                                            std::span<const geometry::RobotEstimate> robots,
                                            std::span<const geometry::RobotCells> cells, const SvgStyle& style = {});
 
-/// Writes `text` to the file at `path` (e.g. a rendered SVG). Throws std::runtime_error naming the path and the
-/// reason when the file cannot be written completely.
-void WriteTextFile(const std::string& path, const std::string& text);
+/// Writes `text` to the file at `path` (e.g. a rendered SVG), as plot::WriteFile does: throws
+/// std::runtime_error naming the path and the reason when the file cannot be written completely.
+inline void WriteTextFile(const std::string& path, const std::string& text) { plot::WriteFile(path, text); }
 
 }  // namespace cuvtrack::cli

@@ -5,6 +5,7 @@ add_library(cuvtrack_network
   protocol_model.cpp
   run.cpp
   scenario.cpp
+  strict_json.cpp
   scheduler.cpp
   trace.cpp
   world.cpp

@@ -10,11 +10,13 @@
 
 #include "core/geometry/voronoi.h"
 #include "harness/network/scheduler.h"
+#include "harness/network/strict_json.h"
 
 namespace cuvtrack::network {
 namespace {
 
 using nlohmann::json;
+using namespace json_fields;  // NOLINT: the field readers are this file's vocabulary
 
 constexpr std::array<std::string_view, 9> kProtocolNames = {
     "find_exchange_set", "find_exchange_set_paper", "find_exchange_set_paper_fixed_region",
@@ -32,69 +34,6 @@ constexpr std::array<std::string_view, 3> kPhdProperties = {"no_double_counting"
                                                             "phd_matches_centralized"};
 constexpr std::array<std::string_view, 4> kRobotKeys = {"id", "position", "rho", "sensor_range"};
 constexpr std::array<std::string_view, 4> kGeneratorKeys = {"count", "seed", "rho", "sensor_range"};
-
-template <std::size_t N>
-void CheckKeys(const json& object, const std::array<std::string_view, N>& allowed, const std::string& where) {
-  for (const auto& [key, value] : object.items()) {
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      throw ScenarioError(where.empty() ? key : where + "." + key, "unknown key");
-    }
-  }
-}
-
-const json& Require(const json& object, const char* key, const std::string& where) {
-  const auto it = object.find(key);
-  if (it == object.end()) throw ScenarioError(where.empty() ? key : where + "." + key, "missing");
-  return *it;
-}
-
-double Number(const json& value, const std::string& field) {
-  if (!value.is_number()) throw ScenarioError(field, "not a number");
-  const double x = value.get<double>();
-  if (!std::isfinite(x)) throw ScenarioError(field, "not finite");
-  return x;
-}
-
-double NonNegative(const json& value, const std::string& field) {
-  const double x = Number(value, field);
-  if (x < 0.0) throw ScenarioError(field, "must be >= 0");
-  return x;
-}
-
-int Integer(const json& value, const std::string& field) {
-  if (!value.is_number_integer()) throw ScenarioError(field, "not an integer");
-  const auto x = value.get<std::int64_t>();
-  if (x < 0 || x > 1'000'000) throw ScenarioError(field, "must be in [0, 1000000]");
-  return static_cast<int>(x);
-}
-
-geometry::Vec2 Point(const json& value, const std::string& field) {
-  if (!value.is_array() || value.size() != 2) throw ScenarioError(field, "not an [x, y] pair");
-  return {Number(value[0], field + "[0]"), Number(value[1], field + "[1]")};
-}
-
-std::pair<double, double> Range(const json& value, const std::string& field) {
-  if (!value.is_array() || value.size() != 2) throw ScenarioError(field, "not a [min, max] pair");
-  const double lo = NonNegative(value[0], field + "[0]");
-  const double hi = NonNegative(value[1], field + "[1]");
-  if (lo > hi) throw ScenarioError(field, "min > max");
-  return {lo, hi};
-}
-
-template <std::size_t N>
-std::size_t Choice(const json& value, const std::array<std::string_view, N>& names, const std::string& field) {
-  if (!value.is_string()) throw ScenarioError(field, "not a string");
-  const std::string text = value.get<std::string>();
-  for (std::size_t k = 0; k < N; ++k) {
-    if (names[k] == text) return k;
-  }
-  std::string expected;
-  for (const std::string_view n : names) {
-    if (!expected.empty()) expected += ", ";
-    expected += n;
-  }
-  throw ScenarioError(field, "unknown value \"" + text + "\" (expected one of " + expected + ")");
-}
 
 geometry::Environment ParseEnvironment(const json& value) {
   if (!value.is_array()) throw ScenarioError("environment", "not an array of [x, y] points");
@@ -222,12 +161,6 @@ std::vector<std::string> ParsePhdProperties(const json* value) {
   return properties;
 }
 
-double Positive(const json& value, const std::string& field) {
-  const double x = Number(value, field);
-  if (x <= 0.0) throw ScenarioError(field, "must be > 0");
-  return x;
-}
-
 PhdOptions ParsePhd(const json* value) {
   PhdOptions o;
   if (value == nullptr) return o;
@@ -301,31 +234,6 @@ std::vector<std::string> ParseProperties(const json* value, Protocol protocol) {
   return properties;
 }
 
-// Rejects duplicate keys, which JSON parsers silently resolve in different ways.
-json ParseStrict(std::string_view text) {
-  std::vector<std::set<std::string>> open;
-  std::string duplicate;
-  const json::parser_callback_t callback = [&open, &duplicate](int, json::parse_event_t event, json& parsed) {
-    if (event == json::parse_event_t::object_start) open.emplace_back();
-    if (event == json::parse_event_t::object_end && !open.empty()) open.pop_back();
-    if (event == json::parse_event_t::key && !open.empty() && !open.back().insert(parsed.get<std::string>()).second &&
-        duplicate.empty()) {
-      duplicate = parsed.get<std::string>();
-    }
-    return true;
-  };
-  json document;
-  try {
-    document = json::parse(text, callback);
-  } catch (const json::parse_error& e) {
-    throw ScenarioError("", std::string("not valid JSON (") + e.what() + ")");
-  } catch (const json::out_of_range& e) {  // e.g. a number literal that overflows a double
-    throw ScenarioError("", std::string("not valid JSON (") + e.what() + ")");
-  }
-  if (!duplicate.empty()) throw ScenarioError(duplicate, "duplicate key");
-  return document;
-}
-
 }  // namespace
 
 bool IsPhdProtocol(Protocol protocol) {
@@ -333,9 +241,6 @@ bool IsPhdProtocol(Protocol protocol) {
 }
 
 std::string_view ProtocolName(Protocol protocol) { return kProtocolNames.at(static_cast<std::size_t>(protocol)); }
-
-ScenarioError::ScenarioError(const std::string& field, const std::string& problem)
-    : std::runtime_error(field.empty() ? problem : field + ": " + problem) {}
 
 Scenario ParseScenarioJson(const json& document) {
   if (!document.is_object()) throw ScenarioError("", "the scenario is not a JSON object");
@@ -389,14 +294,8 @@ Scenario ParseScenarioJson(const json& document) {
   return s;
 }
 
-Scenario ParseScenario(std::string_view json_text) { return ParseScenarioJson(ParseStrict(json_text)); }
+Scenario ParseScenario(std::string_view json_text) { return ParseScenarioJson(ParseStrictJson(json_text)); }
 
-Scenario ReadScenario(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw ScenarioError(path, "cannot be read");
-  std::stringstream text;
-  text << file.rdbuf();
-  return ParseScenario(text.str());
-}
+Scenario ReadScenario(const std::string& path) { return ParseScenario(ReadTextFile(path)); }
 
 }  // namespace cuvtrack::network

@@ -30,6 +30,7 @@
 
 #include "core/geometry/environment.h"
 #include "core/geometry/types.h"
+#include "harness/network/strict_json.h"
 
 namespace cuvtrack::network {
 
@@ -95,12 +96,6 @@ struct Scenario {
   std::vector<std::string> properties;  ///< Always includes "deadlock_free".
   nlohmann::json source;                ///< The document as read (embedded in traces).
   std::optional<PhdOptions> phd;        ///< Set for the PHD protocols.
-};
-
-/// Bad scenario input; what() is "<field>: <problem>".
-class ScenarioError : public std::runtime_error {
- public:
-  ScenarioError(const std::string& field, const std::string& problem);
 };
 
 /// Parses JSON text (duplicate keys are an error). Throws ScenarioError.

@@ -38,6 +38,24 @@ ChannelKey LockstepPolicy::Choose(const World& world, std::span<const ChannelKey
   return next;
 }
 
+std::int64_t DeliverInLockstep(World& world, std::int64_t max_steps, std::vector<TraceEntry>* trace) {
+  std::int64_t steps = 0;
+  std::vector<ChannelKey> enabled;
+  std::vector<ChannelKey> round;
+  while (!world.Quiescent()) {
+    world.Enabled(&enabled);
+    round.clear();
+    for (const ChannelKey& channel : enabled) round.insert(round.end(), world.Pending(channel), channel);
+    for (const ChannelKey& channel : round) {
+      if (steps == max_steps) throw std::runtime_error("lockstep delivery did not settle within " + std::to_string(max_steps) + " steps");
+      TraceEntry entry = world.Apply(Step{channel, Action::kDeliver});
+      if (trace != nullptr) trace->push_back(std::move(entry));
+      ++steps;
+    }
+  }
+  return steps;
+}
+
 ChannelKey RandomPolicy::Choose(const World&, std::span<const ChannelKey> enabled) {
   return enabled[BoundedDraw(rng_, enabled.size())];
 }

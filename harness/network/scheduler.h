@@ -44,6 +44,14 @@ class LockstepPolicy final : public Policy {
   std::vector<ChannelKey> round_;  // remaining deliveries of this round, reversed
 };
 
+/// Delivers in LockstepPolicy's order until the network is quiet, without asking for the
+/// enabled channels before every step: each round takes the channels enabled when it starts,
+/// ascending, each once per message it then holds. O(messages · log channels) where a policy
+/// loop is O(messages · channels), which matters for closed loops of 100 robots. Appends each
+/// step's trace entry to `trace` when given; returns the steps applied. Throws
+/// std::runtime_error after `max_steps` steps (a livelock).
+std::int64_t DeliverInLockstep(World& world, std::int64_t max_steps, std::vector<TraceEntry>* trace = nullptr);
+
 /// Uniformly random among the enabled channels.
 class RandomPolicy final : public Policy {
  public:

@@ -29,8 +29,12 @@ World::World(std::vector<std::unique_ptr<agent::Agent>> agents) : agents_(std::m
     const int id = agents_[k]->id();
     if (k > 0 && agents_[k - 1]->id() == id) throw std::invalid_argument("World: repeated robot id " + std::to_string(id));
     if (id == messages::kHarnessId) throw std::invalid_argument("World: robot id -1 is reserved for the harness");
-    channels_[ChannelKey{messages::kHarnessId, id}].push_back(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, id, id));
+    QueueStart(id);
   }
+}
+
+void World::QueueStart(int id) {
+  channels_[ChannelKey{messages::kHarnessId, id}].push_back(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, id, id));
 }
 
 World::World(const World& other) : channels_(other.channels_), steps_(other.steps_) {
@@ -80,6 +84,13 @@ std::size_t World::IndexOf(int id) const {
 }
 
 const agent::Agent& World::agent(int id) const { return *agents_[IndexOf(id)]; }
+
+agent::Agent& World::mutable_agent(int id) { return *agents_[IndexOf(id)]; }
+
+void World::Tick(int id) {
+  static_cast<void>(IndexOf(id));
+  QueueStart(id);
+}
 
 void World::Post(int sender, agent::Outbox outbox) {
   for (messages::Message& m : outbox) {

@@ -91,6 +91,13 @@ class World {
   [[nodiscard]] const std::vector<std::unique_ptr<agent::Agent>>& agents() const { return agents_; }
   /// The agent with that id. Throws std::invalid_argument when there is none.
   [[nodiscard]] const agent::Agent& agent(int id) const;
+  /// The same agent, for a closed loop that hands a robot what it learns between ticks (e.g.
+  /// agent::PhdAgent::AppendStep). Throws std::invalid_argument when there is none.
+  [[nodiscard]] agent::Agent& mutable_agent(int id);
+  /// Queues a tick (a kStart from the harness) for robot `id`, as the constructor does for
+  /// every robot: the start of the next round of a closed loop. Throws std::invalid_argument
+  /// when there is no such robot.
+  void Tick(int id);
   /// Steps applied so far.
   [[nodiscard]] std::int64_t steps() const { return steps_; }
 
@@ -101,6 +108,7 @@ class World {
  private:
   [[nodiscard]] std::size_t IndexOf(int id) const;
   void Post(int sender, agent::Outbox outbox);
+  void QueueStart(int id);
 
   std::vector<std::unique_ptr<agent::Agent>> agents_;
   // Non-empty channels only. Channels hold a few messages, so a vector (cheap to copy, which

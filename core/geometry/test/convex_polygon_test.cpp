@@ -85,3 +85,21 @@ TEST(ConvexPolygon, DirectedHausdorff) {
 
 }  // namespace
 }  // namespace cuvtrack::geometry
+
+namespace cuvtrack::geometry {
+namespace {
+
+TEST(DeepestPoint, IsTheIncentreOfATriangleAndTheCentreOfARectangle) {
+  // 3-4-5 right triangle: inradius (3 + 4 − 5) / 2 = 1, incentre (1, 1).
+  const DeepestPointResult t = DeepestPoint({Vec2(0, 0), Vec2(4, 0), Vec2(0, 3)});
+  EXPECT_NEAR(t.depth, 1.0, 1e-8);
+  EXPECT_NEAR((t.point - Vec2(1, 1)).norm(), 0.0, 1e-6);
+  // A 6 × 2 rectangle: depth 1, any point of the middle segment; the centroid is its middle.
+  const DeepestPointResult r = DeepestPoint({Vec2(0, 0), Vec2(6, 0), Vec2(6, 2), Vec2(0, 2)});
+  EXPECT_NEAR(r.depth, 1.0, 1e-8);
+  EXPECT_NEAR((r.point - Vec2(3, 1)).norm(), 0.0, 1e-6);
+  EXPECT_EQ(DeepestPoint({}).depth, 0.0);
+}
+
+}  // namespace
+}  // namespace cuvtrack::geometry

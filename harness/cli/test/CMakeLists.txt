@@ -5,6 +5,7 @@ set(CUV_EXAMPLES_DIR "${PROJECT_SOURCE_DIR}/scenarios/examples")
 cuvtrack_add_test(cli_unit_test unit
   cells_input_test.cpp
   cells_output_test.cpp
+  ospa_command_test.cpp
   svg_diagram_test.cpp
 )
 target_link_libraries(cli_unit_test PRIVATE cuvtrack_cli)

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "harness/cli/test/input_error_test_util.h"
+
 namespace cuvtrack::cli {
 namespace {
 
@@ -15,26 +17,10 @@ std::string Doc(const std::string& robots, const std::string& extra = "") {
   return std::string("{") + kSquare + R"(, "robots": )" + robots + (extra.empty() ? "" : ", " + extra) + "}";
 }
 
-// The message of the InputError that parsing `text` throws; fails the test when it succeeds
-// or throws anything else (a crash in disguise).
-std::string ErrorOf(const std::string& text) {
-  try {
-    (void)ParseCellsInput(text);
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "unexpected exception type: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "accepted: " << text;
-  return "";
-}
+// The message of the InputError that parsing `text` throws (see InputErrorOf).
+std::string ErrorOf(const std::string& text) { return test::InputErrorOf(ParseCellsInput, text); }
 
-struct ErrorCase {
-  const char* name;
-  std::string text;
-  std::string message;
-};
+using ErrorCase = test::InputErrorCase;
 
 class CellsInputErrorTest : public ::testing::TestWithParam<ErrorCase> {};
 
@@ -150,7 +136,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "b_buffer: negative (must be >= 0)"},
         ErrorCase{"BBufferNull", Doc("[" + kRobot0 + "]", R"("b_buffer": null)"),
                   "b_buffer: expected a number, got null"}),
-    [](const ::testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
+    test::InputErrorCaseName);
 
 TEST(CellsInputTest, SyntaxErrorsAreReportedWithTheirPosition) {
   const std::string message = ErrorOf(Doc("[" + kRobot0));

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/geometry/diagram.h"
+#include "core/metrics/ospa.h"
 #include "harness/cli/cells_input.h"
 #include "harness/cli/test/run_process.h"
 
@@ -215,6 +216,86 @@ TEST_F(CuvCliTest, SvgWriteFailureExitsOneWithNothingOnStdout) {
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_EQ(result.out, "");
   EXPECT_EQ(result.err, "error: cannot write " + target + ": No such file or directory\n");
+}
+
+// ---- cuv ospa ------------------------------------------------------------------------------
+
+class CuvOspaTest : public CuvCliTest {
+ protected:
+  // Writes `text` to a file in the test directory and returns its path.
+  [[nodiscard]] std::string WriteInput(const std::string& name, const std::string& text) const {
+    const std::string path = Path(name);
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  }
+};
+
+TEST_F(CuvOspaTest, PrintsTheDistanceOfTheDocumentedExample) {
+  // c = 10, p = 1: (min(10, 5) + 10 · (2 − 1)) / 2 = 7.5.
+  const std::string input = WriteInput("in.json", R"({"X": [[0,0]], "Y": [[3,4],[100,100]]})");
+  const ProcessResult result = Cuv({"ospa", input});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.out, "{\"ospa\": 7.5}\n");
+  EXPECT_EQ(result.err, "");
+  // Options before or after the file, and standard input.
+  EXPECT_EQ(Cuv({"ospa", "--c", "4", input}).out, "{\"ospa\": 4.0}\n");
+  EXPECT_EQ(Cuv({"ospa", "-", "--p", "1"}, input).out, result.out);
+}
+
+TEST_F(CuvOspaTest, MatchesTheMetricBitForBit) {
+  const std::vector<geometry::Vec2> x = {{0.1, 0.2}, {5.5, -3.25}, {40, 40}};
+  const std::vector<geometry::Vec2> y = {{0.3, 0.1}, {6.0, -3.0}, {1e-3, 7}, {-2, -2}, {13, 17}};
+  json document = {{"X", json::array()}, {"Y", json::array()}};
+  for (const geometry::Vec2& p : x) document["X"].push_back({p.x(), p.y()});
+  for (const geometry::Vec2& p : y) document["Y"].push_back({p.x(), p.y()});
+  const std::string input = WriteInput("in.json", document.dump());
+  const ProcessResult result = Cuv({"ospa", "--c", "3.5", "--p", "2", input});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const json printed = json::parse(result.out);
+  ASSERT_EQ(printed.size(), 1u);
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(printed.at("ospa").get<double>()),
+            std::bit_cast<std::uint64_t>(metrics::Ospa(x, y, 3.5, 2.0)));
+  EXPECT_EQ(json::parse(Cuv({"ospa", WriteInput("e.json", R"({"X": [], "Y": []})")}).out).at("ospa"), 0.0);
+}
+
+TEST_F(CuvOspaTest, BadInputExitsTwoNamingTheProblem) {
+  const std::string good = WriteInput("good.json", R"({"X": [[0,0]], "Y": [[1,1]]})");
+  const auto expect_error = [](const ProcessResult& result, const std::string& message) {
+    ExpectBadInput(result);
+    EXPECT_EQ(result.err, "error: " + message + "\n");
+  };
+  expect_error(Cuv({"ospa", Path("missing.json")}), Path("missing.json") + ": cannot open: No such file or directory");
+  expect_error(Cuv({"ospa", WriteInput("a.json", R"({"X": [], "Y": [[0,0],[1,1],[2,2],[3]]})")}),
+               "Y[3]: expected a point [x, y], got an array of 1");
+  expect_error(Cuv({"ospa", WriteInput("b.json", R"({"X": [], "Y": [], "c": 10})")}),
+               "c: unknown key (allowed: X, Y)");
+  expect_error(Cuv({"ospa", WriteInput("c.json", R"({"X": []})")}), "Y: missing");
+  expect_error(Cuv({"ospa", WriteInput("d.json", R"({"X": [], "Y": [], "X": []})")}), "X: duplicate key");
+  expect_error(Cuv({"ospa", WriteInput("e.json", R"({"X": 3, "Y": []})")}), "X: expected an array, got a number");
+  expect_error(Cuv({"ospa", WriteInput("f.json", R"({"X": [[0, true]], "Y": []})")}),
+               "X[0][1]: expected a number, got a boolean");
+  expect_error(Cuv({"ospa", "--c", "0", good}), "--c: must be finite and > 0");
+  expect_error(Cuv({"ospa", "--c", "inf", good}), "--c: must be finite and > 0");
+  expect_error(Cuv({"ospa", "--c", "nan", good}), "--c: must be finite and > 0");
+  expect_error(Cuv({"ospa", "--p", "0.5", good}), "--p: must be finite and >= 1");
+  const ProcessResult not_json = Cuv({"ospa", WriteInput("g.json", "X = [0, 0]")});
+  ExpectBadInput(not_json);
+  EXPECT_EQ(not_json.err.rfind("error: " + Path("g.json") + ": invalid JSON: ", 0), 0u) << not_json.err;
+  ExpectBadInput(Cuv({"ospa", "-"}));  // Empty standard input.
+  ExpectBadInput(Cuv({"ospa", kData}));  // A directory.
+  // Usage errors.
+  ExpectBadInput(Cuv({"ospa"}));
+  ExpectBadInput(Cuv({"ospa", "--c", "ten", good}));
+  ExpectBadInput(Cuv({"ospa", good, "extra.json"}));
+}
+
+TEST_F(CuvOspaTest, HelpDescribesTheInput) {
+  EXPECT_NE(Cuv({"--help"}).out.find("ospa"), std::string::npos);
+  const ProcessResult help = Cuv({"ospa", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* expected : {"FILE", "--c", "--p", "\"X\"", "\"Y\"", "7.5"}) {
+    EXPECT_NE(help.out.find(expected), std::string::npos) << expected << " missing from\n" << help.out;
+  }
 }
 
 }  // namespace

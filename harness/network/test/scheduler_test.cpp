@@ -33,6 +33,19 @@ TEST(SchedulerTest, LockstepDeliversRoundsInCanonicalOrder) {
   EXPECT_EQ(RunWithPolicy(model, again, nullptr, 10000).trace, run.trace);
 }
 
+TEST(SchedulerTest, DeliverInLockstepFollowsTheLockstepPolicy) {
+  const Model model = BuildModel(testing::LineScenario("sequential", {{0, 1, 2}, {0, 1}, {1, 2}}));
+  LockstepPolicy policy;
+  const RunOutcome run = RunWithPolicy(model, policy, nullptr, 10000);
+  World world = model.initial;
+  std::vector<TraceEntry> trace;
+  const std::int64_t steps = DeliverInLockstep(world, 10000, &trace);
+  EXPECT_EQ(steps, static_cast<std::int64_t>(run.trace.size()));
+  EXPECT_EQ(trace, run.trace);
+  World again = model.initial;
+  EXPECT_THROW(static_cast<void>(DeliverInLockstep(again, 2)), std::runtime_error);
+}
+
 TEST(SchedulerTest, RandomAndPctAreDeterministicPerSeed) {
   const Model model = BuildModel(testing::LineScenario("sequential", {{0, 1, 2}, {0, 1, 2}, {1, 2}}));
   RandomPolicy r1(5);

@@ -1,0 +1,184 @@
+#include "harness/cli/run_command.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "core/control/coverage_control.h"
+#include "harness/network/strict_json.h"
+#include "harness/plot/plots.h"
+#include "harness/sim/trial.h"
+#include "harness/sim/world_models.h"
+
+namespace cuvtrack::cli {
+namespace {
+
+using geometry::Vec2;
+
+constexpr const char* kDescription = "Run one closed-loop search-and-tracking trial and write metrics, trajectories and plots";
+
+void WriteFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error(path.string() + ": cannot be written");
+}
+
+std::string Number(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+std::string TrajectoryCsv(const sim::TrialResult& r) {
+  std::ostringstream csv;
+  csv << "t,id,x,y,x_hat,y_hat,rho,goal_x,goal_y,mode\n";
+  for (const sim::Frame& f : r.frames) {
+    for (const sim::RobotFrame& robot : f.robots) {
+      csv << Number(f.time) << ',' << robot.id << ',' << Number(robot.truth.x()) << ',' << Number(robot.truth.y()) << ','
+          << Number(robot.estimate.x()) << ',' << Number(robot.estimate.y()) << ',' << Number(robot.rho) << ','
+          << Number(robot.goal.x()) << ',' << Number(robot.goal.y()) << ',' << control::MotionModeName(robot.mode) << '\n';
+    }
+  }
+  return csv.str();
+}
+
+plot::TrajectoryPlot Trajectories(const sim::SimScenario& s, const sim::TrialResult& r) {
+  plot::TrajectoryPlot p;
+  p.title = (s.name.empty() ? std::string("trial") : s.name) + ": true robot paths (" + std::string(sim::MethodName(s.method)) + ")";
+  p.environment = sim::EnvironmentPolygon(s);
+  const int n = s.robots.count;
+  p.robots.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    p.robots[k].id = k;
+    if (s.task == sim::Task::kGoals) p.robots[k].goal = s.robots.goals[k];
+  }
+  for (const sim::Frame& f : r.frames) {
+    for (const sim::RobotFrame& robot : f.robots) p.robots[static_cast<std::size_t>(robot.id)].points.push_back(robot.truth);
+  }
+  // Static targets as single points; moving ones are drawn as their final positions only,
+  // since births and departures break the identity of a track.
+  if (s.task == sim::Task::kTracking && !r.frames.empty()) {
+    for (std::size_t k = 0; k < r.frames.back().targets.size(); ++k) {
+      p.targets.push_back(plot::Track{static_cast<int>(k), {r.frames.back().targets[k]}, std::nullopt});
+    }
+  }
+  return p;
+}
+
+plot::SnapshotPlot SnapshotOf(const sim::SimScenario& s, const sim::TrialResult& r) {
+  const sim::Snapshot& snap = r.final_snapshot;
+  plot::SnapshotPlot p;
+  p.title = (s.name.empty() ? std::string("trial") : s.name) + " at t = " + Number(snap.frame.time) + " s";
+  p.environment = sim::EnvironmentPolygon(s);
+  for (std::size_t k = 0; k < snap.frame.robots.size(); ++k) {
+    const sim::RobotFrame& robot = snap.frame.robots[k];
+    p.robots.push_back(plot::SnapshotRobot{robot.id, robot.estimate, robot.rho, robot.truth, snap.cells[k], snap.cars[k], robot.goal});
+  }
+  if (s.task == sim::Task::kTracking) {
+    const phd::ParticleGrid grid(s.filter.grid);
+    p.density = plot::GridImage{grid.params().origin, grid.resolution(), grid.columns(), grid.rows(), snap.phd};
+    p.true_targets = snap.frame.targets;
+    p.estimated_targets = snap.estimated_targets;
+  } else if (s.task == sim::Task::kDensity) {
+    // The density on a 0.5 m raster; it is drawn, not integrated, so the raster only sets the look.
+    const double h = 0.5;
+    const int columns = static_cast<int>(std::ceil(s.width / h));
+    const int rows = static_cast<int>(std::ceil(s.height / h));
+    plot::GridImage image{Vec2::Zero(), h, columns, rows, {}};
+    const double sigma = s.density.sigma;
+    for (int row = 0; row < rows; ++row) {
+      for (int column = 0; column < columns; ++column) {
+        const Vec2 x((column + 0.5) * h, (row + 0.5) * h);
+        double value = 0.0;
+        for (const Vec2& m : snap.frame.targets) value += std::exp(-(x - m).squaredNorm() / (2.0 * sigma * sigma));
+        image.values.push_back(value);
+      }
+    }
+    p.density = std::move(image);
+  }
+  return p;
+}
+
+std::string OspaCsv(const sim::SimScenario& s, const sim::TrialResult& r) {
+  std::ostringstream csv;
+  csv << "t,ospa\n";
+  for (std::size_t k = 0; k < r.ospa_series.size(); ++k) csv << Number((k + 1) * s.time_step) << ',' << Number(r.ospa_series[k]) << '\n';
+  return csv.str();
+}
+
+int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
+  if (o.format != "svg" && o.format != "png") throw BadInput("--format: expected svg or png, got \"" + o.format + "\"");
+  sim::SimScenario scenario;
+  try {
+    scenario = sim::ReadSimScenario(o.scenario_path);
+  } catch (const network::ScenarioError& e) {
+    throw BadInput(o.scenario_path + ": " + e.what());
+  }
+  if (o.seed) scenario.seed = *o.seed;
+  if (scenario.name.empty()) scenario.name = std::filesystem::path(o.scenario_path).stem().string();
+  const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out_dir);
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw std::runtime_error(dir.string() + ": cannot be created (" + error.message() + ")");
+
+  ProgressBar bar(err, "run " + scenario.name, !o.quiet);
+  sim::TrialResult result;
+  try {
+    result = sim::RunTrial(scenario, sim::TrialOptions{.record_frames = true,
+                                                       .check_oracle = o.check_oracle,
+                                                       .progress = [&bar](int done, int total) { bar.Update(done, total); }});
+  } catch (const network::ScenarioError& e) {
+    throw BadInput(o.scenario_path + ": " + e.what());
+  }
+  nlohmann::json metrics = sim::MetricsJson(scenario, result.metrics);
+  WriteFile(dir / "metrics.json", metrics.dump(2) + "\n");
+  WriteFile(dir / "trajectory.csv", TrajectoryCsv(result));
+  if (scenario.task == sim::Task::kTracking) WriteFile(dir / "ospa.csv", OspaCsv(scenario, result));
+  plot::WriteTrajectoryPlot((dir / ("trajectories." + o.format)).string(), Trajectories(scenario, result));
+  plot::WriteSnapshotPlot((dir / ("snapshot." + o.format)).string(), SnapshotOf(scenario, result));
+  out << metrics.dump(2) << "\n";
+  if (result.metrics.oracle_mismatches.value_or(0) > 0) {
+    PrintError(err, "the distributed PHD differed from the centralized filter in " +
+                        std::to_string(*result.metrics.oracle_mismatches) + " epochs");
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+ProgressBar::ProgressBar(std::ostream& err, std::string label, bool enabled) : err_(&err), label_(std::move(label)), enabled_(enabled) {}
+
+void ProgressBar::Update(int done, int total, const std::string& detail) {
+  if (!enabled_ || total <= 0) return;
+  const int percent = static_cast<int>(100LL * done / total);
+  if (percent / 5 == last_percent_ / 5 && done != total) return;
+  last_percent_ = percent;
+  const int filled = percent / 5;
+  *err_ << label_ << " [" << std::string(static_cast<std::size_t>(filled), '#') << std::string(static_cast<std::size_t>(20 - filled), '.')
+        << "] " << percent << " % (" << done << "/" << total << ")" << (detail.empty() ? "" : " " + detail) << "\n";
+  err_->flush();
+}
+
+int RunRun(const RunCommandOptions& options, std::ostream& out, std::ostream& err) {
+  return RunReportingErrors([&] { return Run(options, out, err); }, err);
+}
+
+void AddRunCommand(CLI::App& app, CommandResult& result) {
+  CLI::App* run = app.add_subcommand("run", kDescription);
+  auto options = std::make_shared<RunCommandOptions>();
+  run->add_option("SCENARIO", options->scenario_path, "Scenario JSON file (see scenarios/README.md)")->required();
+  run->add_option("--out", options->out_dir, "Output directory (default out/<scenario name>)")->type_name("DIR");
+  run->add_option("--seed", options->seed, "Replace the scenario's seed")->type_name("S");
+  run->add_flag("--check-oracle", options->check_oracle, "Run the centralized PHD filter beside the agents; exit 1 on any difference");
+  run->add_option("--format", options->format, "Plot format: svg (default) or png")->type_name("FMT");
+  run->add_flag("--quiet", options->quiet, "No progress bar");
+  run->callback([options, &result] { result.exit_code = RunRun(*options, std::cout, std::cerr); });
+}
+
+}  // namespace cuvtrack::cli

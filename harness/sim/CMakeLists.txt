@@ -1,0 +1,24 @@
+# Closed-loop trials and sweeps of the paper's experiments (Sec. 5): the world simulation
+# around the agents, the scenario format of `cuv run` and `cuv sweep`.
+add_library(cuvtrack_sim STATIC
+  sim_scenario.cpp
+  sweep.cpp
+  trial.cpp
+  world_models.cpp
+)
+target_include_directories(cuvtrack_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cuvtrack_sim
+  PUBLIC cuvtrack_network cuvtrack_control cuvtrack_metrics cuvtrack_phd nlohmann_json::nlohmann_json
+  PRIVATE cuvtrack_warnings Threads::Threads)
+
+cuvtrack_add_test(sim_test unit
+  test/sim_scenario_test.cpp
+  test/world_models_test.cpp
+  test/trial_test.cpp
+  test/sweep_test.cpp
+)
+target_link_libraries(sim_test PRIVATE cuvtrack_sim)
+
+cuvtrack_add_test(sim_claims_test integration test/headline_claims_test.cpp)
+target_link_libraries(sim_claims_test PRIVATE cuvtrack_sim)
+target_compile_definitions(sim_claims_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

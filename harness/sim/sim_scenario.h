@@ -1,0 +1,161 @@
+#pragma once
+/// @file
+/// Scenario files of `cuv run` and `cuv sweep`: one closed-loop trial of search and tracking
+/// (Sec. 5 of the paper) and, optionally, the grid of trials of an experiment. Parsing is
+/// strict (network::ScenarioError naming the field); every default is listed in
+/// scenarios/README.md with its source (the paper's or ours).
+///
+/// @code{.json}
+/// {"name": "quickstart", "notes": ["…"],
+///  "environment": {"width": 60, "height": 60}, "duration": 60, "time_step": 1, "seed": 1,
+///  "method": "cuv", "task": "tracking",
+///  "robots": {"count": 6, "placement": "boundary", "sigma": [0.1, 0.2], "max_speed": 2},
+///  "targets": {"count": 10, "motion": "static"},
+///  "metrics": {"from": 10}}
+/// @endcode
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/geometry/types.h"
+#include "core/phd/phd_filter.h"
+
+namespace cuvtrack::sim {
+
+using geometry::Polygon;
+using geometry::Vec2;
+
+/// How robots build their regions and move.
+enum class Method : std::uint8_t {
+  /// "cuv": CUV cells for the PHD and the centroid, CAR for safety, Alg. 8 (this paper).
+  kCuv,
+  /// "baseline": the paper's ref. [9]: Voronoi cells of the estimates as if ρ = 0, no CAR.
+  kBaseline,
+};
+
+/// What the robots' centroids weigh.
+enum class Task : std::uint8_t {
+  /// "tracking": the distributed PHD filter's particles (Sec. 5.2).
+  kTracking,
+  /// "density": a known information density, a sum of moving Gaussians (Sec. 5.1.2).
+  kDensity,
+  /// "goals": every robot drives to a fixed goal (the antipodal test of Sec. 5.1.1, Fig. 7).
+  kGoals,
+};
+
+/// Where robots start.
+enum class Placement : std::uint8_t {
+  /// "boundary": evenly spaced along the boundary of E, 1 m inside it (Sec. 5.1).
+  kBoundary,
+  /// "random": uniform in E with disjoint uncertainty balls.
+  kRandom,
+  /// "explicit": the listed positions.
+  kExplicit,
+};
+
+[[nodiscard]] std::string_view MethodName(Method method);
+[[nodiscard]] std::string_view TaskName(Task task);
+
+/// The team.
+struct RobotsConfig {
+  int count = 10;
+  Placement placement = Placement::kBoundary;
+  /// Start positions (kExplicit) and fixed goals (Task::kGoals), one per robot.
+  std::vector<Vec2> positions;
+  std::vector<Vec2> goals;
+  /// Each robot's σ_i is drawn uniformly from [sigma.first, sigma.second] (Σ_i = σ_i² I).
+  std::pair<double, double> sigma{0.1, 0.1};
+  /// ρ_i = c σ_i, eq. (5) corrected (DESIGN.md §3); c = 3 covers 98.9 % in 2-D.
+  double confidence_c = 3.0;
+  /// v_max in m/s.
+  double max_speed = 2.0;
+  /// k of u = −k(q̂ − q*), 1/s; nullopt: 1/Δt, so a robot within v_max Δt of q* reaches it
+  /// in one step (ours; the paper gives no gain).
+  std::optional<double> gain;
+  /// Body radius for physical contact, m (Sec. 5.1.1: 0.1 m).
+  double body_radius = 0.1;
+  /// A goal counts as reached when ‖q̂ − goal‖ ≤ this, m (Task::kGoals).
+  double goal_tolerance = 0.1;
+};
+
+/// The localization error e = q̂ − q: AR(1) per step, e' = a e + sqrt(1 − a²) σ n, its change
+/// clipped to δ = step_sigmas · sqrt(2 (1 − a)) · σ (the stationary std of the change times
+/// step_sigmas), then truncated to ‖e‖ ≤ ρ (DESIGN.md §6, b_i ≡ ρ_i).
+struct LocalizationConfig {
+  double correlation = 0.9;
+  double step_sigmas = 3.0;
+};
+
+/// The moving information density of Sec. 5.1.2.
+struct DensityConfig {
+  int components = 20;
+  /// σ_env, m.
+  double sigma = 3.0;
+  /// Max speed of each mean, m/s (a Gaussian random walk, steps clipped).
+  double max_speed = 5.0;
+  /// DIP and OSP use the dense region ⋃ B(μ_k, dense_sigmas · σ_env) (paper: 3).
+  double dense_sigmas = 3.0;
+  /// Grid cell of the DIP quadrature, m.
+  double dip_resolution = 0.5;
+};
+
+/// The true targets (Task::kTracking).
+struct TargetsConfig {
+  int count = 10;
+  /// Static (Sec. 5.2.1) or a random walk with maximum speed (Sec. 5.2.2).
+  bool dynamic = false;
+  double max_speed = 1.0;
+  /// Expected true births per second along the boundary (dynamic only).
+  double birth_rate = 0.01;
+};
+
+/// Metric options.
+struct MetricsConfig {
+  /// Averages (ospa_mean, osp, dip) use the steps with t ≥ from, s.
+  double from = 0.0;
+  double ospa_cutoff = 10.0;
+  double ospa_order = 1.0;
+};
+
+/// A whole trial.
+struct SimScenario {
+  std::string name;
+  std::vector<std::string> notes;
+  double width = 60.0;
+  double height = 60.0;
+  double duration = 60.0;
+  double time_step = 1.0;
+  std::uint64_t seed = 1;
+  Method method = Method::kCuv;
+  Task task = Task::kTracking;
+  RobotsConfig robots;
+  LocalizationConfig localization;
+  /// nullopt: what Prop. 2 needs under the error model, max_i δ_i (see README).
+  std::optional<double> b_buffer;
+  /// Alg. 8 move length; nullopt: control::MotionParams' default rule.
+  std::optional<double> deadlock_step;
+  DensityConfig density;
+  TargetsConfig targets;
+  /// The filter (grid, target and sensor models). The grid is always E.
+  phd::PhdParams filter;
+  MetricsConfig metrics;
+  /// The "sweep" object, kept as written (see sweep.h); null when absent.
+  nlohmann::json sweep;
+};
+
+/// Validates an already parsed document. Throws network::ScenarioError naming the field.
+[[nodiscard]] SimScenario ParseSimScenarioJson(const nlohmann::json& document);
+
+/// Reads and parses a file (strict JSON). Throws network::ScenarioError.
+[[nodiscard]] SimScenario ReadSimScenario(const std::string& path);
+
+/// Number of steps, round(duration / Δt).
+[[nodiscard]] int StepCount(const SimScenario& scenario);
+
+}  // namespace cuvtrack::sim

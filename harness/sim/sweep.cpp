@@ -1,0 +1,352 @@
+#include "harness/sim/sweep.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "harness/network/scheduler.h"
+#include "harness/network/strict_json.h"
+#include "harness/sim/trial.h"
+
+namespace cuvtrack::sim {
+namespace {
+
+using network::ScenarioError;
+using nlohmann::json;
+using namespace network::json_fields;  // NOLINT: the field readers are this file's vocabulary
+
+constexpr std::array<std::string_view, 3> kSweepKeys = {"trials", "axes", "plots"};
+constexpr std::array<std::string_view, 2> kAxisKeys = {"key", "values"};
+constexpr std::array<std::string_view, 5> kPlotKeys = {"name", "metrics", "x", "series", "panels"};
+constexpr int kMaxTrials = 1'000'000;
+
+std::string Text(const json& value, const std::string& field) {
+  if (!value.is_string() || value.get<std::string>().empty()) throw ScenarioError(field, "not a non-empty string");
+  return value.get<std::string>();
+}
+
+std::vector<std::string> Texts(const json& value, const std::string& field) {
+  if (!value.is_array()) throw ScenarioError(field, "not an array of strings");
+  std::vector<std::string> texts;
+  for (std::size_t k = 0; k < value.size(); ++k) texts.push_back(Text(value[k], field + "[" + std::to_string(k) + "]"));
+  return texts;
+}
+
+std::string FormatNumber(double x) {
+  std::array<char, 32> buffer{};
+  std::snprintf(buffer.data(), buffer.size(), "%.10g", x);
+  return buffer.data();
+}
+
+// Characters that are safe in a file name on every system we care about.
+std::string Safe(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '.' || c == '-' || c == '_' || c == '=';
+    out += ok ? c : '_';
+  }
+  return out;
+}
+
+std::uint64_t BaseSeed(const json& document) {
+  const auto it = document.find("seed");
+  return it != document.end() && it->is_number_unsigned() ? it->get<std::uint64_t>() : 1;
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path temporary = path.string() + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error(temporary.string() + ": cannot be written");
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) throw std::runtime_error(path.string() + ": cannot be written (" + error.message() + ")");
+}
+
+// metrics.json of an earlier run of the same configuration, if complete.
+std::optional<json> Reusable(const std::filesystem::path& path, const SweepTrial& trial) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    json metrics = json::parse(text.str());
+    if (metrics.is_object() && metrics.value("sweep_trial", std::string()) == trial.name &&
+        metrics.value("seed", std::uint64_t{0}) == trial.scenario.seed) {
+      return metrics;
+    }
+  } catch (const json::exception&) {
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string ValueText(const json& value) {
+  if (value.is_number()) return FormatNumber(value.get<double>());
+  if (value.is_string()) return value.get<std::string>();
+  if (value.is_boolean()) return value.get<bool>() ? "true" : "false";
+  if (value.is_array()) {
+    std::string text;
+    for (const json& v : value) text += (text.empty() ? "" : "-") + ValueText(v);
+    return text;
+  }
+  return value.dump();
+}
+
+SweepSpec ParseSweepSpec(const json& document) {
+  const auto it = document.find("sweep");
+  if (it == document.end()) throw ScenarioError("sweep", "missing (this scenario has no trial grid)");
+  const json& v = *it;
+  if (!v.is_object()) throw ScenarioError("sweep", "not an object");
+  CheckKeys(v, kSweepKeys, "sweep");
+  SweepSpec spec;
+  if (const auto t = v.find("trials"); t != v.end()) {
+    spec.trials = Integer(*t, "sweep.trials");
+    if (spec.trials < 1 || spec.trials > kMaxTrials) throw ScenarioError("sweep.trials", "must be in [1, 1000000]");
+  }
+  const json& axes = Require(v, "axes", "sweep");
+  if (!axes.is_array() || axes.empty()) throw ScenarioError("sweep.axes", "not a non-empty array");
+  std::set<std::string> keys;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const std::string where = "sweep.axes[" + std::to_string(a) + "]";
+    if (!axes[a].is_object()) throw ScenarioError(where, "not an object");
+    CheckKeys(axes[a], kAxisKeys, where);
+    SweepAxis axis{Text(Require(axes[a], "key", where), where + ".key"), {}};
+    if (axis.key == "seed" || axis.key == "sweep") throw ScenarioError(where + ".key", "cannot be swept");
+    if (!keys.insert(axis.key).second) throw ScenarioError(where + ".key", "repeated axis \"" + axis.key + "\"");
+    const json& values = Require(axes[a], "values", where);
+    if (!values.is_array() || values.empty()) throw ScenarioError(where + ".values", "not a non-empty array");
+    axis.values.assign(values.begin(), values.end());
+    spec.axes.push_back(std::move(axis));
+  }
+  if (const auto p = v.find("plots"); p != v.end()) {
+    if (!p->is_array()) throw ScenarioError("sweep.plots", "not an array");
+    for (std::size_t k = 0; k < p->size(); ++k) {
+      const std::string where = "sweep.plots[" + std::to_string(k) + "]";
+      const json& q = (*p)[k];
+      if (!q.is_object()) throw ScenarioError(where, "not an object");
+      CheckKeys(q, kPlotKeys, where);
+      SweepPlot plot{Text(Require(q, "name", where), where + ".name"), Texts(Require(q, "metrics", where), where + ".metrics"),
+                     Text(Require(q, "x", where), where + ".x"), std::nullopt, {}};
+      if (plot.metrics.empty()) throw ScenarioError(where + ".metrics", "empty");
+      if (const auto s = q.find("series"); s != q.end()) plot.series = Text(*s, where + ".series");
+      if (const auto s = q.find("panels"); s != q.end()) plot.panels = Texts(*s, where + ".panels");
+      if (plot.series && plot.metrics.size() > 1) throw ScenarioError(where, "either several metrics or a series axis");
+      std::vector<std::string> used = plot.panels;
+      used.push_back(plot.x);
+      if (plot.series) used.push_back(*plot.series);
+      for (const std::string& key : used) {
+        if (!keys.contains(key)) throw ScenarioError(where, "\"" + key + "\" is not an axis of the sweep");
+      }
+      spec.plots.push_back(std::move(plot));
+    }
+  }
+  return spec;
+}
+
+json WithValue(json document, const std::string& key, const json& value) {
+  json* node = &document;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (part.empty()) throw ScenarioError(key, "not a dotted scenario key");
+    if (!node->is_object()) throw ScenarioError(key, "\"" + part + "\" is not inside an object");
+    if (dot == std::string::npos) {
+      (*node)[part] = value;
+      return document;
+    }
+    node = &(*node)[part];
+    if (node->is_null()) *node = json::object();
+    start = dot + 1;
+  }
+}
+
+std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> trials_override) {
+  const SweepSpec spec = ParseSweepSpec(document);
+  const int trials = trials_override.value_or(spec.trials);
+  if (trials < 1) throw ScenarioError("--trials", "must be >= 1");
+  json base = document;
+  base.erase("sweep");
+  const std::uint64_t seed = BaseSeed(document);
+  std::size_t configurations = 1;
+  for (const SweepAxis& axis : spec.axes) configurations *= axis.values.size();
+  std::vector<SweepTrial> out;
+  for (std::size_t c = 0; c < configurations; ++c) {
+    // Mixed radix, first axis slowest.
+    std::vector<json> values(spec.axes.size());
+    std::size_t rest = c;
+    for (std::size_t a = spec.axes.size(); a-- > 0;) {
+      values[a] = spec.axes[a].values[rest % spec.axes[a].values.size()];
+      rest /= spec.axes[a].values.size();
+    }
+    json configured = base;
+    std::string name;
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+      configured = WithValue(std::move(configured), spec.axes[a].key, values[a]);
+      name += Safe(spec.axes[a].key + "=" + ValueText(values[a])) + ",";
+    }
+    SimScenario scenario;
+    try {
+      scenario = ParseSimScenarioJson(configured);
+    } catch (const ScenarioError& e) {
+      std::string where;
+      for (std::size_t a = 0; a < spec.axes.size(); ++a) where += (a ? ", " : "") + spec.axes[a].key + " = " + ValueText(values[a]);
+      throw ScenarioError("sweep (" + where + ")", e.what());
+    }
+    for (int k = 0; k < trials; ++k) {
+      SweepTrial t{static_cast<int>(c), k, values, name + "trial=" + std::to_string(k), scenario};
+      t.scenario.seed = network::Mix64(seed + static_cast<std::uint64_t>(k));
+      out.push_back(std::move(t));
+    }
+  }
+  return out;
+}
+
+SweepOutcome RunSweep(const json& document, const SweepOptions& options) {
+  SweepOutcome outcome{ParseSweepSpec(document), ExpandSweep(document, options.trials), {}, 0};
+  const std::filesystem::path root = std::filesystem::path(options.out_dir) / "trials";
+  std::error_code error;
+  std::filesystem::create_directories(root, error);
+  if (error) throw std::runtime_error(root.string() + ": cannot be created (" + error.message() + ")");
+  const std::size_t total = outcome.trials.size();
+  outcome.metrics.assign(total, json());
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::atomic<int> reused{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  const auto work = [&]() {
+    while (true) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= total) return;
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (failure) return;
+      }
+      const SweepTrial& trial = outcome.trials[k];
+      const std::filesystem::path dir = root / trial.name;
+      const std::filesystem::path file = dir / "metrics.json";
+      try {
+        std::optional<json> metrics = Reusable(file, trial);
+        const bool was_reused = metrics.has_value();
+        if (!metrics) {
+          TrialOptions trial_options;
+          trial_options.record_frames = false;
+          const TrialResult result = RunTrial(trial.scenario, trial_options);
+          metrics = MetricsJson(trial.scenario, result.metrics);
+          (*metrics)["sweep_trial"] = trial.name;
+          std::filesystem::create_directories(dir);
+          WriteFileAtomically(file, metrics->dump(2) + "\n");
+        }
+        outcome.metrics[k] = std::move(*metrics);
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (was_reused) ++reused;
+        ++done;
+        if (options.progress) options.progress(done, static_cast<int>(total), trial, was_reused);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) {
+          try {
+            throw;
+          } catch (const std::exception& e) {
+            failure = std::make_exception_ptr(std::runtime_error("trial " + trial.name + ": " + e.what()));
+          }
+        }
+      }
+    }
+  };
+  const int jobs = std::max(1, options.jobs);
+  std::vector<std::thread> workers;
+  for (int j = 1; j < jobs; ++j) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  if (failure) std::rethrow_exception(failure);
+  outcome.reused = reused;
+  return outcome;
+}
+
+std::optional<double> MetricValue(const json& metrics, const std::string& key) {
+  const auto it = metrics.find(key);
+  if (it == metrics.end() || it->is_null()) return std::nullopt;
+  if (it->is_boolean()) return it->get<bool>() ? 1.0 : 0.0;
+  if (it->is_number()) return it->get<double>();
+  return std::nullopt;
+}
+
+std::string SummaryCsv(const SweepOutcome& outcome) {
+  std::set<std::string> metric_keys;
+  for (const json& m : outcome.metrics) {
+    for (const auto& [key, value] : m.items()) {
+      if (value.is_number() || value.is_boolean() || value.is_null()) metric_keys.insert(key);
+    }
+  }
+  for (const char* key : {"seed", "robots", "steps"}) metric_keys.erase(key);
+  std::ostringstream csv;
+  csv << "name,configuration,trial,seed";
+  for (const SweepAxis& axis : outcome.spec.axes) csv << "," << axis.key;
+  for (const std::string& key : metric_keys) csv << "," << key;
+  csv << "\n";
+  for (std::size_t k = 0; k < outcome.trials.size(); ++k) {
+    const SweepTrial& t = outcome.trials[k];
+    csv << t.name << "," << t.configuration << "," << t.trial << "," << t.scenario.seed;
+    for (const json& v : t.values) csv << "," << ValueText(v);
+    for (const std::string& key : metric_keys) {
+      csv << ",";
+      if (const std::optional<double> x = MetricValue(outcome.metrics[k], key)) csv << FormatNumber(*x);
+    }
+    csv << "\n";
+  }
+  return csv.str();
+}
+
+std::string SummaryTable(const SweepOutcome& outcome, const std::vector<std::string>& metrics) {
+  std::ostringstream md;
+  md << "|";
+  for (const SweepAxis& axis : outcome.spec.axes) md << " " << axis.key << " |";
+  md << " trials |";
+  for (const std::string& m : metrics) md << " " << m << " mean (min–max) |";
+  md << "\n|";
+  for (std::size_t k = 0; k < outcome.spec.axes.size() + 1 + metrics.size(); ++k) md << "---|";
+  md << "\n";
+  std::map<int, std::vector<std::size_t>> by_configuration;
+  for (std::size_t k = 0; k < outcome.trials.size(); ++k) by_configuration[outcome.trials[k].configuration].push_back(k);
+  for (const auto& [configuration, rows] : by_configuration) {
+    md << "|";
+    for (const json& v : outcome.trials[rows.front()].values) md << " " << ValueText(v) << " |";
+    md << " " << rows.size() << " |";
+    for (const std::string& m : metrics) {
+      std::vector<double> xs;
+      for (const std::size_t r : rows) {
+        if (const std::optional<double> x = MetricValue(outcome.metrics[r], m)) xs.push_back(*x);
+      }
+      if (xs.empty()) {
+        md << " – |";
+        continue;
+      }
+      double sum = 0.0;
+      for (const double x : xs) sum += x;
+      const auto [lo, hi] = std::minmax_element(xs.begin(), xs.end());
+      md << " " << FormatNumber(std::round(sum / xs.size() * 1000.0) / 1000.0) << " (" << FormatNumber(std::round(*lo * 1000.0) / 1000.0)
+         << "–" << FormatNumber(std::round(*hi * 1000.0) / 1000.0) << ") |";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace cuvtrack::sim

@@ -1,0 +1,122 @@
+#pragma once
+/// @file
+/// `cuv sweep`: the trial grid of an experiment. A scenario's "sweep" object names axes (a
+/// dotted key of the scenario and its values), the number of trials per configuration, and
+/// the box plots to draw:
+///
+/// @code{.json}
+/// "sweep": {"trials": 10,
+///           "axes": [{"key": "robots.count", "values": [10, 15, 20]},
+///                    {"key": "robots.sigma", "values": [0, 0.05, 0.1]},
+///                    {"key": "method", "values": ["cuv", "baseline"]}],
+///           "plots": [{"name": "ospa", "metrics": ["ospa_mean"], "x": "robots.sigma",
+///                      "series": "targets.count", "panels": ["robots.count", "method"]}]}
+/// @endcode
+///
+/// Every configuration (the product of the axes, first axis slowest) runs `trials` trials.
+/// Trial k of every configuration has the same seed, Mix64(seed + k), so configurations
+/// are compared on the same random worlds (common random numbers). Each trial writes
+/// DIR/trials/<name>/metrics.json when it finishes; a rerun reuses the trials whose file is
+/// there and carries the same configuration, so an interrupted sweep resumes.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "harness/sim/sim_scenario.h"
+
+namespace cuvtrack::sim {
+
+/// One axis of the grid.
+struct SweepAxis {
+  std::string key;                       ///< Dotted path into the scenario, e.g. "robots.count".
+  std::vector<nlohmann::json> values;    ///< What it takes, in order.
+};
+
+/// One family of box plots: one figure per combination of the panel axes, groups along x,
+/// one box per metric (several metrics) or per value of the series axis (one metric).
+struct SweepPlot {
+  std::string name;
+  std::vector<std::string> metrics;
+  std::string x;
+  std::optional<std::string> series;
+  std::vector<std::string> panels;
+};
+
+/// The "sweep" object.
+struct SweepSpec {
+  std::vector<SweepAxis> axes;
+  int trials = 1;
+  std::vector<SweepPlot> plots;
+};
+
+/// One trial of the grid.
+struct SweepTrial {
+  int configuration = 0;
+  int trial = 0;
+  /// The axis values of its configuration, parallel to SweepSpec::axes.
+  std::vector<nlohmann::json> values;
+  /// Directory name under DIR/trials: "<axis>=<value>,…,trial=<k>", filesystem-safe.
+  std::string name;
+  SimScenario scenario;
+};
+
+/// Parses the "sweep" object of `document` (a scenario). Throws network::ScenarioError
+/// naming the field, e.g. "sweep.axes[1].key: unknown scenario key".
+[[nodiscard]] SweepSpec ParseSweepSpec(const nlohmann::json& document);
+
+/// The scenario document with one axis value set at a dotted key (which must exist in the
+/// scenario or be one of its optional fields). Throws network::ScenarioError.
+[[nodiscard]] nlohmann::json WithValue(nlohmann::json document, const std::string& key, const nlohmann::json& value);
+
+/// Every trial of the grid, each scenario validated (a bad configuration is reported before
+/// any trial runs). `trials_override` replaces SweepSpec::trials (e.g. a reduced CI sweep).
+[[nodiscard]] std::vector<SweepTrial> ExpandSweep(const nlohmann::json& document, std::optional<int> trials_override = {});
+
+/// How to run a sweep.
+struct SweepOptions {
+  int jobs = 1;
+  std::string out_dir;
+  std::optional<int> trials;
+  /// Called once per trial when it is done (from worker threads, one at a time).
+  std::function<void(int done, int total, const SweepTrial& trial, bool reused)> progress;
+};
+
+/// A finished trial: its place in the grid and metrics.json.
+struct SweepRow {
+  const SweepTrial* trial = nullptr;
+  nlohmann::json metrics;
+};
+
+/// What RunSweep did.
+struct SweepOutcome {
+  SweepSpec spec;
+  std::vector<SweepTrial> trials;
+  std::vector<nlohmann::json> metrics;  ///< Parallel to trials.
+  int reused = 0;
+};
+
+/// Runs (or reuses) every trial with `jobs` worker threads (trials are independent and
+/// deterministic, so the results do not depend on jobs), writing DIR/trials/*/metrics.json.
+/// Throws network::ScenarioError for a bad sweep, std::runtime_error when a file cannot be
+/// written or a trial fails (naming the trial).
+[[nodiscard]] SweepOutcome RunSweep(const nlohmann::json& document, const SweepOptions& options);
+
+/// summary.csv: one row per trial (name, configuration, trial, seed, the axis values, then
+/// every metric that any trial reported, columns sorted by name).
+[[nodiscard]] std::string SummaryCsv(const SweepOutcome& outcome);
+
+/// table.md: per configuration the mean (and min–max) of each metric over its trials.
+[[nodiscard]] std::string SummaryTable(const SweepOutcome& outcome, const std::vector<std::string>& metrics);
+
+/// A metric of one trial as a number (booleans as 0/1); nullopt when absent or null.
+[[nodiscard]] std::optional<double> MetricValue(const nlohmann::json& metrics, const std::string& key);
+
+/// Text of an axis value for names, labels and CSV: numbers as written, [a, b] as "a-b".
+[[nodiscard]] std::string ValueText(const nlohmann::json& value);
+
+}  // namespace cuvtrack::sim

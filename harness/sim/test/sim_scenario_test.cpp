@@ -1,0 +1,92 @@
+#include "harness/sim/sim_scenario.h"
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "harness/network/strict_json.h"
+
+namespace cuvtrack::sim {
+namespace {
+
+nlohmann::json Minimal() {
+  return nlohmann::json::parse(R"({"environment": {"width": 20, "height": 10}, "duration": 5, "task": "tracking",
+                                   "robots": {"count": 3}, "targets": {"count": 2}})");
+}
+
+std::string ErrorOf(const nlohmann::json& document) {
+  try {
+    static_cast<void>(ParseSimScenarioJson(document));
+  } catch (const network::ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SimScenario, MinimalDocumentGetsDocumentedDefaults) {
+  const SimScenario s = ParseSimScenarioJson(Minimal());
+  EXPECT_EQ(s.width, 20.0);
+  EXPECT_EQ(s.height, 10.0);
+  EXPECT_EQ(StepCount(s), 5);
+  EXPECT_EQ(s.method, Method::kCuv);
+  EXPECT_EQ(s.robots.count, 3);
+  EXPECT_FALSE(s.targets.dynamic);
+  // Static targets: the filter's model is the static one, on the environment's grid.
+  EXPECT_EQ(s.filter.target.motion, phd::MotionKind::kStatic);
+  EXPECT_EQ(s.filter.grid.width, 20.0);
+  EXPECT_EQ(s.filter.grid.height, 10.0);
+  EXPECT_FALSE(s.b_buffer.has_value());
+}
+
+TEST(SimScenario, DynamicTargetsSetTheFilterMotionFromTheScenario) {
+  nlohmann::json d = Minimal();
+  d["targets"]["motion"] = "random_walk";
+  d["targets"]["max_speed"] = 0.5;
+  d["time_step"] = 0.5;
+  d["duration"] = 5;
+  const SimScenario s = ParseSimScenarioJson(d);
+  EXPECT_TRUE(s.targets.dynamic);
+  EXPECT_EQ(s.filter.target.motion, phd::MotionKind::kRandomWalk);
+  EXPECT_EQ(s.filter.target.max_speed, 0.5);
+  EXPECT_EQ(s.filter.target.time_step, 0.5);
+  EXPECT_EQ(StepCount(s), 10);
+}
+
+TEST(SimScenario, ErrorsNameTheField) {
+  nlohmann::json d = Minimal();
+  d["robots"]["colour"] = "red";
+  EXPECT_EQ(ErrorOf(d), "robots.colour: unknown key");
+  d = Minimal();
+  d["robots"]["sigma"] = {0.3, 0.1};
+  EXPECT_EQ(ErrorOf(d), "robots.sigma: min > max");
+  d = Minimal();
+  d["robots"]["placement"] = "explicit";
+  d["robots"]["positions"] = {{1, 1}, {30, 1}, {2, 2}};
+  EXPECT_NE(ErrorOf(d).find("robots.positions[1]: outside the environment"), std::string::npos);
+  d = Minimal();
+  d["task"] = "goals";
+  d.erase("targets");
+  EXPECT_EQ(ErrorOf(d), "robots.goals: task \"goals\" needs one goal per robot");
+  d = Minimal();
+  d["density"] = {{"components", 3}};
+  EXPECT_EQ(ErrorOf(d), "density: given, but task is not \"density\"");
+  d = Minimal();
+  d["metrics"] = {{"from", 5}};
+  EXPECT_EQ(ErrorOf(d), "metrics.from: not before the end of the trial");
+  d = Minimal();
+  d["duration"] = std::nan("");
+  EXPECT_EQ(ErrorOf(d), "duration: not finite");
+  d = Minimal();
+  d.erase("task");
+  EXPECT_EQ(ErrorOf(d), "task: missing");
+}
+
+TEST(SimScenario, SweepObjectIsKeptForTheSweepRunner) {
+  nlohmann::json d = Minimal();
+  d["sweep"] = {{"trials", 2}};
+  const SimScenario s = ParseSimScenarioJson(d);
+  EXPECT_EQ(s.sweep["trials"], 2);
+}
+
+}  // namespace
+}  // namespace cuvtrack::sim

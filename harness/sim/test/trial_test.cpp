@@ -1,0 +1,75 @@
+#include "harness/sim/trial.h"
+
+#include <gtest/gtest.h>
+
+namespace cuvtrack::sim {
+namespace {
+
+SimScenario SmallTracking() {
+  return ParseSimScenarioJson(nlohmann::json::parse(R"({
+    "environment": {"width": 16, "height": 12}, "duration": 8, "time_step": 1, "seed": 3,
+    "task": "tracking", "robots": {"count": 4, "placement": "random", "sigma": [0.1, 0.3], "max_speed": 1},
+    "targets": {"count": 3, "motion": "random_walk", "birth_rate": 0.2},
+    "filter": {"sensor_range": 3, "clutter_rate": 0.5}})"));
+}
+
+TEST(RunTrial, DistributedFilterInTheLoopMatchesTheCentralizedOracleBitwise) {
+  TrialOptions options;
+  options.check_oracle = true;
+  const TrialResult r = RunTrial(SmallTracking(), options);
+  ASSERT_TRUE(r.metrics.oracle_mismatches.has_value());
+  EXPECT_EQ(*r.metrics.oracle_mismatches, 0);
+  EXPECT_EQ(r.frames.size(), 9u);
+  EXPECT_EQ(r.ospa_series.size(), 8u);
+  ASSERT_TRUE(r.metrics.messages_per_robot_step.has_value());
+  EXPECT_GT(*r.metrics.messages_per_robot_step, 0.0);
+}
+
+TEST(RunTrial, SameSeedSameBytesOtherSeedOtherRun) {
+  const SimScenario s = SmallTracking();
+  const std::string a = MetricsJson(s, RunTrial(s).metrics).dump();
+  const std::string b = MetricsJson(s, RunTrial(s).metrics).dump();
+  EXPECT_EQ(a, b);
+  SimScenario t = s;
+  t.seed = 4;
+  EXPECT_NE(MetricsJson(t, RunTrial(t).metrics).dump(), a);
+}
+
+TEST(RunTrial, TrueAndEstimatedPositionsStayWithinRho) {
+  const TrialResult r = RunTrial(SmallTracking());
+  for (const Frame& f : r.frames) {
+    for (const RobotFrame& robot : f.robots) {
+      ASSERT_LE((robot.truth - robot.estimate).norm(), robot.rho * (1 + 1e-12));
+      ASSERT_TRUE(robot.truth.x() >= 0 && robot.truth.x() <= 16 && robot.truth.y() >= 0 && robot.truth.y() <= 12);
+    }
+  }
+}
+
+SimScenario Antipodal(const std::string& method) {
+  nlohmann::json d = nlohmann::json::parse(R"({
+    "environment": {"width": 20, "height": 20}, "duration": 60, "time_step": 0.1, "seed": 1,
+    "task": "goals",
+    "robots": {"placement": "explicit", "sigma": 0.1, "max_speed": 1,
+               "positions": [[2, 10], [18, 10], [10, 2], [10, 18]],
+               "goals": [[18, 10], [2, 10], [10, 18], [10, 2]]}})");
+  d["method"] = method;
+  return ParseSimScenarioJson(d);
+}
+
+TEST(RunTrial, AntipodalSwapWithCarReachesEveryGoalWithoutCollision) {
+  const TrialResult r = RunTrial(Antipodal("cuv"));
+  ASSERT_TRUE(r.metrics.reached_goals.has_value());
+  EXPECT_EQ(*r.metrics.reached_goals, 4);
+  EXPECT_EQ(r.metrics.collisions.ball_overlap_events, 0);
+  EXPECT_GE(r.metrics.collisions.min_ball_gap, 0.0);
+  EXPECT_GT(r.metrics.deadlock_avoidance_steps, 0);
+}
+
+TEST(RunTrial, AntipodalSwapWithoutUncertaintyAwarenessCollides) {
+  // The baseline's cells ignore ρ: robots pass the centre with their balls overlapping.
+  const TrialResult r = RunTrial(Antipodal("baseline"));
+  EXPECT_GT(r.metrics.collisions.ball_overlap_events, 0);
+}
+
+}  // namespace
+}  // namespace cuvtrack::sim
