@@ -21,7 +21,14 @@ std::vector<std::int32_t> BruteForceExchangeSet(std::span<const int> ids, std::s
                                                 const geometry::Polygon& region) {
   if (ids.size() != cells.size()) throw std::invalid_argument("BruteForceExchangeSet: ids and cells differ in length");
   std::vector<std::int32_t> result;
+  // Boxes first: most cells of a large team are far from the region. Boxes that merely touch
+  // go on to the exact test, so the result is RegionMeetsCell's.
+  Eigen::AlignedBox2d box;
+  for (const geometry::Vec2& v : region) box.extend(v);
   for (std::size_t k = 0; k < ids.size(); ++k) {
+    Eigen::AlignedBox2d cell_box;
+    for (const geometry::Vec2& v : cells[k]) cell_box.extend(v);
+    if (!box.isEmpty() && !cell_box.isEmpty() && !box.intersects(cell_box)) continue;
     if (RegionMeetsCell(region, cells[k])) result.push_back(ids[k]);
   }
   std::sort(result.begin(), result.end());

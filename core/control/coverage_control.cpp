@@ -171,6 +171,11 @@ MotionCommand PlanCoverageMotion(const Vec2& estimate, const std::optional<Polyg
   if (!car.has_value() || car->empty()) return Hold(estimate, MotionMode::kNoSafeRegion);
   RequireCar(*car);
   const double tolerance = params.arrival_tolerance;
+  // Outside M_i (the estimate moved with the localization error, or the neighbours did):
+  // re-enter at the nearest point first, so that the step ends in M_i whenever M_i is within
+  // reach; from outside, the straight path to q* may stay outside M_i for several steps.
+  const Vec2 entry = geometry::ClosestPoint(*car, estimate);
+  if ((entry - estimate).norm() > tolerance) return MoveToward(estimate, entry, params, MotionMode::kToGoal);
   const Vec2 closest = geometry::ClosestPoint(*car, target);  // q*, Alg. 2 line 6
   if ((estimate - closest).norm() > tolerance) return MoveToward(estimate, closest, params, MotionMode::kToGoal);
   if ((target - closest).norm() <= tolerance) return Hold(estimate, MotionMode::kAtGoal);

@@ -86,9 +86,12 @@ void ValidateMotionParams(const MotionParams& params);
 /// `car` is M_i (nullopt, or an empty polygon, when M_i is empty). With tolerance
 /// τ = arrival_tolerance:
 ///  - M_i empty: hold, kNoSafeRegion.
-///  - q* = argmin_{x ∈ M_i} ‖x − c‖. If ‖q̂ − q*‖ > τ: move toward q* (kToGoal). This also
-///    covers an estimate outside M_i (after a localization jump): V_i is convex and contains
-///    q̂ and q* ∈ M_i ⊆ V_i, so the straight path stays in V_i and reenters M_i.
+///  - q̂ farther than τ outside M_i (after a localization jump, or because the neighbours
+///    moved): move toward the closest point of M_i to q̂ (kToGoal), so the step ends inside
+///    M_i whenever M_i is within v_max Δt. Prop. 2 needs every planned step to end in M_i;
+///    the straight path to q* from outside may stay outside M_i for several steps.
+///  - q* = argmin_{x ∈ M_i} ‖x − c‖. If ‖q̂ − q*‖ > τ: move toward q* (kToGoal); the path
+///    stays in M_i since M_i is convex.
 ///  - else if ‖c − q*‖ ≤ τ (c ∈ M_i): hold, kAtGoal.
 ///  - else the robot sits at q* ∈ ∂M_i with c outside M_i, the deadlock condition of
 ///    Zhou et al.: move toward DeadlockAvoidanceWaypoint(M_i, q̂, c, EffectiveDeadlockStep,

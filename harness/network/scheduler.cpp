@@ -48,8 +48,11 @@ std::int64_t DeliverInLockstep(World& world, std::int64_t max_steps, std::vector
     for (const ChannelKey& channel : enabled) round.insert(round.end(), world.Pending(channel), channel);
     for (const ChannelKey& channel : round) {
       if (steps == max_steps) throw std::runtime_error("lockstep delivery did not settle within " + std::to_string(max_steps) + " steps");
-      TraceEntry entry = world.Apply(Step{channel, Action::kDeliver});
-      if (trace != nullptr) trace->push_back(std::move(entry));
+      if (trace != nullptr) {
+        trace->push_back(world.Apply(Step{channel, Action::kDeliver}));
+      } else {
+        world.Deliver(channel);
+      }
       ++steps;
     }
   }

@@ -107,12 +107,33 @@ void World::Post(int sender, agent::Outbox outbox) {
   }
 }
 
+namespace {
+
+[[noreturn]] void ThrowEmptyChannel(const ChannelKey& channel) {
+  throw std::invalid_argument("step on an empty channel " + std::to_string(channel.from) + ">" + std::to_string(channel.to));
+}
+
+}  // namespace
+
+void World::Deliver(const ChannelKey& channel) {
+  const auto it = channels_.find(channel);
+  if (it == channels_.end()) ThrowEmptyChannel(channel);
+  ++steps_;
+  messages::Message message = std::move(it->second.front());
+  it->second.erase(it->second.begin());
+  if (it->second.empty()) channels_.erase(it);
+  Dispatch(message);
+}
+
+void World::Dispatch(const messages::Message& message) {
+  agent::Agent& receiver = *agents_[IndexOf(message.to)];
+  agent::Outbox out = message.kind == messages::Kind::kStart ? receiver.OnStart() : receiver.OnMessage(message);
+  Post(receiver.id(), std::move(out));
+}
+
 TraceEntry World::Apply(const Step& step) {
   const auto it = channels_.find(step.channel);
-  if (it == channels_.end()) {
-    throw std::invalid_argument("step on an empty channel " + std::to_string(step.channel.from) + ">" +
-                                std::to_string(step.channel.to));
-  }
+  if (it == channels_.end()) ThrowEmptyChannel(step.channel);
   std::vector<messages::Message>& queue = it->second;
   TraceEntry entry;
   entry.index = steps_++;
@@ -140,11 +161,7 @@ TraceEntry World::Apply(const Step& step) {
       break;
   }
   if (queue.empty()) channels_.erase(it);
-  if (step.action == Action::kDeliver || step.action == Action::kDuplicate) {
-    agent::Agent& receiver = *agents_[IndexOf(message.to)];
-    agent::Outbox out = message.kind == messages::Kind::kStart ? receiver.OnStart() : receiver.OnMessage(message);
-    Post(receiver.id(), std::move(out));
-  }
+  if (step.action == Action::kDeliver || step.action == Action::kDuplicate) Dispatch(message);
   return entry;
 }
 

@@ -86,6 +86,9 @@ class World {
   /// has nothing in flight, and std::runtime_error when an agent addresses an unknown robot
   /// or sends in another robot's name.
   TraceEntry Apply(const Step& step);
+  /// Apply(Step{channel, Action::kDeliver}) without its record (no payload hash), for long
+  /// runs that keep no trace. Throws as Apply.
+  void Deliver(const ChannelKey& channel);
 
   /// The agents, ascending by id.
   [[nodiscard]] const std::vector<std::unique_ptr<agent::Agent>>& agents() const { return agents_; }
@@ -109,6 +112,7 @@ class World {
   [[nodiscard]] std::size_t IndexOf(int id) const;
   void Post(int sender, agent::Outbox outbox);
   void QueueStart(int id);
+  void Dispatch(const messages::Message& message);
 
   std::vector<std::unique_ptr<agent::Agent>> agents_;
   // Non-empty channels only. Channels hold a few messages, so a vector (cheap to copy, which

@@ -1,6 +1,7 @@
 # Closed-loop trials and sweeps of the paper's experiments (Sec. 5): the world simulation
 # around the agents, the scenario format of `cuv run` and `cuv sweep`.
 add_library(cuvtrack_sim STATIC
+  distributed_tracker.cpp
   sim_scenario.cpp
   sweep.cpp
   trial.cpp
@@ -22,3 +23,9 @@ target_link_libraries(sim_test PRIVATE cuvtrack_sim)
 cuvtrack_add_test(sim_claims_test integration test/headline_claims_test.cpp)
 target_link_libraries(sim_claims_test PRIVATE cuvtrack_sim)
 target_compile_definitions(sim_claims_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(CUVTRACK_BENCHMARKS)
+  add_executable(trial_bench bench/trial_bench.cpp)
+  target_link_libraries(trial_bench PRIVATE cuvtrack_sim benchmark::benchmark cuvtrack_warnings)
+  target_compile_definitions(trial_bench PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

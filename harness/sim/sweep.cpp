@@ -42,6 +42,14 @@ std::vector<std::string> Texts(const json& value, const std::string& field) {
   return texts;
 }
 
+// A CSV field, quoted when it holds a separator, a quote or a line break (RFC 4180).
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
 std::string FormatNumber(double x) {
   std::array<char, 32> buffer{};
   std::snprintf(buffer.data(), buffer.size(), "%.10g", x);
@@ -198,7 +206,7 @@ std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> tri
     std::string name;
     for (std::size_t a = 0; a < spec.axes.size(); ++a) {
       configured = WithValue(std::move(configured), spec.axes[a].key, values[a]);
-      name += Safe(spec.axes[a].key + "=" + ValueText(values[a])) + ",";
+      name += Safe(spec.axes[a].key + "=" + ValueText(values[a])) + "__";
     }
     SimScenario scenario;
     try {
@@ -209,7 +217,7 @@ std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> tri
       throw ScenarioError("sweep (" + where + ")", e.what());
     }
     for (int k = 0; k < trials; ++k) {
-      SweepTrial t{static_cast<int>(c), k, values, name + "trial=" + std::to_string(k), scenario};
+      SweepTrial t{static_cast<int>(c), k, values, name + "trial" + std::to_string(k), scenario};
       t.scenario.seed = network::Mix64(seed + static_cast<std::uint64_t>(k));
       out.push_back(std::move(t));
     }
@@ -298,13 +306,13 @@ std::string SummaryCsv(const SweepOutcome& outcome) {
   for (const char* key : {"seed", "robots", "steps"}) metric_keys.erase(key);
   std::ostringstream csv;
   csv << "name,configuration,trial,seed";
-  for (const SweepAxis& axis : outcome.spec.axes) csv << "," << axis.key;
-  for (const std::string& key : metric_keys) csv << "," << key;
+  for (const SweepAxis& axis : outcome.spec.axes) csv << "," << CsvField(axis.key);
+  for (const std::string& key : metric_keys) csv << "," << CsvField(key);
   csv << "\n";
   for (std::size_t k = 0; k < outcome.trials.size(); ++k) {
     const SweepTrial& t = outcome.trials[k];
-    csv << t.name << "," << t.configuration << "," << t.trial << "," << t.scenario.seed;
-    for (const json& v : t.values) csv << "," << ValueText(v);
+    csv << CsvField(t.name) << "," << t.configuration << "," << t.trial << "," << t.scenario.seed;
+    for (const json& v : t.values) csv << "," << CsvField(ValueText(v));
     for (const std::string& key : metric_keys) {
       csv << ",";
       if (const std::optional<double> x = MetricValue(outcome.metrics[k], key)) csv << FormatNumber(*x);

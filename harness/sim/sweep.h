@@ -60,7 +60,8 @@ struct SweepTrial {
   int trial = 0;
   /// The axis values of its configuration, parallel to SweepSpec::axes.
   std::vector<nlohmann::json> values;
-  /// Directory name under DIR/trials: "<axis>=<value>,…,trial=<k>", filesystem-safe.
+  /// Directory name under DIR/trials: "<axis>=<value>__…__trial<k>", filesystem-safe (no
+  /// separators, so it is also a plain CSV field).
   std::string name;
   SimScenario scenario;
 };

@@ -15,7 +15,7 @@
 #include "core/metrics/ospa.h"
 #include "core/phd/extraction.h"
 #include "harness/network/scheduler.h"
-#include "harness/network/world.h"
+#include "harness/sim/distributed_tracker.h"
 #include "harness/sim/world_models.h"
 
 namespace cuvtrack::sim {
@@ -51,128 +51,6 @@ Cells ComputeCells(const SimScenario& s, const geometry::Environment& environmen
   for (const geometry::RobotCells& c : cells.robots) cells.owned.push_back(s.method == Method::kCuv ? c.cuv : c.voronoi);
   return cells;
 }
-
-agent::TeamGeometry TeamOf(const Cells& cells, double diameter) {
-  std::vector<int> ids;
-  std::vector<std::vector<std::int32_t>> neighbors;
-  for (const geometry::RobotCells& c : cells.robots) {
-    ids.push_back(c.id);
-    neighbors.emplace_back(c.voronoi_neighbors.begin(), c.voronoi_neighbors.end());
-  }
-  return agent::MakeTeamGeometry(std::move(ids), cells.owned, std::move(neighbors), diameter);
-}
-
-// The team's PHD: every particle from one of its holders (all copies agree bitwise).
-std::vector<double> GatherPhd(const network::World& world, int particles) {
-  std::vector<double> weights(static_cast<std::size_t>(particles), 0.0);
-  for (const auto& a : world.agents()) {
-    const auto& phd_agent = static_cast<const agent::PhdAgent&>(*a);
-    const auto& ids = phd_agent.particle_ids();
-    const auto& w = phd_agent.particle_weights();
-    for (std::size_t k = 0; k < ids.size(); ++k) weights[static_cast<std::size_t>(ids[k])] = w[k];
-  }
-  return weights;
-}
-
-void RunToQuiescence(network::World* world, int step) {
-  // Generous: an epoch sends a few messages per robot and neighbour.
-  const std::int64_t budget = 1000 + 1000 * static_cast<std::int64_t>(world->agents().size()) * 100;
-  static_cast<void>(network::DeliverInLockstep(*world, budget));
-  for (const auto& a : world->agents()) {
-    const auto& phd_agent = static_cast<const agent::PhdAgent&>(*a);
-    if (!phd_agent.finished() || phd_agent.completed_epochs() != step) {
-      throw std::runtime_error("step " + std::to_string(step) + ": the PHD protocol of robot " + std::to_string(a->id()) +
-                               " did not finish");
-    }
-  }
-}
-
-// The distributed filter and, optionally, its oracle.
-class Tracker {
- public:
-  Tracker(const SimScenario& s, const Cells& cells, double diameter, bool check_oracle)
-      : context_(std::make_shared<const agent::PhdContext>(s.filter)), diameter_(diameter), before_(TeamOf(cells, diameter)) {
-    std::vector<std::unique_ptr<agent::Agent>> agents;
-    const auto no_plans = std::make_shared<const std::vector<agent::PhdStepPlan>>();
-    for (std::size_t k = 0; k < before_.ids.size(); ++k) {
-      agents.push_back(std::make_unique<agent::PhdAgent>(agent::PhdAgentConfig{
-          .id = before_.ids[k],
-          .context = context_,
-          .variant = agent::PhdVariant::kFixed,
-          .initial_cell = before_.cuv[k],
-          .initial_lower_overlap_cells = agent::LowerOverlapCells(before_, k),
-          .steps = no_plans,
-          .record_history = false}));
-    }
-    world_ = std::make_unique<network::World>(std::move(agents));
-    RunToQuiescence(world_.get(), 0);
-    if (check_oracle) oracle_.emplace(s.filter);
-  }
-
-  // One filter epoch on the new cells with scans taken at the true positions.
-  void Step(int step, const Cells& cells, const std::vector<Vec2>& truth, const std::vector<Vec2>& estimates,
-            const std::vector<double>& rho, const std::vector<Vec2>& targets, std::mt19937_64& rng) {
-    agent::TeamGeometry now = TeamOf(cells, diameter_);
-    std::vector<agent::PhdRobotStep> robots;
-    std::vector<phd::SensorScan> scans;
-    for (std::size_t k = 0; k < truth.size(); ++k) {
-      robots.push_back({{now.ids[k], estimates[k], rho[k]}, context_->sensor.Simulate(truth[k], targets, rng)});
-      scans.push_back({now.ids[k], estimates[k], robots.back().measurements});
-    }
-    std::vector<agent::PhdStepPlan> plans =
-        agent::ComputePhdStepPlans(*context_, before_, now, robots, agent::PhdVariant::kFixed);
-    for (std::size_t k = 0; k < plans.size(); ++k) {
-      static_cast<agent::PhdAgent&>(world_->mutable_agent(now.ids[k])).AppendStep(std::move(plans[k]));
-      world_->Tick(now.ids[k]);
-    }
-    RunToQuiescence(world_.get(), step);
-    before_ = std::move(now);
-    weights_ = GatherPhd(*world_, context_->grid.size());
-    if (oracle_) {
-      oracle_->Step(scans);
-      const std::span<const double> expected = oracle_->weights();
-      if (!std::equal(expected.begin(), expected.end(), weights_.begin(), weights_.end())) ++mismatches_;
-    }
-  }
-
-  // Σ w x / Σ w over the particles robot k holds; nullopt when they weigh nothing.
-  [[nodiscard]] std::optional<Vec2> Centroid(int id) const {
-    const auto& a = static_cast<const agent::PhdAgent&>(world_->agent(id));
-    double mass = 0.0;
-    Vec2 moment = Vec2::Zero();
-    for (std::size_t k = 0; k < a.particle_ids().size(); ++k) {
-      const double w = a.particle_weights()[k];
-      mass += w;
-      moment += w * context_->grid.Position(a.particle_ids()[k]);
-    }
-    if (!(mass > 0.0)) return std::nullopt;
-    return Vec2(moment / mass);
-  }
-
-  [[nodiscard]] const std::vector<double>& weights() const { return weights_; }
-  [[nodiscard]] const phd::ParticleGrid& grid() const { return context_->grid; }
-  [[nodiscard]] std::optional<int> mismatches() const {
-    return oracle_ ? std::optional<int>(mismatches_) : std::nullopt;
-  }
-  [[nodiscard]] agent::PhdTraffic Traffic() const {
-    agent::PhdTraffic total;
-    for (const auto& a : world_->agents()) {
-      const agent::PhdTraffic& t = static_cast<const agent::PhdAgent&>(*a).traffic();
-      total.messages += t.messages;
-      total.bytes += t.bytes;
-    }
-    return total;
-  }
-
- private:
-  std::shared_ptr<const agent::PhdContext> context_;
-  double diameter_;
-  agent::TeamGeometry before_;
-  std::unique_ptr<network::World> world_;
-  std::vector<double> weights_;
-  std::optional<phd::PhdFilter> oracle_;
-  int mismatches_ = 0;
-};
 
 double DefaultBuffer(const std::vector<LocalizationError>& errors) {
   double b = 0.0;
@@ -233,8 +111,8 @@ TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
   };
 
   Cells cells = ComputeCells(s, environment, estimates, rho, m.b_buffer);
-  std::optional<Tracker> tracker;
-  if (s.task == Task::kTracking) tracker.emplace(s, cells, environment.diameter(), options.check_oracle);
+  std::optional<DistributedTracker> tracker;
+  if (s.task == Task::kTracking) tracker.emplace(s.filter, TeamFromDiagram(cells.robots, s.method == Method::kBaseline, environment.diameter()), options.check_oracle);
 
   metrics::CollisionCounter collisions(s.robots.body_radius);
   const auto observe = [&]() {
@@ -296,7 +174,11 @@ TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
     cells = ComputeCells(s, environment, estimates, rho, m.b_buffer);
     // 5. Filter.
     if (tracker) {
-      tracker->Step(step, cells, truth, estimates, rho, targets->positions(), measurement_rng);
+      std::vector<agent::PhdRobotStep> scans;
+      for (int k = 0; k < n; ++k) {
+        scans.push_back({{k, estimates[k], rho[k]}, tracker->sensor().Simulate(truth[k], targets->positions(), measurement_rng)});
+      }
+      tracker->Step(step, TeamFromDiagram(cells.robots, s.method == Method::kBaseline, environment.diameter()), scans);
       estimated_targets = phd::ExtractTargetPositions(tracker->grid(), tracker->weights());
       const double ospa = metrics::Ospa(targets->positions(), estimated_targets, s.metrics.ospa_cutoff, s.metrics.ospa_order);
       result.ospa_series.push_back(ospa);

@@ -91,11 +91,17 @@ TEST(PlanCoverageMotion, HeadsForTheClosestPointOfTheCarWhenTheCentroidIsOutside
 }
 
 TEST(PlanCoverageMotion, ReentersTheCarAfterALocalizationJump) {
-  // q̂ outside M, c inside: straight to c (the segment stays in the convex V_i ⊇ M ∪ {q̂}).
-  const MotionCommand command = PlanCoverageMotion({3, 1}, kSquare, {1.5, 1}, Params(1.0, 10.0, 1.0));
-  EXPECT_EQ(command.mode, MotionMode::kToGoal);
-  EXPECT_EQ(command.goal, Vec2(1.5, 1));
-  EXPECT_NEAR((command.velocity - Vec2(-1.5, 0)).norm(), 0.0, kEps);
+  // q̂ = (3, 1.5) outside M = [0, 2]², c = (1.5, 0.2) inside: first back to the nearest point
+  // (2, 1.5) of M, so that the step ends in M (heading for c directly would end at (2.1, 1.3),
+  // still outside M, with v_max Δt = 1.0 < the 1.7 to c).
+  const MotionParams params = Params(1.0, 1.0, 1.0);
+  const MotionCommand first = PlanCoverageMotion({3, 1.5}, kSquare, {1.5, 0.2}, params);
+  EXPECT_EQ(first.mode, MotionMode::kToGoal);
+  EXPECT_EQ(first.goal, Vec2(2, 1.5));
+  EXPECT_NEAR((first.velocity - Vec2(-1, 0)).norm(), 0.0, kEps);
+  // Inside again, it heads for c.
+  const MotionCommand second = PlanCoverageMotion({2, 1.5}, kSquare, {1.5, 0.2}, params);
+  EXPECT_EQ(second.goal, Vec2(1.5, 0.2));
 }
 
 TEST(PlanCoverageMotion, HoldsAtACentroidInsideTheCar) {

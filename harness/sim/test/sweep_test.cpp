@@ -35,7 +35,7 @@ TEST(Sweep, ExpandsTheProductFirstAxisSlowestWithCommonSeeds) {
   std::set<std::string> names;
   for (const SweepTrial& t : trials) names.insert(t.name);
   EXPECT_EQ(names.size(), trials.size());
-  EXPECT_EQ(trials[0].name, "robots.count=2,method=cuv,trial=0");
+  EXPECT_EQ(trials[0].name, "robots.count=2__method=cuv__trial0");
 }
 
 TEST(Sweep, BadAxesAndPlotsAreNamed) {
