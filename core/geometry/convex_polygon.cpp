@@ -320,6 +320,18 @@ std::optional<Vec2> WeightedCentroid(const Polygon& polygon, const std::function
   return m.moment / m.mass;
 }
 
+double Depth(const Polygon& polygon, const Vec2& x) {
+  if (polygon.size() < 3) return -std::numeric_limits<double>::infinity();
+  double depth = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2& a = polygon[k];
+    const Vec2 edge = polygon[(k + 1) % polygon.size()] - a;
+    const double length = edge.norm();
+    if (length > 0.0) depth = std::min(depth, Cross(edge, x - a) / length);
+  }
+  return depth;
+}
+
 DeepestPointResult DeepestPoint(const Polygon& polygon) {
   if (polygon.size() < 3 || !(Area(polygon) > 0.0)) return {polygon.empty() ? Vec2::Zero() : Centroid(polygon), 0.0};
   const double diameter = Diameter(polygon);

@@ -58,6 +58,10 @@ namespace cuvtrack::geometry {
 /// half-planes each moved inward by d. Exact for convex P. May be empty.
 [[nodiscard]] Polygon Erode(const Polygon& polygon, double d);
 
+/// min over P's edges of the signed distance from x to the edge's line, positive inside: for x
+/// in a convex P the distance to ∂P. −∞ for fewer than three vertices.
+[[nodiscard]] double Depth(const Polygon& polygon, const Vec2& x);
+
 /// The centre of a largest disc inside a convex P and its radius (the Chebyshev centre): the
 /// depth d* = max_x min_edges d(x, edge line) by bisection on Erode(P, d) ≠ ∅ to a relative
 /// 10⁻⁹ of P's diameter, the point the centroid of Erode(P, d*). {Centroid(P), 0} for a P

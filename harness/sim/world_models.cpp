@@ -54,20 +54,6 @@ double Reflect(double x, double lo, double hi) {
   return y <= hi - lo ? lo + y : hi - (y - (hi - lo));
 }
 
-// Distance from x to the boundary of a convex CCW polygon that contains x.
-double DepthInside(const Polygon& polygon, const Vec2& x) {
-  double depth = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < polygon.size(); ++k) {
-    const Vec2& a = polygon[k];
-    const Vec2& b = polygon[(k + 1) % polygon.size()];
-    const Vec2 edge = b - a;
-    const double length = edge.norm();
-    if (length == 0.0) continue;
-    depth = std::min(depth, geometry::Cross(edge, x - a) / length);
-  }
-  return depth;
-}
-
 // Rings of robots along the boundary: ring k is the rectangle inset by d₀ + k·gap, each ring
 // filled evenly with as many robots as fit at an arc spacing of √2·gap, where d₀ = max(1 m, c + 0.25 m)
 // (1 m or less in small fields) and gap = 2c + 2 body radius + 0.5 m for the largest clearance
@@ -217,7 +203,7 @@ std::optional<Vec2> InformationDensity::Centroid(const Polygon& polygon) const {
   Vec2 moment = Vec2::Zero();
   for (const Vec2& m : means_) {
     const bool inside = geometry::Contains(polygon, m);
-    if (inside && DepthInside(polygon, m) >= cutoff) {
+    if (inside && geometry::Depth(polygon, m) >= cutoff) {
       mass += 1.0;
       moment += m;
       continue;

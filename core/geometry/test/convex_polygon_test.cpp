@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 namespace cuvtrack::geometry {
@@ -99,6 +101,14 @@ TEST(DeepestPoint, IsTheIncentreOfATriangleAndTheCentreOfARectangle) {
   EXPECT_NEAR(r.depth, 1.0, 1e-8);
   EXPECT_NEAR((r.point - Vec2(3, 1)).norm(), 0.0, 1e-6);
   EXPECT_EQ(DeepestPoint({}).depth, 0.0);
+}
+
+TEST(Depth, IsTheDistanceToTheNearestEdgeLinePositiveInside) {
+  const Polygon rectangle = {Vec2(0, 0), Vec2(6, 0), Vec2(6, 2), Vec2(0, 2)};
+  EXPECT_DOUBLE_EQ(Depth(rectangle, Vec2(1, 0.5)), 0.5);
+  EXPECT_DOUBLE_EQ(Depth(rectangle, Vec2(3, 1)), 1.0);
+  EXPECT_DOUBLE_EQ(Depth(rectangle, Vec2(3, -0.25)), -0.25);
+  EXPECT_EQ(Depth({Vec2(0, 0), Vec2(1, 0)}, Vec2(0, 0)), -std::numeric_limits<double>::infinity());
 }
 
 }  // namespace
