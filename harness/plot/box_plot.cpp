@@ -26,10 +26,11 @@ constexpr double kLabelSize = 13.0;     // px, font
 constexpr Rgb kAxisInk{0.0, 0.0, 0.0};
 constexpr Rgb kGridInk{0.88, 0.88, 0.88};
 
-// Series 0, 1 and 2 as in the paper's Fig. 9 and 11 (black, blue, red), then the palette.
+// Series 0, 1 and 2 as in the paper's Fig. 9 and 11 (black, blue, red), then the palette from
+// its purple on (its entries 0–3 are close to blue and red, or to each other).
 Rgb SeriesColour(std::size_t index) {
   constexpr std::array<Rgb, 3> kFirst = {{{0.1, 0.1, 0.1}, {0.0, 0.3, 0.9}, {0.85, 0.1, 0.1}}};
-  return index < kFirst.size() ? kFirst[index] : PaletteColour(static_cast<int>(index));
+  return index < kFirst.size() ? kFirst[index] : PaletteColour(static_cast<int>(index) + 1);
 }
 
 // Type 7: linear interpolation between the order statistics around h = (n - 1) p.
