@@ -9,6 +9,7 @@
 
 #include "core/control/coverage_control.h"
 #include "harness/network/strict_json.h"
+#include "harness/plot/image.h"
 #include "harness/plot/plots.h"
 #include "harness/sim/trial.h"
 #include "harness/sim/world_models.h"
@@ -20,12 +21,7 @@ using geometry::Vec2;
 
 constexpr const char* kDescription = "Run one closed-loop search-and-tracking trial and write metrics, trajectories and plots";
 
-void WriteFile(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.flush();
-  if (!out) throw std::runtime_error(path.string() + ": cannot be written");
-}
+void WriteFile(const std::filesystem::path& path, const std::string& text) { plot::WriteFile(path.string(), text); }
 
 std::string Number(double x) {
   std::ostringstream s;

@@ -8,6 +8,7 @@
 
 #include "harness/cli/run_command.h"
 #include "harness/network/strict_json.h"
+#include "harness/plot/image.h"
 #include "harness/plot/plots.h"
 #include "harness/sim/sweep.h"
 
@@ -16,12 +17,7 @@ namespace {
 
 constexpr const char* kDescription = "Run the trial grid of an experiment (resumable) and write summary.csv, table.md and box plots";
 
-void WriteFile(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.flush();
-  if (!out) throw std::runtime_error(path.string() + ": cannot be written");
-}
+void WriteFile(const std::filesystem::path& path, const std::string& text) { plot::WriteFile(path.string(), text); }
 
 std::size_t AxisIndex(const sim::SweepSpec& spec, const std::string& key) {
   for (std::size_t a = 0; a < spec.axes.size(); ++a) {

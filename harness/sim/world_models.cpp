@@ -54,6 +54,17 @@ double Reflect(double x, double lo, double hi) {
   return y <= hi - lo ? lo + y : hi - (y - (hi - lo));
 }
 
+// `count` points uniform in E, x drawn before y.
+std::vector<Vec2> UniformPoints(const SimScenario& s, int count, std::mt19937_64& rng) {
+  std::vector<Vec2> points;
+  for (int k = 0; k < count; ++k) {
+    const double x = phd::UniformReal(rng, 0.0, s.width);
+    const double y = phd::UniformReal(rng, 0.0, s.height);
+    points.emplace_back(x, y);
+  }
+  return points;
+}
+
 // Rings of robots along the boundary: ring k is the rectangle inset by d₀ + k·gap, each ring
 // filled evenly with as many robots as fit at an arc spacing of √2·gap, where d₀ = max(1 m, c + 0.25 m)
 // (1 m or less in small fields) and gap = 2c + 2 body radius + 0.5 m for the largest clearance
@@ -143,13 +154,8 @@ void LocalizationError::Step(std::mt19937_64& rng) {
   error_ = ClipLength(error_ + ClipLength(proposal - error_, max_step_), rho_);
 }
 
-TargetTruth::TargetTruth(const SimScenario& s, std::mt19937_64& rng) : scenario_(&s) {
-  for (int k = 0; k < s.targets.count; ++k) {
-    const double x = phd::UniformReal(rng, 0.0, s.width);
-    const double y = phd::UniformReal(rng, 0.0, s.height);
-    positions_.emplace_back(x, y);
-  }
-}
+TargetTruth::TargetTruth(const SimScenario& s, std::mt19937_64& rng)
+    : scenario_(&s), positions_(UniformPoints(s, s.targets.count, rng)) {}
 
 void TargetTruth::Step(std::mt19937_64& rng) {
   const SimScenario& s = *scenario_;
@@ -167,13 +173,8 @@ void TargetTruth::Step(std::mt19937_64& rng) {
   positions_ = std::move(next);
 }
 
-InformationDensity::InformationDensity(const SimScenario& s, std::mt19937_64& rng) : scenario_(&s), sigma_(s.density.sigma) {
-  for (int k = 0; k < s.density.components; ++k) {
-    const double x = phd::UniformReal(rng, 0.0, s.width);
-    const double y = phd::UniformReal(rng, 0.0, s.height);
-    means_.emplace_back(x, y);
-  }
-}
+InformationDensity::InformationDensity(const SimScenario& s, std::mt19937_64& rng)
+    : scenario_(&s), sigma_(s.density.sigma), means_(UniformPoints(s, s.density.components, rng)) {}
 
 void InformationDensity::Step(std::mt19937_64& rng) {
   const SimScenario& s = *scenario_;

@@ -34,3 +34,14 @@ target_include_directories(explore_integration_test PRIVATE ${PROJECT_SOURCE_DIR
 target_compile_definitions(explore_integration_test PRIVATE
   CUV_BINARY="$<TARGET_FILE:cuv>" CUV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(explore_integration_test cuv)
+
+# End-to-end tests of `cuv run` and `cuv sweep` on the shipped experiment scenarios.
+cuvtrack_add_test(run_integration_test integration
+  run_integration_test.cpp
+  run_process.cpp
+)
+target_link_libraries(run_integration_test PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(run_integration_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(run_integration_test PRIVATE
+  CUV_BINARY="$<TARGET_FILE:cuv>" CUV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(run_integration_test cuv)

@@ -1,0 +1,122 @@
+// End-to-end tests of `cuv run` and `cuv sweep` on the shipped scenarios: the outputs they
+// promise, byte-identical reruns, resuming, and bad input.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "harness/cli/test/run_process.h"
+
+namespace cuvtrack::cli::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+ProcessResult Cuv(const std::vector<std::string>& arguments) { return RunProcess(CUV_BINARY, arguments); }
+std::string Scenario(const std::string& name) { return std::string(CUV_SCENARIOS_DIR) + "/" + name; }
+
+std::string Read(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+fs::path FreshDirectory(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("cuv_run_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+void ExpectOneErrorLine(const ProcessResult& r, const std::string& fragment) {
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  const std::vector<std::string> lines = Lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find(fragment), std::string::npos) << lines[0];
+}
+
+TEST(RunIntegration, QuickstartWritesEveryOutputAndRerunsByteForByte) {
+  const fs::path a = FreshDirectory("a");
+  const fs::path b = FreshDirectory("b");
+  const ProcessResult first = Cuv({"run", Scenario("quickstart.json"), "--out", a.string(), "--check-oracle"});
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const nlohmann::json metrics = nlohmann::json::parse(Read(a / "metrics.json"));
+  for (const char* key : {"collisions", "min_ball_gap", "ospa_mean", "contacts", "oracle_mismatches"}) {
+    EXPECT_TRUE(metrics.contains(key)) << key;
+  }
+  EXPECT_EQ(metrics["oracle_mismatches"], 0);  // the agents equal the centralized filter bitwise
+  EXPECT_EQ(nlohmann::json::parse(first.out), metrics);
+  EXPECT_NE(first.err.find("100 %"), std::string::npos) << first.err;  // the progress bar
+  for (const char* file : {"trajectory.csv", "ospa.csv", "trajectories.svg", "snapshot.svg"}) {
+    EXPECT_GT(fs::file_size(a / file), 100u) << file;
+  }
+  ASSERT_EQ(Cuv({"run", Scenario("quickstart.json"), "--out", b.string(), "--quiet", "--check-oracle"}).exit_code, 0);
+  for (const char* file : {"metrics.json", "trajectory.csv", "ospa.csv", "trajectories.svg", "snapshot.svg"}) {
+    EXPECT_EQ(Read(a / file), Read(b / file)) << file;
+  }
+  const ProcessResult other = Cuv({"run", Scenario("quickstart.json"), "--out", b.string(), "--quiet", "--seed", "2"});
+  ASSERT_EQ(other.exit_code, 0);
+  EXPECT_NE(Read(a / "trajectory.csv"), Read(b / "trajectory.csv"));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(RunIntegration, AntipodalSwapReachesEveryGoal) {
+  const fs::path dir = FreshDirectory("fig7");
+  const ProcessResult r = Cuv({"run", Scenario("fig7_antipodal.json"), "--out", dir.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(r.out);
+  EXPECT_EQ(m["collisions"], 0);
+  EXPECT_EQ(m["reached_goals"], 8);
+  EXPECT_EQ(m["all_goals_reached"], true);
+  fs::remove_all(dir);
+}
+
+TEST(RunIntegration, BadScenariosExitTwoNamingTheField) {
+  const fs::path dir = FreshDirectory("bad");
+  fs::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  ExpectOneErrorLine(Cuv({"run", write("syntax.json", "{\"environment\": ")}), "not valid JSON");
+  ExpectOneErrorLine(Cuv({"run", write("nan.json", R"({"environment": {"width": -3, "height": 5}, "duration": 5,
+                                                        "task": "tracking", "robots": {"count": 2}})")}),
+                     "environment.width: must be > 0");
+  ExpectOneErrorLine(Cuv({"run", write("outside.json", R"({"environment": {"width": 10, "height": 10}, "duration": 5,
+      "task": "goals", "robots": {"placement": "explicit", "positions": [[1, 1], [12, 3]], "goals": [[2, 2], [3, 3]]}})")}),
+                     "robots.positions[1]: outside the environment");
+  ExpectOneErrorLine(Cuv({"run", (dir / "missing.json").string()}), "cannot be read");
+  ExpectOneErrorLine(Cuv({"run", Scenario("quickstart.json"), "--format", "gif"}), "--format");
+  ExpectOneErrorLine(Cuv({"sweep", Scenario("quickstart.json")}), "sweep: missing");
+  fs::remove_all(dir);
+}
+
+TEST(RunIntegration, SweepWritesTheSummaryAndResumes) {
+  const fs::path dir = FreshDirectory("sweep");
+  const ProcessResult first = Cuv({"sweep", Scenario("small_buffer.json"), "--trials", "1", "-j", "2", "--out", dir.string(),
+                                   "--quiet"});
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_EQ(nlohmann::json::parse(first.out)["reused"], 0);
+  const std::string summary = Read(dir / "summary.csv");
+  EXPECT_EQ(summary.rfind("name,configuration,trial,seed,b_buffer,", 0), 0u) << summary;
+  EXPECT_EQ(Lines(summary).size(), 3u);  // header and two configurations
+  EXPECT_TRUE(fs::exists(dir / "table.md"));
+  EXPECT_TRUE(fs::exists(dir / "collisions.svg"));
+  const ProcessResult again = Cuv({"sweep", Scenario("small_buffer.json"), "--trials", "1", "--out", dir.string(), "--quiet"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["reused"], 2);
+  EXPECT_EQ(Read(dir / "summary.csv"), summary);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cuvtrack::cli::test
