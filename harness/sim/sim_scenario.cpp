@@ -24,8 +24,7 @@ constexpr std::array<std::string_view, 11> kRobotKeys = {"count",      "placemen
                                                          "sigma",      "confidence_c", "max_speed", "gain",
                                                          "body_radius", "goal_tolerance", "comment"};
 constexpr std::array<std::string_view, 2> kLocalizationKeys = {"correlation", "step_sigmas"};
-constexpr std::array<std::string_view, 5> kDensityKeys = {"components", "sigma", "max_speed", "dense_sigmas",
-                                                          "dip_resolution"};
+constexpr std::array<std::string_view, 4> kDensityKeys = {"components", "sigma", "max_speed", "dense_sigmas"};
 constexpr std::array<std::string_view, 4> kTargetKeys = {"count", "motion", "max_speed", "birth_rate"};
 constexpr std::array<std::string_view, 9> kFilterKeys = {"resolution",  "initial_weight",    "survival",
                                                          "birth_rate",  "sensor_range",      "range_sigma",
@@ -211,7 +210,6 @@ SimScenario ParseSimScenarioJson(const json& document) {
     if (const json* y = Find(*x, "sigma")) s.density.sigma = Positive(*y, "density.sigma");
     if (const json* y = Find(*x, "max_speed")) s.density.max_speed = NonNegative(*y, "density.max_speed");
     if (const json* y = Find(*x, "dense_sigmas")) s.density.dense_sigmas = Positive(*y, "density.dense_sigmas");
-    if (const json* y = Find(*x, "dip_resolution")) s.density.dip_resolution = Positive(*y, "density.dip_resolution");
   }
   if (const json* x = Find(body, "targets")) {
     if (s.task != Task::kTracking) throw ScenarioError("targets", "given, but task is not \"tracking\"");

@@ -101,8 +101,6 @@ struct DensityConfig {
   double max_speed = 5.0;
   /// DIP and OSP use the dense region ⋃ B(μ_k, dense_sigmas · σ_env) (paper: 3).
   double dense_sigmas = 3.0;
-  /// Grid cell of the DIP quadrature, m.
-  double dip_resolution = 0.5;
 };
 
 /// The true targets (Task::kTracking).
