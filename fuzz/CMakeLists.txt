@@ -27,3 +27,4 @@ cuvtrack_add_fuzzer(fuzz_cells_input cells_input_fuzz.cpp cells_input cuvtrack_c
 cuvtrack_add_fuzzer(fuzz_cuv_cell cuv_cell_fuzz.cpp cuv_cell cuvtrack_geometry)
 cuvtrack_add_fuzzer(fuzz_scenario_parse scenario_parse_fuzz.cpp scenario_parse cuvtrack_network)
 cuvtrack_add_fuzzer(fuzz_schedule schedule_fuzz.cpp schedule cuvtrack_network)
+cuvtrack_add_fuzzer(fuzz_sim_scenario sim_scenario_fuzz.cpp sim_scenario cuvtrack_sim)

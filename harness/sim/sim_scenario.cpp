@@ -3,7 +3,9 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
+#include "core/control/coverage_control.h"
 #include "harness/network/strict_json.h"
 
 namespace cuvtrack::sim {
@@ -33,6 +35,7 @@ constexpr std::array<std::string_view, 3> kMetricKeys = {"from", "ospa_cutoff", 
 constexpr int kMaxRobots = 1000;
 constexpr int kMaxSteps = 10'000'000;
 constexpr double kMaxSide = 1e5;
+constexpr double kMinSide = 1e-3;
 constexpr int kMaxParticles = 1'000'000;
 
 const json* Find(const json& object, const char* key) {
@@ -150,6 +153,31 @@ void CheckPositions(const SimScenario& s) {
   };
   check(s.robots.positions, "robots.positions");
   check(s.robots.goals, "robots.goals");
+  const std::vector<Vec2>& p = s.robots.positions;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (p[i] == p[j]) {
+        throw ScenarioError("robots.positions[" + std::to_string(i) + "]", "coincides with robots.positions[" + std::to_string(j) + "]");
+      }
+    }
+  }
+}
+
+// The models' own checks (e.g. a grid resolution that must divide the environment), reported
+// as bad input rather than found in the middle of a run.
+void CheckModels(const SimScenario& s) {
+  try {
+    if (s.task == Task::kTracking) static_cast<void>(phd::PhdFilter(s.filter));
+    control::MotionParams motion;
+    motion.gain = s.robots.gain.value_or(1.0 / s.time_step);
+    motion.max_speed = s.robots.max_speed;
+    motion.time_step = s.time_step;
+    motion.b_buffer = s.b_buffer.value_or(0.0);
+    motion.deadlock_step = s.deadlock_step.value_or(0.0);
+    control::ValidateMotionParams(motion);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(s.task == Task::kTracking ? "filter" : "robots", e.what());
+  }
 }
 
 }  // namespace
@@ -175,7 +203,9 @@ SimScenario ParseSimScenarioJson(const json& document) {
   CheckKeys(env, std::array<std::string_view, 2>{"width", "height"}, "environment");
   s.width = Positive(Require(env, "width", "environment"), "environment.width");
   s.height = Positive(Require(env, "height", "environment"), "environment.height");
-  if (s.width > kMaxSide || s.height > kMaxSide) throw ScenarioError("environment", "sides must be <= 1e5 m");
+  if (s.width > kMaxSide || s.height > kMaxSide || s.width < kMinSide || s.height < kMinSide) {
+    throw ScenarioError("environment", "sides must be in [1e-3, 1e5] m");
+  }
   s.duration = Positive(Require(body, "duration", ""), "duration");
   if (const json* x = Find(body, "time_step")) s.time_step = Positive(*x, "time_step");
   if (s.duration / s.time_step > kMaxSteps) throw ScenarioError("duration", "more than 1e7 steps of time_step");
@@ -247,6 +277,7 @@ SimScenario ParseSimScenarioJson(const json& document) {
     throw ScenarioError("robots.goals", "given, but task is not \"goals\"");
   }
   CheckPositions(s);
+  CheckModels(s);
   return s;
 }
 

@@ -192,7 +192,13 @@ std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> tri
   base.erase("sweep");
   const std::uint64_t seed = BaseSeed(document);
   std::size_t configurations = 1;
-  for (const SweepAxis& axis : spec.axes) configurations *= axis.values.size();
+  for (const SweepAxis& axis : spec.axes) {
+    configurations *= axis.values.size();
+    // Checked per axis, so the product cannot overflow before it is caught.
+    if (configurations * static_cast<std::size_t>(trials) > kMaxTrials) {
+      throw ScenarioError("sweep", "more than 1000000 trials (configurations × trials)");
+    }
+  }
   std::vector<SweepTrial> out;
   for (std::size_t c = 0; c < configurations; ++c) {
     // Mixed radix, first axis slowest.

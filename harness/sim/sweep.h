@@ -75,7 +75,7 @@ struct SweepTrial {
 [[nodiscard]] nlohmann::json WithValue(nlohmann::json document, const std::string& key, const nlohmann::json& value);
 
 /// Every trial of the grid, each scenario validated (a bad configuration is reported before
-/// any trial runs). `trials_override` replaces SweepSpec::trials (e.g. a reduced CI sweep).
+/// any trial runs); more than 10⁶ trials in all is a ScenarioError. `trials_override` replaces SweepSpec::trials (e.g. a reduced CI sweep).
 [[nodiscard]] std::vector<SweepTrial> ExpandSweep(const nlohmann::json& document, std::optional<int> trials_override = {});
 
 /// How to run a sweep.

@@ -64,6 +64,14 @@ TEST(SimScenario, ErrorsNameTheField) {
   d["robots"]["positions"] = {{1, 1}, {30, 1}, {2, 2}};
   EXPECT_NE(ErrorOf(d).find("robots.positions[1]: outside the environment"), std::string::npos);
   d = Minimal();
+  d["robots"]["placement"] = "explicit";
+  d["robots"]["positions"] = {{1, 1}, {3, 2}, {1, 1}};
+  EXPECT_EQ(ErrorOf(d), "robots.positions[2]: coincides with robots.positions[0]");
+  d = Minimal();
+  d["filter"] = {{"resolution", 3}};  // 20 m is not a multiple of 3 m
+  EXPECT_NE(ErrorOf(d).find("filter: GridParams: width must be a positive integer multiple of resolution"), std::string::npos)
+      << ErrorOf(d);
+  d = Minimal();
   d["task"] = "goals";
   d.erase("targets");
   EXPECT_EQ(ErrorOf(d), "robots.goals: task \"goals\" needs one goal per robot");

@@ -49,6 +49,12 @@ TEST(Sweep, BadAxesAndPlotsAreNamed) {
     EXPECT_NE(std::string(e.what()).find("robots.colour: unknown key"), std::string::npos) << e.what();
   }
   d = Grid();
+  nlohmann::json many = nlohmann::json::array();
+  for (int k = 0; k < 1000; ++k) many.push_back(k + 1);
+  d["sweep"]["axes"] = {{{"key", "robots.count"}, {"values", many}}, {{"key", "targets.count"}, {"values", many}}};
+  d["sweep"].erase("plots");
+  EXPECT_THROW(static_cast<void>(ExpandSweep(d)), network::ScenarioError);  // 2·10⁶ trials
+  d = Grid();
   d["sweep"]["plots"][0]["x"] = "targets.count";
   EXPECT_THROW(static_cast<void>(ParseSweepSpec(d)), network::ScenarioError);
 }
