@@ -11,41 +11,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "harness/cli/test/run_process.h"
+#include "harness/cli/test/cuv_test_util.h"
 
 namespace cuvtrack::cli::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Scenario(const std::string& name) { return std::string(CUV_SCENARIOS_DIR) + "/" + name; }
-
-ProcessResult Cuv(const std::vector<std::string>& arguments) { return RunProcess(CUV_BINARY, arguments); }
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-fs::path FreshDirectory(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("cuv_explore_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-void ExpectOneErrorLine(const ProcessResult& r, const std::string& fragment) {
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(r.out.empty()) << r.out;
-  const std::vector<std::string> lines = Lines(r.err);
-  ASSERT_EQ(lines.size(), 1u) << r.err;
-  EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << lines[0];
-  EXPECT_NE(lines[0].find(fragment), std::string::npos) << lines[0];
-}
-
 TEST(ExploreIntegration, NaiveBlockingDeadlocksAndTheTraceReplays) {
-  const fs::path dir = FreshDirectory("naive");
+  const fs::path dir = FreshDirectory("explore_naive");
   const ProcessResult r = Cuv({"explore", Scenario("deadlock_naive.json"), "--strategy", "random", "--schedules", "50",
                                "--seed", "3", "--trace-out", dir.string(), "--json"});
   ASSERT_EQ(r.exit_code, 1) << r.err;
@@ -91,8 +65,8 @@ TEST(ExploreIntegration, ExchangeSetScenarioIsExact) {
 }
 
 TEST(ExploreIntegration, SameSeedWritesByteIdenticalTraces) {
-  const fs::path a = FreshDirectory("a");
-  const fs::path b = FreshDirectory("b");
+  const fs::path a = FreshDirectory("explore_a");
+  const fs::path b = FreshDirectory("explore_b");
   for (const fs::path& dir : {a, b}) {
     const ProcessResult r = Cuv({"explore", Scenario("deadlock_sequential.json"), "--strategy", "random", "--schedules", "40",
                                  "--seed", "9", "--faults", "drop=0.1,dup=0.05,delay=0.2", "--trace-out", dir.string()});
@@ -111,7 +85,7 @@ TEST(ExploreIntegration, SameSeedWritesByteIdenticalTraces) {
 }
 
 TEST(ExploreIntegration, ReplaySaysWhereATamperedTraceDiverges) {
-  const fs::path dir = FreshDirectory("tamper");
+  const fs::path dir = FreshDirectory("explore_tamper");
   ASSERT_EQ(Cuv({"explore", Scenario("deadlock_naive.json"), "--strategy", "lockstep", "--trace-out", dir.string()}).exit_code, 1);
   const std::string path = (dir / "deadlock-0.jsonl").string();
   std::string text = ReadFile(path);
@@ -134,7 +108,7 @@ TEST(ExploreIntegration, BadInputIsOneLineAndExitCode2) {
   ExpectOneErrorLine(Cuv({"explore", Scenario("deadlock_naive.json"), "--strategy", "exhaustive", "--faults", "drop=0.1"}),
                      "exhaustive");
   ExpectOneErrorLine(Cuv({"explore", Scenario("deadlock_naive.json")}), "strategy");
-  const fs::path dir = FreshDirectory("bad");
+  const fs::path dir = FreshDirectory("explore_bad");
   fs::create_directories(dir);
   const std::string bad = (dir / "bad.json").string();
   std::ofstream(bad) << R"({"environment": [[0,0],[1,0],[1,1]], "robots": [{"id": 0, "position": [0.5, 0.2], "rho": 0.1}],

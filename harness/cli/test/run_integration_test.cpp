@@ -11,44 +11,19 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "harness/cli/test/run_process.h"
+#include "harness/cli/test/cuv_test_util.h"
 
 namespace cuvtrack::cli::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-ProcessResult Cuv(const std::vector<std::string>& arguments) { return RunProcess(CUV_BINARY, arguments); }
-std::string Scenario(const std::string& name) { return std::string(CUV_SCENARIOS_DIR) + "/" + name; }
-
-std::string Read(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-fs::path FreshDirectory(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("cuv_run_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-void ExpectOneErrorLine(const ProcessResult& r, const std::string& fragment) {
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(r.out.empty()) << r.out;
-  const std::vector<std::string> lines = Lines(r.err);
-  ASSERT_EQ(lines.size(), 1u) << r.err;
-  EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << lines[0];
-  EXPECT_NE(lines[0].find(fragment), std::string::npos) << lines[0];
-}
-
 TEST(RunIntegration, QuickstartWritesEveryOutputAndRerunsByteForByte) {
-  const fs::path a = FreshDirectory("a");
-  const fs::path b = FreshDirectory("b");
+  const fs::path a = FreshDirectory("run_a");
+  const fs::path b = FreshDirectory("run_b");
   const ProcessResult first = Cuv({"run", Scenario("quickstart.json"), "--out", a.string(), "--check-oracle"});
   ASSERT_EQ(first.exit_code, 0) << first.err;
-  const nlohmann::json metrics = nlohmann::json::parse(Read(a / "metrics.json"));
+  const nlohmann::json metrics = nlohmann::json::parse(ReadFile(a / "metrics.json"));
   for (const char* key : {"collisions", "min_ball_gap", "ospa_mean", "contacts", "oracle_mismatches"}) {
     EXPECT_TRUE(metrics.contains(key)) << key;
   }
@@ -60,17 +35,17 @@ TEST(RunIntegration, QuickstartWritesEveryOutputAndRerunsByteForByte) {
   }
   ASSERT_EQ(Cuv({"run", Scenario("quickstart.json"), "--out", b.string(), "--quiet", "--check-oracle"}).exit_code, 0);
   for (const char* file : {"metrics.json", "trajectory.csv", "ospa.csv", "trajectories.svg", "snapshot.svg"}) {
-    EXPECT_EQ(Read(a / file), Read(b / file)) << file;
+    EXPECT_EQ(ReadFile(a / file), ReadFile(b / file)) << file;
   }
   const ProcessResult other = Cuv({"run", Scenario("quickstart.json"), "--out", b.string(), "--quiet", "--seed", "2"});
   ASSERT_EQ(other.exit_code, 0);
-  EXPECT_NE(Read(a / "trajectory.csv"), Read(b / "trajectory.csv"));
+  EXPECT_NE(ReadFile(a / "trajectory.csv"), ReadFile(b / "trajectory.csv"));
   fs::remove_all(a);
   fs::remove_all(b);
 }
 
 TEST(RunIntegration, AntipodalSwapReachesEveryGoal) {
-  const fs::path dir = FreshDirectory("fig7");
+  const fs::path dir = FreshDirectory("run_fig7");
   const ProcessResult r = Cuv({"run", Scenario("fig7_antipodal.json"), "--out", dir.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json m = nlohmann::json::parse(r.out);
@@ -81,7 +56,7 @@ TEST(RunIntegration, AntipodalSwapReachesEveryGoal) {
 }
 
 TEST(RunIntegration, BadScenariosExitTwoNamingTheField) {
-  const fs::path dir = FreshDirectory("bad");
+  const fs::path dir = FreshDirectory("run_bad");
   fs::create_directories(dir);
   const auto write = [&](const std::string& name, const std::string& text) {
     std::ofstream(dir / name) << text;
@@ -101,12 +76,12 @@ TEST(RunIntegration, BadScenariosExitTwoNamingTheField) {
 }
 
 TEST(RunIntegration, SweepWritesTheSummaryAndResumes) {
-  const fs::path dir = FreshDirectory("sweep");
+  const fs::path dir = FreshDirectory("run_sweep");
   const ProcessResult first = Cuv({"sweep", Scenario("small_buffer.json"), "--trials", "1", "-j", "2", "--out", dir.string(),
                                    "--quiet"});
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_EQ(nlohmann::json::parse(first.out)["reused"], 0);
-  const std::string summary = Read(dir / "summary.csv");
+  const std::string summary = ReadFile(dir / "summary.csv");
   EXPECT_EQ(summary.rfind("name,configuration,trial,seed,b_buffer,", 0), 0u) << summary;
   EXPECT_EQ(Lines(summary).size(), 3u);  // header and two configurations
   EXPECT_TRUE(fs::exists(dir / "table.md"));
@@ -114,7 +89,7 @@ TEST(RunIntegration, SweepWritesTheSummaryAndResumes) {
   const ProcessResult again = Cuv({"sweep", Scenario("small_buffer.json"), "--trials", "1", "--out", dir.string(), "--quiet"});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(nlohmann::json::parse(again.out)["reused"], 2);
-  EXPECT_EQ(Read(dir / "summary.csv"), summary);
+  EXPECT_EQ(ReadFile(dir / "summary.csv"), summary);
   fs::remove_all(dir);
 }
 
