@@ -24,24 +24,15 @@ target_compile_definitions(cli_integration_test PRIVATE
   CUV_CLI_TEST_DATA_DIR="${CUV_CLI_TEST_DATA_DIR}" CUV_EXAMPLES_DIR="${CUV_EXAMPLES_DIR}")
 add_dependencies(cli_integration_test cuv)
 
-# End-to-end tests of `cuv explore` and `cuv replay` on the shipped scenarios.
-cuvtrack_add_test(explore_integration_test integration
-  explore_integration_test.cpp
-  run_process.cpp
-)
-target_link_libraries(explore_integration_test PRIVATE nlohmann_json::nlohmann_json)
-target_include_directories(explore_integration_test PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(explore_integration_test PRIVATE
-  CUV_BINARY="$<TARGET_FILE:cuv>" CUV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
-add_dependencies(explore_integration_test cuv)
+# End-to-end tests that run the built `cuv` on the shipped scenarios.
+function(cuvtrack_add_scenario_test name source)
+  cuvtrack_add_test(${name} integration ${source} run_process.cpp)
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    CUV_BINARY="$<TARGET_FILE:cuv>" CUV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  add_dependencies(${name} cuv)
+endfunction()
 
-# End-to-end tests of `cuv run` and `cuv sweep` on the shipped experiment scenarios.
-cuvtrack_add_test(run_integration_test integration
-  run_integration_test.cpp
-  run_process.cpp
-)
-target_link_libraries(run_integration_test PRIVATE nlohmann_json::nlohmann_json)
-target_include_directories(run_integration_test PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(run_integration_test PRIVATE
-  CUV_BINARY="$<TARGET_FILE:cuv>" CUV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
-add_dependencies(run_integration_test cuv)
+cuvtrack_add_scenario_test(explore_integration_test explore_integration_test.cpp)  # `cuv explore`, `cuv replay`
+cuvtrack_add_scenario_test(run_integration_test run_integration_test.cpp)          # `cuv run`, `cuv sweep`
