@@ -1,5 +1,5 @@
 add_subdirectory(geometry)
-foreach(module messages agent phd metrics control)
+foreach(module messages agent oracle phd metrics control robot)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

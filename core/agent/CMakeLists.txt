@@ -2,6 +2,7 @@ add_library(cuvtrack_agent
   agent.cpp
   exchange_set.cpp
   exchange_set_agent.cpp
+  exchange_walk.cpp
   naive_blocking_agent.cpp
   sequential_exchange_agent.cpp
 )
@@ -19,9 +20,15 @@ target_link_libraries(agent_test PRIVATE cuvtrack_agent)
 
 # The distributed PHD filter (issue 4): its own library so the exchange protocols do not
 # depend on core/phd.
-add_library(cuvtrack_phd_agent phd_agent.cpp)
+add_library(cuvtrack_phd_agent
+  phd_agent.cpp
+  phd_payload.cpp
+  phd_regions.cpp
+  row_spans.cpp
+)
 target_include_directories(cuvtrack_phd_agent PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cuvtrack_phd_agent PUBLIC cuvtrack_agent cuvtrack_phd PRIVATE cuvtrack_warnings)
 
 cuvtrack_add_test(phd_agent_test unit test/phd_agent_test.cpp test/agent_test_util.cpp)
-target_link_libraries(phd_agent_test PRIVATE cuvtrack_phd_agent)
+# The tests drive the agents with centrally computed plans (core/oracle).
+target_link_libraries(phd_agent_test PRIVATE cuvtrack_phd_agent cuvtrack_oracle)

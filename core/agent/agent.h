@@ -38,6 +38,13 @@ class Agent {
   /// The start tick: begin the protocol.
   [[nodiscard]] virtual Outbox OnStart() = 0;
 
+  /// A tick that carries what the robot senses (a kStart from the harness, session = epoch,
+  /// payload as the agent defines it). Agents without inputs ignore the payload: OnStart().
+  [[nodiscard]] virtual Outbox OnTick(const messages::Message& tick) {
+    static_cast<void>(tick);
+    return OnStart();
+  }
+
   /// One message addressed to this robot. Throws std::invalid_argument when `message.to` is
   /// not this robot (misuse by the caller); unexpected but well-addressed messages are
   /// tolerated and ignored.

@@ -1,38 +1,17 @@
 #include "core/agent/exchange_set.h"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
-
-#include <Eigen/Geometry>
+#include <utility>
+#include <vector>
 
 #include "core/geometry/convex_polygon.h"
-#include "core/geometry/cuv_cell.h"
-#include "core/geometry/voronoi.h"
 
 namespace cuvtrack::agent {
 
 bool RegionMeetsCell(const geometry::Polygon& region, const geometry::Polygon& cell) {
   return !region.empty() && !cell.empty() && geometry::Intersects(region, cell);
-}
-
-std::vector<std::int32_t> BruteForceExchangeSet(std::span<const int> ids, std::span<const geometry::Polygon> cells,
-                                                const geometry::Polygon& region) {
-  if (ids.size() != cells.size()) throw std::invalid_argument("BruteForceExchangeSet: ids and cells differ in length");
-  std::vector<std::int32_t> result;
-  // Boxes first: most cells of a large team are far from the region. Boxes that merely touch
-  // go on to the exact test, so the result is RegionMeetsCell's.
-  Eigen::AlignedBox2d box;
-  for (const geometry::Vec2& v : region) box.extend(v);
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    Eigen::AlignedBox2d cell_box;
-    for (const geometry::Vec2& v : cells[k]) cell_box.extend(v);
-    if (!box.isEmpty() && !cell_box.isEmpty() && !box.intersects(cell_box)) continue;
-    if (RegionMeetsCell(region, cells[k])) result.push_back(ids[k]);
-  }
-  std::sort(result.begin(), result.end());
-  return result;
 }
 
 geometry::Polygon DiscPolygon(const geometry::Vec2& center, double radius, int sides) {
@@ -60,48 +39,8 @@ geometry::Polygon ExpandPolygon(const geometry::Polygon& polygon, double distanc
   return geometry::ConvexHull(std::move(points));
 }
 
-TeamGeometry MakeTeamGeometry(std::vector<int> ids, std::vector<geometry::Polygon> cuv,
-                              std::vector<std::vector<std::int32_t>> voronoi_neighbors, double environment_diameter) {
-  const std::size_t n = ids.size();
-  if (cuv.size() != n || voronoi_neighbors.size() != n) {
-    throw std::invalid_argument("MakeTeamGeometry: ids, cells and neighbour lists differ in length");
-  }
-  TeamGeometry team{std::move(ids), std::move(cuv), std::move(voronoi_neighbors), {}};
-  // Bounding boxes first: most pairs of a large team are far apart.
-  std::vector<Eigen::AlignedBox2d> boxes(n);
-  const double tolerance = 1e-9 * environment_diameter;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (const geometry::Vec2& v : team.cuv[i]) boxes[i].extend(v);
-  }
-  team.overlap_neighbors.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (boxes[i].isEmpty() || boxes[j].isEmpty()) continue;
-      if (boxes[i].exteriorDistance(boxes[j]) > tolerance) continue;
-      if (geometry::Intersects(team.cuv[i], team.cuv[j], tolerance)) {
-        team.overlap_neighbors[i].push_back(team.ids[j]);
-        team.overlap_neighbors[j].push_back(team.ids[i]);
-      }
-    }
-  }
-  for (auto& list : team.overlap_neighbors) std::sort(list.begin(), list.end());
-  return team;
-}
-
-TeamGeometry ComputeTeamGeometry(const geometry::Environment& environment,
-                                 std::span<const geometry::RobotEstimate> robots) {
-  geometry::ValidateRobots(environment, robots);
-  const std::size_t n = robots.size();
-  std::vector<int> ids;
-  std::vector<geometry::Polygon> cuv;
-  std::vector<std::vector<std::int32_t>> voronoi_neighbors;
-  for (std::size_t i = 0; i < n; ++i) {
-    ids.push_back(robots[i].id);
-    cuv.push_back(geometry::ComputeCuvCell(environment, robots, i).polygon);
-    const std::vector<int> voronoi = geometry::ComputeVoronoiCell(environment, robots, i).neighbors;
-    voronoi_neighbors.emplace_back(voronoi.begin(), voronoi.end());
-  }
-  return MakeTeamGeometry(std::move(ids), std::move(cuv), std::move(voronoi_neighbors), environment.diameter());
+bool CellsOverlap(const geometry::Polygon& a, const geometry::Polygon& b, double environment_diameter) {
+  return !a.empty() && !b.empty() && geometry::Intersects(a, b, 1e-9 * environment_diameter);
 }
 
 }  // namespace cuvtrack::agent

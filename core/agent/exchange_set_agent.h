@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "core/agent/agent.h"
+#include "core/agent/exchange_walk.h"
 #include "core/geometry/types.h"
 
 namespace cuvtrack::agent {
@@ -62,23 +63,13 @@ class ExchangeSetAgent final : public Agent {
   [[nodiscard]] const ExchangeSetConfig& config() const { return config_; }
 
  private:
-  // This robot's part of one session's walk: it has added itself and visits its neighbours.
-  struct Frame {
-    std::int32_t parent = messages::kHarnessId;  // who visited us (kHarnessId for the origin)
-    geometry::Polygon walk_region;               // region passed on to neighbours
-    std::vector<std::int32_t> found;             // the set so far (sorted)
-    std::size_t next = 0;                        // next neighbour to visit
-    std::int32_t waiting_on = messages::kHarnessId;
-  };
-
-  Outbox OnVisit(const messages::Message& message);
-  Outbox OnReturn(const messages::Message& message);
-  // Visits the next neighbour not yet in the set, or finishes the frame.
-  Outbox Advance(std::int32_t session);
+  [[nodiscard]] WalkGeometry Geometry() const;
+  // The walk's next message as a kExgVisit / kExgReturn of `session`.
+  [[nodiscard]] Outbox Send(std::int32_t session, std::optional<WalkMessage> step) const;
 
   ExchangeSetConfig config_;
   bool started_ = false;
-  std::map<std::int32_t, Frame> frames_;  // by session
+  ExchangeWalk walk_;
   std::optional<std::vector<std::int32_t>> result_;
 };
 

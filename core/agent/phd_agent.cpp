@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
-#include "core/agent/exchange_set.h"
-#include "core/geometry/cuv_cell.h"
+#include "core/agent/phd_payload.h"
+#include "core/agent/row_spans.h"
 #include "core/messages/wire.h"
 #include "core/phd/particle_grid.h"
 
@@ -15,13 +14,7 @@ namespace cuvtrack::agent {
 using messages::Kind;
 using messages::Message;
 
-static_assert(messages::kExactSumLimbs == static_cast<std::uint32_t>(phd::ExactSum::kLimbs));
-
 namespace {
-
-constexpr double kTravelMargin = 1e-6;
-constexpr double kResolutionMargin = 1e-9;
-constexpr double kRangeMargin = 1e-9;
 
 // Index of `id` in the sorted `ids`, or nullopt.
 std::optional<std::size_t> Find(std::span<const std::int32_t> ids, std::int32_t id) {
@@ -62,25 +55,6 @@ std::vector<std::int32_t> IdsIn(const phd::ParticleGrid& grid, const geometry::P
   return CellIds(grid, polygon);
 }
 
-// Spans from an id list (degenerate polygons): per row the smallest and largest column.
-RowSpans SpansFromIds(const phd::ParticleGrid& grid, std::span<const int> ids) {
-  RowSpans spans;
-  if (ids.empty()) return spans;
-  spans.first_row = grid.Row(ids.front());
-  for (const int id : ids) {
-    const auto k = static_cast<std::size_t>(grid.Row(id) - spans.first_row);
-    if (spans.spans.size() <= k) spans.spans.resize(k + 1, {1, 0});
-    auto& [lo, hi] = spans.spans[k];
-    if (lo > hi) {
-      lo = hi = grid.Column(id);
-    } else {
-      lo = std::min(lo, grid.Column(id));
-      hi = std::max(hi, grid.Column(id));
-    }
-  }
-  return spans;
-}
-
 void WriteIds(messages::ByteWriter& w, std::span<const std::int32_t> ids) { w.I32List(ids); }
 
 void WriteValues(messages::ByteWriter& w, std::span<const double> values) {
@@ -101,144 +75,13 @@ void WriteSums(messages::ByteWriter& w, std::span<const phd::ExactSum> sums) {
   }
 }
 
-// True when p lies strictly inside the convex CCW polygon (exact orientation tests).
-bool StrictlyInside(const geometry::Polygon& polygon, const geometry::Vec2& p) {
-  if (polygon.size() < 3) return false;
-  for (std::size_t k = 0; k < polygon.size(); ++k) {
-    if (phd::Orientation(polygon[k], polygon[(k + 1) % polygon.size()], p) <= 0) return false;
-  }
-  return true;
-}
-
 }  // namespace
-
-RowSpans ComputeRowSpans(const phd::ParticleGrid& grid, const geometry::Polygon& polygon) {
-  if (polygon.size() < 3) return SpansFromIds(grid, grid.IdsInPolygon(polygon));
-  geometry::Vec2 lo = polygon.front();
-  geometry::Vec2 hi = lo;
-  double scale = 1.0;
-  for (const geometry::Vec2& p : polygon) {
-    if (!p.allFinite()) throw std::invalid_argument("ComputeRowSpans: polygon vertices must be finite");
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-    scale = std::max({scale, std::abs(p.x()), std::abs(p.y())});
-  }
-  const double epsilon = 1e-9 * scale;
-  const double h = grid.resolution();
-  const geometry::Vec2 origin = grid.params().origin;
-  const int first_row = std::clamp(static_cast<int>(std::floor((lo.y() - origin.y()) / h - 0.5)) - 1, 0, grid.rows());
-  const int last_row = std::clamp(static_cast<int>(std::ceil((hi.y() - origin.y()) / h - 0.5)) + 1, -1, grid.rows() - 1);
-  RowSpans spans;
-  spans.first_row = first_row;
-  for (int row = first_row; row <= last_row; ++row) {
-    const double y = grid.Position(grid.Id(0, row)).y();
-    // Crossings of the line with the edges: the sign tests are exact, so "no crossing" is.
-    double a = std::numeric_limits<double>::infinity();
-    double b = -a;
-    for (std::size_t k = 0; k < polygon.size(); ++k) {
-      const geometry::Vec2& p = polygon[k];
-      const geometry::Vec2& q = polygon[(k + 1) % polygon.size()];
-      const double dp = p.y() - y;
-      const double dq = q.y() - y;
-      if ((dp > 0.0 && dq > 0.0) || (dp < 0.0 && dq < 0.0)) continue;
-      if (dp == 0.0 && dq == 0.0) {
-        a = std::min({a, p.x(), q.x()});
-        b = std::max({b, p.x(), q.x()});
-        continue;
-      }
-      const double x = dp == 0.0 ? p.x() : dq == 0.0 ? q.x() : p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
-      a = std::min(a, x);
-      b = std::max(b, x);
-    }
-    std::pair<int, int> span{1, 0};
-    if (a <= b) {
-      const auto column_of = [&](double x) { return static_cast<int>(std::floor((x - origin.x()) / h - 0.5)); };
-      const int first = std::clamp(column_of(a - epsilon) - 1, 0, grid.columns());
-      const int last = std::clamp(column_of(b + epsilon) + 2, -1, grid.columns() - 1);
-      const auto inside = [&](int column) {
-        const geometry::Vec2 x = grid.Position(grid.Id(column, row));
-        if (x.x() >= a + epsilon && x.x() <= b - epsilon) return true;
-        if (x.x() < a - epsilon || x.x() > b + epsilon) return false;
-        return phd::ContainsClosed(polygon, x);
-      };
-      int left = first;
-      while (left <= last && !inside(left)) ++left;
-      int right = last;
-      while (right >= left && !inside(right)) --right;
-      if (left <= right) span = {left, right};
-    }
-    spans.spans.push_back(span);
-  }
-  return spans;
-}
-
-std::vector<std::int32_t> CellIds(const phd::ParticleGrid& grid, const geometry::Polygon& polygon) {
-  const RowSpans spans = ComputeRowSpans(grid, polygon);
-  std::vector<std::int32_t> ids;
-  for (std::size_t k = 0; k < spans.spans.size(); ++k) {
-    const int row = spans.first_row + static_cast<int>(k);
-    for (int column = spans.spans[k].first; column <= spans.spans[k].second; ++column) ids.push_back(grid.Id(column, row));
-  }
-  return ids;
-}
 
 PhdContext::PhdContext(const phd::PhdParams& p)
     : params(p), grid(p.grid), target(p.target, grid), sensor(p.sensor, grid.resolution()) {
   if (!std::isfinite(p.initial_weight) || p.initial_weight < 0.0) {
     throw std::invalid_argument("PhdContext: initial_weight must be finite and >= 0");
   }
-}
-
-messages::ExactSumPayload ToPayload(const phd::ExactSum& sum) {
-  const phd::ExactSum::Canonical c = sum.ToCanonical();
-  messages::ExactSumPayload payload;
-  payload.flags = static_cast<std::uint8_t>((c.has_nan ? 1 : 0) | (c.has_positive_infinity ? 2 : 0) |
-                                            (c.has_negative_infinity ? 4 : 0));
-  for (std::size_t k = 0; k < c.limbs.size(); ++k) {
-    if (c.limbs[k] != 0) payload.limbs.push_back(messages::ExactSumLimb{static_cast<std::uint8_t>(k), c.limbs[k]});
-  }
-  return payload;
-}
-
-phd::ExactSum FromPayload(const messages::ExactSumPayload& payload) {
-  phd::ExactSum::Canonical c;
-  c.has_nan = (payload.flags & 1) != 0;
-  c.has_positive_infinity = (payload.flags & 2) != 0;
-  c.has_negative_infinity = (payload.flags & 4) != 0;
-  for (const messages::ExactSumLimb& limb : payload.limbs) {
-    if (limb.index >= c.limbs.size()) throw std::invalid_argument("FromPayload: limb index out of range");
-    c.limbs[limb.index] = limb.value;
-  }
-  return phd::ExactSum(c);
-}
-
-std::vector<double> ScanValues(const phd::SensorScan& scan) {
-  std::vector<double> values = {scan.position.x(), scan.position.y()};
-  for (const phd::Measurement& z : scan.measurements) {
-    values.push_back(z.range);
-    values.push_back(z.bearing);
-  }
-  return values;
-}
-
-phd::SensorScan ScanFromValues(int robot_id, std::span<const double> values) {
-  if (values.size() < 2 || values.size() % 2 != 0) throw std::invalid_argument("ScanFromValues: need (x, y) and (r, b) pairs");
-  phd::SensorScan scan;
-  scan.robot_id = robot_id;
-  scan.position = geometry::Vec2(values[0], values[1]);
-  for (std::size_t k = 2; k < values.size(); k += 2) scan.measurements.push_back(phd::Measurement{values[k], values[k + 1]});
-  return scan;
-}
-
-geometry::Polygon ExpandedCell(const PhdContext& context, const geometry::Polygon& cell) {
-  if (context.target.kernel_radius_cells() == 0) return cell;
-  const double margin =
-      context.target.max_travel() * (1.0 + kTravelMargin) + kResolutionMargin * context.grid.resolution();
-  return ExpandPolygon(cell, margin);
-}
-
-geometry::Polygon FieldOfViewPolygon(const PhdContext& context, const geometry::Vec2& position) {
-  return DiscPolygon(position, context.sensor.params().range * (1.0 + kRangeMargin));
 }
 
 PhdAgent::PhdAgent(PhdAgentConfig config)
@@ -723,83 +566,6 @@ void PhdAgent::AppendState(std::string* out) const {
     WriteValues(w, r.weights);
     for (const std::int64_t c : {r.requested, r.received, r.duplicates, r.missing, r.unexpected}) w.U64(static_cast<std::uint64_t>(c));
   }
-}
-
-std::vector<geometry::Polygon> LowerOverlapCells(const TeamGeometry& team, std::size_t k) {
-  std::vector<geometry::Polygon> cells;
-  for (std::size_t j = 0; j < team.ids.size(); ++j) {
-    if (team.ids[j] < team.ids[k] && ids::Contains(team.overlap_neighbors[k], team.ids[j])) cells.push_back(team.cuv[j]);
-  }
-  return cells;
-}
-
-std::vector<PhdStepPlan> ComputePhdStepPlans(const PhdContext& context, const TeamGeometry& before, const TeamGeometry& now,
-                                             std::span<const PhdRobotStep> step, PhdVariant variant) {
-  const std::size_t n = now.ids.size();
-  if (before.ids != now.ids || step.size() != n) {
-    throw std::invalid_argument("ComputePhdStepPlans: every epoch must list the same robots");
-  }
-  for (std::size_t k = 0; k < n; ++k) {
-    if (step[k].estimate.id != now.ids[k]) throw std::invalid_argument("ComputePhdStepPlans: robot ids differ between epochs");
-  }
-  const std::vector<int>& ids = now.ids;
-  std::vector<PhdStepPlan> plans(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    PhdStepPlan& plan = plans[k];
-    plan.cell = now.cuv[k];
-    plan.lower_overlap_cells = LowerOverlapCells(now, k);
-    plan.suppliers = BruteForceExchangeSet(ids, before.cuv, ExpandedCell(context, now.cuv[k]));
-    ids::Erase(&plan.suppliers, ids[k]);
-    plan.scan = phd::SensorScan{ids[k], step[k].estimate.position, step[k].measurements};
-    const geometry::Polygon fov = FieldOfViewPolygon(context, step[k].estimate.position);
-    plan.local_update = variant == PhdVariant::kPaperLocalShortcut &&
-                        std::all_of(fov.begin(), fov.end(), [&](const geometry::Vec2& p) { return StrictlyInside(now.cuv[k], p); });
-    if (!plan.local_update) plan.scan_holders = BruteForceExchangeSet(ids, now.cuv, fov);
-  }
-  // Inverse lists by a pass over the forward ones (ids ascend within each list, and robots are
-  // visited in id order, so the inverse lists come out ascending after one sort).
-  std::vector<std::size_t> order(n);
-  for (std::size_t k = 0; k < n; ++k) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ids[a] < ids[b]; });
-  const auto index_of = [&](std::int32_t id) {
-    const auto it = std::lower_bound(order.begin(), order.end(), id, [&](std::size_t a, std::int32_t v) { return ids[a] < v; });
-    return *it;
-  };
-  for (const std::size_t j : order) {
-    for (const std::int32_t k : plans[j].suppliers) plans[index_of(k)].customers.push_back(ids[j]);
-    for (const std::int32_t k : plans[j].scan_holders) plans[index_of(k)].holder_scans.push_back(ids[j]);
-  }
-  return plans;
-}
-
-std::vector<PhdAgentConfig> ComputePhdPlans(std::shared_ptr<const PhdContext> context,
-                                            const geometry::Environment& environment,
-                                            const std::vector<std::vector<PhdRobotStep>>& team, PhdVariant variant) {
-  if (!context) throw std::invalid_argument("ComputePhdPlans: context is required");
-  if (team.size() < 2) throw std::invalid_argument("ComputePhdPlans: need epoch 0 and at least one filter step");
-  const std::size_t n = team[0].size();
-  std::vector<TeamGeometry> geometry;
-  for (const std::vector<PhdRobotStep>& epoch : team) {
-    std::vector<geometry::RobotEstimate> estimates;
-    for (const PhdRobotStep& r : epoch) estimates.push_back(r.estimate);
-    geometry.push_back(ComputeTeamGeometry(environment, estimates));
-  }
-  std::vector<std::vector<PhdStepPlan>> plans(n);
-  for (std::size_t e = 1; e < team.size(); ++e) {
-    std::vector<PhdStepPlan> step = ComputePhdStepPlans(*context, geometry[e - 1], geometry[e], team[e], variant);
-    for (std::size_t k = 0; k < n; ++k) plans[k].push_back(std::move(step[k]));
-  }
-  std::vector<PhdAgentConfig> configs;
-  for (std::size_t k = 0; k < n; ++k) {
-    configs.push_back(PhdAgentConfig{.id = geometry[0].ids[k],
-                                     .context = context,
-                                     .variant = variant,
-                                     .initial_cell = geometry[0].cuv[k],
-                                     .initial_lower_overlap_cells = LowerOverlapCells(geometry[0], k),
-                                     .steps = std::make_shared<const std::vector<PhdStepPlan>>(std::move(plans[k])),
-                                     .record_history = true});
-  }
-  return configs;
 }
 
 }  // namespace cuvtrack::agent

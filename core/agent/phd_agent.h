@@ -31,6 +31,10 @@
 ///
 /// Messages: kRequest (ids = T), kReply (ids, values = weights), kScan (values = q̂, z),
 /// kPartial (sums), kNormalizer (values = η); session = the epoch.
+///
+/// The agent's building blocks have their own headers, included here: row_spans.h (P_r as
+/// column intervals), phd_payload.h (the wire codec of sums and scans) and phd_regions.h (C̃_r
+/// and F_r as polygons). The centralized plans are an oracle, in core/oracle/phd_plans.h.
 
 #include <cstdint>
 #include <map>
@@ -42,8 +46,10 @@
 #include <vector>
 
 #include "core/agent/agent.h"
-#include "core/agent/exchange_set.h"
-#include "core/geometry/environment.h"
+#include "core/agent/phd_payload.h"
+#include "core/agent/phd_regions.h"
+#include "core/agent/row_spans.h"
+#include "core/geometry/types.h"
 #include "core/phd/exact_sum.h"
 #include "core/phd/phd_filter.h"
 
@@ -72,8 +78,9 @@ struct PhdContext {
 };
 
 /// What robot r knows about one epoch: its cell, who it exchanges with, and its scan. In a
-/// deployment each list is learnt by FindExgSet (Alg. 3) over the regions named here; the
-/// harness computes them centrally (ComputePhdPlans), each agent reading only its own row.
+/// deployment each list is learnt by FindExgSet (Alg. 3) over the regions named here; tests and
+/// the harness may compute them centrally instead (oracle::ComputePhdPlans in
+/// core/oracle/phd_plans.h), each agent reading only its own row.
 struct PhdStepPlan {
   /// C_r^t.
   geometry::Polygon cell;
@@ -234,74 +241,5 @@ class PhdAgent final : public Agent {
   std::vector<PhdStepRecord> history_;
   PhdTraffic traffic_;
 };
-
-/// The particles of a convex polygon row by row: for each grid row j ≥ first_row the column
-/// interval [lo_j, hi_j] (empty when lo_j > hi_j) with ContainsClosed(polygon, x_id) exactly.
-/// A closed convex set meets a row line in one segment, so each row's set is an interval; the
-/// ends come from the floating-point crossings of the row with the edges, and only the columns
-/// within 10⁻⁹ (1 + max |coordinate|) of an end are decided by the exact predicate.
-struct RowSpans {
-  int first_row = 0;                       ///< Row of spans[0].
-  std::vector<std::pair<int, int>> spans;  ///< (lo_j, hi_j) for rows first_row, first_row + 1, …
-  /// x_(column, row) ∈ polygon.
-  [[nodiscard]] bool Holds(int column, int row) const {
-    const int k = row - first_row;
-    return k >= 0 && k < static_cast<int>(spans.size()) && column >= spans[static_cast<std::size_t>(k)].first &&
-           column <= spans[static_cast<std::size_t>(k)].second;
-  }
-};
-
-/// RowSpans of `polygon` (CCW convex, or degenerate: then via ParticleGrid::IdsInPolygon).
-[[nodiscard]] RowSpans ComputeRowSpans(const phd::ParticleGrid& grid, const geometry::Polygon& polygon);
-
-/// The ids of RowSpans, ascending: equal to grid.IdsInPolygon(polygon), faster.
-[[nodiscard]] std::vector<std::int32_t> CellIds(const phd::ParticleGrid& grid, const geometry::Polygon& polygon);
-
-/// Converts an exact sum to its wire form and back (the non-zero limbs of the canonical form).
-[[nodiscard]] messages::ExactSumPayload ToPayload(const phd::ExactSum& sum);
-/// @throws std::invalid_argument if the payload is not a canonical sum.
-[[nodiscard]] phd::ExactSum FromPayload(const messages::ExactSumPayload& payload);
-
-/// A scan as message values (q̂_x, q̂_y, r_1, b_1, …) and back.
-[[nodiscard]] std::vector<double> ScanValues(const phd::SensorScan& scan);
-/// @throws std::invalid_argument for an odd or short value list.
-[[nodiscard]] phd::SensorScan ScanFromValues(int robot_id, std::span<const double> values);
-
-/// C̃_r = conv(C_r ⊕ B(ε)), ε = v_max Δt (1 + 10⁻⁶) + 10⁻⁹ h: contains every source x − o of
-/// the motion kernel for x ∈ C_r; C_r itself for static targets.
-[[nodiscard]] geometry::Polygon ExpandedCell(const PhdContext& context, const geometry::Polygon& cell);
-
-/// A convex polygon containing the closed sensor disc F_r = B(q̂, R) with a relative margin
-/// of 10⁻⁹ (so every particle phd::FieldOfViewIds returns lies inside).
-[[nodiscard]] geometry::Polygon FieldOfViewPolygon(const PhdContext& context, const geometry::Vec2& position);
-
-/// One robot's estimate and scan at one epoch, the input of ComputePhdPlans.
-struct PhdRobotStep {
-  geometry::RobotEstimate estimate;             ///< id, q̂, ρ.
-  std::vector<phd::Measurement> measurements;   ///< Z_r (ignored at epoch 0).
-};
-
-/// C_m of the overlap neighbours m of robot k (index into team) with lower ids: what
-/// PhdStepPlan::lower_overlap_cells and PhdAgentConfig::initial_lower_overlap_cells hold.
-[[nodiscard]] std::vector<geometry::Polygon> LowerOverlapCells(const TeamGeometry& team, std::size_t k);
-
-/// One epoch of ComputePhdPlans: every robot's PhdStepPlan (in team order) from the team
-/// geometry of the previous epoch (`before`, for the suppliers of the prior) and of this one
-/// (`now`), and this epoch's estimates and scans (`step`, team order). Streamed to running
-/// agents with PhdAgent::AppendStep in closed loops.
-/// @throws std::invalid_argument when the three list different robots.
-[[nodiscard]] std::vector<PhdStepPlan> ComputePhdStepPlans(const PhdContext& context, const TeamGeometry& before,
-                                                           const TeamGeometry& now, std::span<const PhdRobotStep> step,
-                                                           PhdVariant variant);
-
-/// The centralized stand-in for Alg. 1 and Alg. 3: every robot's PhdAgentConfig from the team
-/// at epochs 0 … T (`team[e]`, the same ids in the same order at every epoch; epoch 0 scans
-/// are ignored). Cells are the exact CUV cells (geometry::ComputeCuvCell), exchange sets the
-/// brute-force E_r(S) (agent::BruteForceExchangeSet, which FindExgSet is verified to match).
-/// @throws std::invalid_argument for fewer than two epochs or mismatched teams.
-[[nodiscard]] std::vector<PhdAgentConfig> ComputePhdPlans(std::shared_ptr<const PhdContext> context,
-                                                          const geometry::Environment& environment,
-                                                          const std::vector<std::vector<PhdRobotStep>>& team,
-                                                          PhdVariant variant);
 
 }  // namespace cuvtrack::agent

@@ -37,6 +37,26 @@ double VoronoiNeighborReach(std::span<const RobotEstimate> robots, std::size_t i
 
 }  // namespace
 
+RobotCells ComputeRobotCells(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
+                             double b_buffer, const CuvOptions& options) {
+  VoronoiCell voronoi = ComputeVoronoiCell(environment, robots, index);
+  LocalCuvCell local = ComputeLocalCuvCell(environment, robots[index], RangeQuery(robots, index),
+                                           VoronoiNeighborReach(robots, index, voronoi.neighbors), options);
+  CuvCell& cuv = local.cell;
+  RobotCells out;
+  out.id = robots[index].id;
+  out.rho = robots[index].rho;
+  // Def. 4 uses b_i = ρ_i; with overlapping balls the CAR guarantee is void (DESIGN.md §3).
+  if (cuv.ball_overlaps.empty()) out.car = ComputeCar(voronoi.polygon, robots[index].rho, b_buffer);
+  out.voronoi = std::move(voronoi.polygon);
+  out.voronoi_neighbors = std::move(voronoi.neighbors);
+  out.cuv = std::move(cuv.polygon);
+  out.cuv_neighbors = std::move(cuv.cuv_neighbors);
+  out.ball_overlaps = std::move(cuv.ball_overlaps);
+  out.discovery_radius = local.discovery_radius;
+  return out;
+}
+
 std::vector<RobotCells> ComputeDiagram(const Environment& environment, std::span<const RobotEstimate> robots,
                                        double b_buffer, const CuvOptions& options) {
   if (!std::isfinite(b_buffer) || b_buffer < 0.0)
@@ -44,23 +64,7 @@ std::vector<RobotCells> ComputeDiagram(const Environment& environment, std::span
   ValidateRobots(environment, robots);
   std::vector<RobotCells> cells;
   cells.reserve(robots.size());
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    VoronoiCell voronoi = ComputeVoronoiCell(environment, robots, i);
-    CuvCell cuv = ComputeLocalCuvCell(environment, robots[i], RangeQuery(robots, i),
-                                      VoronoiNeighborReach(robots, i, voronoi.neighbors), options)
-                      .cell;
-    RobotCells out;
-    out.id = robots[i].id;
-    out.rho = robots[i].rho;
-    // Def. 4 uses b_i = ρ_i; with overlapping balls the CAR guarantee is void (DESIGN.md §3).
-    if (cuv.ball_overlaps.empty()) out.car = ComputeCar(voronoi.polygon, robots[i].rho, b_buffer);
-    out.voronoi = std::move(voronoi.polygon);
-    out.voronoi_neighbors = std::move(voronoi.neighbors);
-    out.cuv = std::move(cuv.polygon);
-    out.cuv_neighbors = std::move(cuv.cuv_neighbors);
-    out.ball_overlaps = std::move(cuv.ball_overlaps);
-    cells.push_back(std::move(out));
-  }
+  for (std::size_t i = 0; i < robots.size(); ++i) cells.push_back(ComputeRobotCells(environment, robots, i, b_buffer, options));
   return cells;
 }
 

@@ -22,7 +22,17 @@ struct RobotCells {
   std::vector<int> voronoi_neighbors;
   std::vector<int> cuv_neighbors;
   std::vector<int> ball_overlaps;
+  /// 2R of the local discovery rule (LocalCuvCell::discovery_radius): every robot within it
+  /// of q̂_i was consulted, and no robot beyond it can shape the cells.
+  double discovery_radius = 0.0;
 };
+
+/// V_i, C_i and M_i of robots[index] from the robots it knows (`robots`, any order, itself
+/// included): what ComputeDiagram computes for one robot, and what a robot computes from the
+/// beacons it heard. Equal to the whole-team result whenever `robots` holds every robot within
+/// discovery_radius of q̂_i. Precondition: as ValidateRobots; b_buffer ≥ 0.
+[[nodiscard]] RobotCells ComputeRobotCells(const Environment& environment, std::span<const RobotEstimate> robots,
+                                           std::size_t index, double b_buffer, const CuvOptions& options = {});
 
 /// Validates the team (ValidateRobots), then computes V_i, C_i and M_i for every robot. C_i
 /// comes from the local discovery rule (ComputeLocalCuvCell, first query at the farthest

@@ -52,10 +52,15 @@ enum class Kind : std::uint8_t {
   kScan = 8,        ///< PHD update (Alg. 6 line 10): values = (q̂_x, q̂_y, r_1, b_1, …) of a scan.
   kPartial = 9,     ///< PHD update (Alg. 6 line 12): sums = the partial normalizers S_z.
   kNormalizer = 10, ///< PHD update (Alg. 6 line 18): values = the normalizers η_z.
+  kBeacon = 11,     ///< Robot agent: pose beacon of epoch `session`, values = (q̂_x, q̂_y, ρ).
+  kCell = 12,       ///< Robot agent: the sender's owned cell of epoch `session` in `region`.
+  kReach = 13,      ///< Network to a broadcaster: ids = the robots its broadcast reached.
 };
 
 /// Largest valid Kind value.
-inline constexpr std::uint8_t kMaxKind = 10;
+inline constexpr std::uint8_t kMaxKind = 13;
+/// Receiver id of a broadcast: the network delivers a copy to every robot within range.
+inline constexpr std::int32_t kBroadcastId = -2;
 
 /// Lower-case name of a kind as printed in traces ("start", "exg_visit", ...).
 [[nodiscard]] std::string_view KindName(Kind kind);

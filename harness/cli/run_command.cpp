@@ -11,6 +11,7 @@
 #include "harness/network/strict_json.h"
 #include "harness/plot/image.h"
 #include "harness/plot/plots.h"
+#include "harness/sim/closed_loop.h"
 #include "harness/sim/trial.h"
 #include "harness/sim/world_models.h"
 
@@ -116,6 +117,10 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
     throw BadInput(o.scenario_path + ": " + e.what());
   }
   if (o.seed) scenario.seed = *o.seed;
+  const std::optional<network::Strategy> strategy = network::StrategyFromName(o.strategy);
+  if (!strategy || *strategy == network::Strategy::kExhaustive) {
+    throw BadInput("--strategy: expected lockstep, random or pct, got \"" + o.strategy + "\"");
+  }
   if (scenario.name.empty()) scenario.name = std::filesystem::path(o.scenario_path).stem().string();
   const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out_dir);
   std::error_code error;
@@ -127,20 +132,33 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
   try {
     result = sim::RunTrial(scenario, sim::TrialOptions{.record_frames = true,
                                                        .check_oracle = o.check_oracle,
+                                                       .strategy = *strategy,
+                                                       .schedule_seed = o.schedule_seed,
                                                        .progress = [&bar](int done, int total) { bar.Update(done, total); }});
   } catch (const network::ScenarioError& e) {
     throw BadInput(o.scenario_path + ": " + e.what());
   }
   nlohmann::json metrics = sim::MetricsJson(scenario, result.metrics);
+  metrics["strategy"] = o.strategy;
+  if (*strategy != network::Strategy::kLockstep) metrics["schedule_seed"] = o.schedule_seed;
+  if (o.check_oracle) {
+    nlohmann::json checks;
+    checks["properties"] = sim::LoopPropertyNames();
+    checks["epochs_checked"] = result.epochs_checked;
+    checks["uncertified_cells"] = result.uncertified_cells;
+    checks["empty_cars"] = result.empty_cars;
+    checks["violations"] = nlohmann::json::array();
+    for (const network::Finding& f : result.findings) checks["violations"].push_back({{"property", f.property}, {"detail", f.detail}});
+    metrics["checks"] = std::move(checks);
+  }
   WriteFile(dir / "metrics.json", metrics.dump(2) + "\n");
   WriteFile(dir / "trajectory.csv", TrajectoryCsv(result));
   if (scenario.task == sim::Task::kTracking) WriteFile(dir / "ospa.csv", OspaCsv(scenario, result));
   plot::WriteTrajectoryPlot((dir / ("trajectories." + o.format)).string(), Trajectories(scenario, result));
   plot::WriteSnapshotPlot((dir / ("snapshot." + o.format)).string(), SnapshotOf(scenario, result));
   out << metrics.dump(2) << "\n";
-  if (result.metrics.oracle_mismatches.value_or(0) > 0) {
-    PrintError(err, "the distributed PHD differed from the centralized filter in " +
-                        std::to_string(*result.metrics.oracle_mismatches) + " epochs");
+  if (!result.findings.empty()) {
+    for (const network::Finding& f : result.findings) PrintError(err, f.property + ": " + f.detail);
     return kExitFailure;
   }
   return kExitOk;
@@ -171,7 +189,12 @@ void AddRunCommand(CLI::App& app, CommandResult& result) {
   run->add_option("SCENARIO", options->scenario_path, "Scenario JSON file (see scenarios/README.md)")->required();
   run->add_option("--out", options->out_dir, "Output directory (default out/<scenario name>)")->type_name("DIR");
   run->add_option("--seed", options->seed, "Replace the scenario's seed")->type_name("S");
-  run->add_flag("--check-oracle", options->check_oracle, "Run the centralized PHD filter beside the agents; exit 1 on any difference");
+  run->add_flag("--check-oracle", options->check_oracle,
+                "Check the robots against centralized oracles every epoch (cells, exchange sets, the PHD bit for bit, "
+                "particles, coverage, CAR separation); exit 1 on any violation");
+  run->add_option("--strategy", options->strategy, "Delivery order of the robots' messages: lockstep (default), random or pct")
+      ->type_name("S");
+  run->add_option("--schedule-seed", options->schedule_seed, "Seed of the random and pct delivery orders (default 1)")->type_name("N");
   run->add_option("--format", options->format, "Plot format: svg (default) or png")->type_name("FMT");
   run->add_flag("--quiet", options->quiet, "No progress bar");
   run->callback([options, &result] { result.exit_code = RunRun(*options, std::cout, std::cerr); });

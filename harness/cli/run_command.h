@@ -25,13 +25,15 @@ struct RunCommandOptions {
   std::string scenario_path;
   std::string out_dir;                 ///< Empty: out/<stem>.
   std::optional<std::uint64_t> seed;   ///< Replaces the scenario's seed.
-  bool check_oracle = false;           ///< Compare the agents with the centralized filter.
+  bool check_oracle = false;           ///< Check every in-loop property against the oracles.
+  std::string strategy = "lockstep";   ///< Delivery order: lockstep, random or pct.
+  std::uint64_t schedule_seed = 1;     ///< Seed of the random and PCT delivery orders.
   std::string format = "svg";          ///< Plot format: svg or png.
   bool quiet = false;                  ///< No progress bar.
 };
 
 /// Runs `cuv run`: kExitOk, kExitBadInput (bad scenario or options; one error line), or
-/// kExitFailure (an output could not be written, or --check-oracle found a mismatch).
+/// kExitFailure (an output could not be written, or --check-oracle found a property violated).
 [[nodiscard]] int RunRun(const RunCommandOptions& options, std::ostream& out, std::ostream& err);
 
 /// Registers the `run` subcommand.

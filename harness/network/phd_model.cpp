@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/oracle/phd_plans.h"
 #include "harness/network/scheduler.h"
 
 namespace cuvtrack::network {
@@ -76,13 +77,13 @@ PhdSetup ComputePhdSetup(const PhdScenario& scenario) {
   setup.context = std::make_shared<const agent::PhdContext>(scenario.params);
   const geometry::Environment environment = PhdEnvironment(scenario.params);
   std::mt19937_64 rng(scenario.seed);
-  std::vector<std::vector<agent::PhdRobotStep>> team;
-  phd::PhdFilter oracle(scenario.params);
+  std::vector<std::vector<oracle::PhdRobotStep>> team;
+  phd::PhdFilter centralized(scenario.params);
   for (std::size_t e = 0; e < scenario.team.size(); ++e) {
-    std::vector<agent::PhdRobotStep> robots;
+    std::vector<oracle::PhdRobotStep> robots;
     std::vector<phd::SensorScan> scans;
     for (const geometry::RobotEstimate& estimate : scenario.team[e]) {
-      agent::PhdRobotStep step{estimate, {}};
+      oracle::PhdRobotStep step{estimate, {}};
       if (e > 0) {
         step.measurements = setup.context->sensor.Simulate(estimate.position, scenario.targets[e - 1], rng);
         scans.push_back(phd::SensorScan{estimate.id, estimate.position, step.measurements});
@@ -91,11 +92,11 @@ PhdSetup ComputePhdSetup(const PhdScenario& scenario) {
     }
     team.push_back(std::move(robots));
     if (e > 0) {
-      oracle.Step(scans);
-      setup.oracle.emplace_back(oracle.weights().begin(), oracle.weights().end());
+      centralized.Step(scans);
+      setup.oracle.emplace_back(centralized.weights().begin(), centralized.weights().end());
     }
   }
-  setup.configs = agent::ComputePhdPlans(setup.context, environment, team, scenario.variant);
+  setup.configs = oracle::ComputePhdPlans(setup.context, environment, team, scenario.variant);
   return setup;
 }
 

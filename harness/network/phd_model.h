@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/agent/phd_agent.h"
+#include "core/geometry/environment.h"
 #include "harness/network/run.h"
 
 namespace cuvtrack::network {
@@ -44,7 +45,7 @@ struct PhdSetup {
   std::vector<std::vector<double>> oracle;
 };
 
-/// Simulates the scans, runs the oracle and plans every agent.
+/// Simulates the scans, runs the oracle and plans every agent (oracle::ComputePhdPlans).
 /// @throws std::invalid_argument for an invalid team or parameters.
 [[nodiscard]] PhdSetup ComputePhdSetup(const PhdScenario& scenario);
 

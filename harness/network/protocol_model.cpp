@@ -102,7 +102,7 @@ ProtocolSetup ComputeSetup(const Scenario& scenario) {
   std::vector<geometry::RobotEstimate> estimates;
   for (const ScenarioRobot& r : scenario.robots) estimates.push_back(geometry::RobotEstimate{r.id, r.position, r.rho});
   ProtocolSetup setup;
-  setup.team = agent::ComputeTeamGeometry(scenario.environment, estimates);
+  setup.team = oracle::ComputeTeamGeometry(scenario.environment, estimates);
   for (std::size_t k = 0; k < scenario.robots.size(); ++k) {
     switch (scenario.region) {
       case RegionKind::kCuv:
@@ -116,7 +116,7 @@ ProtocolSetup ComputeSetup(const Scenario& scenario) {
         break;
     }
     setup.exchange_sets.push_back(scenario.exchange_sets ? (*scenario.exchange_sets)[k]
-                                                         : agent::BruteForceExchangeSet(setup.team.ids, setup.team.cuv, setup.regions[k]));
+                                                         : oracle::BruteForceExchangeSet(setup.team.ids, setup.team.cuv, setup.regions[k]));
   }
   return setup;
 }

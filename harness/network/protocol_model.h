@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/agent/exchange_set.h"
+#include "core/oracle/team_geometry.h"
 #include "harness/network/phd_model.h"
 #include "harness/network/run.h"
 #include "harness/network/scenario.h"
@@ -16,7 +17,7 @@ namespace cuvtrack::network {
 
 /// The centralized view of a scenario (the oracle side).
 struct ProtocolSetup {
-  agent::TeamGeometry team;
+  oracle::TeamGeometry team;
   std::vector<geometry::Polygon> regions;                  ///< S_r, parallel to the robots.
   std::vector<std::vector<std::int32_t>> exchange_sets;    ///< E_r(S_r) by brute force, or as given.
 };

@@ -33,11 +33,33 @@ World::World(std::vector<std::unique_ptr<agent::Agent>> agents) : agents_(std::m
   }
 }
 
+World::World(std::vector<std::unique_ptr<agent::Agent>> agents, std::unique_ptr<Driver> driver) : World(std::move(agents)) {
+  if (!driver) throw std::invalid_argument("World: null driver");
+  channels_.clear();
+  driver_ = std::move(driver);
+  Refill();
+}
+
+void World::Refill() {
+  if (!driver_ || !channels_.empty()) return;
+  for (messages::Message& tick : driver_->OnQuiet(*this)) Tick(std::move(tick));
+}
+
+void World::Tick(messages::Message tick) {
+  if (tick.kind != messages::Kind::kStart || tick.from != messages::kHarnessId) {
+    throw std::invalid_argument("World::Tick: a tick is a start message from the harness");
+  }
+  const int id = tick.to;
+  static_cast<void>(IndexOf(id));
+  channels_[ChannelKey{messages::kHarnessId, id}].push_back(std::move(tick));
+}
+
 void World::QueueStart(int id) {
   channels_[ChannelKey{messages::kHarnessId, id}].push_back(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, id, id));
 }
 
-World::World(const World& other) : channels_(other.channels_), steps_(other.steps_) {
+World::World(const World& other)
+    : channels_(other.channels_), steps_(other.steps_), driver_(other.driver_ ? other.driver_->Clone() : nullptr) {
   agents_.reserve(other.agents_.size());
   for (const auto& a : other.agents_) agents_.push_back(a->Clone());
 }
@@ -98,6 +120,25 @@ void World::Post(int sender, agent::Outbox outbox) {
       throw std::runtime_error("robot " + std::to_string(sender) + " sent a message in the name of " + std::to_string(m.from));
     }
     if (m.to == sender) throw std::runtime_error("robot " + std::to_string(sender) + " sent a message to itself");
+    if (m.to == messages::kBroadcastId) {
+      std::vector<int> receivers;
+      if (driver_) {
+        receivers = driver_->Reach(sender);
+      } else {
+        for (const auto& a : agents_) {
+          if (a->id() != sender) receivers.push_back(a->id());
+        }
+      }
+      for (const int to : receivers) {
+        (void)IndexOf(to);
+        messages::Message copy = m;
+        copy.to = to;
+        channels_[ChannelKey{m.from, to}].push_back(std::move(copy));
+      }
+      channels_[ChannelKey{messages::kHarnessId, sender}].push_back(agent::MakeMessage(
+          messages::Kind::kReach, messages::kHarnessId, sender, m.session, {receivers.begin(), receivers.end()}));
+      continue;
+    }
     try {
       (void)IndexOf(m.to);
     } catch (const std::invalid_argument&) {
@@ -123,11 +164,12 @@ void World::Deliver(const ChannelKey& channel) {
   it->second.erase(it->second.begin());
   if (it->second.empty()) channels_.erase(it);
   Dispatch(message);
+  Refill();
 }
 
 void World::Dispatch(const messages::Message& message) {
   agent::Agent& receiver = *agents_[IndexOf(message.to)];
-  agent::Outbox out = message.kind == messages::Kind::kStart ? receiver.OnStart() : receiver.OnMessage(message);
+  agent::Outbox out = message.kind == messages::Kind::kStart ? receiver.OnTick(message) : receiver.OnMessage(message);
   Post(receiver.id(), std::move(out));
 }
 
@@ -162,6 +204,7 @@ TraceEntry World::Apply(const Step& step) {
   }
   if (queue.empty()) channels_.erase(it);
   if (step.action == Action::kDeliver || step.action == Action::kDuplicate) Dispatch(message);
+  Refill();
   return entry;
 }
 
@@ -175,6 +218,7 @@ void World::AppendState(std::string* out) const {
     w.U32(static_cast<std::uint32_t>(queue.size()));
     for (const messages::Message& m : queue) messages::AppendEncoded(m, out);
   }
+  if (driver_) driver_->AppendState(out);
 }
 
 }  // namespace cuvtrack::network

@@ -56,12 +56,43 @@ struct TraceEntry {
   [[nodiscard]] bool operator==(const TraceEntry&) const = default;
 };
 
+class World;
+
+/// The physical world of a closed loop, outside the network: it decides which robots a
+/// broadcast reaches (radio range over the true positions) and, whenever nothing is in
+/// flight, advances the world (motion, localization, sensing) and hands out the next ticks.
+/// That a tick follows quiescence is the only synchronisation the harness imposes.
+class Driver {
+ public:
+  virtual ~Driver() = default;
+  /// A deep copy (exploration copies worlds).
+  [[nodiscard]] virtual std::unique_ptr<Driver> Clone() const = 0;
+  /// The robots a broadcast from `sender` reaches now, ascending, never `sender`.
+  [[nodiscard]] virtual std::vector<int> Reach(int sender) const = 0;
+  /// Called when nothing is in flight (and once at the start): the next ticks, kStart
+  /// messages from messages::kHarnessId, or none when the run is over.
+  [[nodiscard]] virtual std::vector<messages::Message> OnQuiet(const World& world) = 0;
+  /// Canonical encoding of the driver's state (part of World::AppendState).
+  virtual void AppendState(std::string* out) const = 0;
+
+ protected:
+  Driver() = default;
+  Driver(const Driver&) = default;
+  Driver& operator=(const Driver&) = default;
+};
+
 /// Agents and in-flight messages. Copying a World deep-copies every agent (Agent::Clone).
+/// A message addressed to messages::kBroadcastId reaches every robot of Driver::Reach (all
+/// other robots without a driver) as one copy each, and its sender gets a kReach message
+/// from the harness listing them (the link layer's delivery report).
 class World {
  public:
   /// Takes the team; every robot gets its start event in flight. Throws std::invalid_argument
   /// on a null agent or a repeated id.
   explicit World(std::vector<std::unique_ptr<agent::Agent>> agents);
+  /// A closed loop: the driver's ticks replace the start events, and it is asked for more
+  /// whenever the network falls quiet. Throws as the other constructor, or on a null driver.
+  World(std::vector<std::unique_ptr<agent::Agent>> agents, std::unique_ptr<Driver> driver);
   World(const World& other);
   World& operator=(const World& other);
   World(World&&) noexcept = default;
@@ -101,6 +132,11 @@ class World {
   /// every robot: the start of the next round of a closed loop. Throws std::invalid_argument
   /// when there is no such robot.
   void Tick(int id);
+  /// Queues `tick` (a kStart from the harness to a robot, carrying what it senses). Throws
+  /// std::invalid_argument when it is not such a message or there is no such robot.
+  void Tick(messages::Message tick);
+  /// The driver of a closed loop, or null.
+  [[nodiscard]] const Driver* driver() const { return driver_.get(); }
   /// Steps applied so far.
   [[nodiscard]] std::int64_t steps() const { return steps_; }
 
@@ -113,12 +149,15 @@ class World {
   void Post(int sender, agent::Outbox outbox);
   void QueueStart(int id);
   void Dispatch(const messages::Message& message);
+  // Asks the driver for the next ticks when nothing is in flight.
+  void Refill();
 
   std::vector<std::unique_ptr<agent::Agent>> agents_;
   // Non-empty channels only. Channels hold a few messages, so a vector (cheap to copy, which
   // the exhaustive search does at every step) beats a deque.
   std::map<ChannelKey, std::vector<messages::Message>> channels_;
   std::int64_t steps_ = 0;
+  std::unique_ptr<Driver> driver_;
 };
 
 }  // namespace cuvtrack::network

@@ -1,7 +1,7 @@
 # Closed-loop trials and sweeps of the paper's experiments (Sec. 5): the world simulation
 # around the agents, the scenario format of `cuv run` and `cuv sweep`.
 add_library(cuvtrack_sim STATIC
-  distributed_tracker.cpp
+  closed_loop.cpp
   sim_scenario.cpp
   sweep.cpp
   trial.cpp
@@ -9,7 +9,7 @@ add_library(cuvtrack_sim STATIC
 )
 target_include_directories(cuvtrack_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cuvtrack_sim
-  PUBLIC cuvtrack_network cuvtrack_control cuvtrack_metrics cuvtrack_phd nlohmann_json::nlohmann_json
+  PUBLIC cuvtrack_network cuvtrack_robot cuvtrack_oracle cuvtrack_control cuvtrack_metrics cuvtrack_phd nlohmann_json::nlohmann_json
   PRIVATE cuvtrack_warnings Threads::Threads)
 
 cuvtrack_add_test(sim_test unit

@@ -19,9 +19,10 @@ constexpr std::array<std::string_view, 2> kMethodNames = {"cuv", "baseline"};
 constexpr std::array<std::string_view, 3> kTaskNames = {"tracking", "density", "goals"};
 constexpr std::array<std::string_view, 3> kPlacementNames = {"boundary", "random", "explicit"};
 constexpr std::array<std::string_view, 2> kMotionNames = {"static", "random_walk"};
-constexpr std::array<std::string_view, 16> kTopKeys = {
+constexpr std::array<std::string_view, 17> kTopKeys = {
     "name",    "notes",  "environment", "duration",      "time_step", "seed",    "method",  "task",
-    "robots",  "localization", "b_buffer", "deadlock_step", "density", "targets", "filter", "metrics"};
+    "robots",  "localization", "b_buffer", "deadlock_step", "density", "targets", "filter", "metrics",
+    "comm_range"};
 constexpr std::array<std::string_view, 11> kRobotKeys = {"count",      "placement",   "positions", "goals",
                                                          "sigma",      "confidence_c", "max_speed", "gain",
                                                          "body_radius", "goal_tolerance", "comment"};
@@ -232,6 +233,7 @@ SimScenario ParseSimScenarioJson(const json& document) {
     if (!(x->is_string() && x->get<std::string>() == "auto")) s.b_buffer = NonNegative(*x, "b_buffer");
   }
   if (const json* x = Find(body, "deadlock_step")) s.deadlock_step = Positive(*x, "deadlock_step");
+  if (const json* x = Find(body, "comm_range")) s.comm_range = Positive(*x, "comm_range");
   if (const json* x = Find(body, "density")) {
     if (s.task != Task::kDensity) throw ScenarioError("density", "given, but task is not \"density\"");
     Object(*x, "density");

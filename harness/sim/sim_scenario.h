@@ -138,6 +138,9 @@ struct SimScenario {
   std::optional<double> b_buffer;
   /// Alg. 8 move length; nullopt: control::MotionParams' default rule.
   std::optional<double> deadlock_step;
+  /// r_comm: a broadcast reaches the robots within this distance of the sender's true
+  /// position; nullopt: the environment's diameter (every robot hears every robot).
+  std::optional<double> comm_range;
   DensityConfig density;
   TargetsConfig targets;
   /// The filter (grid, target and sensor models). The grid is always E.

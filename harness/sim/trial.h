@@ -1,22 +1,18 @@
 #pragma once
 /// @file
-/// One closed-loop trial (Sec. 5): robots localize with error, build their cells and CARs,
-/// run the distributed PHD filter as agent::PhdAgent protocols over the virtual network (the
-/// experiments run the agents, not the oracle), move with Alg. 2 or the baseline, and the
-/// trial measures what the paper measured.
+/// One closed-loop trial (Sec. 5): every robot is one robot::RobotAgent that localizes, hears
+/// its neighbours' beacons, builds its cells and CAR, runs FindExgSet and the distributed PHD
+/// filter over the virtual network and decides its motion; the harness (ClosedLoop) only
+/// simulates the world and measures what the paper measured.
 ///
-/// One step t = 1 … T, everything in this order:
+/// One step t = 1 … T, in this order (ClosedLoop's file comment has the details):
 ///  1. the world moves: true targets (TargetTruth) or density means (InformationDensity);
-///  2. every robot plans from the state of step t − 1 (its cell, CAR and particles) with
-///     control::PlanCoverageMotion (Method::kCuv) or PlanBaselineMotion, and moves its true
-///     position by u Δt (kept in E);
+///  2. every robot's true position moves by the command it decided at t − 1 (kept in E);
 ///  3. localization: q̂ = q + e, e one step of LocalizationError (q̂ kept in E, which keeps
-///     ‖q̂ − q‖ ≤ ρ because E is convex and holds q);
-///  4. cells of the new estimates (geometry::ComputeDiagram; ρ = 0 for the baseline);
-///  5. tracking: scans simulated at the TRUE positions, applied by the filter at q̂ (so the
-///     localization error degrades the estimate as on a robot), one filter epoch of the agents
-///     in lockstep; the harness then reads the particles for the metrics;
-///  6. metrics (metrics::CollisionCounter on the estimates and true positions, OSPA, OSP, DIP).
+///     ‖q̂ − q‖ ≤ ρ because E is convex and holds q); scans simulated at the TRUE positions;
+///  4. every robot gets its tick and runs epoch t (beacons, cells, exchange sets, PHD step at
+///     q̂, its next command) under the chosen delivery order;
+///  5. metrics (metrics::CollisionCounter on the estimates and true positions, OSPA, OSP, DIP).
 
 #include <cstdint>
 #include <functional>
@@ -27,6 +23,8 @@
 
 #include "core/control/coverage_control.h"
 #include "core/metrics/collisions.h"
+#include "harness/network/explorer.h"
+#include "harness/network/run.h"
 #include "harness/sim/sim_scenario.h"
 
 namespace cuvtrack::sim {
@@ -84,14 +82,21 @@ struct TrialMetrics {
   /// With TrialOptions::check_oracle: epochs where the agents' PHD differed from the
   /// centralized filter run on the same scans (bitwise; 0 expected).
   std::optional<int> oracle_mismatches;
+  /// Messages delivered by the network (a broadcast counts once per receiver).
+  std::int64_t deliveries = 0;
 };
 
 /// What to keep besides the metrics.
 struct TrialOptions {
   /// Keep every Frame (trajectories); off for sweeps.
   bool record_frames = true;
-  /// Run phd::PhdFilter beside the agents and compare every epoch bitwise.
+  /// Check every in-loop property (LoopPropertyNames) against the centralized oracles every
+  /// epoch: cells, exchange sets, the PHD bit for bit, particles, coverage and CAR separation.
   bool check_oracle = false;
+  /// Delivery order: lockstep (rounds), random or PCT (exhaustive is for `cuv explore`).
+  network::Strategy strategy = network::Strategy::kLockstep;
+  /// Seed of the random and PCT orders.
+  std::uint64_t schedule_seed = 1;
   /// Called after every step with (steps done, total).
   std::function<void(int, int)> progress;
 };
@@ -103,10 +108,17 @@ struct TrialResult {
   Snapshot final_snapshot;
   /// Tracking: OSPA of every step 1 … T.
   std::vector<double> ospa_series;
+  /// With check_oracle: the in-loop property failures (empty when every claim held).
+  std::vector<network::Finding> findings;
+  /// With check_oracle: epochs checked, uncertified cells and empty CARs seen.
+  std::int64_t epochs_checked = 0;
+  std::int64_t uncertified_cells = 0;
+  std::int64_t empty_cars = 0;
 };
 
 /// Runs the trial. Throws network::ScenarioError when the team cannot be placed, and
-/// std::runtime_error naming the step if a protocol run does not finish (an internal error).
+/// std::runtime_error naming the epoch and robot if a robot's epoch does not finish (an
+/// internal error: the protocol is deadlock-free under every delivery order).
 [[nodiscard]] TrialResult RunTrial(const SimScenario& scenario, const TrialOptions& options = {});
 
 /// metrics.json: the scenario's name, method, task, seed and every metric (absent ones

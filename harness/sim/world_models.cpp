@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/control/robot_decision.h"
 #include "core/geometry/convex_polygon.h"
 #include "core/phd/random.h"
 #include "harness/network/strict_json.h"
@@ -198,30 +199,7 @@ double InformationDensity::operator()(const Vec2& x) const {
 }
 
 std::optional<Vec2> InformationDensity::Centroid(const Polygon& polygon) const {
-  if (polygon.size() < 3) return std::nullopt;
-  const double cutoff = kCutoffSigmas * sigma_;
-  double mass = 0.0;
-  Vec2 moment = Vec2::Zero();
-  for (const Vec2& m : means_) {
-    const bool inside = geometry::Contains(polygon, m);
-    if (inside && geometry::Depth(polygon, m) >= cutoff) {
-      mass += 1.0;
-      moment += m;
-      continue;
-    }
-    if (!inside && (geometry::ClosestPoint(polygon, m) - m).norm() >= cutoff) continue;
-    const Polygon box = {m + Vec2(-cutoff, -cutoff), m + Vec2(cutoff, -cutoff), m + Vec2(cutoff, cutoff), m + Vec2(-cutoff, cutoff)};
-    const Polygon piece = geometry::Intersect(polygon, box);
-    if (piece.size() < 3) continue;
-    const auto gaussian = [&](const Vec2& x) {
-      return std::exp(-(x - m).squaredNorm() / (2.0 * sigma_ * sigma_)) / (2.0 * std::numbers::pi * sigma_ * sigma_);
-    };
-    const geometry::DensityMoments piece_moments = geometry::IntegrateDensity(piece, gaussian, 1);
-    mass += piece_moments.mass;
-    moment += piece_moments.moment;
-  }
-  if (!(mass > 0.0)) return std::nullopt;
-  return Vec2(moment / mass);
+  return control::GaussianMixtureCentroid(polygon, means_, sigma_, kCutoffSigmas);
 }
 
 }  // namespace cuvtrack::sim

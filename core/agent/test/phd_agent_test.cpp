@@ -8,12 +8,15 @@
 #include <gtest/gtest.h>
 
 #include "core/agent/test/agent_test_util.h"
+#include "core/oracle/phd_plans.h"
 
 namespace cuvtrack::agent {
 namespace {
 
 using geometry::RobotEstimate;
 using geometry::Vec2;
+using oracle::ComputePhdPlans;
+using oracle::PhdRobotStep;
 
 phd::PhdParams SmallParams() {
   phd::PhdParams p;

@@ -14,8 +14,8 @@
 
 #include "core/geometry/diagram.h"
 #include "core/geometry/environment.h"
+#include "core/oracle/phd_plans.h"
 #include "harness/network/strict_json.h"
-#include "harness/sim/distributed_tracker.h"
 #include "harness/sim/trial.h"
 #include "harness/sim/world_models.h"
 
@@ -58,32 +58,11 @@ void Move(Field* f, std::mt19937_64& rng) {
   }
 }
 
-std::vector<cuvtrack::agent::PhdRobotStep> Scans(const Field& f, const cuvtrack::phd::SensorModel& sensor, std::mt19937_64& rng) {
-  std::vector<cuvtrack::agent::PhdRobotStep> scans;
+std::vector<cuvtrack::oracle::PhdRobotStep> Scans(const Field& f, const cuvtrack::phd::SensorModel& sensor, std::mt19937_64& rng) {
+  std::vector<cuvtrack::oracle::PhdRobotStep> scans;
   for (const geometry::RobotEstimate& r : f.team) scans.push_back({r, sensor.Simulate(r.position, f.targets, rng)});
   return scans;
 }
-
-void BM_FilterStepWithCells(benchmark::State& state) {
-  Field f = MakeField();
-  const double diameter = f.environment.diameter();
-  sim::DistributedTracker tracker(f.scenario.filter,
-                                  sim::TeamFromDiagram(geometry::ComputeDiagram(f.environment, f.team, 0.0), false, diameter), false);
-  std::mt19937_64 rng(7);
-  int epoch = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    Move(&f, rng);
-    const std::vector<cuvtrack::agent::PhdRobotStep> scans = Scans(f, tracker.sensor(), rng);
-    state.ResumeTiming();
-    const std::vector<geometry::RobotCells> cells = geometry::ComputeDiagram(f.environment, f.team, 0.0);
-    tracker.Step(++epoch, sim::TeamFromDiagram(cells, false, diameter), scans);
-    benchmark::DoNotOptimize(tracker.weights().data());
-  }
-  state.counters["messages_per_robot_step"] =
-      static_cast<double>(tracker.Traffic().messages) / (20.0 * static_cast<double>(epoch));
-}
-BENCHMARK(BM_FilterStepWithCells)->Unit(benchmark::kMillisecond);
 
 void BM_CentralizedFilterStep(benchmark::State& state) {
   Field f = MakeField();

@@ -1,0 +1,109 @@
+#include "core/agent/exchange_walk.h"
+
+#include <algorithm>
+
+#include "core/agent/exchange_set.h"
+#include "core/messages/wire.h"
+
+namespace cuvtrack::agent {
+
+std::optional<WalkMessage> ExchangeWalk::Start(std::int64_t key, const geometry::Polygon& region,
+                                               const WalkGeometry& geometry) {
+  return Start(key, region, geometry, {});
+}
+
+std::optional<WalkMessage> ExchangeWalk::Start(std::int64_t key, const geometry::Polygon& region,
+                                               const WalkGeometry& geometry, std::span<const std::int32_t> seeds) {
+  Frame frame;
+  frame.walk_region = region;
+  if (RegionMeetsCell(region, *geometry.cell)) frame.found.push_back(self_);
+  frame.order.assign(seeds.begin(), seeds.end());
+  frame.order.insert(frame.order.end(), geometry.neighbors.begin(), geometry.neighbors.end());
+  frames_[key] = std::move(frame);
+  return Advance(key);
+}
+
+WalkMessage ExchangeWalk::OnVisit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found,
+                                  const geometry::Polygon& region, const WalkGeometry& geometry) {
+  found = ids::Canonical(std::move(found));
+  const bool joins = !ids::Contains(found, self_) && RegionMeetsCell(region, *geometry.cell);
+  if (joins) ids::Insert(&found, self_);
+  // Already walking this key (only possible with duplicated messages): answer at once.
+  if (!joins || frames_.contains(key)) return WalkMessage{.visit = false, .to = from, .found = std::move(found), .region = {}};
+  Frame frame;
+  frame.parent = from;
+  frame.walk_region = geometry.walk_own_cell ? *geometry.cell : region;
+  frame.found = std::move(found);
+  frame.order.assign(geometry.neighbors.begin(), geometry.neighbors.end());
+  frames_[key] = std::move(frame);
+  // A joined robot always has a parent, so Advance ends in a visit or a return.
+  return *Advance(key);
+}
+
+std::optional<WalkMessage> ExchangeWalk::OnReturn(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found) {
+  const auto it = frames_.find(key);
+  if (it == frames_.end() || it->second.waiting_on != from) return std::nullopt;  // stale or duplicated
+  it->second.found = ids::Canonical(std::move(found));
+  it->second.waiting_on = messages::kHarnessId;
+  return Advance(key);
+}
+
+std::optional<WalkMessage> ExchangeWalk::Advance(std::int64_t key) {
+  Frame& frame = frames_.at(key);
+  while (frame.next < frame.order.size()) {
+    const std::int32_t k = frame.order[frame.next++];
+    if (k == self_ || ids::Contains(frame.found, k)) continue;  // "skipping any robots already added"
+    frame.waiting_on = k;
+    return WalkMessage{.visit = true, .to = k, .found = frame.found, .region = frame.walk_region};
+  }
+  std::optional<WalkMessage> out;
+  if (frame.parent == messages::kHarnessId) {
+    results_[key] = std::move(frame.found);
+  } else {
+    out = WalkMessage{.visit = false, .to = frame.parent, .found = std::move(frame.found), .region = {}};
+  }
+  frames_.erase(key);
+  return out;
+}
+
+std::optional<std::vector<std::int32_t>> ExchangeWalk::result(std::int64_t key) const {
+  const auto it = results_.find(key);
+  if (it == results_.end()) return std::nullopt;
+  return it->second;
+}
+
+void ExchangeWalk::ForgetResultsBefore(std::int64_t key) { results_.erase(results_.begin(), results_.lower_bound(key)); }
+
+std::vector<std::int32_t> ExchangeWalk::waiting_on() const {
+  std::vector<std::int32_t> peers;
+  for (const auto& [key, frame] : frames_) {
+    if (frame.waiting_on != messages::kHarnessId) peers.push_back(frame.waiting_on);
+  }
+  return ids::Canonical(std::move(peers));
+}
+
+void ExchangeWalk::AppendState(std::string* out) const {
+  messages::ByteWriter w(out);
+  w.I32(self_);
+  w.U32(static_cast<std::uint32_t>(frames_.size()));
+  for (const auto& [key, frame] : frames_) {
+    w.U64(static_cast<std::uint64_t>(key));
+    w.I32(frame.parent);
+    w.I32List(frame.found);
+    w.I32List(frame.order);
+    w.U32(static_cast<std::uint32_t>(frame.next));
+    w.I32(frame.waiting_on);
+    w.U32(static_cast<std::uint32_t>(frame.walk_region.size()));
+    for (const geometry::Vec2& p : frame.walk_region) {
+      w.F64(p.x());
+      w.F64(p.y());
+    }
+  }
+  w.U32(static_cast<std::uint32_t>(results_.size()));
+  for (const auto& [key, found] : results_) {
+    w.U64(static_cast<std::uint64_t>(key));
+    w.I32List(found);
+  }
+}
+
+}  // namespace cuvtrack::agent

@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// The regions S over which a robot of the distributed PHD filter finds its exchange sets
+/// E_r(S) = {k : S ∩ C_k ≠ ∅}: the expanded cell C̃_r (whom to ask for the prior) and the
+/// field-of-view polygon ⊇ F_r (who holds particles its scan updates). Both are conservative
+/// supersets, so an exchange set found over them can only hold extra robots, never miss one.
+
+#include "core/geometry/types.h"
+
+namespace cuvtrack::agent {
+
+struct PhdContext;  // core/agent/phd_agent.h
+
+/// C̃_r = conv(C_r ⊕ B(ε)), ε = v_max Δt (1 + 10⁻⁶) + 10⁻⁹ h: contains every source x − o of
+/// the motion kernel for x ∈ C_r; C_r itself for static targets.
+[[nodiscard]] geometry::Polygon ExpandedCell(const PhdContext& context, const geometry::Polygon& cell);
+
+/// A convex polygon containing the closed sensor disc F_r = B(q̂, R) with a relative margin
+/// of 10⁻⁹ (so every particle phd::FieldOfViewIds returns lies inside).
+[[nodiscard]] geometry::Polygon FieldOfViewPolygon(const PhdContext& context, const geometry::Vec2& position);
+
+}  // namespace cuvtrack::agent

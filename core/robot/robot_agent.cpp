@@ -1,0 +1,523 @@
+#include "core/robot/robot_agent.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/agent/exchange_set.h"
+#include "core/geometry/convex_polygon.h"
+#include "core/messages/wire.h"
+#include "core/phd/extraction.h"
+
+namespace cuvtrack::robot {
+
+using agent::Outbox;
+using geometry::Polygon;
+using geometry::Vec2;
+using messages::Kind;
+using messages::Message;
+
+namespace {
+
+constexpr int kPreviousCells = 0;  // walk over the owned cells of epoch t − 1 (suppliers)
+constexpr int kCurrentCells = 1;   // walk over the owned cells of epoch t (scan holders)
+
+bool AllFinite(std::span<const double> values) {
+  return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+}
+
+void WritePolygon(messages::ByteWriter& w, const Polygon& polygon) {
+  w.U32(static_cast<std::uint32_t>(polygon.size()));
+  for (const Vec2& p : polygon) {
+    w.F64(p.x());
+    w.F64(p.y());
+  }
+}
+
+// The robots a cell computation uses: itself and the heard beacons, ascending by id, without
+// beacons outside E or on an estimate already taken (they would make the diagram undefined).
+std::vector<geometry::RobotEstimate> KnownRobots(const geometry::Environment& environment,
+                                                 const geometry::RobotEstimate& self,
+                                                 const std::map<std::int32_t, geometry::RobotEstimate>& beacons,
+                                                 std::vector<std::int32_t>* rejected) {
+  std::vector<geometry::RobotEstimate> robots = {self};
+  for (const auto& [id, b] : beacons) {
+    const bool taken = std::any_of(robots.begin(), robots.end(), [&](const auto& r) { return r.position == b.position; });
+    if (id == self.id || taken || !environment.Contains(b.position) || !(b.rho >= 0.0)) {
+      rejected->push_back(id);
+      continue;
+    }
+    robots.push_back(b);
+  }
+  std::sort(robots.begin(), robots.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  return robots;
+}
+
+}  // namespace
+
+Message EncodeTick(int robot, const TickInput& tick) {
+  if (tick.epoch < 0) throw std::invalid_argument("EncodeTick: epoch must be >= 0");
+  Message m = agent::MakeMessage(Kind::kStart, messages::kHarnessId, robot, tick.epoch);
+  m.values = {tick.estimate.x(), tick.estimate.y(), tick.rho, static_cast<double>(tick.scan.size())};
+  for (const phd::Measurement& z : tick.scan) {
+    m.values.push_back(z.range);
+    m.values.push_back(z.bearing);
+  }
+  for (const Vec2& mu : tick.density_means) {
+    m.values.push_back(mu.x());
+    m.values.push_back(mu.y());
+  }
+  if (!AllFinite(m.values)) throw std::invalid_argument("EncodeTick: values must be finite");
+  return m;
+}
+
+std::optional<TickInput> DecodeTick(const Message& message, std::string* error) {
+  const auto fail = [error](const char* what) -> std::optional<TickInput> {
+    if (error != nullptr) *error = what;
+    return std::nullopt;
+  };
+  const std::vector<double>& v = message.values;
+  if (message.kind != Kind::kStart) return fail("tick: not a start message");
+  if (message.session < 0) return fail("tick: negative epoch");
+  if (v.size() < 4 || !AllFinite(v)) return fail("tick: need finite (x, y, rho, |Z|, ...)");
+  const double count = v[3];
+  if (count < 0 || count != std::floor(count) || 4 + 2 * count > static_cast<double>(v.size())) {
+    return fail("tick: measurement count does not match the payload");
+  }
+  const auto nz = static_cast<std::size_t>(count);
+  if ((v.size() - 4 - 2 * nz) % 2 != 0) return fail("tick: density means must be (x, y) pairs");
+  if (v[2] < 0.0) return fail("tick: rho must be >= 0");
+  TickInput tick;
+  tick.epoch = message.session;
+  tick.estimate = Vec2(v[0], v[1]);
+  tick.rho = v[2];
+  for (std::size_t k = 0; k < nz; ++k) tick.scan.push_back(phd::Measurement{v[4 + 2 * k], v[5 + 2 * k]});
+  for (std::size_t k = 4 + 2 * nz; k < v.size(); k += 2) tick.density_means.emplace_back(v[k], v[k + 1]);
+  return tick;
+}
+
+RobotAgent::RobotAgent(RobotConfig config) : config_(std::move(config)), walk_(config_.id) {
+  if (!config_.environment) throw std::invalid_argument("RobotConfig.environment is required");
+  if (config_.id < 0) throw std::invalid_argument("RobotConfig.id must be >= 0");
+  if (!std::isfinite(config_.b_buffer) || config_.b_buffer < 0.0) throw std::invalid_argument("RobotConfig.b_buffer must be finite and >= 0");
+  if (!(config_.comm_range > 0.0)) throw std::invalid_argument("RobotConfig.comm_range must be > 0");
+  if (!std::isfinite(config_.max_rho) || config_.max_rho < 0.0) throw std::invalid_argument("RobotConfig.max_rho must be finite and >= 0");
+  if (!std::isfinite(config_.density_sigma) || config_.density_sigma < 0.0) {
+    throw std::invalid_argument("RobotConfig.density_sigma must be finite and >= 0");
+  }
+  control::ValidateMotionParams(config_.motion);
+}
+
+std::int64_t RobotAgent::WalkKey(int epoch, std::int32_t origin, int graph) const {
+  return (static_cast<std::int64_t>(epoch) << 33) | (static_cast<std::int64_t>(static_cast<std::uint32_t>(origin)) << 1) | graph;
+}
+
+void RobotAgent::Send(Outbox* out, Message message) {
+  ++traffic_.messages;
+  traffic_.bytes += static_cast<std::int64_t>(messages::EncodedSize(message));
+  out->push_back(std::move(message));
+}
+
+void RobotAgent::SendAll(Outbox* out, Outbox messages) {
+  for (Message& m : messages) Send(out, std::move(m));
+}
+
+const EpochOutput& RobotAgent::last_output() const {
+  if (outputs_.empty()) throw std::logic_error("RobotAgent::last_output: no epoch completed yet");
+  return outputs_.back();
+}
+
+Outbox RobotAgent::OnTick(const Message& tick) {
+  agent::CheckAddressedTo(tick, config_.id);
+  std::string error;
+  const std::optional<TickInput> input = DecodeTick(tick, &error);
+  if (!input) throw std::invalid_argument("robot " + std::to_string(config_.id) + ": " + error);
+  if (!config_.environment->Contains(input->estimate)) {
+    throw std::invalid_argument("robot " + std::to_string(config_.id) + ": estimate outside the environment");
+  }
+  Outbox out;
+  // The PHD filter needs every epoch, so a tracking robot takes only the next one.
+  const bool out_of_turn = input->epoch <= epoch_ || (tracking() && epoch_ >= 0 && input->epoch != epoch_ + 1);
+  if (out_of_turn || (epoch_ >= 0 && stage_ != Stage::kDone)) {
+    ++ignored_ticks_;
+    return out;
+  }
+  epoch_ = input->epoch;
+  tick_ = *input;
+  stage_ = Stage::kBeacons;
+  knowledge_.erase(knowledge_.begin(), knowledge_.lower_bound(epoch_ - 1));
+  walk_.ForgetResultsBefore(WalkKey(epoch_, 0, 0));
+  Knowledge& k = knowledge_[epoch_];
+  k.self = geometry::RobotEstimate{config_.id, tick_.estimate, tick_.rho};
+  Message beacon = agent::MakeMessage(Kind::kBeacon, config_.id, messages::kBroadcastId, epoch_);
+  beacon.values = {tick_.estimate.x(), tick_.estimate.y(), tick_.rho};
+  Send(&out, std::move(beacon));
+  Redispatch(&out);
+  Advance(&out);
+  return out;
+}
+
+Outbox RobotAgent::OnMessage(const Message& message) {
+  agent::CheckAddressedTo(message, config_.id);
+  Outbox out;
+  if (!Handle(message, &out)) deferred_.push_back(message);
+  Advance(&out);
+  return out;
+}
+
+bool RobotAgent::Handle(const Message& message, Outbox* out) {
+  const int epoch = message.session;
+  const auto known = knowledge_.find(epoch);
+  switch (message.kind) {
+    case Kind::kReach:
+    case Kind::kBeacon:
+    case Kind::kCell: {
+      if (epoch > epoch_) return false;
+      if (known == knowledge_.end() || epoch < epoch_) return true;  // stale
+      Knowledge& k = known->second;
+      if (message.kind == Kind::kReach) {
+        if (message.from == messages::kHarnessId) k.reach = agent::ids::Canonical(message.ids);
+      } else if (message.kind == Kind::kBeacon) {
+        if (message.values.size() != 3) {
+          ++rejected_messages_;
+        } else {
+          k.beacons[message.from] = geometry::RobotEstimate{message.from, Vec2(message.values[0], message.values[1]), message.values[2]};
+        }
+      } else {
+        k.cells[message.from] = message.region;
+      }
+      return true;
+    }
+    case Kind::kExgVisit:
+    case Kind::kExgReturn:
+      return HandleWalk(message, out);
+    case Kind::kRequest:
+    case Kind::kReply:
+    case Kind::kScan:
+    case Kind::kPartial:
+    case Kind::kNormalizer:
+      if (!tracking()) {
+        ++rejected_messages_;
+        return true;
+      }
+      if (!phd_) return false;
+      // A request for epoch t is answered from the posterior of t − 1: wait until it exists.
+      if (message.kind == Kind::kRequest && phd_->completed_epochs() < epoch - 1) return false;
+      SendAll(out, phd_->OnMessage(message));
+      return true;
+    default:
+      ++rejected_messages_;
+      return true;
+  }
+}
+
+bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
+  if (message.ids.size() < 2 || (message.ids[1] != kPreviousCells && message.ids[1] != kCurrentCells)) {
+    ++rejected_messages_;
+    return true;
+  }
+  const int epoch = message.session;
+  const std::int32_t origin = message.ids[0];
+  const int graph = message.ids[1];
+  std::vector<std::int32_t> found(message.ids.begin() + 2, message.ids.end());
+  const std::int64_t key = WalkKey(epoch, origin, graph);
+  if (message.kind == Kind::kExgReturn) {
+    SendWalk(epoch, origin, graph, walk_.OnReturn(key, message.from, std::move(found)), out);
+    return true;
+  }
+  const int cells_epoch = epoch - 1 + graph;
+  if (cells_epoch > epoch_) return false;
+  const auto known = knowledge_.find(cells_epoch);
+  if (known != knowledge_.end() && !known->second.graph_ready) return false;
+  if (known == knowledge_.end() || !known->second.output) {
+    // Cells too old to be kept (or never had): this robot cannot join; return the set as is.
+    SendWalk(epoch, origin, graph, agent::WalkMessage{.visit = false, .to = message.from, .found = std::move(found), .region = {}}, out);
+    return true;
+  }
+  const EpochOutput& o = *known->second.output;
+  const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false};
+  SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), message.region, geometry), out);
+  return true;
+}
+
+void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
+  if (!step) return;
+  std::vector<std::int32_t> ids = {origin, graph};
+  ids.insert(ids.end(), step->found.begin(), step->found.end());
+  Send(out, agent::MakeMessage(step->visit ? Kind::kExgVisit : Kind::kExgReturn, config_.id, step->to, epoch, std::move(ids),
+                               std::move(step->region)));
+}
+
+void RobotAgent::Redispatch(Outbox* out) {
+  std::vector<Message> pending = std::move(deferred_);
+  deferred_.clear();
+  for (const Message& m : pending) {
+    if (!Handle(m, out)) deferred_.push_back(m);
+  }
+}
+
+void RobotAgent::Advance(Outbox* out) {
+  while (true) {
+    const Stage before = stage_;
+    Knowledge* k = epoch_ >= 0 ? &knowledge_.at(epoch_) : nullptr;
+    switch (stage_) {
+      case Stage::kWaitTick:
+      case Stage::kDone:
+        return;
+      case Stage::kBeacons:
+        if (k->reach && std::all_of(k->reach->begin(), k->reach->end(), [k](std::int32_t j) { return k->beacons.contains(j); })) {
+          ComputeCells(out);
+          stage_ = Stage::kCells;
+        }
+        break;
+      case Stage::kCells:
+        if (std::all_of(k->reach->begin(), k->reach->end(), [k](std::int32_t j) { return k->cells.contains(j); })) {
+          LearnGraph();
+          if (!tracking()) {
+            FinishEpoch();
+          } else if (epoch_ == 0 || !phd_) {
+            const EpochOutput& o = *k->output;
+            std::vector<Polygon> lower;
+            for (const std::int32_t j : o.overlap_neighbors) {
+              if (j < config_.id) lower.push_back(k->cells.at(j));
+            }
+            phd_.emplace(agent::PhdAgentConfig{.id = config_.id,
+                                               .context = config_.phd,
+                                               .variant = agent::PhdVariant::kFixed,
+                                               .initial_cell = o.owned_cell,
+                                               .initial_lower_overlap_cells = std::move(lower),
+                                               .steps = std::make_shared<const std::vector<agent::PhdStepPlan>>(),
+                                               .record_history = config_.record_history});
+            SendAll(out, phd_->OnStart());
+            FinishEpoch();
+          } else {
+            StartWalks(kCurrentCells, out);
+            stage_ = Stage::kWalks;
+          }
+        }
+        break;
+      case Stage::kWalks:
+        if (walk_.result(WalkKey(epoch_, config_.id, kPreviousCells)) && walk_.result(WalkKey(epoch_, config_.id, kCurrentCells))) {
+          StartPhdStep(out);
+          stage_ = Stage::kPhd;
+        }
+        break;
+      case Stage::kPhd:
+        if (phd_->completed_epochs() >= epoch_) FinishEpoch();
+        break;
+    }
+    if (stage_ == before) return;
+    Redispatch(out);
+  }
+}
+
+void RobotAgent::ComputeCells(Outbox* out) {
+  Knowledge& k = knowledge_.at(epoch_);
+  EpochOutput o;
+  o.epoch = epoch_;
+  o.heard = *k.reach;
+  std::map<std::int32_t, geometry::RobotEstimate> used;
+  for (const std::int32_t j : o.heard) used.emplace(j, k.beacons.at(j));
+  std::vector<geometry::RobotEstimate> robots = KnownRobots(*config_.environment, k.self, used, &o.rejected);
+  const bool baseline = config_.method == control::CellMethod::kBaseline;
+  if (baseline) {
+    for (geometry::RobotEstimate& r : robots) r.rho = 0.0;
+  }
+  const auto self = std::find_if(robots.begin(), robots.end(), [this](const auto& r) { return r.id == config_.id; });
+  o.cells = geometry::ComputeRobotCells(*config_.environment, robots, static_cast<std::size_t>(self - robots.begin()),
+                                        config_.b_buffer);
+  if (baseline) o.cells.car.reset();
+  o.owned_cell = baseline ? o.cells.voronoi : o.cells.cuv;
+  const double reach_radius = baseline ? 2.0 * [&] {
+    double r = 0.0;
+    for (const Vec2& v : o.cells.voronoi) r = std::max(r, (v - tick_.estimate).norm());
+    return r;
+  }() : o.cells.discovery_radius;
+  o.certified = reach_radius + tick_.rho + config_.max_rho <= config_.comm_range;
+  k.output = std::move(o);
+  for (const std::int32_t j : k.reach.value()) {
+    Send(out, agent::MakeMessage(Kind::kCell, config_.id, j, epoch_, {}, k.output->owned_cell));
+  }
+  if (tracking() && epoch_ >= 1) StartWalks(kPreviousCells, out);
+}
+
+void RobotAgent::LearnGraph() {
+  Knowledge& k = knowledge_.at(epoch_);
+  EpochOutput& o = *k.output;
+  o.overlap_neighbors.clear();
+  for (const std::int32_t j : o.heard) {
+    if (agent::CellsOverlap(o.owned_cell, k.cells.at(j), config_.environment->diameter())) o.overlap_neighbors.push_back(j);
+  }
+  k.graph_ready = true;
+}
+
+void RobotAgent::StartWalks(int graph, Outbox* out) {
+  const Knowledge& now = knowledge_.at(epoch_);
+  const EpochOutput& o = *now.output;
+  if (graph == kPreviousCells) {
+    const Knowledge& before = knowledge_.at(epoch_ - 1);
+    const EpochOutput& b = *before.output;
+    const Polygon region = agent::ExpandedCell(*config_.phd, o.owned_cell);
+    // A walk starts at a robot that meets S; when the robot's own old cell does not, every
+    // robot it knows to meet S (from the cells it heard at t − 1) is a first visit.
+    std::vector<std::int32_t> seeds;
+    if (!agent::RegionMeetsCell(region, b.owned_cell)) {
+      for (const auto& [j, cell] : before.cells) {
+        if (agent::RegionMeetsCell(region, cell)) seeds.push_back(j);
+      }
+    }
+    const agent::WalkGeometry geometry{.cell = &b.owned_cell, .neighbors = b.overlap_neighbors, .walk_own_cell = false};
+    SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, seeds), out);
+  } else {
+    const Polygon region = agent::FieldOfViewPolygon(*config_.phd, tick_.estimate);
+    const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false};
+    SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry), out);
+  }
+}
+
+void RobotAgent::StartPhdStep(Outbox* out) {
+  Knowledge& now = knowledge_.at(epoch_);
+  const Knowledge& before = knowledge_.at(epoch_ - 1);
+  EpochOutput& o = *now.output;
+  const agent::PhdContext& context = *config_.phd;
+  o.suppliers = *walk_.result(WalkKey(epoch_, config_.id, kPreviousCells));
+  agent::ids::Erase(&o.suppliers, config_.id);
+  o.scan_holders = *walk_.result(WalkKey(epoch_, config_.id, kCurrentCells));
+  o.customers.clear();
+  o.holder_scans.clear();
+  const Polygon& old_cell = before.output->owned_cell;
+  for (const auto& [j, cell] : now.cells) {
+    if (agent::ids::Contains(o.heard, j) && agent::RegionMeetsCell(agent::ExpandedCell(context, cell), old_cell)) o.customers.push_back(j);
+  }
+  std::vector<std::pair<std::int32_t, Vec2>> sensors = {{config_.id, tick_.estimate}};
+  for (const std::int32_t j : o.heard) sensors.emplace_back(j, now.beacons.at(j).position);
+  std::sort(sensors.begin(), sensors.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [s, position] : sensors) {
+    if (agent::RegionMeetsCell(agent::FieldOfViewPolygon(context, position), o.owned_cell)) o.holder_scans.push_back(s);
+  }
+  agent::PhdStepPlan plan;
+  plan.cell = o.owned_cell;
+  for (const std::int32_t j : o.overlap_neighbors) {
+    if (j < config_.id) plan.lower_overlap_cells.push_back(now.cells.at(j));
+  }
+  plan.suppliers = o.suppliers;
+  plan.customers = o.customers;
+  plan.scan = phd::SensorScan{config_.id, tick_.estimate, tick_.scan};
+  plan.scan_holders = o.scan_holders;
+  plan.holder_scans = o.holder_scans;
+  phd_->AppendStep(std::move(plan));
+  SendAll(out, phd_->OnStart());
+}
+
+std::optional<Vec2> RobotAgent::WeightedCentroid(const Polygon& cell) const {
+  if (phd_) {
+    double mass = 0.0;
+    Vec2 moment = Vec2::Zero();
+    const std::vector<std::int32_t>& ids = phd_->particle_ids();
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const double w = phd_->particle_weights()[k];
+      mass += w;
+      moment += w * config_.phd->grid.Position(ids[k]);
+    }
+    if (!(mass > 0.0)) return std::nullopt;
+    return Vec2(moment / mass);
+  }
+  if (config_.density_sigma > 0.0) return control::GaussianMixtureCentroid(cell, tick_.density_means, config_.density_sigma);
+  return std::nullopt;
+}
+
+void RobotAgent::FinishEpoch() {
+  EpochOutput o = *knowledge_.at(epoch_).output;
+  o.target = control::ChooseTarget(o.owned_cell, config_.goal, WeightedCentroid(o.owned_cell));
+  o.command = control::DecideMotion(config_.method, tick_.estimate, o.cells.voronoi, o.cells.car, o.target, config_.motion);
+  knowledge_.at(epoch_).output = o;
+  if (!config_.record_history) outputs_.clear();
+  outputs_.push_back(std::move(o));
+  stage_ = Stage::kDone;
+}
+
+std::vector<agent::Wait> RobotAgent::waiting_for() const {
+  std::vector<agent::Wait> waits;
+  if (epoch_ >= 0) {
+    const Knowledge& k = knowledge_.at(epoch_);
+    if (stage_ == Stage::kBeacons && k.reach) {
+      for (const std::int32_t j : *k.reach) {
+        if (!k.beacons.contains(j)) waits.push_back(agent::Wait{j, Kind::kBeacon});
+      }
+    } else if (stage_ == Stage::kCells) {
+      for (const std::int32_t j : *k.reach) {
+        if (!k.cells.contains(j)) waits.push_back(agent::Wait{j, Kind::kCell});
+      }
+    }
+  }
+  for (const std::int32_t j : walk_.waiting_on()) waits.push_back(agent::Wait{j, Kind::kExgReturn});
+  if (phd_ && stage_ >= Stage::kPhd) {
+    const std::vector<agent::Wait> phd_waits = phd_->waiting_for();
+    waits.insert(waits.end(), phd_waits.begin(), phd_waits.end());
+  }
+  std::sort(waits.begin(), waits.end(), [](const agent::Wait& a, const agent::Wait& b) {
+    return a.peer != b.peer ? a.peer < b.peer : static_cast<int>(a.kind) < static_cast<int>(b.kind);
+  });
+  waits.erase(std::unique(waits.begin(), waits.end()), waits.end());
+  return waits;
+}
+
+bool RobotAgent::finished() const { return stage_ == Stage::kDone && walk_.idle() && (!phd_ || phd_->finished()); }
+
+std::vector<Vec2> RobotAgent::EstimatedTargets() const {
+  if (!phd_) return {};
+  std::vector<double> weights(static_cast<std::size_t>(config_.phd->grid.size()), 0.0);
+  for (std::size_t k = 0; k < phd_->particle_ids().size(); ++k) {
+    weights[static_cast<std::size_t>(phd_->particle_ids()[k])] = phd_->particle_weights()[k];
+  }
+  return phd::ExtractTargetPositions(config_.phd->grid, weights);
+}
+
+void RobotAgent::AppendState(std::string* out) const {
+  messages::ByteWriter w(out);
+  w.I32(config_.id);
+  w.I32(epoch_);
+  w.U8(static_cast<std::uint8_t>(stage_));
+  if (epoch_ >= 0) messages::AppendEncoded(EncodeTick(config_.id, tick_), out);
+  w.U32(static_cast<std::uint32_t>(knowledge_.size()));
+  for (const auto& [epoch, k] : knowledge_) {
+    w.I32(epoch);
+    w.U8(k.reach ? 1 : 0);
+    if (k.reach) w.I32List(*k.reach);
+    w.U32(static_cast<std::uint32_t>(k.beacons.size()));
+    for (const auto& [id, b] : k.beacons) {
+      w.I32(id);
+      w.F64(b.position.x());
+      w.F64(b.position.y());
+      w.F64(b.rho);
+    }
+    w.U32(static_cast<std::uint32_t>(k.cells.size()));
+    for (const auto& [id, cell] : k.cells) {
+      w.I32(id);
+      WritePolygon(w, cell);
+    }
+    w.U8(k.graph_ready ? 1 : 0);
+    w.U8(k.output ? 1 : 0);
+    if (k.output) {
+      const EpochOutput& o = *k.output;
+      WritePolygon(w, o.owned_cell);
+      w.I32List(o.overlap_neighbors);
+      w.F64(o.command.goal.x());
+      w.F64(o.command.goal.y());
+    }
+  }
+  walk_.AppendState(out);
+  w.U8(phd_ ? 1 : 0);
+  if (phd_) phd_->AppendState(out);
+  w.U32(static_cast<std::uint32_t>(deferred_.size()));
+  for (const Message& m : deferred_) messages::AppendEncoded(m, out);
+  w.U32(static_cast<std::uint32_t>(outputs_.size()));
+  for (const EpochOutput& o : outputs_) {
+    w.I32(o.epoch);
+    w.F64(o.command.velocity.x());
+    w.F64(o.command.velocity.y());
+    w.U8(static_cast<std::uint8_t>(o.command.mode));
+  }
+}
+
+}  // namespace cuvtrack::robot

@@ -1,0 +1,195 @@
+#pragma once
+/// @file
+/// One robot as one deterministic reactor: everything a robot does in an epoch, from what it
+/// senses to its motion command, over messages only. No central planner, clock or thread.
+///
+/// Inputs: a tick per epoch t (its own estimate q̂_i^t, ρ_i^t, its scan Z_i^t and, for the
+/// density task, the information density's components) and messages from other robots.
+/// Outputs: the messages it sends, and per epoch an EpochOutput (its cells, exchange sets,
+/// target point and motion command); its particles are the tracking output.
+///
+/// Epoch t, robot i (every message carries session = t; later epochs' messages are buffered):
+///  1. Beacon. i broadcasts kBeacon(q̂_i, ρ_i). The network delivers it to the robots within
+///     r_comm of i's true position and reports to i which robots it reached (kReach, the link
+///     layer's delivery report). Reach is symmetric, so i waits for exactly their beacons.
+///  2. Cells. From the beacons it heard, i computes V_i, C_i and M_i by the local discovery rule
+///     (geometry::ComputeRobotCells). Knowledge is certified when every robot that can shape the
+///     cells was heard: a robot whose estimate lies within the discovery radius 2R of q̂_i lies
+///     within 2R + ρ_i + ρ̄ of i in truth (errors are truncated at ρ), so the cells are exact when
+///     2R + ρ_i + ρ̄ ≤ r_comm, ρ̄ the team's bound on ρ. Otherwise the epoch is reported as
+///     "cell not certified" (EpochOutput::certified): the cell may then be too large, and its
+///     CAR unsafe. i sends its owned cell (C_i, or V_i for the baseline) to every robot reached.
+///  3. Exchange sets (tracking only, t ≥ 1), by the exact FindExgSet walk over the overlap graph
+///     of the owned cells (agent::CellsOverlap), as a sub-protocol: the suppliers
+///     E_i(C̃_i^t) over the cells of epoch t−1 (graph 0), and the scan holders E_i(F_i) over
+///     the cells of epoch t (graph 1). The inverse lists follow from what i was told: customer k
+///     when C̃_k^t meets C_i^{t−1}, scan s when F_s meets C_i^t, from the cells and beacons heard.
+///  4. The fixed distributed PHD filter (agent::PhdAgent) on a step plan i assembled itself.
+///  5. Control: the target (control::ChooseTarget: goal, the PHD centroid of its particles or
+///     the density centroid of its cell) and control::DecideMotion.
+///
+/// Walk messages: kExgVisit / kExgReturn with ids = (origin, graph, found set…), region = S.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/agent/agent.h"
+#include "core/agent/exchange_walk.h"
+#include "core/agent/phd_agent.h"
+#include "core/control/coverage_control.h"
+#include "core/control/robot_decision.h"
+#include "core/geometry/diagram.h"
+#include "core/geometry/environment.h"
+#include "core/phd/sensor_model.h"
+
+namespace cuvtrack::robot {
+
+/// What a robot senses at the start of epoch t.
+struct TickInput {
+  int epoch = 0;                                  ///< t ≥ 0.
+  geometry::Vec2 estimate = geometry::Vec2::Zero();  ///< q̂_i^t, inside E.
+  double rho = 0.0;                               ///< ρ_i^t ≥ 0.
+  std::vector<phd::Measurement> scan;             ///< Z_i^t (tracking, t ≥ 1).
+  std::vector<geometry::Vec2> density_means;      ///< μ_k of the information density (density task).
+  [[nodiscard]] bool operator==(const TickInput&) const = default;
+};
+
+/// The tick as a kStart message from the harness to `robot`: session = epoch, values =
+/// (q̂_x, q̂_y, ρ, |Z|, r_1, b_1, …, μ_1x, μ_1y, …). Throws std::invalid_argument on a
+/// negative epoch or non-finite values.
+[[nodiscard]] messages::Message EncodeTick(int robot, const TickInput& tick);
+
+/// The tick of a kStart message, or nullopt with `error` set when the payload is malformed.
+[[nodiscard]] std::optional<TickInput> DecodeTick(const messages::Message& message, std::string* error);
+
+/// A robot's fixed knowledge: its id, the environment, its method and parameters.
+struct RobotConfig {
+  int id = 0;
+  std::shared_ptr<const geometry::Environment> environment;  ///< E (required).
+  control::CellMethod method = control::CellMethod::kCuv;
+  double b_buffer = 0.0;        ///< Of Def. 4, ≥ 0.
+  double comm_range = 1e300;    ///< r_comm > 0 (the certification of step 2).
+  double max_rho = 0.0;         ///< ρ̄ ≥ every robot's ρ (a team-wide bound, as r_comm).
+  control::MotionParams motion; ///< Its controller.
+  std::optional<geometry::Vec2> goal;  ///< A fixed goal (the antipodal experiment).
+  /// The PHD models when the robot tracks targets; null otherwise.
+  std::shared_ptr<const agent::PhdContext> phd;
+  /// σ of the information density, > 0 when the robot covers it (density task).
+  double density_sigma = 0.0;
+  /// Keep every epoch's output (tests and oracles); otherwise only the last.
+  bool record_history = false;
+};
+
+/// What one epoch produced.
+struct EpochOutput {
+  int epoch = 0;
+  geometry::RobotCells cells;         ///< V_i, C_i, M_i and neighbours (ρ = 0 for the baseline).
+  geometry::Polygon owned_cell;       ///< C_i (CUV) or V_i (baseline): what it covers and filters.
+  bool certified = true;              ///< False: "cell not certified" (see the file comment).
+  std::vector<std::int32_t> heard;    ///< Robots its beacon reached (whose beacons it used).
+  std::vector<std::int32_t> rejected; ///< Beacons left out: outside E or on another estimate.
+  std::vector<std::int32_t> overlap_neighbors;  ///< {j : C_i ∩ C_j ≠ ∅} among the heard.
+  std::vector<std::int32_t> suppliers;     ///< E_i(C̃_i) over epoch t−1 without i (tracking, t ≥ 1).
+  std::vector<std::int32_t> customers;     ///< Robots that ask i for the prior.
+  std::vector<std::int32_t> scan_holders;  ///< E_i(F_i) over epoch t.
+  std::vector<std::int32_t> holder_scans;  ///< Scans i applies, ascending.
+  geometry::Vec2 target = geometry::Vec2::Zero();  ///< c of Alg. 2.
+  control::MotionCommand command;     ///< The motion for the next Δt.
+};
+
+/// Messages and bytes a robot sent (a broadcast counts once, as one radio transmission).
+struct RobotTraffic {
+  std::int64_t messages = 0;
+  std::int64_t bytes = 0;
+};
+
+/// One robot; see the file comment.
+class RobotAgent final : public agent::Agent {
+ public:
+  /// Throws std::invalid_argument for a missing environment, bad parameters or a negative id.
+  explicit RobotAgent(RobotConfig config);
+
+  [[nodiscard]] int id() const override { return config_.id; }
+  /// A tick without a payload: ignored (a robot needs to know where it is).
+  [[nodiscard]] agent::Outbox OnStart() override { return {}; }
+  /// Starts epoch tick.session. Throws std::invalid_argument for a malformed payload or an
+  /// estimate outside E (the caller's localization is broken). A tick for an epoch not after
+  /// the current one (for a tracking robot: not the next one), or while the current one is
+  /// unfinished, is ignored and counted.
+  [[nodiscard]] agent::Outbox OnTick(const messages::Message& tick) override;
+  [[nodiscard]] agent::Outbox OnMessage(const messages::Message& message) override;
+  [[nodiscard]] std::vector<agent::Wait> waiting_for() const override;
+  [[nodiscard]] bool finished() const override;
+  [[nodiscard]] std::unique_ptr<agent::Agent> Clone() const override { return std::make_unique<RobotAgent>(*this); }
+  void AppendState(std::string* out) const override;
+
+  /// The epoch being worked on (−1 before the first tick).
+  [[nodiscard]] int epoch() const { return epoch_; }
+  /// True when the current epoch produced its output.
+  [[nodiscard]] bool epoch_done() const { return stage_ == Stage::kDone; }
+  /// Outputs of completed epochs (all of them with record_history, else the last).
+  [[nodiscard]] const std::vector<EpochOutput>& outputs() const { return outputs_; }
+  /// The last completed epoch's output. Throws std::logic_error before the first.
+  [[nodiscard]] const EpochOutput& last_output() const;
+  /// The PHD agent (tracking, after epoch 0's cells); null otherwise.
+  [[nodiscard]] const agent::PhdAgent* phd() const { return phd_ ? &*phd_ : nullptr; }
+  /// Target estimates extracted from this robot's own particles (phd::ExtractTargetPositions
+  /// on the PHD that is zero outside its cell); empty when not tracking.
+  [[nodiscard]] std::vector<geometry::Vec2> EstimatedTargets() const;
+  /// What it sent so far.
+  [[nodiscard]] const RobotTraffic& traffic() const { return traffic_; }
+  /// Ticks ignored (stale, or arriving while the epoch was unfinished).
+  [[nodiscard]] std::int64_t ignored_ticks() const { return ignored_ticks_; }
+  /// Messages dropped as malformed or out of place (a robot never trusts its peers' bytes).
+  [[nodiscard]] std::int64_t rejected_messages() const { return rejected_messages_; }
+
+ private:
+  enum class Stage : std::uint8_t { kWaitTick = 0, kBeacons = 1, kCells = 2, kWalks = 3, kPhd = 4, kDone = 5 };
+
+  // What the robot learnt about one epoch.
+  struct Knowledge {
+    std::optional<std::vector<std::int32_t>> reach;        // from kReach
+    std::map<std::int32_t, geometry::RobotEstimate> beacons;  // heard, by id
+    std::map<std::int32_t, geometry::Polygon> cells;       // announced owned cells, by id
+    geometry::RobotEstimate self;
+    std::optional<EpochOutput> output;                     // filled as the epoch goes
+    bool graph_ready = false;                              // overlap neighbours known
+  };
+
+  [[nodiscard]] bool tracking() const { return config_.phd != nullptr; }
+  [[nodiscard]] std::int64_t WalkKey(int epoch, std::int32_t origin, int graph) const;
+  void Send(agent::Outbox* out, messages::Message message);
+  void SendAll(agent::Outbox* out, agent::Outbox messages);
+  // Handles one message; returns false when it must wait for a later stage (then deferred).
+  bool Handle(const messages::Message& message, agent::Outbox* out);
+  bool HandleWalk(const messages::Message& message, agent::Outbox* out);
+  void SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, agent::Outbox* out);
+  void Advance(agent::Outbox* out);
+  void Redispatch(agent::Outbox* out);
+  void ComputeCells(agent::Outbox* out);
+  void LearnGraph();
+  void StartWalks(int graph, agent::Outbox* out);
+  void StartPhdStep(agent::Outbox* out);
+  void FinishEpoch();
+  [[nodiscard]] std::optional<geometry::Vec2> WeightedCentroid(const geometry::Polygon& cell) const;
+
+  RobotConfig config_;
+  int epoch_ = -1;
+  Stage stage_ = Stage::kWaitTick;
+  TickInput tick_;
+  std::map<int, Knowledge> knowledge_;  // epochs epoch_ − 1 and epoch_
+  agent::ExchangeWalk walk_;
+  std::optional<agent::PhdAgent> phd_;
+  std::vector<messages::Message> deferred_;  // in arrival order
+  std::vector<EpochOutput> outputs_;
+  RobotTraffic traffic_;
+  std::int64_t ignored_ticks_ = 0;
+  std::int64_t rejected_messages_ = 0;
+};
+
+}  // namespace cuvtrack::robot

@@ -1,0 +1,473 @@
+#include "harness/sim/closed_loop.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/geometry/convex_polygon.h"
+#include "core/geometry/diagram.h"
+#include "core/messages/wire.h"
+#include "core/metrics/coverage.h"
+#include "core/metrics/ospa.h"
+#include "core/oracle/phd_plans.h"
+#include "core/oracle/team_geometry.h"
+#include "core/phd/extraction.h"
+#include "harness/network/phd_model.h"
+#include "harness/network/scheduler.h"
+
+namespace cuvtrack::sim {
+namespace {
+
+// Independent random streams, so that e.g. a longer trial does not change the start.
+enum Stream : std::uint64_t { kTeam = 1, kLocalization = 2, kTargets = 3, kMeasurements = 4, kDensity = 5 };
+
+constexpr int kMaxFindingsPerProperty = 3;
+
+std::mt19937_64 StreamRng(std::uint64_t seed, Stream stream) { return std::mt19937_64(network::Mix64(seed * 8 + stream)); }
+
+double DefaultBuffer(const std::vector<LocalizationError>& errors) {
+  double b = 0.0;
+  for (const LocalizationError& e : errors) b = std::max(b, e.max_step());
+  return b;
+}
+
+bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+bool SamePolygon(const Polygon& a, const Polygon& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const Vec2& p, const Vec2& q) {
+           return SameBits(p.x(), q.x()) && SameBits(p.y(), q.y());
+         });
+}
+
+std::string At(int epoch, int robot) { return "epoch " + std::to_string(epoch) + ", robot " + std::to_string(robot); }
+
+std::string IdList(const std::vector<std::int32_t>& ids) {
+  std::string s = "[";
+  for (std::size_t k = 0; k < ids.size(); ++k) s += (k > 0 ? "," : "") + std::to_string(ids[k]);
+  return s + "]";
+}
+
+template <typename T>
+void WriteRng(messages::ByteWriter& w, const T& rng) {
+  std::ostringstream s;
+  s << rng;
+  const std::string text = s.str();
+  w.U32(static_cast<std::uint32_t>(text.size()));
+  for (const char c : text) w.U8(static_cast<std::uint8_t>(c));
+}
+
+void WritePoints(messages::ByteWriter& w, const std::vector<Vec2>& points) {
+  w.U32(static_cast<std::uint32_t>(points.size()));
+  for (const Vec2& p : points) {
+    w.F64(p.x());
+    w.F64(p.y());
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> LoopPropertyNames() {
+  std::vector<std::string> names = {kCarSeparation,         kCellsMatchCentralized,        kCuvCoverage,
+                                    network::kDeadlockFree, kExchangeSetsComplete,         network::kNoDoubleCounting,
+                                    network::kParticlesConserved, network::kPhdMatchesCentralized};
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+ClosedLoop::ClosedLoop(std::shared_ptr<const SimScenario> scenario, LoopOptions options)
+    : scenario_(std::move(scenario)),
+      options_(std::move(options)),
+      collisions_(scenario_->robots.body_radius) {
+  const SimScenario& s = *scenario_;
+  environment_ = std::make_shared<const geometry::Environment>(EnvironmentPolygon(s));
+  n_ = s.robots.count;
+  steps_ = options_.steps ? std::min(*options_.steps, StepCount(s)) : StepCount(s);
+  comm_range_ = s.comm_range.value_or(environment_->diameter() * (1.0 + 1e-9));
+  std::mt19937_64 team_rng = StreamRng(s.seed, kTeam);
+  localization_rng_ = StreamRng(s.seed, kLocalization);
+  target_rng_ = StreamRng(s.seed, kTargets);
+  measurement_rng_ = StreamRng(s.seed, kMeasurements);
+  density_rng_ = StreamRng(s.seed, kDensity);
+
+  const std::vector<double> sigma = DrawSigmas(s, team_rng);
+  for (const double x : sigma) rho_.push_back(s.robots.confidence_c * x);
+  for (int k = 0; k < n_; ++k) errors_.emplace_back(sigma[k], rho_[k], s.localization, localization_rng_);
+  TrialMetrics& m = result_.metrics;
+  m.steps = steps_;
+  m.b_buffer = s.b_buffer.value_or(DefaultBuffer(errors_));
+  std::vector<double> clearance;
+  // The same start for both methods (common random numbers), safe for the CUV method.
+  for (int k = 0; k < n_; ++k) clearance.push_back(rho_[k] + m.b_buffer);
+  truth_ = InitialPositions(s, clearance, team_rng);
+  for (int k = 0; k < n_; ++k) estimates_.push_back(ClampToEnvironment(s, truth_[k] + errors_[k].error()));
+  for (int k = 0; k < n_; ++k) {
+    control::MotionParams p;
+    p.gain = s.robots.gain.value_or(1.0 / s.time_step);
+    p.max_speed = s.robots.max_speed;
+    p.time_step = s.time_step;
+    p.b_buffer = m.b_buffer;
+    p.deadlock_step = s.deadlock_step.value_or(0.0);
+    // "At q*" up to what localization moves the estimate in a step.
+    p.arrival_tolerance = std::max(1e-6, errors_[k].max_step());
+    motion_.push_back(p);
+  }
+  if (s.task == Task::kTracking) {
+    targets_.emplace(s, target_rng_);
+    phd_ = std::make_shared<const agent::PhdContext>(s.filter);
+  }
+  if (s.task == Task::kDensity) density_.emplace(s, density_rng_);
+  scans_.assign(static_cast<std::size_t>(n_), {});
+  frame_robots_.resize(static_cast<std::size_t>(n_));
+  for (int k = 0; k < n_; ++k) frame_robots_[k].goal = estimates_[k];
+  reached_.assign(static_cast<std::size_t>(n_), false);
+  if (Checking(network::kPhdMatchesCentralized) && phd_) oracle_filter_.emplace(s.filter);
+}
+
+std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
+  const SimScenario& s = *scenario_;
+  const double max_rho = rho_.empty() ? 0.0 : *std::max_element(rho_.begin(), rho_.end());
+  std::vector<std::unique_ptr<agent::Agent>> agents;
+  for (int k = 0; k < n_; ++k) {
+    robot::RobotConfig c;
+    c.id = k;
+    c.environment = environment_;
+    c.method = s.method == Method::kCuv ? control::CellMethod::kCuv : control::CellMethod::kBaseline;
+    c.b_buffer = result_.metrics.b_buffer;
+    c.comm_range = comm_range_;
+    c.max_rho = max_rho;
+    c.motion = motion_[k];
+    if (s.task == Task::kGoals) c.goal = s.robots.goals[k];
+    c.phd = phd_;
+    if (s.task == Task::kDensity) c.density_sigma = s.density.sigma;
+    c.record_history = Checking(network::kNoDoubleCounting) || Checking(network::kParticlesConserved);
+    agents.push_back(std::make_unique<robot::RobotAgent>(std::move(c)));
+  }
+  return agents;
+}
+
+bool ClosedLoop::Checking(const char* property) const {
+  return std::find(options_.checks.begin(), options_.checks.end(), property) != options_.checks.end();
+}
+
+void ClosedLoop::AddFinding(const char* property, std::string detail) {
+  if (finding_counts_[property]++ < kMaxFindingsPerProperty) findings_.push_back(network::Finding{property, std::move(detail)});
+}
+
+std::vector<int> ClosedLoop::Reach(int sender) const {
+  std::vector<int> receivers;
+  for (int k = 0; k < n_; ++k) {
+    if (k != sender && (truth_[k] - truth_[sender]).norm() <= comm_range_) receivers.push_back(k);
+  }
+  return receivers;
+}
+
+std::vector<messages::Message> ClosedLoop::Ticks() {
+  std::vector<messages::Message> ticks;
+  for (int k = 0; k < n_; ++k) {
+    robot::TickInput tick;
+    tick.epoch = epoch_;
+    tick.estimate = estimates_[k];
+    tick.rho = rho_[k];
+    tick.scan = scans_[k];
+    if (density_) tick.density_means = density_->means();
+    ticks.push_back(robot::EncodeTick(k, tick));
+  }
+  return ticks;
+}
+
+std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) {
+  if (done_) return {};
+  if (epoch_ < 0) {
+    epoch_ = 0;
+    return Ticks();
+  }
+  std::vector<const robot::RobotAgent*> robots;
+  for (int k = 0; k < n_; ++k) {
+    const auto* r = dynamic_cast<const robot::RobotAgent*>(&world.agent(k));
+    if (r == nullptr) throw std::logic_error("ClosedLoop: robot " + std::to_string(k) + " is not a RobotAgent");
+    robots.push_back(r);
+  }
+  for (const robot::RobotAgent* r : robots) {
+    if (!r->finished() || r->epoch() != epoch_) {
+      // Nothing is in flight and the robot still waits: the run cannot go on.
+      AddFinding(network::kDeadlockFree, At(epoch_, r->id()) + ": the epoch did not finish");
+      done_ = true;
+    }
+  }
+  if (done_) return {};
+  Measure(robots);
+  if (!options_.checks.empty()) Check(robots);
+  if (options_.progress) options_.progress(epoch_, steps_);
+  if (epoch_ == steps_) {
+    Finish(robots);
+    done_ = true;
+    return {};
+  }
+  SimulateStep(robots);
+  ++epoch_;
+  return Ticks();
+}
+
+void ClosedLoop::Measure(const std::vector<const robot::RobotAgent*>& robots) {
+  const SimScenario& s = *scenario_;
+  TrialMetrics& m = result_.metrics;
+  const double time = epoch_ * s.time_step;
+  std::vector<metrics::RobotSample> team;
+  for (int k = 0; k < n_; ++k) team.push_back({k, estimates_[k], rho_[k], truth_[k]});
+  collisions_.Observe(team);
+  const bool counted = time >= s.metrics.from - 1e-9 * s.time_step;
+  if (phd_ && epoch_ >= 1) {
+    weights_.assign(static_cast<std::size_t>(phd_->grid.size()), 0.0);
+    for (const robot::RobotAgent* r : robots) {
+      const agent::PhdAgent& p = *r->phd();
+      for (std::size_t k = 0; k < p.particle_ids().size(); ++k) weights_[static_cast<std::size_t>(p.particle_ids()[k])] = p.particle_weights()[k];
+    }
+    estimated_targets_ = phd::ExtractTargetPositions(phd_->grid, weights_);
+    const double ospa = metrics::Ospa(targets_->positions(), estimated_targets_, s.metrics.ospa_cutoff, s.metrics.ospa_order);
+    result_.ospa_series.push_back(ospa);
+    if (counted) {
+      ospa_sum_ += ospa;
+      ++ospa_count_;
+    }
+  }
+  const int sample_every = std::max(1, static_cast<int>(std::llround(1.0 / s.time_step)));
+  if (density_ && epoch_ >= 1 && epoch_ % sample_every == 0 && counted) {
+    const double radius = s.density.dense_sigmas * s.density.sigma;
+    osp_sum_ += metrics::OptimizedRobotProportion(estimates_, density_->means(), radius);
+    dip_sum_ += metrics::DenseInformationProportion(environment_->polygon(), density_->means(), radius);
+    ++coverage_samples_;
+  }
+  if (s.task == Task::kGoals && epoch_ >= 1) {
+    for (int k = 0; k < n_; ++k) {
+      if (!reached_[k] && (estimates_[k] - s.robots.goals[k]).norm() <= s.robots.goal_tolerance) reached_[k] = true;
+    }
+    if (!m.all_goals_time && std::all_of(reached_.begin(), reached_.end(), [](bool r) { return r; })) m.all_goals_time = time;
+  }
+  for (int k = 0; k < n_; ++k) {
+    frame_robots_[k].id = k;
+    frame_robots_[k].truth = truth_[k];
+    frame_robots_[k].estimate = estimates_[k];
+    frame_robots_[k].rho = rho_[k];
+  }
+  std::vector<Vec2> points = targets_ ? targets_->positions() : density_ ? density_->means() : std::vector<Vec2>{};
+  if (options_.record_frames) result_.frames.push_back(Frame{time, frame_robots_, std::move(points)});
+}
+
+void ClosedLoop::SimulateStep(const std::vector<const robot::RobotAgent*>& robots) {
+  const SimScenario& s = *scenario_;
+  TrialMetrics& m = result_.metrics;
+  if (targets_) targets_->Step(target_rng_);
+  if (density_) density_->Step(density_rng_);
+  for (int k = 0; k < n_; ++k) {
+    const control::MotionCommand& command = robots[k]->last_output().command;
+    if (command.mode == control::MotionMode::kDeadlockAvoidance) ++m.deadlock_avoidance_steps;
+    if (command.mode == control::MotionMode::kNoSafeRegion) ++m.no_safe_region_steps;
+    frame_robots_[k].goal = command.goal;
+    frame_robots_[k].mode = command.mode;
+    truth_[k] = ClampToEnvironment(s, truth_[k] + command.velocity * s.time_step);
+  }
+  for (int k = 0; k < n_; ++k) {
+    errors_[k].Step(localization_rng_);
+    estimates_[k] = ClampToEnvironment(s, truth_[k] + errors_[k].error());
+  }
+  if (phd_) {
+    for (int k = 0; k < n_; ++k) scans_[k] = phd_->sensor.Simulate(truth_[k], targets_->positions(), measurement_rng_);
+  }
+}
+
+void ClosedLoop::Finish(const std::vector<const robot::RobotAgent*>& robots) {
+  const SimScenario& s = *scenario_;
+  TrialMetrics& m = result_.metrics;
+  m.collisions = collisions_.stats();
+  if (phd_) {
+    m.ospa_mean = ospa_count_ > 0 ? ospa_sum_ / ospa_count_ : 0.0;
+    m.ospa_final = result_.ospa_series.empty() ? 0.0 : result_.ospa_series.back();
+    if (oracle_filter_) m.oracle_mismatches = static_cast<int>(finding_counts_[network::kPhdMatchesCentralized]);
+  }
+  std::int64_t messages = 0;
+  std::int64_t bytes = 0;
+  for (const robot::RobotAgent* r : robots) {
+    messages += r->traffic().messages;
+    bytes += r->traffic().bytes;
+  }
+  const double robot_steps = static_cast<double>(n_) * std::max(1, steps_);
+  m.messages_per_robot_step = static_cast<double>(messages) / robot_steps;
+  m.bytes_per_robot_step = static_cast<double>(bytes) / robot_steps;
+  if (density_ && coverage_samples_ > 0) {
+    m.osp = osp_sum_ / coverage_samples_;
+    m.dip = dip_sum_ / coverage_samples_;
+  }
+  if (s.task == Task::kGoals) m.reached_goals = static_cast<int>(std::count(reached_.begin(), reached_.end(), true));
+  Snapshot& snap = result_.final_snapshot;
+  std::vector<Vec2> points = targets_ ? targets_->positions() : density_ ? density_->means() : std::vector<Vec2>{};
+  snap.frame = Frame{steps_ * s.time_step, frame_robots_, std::move(points)};
+  for (const robot::RobotAgent* r : robots) {
+    snap.cells.push_back(r->last_output().owned_cell);
+    snap.cars.push_back(s.method == Method::kCuv ? r->last_output().cells.car : std::nullopt);
+  }
+  if (phd_) snap.phd = weights_;
+  snap.estimated_targets = estimated_targets_;
+}
+
+void ClosedLoop::Check(const std::vector<const robot::RobotAgent*>& robots) {
+  ++check_stats_.epochs_checked;
+  CheckCells(robots);
+  if (phd_) CheckFilter(robots);
+  CheckSafety(robots);
+}
+
+void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots) {
+  const SimScenario& s = *scenario_;
+  const bool baseline = s.method == Method::kBaseline;
+  std::vector<geometry::RobotEstimate> team;
+  for (int k = 0; k < n_; ++k) team.push_back({k, estimates_[k], baseline ? 0.0 : rho_[k]});
+  const std::vector<geometry::RobotCells> central = geometry::ComputeDiagram(*environment_, team, result_.metrics.b_buffer);
+  std::vector<Polygon> owned;
+  for (const geometry::RobotCells& c : central) owned.push_back(baseline ? c.voronoi : c.cuv);
+  const bool checking = Checking(kCellsMatchCentralized);
+  for (int k = 0; k < n_; ++k) {
+    const robot::EpochOutput& o = robots[k]->last_output();
+    if (!o.certified) ++check_stats_.uncertified_cells;
+    if (!checking || !o.certified) continue;
+    const geometry::RobotCells& c = central[k];
+    const bool car_same = baseline || (o.cells.car.has_value() == c.car.has_value() && (!c.car || SamePolygon(*o.cells.car, *c.car)));
+    if (!SamePolygon(o.cells.voronoi, c.voronoi) || !SamePolygon(o.cells.cuv, c.cuv) || !car_same ||
+        o.cells.cuv_neighbors != c.cuv_neighbors || o.cells.voronoi_neighbors != c.voronoi_neighbors ||
+        o.cells.ball_overlaps != c.ball_overlaps) {
+      AddFinding(kCellsMatchCentralized, At(epoch_, k) + ": its certified cells differ from the centralized diagram's");
+    }
+  }
+  if (Checking(kExchangeSetsComplete) && phd_ && epoch_ >= 1 && !oracle_owned_.empty()) {
+    std::vector<int> ids;
+    std::vector<std::vector<std::int32_t>> voronoi;
+    for (int k = 0; k < n_; ++k) {
+      ids.push_back(k);
+      voronoi.emplace_back(central[k].voronoi_neighbors.begin(), central[k].voronoi_neighbors.end());
+    }
+    const oracle::TeamGeometry before = oracle::MakeTeamGeometry(ids, oracle_owned_, voronoi, environment_->diameter());
+    const oracle::TeamGeometry now = oracle::MakeTeamGeometry(ids, owned, voronoi, environment_->diameter());
+    std::vector<oracle::PhdRobotStep> step;
+    for (int k = 0; k < n_; ++k) step.push_back({team[k], scans_[k]});
+    for (int k = 0; k < n_; ++k) step[k].estimate.rho = rho_[k];
+    const std::vector<agent::PhdStepPlan> plans = oracle::ComputePhdStepPlans(*phd_, before, now, step, agent::PhdVariant::kFixed);
+    for (int k = 0; k < n_; ++k) {
+      const robot::EpochOutput& o = robots[k]->last_output();
+      const agent::PhdStepPlan& p = plans[k];
+      const auto compare = [&](const char* what, const std::vector<std::int32_t>& got, const std::vector<std::int32_t>& want) {
+        if (got != want) {
+          AddFinding(kExchangeSetsComplete, At(epoch_, k) + ": " + what + " " + IdList(got) + ", brute force " + IdList(want));
+        }
+      };
+      compare("suppliers", o.suppliers, p.suppliers);
+      compare("customers", o.customers, p.customers);
+      compare("scan holders", o.scan_holders, p.scan_holders);
+      compare("scans applied", o.holder_scans, p.holder_scans);
+      if (o.certified) compare("overlap neighbours", o.overlap_neighbors, now.overlap_neighbors[k]);
+    }
+  }
+  oracle_owned_ = std::move(owned);
+}
+
+void ClosedLoop::CheckFilter(const std::vector<const robot::RobotAgent*>& robots) {
+  if (epoch_ < 1) return;
+  if (oracle_filter_) {
+    std::vector<phd::SensorScan> scans;
+    for (int k = 0; k < n_; ++k) scans.push_back({k, estimates_[k], scans_[k]});
+    oracle_filter_->Step(scans);
+    const std::span<const double> expected = oracle_filter_->weights();
+    if (!std::equal(expected.begin(), expected.end(), weights_.begin(), weights_.end(), SameBits)) {
+      AddFinding(network::kPhdMatchesCentralized, "epoch " + std::to_string(epoch_) + ": the team's PHD differs from the centralized filter");
+    }
+  }
+  const bool double_counting = Checking(network::kNoDoubleCounting);
+  const bool conserved = Checking(network::kParticlesConserved);
+  if (!double_counting && !conserved) return;
+  const auto size = static_cast<std::size_t>(phd_->grid.size());
+  std::vector<int> holders(size, 0);
+  std::vector<int> designations(size, 0);
+  for (int k = 0; k < n_; ++k) {
+    const agent::PhdAgent& p = *robots[k]->phd();
+    if (p.history().empty()) continue;
+    const agent::PhdStepRecord& r = p.history().back();
+    for (std::size_t j = 0; j < r.ids.size(); ++j) {
+      const auto id = static_cast<std::size_t>(r.ids[j]);
+      ++holders[id];
+      if (double_counting && !SameBits(r.weights[j], weights_[id]) && holders[id] > 0) {
+        AddFinding(network::kNoDoubleCounting, At(epoch_, k) + ": its copy of particle " + std::to_string(id) + " differs from another holder's");
+      }
+    }
+    for (const std::int32_t id : r.designated) ++designations[static_cast<std::size_t>(id)];
+    if (double_counting && r.duplicates != 0) AddFinding(network::kNoDoubleCounting, At(epoch_, k) + ": gathered particles arrived twice");
+    if (conserved) {
+      const std::vector<int> expected = phd_->grid.IdsInPolygon(robots[k]->last_output().owned_cell);
+      if (!std::equal(r.ids.begin(), r.ids.end(), expected.begin(), expected.end())) {
+        AddFinding(network::kParticlesConserved, At(epoch_, k) + ": holds " + std::to_string(r.ids.size()) +
+                                                     " particles, its cell has " + std::to_string(expected.size()));
+      }
+      if (r.missing != 0 || r.unexpected != 0) {
+        AddFinding(network::kParticlesConserved, At(epoch_, k) + ": gather lost " + std::to_string(r.missing) + " particles, " +
+                                                     std::to_string(r.unexpected) + " unrequested arrived");
+      }
+    }
+  }
+  for (std::size_t id = 0; id < size; ++id) {
+    if (conserved && holders[id] == 0) AddFinding(network::kParticlesConserved, "epoch " + std::to_string(epoch_) + ": particle " + std::to_string(id) + " is held by nobody");
+    if (double_counting && designations[id] != 1) {
+      AddFinding(network::kNoDoubleCounting, "epoch " + std::to_string(epoch_) + ": particle " + std::to_string(id) + " has " +
+                                                 std::to_string(designations[id]) + " designated holders");
+    }
+  }
+}
+
+void ClosedLoop::CheckSafety(const std::vector<const robot::RobotAgent*>& robots) {
+  if (scenario_->method != Method::kCuv) return;
+  bool all_cars = true;
+  for (int k = 0; k < n_; ++k) {
+    const robot::EpochOutput& o = robots[k]->last_output();
+    if (Checking(kCuvCoverage) && !geometry::Contains(o.cells.cuv, truth_[k])) {
+      AddFinding(kCuvCoverage, At(epoch_, k) + ": the true position lies outside C_i");
+    }
+    if (!o.cells.car) {
+      all_cars = false;
+      ++check_stats_.empty_cars;
+    }
+  }
+  if (Checking(kCarSeparation) && epoch_ >= 1 && all_cars_before_) {
+    // Prop. 2: every robot planned inside a non-empty CAR at t − 1, so the balls are disjoint now.
+    for (int a = 0; a < n_; ++a) {
+      for (int b = a + 1; b < n_; ++b) {
+        if ((estimates_[a] - estimates_[b]).norm() <= rho_[a] + rho_[b]) {
+          AddFinding(kCarSeparation, "epoch " + std::to_string(epoch_) + ": the balls of robots " + std::to_string(a) + " and " +
+                                         std::to_string(b) + " overlap although every CAR was non-empty");
+        }
+      }
+    }
+  }
+  all_cars_before_ = all_cars;
+}
+
+void ClosedLoop::AppendState(std::string* out) const {
+  messages::ByteWriter w(out);
+  w.I32(epoch_);
+  w.U8(done_ ? 1 : 0);
+  WritePoints(w, truth_);
+  WritePoints(w, estimates_);
+  for (const LocalizationError& e : errors_) {
+    w.F64(e.error().x());
+    w.F64(e.error().y());
+  }
+  if (targets_) WritePoints(w, targets_->positions());
+  if (density_) WritePoints(w, density_->means());
+  WriteRng(w, localization_rng_);
+  WriteRng(w, target_rng_);
+  WriteRng(w, measurement_rng_);
+  WriteRng(w, density_rng_);
+  w.U32(static_cast<std::uint32_t>(findings_.size()));
+  for (const network::Finding& f : findings_) {
+    for (const char c : f.property + '\n' + f.detail) w.U8(static_cast<std::uint8_t>(c));
+  }
+}
+
+}  // namespace cuvtrack::sim

@@ -1,0 +1,139 @@
+#pragma once
+/// @file
+/// The world around the robots of a closed-loop trial, as the network's Driver: it simulates
+/// and measures, and never thinks for a robot. Every robot is a robot::RobotAgent; all that
+/// passes between the world and a robot is the robot's tick (its estimate, ρ, scan and the
+/// density it is given) and its motion command.
+///
+/// Each time the network falls quiet after epoch t (every robot finished it):
+///  1. measure epoch t: the team's PHD is the union of the robots' particles (OSPA against
+///     the true targets), collisions on the estimates and true positions, OSP and DIP,
+///     goals reached; optionally check the in-loop properties against centralized oracles;
+///  2. stop after the last step; otherwise simulate step t + 1: the targets or density move,
+///     every robot's true position moves by its command (u Δt, kept in E), the localization
+///     error steps (q̂ = q + e, kept in E), scans are simulated at the true positions;
+///  3. hand every robot its tick t + 1.
+/// A broadcast reaches the robots within r_comm of the sender's true position.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/agent/phd_agent.h"
+#include "core/control/coverage_control.h"
+#include "core/geometry/environment.h"
+#include "core/metrics/collisions.h"
+#include "core/robot/robot_agent.h"
+#include "harness/network/run.h"
+#include "harness/network/world.h"
+#include "harness/sim/sim_scenario.h"
+#include "harness/sim/trial.h"
+#include "harness/sim/world_models.h"
+
+namespace cuvtrack::sim {
+
+/// In-loop property names (with network::kPhdMatchesCentralized, kNoDoubleCounting,
+/// kParticlesConserved and kDeadlockFree).
+inline constexpr const char* kCellsMatchCentralized = "cells_match_centralized";
+inline constexpr const char* kExchangeSetsComplete = "exchange_sets_complete";
+inline constexpr const char* kCuvCoverage = "cuv_coverage";
+inline constexpr const char* kCarSeparation = "car_separation";
+
+/// Every in-loop property, sorted.
+[[nodiscard]] std::vector<std::string> LoopPropertyNames();
+
+/// What a closed loop keeps and checks.
+struct LoopOptions {
+  /// Keep every Frame (trajectories).
+  bool record_frames = true;
+  /// The in-loop properties to check every epoch (LoopPropertyNames()); deadlock_free is
+  /// always checked, since an unfinished epoch ends the run.
+  std::vector<std::string> checks;
+  /// Run only this many steps (nullopt: the scenario's duration).
+  std::optional<int> steps;
+  /// Called after every epoch with (steps done, total).
+  std::function<void(int, int)> progress;
+};
+
+/// Counters of the in-loop checks.
+struct LoopCheckStats {
+  std::int64_t epochs_checked = 0;
+  std::int64_t uncertified_cells = 0;  ///< Robot-epochs whose cell was not certified.
+  std::int64_t empty_cars = 0;         ///< Robot-epochs with an empty CAR (CUV method).
+};
+
+class ClosedLoop final : public network::Driver {
+ public:
+  /// The world at step 0. Throws network::ScenarioError when the team cannot be placed.
+  ClosedLoop(std::shared_ptr<const SimScenario> scenario, LoopOptions options);
+
+  /// One robot::RobotAgent per robot, configured from the scenario.
+  [[nodiscard]] std::vector<std::unique_ptr<agent::Agent>> MakeAgents() const;
+
+  [[nodiscard]] std::unique_ptr<network::Driver> Clone() const override { return std::make_unique<ClosedLoop>(*this); }
+  [[nodiscard]] std::vector<int> Reach(int sender) const override;
+  [[nodiscard]] std::vector<messages::Message> OnQuiet(const network::World& world) override;
+  void AppendState(std::string* out) const override;
+
+  /// True once the last step was measured (or an epoch did not finish).
+  [[nodiscard]] bool done() const { return done_; }
+  /// Epochs measured so far.
+  [[nodiscard]] int epochs_measured() const { return epoch_ + 1; }
+  /// The trial's result; complete when done().
+  [[nodiscard]] const TrialResult& result() const { return result_; }
+  /// Property failures found in the loop (at most a few per property).
+  [[nodiscard]] const std::vector<network::Finding>& findings() const { return findings_; }
+  /// Counters of the checks.
+  [[nodiscard]] const LoopCheckStats& check_stats() const { return check_stats_; }
+
+ private:
+  [[nodiscard]] bool Checking(const char* property) const;
+  void AddFinding(const char* property, std::string detail);
+  [[nodiscard]] std::vector<messages::Message> Ticks();
+  void Measure(const std::vector<const robot::RobotAgent*>& robots);
+  void Check(const std::vector<const robot::RobotAgent*>& robots);
+  void CheckCells(const std::vector<const robot::RobotAgent*>& robots);
+  void CheckFilter(const std::vector<const robot::RobotAgent*>& robots);
+  void CheckSafety(const std::vector<const robot::RobotAgent*>& robots);
+  void SimulateStep(const std::vector<const robot::RobotAgent*>& robots);
+  void Finish(const std::vector<const robot::RobotAgent*>& robots);
+
+  std::shared_ptr<const SimScenario> scenario_;
+  LoopOptions options_;
+  std::shared_ptr<const geometry::Environment> environment_;
+  std::shared_ptr<const agent::PhdContext> phd_;
+  int n_ = 0;
+  int steps_ = 0;
+  int epoch_ = -1;  // last epoch handed out
+  bool done_ = false;
+  double comm_range_ = 0.0;
+  std::mt19937_64 localization_rng_, target_rng_, measurement_rng_, density_rng_;
+  std::vector<double> rho_;
+  std::vector<LocalizationError> errors_;
+  std::vector<control::MotionParams> motion_;
+  std::vector<Vec2> truth_, estimates_;
+  std::vector<std::vector<phd::Measurement>> scans_;
+  std::optional<TargetTruth> targets_;
+  std::optional<InformationDensity> density_;
+  // Measurement.
+  metrics::CollisionCounter collisions_;
+  std::vector<RobotFrame> frame_robots_;
+  std::vector<bool> reached_;
+  double ospa_sum_ = 0.0, osp_sum_ = 0.0, dip_sum_ = 0.0;
+  int ospa_count_ = 0, coverage_samples_ = 0;
+  std::vector<double> weights_;  // the team's PHD after the last epoch
+  std::vector<Vec2> estimated_targets_;
+  TrialResult result_;
+  // Oracles.
+  std::optional<phd::PhdFilter> oracle_filter_;
+  std::vector<geometry::Polygon> oracle_owned_;  // the centralized owned cells of the last epoch
+  bool all_cars_before_ = false;
+  std::vector<network::Finding> findings_;
+  std::map<std::string, int> finding_counts_;
+  LoopCheckStats check_stats_;
+};
+
+}  // namespace cuvtrack::sim
