@@ -404,11 +404,13 @@ void PhdAgent::Reply(int epoch, std::int32_t to, const std::vector<std::int32_t>
 }
 
 void PhdAgent::PruneSnapshots() {
-  // The snapshot of the last planned epoch stays: a streamed plan may bring customers for it.
+  // The snapshot of epoch e serves the requests of epoch e + 1. It stays until the plan of
+  // e + 2 is streamed (in a closed loop, the next tick: every customer had its chance by then,
+  // even one this robot did not know of), and after that until its known customers are served.
   const int last = planned_epochs();
   for (auto it = snapshots_.begin(); it != snapshots_.end();) {
     const int next = it->first + 1;
-    const bool needed = next > last || !std::includes(it->second.served.begin(), it->second.served.end(),
+    const bool needed = next + 1 > last || !std::includes(it->second.served.begin(), it->second.served.end(),
                                                       Plan(next).customers.begin(), Plan(next).customers.end());
     if (!needed) {
       it = snapshots_.erase(it);

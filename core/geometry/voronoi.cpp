@@ -21,8 +21,21 @@ VoronoiCell ComputeVoronoiCell(const Environment& environment, std::span<const R
                                std::size_t index) {
   const Vec2& self = robots[index].position;
   internal::LabelledPolygon cell = internal::LabelAsWalls(environment.polygon());
-  for (std::size_t j = 0; j < robots.size() && !cell.empty(); ++j) {
-    if (j == index) continue;
+  // Rounding depends on the order of the clips, so clip in a canonical order that does not
+  // depend on how the caller lists the robots: nearest first (far ones then rarely cut), ties
+  // by id. A robot that knows only its neighbourhood then gets the whole-team cell bit for bit.
+  std::vector<std::size_t> order;
+  order.reserve(robots.size());
+  for (std::size_t j = 0; j < robots.size(); ++j) {
+    if (j != index) order.push_back(j);
+  }
+  std::vector<double> distance(robots.size());
+  for (const std::size_t j : order) distance[j] = (robots[j].position - self).squaredNorm();
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return distance[a] != distance[b] ? distance[a] < distance[b] : robots[a].id < robots[b].id;
+  });
+  for (const std::size_t j : order) {
+    if (cell.empty()) break;
     // ‖x − q̂_i‖ ≤ ‖x − q̂_j‖  ⇔  (q̂_j − q̂_i)·x ≤ (q̂_j − q̂_i)·(q̂_i + q̂_j)/2.
     const Vec2 normal = robots[j].position - self;
     cell = internal::ClipLabelled(cell, normal, normal.dot(0.5 * (self + robots[j].position)), static_cast<int>(j));

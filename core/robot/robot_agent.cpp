@@ -53,6 +53,17 @@ std::vector<geometry::RobotEstimate> KnownRobots(const geometry::Environment& en
   return robots;
 }
 
+double FarthestVertex(const Polygon& polygon, const Vec2& from) {
+  double r = 0.0;
+  for (const Vec2& v : polygon) r = std::max(r, (v - from).norm());
+  return r;
+}
+
+// How far from its robot a field-of-view polygon reaches (its circumscribed vertices).
+double SensorReach(const agent::PhdContext& context) {
+  return FarthestVertex(agent::FieldOfViewPolygon(context, Vec2::Zero()), Vec2::Zero());
+}
+
 }  // namespace
 
 Message EncodeTick(int robot, const TickInput& tick) {
@@ -147,6 +158,7 @@ Outbox RobotAgent::OnTick(const Message& tick) {
   stage_ = Stage::kBeacons;
   knowledge_.erase(knowledge_.begin(), knowledge_.lower_bound(epoch_ - 1));
   walk_.ForgetResultsBefore(WalkKey(epoch_, 0, 0));
+  walk_regions_.erase(walk_regions_.begin(), walk_regions_.lower_bound(WalkKey(epoch_ - 1, 0, 0)));
   Knowledge& k = knowledge_[epoch_];
   k.self = geometry::RobotEstimate{config_.id, tick_.estimate, tick_.rho};
   Message beacon = agent::MakeMessage(Kind::kBeacon, config_.id, messages::kBroadcastId, epoch_);
@@ -203,6 +215,19 @@ bool RobotAgent::Handle(const Message& message, Outbox* out) {
       if (!phd_) return false;
       // A request for epoch t is answered from the posterior of t − 1: wait until it exists.
       if (message.kind == Kind::kRequest && phd_->completed_epochs() < epoch - 1) return false;
+      if (message.kind == Kind::kScan) {
+        // Whether the scan is one to apply is known once this epoch's plan is made.
+        if (epoch > epoch_ || (epoch == epoch_ && stage_ < Stage::kPhd)) return false;
+        if (epoch == epoch_ && !agent::ids::Contains(knowledge_.at(epoch).output->holder_scans, message.from)) {
+          // The sender's walk found this robot but its own geometry did not (knowledge that is
+          // not certified): answer with nothing rather than let the sender wait forever.
+          ++unexpected_scans_;
+          Message empty = agent::MakeMessage(Kind::kPartial, config_.id, message.from, epoch);
+          empty.sums.resize(message.values.size() >= 2 ? (message.values.size() - 2) / 2 : 0);
+          Send(out, std::move(empty));
+          return true;
+        }
+      }
       SendAll(out, phd_->OnMessage(message));
       return true;
     default:
@@ -234,18 +259,39 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
     SendWalk(epoch, origin, graph, agent::WalkMessage{.visit = false, .to = message.from, .found = std::move(found), .region = {}}, out);
     return true;
   }
+  const std::optional<Polygon> region = ExpandWalkRegion(graph, message.region, message.values);
+  if (!region) {
+    ++rejected_messages_;
+    return true;
+  }
+  walk_regions_.try_emplace(key, message.region, message.values);
   const EpochOutput& o = *known->second.output;
   const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false};
-  SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), message.region, geometry), out);
+  SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), *region, geometry), out);
   return true;
+}
+
+std::optional<Polygon> RobotAgent::ExpandWalkRegion(int graph, const Polygon& cell, std::span<const double> position) const {
+  if (!tracking()) return std::nullopt;
+  if (graph == kPreviousCells) {
+    if (cell.size() < 3 || !position.empty()) return std::nullopt;
+    return agent::ExpandedCell(*config_.phd, cell);
+  }
+  if (position.size() != 2 || !cell.empty()) return std::nullopt;
+  return agent::FieldOfViewPolygon(*config_.phd, Vec2(position[0], position[1]));
 }
 
 void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
   if (!step) return;
   std::vector<std::int32_t> ids = {origin, graph};
   ids.insert(ids.end(), step->found.begin(), step->found.end());
-  Send(out, agent::MakeMessage(step->visit ? Kind::kExgVisit : Kind::kExgReturn, config_.id, step->to, epoch, std::move(ids),
-                               std::move(step->region)));
+  Message m = agent::MakeMessage(step->visit ? Kind::kExgVisit : Kind::kExgReturn, config_.id, step->to, epoch, std::move(ids));
+  if (step->visit) {
+    const auto& [cell, position] = walk_regions_.at(WalkKey(epoch, origin, graph));
+    m.region = cell;
+    m.values = position;
+  }
+  Send(out, std::move(m));
 }
 
 void RobotAgent::Redispatch(Outbox* out) {
@@ -328,12 +374,13 @@ void RobotAgent::ComputeCells(Outbox* out) {
                                         config_.b_buffer);
   if (baseline) o.cells.car.reset();
   o.owned_cell = baseline ? o.cells.voronoi : o.cells.cuv;
-  const double reach_radius = baseline ? 2.0 * [&] {
-    double r = 0.0;
-    for (const Vec2& v : o.cells.voronoi) r = std::max(r, (v - tick_.estimate).norm());
-    return r;
-  }() : o.cells.discovery_radius;
-  o.certified = reach_radius + tick_.rho + config_.max_rho <= config_.comm_range;
+  // Who must have been heard: every robot within 2R of q̂_i (it may shape the cells) and, when
+  // tracking, every robot whose field of view can meet C_i (its scan updates i's particles).
+  double needed = baseline ? 2.0 * FarthestVertex(o.cells.voronoi, tick_.estimate) : o.cells.discovery_radius;
+  if (tracking()) needed = std::max(needed, FarthestVertex(o.owned_cell, tick_.estimate) + SensorReach(*config_.phd));
+  // Estimates lie within ρ of the truth, and nobody is farther away than E is wide.
+  const double diameter = config_.environment->diameter();
+  o.certified = std::min(needed + tick_.rho + config_.max_rho, diameter) <= config_.comm_range;
   k.output = std::move(o);
   for (const std::int32_t j : k.reach.value()) {
     Send(out, agent::MakeMessage(Kind::kCell, config_.id, j, epoch_, {}, k.output->owned_cell));
@@ -367,10 +414,12 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
       }
     }
     const agent::WalkGeometry geometry{.cell = &b.owned_cell, .neighbors = b.overlap_neighbors, .walk_own_cell = false};
+    walk_regions_[WalkKey(epoch_, config_.id, graph)] = {o.owned_cell, {}};
     SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, seeds), out);
   } else {
     const Polygon region = agent::FieldOfViewPolygon(*config_.phd, tick_.estimate);
     const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false};
+    walk_regions_[WalkKey(epoch_, config_.id, graph)] = {{}, {tick_.estimate.x(), tick_.estimate.y()}};
     SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry), out);
   }
 }
@@ -507,6 +556,13 @@ void RobotAgent::AppendState(std::string* out) const {
     }
   }
   walk_.AppendState(out);
+  w.U32(static_cast<std::uint32_t>(walk_regions_.size()));
+  for (const auto& [key, compact] : walk_regions_) {
+    w.U64(static_cast<std::uint64_t>(key));
+    WritePolygon(w, compact.first);
+    w.U32(static_cast<std::uint32_t>(compact.second.size()));
+    for (const double v : compact.second) w.F64(v);
+  }
   w.U8(phd_ ? 1 : 0);
   if (phd_) phd_->AppendState(out);
   w.U32(static_cast<std::uint32_t>(deferred_.size()));

@@ -28,7 +28,10 @@
 ///  5. Control: the target (control::ChooseTarget: goal, the PHD centroid of its particles or
 ///     the density centroid of its cell) and control::DecideMotion.
 ///
-/// Walk messages: kExgVisit / kExgReturn with ids = (origin, graph, found set…), region = S.
+/// Walk messages: kExgVisit / kExgReturn with ids = (origin, graph, found set…). A visit
+/// carries S in a compact form every robot expands the same way, bit for bit: graph 0 the
+/// origin's owned cell C_o^t in `region` (S = agent::ExpandedCell of it), graph 1 the origin's
+/// q̂_o^t in `values` (S = agent::FieldOfViewPolygon around it).
 
 #include <cstdint>
 #include <map>
@@ -147,6 +150,9 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] std::int64_t ignored_ticks() const { return ignored_ticks_; }
   /// Messages dropped as malformed or out of place (a robot never trusts its peers' bytes).
   [[nodiscard]] std::int64_t rejected_messages() const { return rejected_messages_; }
+  /// Scans received from robots whose field of view this robot's geometry says misses its
+  /// cell (possible only with uncertified knowledge): answered with empty partial sums.
+  [[nodiscard]] std::int64_t unexpected_scans() const { return unexpected_scans_; }
 
  private:
   enum class Stage : std::uint8_t { kWaitTick = 0, kBeacons = 1, kCells = 2, kWalks = 3, kPhd = 4, kDone = 5 };
@@ -169,6 +175,9 @@ class RobotAgent final : public agent::Agent {
   bool Handle(const messages::Message& message, agent::Outbox* out);
   bool HandleWalk(const messages::Message& message, agent::Outbox* out);
   void SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, agent::Outbox* out);
+  // S of a walk from its compact form; nullopt when the form is malformed.
+  [[nodiscard]] std::optional<geometry::Polygon> ExpandWalkRegion(int graph, const geometry::Polygon& cell,
+                                                                  std::span<const double> position) const;
   void Advance(agent::Outbox* out);
   void Redispatch(agent::Outbox* out);
   void ComputeCells(agent::Outbox* out);
@@ -186,10 +195,13 @@ class RobotAgent final : public agent::Agent {
   agent::ExchangeWalk walk_;
   std::optional<agent::PhdAgent> phd_;
   std::vector<messages::Message> deferred_;  // in arrival order
+  // The compact form of S of every walk passing through (cell or sensor position), by key.
+  std::map<std::int64_t, std::pair<geometry::Polygon, std::vector<double>>> walk_regions_;
   std::vector<EpochOutput> outputs_;
   RobotTraffic traffic_;
   std::int64_t ignored_ticks_ = 0;
   std::int64_t rejected_messages_ = 0;
+  std::int64_t unexpected_scans_ = 0;
 };
 
 }  // namespace cuvtrack::robot

@@ -6,6 +6,7 @@ add_library(cuvtrack_cli STATIC
   cells_output.cpp
   command.cpp
   explore_command.cpp
+  explore_model.cpp
   json_input.cpp
   ospa_command.cpp
   replay_command.cpp

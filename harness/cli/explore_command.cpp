@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "harness/cli/explore_model.h"
 #include "harness/network/explorer.h"
 #include "harness/network/protocol_model.h"
 #include "harness/network/scenario.h"
@@ -79,7 +80,7 @@ ordered_json WaitsJson(const net::Deadlock& deadlock) {
 }
 
 // Writes one report's trace; returns its path ("" when no directory was given).
-std::string WriteTrace(const std::string& directory, const std::string& name, const net::Scenario& scenario,
+std::string WriteTrace(const std::string& directory, const std::string& name, const ExploreTarget& scenario,
                        const net::ExploreOptions& options, const net::Report& report) {
   if (directory.empty()) return "";
   nlohmann::json header;
@@ -117,14 +118,14 @@ void PrintReport(std::ostream& out, const char* label, const net::Report& report
 int Run(const ExploreCommandOptions& options, std::ostream& out) {
   const auto start = std::chrono::steady_clock::now();
   const net::ExploreOptions explore_options = ToExploreOptions(options);
-  net::Scenario scenario = [&] {
+  const ExploreTarget scenario = [&] {
     try {
-      return net::ReadScenario(options.scenario_path);
+      return ReadExploreTarget(options.scenario_path);
     } catch (const net::ScenarioError& e) {
       throw BadInput(e.what());
     }
   }();
-  const net::Model model = net::BuildModel(scenario);
+  const net::Model& model = scenario.model;
   if (!options.trace_out.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(options.trace_out, ec);
@@ -163,7 +164,7 @@ int Run(const ExploreCommandOptions& options, std::ostream& out) {
     doc["violations"] = violations;
     doc["deadlocks"] = deadlocks;
     doc["elapsed_s"] = elapsed;
-    doc["protocol"] = std::string(net::ProtocolName(scenario.protocol));
+    doc["protocol"] = scenario.protocol;
     doc["seed"] = explore_options.seed;
     if (result.strategy == net::Strategy::kExhaustive) {
       doc["states"] = result.states;
@@ -171,7 +172,7 @@ int Run(const ExploreCommandOptions& options, std::ostream& out) {
     }
     out << doc.dump() << '\n';
   } else {
-    out << "explore: " << net::ProtocolName(scenario.protocol) << ", strategy " << net::StrategyName(result.strategy) << ", "
+    out << "explore: " << scenario.protocol << ", strategy " << net::StrategyName(result.strategy) << ", "
         << result.schedules_run << " schedules, " << result.distinct_traces << " distinct traces, complete: "
         << (result.complete ? "yes" : "no") << ", " << elapsed << " s\n";
     std::string names;

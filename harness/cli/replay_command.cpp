@@ -10,6 +10,7 @@
 
 #include "harness/network/explorer.h"
 #include "harness/network/protocol_model.h"
+#include "harness/cli/explore_model.h"
 #include "harness/network/scenario.h"
 #include "harness/network/trace.h"
 
@@ -79,14 +80,14 @@ std::optional<Divergence> Compare(const net::Model& model, const net::TraceFile&
 
 int Run(const ReplayCommandOptions& options, std::ostream& out) {
   const net::TraceFile trace = ReadTrace(options.trace_path);
-  const net::Scenario scenario = [&] {
+  const ExploreTarget target = [&] {
     try {
-      return net::ParseScenarioJson(trace.header["scenario"]);
+      return BuildExploreTarget(trace.header["scenario"]);
     } catch (const net::ScenarioError& e) {
       throw BadInput(options.trace_path + ": line 1: scenario." + e.what());
     }
   }();
-  const net::Model model = net::BuildModel(scenario);
+  const net::Model& model = target.model;
   std::int64_t steps = 0;
   const std::optional<Divergence> divergence = Compare(model, trace, &steps);
   if (options.json) {

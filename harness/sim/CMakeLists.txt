@@ -16,6 +16,7 @@ cuvtrack_add_test(sim_test unit
   test/sim_scenario_test.cpp
   test/world_models_test.cpp
   test/trial_test.cpp
+  test/closed_loop_test.cpp
   test/sweep_test.cpp
 )
 target_link_libraries(sim_test PRIVATE cuvtrack_sim)

@@ -49,13 +49,11 @@ std::string IdList(const std::vector<std::int32_t>& ids) {
   return s + "]";
 }
 
-template <typename T>
-void WriteRng(messages::ByteWriter& w, const T& rng) {
+// The generator's state, hashed (its text form is several kilobytes).
+void WriteRng(messages::ByteWriter& w, const std::mt19937_64& rng) {
   std::ostringstream s;
   s << rng;
-  const std::string text = s.str();
-  w.U32(static_cast<std::uint32_t>(text.size()));
-  for (const char c : text) w.U8(static_cast<std::uint8_t>(c));
+  w.U64(messages::Fnv1a64(s.str()));
 }
 
 void WritePoints(messages::ByteWriter& w, const std::vector<Vec2>& points) {
@@ -192,8 +190,15 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
   for (const robot::RobotAgent* r : robots) {
     if (!r->finished() || r->epoch() != epoch_) {
       // Nothing is in flight and the robot still waits: the run cannot go on.
-      AddFinding(network::kDeadlockFree, At(epoch_, r->id()) + ": the epoch did not finish");
+      std::string detail = At(epoch_, r->id()) + ": the epoch did not finish";
+      if (check_stats_.uncertified_cells > 0) {
+        detail += " (" + std::to_string(check_stats_.uncertified_cells) +
+                  " robot-epochs so far had knowledge not certified by the radio range: comm_range is too short)";
+      }
+      AddFinding(network::kDeadlockFree, std::move(detail));
       done_ = true;
+    } else if (r->epoch_done() && !r->last_output().certified && r->last_output().epoch == epoch_) {
+      ++check_stats_.uncertified_cells;
     }
   }
   if (done_) return {};
@@ -281,6 +286,7 @@ void ClosedLoop::Finish(const std::vector<const robot::RobotAgent*>& robots) {
   const SimScenario& s = *scenario_;
   TrialMetrics& m = result_.metrics;
   m.collisions = collisions_.stats();
+  m.uncertified_cells = check_stats_.uncertified_cells;
   if (phd_) {
     m.ospa_mean = ospa_count_ > 0 ? ospa_sum_ / ospa_count_ : 0.0;
     m.ospa_final = result_.ospa_series.empty() ? 0.0 : result_.ospa_series.back();
@@ -329,7 +335,6 @@ void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots)
   const bool checking = Checking(kCellsMatchCentralized);
   for (int k = 0; k < n_; ++k) {
     const robot::EpochOutput& o = robots[k]->last_output();
-    if (!o.certified) ++check_stats_.uncertified_cells;
     if (!checking || !o.certified) continue;
     const geometry::RobotCells& c = central[k];
     const bool car_same = baseline || (o.cells.car.has_value() == c.car.has_value() && (!c.car || SamePolygon(*o.cells.car, *c.car)));
@@ -468,6 +473,21 @@ void ClosedLoop::AppendState(std::string* out) const {
   for (const network::Finding& f : findings_) {
     for (const char c : f.property + '\n' + f.detail) w.U8(static_cast<std::uint8_t>(c));
   }
+}
+
+network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps) {
+  LoopOptions options{.record_frames = false, .checks = LoopPropertyNames(), .steps = steps, .progress = {}};
+  auto loop = std::make_unique<ClosedLoop>(std::make_shared<const SimScenario>(scenario), std::move(options));
+  std::vector<std::unique_ptr<agent::Agent>> agents = loop->MakeAgents();
+  network::Model model{.initial = network::World(std::move(agents), std::move(loop)), .properties = LoopPropertyNames(), .check = {}};
+  model.check = [](const network::World& world) {
+    std::vector<network::Finding> findings;
+    for (const network::Finding& f : static_cast<const ClosedLoop&>(*world.driver()).findings()) {
+      if (f.property != network::kDeadlockFree) findings.push_back(f);
+    }
+    return findings;
+  };
+  return model;
 }
 
 }  // namespace cuvtrack::sim

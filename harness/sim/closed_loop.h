@@ -136,4 +136,11 @@ class ClosedLoop final : public network::Driver {
   LoopCheckStats check_stats_;
 };
 
+/// A closed-loop experiment as a harness Model for `cuv explore`: the whole robot pipeline,
+/// motion included, for `steps` steps (nullopt: the scenario's duration) with every in-loop
+/// property checked every epoch; the check returns what the loop found (an epoch that does not
+/// finish ends the run, which the explorer reports as a deadlock with its wait-for graph).
+/// Throws network::ScenarioError when the team cannot be placed.
+[[nodiscard]] network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps = std::nullopt);
+
 }  // namespace cuvtrack::sim

@@ -51,7 +51,7 @@ TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
   const auto& done = static_cast<const ClosedLoop&>(*world.driver());
   if (!done.done()) throw std::logic_error("RunTrial: the network fell quiet before the trial ended");
   for (const network::Finding& f : done.findings()) {
-    if (f.property == network::kDeadlockFree) throw std::runtime_error(f.detail + " (an internal error)");
+    if (f.property == network::kDeadlockFree) throw std::runtime_error(f.detail);
   }
   TrialResult result = done.result();
   result.metrics.deliveries = deliveries;
@@ -80,6 +80,7 @@ nlohmann::json MetricsJson(const SimScenario& s, const TrialMetrics& m) {
   j["min_true_distance"] = std::isfinite(c.min_true_distance) ? nlohmann::json(c.min_true_distance) : nlohmann::json(nullptr);
   j["deadlock_avoidance_steps"] = m.deadlock_avoidance_steps;
   j["no_safe_region_steps"] = m.no_safe_region_steps;
+  j["uncertified_cells"] = m.uncertified_cells;
   const auto put = [&j](const char* key, const auto& value) {
     if (value) j[key] = *value;
   };

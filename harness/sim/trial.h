@@ -84,6 +84,8 @@ struct TrialMetrics {
   std::optional<int> oracle_mismatches;
   /// Messages delivered by the network (a broadcast counts once per receiver).
   std::int64_t deliveries = 0;
+  /// Robot-epochs whose knowledge the radio range did not certify (robot::EpochOutput).
+  std::int64_t uncertified_cells = 0;
 };
 
 /// What to keep besides the metrics.

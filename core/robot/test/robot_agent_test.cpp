@@ -1,5 +1,250 @@
 #include "core/robot/robot_agent.h"
 
+#include <algorithm>
+#include <bit>
+
 #include <gtest/gtest.h>
 
-TEST(RobotAgentTest, Placeholder) { SUCCEED(); }
+#include "core/geometry/diagram.h"
+#include "harness/network/scheduler.h"
+#include "harness/network/world.h"
+
+namespace cuvtrack::robot {
+namespace {
+
+using geometry::Polygon;
+using geometry::Vec2;
+using messages::Kind;
+using messages::Message;
+
+const Polygon kSquare = {Vec2(0, 0), Vec2(12, 0), Vec2(12, 12), Vec2(0, 12)};
+
+// Robots that stand still (truth = estimate) for `epochs` epochs; radio range `range`.
+class StaticDriver final : public network::Driver {
+ public:
+  StaticDriver(std::vector<geometry::RobotEstimate> team, int epochs, double range)
+      : team_(std::move(team)), epochs_(epochs), range_(range) {}
+  [[nodiscard]] std::unique_ptr<network::Driver> Clone() const override { return std::make_unique<StaticDriver>(*this); }
+  [[nodiscard]] std::vector<int> Reach(int sender) const override {
+    std::vector<int> out;
+    const Vec2 p = Find(sender).position;
+    for (const auto& r : team_) {
+      if (r.id != sender && (r.position - p).norm() <= range_) out.push_back(r.id);
+    }
+    return out;
+  }
+  [[nodiscard]] std::vector<Message> OnQuiet(const network::World&) override {
+    if (++epoch_ >= epochs_) return {};
+    std::vector<Message> ticks;
+    for (const auto& r : team_) ticks.push_back(EncodeTick(r.id, TickInput{.epoch = epoch_, .estimate = r.position, .rho = r.rho}));
+    return ticks;
+  }
+  void AppendState(std::string* out) const override { out->push_back(static_cast<char>(epoch_)); }
+
+ private:
+  [[nodiscard]] const geometry::RobotEstimate& Find(int id) const {
+    return *std::find_if(team_.begin(), team_.end(), [id](const auto& r) { return r.id == id; });
+  }
+  std::vector<geometry::RobotEstimate> team_;
+  int epochs_;
+  double range_;
+  int epoch_ = -1;
+};
+
+std::vector<geometry::RobotEstimate> Team() {
+  // Sparse ids, listed out of order: nothing may rely on input order or contiguous ids.
+  return {{7, Vec2(2.5, 3.0), 0.3}, {2, Vec2(9.0, 2.0), 0.2}, {11, Vec2(6.0, 9.5), 0.4}, {4, Vec2(6.2, 5.1), 0.1}};
+}
+
+RobotConfig Config(int id, double range) {
+  RobotConfig c;
+  c.id = id;
+  c.environment = std::make_shared<const geometry::Environment>(kSquare);
+  c.b_buffer = 0.1;
+  c.comm_range = range;
+  c.max_rho = 0.4;
+  c.record_history = true;
+  return c;
+}
+
+network::World MakeWorld(const std::vector<geometry::RobotEstimate>& team, int epochs, double range,
+                         std::shared_ptr<const agent::PhdContext> phd = nullptr) {
+  std::vector<std::unique_ptr<agent::Agent>> agents;
+  for (const auto& r : team) {
+    RobotConfig c = Config(r.id, range);
+    c.phd = phd;
+    agents.push_back(std::make_unique<RobotAgent>(std::move(c)));
+  }
+  return network::World(std::move(agents), std::make_unique<StaticDriver>(team, epochs, range));
+}
+
+const RobotAgent& Robot(const network::World& world, int id) { return static_cast<const RobotAgent&>(world.agent(id)); }
+
+bool SamePolygon(const Polygon& a, const Polygon& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const Vec2& p, const Vec2& q) {
+           return std::bit_cast<std::uint64_t>(p.x()) == std::bit_cast<std::uint64_t>(q.x()) &&
+                  std::bit_cast<std::uint64_t>(p.y()) == std::bit_cast<std::uint64_t>(q.y());
+         });
+}
+
+std::shared_ptr<const agent::PhdContext> SmallFilter() {
+  phd::PhdParams p;
+  p.grid = phd::GridParams{.origin = Vec2::Zero(), .width = 12, .height = 12, .resolution = 1};
+  p.sensor.range = 4;
+  p.target = phd::DynamicTargetParams();
+  return std::make_shared<const agent::PhdContext>(p);
+}
+
+TEST(RobotTick, RoundTripsAndRejectsMalformedPayloads) {
+  const TickInput tick{.epoch = 3,
+                       .estimate = Vec2(1.5, 2.5),
+                       .rho = 0.25,
+                       .scan = {phd::Measurement{2.0, 0.5}, phd::Measurement{1.0, -1.0}},
+                       .density_means = {Vec2(4, 4)}};
+  const Message m = EncodeTick(9, tick);
+  EXPECT_EQ(m.kind, Kind::kStart);
+  EXPECT_EQ(m.to, 9);
+  EXPECT_EQ(m.session, 3);
+  std::string error;
+  const std::optional<TickInput> back = DecodeTick(m, &error);
+  ASSERT_TRUE(back) << error;
+  EXPECT_EQ(*back, tick);
+
+  Message bad = m;
+  bad.values[3] = 5;  // more measurements than the payload holds
+  EXPECT_FALSE(DecodeTick(bad, &error));
+  EXPECT_NE(error.find("measurement count"), std::string::npos) << error;
+  bad = m;
+  bad.values[2] = -1;
+  EXPECT_FALSE(DecodeTick(bad, &error));
+  bad = m;
+  bad.values.pop_back();  // half a density mean
+  EXPECT_FALSE(DecodeTick(bad, &error));
+  bad = m;
+  bad.values[3] = 0.5;
+  EXPECT_FALSE(DecodeTick(bad, &error));
+  EXPECT_THROW((void)EncodeTick(0, TickInput{.epoch = -1}), std::invalid_argument);
+}
+
+TEST(RobotAgent, OwnCellsEqualTheCentralizedDiagramBitForBit) {
+  const std::vector<geometry::RobotEstimate> team = Team();
+  network::World world = MakeWorld(team, 1, 100.0);
+  network::DeliverInLockstep(world, 100000);
+  const std::vector<geometry::RobotCells> central = geometry::ComputeDiagram(geometry::Environment(kSquare), team, 0.1);
+  for (std::size_t k = 0; k < team.size(); ++k) {
+    const RobotAgent& robot = Robot(world, team[k].id);
+    ASSERT_TRUE(robot.finished());
+    const EpochOutput& o = robot.last_output();
+    EXPECT_TRUE(o.certified);
+    EXPECT_TRUE(SamePolygon(o.cells.voronoi, central[k].voronoi)) << team[k].id;
+    EXPECT_TRUE(SamePolygon(o.cells.cuv, central[k].cuv)) << team[k].id;
+    ASSERT_EQ(o.cells.car.has_value(), central[k].car.has_value());
+    if (o.cells.car) EXPECT_TRUE(SamePolygon(*o.cells.car, *central[k].car));
+    EXPECT_EQ(o.cells.cuv_neighbors, central[k].cuv_neighbors);
+    EXPECT_EQ(o.heard.size(), team.size() - 1);
+    // Without a goal or weights the robot heads for its cell's centroid, inside its CAR.
+    EXPECT_TRUE(o.command.velocity.allFinite());
+  }
+}
+
+TEST(RobotAgent, TooShortARadioRangeIsReportedAsUncertified) {
+  const std::vector<geometry::RobotEstimate> team = Team();
+  network::World world = MakeWorld(team, 1, 4.0);  // robot 7 hears nobody
+  network::DeliverInLockstep(world, 100000);
+  const EpochOutput& lonely = Robot(world, 7).last_output();
+  EXPECT_TRUE(lonely.heard.empty());
+  EXPECT_FALSE(lonely.certified);
+  // Its cell is then E itself (nobody cuts it): larger than the true cell, never silently used.
+  EXPECT_EQ(lonely.cells.cuv.size(), 4u);
+}
+
+TEST(RobotAgent, AMessageOfALaterEpochWaitsForItsTick) {
+  RobotAgent robot(Config(0, 100.0));
+  const auto tick = [](int epoch, Vec2 p) { return EncodeTick(0, TickInput{.epoch = epoch, .estimate = p, .rho = 0.2}); };
+  const auto beacon = [](int epoch, Vec2 p) {
+    Message m = agent::MakeMessage(Kind::kBeacon, 1, 0, epoch);
+    m.values = {p.x(), p.y(), 0.2};
+    return m;
+  };
+  const auto reach = [](int epoch) { return agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, epoch, {1}); };
+  agent::Outbox out = robot.OnTick(tick(0, Vec2(2, 2)));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].kind, Kind::kBeacon);
+  EXPECT_EQ(out[0].to, messages::kBroadcastId);
+  (void)robot.OnMessage(reach(0));
+  out = robot.OnMessage(beacon(0, Vec2(8, 8)));
+  ASSERT_EQ(out.size(), 1u);  // its cell, to the one robot it heard
+  EXPECT_EQ(out[0].kind, Kind::kCell);
+  EXPECT_EQ(robot.waiting_for(), (std::vector<agent::Wait>{{1, Kind::kCell}}));
+  (void)robot.OnMessage(agent::MakeMessage(Kind::kCell, 1, 0, 0, {}, Polygon{Vec2(5, 0), Vec2(12, 0), Vec2(12, 12), Vec2(5, 12)}));
+  ASSERT_TRUE(robot.finished());
+  // Robot 1 is already in epoch 1: its beacon waits for robot 0's tick 1.
+  (void)robot.OnMessage(beacon(1, Vec2(3, 9)));
+  (void)robot.OnTick(tick(1, Vec2(2, 2)));
+  (void)robot.OnMessage(reach(1));
+  EXPECT_EQ(robot.waiting_for(), (std::vector<agent::Wait>{{1, Kind::kCell}}));
+  const std::vector<geometry::RobotEstimate> now = {{0, Vec2(2, 2), 0.2}, {1, Vec2(3, 9), 0.2}};
+  (void)robot.OnMessage(agent::MakeMessage(Kind::kCell, 1, 0, 1, {}, kSquare));
+  ASSERT_TRUE(robot.finished());
+  const geometry::RobotCells expected = geometry::ComputeDiagram(geometry::Environment(kSquare), now, 0.1)[0];
+  EXPECT_TRUE(SamePolygon(robot.last_output().cells.cuv, expected.cuv));
+}
+
+TEST(RobotAgent, MalformedPeerMessagesAreCountedNotTrusted) {
+  RobotAgent robot(Config(0, 100.0));
+  (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 0, .estimate = Vec2(2, 2), .rho = 0.2}));
+  Message short_beacon = agent::MakeMessage(Kind::kBeacon, 1, 0, 0);
+  short_beacon.values = {1.0};
+  (void)robot.OnMessage(short_beacon);
+  (void)robot.OnMessage(agent::MakeMessage(Kind::kExgVisit, 1, 0, 1, {5}));  // no (origin, graph) header
+  (void)robot.OnMessage(agent::MakeMessage(Kind::kTurnQuery, 1, 0, 0));     // not a robot-protocol kind
+  (void)robot.OnMessage(agent::MakeMessage(Kind::kRequest, 1, 0, 1, {3}));  // PHD while not tracking
+  EXPECT_EQ(robot.rejected_messages(), 4);
+  EXPECT_FALSE(robot.finished());
+}
+
+TEST(RobotAgent, RejectsAnEstimateOutsideTheEnvironmentAndBadConfig) {
+  RobotAgent robot(Config(0, 100.0));
+  EXPECT_THROW((void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 0, .estimate = Vec2(13, 2), .rho = 0.2})), std::invalid_argument);
+  RobotConfig c = Config(0, 100.0);
+  c.comm_range = 0.0;
+  EXPECT_THROW(RobotAgent{c}, std::invalid_argument);
+  c = Config(0, 100.0);
+  c.environment = nullptr;
+  EXPECT_THROW(RobotAgent{c}, std::invalid_argument);
+}
+
+// The whole pipeline with the PHD filter: the team's particles and every robot's exchange sets
+// are the same under any delivery order, bit for bit.
+TEST(RobotAgent, TrackingIsTheSameUnderEveryDeliveryOrder) {
+  const std::vector<geometry::RobotEstimate> team = Team();
+  const auto phd = SmallFilter();
+  network::World lockstep = MakeWorld(team, 3, 100.0, phd);
+  network::DeliverInLockstep(lockstep, 1'000'000);
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    network::World world = MakeWorld(team, 3, 100.0, phd);
+    network::RandomPolicy policy(seed);
+    std::vector<network::ChannelKey> enabled;
+    while (!world.Quiescent()) {
+      world.Enabled(&enabled);
+      world.Deliver(policy.Choose(world, enabled));
+    }
+    for (const auto& r : team) {
+      const RobotAgent& a = Robot(world, r.id);
+      const RobotAgent& b = Robot(lockstep, r.id);
+      ASSERT_TRUE(a.finished()) << "seed " << seed << ", robot " << r.id;
+      EXPECT_EQ(a.epoch(), 2);
+      EXPECT_EQ(a.phd()->particle_ids(), b.phd()->particle_ids());
+      EXPECT_TRUE(std::equal(a.phd()->particle_weights().begin(), a.phd()->particle_weights().end(),
+                             b.phd()->particle_weights().begin(), b.phd()->particle_weights().end(),
+                             [](double x, double y) { return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y); }));
+      EXPECT_EQ(a.last_output().suppliers, b.last_output().suppliers);
+      EXPECT_EQ(a.last_output().scan_holders, b.last_output().scan_holders);
+      EXPECT_EQ(a.last_output().holder_scans, b.last_output().holder_scans);
+      EXPECT_FALSE(a.last_output().scan_holders.empty());  // its own field of view meets its own cell
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cuvtrack::robot

@@ -1,0 +1,97 @@
+#include "harness/sim/closed_loop.h"
+
+#include <gtest/gtest.h>
+
+#include "harness/network/explorer.h"
+
+namespace cuvtrack::sim {
+namespace {
+
+SimScenario SmallTracking(const std::string& extra = "{}") {
+  nlohmann::json d = nlohmann::json::parse(R"({
+    "environment": {"width": 16, "height": 12}, "duration": 6, "time_step": 1, "seed": 5,
+    "task": "tracking", "robots": {"count": 5, "placement": "random", "sigma": [0.1, 0.3], "max_speed": 1},
+    "targets": {"count": 3, "motion": "random_walk", "birth_rate": 0.2},
+    "filter": {"sensor_range": 3, "clutter_rate": 0.5}})");
+  d.merge_patch(nlohmann::json::parse(extra));
+  return ParseSimScenarioJson(d);
+}
+
+std::string Trajectory(const TrialResult& r) {
+  std::string bytes;
+  for (const Frame& f : r.frames) {
+    for (const RobotFrame& robot : f.robots) {
+      for (const double v : {robot.truth.x(), robot.truth.y(), robot.estimate.x(), robot.estimate.y(), robot.goal.x(), robot.goal.y()}) {
+        bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+      }
+      bytes.push_back(static_cast<char>(robot.mode));
+    }
+  }
+  for (const double v : r.ospa_series) bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+  return bytes;
+}
+
+TEST(ClosedLoop, EveryInLoopPropertyHoldsAndEveryEpochIsChecked) {
+  TrialOptions options;
+  options.check_oracle = true;
+  const TrialResult r = RunTrial(SmallTracking(), options);
+  for (const network::Finding& f : r.findings) ADD_FAILURE() << f.property << ": " << f.detail;
+  EXPECT_EQ(r.epochs_checked, 7);
+  EXPECT_EQ(r.uncertified_cells, 0);
+  ASSERT_TRUE(r.metrics.oracle_mismatches.has_value());
+  EXPECT_EQ(*r.metrics.oracle_mismatches, 0);
+}
+
+TEST(ClosedLoop, TrajectoriesAndOspaAreIdenticalUnderEveryDeliveryOrder) {
+  const SimScenario s = SmallTracking();
+  TrialOptions lockstep;
+  const TrialResult reference = RunTrial(s, lockstep);
+  for (const network::Strategy strategy : {network::Strategy::kRandom, network::Strategy::kPct}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      TrialOptions o;
+      o.strategy = strategy;
+      o.schedule_seed = seed;
+      o.check_oracle = true;
+      const TrialResult r = RunTrial(s, o);
+      EXPECT_EQ(Trajectory(r), Trajectory(reference)) << network::StrategyName(strategy) << " seed " << seed;
+      EXPECT_TRUE(r.findings.empty()) << r.findings.front().detail;
+      // The same messages go out whatever the order; only the interleaving differs.
+      EXPECT_EQ(r.metrics.messages_per_robot_step, reference.metrics.messages_per_robot_step);
+    }
+  }
+}
+
+TEST(ClosedLoop, AShortRadioRangeIsReportedNotHidden) {
+  TrialOptions options;
+  options.check_oracle = true;
+  const TrialResult r = RunTrial(SmallTracking(R"({"comm_range": 4})"), options);
+  EXPECT_GT(r.uncertified_cells, 0);
+  // Certified robots still match the centralized diagram: only the uncertified may differ.
+  for (const network::Finding& f : r.findings) EXPECT_NE(f.property, kCellsMatchCentralized) << f.detail;
+}
+
+TEST(ClosedLoop, ExploredAsAModelEveryScheduleSatisfiesTheClaims) {
+  network::ExploreOptions options;
+  options.strategy = network::Strategy::kRandom;
+  options.schedules = 30;
+  const network::ExploreResult result = network::Explore(BuildClosedLoopModel(SmallTracking(), 2), options);
+  EXPECT_EQ(result.schedules_run, 30u);
+  EXPECT_GT(result.distinct_traces, 1u);
+  for (const network::Report& r : result.violations) ADD_FAILURE() << r.property << ": " << r.detail;
+  EXPECT_TRUE(result.deadlocks.empty());
+}
+
+TEST(ClosedLoop, BroadcastsReachOnlyRobotsInRange) {
+  ClosedLoop loop(std::make_shared<const SimScenario>(SmallTracking(R"({"comm_range": 5})")), LoopOptions{});
+  for (int k = 0; k < 5; ++k) {
+    for (const int j : loop.Reach(k)) {
+      EXPECT_NE(j, k);
+      // Reach is symmetric, which is what lets a robot know whose beacons to wait for.
+      const std::vector<int> back = loop.Reach(j);
+      EXPECT_TRUE(std::find(back.begin(), back.end(), k) != back.end());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cuvtrack::sim
