@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "harness/network/explorer.h"
+#include "harness/network/scheduler.h"
 
 namespace cuvtrack::sim {
 namespace {
@@ -79,6 +80,18 @@ TEST(ClosedLoop, ExploredAsAModelEveryScheduleSatisfiesTheClaims) {
   EXPECT_GT(result.distinct_traces, 1u);
   for (const network::Report& r : result.violations) ADD_FAILURE() << r.property << ": " << r.detail;
   EXPECT_TRUE(result.deadlocks.empty());
+}
+
+TEST(ClosedLoop, AClosedLoopRunReplaysStepForStep) {
+  const network::Model model = BuildClosedLoopModel(SmallTracking(), 2);
+  network::RandomPolicy policy(11);
+  const network::RunOutcome run = network::RunWithPolicy(model, policy, nullptr, 1'000'000);
+  ASSERT_FALSE(run.failed());
+  // Ticks and delivery reports are harness events in the trace, so the schedule alone
+  // reproduces the run, world motion included.
+  const network::RunOutcome replay = network::Replay(model, run.schedule, true, 1'000'000);
+  EXPECT_EQ(network::TraceHash(replay.trace), network::TraceHash(run.trace));
+  EXPECT_EQ(replay.trace.size(), run.trace.size());
 }
 
 TEST(ClosedLoop, BroadcastsReachOnlyRobotsInRange) {

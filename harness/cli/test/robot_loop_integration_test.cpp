@@ -1,0 +1,84 @@
+/// @file
+/// The whole-robot agents end to end: `cuv run --strategy` gives the same trajectories and
+/// OSPA under every delivery order with every in-loop claim checked, and `cuv explore` runs
+/// the closed-loop scenarios under random, PCT and exhaustive search.
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "harness/cli/test/cuv_test_util.h"
+
+namespace cuvtrack::cli::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kLoopProperties = {"car_separation",         "cells_match_centralized", "cuv_coverage",
+                                                  "deadlock_free",          "exchange_sets_complete",  "no_double_counting",
+                                                  "particles_conserved",    "phd_matches_centralized"};
+
+TEST(RobotLoopIntegration, QuickstartIsByteIdenticalUnderRandomAndPctDelivery) {
+  const fs::path dir = FreshDirectory("robot_loop_run");
+  const ProcessResult lockstep = Cuv({"run", Scenario("quickstart.json"), "--out", (dir / "lockstep").string(), "--quiet"});
+  ASSERT_EQ(lockstep.exit_code, 0) << lockstep.err;
+  for (const std::vector<std::string>& order : std::vector<std::vector<std::string>>{
+           {"--strategy", "random", "--seed", "1"}, {"--strategy", "random", "--schedule-seed", "9"}, {"--strategy", "pct", "--schedule-seed", "4"}}) {
+    const fs::path out = dir / order[1];
+    std::vector<std::string> args = {"run", Scenario("quickstart.json"), "--out", out.string(), "--quiet", "--check-oracle"};
+    args.insert(args.end(), order.begin(), order.end());
+    const ProcessResult r = Cuv(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(ReadFile(out / "trajectory.csv"), ReadFile(dir / "lockstep" / "trajectory.csv")) << order[1];
+    EXPECT_EQ(ReadFile(out / "ospa.csv"), ReadFile(dir / "lockstep" / "ospa.csv")) << order[1];
+    const nlohmann::json metrics = nlohmann::json::parse(ReadFile(out / "metrics.json"));
+    EXPECT_EQ(metrics["strategy"], order[1]);
+    EXPECT_EQ(metrics["checks"]["properties"], nlohmann::json(kLoopProperties));
+    EXPECT_EQ(metrics["checks"]["epochs_checked"], 121);
+    EXPECT_TRUE(metrics["checks"]["violations"].empty());
+  }
+  fs::remove_all(dir);
+}
+
+nlohmann::json Explore(const std::string& scenario, const std::string& strategy, const std::string& schedules) {
+  const ProcessResult r = Cuv({"explore", Scenario(scenario), "--strategy", strategy, "--schedules", schedules, "--json"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+TEST(RobotLoopIntegration, RobotLoopPassesFiveHundredRandomAndFiveHundredPctSchedules) {
+  for (const char* strategy : {"random", "pct"}) {
+    const nlohmann::json doc = Explore("robot_loop.json", strategy, "500");
+    EXPECT_EQ(doc["protocol"], "robot");
+    EXPECT_EQ(doc["schedules_run"], 500);
+    EXPECT_GT(doc["distinct_traces"].get<int>(), 400) << strategy;
+    EXPECT_EQ(doc["properties"], nlohmann::json(kLoopProperties));
+    EXPECT_TRUE(doc["violations"].empty()) << doc.dump();
+    EXPECT_TRUE(doc["deadlocks"].empty()) << doc.dump();
+  }
+}
+
+TEST(RobotLoopIntegration, ThreeRobotsOverTwoEpochsPassCompleteExhaustiveSearch) {
+  const nlohmann::json doc = Explore("robot_loop_exhaustive.json", "exhaustive", "1000000");
+  EXPECT_EQ(doc["complete"], true);
+  EXPECT_GT(doc["states"].get<int>(), 1000);
+  EXPECT_TRUE(doc["violations"].empty());
+  EXPECT_TRUE(doc["deadlocks"].empty());
+}
+
+TEST(RobotLoopIntegration, AClosedLoopScenarioWithABadFieldIsOneLineAndExitTwo) {
+  const fs::path dir = FreshDirectory("robot_loop_bad");
+  fs::create_directories(dir);
+  const fs::path file = dir / "bad.json";
+  nlohmann::json d = nlohmann::json::parse(ReadFile(Scenario("robot_loop.json")));
+  d["comm_range"] = -1;
+  std::ofstream(file) << d.dump();
+  ExpectOneErrorLine(Cuv({"explore", file.string(), "--strategy", "random"}), "comm_range");
+  ExpectOneErrorLine(Cuv({"run", Scenario("quickstart.json"), "--strategy", "exhaustive", "--quiet"}), "--strategy");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cuvtrack::cli::test
