@@ -31,10 +31,47 @@ geometry::Polygon DiscPolygon(const geometry::Vec2& center, double radius, int s
 geometry::Polygon ExpandPolygon(const geometry::Polygon& polygon, double distance, int sides) {
   if (!(distance >= 0.0) || !std::isfinite(distance)) throw std::invalid_argument("ExpandPolygon: distance must be >= 0");
   if (distance == 0.0) return polygon;
+  if (sides < 3) throw std::invalid_argument("ExpandPolygon: sides must be >= 3");
+  // DiscPolygon around every vertex, with its offsets computed once (the same expressions, so
+  // the same points as DiscPolygon(v, distance, sides)).
+  const double step = 2.0 * std::numbers::pi / sides;
+  const double circumradius = distance / std::cos(std::numbers::pi / sides);
+  std::vector<geometry::Vec2> offsets;
+  offsets.reserve(static_cast<std::size_t>(sides));
+  for (int k = 0; k < sides; ++k) {
+    const double angle = 2.0 * std::numbers::pi * k / sides;
+    offsets.emplace_back(circumradius * std::cos(angle), circumradius * std::sin(angle));
+  }
+  // Only the offsets whose direction lies in the vertex's normal cone (between the outward
+  // normals of its two edges) can be vertices of the hull; the others lie inside it by a margin
+  // of the order of `distance`. Keeping the cone widened by two steps either side keeps every
+  // hull vertex, so the hull is the hull of all the points, from a fraction of them.
+  const std::size_t n = polygon.size();
+  const bool convex = n >= 3 && geometry::IsConvexCcw(polygon);
   std::vector<geometry::Vec2> points;
-  points.reserve(polygon.size() * static_cast<std::size_t>(sides));
-  for (const geometry::Vec2& v : polygon) {
-    for (const geometry::Vec2& p : DiscPolygon(v, distance, sides)) points.push_back(p);
+  points.reserve(convex ? 4 * n + offsets.size() : n * offsets.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const geometry::Vec2& v = polygon[i];
+    double from = 0.0;
+    double span = 2.0 * std::numbers::pi;
+    if (convex) {
+      const geometry::Vec2 in = v - polygon[(i + n - 1) % n];
+      const geometry::Vec2 out = polygon[(i + 1) % n] - v;
+      const double normal_in = std::atan2(-in.x(), in.y());  // outward normals of the two edges
+      const double normal_out = std::atan2(-out.x(), out.y());
+      double cone = std::remainder(normal_out - normal_in, 2.0 * std::numbers::pi);
+      if (cone < 0.0) cone += 2.0 * std::numbers::pi;
+      from = normal_in - 2.0 * step;
+      span = std::min(cone + 4.0 * step, 2.0 * std::numbers::pi);
+    }
+    // Offsets k·step for k from ⌈from/step⌉ to ⌊(from + span)/step⌋, taken modulo `sides`.
+    const bool every = span >= 2.0 * std::numbers::pi;
+    const int first = every ? 0 : static_cast<int>(std::ceil(from / step));
+    const int last = every ? sides - 1 : static_cast<int>(std::floor((from + span) / step));
+    for (int m = first; m <= last; ++m) {
+      const geometry::Vec2& o = offsets[static_cast<std::size_t>(((m % sides) + sides) % sides)];
+      points.emplace_back(v.x() + o.x(), v.y() + o.y());
+    }
   }
   return geometry::ConvexHull(std::move(points));
 }

@@ -17,7 +17,8 @@
 ///     T it is designated for at t−1 and their weights, so every particle of T arrives exactly
 ///     once. Suppliers answer from their epoch-(t−1) snapshot (a double-buffered prior): a
 ///     request of epoch t that arrives before k has finished step t−1 is held, and the
-///     snapshot is kept until every customer of epoch t is served.
+///     snapshot is kept until the plan of epoch t + 1 is streamed and every known customer of
+///     epoch t is served (a customer the robot did not know of is still answered).
 ///  2. Predict (Alg. 5 lines 12–13): v̄_j = TargetModel::PredictAt(j, prior) for j ∈ P_r^t
 ///     only. Every holder computes its copies from full support, so the write-back of
 ///     lines 14–16 is not needed (and would be wrong outside C_r).
@@ -77,9 +78,10 @@ struct PhdContext {
   phd::SensorModel sensor;   ///< p_d, g, c of (10b)–(10d).
 };
 
-/// What robot r knows about one epoch: its cell, who it exchanges with, and its scan. In a
-/// deployment each list is learnt by FindExgSet (Alg. 3) over the regions named here; tests and
-/// the harness may compute them centrally instead (oracle::ComputePhdPlans in
+/// What robot r knows about one epoch: its cell, who it exchanges with, and its scan. A robot
+/// (robot::RobotAgent) assembles it itself: the forward lists by FindExgSet (Alg. 3) over the
+/// regions named here, the inverse ones from the cells and beacons it heard. Protocol fixtures
+/// and tests may compute them centrally instead (the oracle::ComputePhdPlans of
 /// core/oracle/phd_plans.h), each agent reading only its own row.
 struct PhdStepPlan {
   /// C_r^t.

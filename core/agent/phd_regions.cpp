@@ -1,5 +1,8 @@
 #include "core/agent/phd_regions.h"
 
+#include <cmath>
+#include <numbers>
+
 #include "core/agent/exchange_set.h"
 #include "core/agent/phd_agent.h"
 
@@ -9,18 +12,35 @@ namespace {
 constexpr double kTravelMargin = 1e-6;
 constexpr double kResolutionMargin = 1e-9;
 constexpr double kRangeMargin = 1e-9;
+constexpr int kExpansionSides = 16;
+constexpr int kFieldOfViewSides = 24;
+// Rounding of the polygons' vertices, far above what it can be.
+constexpr double kReachSlack = 1e-9;
+
+double ExpansionMargin(const PhdContext& context) {
+  return context.target.max_travel() * (1.0 + kTravelMargin) + kResolutionMargin * context.grid.resolution();
+}
+
+double Circumradius(double apothem, int sides) { return apothem / std::cos(std::numbers::pi / sides) * (1.0 + kReachSlack); }
 
 }  // namespace
 
 geometry::Polygon ExpandedCell(const PhdContext& context, const geometry::Polygon& cell) {
   if (context.target.kernel_radius_cells() == 0) return cell;
-  const double margin =
-      context.target.max_travel() * (1.0 + kTravelMargin) + kResolutionMargin * context.grid.resolution();
-  return ExpandPolygon(cell, margin);
+  return ExpandPolygon(cell, ExpansionMargin(context), kExpansionSides);
 }
 
 geometry::Polygon FieldOfViewPolygon(const PhdContext& context, const geometry::Vec2& position) {
-  return DiscPolygon(position, context.sensor.params().range * (1.0 + kRangeMargin));
+  return DiscPolygon(position, context.sensor.params().range * (1.0 + kRangeMargin), kFieldOfViewSides);
+}
+
+double ExpandedCellReach(const PhdContext& context) {
+  if (context.target.kernel_radius_cells() == 0) return 0.0;
+  return Circumradius(ExpansionMargin(context), kExpansionSides);
+}
+
+double FieldOfViewReach(const PhdContext& context) {
+  return Circumradius(context.sensor.params().range * (1.0 + kRangeMargin), kFieldOfViewSides);
 }
 
 }  // namespace cuvtrack::agent

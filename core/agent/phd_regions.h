@@ -19,4 +19,12 @@ struct PhdContext;  // core/agent/phd_agent.h
 /// of 10⁻⁹ (so every particle phd::FieldOfViewIds returns lies inside).
 [[nodiscard]] geometry::Polygon FieldOfViewPolygon(const PhdContext& context, const geometry::Vec2& position);
 
+/// How far ExpandedCell reaches beyond the cell, at most: every point of C̃_r lies within this
+/// distance of C_r in each coordinate (the circumradius of its 16-gons), so cells whose boxes are
+/// farther apart cannot meet it. 0 for static targets.
+[[nodiscard]] double ExpandedCellReach(const PhdContext& context);
+
+/// How far FieldOfViewPolygon reaches from q̂, at most (its circumradius).
+[[nodiscard]] double FieldOfViewReach(const PhdContext& context);
+
 }  // namespace cuvtrack::agent

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 #include "core/agent/exchange_set.h"
 #include "core/geometry/convex_polygon.h"
@@ -60,8 +63,22 @@ double FarthestVertex(const Polygon& polygon, const Vec2& from) {
 }
 
 // How far from its robot a field-of-view polygon reaches (its circumscribed vertices).
-double SensorReach(const agent::PhdContext& context) {
-  return FarthestVertex(agent::FieldOfViewPolygon(context, Vec2::Zero()), Vec2::Zero());
+double SensorReach(const agent::PhdContext& context) { return agent::FieldOfViewReach(context); }
+
+// The polygon's bounding box grown by `grow` on every side. Sets in disjoint boxes cannot meet,
+// which settles most pairs before a region is built and tested exactly.
+Eigen::AlignedBox2d GrownBox(const Polygon& polygon, double grow) {
+  Eigen::AlignedBox2d box;
+  for (const Vec2& v : polygon) box.extend(v);
+  if (!box.isEmpty()) {
+    box.min().array() -= grow;
+    box.max().array() += grow;
+  }
+  return box;
+}
+
+bool BoxesMeet(const Eigen::AlignedBox2d& a, const Eigen::AlignedBox2d& b) {
+  return !a.isEmpty() && !b.isEmpty() && a.intersects(b);
 }
 
 }  // namespace
@@ -159,6 +176,7 @@ Outbox RobotAgent::OnTick(const Message& tick) {
   knowledge_.erase(knowledge_.begin(), knowledge_.lower_bound(epoch_ - 1));
   walk_.ForgetResultsBefore(WalkKey(epoch_, 0, 0));
   walk_regions_.erase(walk_regions_.begin(), walk_regions_.lower_bound(WalkKey(epoch_ - 1, 0, 0)));
+  expanded_.erase(expanded_.begin(), expanded_.lower_bound({epoch_ - 1, std::numeric_limits<std::int32_t>::min()}));
   Knowledge& k = knowledge_[epoch_];
   k.self = geometry::RobotEstimate{config_.id, tick_.estimate, tick_.rho};
   Message beacon = agent::MakeMessage(Kind::kBeacon, config_.id, messages::kBroadcastId, epoch_);
@@ -188,7 +206,7 @@ bool RobotAgent::Handle(const Message& message, Outbox* out) {
       if (known == knowledge_.end() || epoch < epoch_) return true;  // stale
       Knowledge& k = known->second;
       if (message.kind == Kind::kReach) {
-        if (message.from == messages::kHarnessId) k.reach = agent::ids::Canonical(message.ids);
+        if (message.from == messages::kHarnessId && !k.reach) k.reach = agent::ids::Canonical(message.ids);
       } else if (message.kind == Kind::kBeacon) {
         if (message.values.size() != 3) {
           ++rejected_messages_;
@@ -259,26 +277,39 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
     SendWalk(epoch, origin, graph, agent::WalkMessage{.visit = false, .to = message.from, .found = std::move(found), .region = {}}, out);
     return true;
   }
-  const std::optional<Polygon> region = ExpandWalkRegion(graph, message.region, message.values);
-  if (!region) {
+  const EpochOutput& o = *known->second.output;
+  const bool well_formed = tracking() && (graph == kPreviousCells ? message.region.size() >= 3 && message.values.empty()
+                                                                  : message.region.empty() && message.values.size() == 2);
+  if (!well_formed) {
     ++rejected_messages_;
     return true;
   }
+  const Eigen::AlignedBox2d box = graph == kPreviousCells
+                                      ? GrownBox(message.region, agent::ExpandedCellReach(*config_.phd))
+                                      : GrownBox({Vec2(message.values[0], message.values[1])}, agent::FieldOfViewReach(*config_.phd));
+  if (!BoxesMeet(box, GrownBox(o.owned_cell, 0.0))) {
+    // S cannot meet this robot's cell: it does not join (what the walk would decide, without
+    // building S).
+    SendWalk(epoch, origin, graph, agent::WalkMessage{.visit = false, .to = message.from, .found = agent::ids::Canonical(std::move(found)), .region = {}}, out);
+    return true;
+  }
+  const Polygon region = ExpandWalkRegion(epoch, origin, graph, message.region, message.values);
   walk_regions_.try_emplace(key, message.region, message.values);
-  const EpochOutput& o = *known->second.output;
   const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false};
-  SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), *region, geometry), out);
+  SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry), out);
   return true;
 }
 
-std::optional<Polygon> RobotAgent::ExpandWalkRegion(int graph, const Polygon& cell, std::span<const double> position) const {
-  if (!tracking()) return std::nullopt;
-  if (graph == kPreviousCells) {
-    if (cell.size() < 3 || !position.empty()) return std::nullopt;
-    return agent::ExpandedCell(*config_.phd, cell);
-  }
-  if (position.size() != 2 || !cell.empty()) return std::nullopt;
+Polygon RobotAgent::ExpandWalkRegion(int epoch, std::int32_t origin, int graph, const Polygon& cell,
+                                     std::span<const double> position) {
+  if (graph == kPreviousCells) return ExpandedCellOf(epoch, origin, cell);
   return agent::FieldOfViewPolygon(*config_.phd, Vec2(position[0], position[1]));
+}
+
+const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const Polygon& cell) {
+  auto [it, added] = expanded_.try_emplace({epoch, origin});
+  if (added || it->second.first != cell) it->second = {cell, agent::ExpandedCell(*config_.phd, cell)};
+  return it->second.second;
 }
 
 void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
@@ -382,9 +413,8 @@ void RobotAgent::ComputeCells(Outbox* out) {
   const double diameter = config_.environment->diameter();
   o.certified = std::min(needed + tick_.rho + config_.max_rho, diameter) <= config_.comm_range;
   k.output = std::move(o);
-  for (const std::int32_t j : k.reach.value()) {
-    Send(out, agent::MakeMessage(Kind::kCell, config_.id, j, epoch_, {}, k.output->owned_cell));
-  }
+  // One broadcast: it reaches the same robots as the beacon (nobody moves within an epoch).
+  Send(out, agent::MakeMessage(Kind::kCell, config_.id, messages::kBroadcastId, epoch_, {}, k.output->owned_cell));
   if (tracking() && epoch_ >= 1) StartWalks(kPreviousCells, out);
 }
 
@@ -404,7 +434,7 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
   if (graph == kPreviousCells) {
     const Knowledge& before = knowledge_.at(epoch_ - 1);
     const EpochOutput& b = *before.output;
-    const Polygon region = agent::ExpandedCell(*config_.phd, o.owned_cell);
+    const Polygon region = ExpandedCellOf(epoch_, config_.id, o.owned_cell);
     // A walk starts at a robot that meets S; when the robot's own old cell does not, every
     // robot it knows to meet S (from the cells it heard at t − 1) is a first visit.
     std::vector<std::int32_t> seeds;
@@ -435,13 +465,18 @@ void RobotAgent::StartPhdStep(Outbox* out) {
   o.customers.clear();
   o.holder_scans.clear();
   const Polygon& old_cell = before.output->owned_cell;
+  const Eigen::AlignedBox2d old_box = GrownBox(old_cell, 0.0);
+  const double expansion = agent::ExpandedCellReach(context);
   for (const auto& [j, cell] : now.cells) {
-    if (agent::ids::Contains(o.heard, j) && agent::RegionMeetsCell(agent::ExpandedCell(context, cell), old_cell)) o.customers.push_back(j);
+    if (!agent::ids::Contains(o.heard, j) || !BoxesMeet(GrownBox(cell, expansion), old_box)) continue;
+    if (agent::RegionMeetsCell(ExpandedCellOf(epoch_, j, cell), old_cell)) o.customers.push_back(j);
   }
   std::vector<std::pair<std::int32_t, Vec2>> sensors = {{config_.id, tick_.estimate}};
   for (const std::int32_t j : o.heard) sensors.emplace_back(j, now.beacons.at(j).position);
   std::sort(sensors.begin(), sensors.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  const Eigen::AlignedBox2d cell_box = GrownBox(o.owned_cell, 0.0);
   for (const auto& [s, position] : sensors) {
+    if (!BoxesMeet(GrownBox({position}, agent::FieldOfViewReach(context)), cell_box)) continue;
     if (agent::RegionMeetsCell(agent::FieldOfViewPolygon(context, position), o.owned_cell)) o.holder_scans.push_back(s);
   }
   agent::PhdStepPlan plan;

@@ -175,9 +175,12 @@ class RobotAgent final : public agent::Agent {
   bool Handle(const messages::Message& message, agent::Outbox* out);
   bool HandleWalk(const messages::Message& message, agent::Outbox* out);
   void SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, agent::Outbox* out);
-  // S of a walk from its compact form; nullopt when the form is malformed.
-  [[nodiscard]] std::optional<geometry::Polygon> ExpandWalkRegion(int graph, const geometry::Polygon& cell,
-                                                                  std::span<const double> position) const;
+  // S of a walk from its compact form (well-formed: a cell for graph 0, (x, y) for graph 1).
+  [[nodiscard]] geometry::Polygon ExpandWalkRegion(int epoch, std::int32_t origin, int graph, const geometry::Polygon& cell,
+                                                   std::span<const double> position);
+  // agent::ExpandedCell of robot `origin`'s cell of `epoch`, computed once: the walk visits
+  // and the customer test both need it.
+  const geometry::Polygon& ExpandedCellOf(int epoch, std::int32_t origin, const geometry::Polygon& cell);
   void Advance(agent::Outbox* out);
   void Redispatch(agent::Outbox* out);
   void ComputeCells(agent::Outbox* out);
@@ -195,6 +198,9 @@ class RobotAgent final : public agent::Agent {
   agent::ExchangeWalk walk_;
   std::optional<agent::PhdAgent> phd_;
   std::vector<messages::Message> deferred_;  // in arrival order
+  // ExpandedCellOf's results by (epoch, robot): the cell and its expansion. A function of the
+  // messages received, so not part of AppendState.
+  std::map<std::pair<int, std::int32_t>, std::pair<geometry::Polygon, geometry::Polygon>> expanded_;
   // The compact form of S of every walk passing through (cell or sensor position), by key.
   std::map<std::int64_t, std::pair<geometry::Polygon, std::vector<double>>> walk_regions_;
   std::vector<EpochOutput> outputs_;

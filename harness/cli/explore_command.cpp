@@ -24,7 +24,9 @@ namespace net = cuvtrack::network;
 
 constexpr const char* kDescription =
     "Run a scenario's protocol over the virtual network under many delivery orders (schedules) and "
-    "check every property the scenario names; deadlocks are always checked.";
+    "check every property the scenario names; deadlocks are always checked. An experiment scenario (with a "
+    "\"task\", as 'cuv run' takes) runs as a closed loop: the whole robot pipeline, motion included, with every "
+    "in-loop property checked each epoch.";
 
 constexpr const char* kFooter = R"(Strategies:
   lockstep    rounds; messages of round k are delivered in round k+1 in (from, to) order; one run

@@ -29,6 +29,7 @@ World::World(std::vector<std::unique_ptr<agent::Agent>> agents) : agents_(std::m
     const int id = agents_[k]->id();
     if (k > 0 && agents_[k - 1]->id() == id) throw std::invalid_argument("World: repeated robot id " + std::to_string(id));
     if (id == messages::kHarnessId) throw std::invalid_argument("World: robot id -1 is reserved for the harness");
+    ids_.push_back(id);
     QueueStart(id);
   }
 }
@@ -59,7 +60,7 @@ void World::QueueStart(int id) {
 }
 
 World::World(const World& other)
-    : channels_(other.channels_), steps_(other.steps_), driver_(other.driver_ ? other.driver_->Clone() : nullptr) {
+    : ids_(other.ids_), channels_(other.channels_), steps_(other.steps_), driver_(other.driver_ ? other.driver_->Clone() : nullptr) {
   agents_.reserve(other.agents_.size());
   for (const auto& a : other.agents_) agents_.push_back(a->Clone());
 }
@@ -100,9 +101,9 @@ const messages::Message& World::Head(const ChannelKey& channel) const {
 }
 
 std::size_t World::IndexOf(int id) const {
-  const auto it = std::lower_bound(agents_.begin(), agents_.end(), id, [](const auto& a, int v) { return a->id() < v; });
-  if (it == agents_.end() || (*it)->id() != id) throw std::invalid_argument("no robot " + std::to_string(id));
-  return static_cast<std::size_t>(it - agents_.begin());
+  const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+  if (it == ids_.end() || *it != id) throw std::invalid_argument("no robot " + std::to_string(id));
+  return static_cast<std::size_t>(it - ids_.begin());
 }
 
 const agent::Agent& World::agent(int id) const { return *agents_[IndexOf(id)]; }
@@ -135,8 +136,12 @@ void World::Post(int sender, agent::Outbox outbox) {
         copy.to = to;
         channels_[ChannelKey{m.from, to}].push_back(std::move(copy));
       }
-      channels_[ChannelKey{messages::kHarnessId, sender}].push_back(agent::MakeMessage(
-          messages::Kind::kReach, messages::kHarnessId, sender, m.session, {receivers.begin(), receivers.end()}));
+      // Neighbour discovery: a beacon's sender learns whom it reached (other broadcasts reach
+      // the same robots within an epoch, so they need no report).
+      if (m.kind == messages::Kind::kBeacon) {
+        channels_[ChannelKey{messages::kHarnessId, sender}].push_back(agent::MakeMessage(
+            messages::Kind::kReach, messages::kHarnessId, sender, m.session, {receivers.begin(), receivers.end()}));
+      }
       continue;
     }
     try {

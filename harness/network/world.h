@@ -83,8 +83,8 @@ class Driver {
 
 /// Agents and in-flight messages. Copying a World deep-copies every agent (Agent::Clone).
 /// A message addressed to messages::kBroadcastId reaches every robot of Driver::Reach (all
-/// other robots without a driver) as one copy each, and its sender gets a kReach message
-/// from the harness listing them (the link layer's delivery report).
+/// other robots without a driver) as one copy each; the sender of a kBeacon broadcast gets a
+/// kReach message from the harness listing them (the link layer's delivery report).
 class World {
  public:
   /// Takes the team; every robot gets its start event in flight. Throws std::invalid_argument
@@ -153,6 +153,7 @@ class World {
   void Refill();
 
   std::vector<std::unique_ptr<agent::Agent>> agents_;
+  std::vector<int> ids_;  // agents_' ids, ascending (looked up for every message)
   // Non-empty channels only. Channels hold a few messages, so a vector (cheap to copy, which
   // the exhaustive search does at every step) beats a deque.
   std::map<ChannelKey, std::vector<messages::Message>> channels_;

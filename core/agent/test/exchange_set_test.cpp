@@ -1,6 +1,7 @@
 #include "core/agent/exchange_set.h"
 
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -26,6 +27,38 @@ TEST(ExchangeSetTest, DiscPolygonContainsTheDisc) {
   }
   EXPECT_THROW((void)DiscPolygon(Vec2(0, 0), -1.0), std::invalid_argument);
   EXPECT_THROW((void)DiscPolygon(Vec2(0, 0), 1.0, 2), std::invalid_argument);
+}
+
+// ExpandPolygon keeps only the offsets in each vertex's widened normal cone; the hull must be
+// the hull of every disc point, bit for bit.
+TEST(ExchangeSetTest, ExpandPolygonEqualsTheHullOfEveryDiscPoint) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> coordinate(-20.0, 20.0);
+  std::uniform_real_distribution<double> distance(0.01, 3.0);
+  for (int trial = 0; trial < 500; ++trial) {
+    std::vector<Vec2> points;
+    const int count = 3 + trial % 12;
+    for (int k = 0; k < count; ++k) {
+      const double x = coordinate(rng);
+      points.emplace_back(x, coordinate(rng));
+    }
+    const Polygon polygon = geometry::ConvexHull(points);
+    if (polygon.size() < 3) continue;
+    const double d = distance(rng);
+    for (const int sides : {16, 24, 5}) {
+      std::vector<Vec2> all;
+      for (const Vec2& v : polygon) {
+        for (const Vec2& p : DiscPolygon(v, d, sides)) all.push_back(p);
+      }
+      const Polygon expected = geometry::ConvexHull(all);
+      const Polygon got = ExpandPolygon(polygon, d, sides);
+      ASSERT_EQ(got.size(), expected.size()) << "trial " << trial << ", sides " << sides;
+      for (std::size_t k = 0; k < got.size(); ++k) {
+        ASSERT_EQ(got[k].x(), expected[k].x());
+        ASSERT_EQ(got[k].y(), expected[k].y());
+      }
+    }
+  }
 }
 
 TEST(ExchangeSetTest, ExpandPolygonContainsTheMinkowskiSum) {

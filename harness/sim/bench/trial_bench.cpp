@@ -9,12 +9,12 @@
 ///    epoch t ≥ 2 of the robot agents, i.e. network::DeliverInLockstep from the ticks of epoch t
 ///    until every robot has decided its motion. It includes the virtual network's own work
 ///    (World::Deliver: queues, broadcast copies, and Driver::Reach, the radio model, also
-///    reported alone as reach_ms). It EXCLUDES the world simulation: ClosedLoop::OnQuiet
+///    reported alone as reach_us per step). It EXCLUDES the world simulation: ClosedLoop::OnQuiet
 ///    (metrics incl. OSPA over the team's PHD, target/robot/localization motion, scan
 ///    simulation, tick encoding) runs with the timer paused; its CPU is reported as world_ms.
 ///    Counters (per robot per step, over the timed epochs): msgs and bytes the robots sent (a
 ///    broadcast counts once, as RobotAgent::traffic and metrics.json count them), deliveries
-///    (messages received, a broadcast once per receiver), uncertified (fraction of robot-epochs
+///    (messages received, a broadcast once per receiver), uncertified_pct (% of robot-epochs
 ///    whose knowledge the radio range did not certify, robot::EpochOutput::certified).
 ///  - BM_CentralizedFilterStep: the oracle's phd::PhdFilter::Step on the same kind of field
 ///    (20 robots, 60 m × 60 m, 1 m grid, 20 targets, dynamic target model), scans simulated
@@ -208,8 +208,8 @@ void TimeEpochs(benchmark::State& state, const sim::SimScenario& scenario, int w
   state.counters["msgs"] = static_cast<double>(messages) / robot_steps;
   state.counters["bytes"] = static_cast<double>(bytes) / robot_steps;
   state.counters["deliveries"] = static_cast<double>(deliveries) / robot_steps;
-  state.counters["uncertified"] = robot_epochs > 0 ? static_cast<double>(uncertified) / static_cast<double>(robot_epochs) : 0.0;
-  state.counters["reach_ms"] = 1e3 * reach / steps;
+  state.counters["uncertified_pct"] = robot_epochs > 0 ? 100.0 * static_cast<double>(uncertified) / static_cast<double>(robot_epochs) : 0.0;
+  state.counters["reach_us"] = 1e6 * reach / steps;
   state.counters["world_ms"] = 1e3 * world / steps;
   // CPU per robot per step, world excluded: the same as the benchmark's CPU column / robots.
   state.counters["cpu_per_robot_us"] = 1e6 * (cpu - world) / robot_steps;
