@@ -16,6 +16,7 @@ std::optional<WalkMessage> ExchangeWalk::Start(std::int64_t key, const geometry:
                                                const WalkGeometry& geometry, std::span<const std::int32_t> seeds) {
   Frame frame;
   frame.walk_region = region;
+  frame.skip_checked = geometry.skip_checked;
   if (RegionMeetsCell(region, *geometry.cell)) frame.found.push_back(self_);
   frame.order.assign(seeds.begin(), seeds.end());
   frame.order.insert(frame.order.end(), geometry.neighbors.begin(), geometry.neighbors.end());
@@ -24,14 +25,21 @@ std::optional<WalkMessage> ExchangeWalk::Start(std::int64_t key, const geometry:
 }
 
 WalkMessage ExchangeWalk::OnVisit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found,
-                                  const geometry::Polygon& region, const WalkGeometry& geometry) {
+                                  const geometry::Polygon& region, const WalkGeometry& geometry,
+                                  std::vector<std::int32_t> checked) {
   found = ids::Canonical(std::move(found));
+  checked = geometry.skip_checked ? ids::Canonical(std::move(checked)) : std::vector<std::int32_t>{};
   const bool joins = !ids::Contains(found, self_) && RegionMeetsCell(region, *geometry.cell);
   if (joins) ids::Insert(&found, self_);
   // Already walking this key (only possible with duplicated messages): answer at once.
-  if (!joins || frames_.contains(key)) return WalkMessage{.visit = false, .to = from, .found = std::move(found), .region = {}};
+  if (!joins || frames_.contains(key)) {
+    if (!joins && geometry.skip_checked && !ids::Contains(found, self_)) ids::Insert(&checked, self_);
+    return WalkMessage{.visit = false, .to = from, .found = std::move(found), .region = {}, .checked = std::move(checked)};
+  }
   Frame frame;
   frame.parent = from;
+  frame.skip_checked = geometry.skip_checked;
+  frame.checked = std::move(checked);
   frame.walk_region = geometry.walk_own_cell ? *geometry.cell : region;
   frame.found = std::move(found);
   frame.order.assign(geometry.neighbors.begin(), geometry.neighbors.end());
@@ -40,10 +48,12 @@ WalkMessage ExchangeWalk::OnVisit(std::int64_t key, std::int32_t from, std::vect
   return *Advance(key);
 }
 
-std::optional<WalkMessage> ExchangeWalk::OnReturn(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found) {
+std::optional<WalkMessage> ExchangeWalk::OnReturn(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found,
+                                                  std::vector<std::int32_t> checked) {
   const auto it = frames_.find(key);
   if (it == frames_.end() || it->second.waiting_on != from) return std::nullopt;  // stale or duplicated
   it->second.found = ids::Canonical(std::move(found));
+  if (it->second.skip_checked) it->second.checked = ids::Canonical(std::move(checked));
   it->second.waiting_on = messages::kHarnessId;
   return Advance(key);
 }
@@ -52,15 +62,16 @@ std::optional<WalkMessage> ExchangeWalk::Advance(std::int64_t key) {
   Frame& frame = frames_.at(key);
   while (frame.next < frame.order.size()) {
     const std::int32_t k = frame.order[frame.next++];
-    if (k == self_ || ids::Contains(frame.found, k)) continue;  // "skipping any robots already added"
+    // "skipping any robots already added", and with skip_checked those already turned down.
+    if (k == self_ || ids::Contains(frame.found, k) || ids::Contains(frame.checked, k)) continue;
     frame.waiting_on = k;
-    return WalkMessage{.visit = true, .to = k, .found = frame.found, .region = frame.walk_region};
+    return WalkMessage{.visit = true, .to = k, .found = frame.found, .region = frame.walk_region, .checked = frame.checked};
   }
   std::optional<WalkMessage> out;
   if (frame.parent == messages::kHarnessId) {
     results_[key] = std::move(frame.found);
   } else {
-    out = WalkMessage{.visit = false, .to = frame.parent, .found = std::move(frame.found), .region = {}};
+    out = WalkMessage{.visit = false, .to = frame.parent, .found = std::move(frame.found), .region = {}, .checked = std::move(frame.checked)};
   }
   frames_.erase(key);
   return out;
@@ -90,6 +101,8 @@ void ExchangeWalk::AppendState(std::string* out) const {
     w.U64(static_cast<std::uint64_t>(key));
     w.I32(frame.parent);
     w.I32List(frame.found);
+    w.I32List(frame.checked);
+    w.U8(frame.skip_checked ? 1 : 0);
     w.I32List(frame.order);
     w.U32(static_cast<std::uint32_t>(frame.next));
     w.I32(frame.waiting_on);

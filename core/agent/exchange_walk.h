@@ -27,6 +27,8 @@ struct WalkMessage {
   std::int32_t to = 0;               ///< Receiver.
   std::vector<std::int32_t> found;   ///< The set so far, ascending.
   geometry::Polygon region;          ///< The region passed on (visits only).
+  /// Robots visited that did not join, ascending (WalkGeometry::skip_checked only).
+  std::vector<std::int32_t> checked;
 };
 
 /// The robot's own geometry for one graph: its cell and the neighbours a walk visits.
@@ -35,6 +37,11 @@ struct WalkGeometry {
   std::span<const std::int32_t> neighbors;     ///< Ascending; never the robot itself.
   /// Alg. 3 as printed (line 8): walk on with C_i in place of S once i has joined.
   bool walk_own_cell = false;
+  /// Carry the robots that were visited and did not join, and visit none of them again. A
+  /// robot that misses S answers every visit the same way and walks no further, so skipping it
+  /// loses nothing: E(S) is unchanged, and each robot is visited at most once per walk (Alg. 3
+  /// re-visits a non-member from every member it neighbours).
+  bool skip_checked = false;
 };
 
 /// The frames of the walks passing through one robot, keyed by a caller-chosen session key.
@@ -52,10 +59,11 @@ class ExchangeWalk {
                                                  const WalkGeometry& geometry, std::span<const std::int32_t> seeds);
   /// A visit from `from` carrying `found` and `region`.
   [[nodiscard]] WalkMessage OnVisit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found,
-                                    const geometry::Polygon& region, const WalkGeometry& geometry);
+                                    const geometry::Polygon& region, const WalkGeometry& geometry,
+                                    std::vector<std::int32_t> checked = {});
   /// A return from `from`; nothing when it is stale or duplicated.
   [[nodiscard]] std::optional<WalkMessage> OnReturn(std::int64_t key, std::int32_t from,
-                                                    std::vector<std::int32_t> found);
+                                                    std::vector<std::int32_t> found, std::vector<std::int32_t> checked = {});
 
   /// E(S) of this robot's own walk of `key`, once it ended.
   [[nodiscard]] std::optional<std::vector<std::int32_t>> result(std::int64_t key) const;
@@ -73,7 +81,9 @@ class ExchangeWalk {
     std::int32_t parent = messages::kHarnessId;  // who visited us (kHarnessId for the origin)
     geometry::Polygon walk_region;
     std::vector<std::int32_t> found;
+    std::vector<std::int32_t> checked;  // visited, did not join (skip_checked)
     std::vector<std::int32_t> order;  // whom to visit, in order
+    bool skip_checked = false;
     std::size_t next = 0;
     std::int32_t waiting_on = messages::kHarnessId;
   };

@@ -255,26 +255,39 @@ bool RobotAgent::Handle(const Message& message, Outbox* out) {
 }
 
 bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
-  if (message.ids.size() < 2 || (message.ids[1] != kPreviousCells && message.ids[1] != kCurrentCells)) {
+  // ids = (origin, graph, |found|, found…, checked…).
+  const std::vector<std::int32_t>& ids = message.ids;
+  if (ids.size() < 3 || (ids[1] != kPreviousCells && ids[1] != kCurrentCells) || ids[2] < 0 ||
+      static_cast<std::size_t>(ids[2]) > ids.size() - 3) {
     ++rejected_messages_;
     return true;
   }
   const int epoch = message.session;
-  const std::int32_t origin = message.ids[0];
-  const int graph = message.ids[1];
-  std::vector<std::int32_t> found(message.ids.begin() + 2, message.ids.end());
+  const std::int32_t origin = ids[0];
+  const int graph = ids[1];
+  const auto split = ids.begin() + 3 + ids[2];
+  std::vector<std::int32_t> found(ids.begin() + 3, split);
+  std::vector<std::int32_t> checked(split, ids.end());
   const std::int64_t key = WalkKey(epoch, origin, graph);
   if (message.kind == Kind::kExgReturn) {
-    SendWalk(epoch, origin, graph, walk_.OnReturn(key, message.from, std::move(found)), out);
+    SendWalk(epoch, origin, graph, walk_.OnReturn(key, message.from, std::move(found), std::move(checked)), out);
     return true;
   }
   const int cells_epoch = epoch - 1 + graph;
   if (cells_epoch > epoch_) return false;
   const auto known = knowledge_.find(cells_epoch);
   if (known != knowledge_.end() && !known->second.graph_ready) return false;
+  // Declines to join: what the walk decides when S misses the cell.
+  const auto decline = [&] {
+    checked = agent::ids::Canonical(std::move(checked));
+    agent::ids::Insert(&checked, config_.id);
+    SendWalk(epoch, origin, graph,
+             agent::WalkMessage{.visit = false, .to = message.from, .found = agent::ids::Canonical(std::move(found)), .region = {},
+                                .checked = std::move(checked)},
+             out);
+  };
   if (known == knowledge_.end() || !known->second.output) {
-    // Cells too old to be kept (or never had): this robot cannot join; return the set as is.
-    SendWalk(epoch, origin, graph, agent::WalkMessage{.visit = false, .to = message.from, .found = std::move(found), .region = {}}, out);
+    decline();  // cells too old to be kept (or never had)
     return true;
   }
   const EpochOutput& o = *known->second.output;
@@ -287,16 +300,14 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
   const Eigen::AlignedBox2d box = graph == kPreviousCells
                                       ? GrownBox(message.region, agent::ExpandedCellReach(*config_.phd))
                                       : GrownBox({Vec2(message.values[0], message.values[1])}, agent::FieldOfViewReach(*config_.phd));
-  if (!BoxesMeet(box, GrownBox(o.owned_cell, 0.0))) {
-    // S cannot meet this robot's cell: it does not join (what the walk would decide, without
-    // building S).
-    SendWalk(epoch, origin, graph, agent::WalkMessage{.visit = false, .to = message.from, .found = agent::ids::Canonical(std::move(found)), .region = {}}, out);
+  if (!BoxesMeet(box, GrownBox(o.owned_cell, 0.0)) && !agent::ids::Contains(found, config_.id)) {
+    decline();  // S cannot meet the cell: settled without building S
     return true;
   }
   const Polygon region = ExpandWalkRegion(epoch, origin, graph, message.region, message.values);
   walk_regions_.try_emplace(key, message.region, message.values);
-  const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false};
-  SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry), out);
+  const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
+  SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry, std::move(checked)), out);
   return true;
 }
 
@@ -314,8 +325,9 @@ const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const 
 
 void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
   if (!step) return;
-  std::vector<std::int32_t> ids = {origin, graph};
+  std::vector<std::int32_t> ids = {origin, graph, static_cast<std::int32_t>(step->found.size())};
   ids.insert(ids.end(), step->found.begin(), step->found.end());
+  ids.insert(ids.end(), step->checked.begin(), step->checked.end());
   Message m = agent::MakeMessage(step->visit ? Kind::kExgVisit : Kind::kExgReturn, config_.id, step->to, epoch, std::move(ids));
   if (step->visit) {
     const auto& [cell, position] = walk_regions_.at(WalkKey(epoch, origin, graph));
@@ -443,12 +455,12 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
         if (agent::RegionMeetsCell(region, cell)) seeds.push_back(j);
       }
     }
-    const agent::WalkGeometry geometry{.cell = &b.owned_cell, .neighbors = b.overlap_neighbors, .walk_own_cell = false};
+    const agent::WalkGeometry geometry{.cell = &b.owned_cell, .neighbors = b.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
     walk_regions_[WalkKey(epoch_, config_.id, graph)] = {o.owned_cell, {}};
     SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, seeds), out);
   } else {
     const Polygon region = agent::FieldOfViewPolygon(*config_.phd, tick_.estimate);
-    const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false};
+    const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
     walk_regions_[WalkKey(epoch_, config_.id, graph)] = {{}, {tick_.estimate.x(), tick_.estimate.y()}};
     SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry), out);
   }

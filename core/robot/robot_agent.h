@@ -28,7 +28,9 @@
 ///  5. Control: the target (control::ChooseTarget: goal, the PHD centroid of its particles or
 ///     the density centroid of its cell) and control::DecideMotion.
 ///
-/// Walk messages: kExgVisit / kExgReturn with ids = (origin, graph, found set…). A visit
+/// Walk messages: kExgVisit / kExgReturn with ids = (origin, graph, |found|, found set…,
+/// robots visited that did not join…); a robot visits none of the latter again
+/// (agent::WalkGeometry::skip_checked), so each robot is visited at most once a walk. A visit
 /// carries S in a compact form every robot expands the same way, bit for bit: graph 0 the
 /// origin's owned cell C_o^t in `region` (S = agent::ExpandedCell of it), graph 1 the origin's
 /// q̂_o^t in `values` (S = agent::FieldOfViewPolygon around it).
