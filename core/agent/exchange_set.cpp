@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "core/geometry/convex_polygon.h"
 
 namespace cuvtrack::agent {
@@ -77,7 +79,15 @@ geometry::Polygon ExpandPolygon(const geometry::Polygon& polygon, double distanc
 }
 
 bool CellsOverlap(const geometry::Polygon& a, const geometry::Polygon& b, double environment_diameter) {
-  return !a.empty() && !b.empty() && geometry::Intersects(a, b, 1e-9 * environment_diameter);
+  if (a.empty() || b.empty()) return false;
+  const double tolerance = 1e-9 * environment_diameter;
+  // Boxes first: most pairs of a large team are far apart.
+  Eigen::AlignedBox2d box_a;
+  Eigen::AlignedBox2d box_b;
+  for (const geometry::Vec2& v : a) box_a.extend(v);
+  for (const geometry::Vec2& v : b) box_b.extend(v);
+  if (box_a.exteriorDistance(box_b) > tolerance) return false;
+  return geometry::Intersects(a, b, tolerance);
 }
 
 }  // namespace cuvtrack::agent

@@ -205,16 +205,24 @@ bool RobotAgent::Handle(const Message& message, Outbox* out) {
       if (epoch > epoch_) return false;
       if (known == knowledge_.end() || epoch < epoch_) return true;  // stale
       Knowledge& k = known->second;
+      const auto in_reach = [&k](std::int32_t j) { return k.reach && agent::ids::Contains(*k.reach, j); };
       if (message.kind == Kind::kReach) {
-        if (message.from == messages::kHarnessId && !k.reach) k.reach = agent::ids::Canonical(message.ids);
+        if (message.from == messages::kHarnessId && !k.reach) {
+          k.reach = agent::ids::Canonical(message.ids);
+          for (const std::int32_t j : *k.reach) {
+            k.reach_beacons += k.beacons.contains(j) ? 1 : 0;
+            k.reach_cells += k.cells.contains(j) ? 1 : 0;
+          }
+        }
       } else if (message.kind == Kind::kBeacon) {
         if (message.values.size() != 3) {
           ++rejected_messages_;
         } else {
-          k.beacons[message.from] = geometry::RobotEstimate{message.from, Vec2(message.values[0], message.values[1]), message.values[2]};
+          const geometry::RobotEstimate beacon{message.from, Vec2(message.values[0], message.values[1]), message.values[2]};
+          if (k.beacons.insert_or_assign(message.from, beacon).second && in_reach(message.from)) ++k.reach_beacons;
         }
-      } else {
-        k.cells[message.from] = message.region;
+      } else if (k.cells.insert_or_assign(message.from, message.region).second && in_reach(message.from)) {
+        ++k.reach_cells;
       }
       return true;
     }
@@ -354,13 +362,13 @@ void RobotAgent::Advance(Outbox* out) {
       case Stage::kDone:
         return;
       case Stage::kBeacons:
-        if (k->reach && std::all_of(k->reach->begin(), k->reach->end(), [k](std::int32_t j) { return k->beacons.contains(j); })) {
+        if (k->reach && k->reach_beacons == k->reach->size()) {
           ComputeCells(out);
           stage_ = Stage::kCells;
         }
         break;
       case Stage::kCells:
-        if (std::all_of(k->reach->begin(), k->reach->end(), [k](std::int32_t j) { return k->cells.contains(j); })) {
+        if (k->reach_cells == k->reach->size()) {
           LearnGraph();
           if (!tracking()) {
             FinishEpoch();

@@ -167,6 +167,9 @@ class RobotAgent final : public agent::Agent {
     geometry::RobotEstimate self;
     std::optional<EpochOutput> output;                     // filled as the epoch goes
     bool graph_ready = false;                              // overlap neighbours known
+    // Robots of `reach` whose beacon / cell arrived (kept so that a stage check is O(1)).
+    std::size_t reach_beacons = 0;
+    std::size_t reach_cells = 0;
   };
 
   [[nodiscard]] bool tracking() const { return config_.phd != nullptr; }
