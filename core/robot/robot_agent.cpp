@@ -44,7 +44,9 @@ std::vector<geometry::RobotEstimate> KnownRobots(const geometry::Environment& en
                                                  const std::map<std::int32_t, geometry::RobotEstimate>& beacons,
                                                  std::vector<std::int32_t>* rejected) {
   std::vector<geometry::RobotEstimate> robots = {self};
-  for (const auto& [id, b] : beacons) {
+  for (const auto& entry : beacons) {
+    const std::int32_t id = entry.first;
+    const geometry::RobotEstimate& b = entry.second;
     const bool taken = std::any_of(robots.begin(), robots.end(), [&](const auto& r) { return r.position == b.position; });
     if (id == self.id || taken || !environment.Contains(b.position) || !(b.rho >= 0.0)) {
       rejected->push_back(id);
