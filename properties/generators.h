@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// RapidCheck generators of environments and robot teams for the geometry properties: random
-/// teams and the adversarial configurations of DESIGN.md §3 (collinear robots, grid-aligned
+/// teams and the adversarial configurations of docs/design.md §3 (collinear robots, grid-aligned
 /// positions, robots near walls, near-touching balls, ρ = 0, mixed ρ, clusters).
 
 #include <cstddef>

@@ -530,7 +530,7 @@ RC_GTEST_PROP(GeometryProperties, LocalCellEqualsGlobalCell, ()) {
       RC_ASSERT((r.position - self.position).norm() <= local.discovery_radius);
 }
 
-// ---- Degenerate cases of DESIGN.md §3 ----
+// ---- Degenerate cases of docs/design.md §3 ----
 
 /// ρ = 0: U_i is the Voronoi cell, so the CUV cell and neighbours are the Voronoi ones.
 RC_GTEST_PROP(GeometryProperties, ZeroRadiiGiveVoronoiCells, ()) {

@@ -74,7 +74,7 @@ struct RayHit {
 /// Boundary samples of U_i: rays at `uniform_rays` equal angles, at the directions of every
 /// vertex of E, every robot and every `extra_targets` point, and wherever two consecutive rays
 /// are stopped by different things, an angular bisection down to 1e-13 rad that converges to
-/// the corner between them. Since conv(U_i) is the hull of U_i's corners (DESIGN.md §3), the
+/// the corner between them. Since conv(U_i) is the hull of U_i's corners (docs/design.md §3), the
 /// hull of these points approximates conv(U_i) from inside up to rounding, missing only
 /// features narrower than the ray spacing that no target direction hits.
 struct UvBoundary {

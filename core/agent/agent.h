@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The agent interface: a deterministic reactor (DESIGN.md §5).
+/// The agent interface: a deterministic reactor (docs/design.md §5).
 ///
 /// An agent consumes one event at a time (the start tick or a message) and returns the
 /// messages it sends in response. It never blocks, sleeps, reads a clock, spawns a thread or

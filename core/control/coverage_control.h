@@ -3,7 +3,7 @@
 /// One step of the distributed coverage controller (Alg. 2, lines 5–11) with the CAR of
 /// Def. 4 and the deadlock avoidance of Alg. 8 (Appendix A), and the baseline of ref. [9].
 ///
-/// Decision (DESIGN.md §4): Alg. 2 (lines 7–10) runs Alg. 8 whenever the centroid c lies
+/// Decision (docs/design.md §4): Alg. 2 (lines 7–10) runs Alg. 8 whenever the centroid c lies
 /// outside int(M_i); Sec. 3.3 says the robot first goes to q* = argmin_{x ∈ M_i} ‖x − c‖ and
 /// runs Alg. 8 only once it has reached ∂M_i. We follow Sec. 3.3: read literally, Alg. 2 would
 /// never move a robot whose centroid lies outside its CAR toward q*.
@@ -11,7 +11,7 @@
 /// Safety (Prop. 2): every motion planned here runs along a segment from q̂ to a goal in M_i;
 /// M_i is convex, so when q̂ ∈ M_i the whole step stays in M_i. This holds when all robots
 /// replan from the same snapshot every Δt; with asynchronous updates it needs
-/// b_buffer ≥ v_max·Δt (DESIGN.md §4).
+/// b_buffer ≥ v_max·Δt (docs/design.md §4).
 ///
 /// Known limitation of Alg. 8 (a heuristic of Zhou et al.): if the neighbours do not move,
 /// the next step goes back to the same q*, so a robot can oscillate along ∂M_i. The deadlocks

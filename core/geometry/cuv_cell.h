@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The convex uncertain Voronoi (CUV) cell of Def. 2, C_i = conv(U_i), computed exactly by
-/// corner enumeration (DESIGN.md §3): U_i is E minus convex "bites" bounded by hyperbola
+/// corner enumeration (docs/design.md §3): U_i is E minus convex "bites" bounded by hyperbola
 /// branches, so conv(U_i) is the hull of U_i's corners (corners of E in U_i, wall–branch and
 /// branch–branch intersections in U_i), each found in closed form.
 
@@ -54,7 +54,7 @@ struct LocalCuvCell {
   int rounds = 0;                 ///< Number of range queries made.
 };
 
-/// Local discovery rule (DESIGN.md §3). If robot k's constraint is active at x ∈ U_i then
+/// Local discovery rule (docs/design.md §3). If robot k's constraint is active at x ∈ U_i then
 /// ‖q̂_k − q̂_i‖ ≤ ‖x − q̂_i‖ + ‖x − q̂_k‖ ≤ 2‖x − q̂_i‖ ≤ 2R for any R bounding a superset of
 /// U_i. Start from the robots within `initial_radius`, build the cell, query 2R, and repeat
 /// until no new robot appears; R never grows, so this terminates, and the result equals

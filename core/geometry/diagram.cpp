@@ -46,7 +46,7 @@ RobotCells ComputeRobotCells(const Environment& environment, std::span<const Rob
   RobotCells out;
   out.id = robots[index].id;
   out.rho = robots[index].rho;
-  // Def. 4 uses b_i = ρ_i; with overlapping balls the CAR guarantee is void (DESIGN.md §3).
+  // Def. 4 uses b_i = ρ_i; with overlapping balls the CAR guarantee is void (docs/design.md §3).
   if (cuv.ball_overlaps.empty()) out.car = ComputeCar(voronoi.polygon, robots[index].rho, b_buffer);
   out.voronoi = std::move(voronoi.polygon);
   out.voronoi_neighbors = std::move(voronoi.neighbors);

@@ -13,7 +13,7 @@
 namespace cuvtrack::phd {
 
 /// All parameters of the filter. Each default is marked paper (Sec. 5.2) or ours
-/// (DESIGN.md §6) at its declaration.
+/// (docs/design.md §6) at its declaration.
 struct PhdParams {
   /// Grid: 60 m × 60 m, 1 m (paper).
   GridParams grid;

@@ -26,17 +26,17 @@ struct Measurement {
 struct SensorParams {
   /// Sensing range R in m: p_d = 0 beyond it. Default 6 m (paper, Sec. 5.2).
   double range = 6.0;
-  /// Range noise σ_r in m. Default 0.02 m (ours, DESIGN.md §6).
+  /// Range noise σ_r in m. Default 0.02 m (ours, docs/design.md §6).
   double range_sigma = 0.02;
-  /// Bearing noise σ_b in rad. Default 2° (ours, DESIGN.md §6).
+  /// Bearing noise σ_b in rad. Default 2° (ours, docs/design.md §6).
   double bearing_sigma = 2.0 * 3.14159265358979323846 / 180.0;
-  /// Expected clutter count λ per scan. Default 0.04 (ours, DESIGN.md §6).
+  /// Expected clutter count λ per scan. Default 0.04 (ours, docs/design.md §6).
   double clutter_rate = 0.04;
   /// Ranges of the p_d table, for a sensor whose range is the last entry; scaled by
-  /// R / r_last. Default r = 0, 2.36, 2.5, …, 5.0 m (ours, DESIGN.md §6).
+  /// R / r_last. Default r = 0, 2.36, 2.5, …, 5.0 m (ours, docs/design.md §6).
   std::vector<double> detection_table_range = {0.0,  2.36, 2.5,  2.75, 3.0,  3.25, 3.5,
                                                3.75, 4.0,  4.25, 4.5,  4.75, 5.0};
-  /// p_d at those ranges. Default 0.99, 0.99, 0.9365, …, 0.4682 (ours, DESIGN.md §6).
+  /// p_d at those ranges. Default 0.99, 0.99, 0.9365, …, 0.4682 (ours, docs/design.md §6).
   std::vector<double> detection_table_probability = {0.99,   0.99,   0.9365, 0.8514, 0.7804, 0.7204, 0.6689,
                                                      0.6243, 0.5853, 0.5509, 0.5203, 0.4929, 0.4682};
   /// Add the spread of a target inside a grid cell to the filter's likelihood (see

@@ -45,16 +45,16 @@ struct TargetModelParams {
   MotionKind motion = MotionKind::kRandomWalk;
   /// Maximum target speed v_max in m/s. Default 1 m/s (paper, Sec. 5.2.2).
   double max_speed = 1.0;
-  /// Filter step Δt in s. Default 1 s (ours, DESIGN.md §6 for estimation runs).
+  /// Filter step Δt in s. Default 1 s (ours, docs/design.md §6 for estimation runs).
   double time_step = 1.0;
   /// Kernel profile. Default uniform (ours).
   KernelProfile profile = KernelProfile::kUniform;
   /// σ / (v_max Δt) of the truncated Gaussian profile. Default 0.5 (ours).
   double gaussian_sigma_fraction = 0.5;
-  /// Survival probability p_s, constant over the field. Default 0.99 (ours; DESIGN.md §6:
+  /// Survival probability p_s, constant over the field. Default 0.99 (ours; docs/design.md §6:
   /// "slightly below 1" for dynamic targets).
   double survival = 0.99;
-  /// Birth model. Default along the boundary (ours, DESIGN.md §6).
+  /// Birth model. Default along the boundary (ours, docs/design.md §6).
   BirthKind birth = BirthKind::kBoundary;
   /// Expected number of births per step β = Σ_id b_id. Default 0.01 (ours).
   double birth_rate = 0.01;

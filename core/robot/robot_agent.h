@@ -59,8 +59,8 @@ struct TickInput {
   int epoch = 0;                                  ///< t ≥ 0.
   geometry::Vec2 estimate = geometry::Vec2::Zero();  ///< q̂_i^t, inside E.
   double rho = 0.0;                               ///< ρ_i^t ≥ 0.
-  std::vector<phd::Measurement> scan;             ///< Z_i^t (tracking, t ≥ 1).
-  std::vector<geometry::Vec2> density_means;      ///< μ_k of the information density (density task).
+  std::vector<phd::Measurement> scan = {};        ///< Z_i^t (tracking, t ≥ 1).
+  std::vector<geometry::Vec2> density_means = {}; ///< μ_k of the information density (density task).
   [[nodiscard]] bool operator==(const TickInput&) const = default;
 };
 

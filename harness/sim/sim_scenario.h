@@ -71,7 +71,7 @@ struct RobotsConfig {
   std::vector<Vec2> goals;
   /// Each robot's σ_i is drawn uniformly from [sigma.first, sigma.second] (Σ_i = σ_i² I).
   std::pair<double, double> sigma{0.1, 0.1};
-  /// ρ_i = c σ_i, eq. (5) corrected (DESIGN.md §3); c = 3 covers 98.9 % in 2-D.
+  /// ρ_i = c σ_i, eq. (5) corrected (docs/design.md §3); c = 3 covers 98.9 % in 2-D.
   double confidence_c = 3.0;
   /// v_max in m/s.
   double max_speed = 2.0;
@@ -86,7 +86,7 @@ struct RobotsConfig {
 
 /// The localization error e = q̂ − q: AR(1) per step, e' = a e + sqrt(1 − a²) σ n, its change
 /// clipped to δ = step_sigmas · sqrt(2 (1 − a)) · σ (the stationary std of the change times
-/// step_sigmas), then truncated to ‖e‖ ≤ ρ (DESIGN.md §6, b_i ≡ ρ_i).
+/// step_sigmas), then truncated to ‖e‖ ≤ ρ (docs/design.md §6, b_i ≡ ρ_i).
 struct LocalizationConfig {
   double correlation = 0.9;
   double step_sigmas = 3.0;

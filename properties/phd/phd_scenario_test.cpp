@@ -72,7 +72,7 @@ TEST(PhdScenario, ShippedIdentityScenarioPassesRandomSchedules) {
   EXPECT_EQ(result.schedules_run, 50u);
 }
 
-// Same seed ⇒ byte-identical trace and final state (DESIGN.md §5).
+// Same seed ⇒ byte-identical trace and final state (docs/design.md §5).
 TEST(PhdScenario, SameSeedGivesTheSameTraceAndState) {
   const network::Model model = network::BuildModel(network::ReadScenario(std::string(CUV_SCENARIOS_DIR) + "/phd_identity.json"));
   const auto run = [&model](std::uint64_t seed) {

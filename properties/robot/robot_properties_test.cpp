@@ -18,8 +18,8 @@
 namespace cuvtrack::sim {
 namespace {
 
-// A generated closed loop, or nullopt when its team cannot be placed (the case is discarded).
-std::optional<SimScenario> GenerateLoop(bool finite_range) {
+// A generated closed loop as a model; the case is discarded when its team cannot be placed.
+network::Model GenerateLoop(bool finite_range) {
   const int width = *rc::gen::inRange(8, 21);
   const int height = *rc::gen::inRange(8, 21);
   const int robots = *rc::gen::inRange(2, 8);
@@ -35,49 +35,35 @@ std::optional<SimScenario> GenerateLoop(bool finite_range) {
                       {"filter", {{"sensor_range", *rc::gen::inRange(2, 6)}, {"clutter_rate", *rc::gen::inRange(0, 3) / 2.0}}}};
   if (finite_range) d["comm_range"] = *rc::gen::inRange(3, 25);
   try {
-    return ParseSimScenarioJson(d);
+    return BuildClosedLoopModel(ParseSimScenarioJson(d));
   } catch (const network::ScenarioError&) {
-    return std::nullopt;
+    RC_DISCARD("the team cannot be placed");
   }
 }
 
 const ClosedLoop& LoopOf(const network::World& world) { return static_cast<const ClosedLoop&>(*world.driver()); }
 
 RC_GTEST_PROP(RobotProperties, EveryClaimHoldsUnderRandomAndPctOrders, ()) {
-  const std::optional<SimScenario> s = GenerateLoop(false);
-  RC_PRE(s.has_value());
-  std::optional<network::Model> model;
-  try {
-    model = BuildClosedLoopModel(*s);
-  } catch (const network::ScenarioError&) {
-    RC_DISCARD("the team cannot be placed");
-  }
+  const network::Model model = GenerateLoop(false);
   for (const network::Strategy strategy : {network::Strategy::kRandom, network::Strategy::kPct}) {
     network::ExploreOptions options;
     options.strategy = strategy;
     options.schedules = 3;
     options.seed = *rc::gen::inRange<std::uint64_t>(1, 1'000'000);
     options.shrink = false;
-    const network::ExploreResult result = network::Explore(*model, options);
+    const network::ExploreResult result = network::Explore(model, options);
     for (const network::Report& r : result.violations) RC_FAIL(r.property + ": " + r.detail);
     for (const network::Report& r : result.deadlocks) RC_FAIL("deadlock: " + r.detail);
   }
 }
 
 RC_GTEST_PROP(RobotProperties, CertifiedCellsMatchWhateverTheRadioRange, ()) {
-  const std::optional<SimScenario> s = GenerateLoop(true);
-  RC_PRE(s.has_value());
-  std::optional<network::Model> model;
-  try {
-    model = BuildClosedLoopModel(*s);
-  } catch (const network::ScenarioError&) {
-    RC_DISCARD("the team cannot be placed");
-  }
+  const network::Model model = GenerateLoop(true);
   network::RandomPolicy policy(*rc::gen::inRange<std::uint64_t>(1, 1'000'000));
-  const network::RunOutcome run = network::RunWithPolicy(*model, policy, nullptr, 10'000'000);
+  const network::RunOutcome run = network::RunWithPolicy(model, policy, nullptr, 10'000'000);
   RC_ASSERT(!run.step_limit_hit);
   // Replay to reach the final world (RunOutcome keeps the schedule, not the world).
-  network::World world = model->initial;
+  network::World world = model.initial;
   for (const network::Step& step : run.schedule) world.Apply(step);
   for (const network::Finding& f : LoopOf(world).findings()) {
     RC_ASSERT(f.property != std::string(kCellsMatchCentralized));

@@ -1,5 +1,5 @@
 /// @file
-/// Google Benchmark of the exact CUV construction (DESIGN.md §3, issue 2 §5): one cell with 4,
+/// Google Benchmark of the exact CUV construction (docs/design.md §3, issue 2 §5): one cell with 4,
 /// 8 and 16 neighbours, the full diagram of 20, 50 and 100 robots in 60 m × 60 m, and, in the
 /// same run, the sampling construction of B-UAVC/PBVC for the 8-neighbour cell (grid at 0.05 m
 /// over the Voronoi cell dilated by twice the largest radius, Def. 1 at every grid point, hull

@@ -139,7 +139,9 @@ TEST(RobotAgent, OwnCellsEqualTheCentralizedDiagramBitForBit) {
     EXPECT_TRUE(SamePolygon(o.cells.voronoi, central[k].voronoi)) << team[k].id;
     EXPECT_TRUE(SamePolygon(o.cells.cuv, central[k].cuv)) << team[k].id;
     ASSERT_EQ(o.cells.car.has_value(), central[k].car.has_value());
-    if (o.cells.car) EXPECT_TRUE(SamePolygon(*o.cells.car, *central[k].car));
+    if (o.cells.car) {
+      EXPECT_TRUE(SamePolygon(*o.cells.car, *central[k].car));
+    }
     EXPECT_EQ(o.cells.cuv_neighbors, central[k].cuv_neighbors);
     EXPECT_EQ(o.heard.size(), team.size() - 1);
     // Without a goal or weights the robot heads for its cell's centroid, inside its CAR.
