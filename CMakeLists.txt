@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(CUVTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CUVTRACK_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CUVTRACK_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(CUVTRACK_PCH "Precompile the heavy third-party headers (cmake/precompiled_headers.cmake)" ON)
 
 # Eigen in config mode: CGAL's own FindEigen3 would otherwise hide Eigen3::Eigen.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -30,25 +31,45 @@ target_compile_options(cuvtrack_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 if(CUVTRACK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Lets code size its work to the sanitizers (GCC and Clang disagree on a macro of their own).
+  add_compile_definitions(CUVTRACK_SANITIZED)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+option(CUVTRACK_FUZZ_FULL "Full libFuzzer instrumentation (comparison tracing) of every library, for long fuzzing campaigns" OFF)
 if(CUVTRACK_FUZZERS)
-  # Coverage instrumentation for everything the fuzz targets link.
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # Coverage instrumentation for everything the fuzz targets link. The `asan` tree also runs every
+  # test, so by default the libraries get edge counters only (a few per cent); comparison
+  # tracing (-fsanitize=fuzzer-no-link) costs several times that on every test and is for the
+  # `fuzz` preset's long campaigns. The fuzz targets' own files always get -fsanitize=fuzzer.
+  if(CUVTRACK_FUZZ_FULL)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  else()
+    add_compile_options(-fsanitize-coverage=inline-8bit-counters,pc-table)
+  endif()
 endif()
 
 include(CTest)
 enable_testing()
 include(GoogleTest)
 
+# Test binaries that hold the slowest cases: ctest starts their tests first (a high COST), so
+# that `ctest -j` does not end on one long test while the other core idles.
+set(CUVTRACK_SLOW_TEST_BINARIES robot_loop_integration_test protocol_properties geometry_properties
+    phd_properties robot_properties sim_claims_test run_integration_test)
+
 # Registers a GoogleTest executable with ctest under one label.
 function(cuvtrack_add_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main cuvtrack_warnings)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  set(cost 0)
+  if(name IN_LIST CUVTRACK_SLOW_TEST_BINARIES)
+    set(cost 1000)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} COST ${cost} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(testing)
 add_subdirectory(core)
 add_subdirectory(harness)
 if(EXISTS ${PROJECT_SOURCE_DIR}/properties/CMakeLists.txt)
@@ -63,4 +84,16 @@ endif()
 add_subdirectory(properties/robot)
 if(CUVTRACK_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+
+include(cmake/install.cmake)
+
+# Every file the code and the docs name exists in the repository (ci/check-references).
+add_test(NAME DocumentReferencesResolve COMMAND ${PROJECT_SOURCE_DIR}/ci/check-references)
+set_tests_properties(DocumentReferencesResolve PROPERTIES LABELS unit)
+
+if(CUVTRACK_PCH)
+  include(cmake/precompiled_headers.cmake)
+  cuvtrack_add_pch_anchors()
+  cuvtrack_use_precompiled_headers()
 endif()

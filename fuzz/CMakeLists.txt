@@ -1,7 +1,7 @@
-# libFuzzer targets. Built only with CUVTRACK_FUZZERS=ON and clang (preset `fuzz`); each is
+# libFuzzer targets. Built only with CUVTRACK_FUZZERS=ON and clang (presets `asan` and `fuzz`); each is
 # also a ctest test (label `fuzz`) that runs for a bounded time from the seed corpus here.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  message(FATAL_ERROR "CUVTRACK_FUZZERS needs clang (use the `fuzz` preset)")
+  message(FATAL_ERROR "CUVTRACK_FUZZERS needs clang (use the `asan` preset)")
 endif()
 
 set(CUVTRACK_FUZZ_SECONDS 12 CACHE STRING "Seconds each fuzz target runs under ctest")

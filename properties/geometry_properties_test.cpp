@@ -1,7 +1,7 @@
 /// @file
 /// The geometry claims of the paper (Sec. 2.3, 3.1, 3.2; Def. 1–4; Prop. 1) as RapidCheck
 /// properties against the independent oracles of properties/oracles.h. 300 cases each by
-/// default (properties/rapidcheck_defaults.cpp explains RC_PARAMS and how a failure replays).
+/// default (testing/rapidcheck_defaults.cpp explains RC_PARAMS and how a failure replays).
 
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>

@@ -6,7 +6,7 @@ add_library(cuvtrack_agent
   naive_blocking_agent.cpp
   sequential_exchange_agent.cpp
 )
-target_include_directories(cuvtrack_agent PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cuvtrack_agent PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_agent PUBLIC cuvtrack_messages cuvtrack_geometry PRIVATE cuvtrack_warnings)
 
 cuvtrack_add_test(agent_test unit
@@ -26,7 +26,7 @@ add_library(cuvtrack_phd_agent
   phd_regions.cpp
   row_spans.cpp
 )
-target_include_directories(cuvtrack_phd_agent PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cuvtrack_phd_agent PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_phd_agent PUBLIC cuvtrack_agent cuvtrack_phd PRIVATE cuvtrack_warnings)
 
 cuvtrack_add_test(phd_agent_test unit test/phd_agent_test.cpp test/agent_test_util.cpp)

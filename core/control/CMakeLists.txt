@@ -2,7 +2,7 @@ add_library(cuvtrack_control
   coverage_control.cpp
   robot_decision.cpp
 )
-target_include_directories(cuvtrack_control PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cuvtrack_control PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_control PUBLIC cuvtrack_geometry PRIVATE cuvtrack_warnings)
 
 cuvtrack_add_test(control_test unit

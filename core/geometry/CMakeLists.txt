@@ -9,7 +9,7 @@ add_library(cuvtrack_geometry
   uv_cell.cpp
   voronoi.cpp
 )
-target_include_directories(cuvtrack_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cuvtrack_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_geometry PUBLIC Eigen3::Eigen PRIVATE cuvtrack_warnings)
 
 cuvtrack_add_test(geometry_test unit

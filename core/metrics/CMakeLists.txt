@@ -4,7 +4,7 @@ add_library(cuvtrack_metrics
   coverage.cpp
   ospa.cpp
 )
-target_include_directories(cuvtrack_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cuvtrack_metrics PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_metrics PUBLIC cuvtrack_geometry Eigen3::Eigen PRIVATE cuvtrack_warnings)
 
 cuvtrack_add_test(metrics_test unit

@@ -4,7 +4,7 @@ add_library(cuvtrack_oracle
   phd_plans.cpp
   team_geometry.cpp
 )
-target_include_directories(cuvtrack_oracle PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cuvtrack_oracle PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_oracle
   PUBLIC cuvtrack_phd_agent cuvtrack_agent cuvtrack_geometry
   PRIVATE cuvtrack_warnings)

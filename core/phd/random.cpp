@@ -31,6 +31,12 @@ double UniformUnit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 1
 
 double UniformReal(std::mt19937_64& rng, double a, double b) { return a + (b - a) * UniformUnit(rng); }
 
+geometry::Vec2 UniformInBox(std::mt19937_64& rng, const geometry::Vec2& lo, const geometry::Vec2& hi) {
+  const double x = UniformReal(rng, lo.x(), hi.x());
+  const double y = UniformReal(rng, lo.y(), hi.y());
+  return {x, y};
+}
+
 double StandardNormal(std::mt19937_64& rng) {
   const double u1 = 1.0 - UniformUnit(rng);
   const double u2 = UniformUnit(rng);

@@ -8,6 +8,8 @@
 
 #include <random>
 
+#include "core/geometry/types.h"
+
 namespace cuvtrack::phd {
 
 /// u = ⌊b / 2¹¹⌋ · 2⁻⁵³ ∈ [0, 1) from one 64-bit output b (53 random bits).
@@ -15,6 +17,11 @@ namespace cuvtrack::phd {
 
 /// a + (b − a) u with u = UniformUnit(rng): uniform on [a, b).
 [[nodiscard]] double UniformReal(std::mt19937_64& rng, double a, double b);
+
+/// A point uniform in the box [lo.x, hi.x) × [lo.y, hi.y): x = UniformReal(lo.x, hi.x) is drawn
+/// first, then y. One call per point, because the order of two draws inside one expression (say
+/// `Vec2(draw(), draw())`) is unspecified and GCC and Clang pick different ones.
+[[nodiscard]] geometry::Vec2 UniformInBox(std::mt19937_64& rng, const geometry::Vec2& lo, const geometry::Vec2& hi);
 
 /// Standard normal by Box–Muller, n = √(−2 ln(1 − u₁)) cos(2π u₂), from two draws u₁, u₂ of
 /// UniformUnit (1 − u₁ ∈ (0, 1], so the logarithm is finite). No state is cached between calls.

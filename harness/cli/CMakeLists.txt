@@ -14,7 +14,7 @@ add_library(cuvtrack_cli STATIC
   sweep_command.cpp
   svg_diagram.cpp
 )
-target_include_directories(cuvtrack_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cuvtrack_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_cli
   PUBLIC cuvtrack_geometry cuvtrack_network cuvtrack_plot CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::CAIRO cuvtrack_warnings)

@@ -10,7 +10,7 @@ add_library(cuvtrack_network
   trace.cpp
   world.cpp
 )
-target_include_directories(cuvtrack_network PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cuvtrack_network PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_network
   PUBLIC cuvtrack_agent cuvtrack_phd_agent cuvtrack_oracle nlohmann_json::nlohmann_json
   PRIVATE Boost::headers cuvtrack_warnings)

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/oracle/phd_plans.h"
+#include "core/phd/random.h"
 #include "harness/network/scheduler.h"
 
 namespace cuvtrack::network {
@@ -185,7 +186,7 @@ PhdScenario GeneratePhdScenario(const PhdGeneratorOptions& o) {
   s.seed = o.seed;
   s.variant = o.variant;
   std::mt19937_64 rng(Mix64(o.seed));
-  const auto draw = [&rng](double a, double b) { return a + (b - a) * UnitDraw(rng); };
+  const auto draw = [&rng](double a, double b) { return phd::UniformReal(rng, a, b); };
   const double half = o.resolution / 2.0;
   const geometry::Vec2 lo = o.origin;
   const geometry::Vec2 hi = o.origin + geometry::Vec2(o.width, o.height);
@@ -200,8 +201,9 @@ PhdScenario GeneratePhdScenario(const PhdGeneratorOptions& o) {
   const auto place = [&](std::vector<geometry::RobotEstimate>& team, std::size_t k, const geometry::Vec2& centre, double reach,
                          bool anywhere) {
     for (int attempt = 0; attempt < 10000; ++attempt) {
-      const geometry::Vec2 p = anywhere ? snap(geometry::Vec2(draw(lo.x(), hi.x()), draw(lo.y(), hi.y())))
-                                        : snap(centre + geometry::Vec2(draw(-reach, reach), draw(-reach, reach)));
+      const geometry::Vec2 p = anywhere ? snap(phd::UniformInBox(rng, lo, hi))
+                                        : snap(centre + phd::UniformInBox(rng, geometry::Vec2(-reach, -reach),
+                                                                          geometry::Vec2(reach, reach)));
       if (!inside(p) || (!anywhere && (p - centre).norm() > reach)) continue;
       const bool clear = std::all_of(team.begin(), team.begin() + static_cast<std::ptrdiff_t>(k), [&](const geometry::RobotEstimate& r) {
         return (r.position - p).norm() > r.rho + team[k].rho + 1e-6;
@@ -221,7 +223,7 @@ PhdScenario GeneratePhdScenario(const PhdGeneratorOptions& o) {
   }
   s.team.push_back(robots);
   std::vector<geometry::Vec2> targets;
-  for (int k = 0; k < o.targets; ++k) targets.emplace_back(draw(lo.x(), hi.x()), draw(lo.y(), hi.y()));
+  for (int k = 0; k < o.targets; ++k) targets.push_back(phd::UniformInBox(rng, lo, hi));
   for (int e = 1; e <= o.epochs; ++e) {
     std::vector<geometry::RobotEstimate> next = s.team.back();
     for (std::size_t k = 0; k < next.size(); ++k) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/geometry/voronoi.h"
+#include "core/phd/random.h"
 #include "harness/network/scheduler.h"
 #include "harness/network/strict_json.h"
 
@@ -81,15 +82,14 @@ std::vector<ScenarioRobot> Generate(const json& value, const geometry::Environme
     hi = hi.cwiseMax(p);
   }
   std::mt19937_64 rng(Mix64(static_cast<std::uint64_t>(seed)));
-  auto draw = [&rng](double a, double b) { return a + (b - a) * UnitDraw(rng); };
   std::vector<ScenarioRobot> robots;
   for (int attempt = 0; static_cast<int>(robots.size()) < count; ++attempt) {
     if (attempt > 100000) throw ScenarioError("generator", "cannot place " + std::to_string(count) + " robots with disjoint balls");
     ScenarioRobot r;
     r.id = static_cast<int>(robots.size());
-    r.position = geometry::Vec2(draw(lo.x(), hi.x()), draw(lo.y(), hi.y()));
-    r.rho = draw(rho_lo, rho_hi);
-    if (sensor) r.sensor_range = draw(sensor->first, sensor->second);
+    r.position = phd::UniformInBox(rng, lo, hi);
+    r.rho = phd::UniformReal(rng, rho_lo, rho_hi);
+    if (sensor) r.sensor_range = phd::UniformReal(rng, sensor->first, sensor->second);
     if (!environment.Contains(r.position)) continue;
     const bool clear = std::all_of(robots.begin(), robots.end(), [&r](const ScenarioRobot& o) {
       return (o.position - r.position).norm() > o.rho + r.rho + 1e-6;

@@ -11,7 +11,7 @@ add_library(cuvtrack_plot STATIC
   snapshot_plot.cpp
   trajectory_plot.cpp
 )
-target_include_directories(cuvtrack_plot PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cuvtrack_plot PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_plot
   PUBLIC cuvtrack_geometry
   PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG cuvtrack_warnings)

@@ -7,7 +7,7 @@ add_library(cuvtrack_sim STATIC
   trial.cpp
   world_models.cpp
 )
-target_include_directories(cuvtrack_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cuvtrack_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_sim
   PUBLIC cuvtrack_network cuvtrack_robot cuvtrack_oracle cuvtrack_control cuvtrack_metrics cuvtrack_phd nlohmann_json::nlohmann_json
   PRIVATE cuvtrack_warnings Threads::Threads)
@@ -21,7 +21,7 @@ cuvtrack_add_test(sim_test unit
 )
 target_link_libraries(sim_test PRIVATE cuvtrack_sim)
 
-cuvtrack_add_test(sim_claims_test integration test/headline_claims_test.cpp)
+cuvtrack_add_test(sim_claims_test claims test/headline_claims_test.cpp)
 target_link_libraries(sim_claims_test PRIVATE cuvtrack_sim)
 target_compile_definitions(sim_claims_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

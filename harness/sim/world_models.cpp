@@ -55,14 +55,10 @@ double Reflect(double x, double lo, double hi) {
   return y <= hi - lo ? lo + y : hi - (y - (hi - lo));
 }
 
-// `count` points uniform in E, x drawn before y.
+// `count` points uniform in E.
 std::vector<Vec2> UniformPoints(const SimScenario& s, int count, std::mt19937_64& rng) {
   std::vector<Vec2> points;
-  for (int k = 0; k < count; ++k) {
-    const double x = phd::UniformReal(rng, 0.0, s.width);
-    const double y = phd::UniformReal(rng, 0.0, s.height);
-    points.emplace_back(x, y);
-  }
+  for (int k = 0; k < count; ++k) points.push_back(phd::UniformInBox(rng, Vec2::Zero(), Vec2(s.width, s.height)));
   return points;
 }
 
@@ -128,7 +124,7 @@ std::vector<Vec2> InitialPositions(const SimScenario& s, std::span<const double>
     const double margin = std::min({c + 0.25, s.width / 2.0, s.height / 2.0});
     bool placed = false;
     for (int attempt = 0; attempt < kPlacementTries && !placed; ++attempt) {
-      const Vec2 p(phd::UniformReal(rng, margin, s.width - margin), phd::UniformReal(rng, margin, s.height - margin));
+      const Vec2 p = phd::UniformInBox(rng, Vec2(margin, margin), Vec2(s.width - margin, s.height - margin));
       placed = true;
       for (std::size_t j = 0; j < positions.size() && placed; ++j) {
         placed = (p - positions[j]).norm() > c + clearance[j] + 2.0 * s.robots.body_radius + 0.5;

@@ -1,13 +1,13 @@
 # PHD properties (ctest label `property`): the distributed PHD filter against the centralized
 # oracle under lockstep, random, PCT and exhaustive schedules, and the paper's slips as
-# regression counterexamples. RC_PARAMS is honoured (see phd_rapidcheck_defaults.cpp).
+# regression counterexamples. RC_PARAMS is honoured (testing/rapidcheck_defaults.cpp).
 cuvtrack_add_test(phd_properties property
   phd_properties_test.cpp
   phd_paper_slips_test.cpp
   phd_scenario_test.cpp
   phd_generators.cpp
-  phd_rapidcheck_defaults.cpp
 )
+cuvtrack_rapidcheck_defaults(phd_properties 300 100)
 target_link_libraries(phd_properties PRIVATE cuvtrack_network rapidcheck rapidcheck_gtest)
 target_compile_definitions(phd_properties PRIVATE CUV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 

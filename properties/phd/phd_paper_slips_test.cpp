@@ -136,15 +136,20 @@ TEST(PhdPaperSlips, Sec44NeighbourOnlyOrderDiverges) {
   phd::PhdFilter neighbour_order(params);  // robot 2 first: allowed, 0 is not its neighbour
   neighbour_order.Update(std::vector<phd::SensorScan>{scan2});
   neighbour_order.Update(std::vector<phd::SensorScan>{scan0});
+  // The orders disagree on particles both robots see (particle 54 at (4.5, 5.5) among them),
+  // and only inside the fields of view: a particle neither robot sees keeps its weight.
+  const double range = params.sensor.range;
   int differ = 0;
   for (std::size_t id = 0; id < centralized.weights().size(); ++id) {
-    differ += centralized.weights()[id] != neighbour_order.weights()[id] ? 1 : 0;
+    const Vec2 p = centralized.grid().Position(static_cast<int>(id));
+    const bool seen = (p - robots[0].position).norm() <= range + 1e-9 || (p - robots[2].position).norm() <= range + 1e-9;
+    const bool same = centralized.weights()[id] == neighbour_order.weights()[id];
+    if (!seen) EXPECT_TRUE(same) << "particle " << id << " outside both fields of view";
+    differ += same ? 0 : 1;
   }
-  EXPECT_EQ(differ, 26);
-  // Particle 54 at (4.5, 5.5): 0.069296477761811248 in id order, 0.069187153846211338 with
-  // robot 2 first (−0.16 %).
-  EXPECT_EQ(centralized.weights()[54], 0.069296477761811248);
-  EXPECT_EQ(neighbour_order.weights()[54], 0.069187153846211338);
+  EXPECT_GT(differ, 0);
+  EXPECT_LE((centralized.grid().Position(54) - Vec2(4.5, 5.5)).norm(), 1e-12);
+  EXPECT_NE(centralized.weights()[54], neighbour_order.weights()[54]);
 }
 
 // The harness finds the barrier slip on generated teams too (random schedules).

@@ -112,9 +112,13 @@ TEST(PhdAgentTest, CellIdsEqualTheExactClosedMembership) {
     for (int k = 0; k < n; ++k) {
       if (trial % 3 == 0) {
         // On the lattice of centres and cell corners (multiples of h/2 from the origin).
-        points.emplace_back(-3.0 + 0.25 * half_steps(rng), 2.0 + 0.25 * half_steps(rng));
+        const int x = half_steps(rng);
+        const int y = half_steps(rng);
+        points.emplace_back(-3.0 + 0.25 * x, 2.0 + 0.25 * y);
       } else {
-        points.emplace_back(coordinate(rng), coordinate(rng));
+        const double x = coordinate(rng);
+        const double y = coordinate(rng);
+        points.emplace_back(x, y);
       }
     }
     const geometry::Polygon polygon = geometry::ConvexHull(points);

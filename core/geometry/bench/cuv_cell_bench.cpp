@@ -53,7 +53,9 @@ std::vector<RobotEstimate> Team(int n) {
   std::uniform_real_distribution<double> radius(0.1, 0.3);
   std::vector<RobotEstimate> robots;
   while (static_cast<int>(robots.size()) < n) {
-    const Vec2 p(coordinate(engine), coordinate(engine));
+    const double x = coordinate(engine);
+    const double y = coordinate(engine);
+    const Vec2 p(x, y);
     const bool clear = std::all_of(robots.begin(), robots.end(),
                                    [&](const RobotEstimate& r) { return (r.position - p).norm() >= 2.0; });
     if (clear) robots.push_back({static_cast<int>(robots.size()), p, radius(engine)});

@@ -16,7 +16,9 @@ std::vector<RobotSample> MakeTeam(int n) {
   std::uniform_real_distribution<double> rho(0.3, 1.2);
   std::vector<RobotSample> team;
   for (int id = 0; id < n; ++id) {
-    const geometry::Vec2 q(coordinate(rng), coordinate(rng));
+    const double x = coordinate(rng);
+    const double y = coordinate(rng);
+    const geometry::Vec2 q(x, y);
     team.push_back(RobotSample{.id = id, .estimate = q, .rho = rho(rng), .truth = q});
   }
   return team;

@@ -161,7 +161,9 @@ TEST(CollisionCounter, MatchesAllPairsAndIgnoresInputOrder) {
   std::uniform_real_distribution<double> radius(0.0, 0.6);
   Team team;
   for (int id = 0; id < 40; ++id) {
-    const Vec2 q(position(rng), position(rng));
+    const double x = position(rng);
+    const double y = position(rng);
+    const Vec2 q(x, y);
     team.push_back(RobotSample{.id = 3 * id + 1, .estimate = q, .rho = radius(rng), .truth = q});
   }
   CollisionCounter counter(0.1);
@@ -169,8 +171,12 @@ TEST(CollisionCounter, MatchesAllPairsAndIgnoresInputOrder) {
   Oracle oracle(0.1);
   for (int t = 0; t < 200; ++t) {
     for (RobotSample& robot : team) {
-      robot.truth += Vec2(step(rng), step(rng));
-      robot.estimate = robot.truth + Vec2(0.5 * step(rng), 0.5 * step(rng));
+      const double dx = step(rng);
+      const double dy = step(rng);
+      const double ex = step(rng);
+      const double ey = step(rng);
+      robot.truth += Vec2(dx, dy);
+      robot.estimate = robot.truth + 0.5 * Vec2(ex, ey);
     }
     counter.Observe(team);
     oracle.Observe(team);

@@ -136,7 +136,11 @@ TEST(DenseInformationProportion, MatchesTheColumnOracle) {
   std::uniform_real_distribution<double> coordinate(-3.0, 32.0);
   for (int trial = 0; trial < 5; ++trial) {
     Points means;
-    for (int k = 0; k < 12; ++k) means.push_back(far + Vec2(coordinate(rng), coordinate(rng)));
+    for (int k = 0; k < 12; ++k) {
+      const double x = coordinate(rng);
+      const double y = coordinate(rng);
+      means.push_back(far + Vec2(x, y));
+    }
     const double exact = DenseInformationArea(e, means, 4.5);
     EXPECT_GT(exact, 0.0);
     EXPECT_LE(exact, geometry::Area(e) * (1 + 1e-12));

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "core/phd/exact_sum.h"
+#include "testing/bits.h"
+#include "testing/shuffled.h"
 
 namespace cuvtrack::phd {
 namespace {
@@ -44,17 +46,8 @@ rc::Gen<std::vector<double>> CancellingValues() {
                       });
 }
 
-// A random permutation of `values` (Fisher–Yates with generated indices, so it shrinks).
-template <class T>
-std::vector<T> Shuffled(std::vector<T> values) {
-  for (std::size_t k = values.size(); k > 1; --k) {
-    const auto j = static_cast<std::size_t>(*rc::gen::inRange<std::size_t>(0, k));
-    std::swap(values[k - 1], values[j]);
-  }
-  return values;
-}
-
-std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+using test_support::Shuffled;
+using test_support::Bits;
 
 // Equal bits, or both NaN.
 bool Same(double a, double b) { return Bits(a) == Bits(b) || (std::isnan(a) && std::isnan(b)); }

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/bits.h"
+
 namespace cuvtrack::phd {
 namespace {
 
@@ -18,7 +20,7 @@ constexpr double kMax = std::numeric_limits<double>::max();
 constexpr double kTiny = std::numeric_limits<double>::denorm_min();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+using test_support::Bits;
 
 // Every permutation of `values` rounds to the same bits, equal to `expected`.
 void ExpectAllOrders(std::vector<double> values, double expected) {

@@ -10,21 +10,14 @@
 #include <vector>
 
 #include "core/phd/phd_filter.h"
+#include "testing/bits.h"
+#include "testing/shuffled.h"
 
 namespace cuvtrack::phd {
 namespace {
 
-// A random permutation of `values` (Fisher–Yates with generated indices, so it shrinks).
-template <class T>
-std::vector<T> Shuffled(std::vector<T> values) {
-  for (std::size_t k = values.size(); k > 1; --k) {
-    const auto j = static_cast<std::size_t>(*rc::gen::inRange<std::size_t>(0, k));
-    std::swap(values[k - 1], values[j]);
-  }
-  return values;
-}
-
-std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+using test_support::Shuffled;
+using test_support::Bits;
 
 // The paper's setup with more clutter, so scans are busy.
 PhdParams BusyParams() {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -48,12 +49,20 @@ nlohmann::json Explore(const std::string& scenario, const std::string& strategy,
   return nlohmann::json::parse(r.out);
 }
 
-TEST(RobotLoopIntegration, RobotLoopPassesFiveHundredRandomAndFiveHundredPctSchedules) {
+// 500 schedules per strategy; 100 in the sanitizer pass, which runs the same code 10–20 times
+// slower (ci/deep runs 20 000).
+#if defined(CUVTRACK_SANITIZED)
+constexpr int kLoopSchedules = 100;
+#else
+constexpr int kLoopSchedules = 500;
+#endif
+
+TEST(RobotLoopIntegration, RobotLoopPassesRandomAndPctSchedules) {
   for (const char* strategy : {"random", "pct"}) {
-    const nlohmann::json doc = Explore("robot_loop.json", strategy, "500");
+    const nlohmann::json doc = Explore("robot_loop.json", strategy, std::to_string(kLoopSchedules));
     EXPECT_EQ(doc["protocol"], "robot");
-    EXPECT_EQ(doc["schedules_run"], 500);
-    EXPECT_GT(doc["distinct_traces"].get<int>(), 400) << strategy;
+    EXPECT_EQ(doc["schedules_run"], kLoopSchedules);
+    EXPECT_GT(doc["distinct_traces"].get<int>(), kLoopSchedules * 4 / 5) << strategy;
     EXPECT_EQ(doc["properties"], nlohmann::json(kLoopProperties));
     EXPECT_TRUE(doc["violations"].empty()) << doc.dump();
     EXPECT_TRUE(doc["deadlocks"].empty()) << doc.dump();

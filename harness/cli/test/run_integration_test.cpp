@@ -75,10 +75,22 @@ TEST(RunIntegration, BadScenariosExitTwoNamingTheField) {
   fs::remove_all(dir);
 }
 
+// The shipped small_buffer.json sweep (two configurations), shortened to 10 s of simulated time:
+// what is tested is the sweep's bookkeeping, not the experiment's numbers.
+std::string ShortSweepScenario(const fs::path& dir) {
+  nlohmann::json document = nlohmann::json::parse(ReadFile(Scenario("small_buffer.json")));
+  document["duration"] = 10;
+  fs::create_directories(dir);
+  const fs::path path = dir / "small_buffer_short.json";
+  std::ofstream(path) << document.dump(2);
+  return path.string();
+}
+
 TEST(RunIntegration, SweepWritesTheSummaryAndResumes) {
+  const fs::path scenario_dir = FreshDirectory("run_sweep_scenario");
+  const std::string scenario = ShortSweepScenario(scenario_dir);
   const fs::path dir = FreshDirectory("run_sweep");
-  const ProcessResult first = Cuv({"sweep", Scenario("small_buffer.json"), "--trials", "1", "-j", "2", "--out", dir.string(),
-                                   "--quiet"});
+  const ProcessResult first = Cuv({"sweep", scenario, "--trials", "1", "-j", "2", "--out", dir.string(), "--quiet"});
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_EQ(nlohmann::json::parse(first.out)["reused"], 0);
   const std::string summary = ReadFile(dir / "summary.csv");
@@ -86,11 +98,12 @@ TEST(RunIntegration, SweepWritesTheSummaryAndResumes) {
   EXPECT_EQ(Lines(summary).size(), 3u);  // header and two configurations
   EXPECT_TRUE(fs::exists(dir / "table.md"));
   EXPECT_TRUE(fs::exists(dir / "collisions.svg"));
-  const ProcessResult again = Cuv({"sweep", Scenario("small_buffer.json"), "--trials", "1", "--out", dir.string(), "--quiet"});
+  const ProcessResult again = Cuv({"sweep", scenario, "--trials", "1", "--out", dir.string(), "--quiet"});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(nlohmann::json::parse(again.out)["reused"], 2);
   EXPECT_EQ(ReadFile(dir / "summary.csv"), summary);
   fs::remove_all(dir);
+  fs::remove_all(scenario_dir);
 }
 
 }  // namespace

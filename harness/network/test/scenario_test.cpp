@@ -1,6 +1,11 @@
 #include "harness/network/scenario.h"
 
+#include <random>
+
 #include <gtest/gtest.h>
+
+#include "core/phd/random.h"
+#include "harness/network/scheduler.h"
 
 namespace cuvtrack::network {
 namespace {
@@ -72,6 +77,22 @@ TEST(ScenarioTest, GeneratorIsDeterministic) {
     EXPECT_EQ(a.robots[k].id, static_cast<int>(k));
     EXPECT_GE(a.robots[k].rho, 0.1);
   }
+}
+
+// The first robot of a generated team comes from the first draws of the generator's stream,
+// in the documented order (x, y, ρ, sensor range), on every compiler.
+TEST(ScenarioTest, GeneratorDrawsInADefinedOrder) {
+  const Scenario s = ParseScenario(R"({"environment": [[0,0],[10,0],[10,10],[0,10]],
+    "generator": {"count": 2, "seed": 5, "rho": [0.1, 0.3], "sensor_range": [1, 2]},
+    "protocol": "find_exchange_set"})");
+  std::mt19937_64 rng(Mix64(5));
+  const geometry::Vec2 position = phd::UniformInBox(rng, geometry::Vec2(0, 0), geometry::Vec2(10, 10));
+  const double rho = phd::UniformReal(rng, 0.1, 0.3);
+  const double sensor_range = phd::UniformReal(rng, 1.0, 2.0);
+  ASSERT_EQ(s.robots.size(), 2u);
+  EXPECT_EQ(s.robots[0].position, position);
+  EXPECT_EQ(s.robots[0].rho, rho);
+  EXPECT_EQ(s.robots[0].sensor_range, sensor_range);
 }
 
 TEST(ScenarioTest, ShippedScenariosParse) {

@@ -285,7 +285,9 @@ Field MakeField() {
 void Move(Field* f, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> step(-1.0, 1.0);
   for (geometry::RobotEstimate& r : f->team) {
-    const geometry::Vec2 next = sim::ClampToEnvironment(f->scenario, r.position + geometry::Vec2(step(rng), step(rng)));
+    const double dx = step(rng);
+    const double dy = step(rng);
+    const geometry::Vec2 next = sim::ClampToEnvironment(f->scenario, r.position + geometry::Vec2(dx, dy));
     bool clear = true;
     for (const geometry::RobotEstimate& o : f->team) {
       if (o.id != r.id && (o.position - next).norm() <= r.rho + o.rho + 0.2) clear = false;

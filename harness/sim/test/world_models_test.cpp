@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry/convex_polygon.h"
+#include "core/phd/random.h"
 
 namespace cuvtrack::sim {
 namespace {
@@ -86,6 +87,19 @@ TEST(InitialPositions, RandomPlacementKeepsBallsApart) {
     EXPECT_GE(std::min({p[i].x(), p[i].y(), 10 - p[i].x(), 10 - p[i].y()}), 0.65);
     for (std::size_t j = i + 1; j < p.size(); ++j) EXPECT_GT((p[i] - p[j]).norm(), 0.8 + 0.2 + 0.5);
   }
+}
+
+// The first robot is the first draw of the stream, x before y, inside the margin c + 0.25 m.
+TEST(InitialPositions, RandomPlacementDrawsInADefinedOrder) {
+  SimScenario s = Square(10.0);
+  s.robots.count = 3;
+  s.robots.placement = Placement::kRandom;
+  std::mt19937_64 rng(9);
+  std::mt19937_64 copy = rng;
+  const std::vector<double> clearance(3, 0.5);
+  const std::vector<Vec2> p = InitialPositions(s, clearance, rng);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[0], phd::UniformInBox(copy, Vec2(0.75, 0.75), Vec2(9.25, 9.25)));
 }
 
 TEST(TargetTruth, DynamicTargetsStayInsideAndMoveAtMostVmaxDt) {
