@@ -85,6 +85,13 @@ std::optional<std::vector<std::int32_t>> ExchangeWalk::result(std::int64_t key) 
 
 void ExchangeWalk::ForgetResultsBefore(std::int64_t key) { results_.erase(results_.begin(), results_.lower_bound(key)); }
 
+std::size_t ExchangeWalk::AbandonBefore(std::int64_t key) {
+  const auto end = frames_.lower_bound(key);
+  const auto count = static_cast<std::size_t>(std::distance(frames_.begin(), end));
+  frames_.erase(frames_.begin(), end);
+  return count;
+}
+
 std::vector<std::int32_t> ExchangeWalk::waiting_on() const {
   std::vector<std::int32_t> peers;
   for (const auto& [key, frame] : frames_) {

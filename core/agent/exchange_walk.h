@@ -69,6 +69,9 @@ class ExchangeWalk {
   [[nodiscard]] std::optional<std::vector<std::int32_t>> result(std::int64_t key) const;
   /// Drops the results of walks whose key is below `key`.
   void ForgetResultsBefore(std::int64_t key);
+  /// Abandons the walks in progress whose key is below `key` (their epoch ended degraded):
+  /// their frames go, so a late return is stale. Returns how many were abandoned.
+  std::size_t AbandonBefore(std::int64_t key);
   /// Robots this robot waits on for a return, ascending with repeats removed.
   [[nodiscard]] std::vector<std::int32_t> waiting_on() const;
   /// True when no walk is in progress here.

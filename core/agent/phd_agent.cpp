@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/agent/phd_payload.h"
@@ -88,12 +89,16 @@ PhdAgent::PhdAgent(PhdAgentConfig config)
     : id_(config.id),
       context_(std::move(config.context)),
       variant_(config.variant),
-      record_history_(config.record_history) {
+      record_history_(config.record_history),
+      first_epoch_(config.first_epoch) {
   if (!context_ || !config.steps) throw std::invalid_argument("PhdAgent: context and steps are required");
+  if (first_epoch_ < 1) throw std::invalid_argument("PhdAgent: first_epoch must be >= 1");
+  first_plan_epoch_ = first_epoch_;
+  epoch_ = first_epoch_ - 1;
   ids_ = IdsIn(context_->grid, config.initial_cell);
   weights_.assign(ids_.size(), context_->params.initial_weight);
   designated_ = Designate(context_->grid, ids_, config.initial_lower_overlap_cells);
-  snapshots_[0] = Snapshot{ids_, weights_, designated_, {}};
+  snapshots_[first_epoch_ - 1] = Snapshot{ids_, weights_, designated_, {}};
   for (const PhdStepPlan& plan : *config.steps) AppendStep(plan);
 }
 
@@ -130,7 +135,7 @@ void PhdAgent::Send(Outbox* out, Message message) {
 Outbox PhdAgent::OnStart() {
   Outbox out;
   if (phase_ == Phase::kIdle) {
-    epoch_ = 1;
+    epoch_ = first_epoch_;
   } else if (phase_ != Phase::kDone || epoch_ > planned_epochs()) {
     return out;
   }
@@ -355,6 +360,7 @@ void PhdAgent::TryNormalize(int epoch, Outbox* out) {
 }
 
 void PhdAgent::FinishEpoch(Outbox* out) {
+  last_record_ = record_;
   if (record_history_) {
     record_.ids = ids_;
     record_.weights = weights_;
@@ -401,6 +407,37 @@ void PhdAgent::Reply(int epoch, std::int32_t to, const std::vector<std::int32_t>
     ids::Insert(&snapshot->second.served, to);
     PruneSnapshots();
   }
+}
+
+Outbox PhdAgent::Degrade() {
+  Outbox out;
+  while (phase_ == Phase::kGather || phase_ == Phase::kUpdate) {
+    record_.degraded = true;
+    if (phase_ == Phase::kGather) {
+      record_.silent_suppliers += static_cast<std::int64_t>(awaiting_.size());
+      awaiting_.clear();
+    } else {
+      // The current scan cannot complete: skip it (its normalizer, if any, is stale later).
+      ++record_.skipped_scans;
+      const std::int32_t s = Plan(epoch_).holder_scans[scan_index_];
+      scans_in_.erase({epoch_, s});
+      normalizers_in_.erase({epoch_, s});
+      ++scan_index_;
+      partial_sent_ = false;
+    }
+    Advance(&out);
+  }
+  // Own scans whose holders' partial sums are missing: nobody waits for their η any more.
+  for (int e = first_plan_epoch_; e <= planned_epochs() && e < epoch_; ++e) {
+    if (Plan(e).scan_holders.empty() || ids::Contains(normalized_epochs_, e)) continue;
+    ids::Insert(&normalized_epochs_, e);
+    own_normalizers_.erase(e);
+    for (auto it = partials_in_.lower_bound({e, std::numeric_limits<std::int32_t>::min()}); it != partials_in_.end() && it->first.first == e;) {
+      it = partials_in_.erase(it);
+    }
+    ++abandoned_normalizations_;
+  }
+  return out;
 }
 
 void PhdAgent::PruneSnapshots() {

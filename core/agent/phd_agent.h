@@ -117,6 +117,9 @@ struct PhdAgentConfig {
   std::shared_ptr<const std::vector<PhdStepPlan>> steps;
   /// Keep each epoch's posterior in history() (the harness checks them); off for long runs.
   bool record_history = true;
+  /// The first filter epoch (≥ 1): the initial ownership is the posterior of first_epoch − 1.
+  /// A robot that joins late (its first epochs ended degraded) starts at its robot epoch.
+  int first_epoch = 1;
 };
 
 /// The robot's particles after one epoch, and how its gather went.
@@ -134,6 +137,12 @@ struct PhdStepRecord {
   std::int64_t duplicates = 0;  ///< Extra copies received (0 when each arrives once).
   std::int64_t missing = 0;     ///< Ids of T never received.
   std::int64_t unexpected = 0;  ///< Ids received outside T.
+  /// Degraded epochs (PhdAgent::Degrade): suppliers that never answered, and scans this robot
+  /// holds that it did not apply (their scan or normalizer never came). Zero otherwise.
+  std::int64_t silent_suppliers = 0;
+  std::int64_t skipped_scans = 0;
+  /// True when the epoch ended degraded.
+  bool degraded = false;
 };
 
 /// What one robot has sent so far: Σ messages and Σ wire bytes (messages::EncodedSize).
@@ -164,6 +173,18 @@ class PhdAgent final : public Agent {
   /// depends on this step's estimate. A robot that has run out of plans is finished() and
   /// keeps serving requests; the next tick (kStart) makes it start the new epoch.
   void AppendStep(PhdStepPlan plan);
+  /// Ends the epoch being worked on at its deadline (the robot's next tick came first):
+  /// suppliers that did not answer are silent (the particles they owed weigh 0 in the
+  /// prediction: PhdStepRecord::missing), scans whose scan or normalizer did not come are not
+  /// applied, and own scans still missing partial sums are never normalized (their holders end
+  /// the epoch degraded too). The epoch then finishes as any other, so its snapshot serves the
+  /// next epoch's customers. Returns what that sends; nothing when nothing was unfinished.
+  [[nodiscard]] Outbox Degrade();
+  /// The counts of the last completed epoch's record (PhdStepRecord without ids and weights),
+  /// kept with or without record_history: the robot's ledger of what that epoch lost.
+  [[nodiscard]] const PhdStepRecord& last_record() const { return last_record_; }
+  /// Own scans given up unnormalized by Degrade.
+  [[nodiscard]] std::int64_t abandoned_normalizations() const { return abandoned_normalizations_; }
   /// Records of epochs 1 … completed_epochs() (empty unless record_history).
   [[nodiscard]] const std::vector<PhdStepRecord>& history() const { return history_; }
   /// The current particles, ids ascending.
@@ -242,6 +263,9 @@ class PhdAgent final : public Agent {
   std::size_t expected_normalizations_ = 0;
   std::vector<PhdStepRecord> history_;
   PhdTraffic traffic_;
+  int first_epoch_ = 1;
+  std::int64_t abandoned_normalizations_ = 0;
+  PhdStepRecord last_record_;  // counts only (ids and weights are empty)
 };
 
 }  // namespace cuvtrack::agent

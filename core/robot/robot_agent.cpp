@@ -1,6 +1,7 @@
 #include "core/robot/robot_agent.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -85,6 +86,12 @@ bool BoxesMeet(const Eigen::AlignedBox2d& a, const Eigen::AlignedBox2d& b) {
 
 }  // namespace
 
+namespace {
+
+constexpr std::array<const char*, 6> kStageNames = {"tick", "beacons", "cells", "walks", "phd", "done"};
+
+}  // namespace
+
 Message EncodeTick(int robot, const TickInput& tick) {
   if (tick.epoch < 0) throw std::invalid_argument("EncodeTick: epoch must be >= 0");
   Message m = agent::MakeMessage(Kind::kStart, messages::kHarnessId, robot, tick.epoch);
@@ -99,6 +106,11 @@ Message EncodeTick(int robot, const TickInput& tick) {
   }
   if (!AllFinite(m.values)) throw std::invalid_argument("EncodeTick: values must be finite");
   return m;
+}
+
+Message EncodeDeadline(int robot, int epoch) {
+  if (epoch < 0) throw std::invalid_argument("EncodeDeadline: epoch must be >= 0");
+  return agent::MakeMessage(Kind::kStart, messages::kHarnessId, robot, epoch);
 }
 
 std::optional<TickInput> DecodeTick(const Message& message, std::string* error) {
@@ -132,6 +144,7 @@ RobotAgent::RobotAgent(RobotConfig config) : config_(std::move(config)), walk_(c
   if (!std::isfinite(config_.b_buffer) || config_.b_buffer < 0.0) throw std::invalid_argument("RobotConfig.b_buffer must be finite and >= 0");
   if (!(config_.comm_range > 0.0)) throw std::invalid_argument("RobotConfig.comm_range must be > 0");
   if (!std::isfinite(config_.max_rho) || config_.max_rho < 0.0) throw std::invalid_argument("RobotConfig.max_rho must be finite and >= 0");
+  if (config_.stale_beacon_epochs < 0) throw std::invalid_argument("RobotConfig.stale_beacon_epochs must be >= 0");
   if (!std::isfinite(config_.density_sigma) || config_.density_sigma < 0.0) {
     throw std::invalid_argument("RobotConfig.density_sigma must be finite and >= 0");
   }
@@ -159,6 +172,7 @@ const EpochOutput& RobotAgent::last_output() const {
 
 Outbox RobotAgent::OnTick(const Message& tick) {
   agent::CheckAddressedTo(tick, config_.id);
+  if (tick.kind == Kind::kStart && tick.values.empty()) return OnDeadline(tick.session);
   std::string error;
   const std::optional<TickInput> input = DecodeTick(tick, &error);
   if (!input) throw std::invalid_argument("robot " + std::to_string(config_.id) + ": " + error);
@@ -168,6 +182,8 @@ Outbox RobotAgent::OnTick(const Message& tick) {
   Outbox out;
   // The PHD filter needs every epoch, so a tracking robot takes only the next one.
   const bool out_of_turn = input->epoch <= epoch_ || (tracking() && epoch_ >= 0 && input->epoch != epoch_ + 1);
+  // The next tick is the epoch's timeout when no deadline came first.
+  if (!out_of_turn && epoch_ >= 0 && config_.degrade_on_deadline && !finished()) Degrade(&out);
   if (out_of_turn || (epoch_ >= 0 && stage_ != Stage::kDone)) {
     ++ignored_ticks_;
     return out;
@@ -187,6 +203,92 @@ Outbox RobotAgent::OnTick(const Message& tick) {
   Redispatch(&out);
   Advance(&out);
   return out;
+}
+
+Outbox RobotAgent::OnDeadline(int epoch) {
+  Outbox out;
+  if (!config_.degrade_on_deadline || epoch != epoch_ || finished()) {
+    ++ignored_ticks_;
+    return out;
+  }
+  Degrade(&out);
+  return out;
+}
+
+void RobotAgent::Degrade(Outbox* out) {
+  Knowledge& k = knowledge_.at(epoch_);
+  DegradedEpoch why;
+  why.stage = kStageNames.at(static_cast<std::size_t>(stage_));
+  for (const agent::Wait& w : waiting_for()) agent::ids::Insert(&why.silent_peers, w.peer);
+  if (!k.output) {
+    // Cells from the beacons that did arrive; nobody learns them (no kCell goes out now).
+    std::vector<std::int32_t> heard;
+    for (const auto& entry : k.beacons) {
+      if (!k.reach || agent::ids::Contains(*k.reach, entry.first)) heard.push_back(entry.first);
+    }
+    BuildOutput(std::move(heard));
+  }
+  k.output->certified = false;
+  if (!k.graph_ready) LearnGraph();
+  walk_.AbandonBefore(WalkKey(epoch_ + 1, 0, 0));
+  if (tracking() && !phd_) {
+    StartPhd(out);  // its filter starts on the cell it has: the initial weight, no step yet
+  } else if (tracking()) {
+    if (stage_ < Stage::kPhd && phd_->planned_epochs() < epoch_) {
+      RunHeldStep(out);
+      why.held_plan = true;
+    }
+    SendAll(out, phd_->Degrade());
+    if (phd_->completed_epochs() >= epoch_) {
+      const agent::PhdStepRecord& r = phd_->last_record();
+      why.missing_particles = r.missing;
+      why.silent_suppliers = r.silent_suppliers;
+      why.skipped_scans = r.skipped_scans;
+    }
+  }
+  ++degraded_epochs_;
+  if (stage_ == Stage::kDone) {
+    // Its command went out; only a walk it served or its own scan's normalization hung.
+    outputs_.back().degraded = why;
+    k.output->degraded = std::move(why);
+  } else {
+    k.output->degraded = std::move(why);
+    FinishEpoch();
+  }
+  Redispatch(out);
+  // What still waits belongs to the epoch that just ended: it can never be handled now.
+  std::erase_if(deferred_, [this](const Message& m) { return m.session <= epoch_; });
+}
+
+void RobotAgent::StartPhd(Outbox* out) {
+  const Knowledge& k = knowledge_.at(epoch_);
+  const EpochOutput& o = *k.output;
+  std::vector<Polygon> lower;
+  for (const std::int32_t j : o.overlap_neighbors) {
+    if (j < config_.id) lower.push_back(k.cells.at(j));
+  }
+  phd_.emplace(agent::PhdAgentConfig{.id = config_.id,
+                                     .context = config_.phd,
+                                     .variant = agent::PhdVariant::kFixed,
+                                     .initial_cell = o.owned_cell,
+                                     .initial_lower_overlap_cells = std::move(lower),
+                                     .steps = std::make_shared<const std::vector<agent::PhdStepPlan>>(),
+                                     .record_history = config_.record_history,
+                                     .first_epoch = epoch_ + 1});
+  SendAll(out, phd_->OnStart());
+}
+
+void RobotAgent::RunHeldStep(Outbox* out) {
+  const Knowledge& now = knowledge_.at(epoch_);
+  const EpochOutput& o = *now.output;
+  agent::PhdStepPlan plan;
+  plan.cell = o.owned_cell;
+  for (const std::int32_t j : o.overlap_neighbors) {
+    if (j < config_.id) plan.lower_overlap_cells.push_back(now.cells.at(j));
+  }
+  plan.scan = phd::SensorScan{config_.id, tick_.estimate, tick_.scan};
+  phd_->AppendStep(std::move(plan));
+  SendAll(out, phd_->OnStart());
 }
 
 Outbox RobotAgent::OnMessage(const Message& message) {
@@ -273,6 +375,10 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
     return true;
   }
   const int epoch = message.session;
+  if (epoch < epoch_ || (epoch == epoch_ && knowledge_.at(epoch).output && knowledge_.at(epoch).output->degraded)) {
+    ++stale_messages_;  // its walk was abandoned at a deadline (never happens without faults)
+    return true;
+  }
   const std::int32_t origin = ids[0];
   const int graph = ids[1];
   const auto split = ids.begin() + 3 + ids[2];
@@ -375,19 +481,7 @@ void RobotAgent::Advance(Outbox* out) {
           if (!tracking()) {
             FinishEpoch();
           } else if (epoch_ == 0 || !phd_) {
-            const EpochOutput& o = *k->output;
-            std::vector<Polygon> lower;
-            for (const std::int32_t j : o.overlap_neighbors) {
-              if (j < config_.id) lower.push_back(k->cells.at(j));
-            }
-            phd_.emplace(agent::PhdAgentConfig{.id = config_.id,
-                                               .context = config_.phd,
-                                               .variant = agent::PhdVariant::kFixed,
-                                               .initial_cell = o.owned_cell,
-                                               .initial_lower_overlap_cells = std::move(lower),
-                                               .steps = std::make_shared<const std::vector<agent::PhdStepPlan>>(),
-                                               .record_history = config_.record_history});
-            SendAll(out, phd_->OnStart());
+            StartPhd(out);
             FinishEpoch();
           } else {
             StartWalks(kCurrentCells, out);
@@ -411,21 +505,32 @@ void RobotAgent::Advance(Outbox* out) {
 }
 
 void RobotAgent::ComputeCells(Outbox* out) {
+  BuildOutput(*knowledge_.at(epoch_).reach);
+  // One broadcast: it reaches the same robots as the beacon (nobody moves within an epoch).
+  Send(out, agent::MakeMessage(Kind::kCell, config_.id, messages::kBroadcastId, epoch_, {}, knowledge_.at(epoch_).output->owned_cell));
+  if (tracking() && epoch_ >= 1) StartWalks(kPreviousCells, out);
+}
+
+void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
   Knowledge& k = knowledge_.at(epoch_);
   EpochOutput o;
   o.epoch = epoch_;
-  o.heard = *k.reach;
+  o.heard = std::move(heard);
   std::map<std::int32_t, geometry::RobotEstimate> used;
   for (const std::int32_t j : o.heard) used.emplace(j, k.beacons.at(j));
-  std::vector<geometry::RobotEstimate> robots = KnownRobots(*config_.environment, k.self, used, &o.rejected);
-  const bool baseline = config_.method == control::CellMethod::kBaseline;
-  if (baseline) {
-    for (geometry::RobotEstimate& r : robots) r.rho = 0.0;
+  o.cells = CellsOf(used, &o.rejected);
+  std::map<std::int32_t, geometry::RobotEstimate> with_stale = used;
+  AddStaleBeacons(&with_stale, &o.stale);
+  if (!o.stale.empty()) {
+    // The silent robots bound where it may move (CAR), not what it owns: their regions stay
+    // held by the robots that hear no one there, so no particle is orphaned.
+    std::vector<std::int32_t> ignored;
+    o.safety_cells = CellsOf(with_stale, &ignored);
   }
-  const auto self = std::find_if(robots.begin(), robots.end(), [this](const auto& r) { return r.id == config_.id; });
-  o.cells = geometry::ComputeRobotCells(*config_.environment, robots, static_cast<std::size_t>(self - robots.begin()),
-                                        config_.b_buffer);
-  if (baseline) o.cells.car.reset();
+  if (config_.stale_beacon_epochs > 0) {
+    for (const std::int32_t j : o.heard) last_beacons_[j] = {epoch_, k.beacons.at(j)};
+  }
+  const bool baseline = config_.method == control::CellMethod::kBaseline;
   o.owned_cell = baseline ? o.cells.voronoi : o.cells.cuv;
   // Who must have been heard: every robot within 2R of q̂_i (it may shape the cells) and, when
   // tracking, every robot whose field of view can meet C_i (its scan updates i's particles).
@@ -433,11 +538,42 @@ void RobotAgent::ComputeCells(Outbox* out) {
   if (tracking()) needed = std::max(needed, FarthestVertex(o.owned_cell, tick_.estimate) + SensorReach(*config_.phd));
   // Estimates lie within ρ of the truth, and nobody is farther away than E is wide.
   const double diameter = config_.environment->diameter();
-  o.certified = std::min(needed + tick_.rho + config_.max_rho, diameter) <= config_.comm_range;
+  o.certified = std::min(needed + tick_.rho + config_.max_rho, diameter) <= config_.comm_range && o.stale.empty();
   k.output = std::move(o);
-  // One broadcast: it reaches the same robots as the beacon (nobody moves within an epoch).
-  Send(out, agent::MakeMessage(Kind::kCell, config_.id, messages::kBroadcastId, epoch_, {}, k.output->owned_cell));
-  if (tracking() && epoch_ >= 1) StartWalks(kPreviousCells, out);
+}
+
+geometry::RobotCells RobotAgent::CellsOf(const std::map<std::int32_t, geometry::RobotEstimate>& beacons,
+                                        std::vector<std::int32_t>* rejected) const {
+  std::vector<geometry::RobotEstimate> robots = KnownRobots(*config_.environment, knowledge_.at(epoch_).self, beacons, rejected);
+  const bool baseline = config_.method == control::CellMethod::kBaseline;
+  if (baseline) {
+    for (geometry::RobotEstimate& r : robots) r.rho = 0.0;
+  }
+  const auto self = std::find_if(robots.begin(), robots.end(), [this](const auto& r) { return r.id == config_.id; });
+  geometry::RobotCells cells =
+      geometry::ComputeRobotCells(*config_.environment, robots, static_cast<std::size_t>(self - robots.begin()), config_.b_buffer);
+  if (baseline) cells.car.reset();
+  return cells;
+}
+
+void RobotAgent::AddStaleBeacons(std::map<std::int32_t, geometry::RobotEstimate>* used, std::vector<std::int32_t>* stale) {
+  // k epochs after its beacon a robot can be anywhere within k (v_max Δt + δ) of it, δ ≤ b
+  // the estimate's largest change per epoch: that ball keeps stale knowledge safe.
+  const double growth = config_.motion.max_speed * config_.motion.time_step + config_.b_buffer;
+  for (auto it = last_beacons_.begin(); it != last_beacons_.end();) {
+    const int age = epoch_ - it->second.first;
+    if (age > config_.stale_beacon_epochs) {
+      it = last_beacons_.erase(it);  // silent too long: declared gone
+      continue;
+    }
+    if (age > 0 && it->first != config_.id && !used->contains(it->first)) {
+      geometry::RobotEstimate grown = it->second.second;
+      grown.rho += age * growth;
+      used->emplace(it->first, grown);
+      stale->push_back(it->first);
+    }
+    ++it;
+  }
 }
 
 void RobotAgent::LearnGraph() {
@@ -445,7 +581,10 @@ void RobotAgent::LearnGraph() {
   EpochOutput& o = *k.output;
   o.overlap_neighbors.clear();
   for (const std::int32_t j : o.heard) {
-    if (agent::CellsOverlap(o.owned_cell, k.cells.at(j), config_.environment->diameter())) o.overlap_neighbors.push_back(j);
+    const auto cell = k.cells.find(j);  // absent only in a degraded epoch (lost kCell)
+    if (cell != k.cells.end() && agent::CellsOverlap(o.owned_cell, cell->second, config_.environment->diameter())) {
+      o.overlap_neighbors.push_back(j);
+    }
   }
   k.graph_ready = true;
 }
@@ -534,8 +673,16 @@ std::optional<Vec2> RobotAgent::WeightedCentroid(const Polygon& cell) const {
 
 void RobotAgent::FinishEpoch() {
   EpochOutput o = *knowledge_.at(epoch_).output;
+  const auto before = knowledge_.find(epoch_ - 1);
+  o.recovering = before != knowledge_.end() && before->second.output && before->second.output->degraded.has_value();
   o.target = control::ChooseTarget(o.owned_cell, config_.goal, WeightedCentroid(o.owned_cell));
-  o.command = control::DecideMotion(config_.method, tick_.estimate, o.cells.voronoi, o.cells.car, o.target, config_.motion);
+  if (o.degraded) {
+    // Holding is safe whatever it missed: it stays where its last certified cell put it.
+    o.command = control::MotionCommand{.goal = tick_.estimate, .velocity = Vec2::Zero(), .mode = control::MotionMode::kNoSafeRegion};
+  } else {
+    const geometry::RobotCells& safe = o.safety_cells ? *o.safety_cells : o.cells;
+    o.command = control::DecideMotion(config_.method, tick_.estimate, safe.voronoi, safe.car, o.target, config_.motion);
+  }
   knowledge_.at(epoch_).output = o;
   if (!config_.record_history) outputs_.clear();
   outputs_.push_back(std::move(o));
@@ -612,6 +759,14 @@ void RobotAgent::AppendState(std::string* out) const {
       w.F64(o.command.goal.y());
     }
   }
+  w.U32(static_cast<std::uint32_t>(last_beacons_.size()));
+  for (const auto& [id, last] : last_beacons_) {
+    w.I32(id);
+    w.I32(last.first);
+    w.F64(last.second.position.x());
+    w.F64(last.second.position.y());
+    w.F64(last.second.rho);
+  }
   walk_.AppendState(out);
   w.U32(static_cast<std::uint32_t>(walk_regions_.size()));
   for (const auto& [key, compact] : walk_regions_) {
@@ -630,6 +785,7 @@ void RobotAgent::AppendState(std::string* out) const {
     w.F64(o.command.velocity.x());
     w.F64(o.command.velocity.y());
     w.U8(static_cast<std::uint8_t>(o.command.mode));
+    w.U8(o.degraded ? 1 : 0);
   }
 }
 

@@ -69,6 +69,11 @@ struct TickInput {
 /// negative epoch or non-finite values.
 [[nodiscard]] messages::Message EncodeTick(int robot, const TickInput& tick);
 
+/// The deadline of epoch `epoch` for `robot`: a kStart with session = epoch and no payload.
+/// The harness hands it out when the network falls quiet with the robot's epoch unfinished
+/// (the next tick's first half: the tick is the only timeout, there is no clock).
+[[nodiscard]] messages::Message EncodeDeadline(int robot, int epoch);
+
 /// The tick of a kStart message, or nullopt with `error` set when the payload is malformed.
 [[nodiscard]] std::optional<TickInput> DecodeTick(const messages::Message& message, std::string* error);
 
@@ -88,6 +93,26 @@ struct RobotConfig {
   double density_sigma = 0.0;
   /// Keep every epoch's output (tests and oracles); otherwise only the last.
   bool record_history = false;
+  /// On its deadline (EncodeDeadline), end an unfinished epoch degraded. False: the protocol
+  /// as printed, which assumes reliable links and waits for every message forever.
+  bool degrade_on_deadline = true;
+  /// For how many epochs a robot that fell silent (its beacon no longer arrives: lost, cut off,
+  /// crashed) still shapes the cells, as its last beacon with ρ grown by
+  /// age · (v_max Δt + b_buffer), b_buffer ≥ the estimate's largest change per epoch. After
+  /// that it is declared gone and the cells grow over its region. 0: never (without faults
+  /// a robot out of radio range is simply not a neighbour).
+  int stale_beacon_epochs = 0;
+};
+
+/// Why an epoch ended degraded, and what it lost (the robot's ledger of that epoch).
+struct DegradedEpoch {
+  std::string stage;                        ///< "beacons", "cells", "walks", "phd" or "done".
+  std::vector<std::int32_t> silent_peers;   ///< Whom it still waited for, ascending.
+  std::int64_t missing_particles = 0;       ///< Prior particles it asked for and never got.
+  std::int64_t silent_suppliers = 0;        ///< Suppliers that never answered.
+  std::int64_t skipped_scans = 0;           ///< Scans on its cell it could not apply.
+  bool held_plan = false;                   ///< The PHD ran a step without exchanges (no plan yet).
+  [[nodiscard]] bool operator==(const DegradedEpoch&) const = default;
 };
 
 /// What one epoch produced.
@@ -98,13 +123,26 @@ struct EpochOutput {
   bool certified = true;              ///< False: "cell not certified" (see the file comment).
   std::vector<std::int32_t> heard;    ///< Robots its beacon reached (whose beacons it used).
   std::vector<std::int32_t> rejected; ///< Beacons left out: outside E or on another estimate.
+  /// Silent robots whose last beacon, grown (RobotConfig::stale_beacon_epochs), bounds the
+  /// motion; the cells are then not certified.
+  std::vector<std::int32_t> stale;
+  /// With stale robots: the cells with their grown balls, whose V_i and CAR the motion uses
+  /// (`cells` and the owned cell ignore them, so their region stays owned).
+  std::optional<geometry::RobotCells> safety_cells;
   std::vector<std::int32_t> overlap_neighbors;  ///< {j : C_i ∩ C_j ≠ ∅} among the heard.
   std::vector<std::int32_t> suppliers;     ///< E_i(C̃_i) over epoch t−1 without i (tracking, t ≥ 1).
   std::vector<std::int32_t> customers;     ///< Robots that ask i for the prior.
   std::vector<std::int32_t> scan_holders;  ///< E_i(F_i) over epoch t.
   std::vector<std::int32_t> holder_scans;  ///< Scans i applies, ascending.
   geometry::Vec2 target = geometry::Vec2::Zero();  ///< c of Alg. 2.
-  control::MotionCommand command;     ///< The motion for the next Δt.
+  control::MotionCommand command;     ///< The motion for the next Δt (holding when degraded).
+  /// Set when the epoch ended at its deadline unfinished: the robot holds still (goal = q̂,
+  /// u = 0, mode kNoSafeRegion), its cells are from the beacons it heard (not certified).
+  std::optional<DegradedEpoch> degraded;
+  /// The epoch after a degraded one: what that epoch left inconsistent (an unannounced cell, a
+  /// designation nobody else knew of) may show here as prior particles nobody supplied, booked
+  /// in the filter's record (PhdStepRecord::missing) rather than hidden.
+  bool recovering = false;
 };
 
 /// Messages and bytes a robot sent (a broadcast counts once, as one radio transmission).
@@ -120,12 +158,16 @@ class RobotAgent final : public agent::Agent {
   explicit RobotAgent(RobotConfig config);
 
   [[nodiscard]] int id() const override { return config_.id; }
-  /// A tick without a payload: ignored (a robot needs to know where it is).
+  /// A start without a payload: ignored (a robot needs to know where it is; a deadline comes
+  /// through OnTick).
   [[nodiscard]] agent::Outbox OnStart() override { return {}; }
   /// Starts epoch tick.session. Throws std::invalid_argument for a malformed payload or an
   /// estimate outside E (the caller's localization is broken). A tick for an epoch not after
   /// the current one (for a tracking robot: not the next one), or while the current one is
-  /// unfinished, is ignored and counted.
+  /// unfinished, is ignored and counted. With RobotConfig::degrade_on_deadline the next tick
+  /// first ends an unfinished epoch degraded (the tick is the only timeout). A deadline (EncodeDeadline) of the current, unfinished
+  /// epoch ends it degraded (RobotConfig::degrade_on_deadline); any other deadline is ignored
+  /// and counted.
   [[nodiscard]] agent::Outbox OnTick(const messages::Message& tick) override;
   [[nodiscard]] agent::Outbox OnMessage(const messages::Message& message) override;
   [[nodiscard]] std::vector<agent::Wait> waiting_for() const override;
@@ -152,6 +194,10 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] std::int64_t ignored_ticks() const { return ignored_ticks_; }
   /// Messages dropped as malformed or out of place (a robot never trusts its peers' bytes).
   [[nodiscard]] std::int64_t rejected_messages() const { return rejected_messages_; }
+  /// Epochs that ended degraded.
+  [[nodiscard]] std::int64_t degraded_epochs() const { return degraded_epochs_; }
+  /// Messages of an epoch already over (late through a delay or duplicate): ignored.
+  [[nodiscard]] std::int64_t stale_messages() const { return stale_messages_; }
   /// Scans received from robots whose field of view this robot's geometry says misses its
   /// cell (possible only with uncertified knowledge): answered with empty partial sums.
   [[nodiscard]] std::int64_t unexpected_scans() const { return unexpected_scans_; }
@@ -188,8 +234,21 @@ class RobotAgent final : public agent::Agent {
   const geometry::Polygon& ExpandedCellOf(int epoch, std::int32_t origin, const geometry::Polygon& cell);
   void Advance(agent::Outbox* out);
   void Redispatch(agent::Outbox* out);
+  [[nodiscard]] agent::Outbox OnDeadline(int epoch);
+  void Degrade(agent::Outbox* out);
+  // The PHD step of a degraded epoch without exchanges: predict the own particles, no scans.
+  void RunHeldStep(agent::Outbox* out);
+  // Creates the PHD agent on this epoch's owned cell (its first step is the next epoch's).
+  void StartPhd(agent::Outbox* out);
+  // The cells of this robot among `beacons` (the baseline with ρ = 0 and no CAR).
+  [[nodiscard]] geometry::RobotCells CellsOf(const std::map<std::int32_t, geometry::RobotEstimate>& beacons,
+                                             std::vector<std::int32_t>* rejected) const;
   void ComputeCells(agent::Outbox* out);
+  // The epoch's cells from the beacons of `heard` (which all arrived).
+  void BuildOutput(std::vector<std::int32_t> heard);
   void LearnGraph();
+  // Adds the silent robots' grown last beacons to `used`, naming them in `stale`.
+  void AddStaleBeacons(std::map<std::int32_t, geometry::RobotEstimate>* used, std::vector<std::int32_t>* stale);
   void StartWalks(int graph, agent::Outbox* out);
   void StartPhdStep(agent::Outbox* out);
   void FinishEpoch();
@@ -213,6 +272,10 @@ class RobotAgent final : public agent::Agent {
   std::int64_t ignored_ticks_ = 0;
   std::int64_t rejected_messages_ = 0;
   std::int64_t unexpected_scans_ = 0;
+  // The last beacon heard from each robot, with its epoch (stale_beacon_epochs > 0).
+  std::map<std::int32_t, std::pair<int, geometry::RobotEstimate>> last_beacons_;
+  std::int64_t degraded_epochs_ = 0;
+  std::int64_t stale_messages_ = 0;
 };
 
 }  // namespace cuvtrack::robot

@@ -35,7 +35,13 @@ constexpr const char* kFooter = R"(Strategies:
   exhaustive  every delivery order up to commuting deliveries (sleep sets + state caching);
               --schedules is the budget; "complete": true when nothing was cut off
 
-Faults (random, pct, lockstep): --faults drop=P,dup=P,delay=P[,seed=N], rates in [0, 1].
+Faults (random, pct, lockstep): --faults KEY=VALUE,... with each key at most once:
+  drop=P, dup=P, delay=P   rates in [0, 1] per delivery (delay: behind its channel's other messages)
+  partition=R+R+...@A-B    robots R cut off from the rest for epochs A..B, then healed
+  crash=R@E                robot R crash-stops at epoch E (never acts again)
+  seed=N                   the fault stream's seed (default: --seed)
+A closed-loop scenario's own "faults" apply when --faults is not given. Reordering across
+channels is what random and pct schedules do. Every fault is a step of the trace.
 
 Output: a summary, or with --json one object {"strategy", "schedules_run", "distinct_traces",
 "complete", "properties", "violations": [{"property", "schedule", "trace", ...}],
@@ -57,9 +63,6 @@ net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
     o.faults = net::ParseFaultSpec(options.faults);
   } catch (const std::invalid_argument& e) {
     throw BadInput(e.what());
-  }
-  if (o.strategy == net::Strategy::kExhaustive && o.faults.any()) {
-    throw BadInput("--faults: cannot be combined with --strategy exhaustive");
   }
   return o;
 }
@@ -93,6 +96,7 @@ std::string WriteTrace(const std::string& directory, const std::string& name, co
   header["property"] = report.property;
   header["finding"] = report.detail;
   header["choices"] = net::FormatSchedule(report.choices);
+  if (options.faults.any()) header["faults"] = net::FormatFaultSpec(options.faults);
   const std::string path = (std::filesystem::path(directory) / (name + ".jsonl")).string();
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   file << net::FormatTrace(header, report.run.trace);
@@ -119,14 +123,19 @@ void PrintReport(std::ostream& out, const char* label, const net::Report& report
 
 int Run(const ExploreCommandOptions& options, std::ostream& out) {
   const auto start = std::chrono::steady_clock::now();
-  const net::ExploreOptions explore_options = ToExploreOptions(options);
+  net::ExploreOptions explore_options = ToExploreOptions(options);
   const ExploreTarget scenario = [&] {
     try {
-      return ReadExploreTarget(options.scenario_path);
+      // --faults replaces a closed loop's own "faults".
+      return ReadExploreTarget(options.scenario_path, options.faults.empty() ? nullptr : &explore_options.faults);
     } catch (const net::ScenarioError& e) {
       throw BadInput(e.what());
     }
   }();
+  explore_options.faults = scenario.faults;
+  if (explore_options.strategy == net::Strategy::kExhaustive && explore_options.faults.any()) {
+    throw BadInput("--faults: cannot be combined with --strategy exhaustive");
+  }
   const net::Model& model = scenario.model;
   if (!options.trace_out.empty()) {
     std::error_code ec;
@@ -209,7 +218,7 @@ void AddExploreCommand(CLI::App& app, CommandResult& result) {
       ->check(CLI::PositiveNumber);
   explore->add_option("--seed", options->seed, "Seed of the random and pct schedules (default 1)")->type_name("S");
   explore->add_option("--depth", options->depth, "PCT bug depth d >= 1 (default 3)")->type_name("D")->check(CLI::PositiveNumber);
-  explore->add_option("--faults", options->faults, "Fault rates, e.g. drop=0.05,dup=0.01,delay=0.2[,seed=N]")->type_name("SPEC");
+  explore->add_option("--faults", options->faults, "Faults, e.g. drop=0.05,dup=0.01,delay=0.2,partition=1+2@3-5,crash=4@2[,seed=N]")->type_name("SPEC");
   explore->add_option("--trace-out", options->trace_out, "Write the trace of every failing run into this directory")->type_name("DIR");
   explore->add_flag("--json", options->json, "Print one JSON object instead of the summary");
   explore->footer(kFooter);

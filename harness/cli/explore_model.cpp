@@ -8,23 +8,26 @@
 
 namespace cuvtrack::cli {
 
-ExploreTarget BuildExploreTarget(const nlohmann::json& document) {
+ExploreTarget BuildExploreTarget(const nlohmann::json& document, const network::FaultSpec* faults) {
   if (document.is_object() && document.contains("task")) {
     const sim::SimScenario scenario = sim::ParseSimScenarioJson(document);
-    network::Model model = sim::BuildClosedLoopModel(scenario);
+    const network::FaultSpec spec = faults != nullptr ? *faults : scenario.faults;
+    network::Model model = sim::BuildClosedLoopModel(scenario, std::nullopt, spec);
     std::vector<std::string> properties = model.properties;
-    return ExploreTarget{.model = std::move(model), .source = document, .properties = std::move(properties), .protocol = "robot"};
+    return ExploreTarget{
+        .model = std::move(model), .source = document, .properties = std::move(properties), .protocol = "robot", .faults = spec};
   }
   network::Scenario scenario = network::ParseScenarioJson(document);
   network::Model model = network::BuildModel(scenario);
   return ExploreTarget{.model = std::move(model),
                        .source = scenario.source,
                        .properties = scenario.properties,
-                       .protocol = std::string(network::ProtocolName(scenario.protocol))};
+                       .protocol = std::string(network::ProtocolName(scenario.protocol)),
+                       .faults = faults != nullptr ? *faults : network::FaultSpec{}};
 }
 
-ExploreTarget ReadExploreTarget(const std::string& path) {
-  return BuildExploreTarget(network::ParseStrictJson(network::ReadTextFile(path)));
+ExploreTarget ReadExploreTarget(const std::string& path, const network::FaultSpec* faults) {
+  return BuildExploreTarget(network::ParseStrictJson(network::ReadTextFile(path)), faults);
 }
 
 }  // namespace cuvtrack::cli

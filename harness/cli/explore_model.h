@@ -19,12 +19,15 @@ struct ExploreTarget {
   nlohmann::json source;                ///< The document as read (embedded in traces).
   std::vector<std::string> properties;  ///< Checked properties, sorted, deadlock_free included.
   std::string protocol;                 ///< The protocol's name; "robot" for closed loops.
+  network::FaultSpec faults;            ///< The faults the model was built with and runs under.
 };
 
-/// Builds the target of a parsed document. Throws network::ScenarioError naming the field.
-[[nodiscard]] ExploreTarget BuildExploreTarget(const nlohmann::json& document);
+/// Builds the target of a parsed document under `faults` (null: a closed loop's own "faults",
+/// none for a protocol scenario); a closed loop's partition and crash are part of its world.
+/// Throws network::ScenarioError naming the field.
+[[nodiscard]] ExploreTarget BuildExploreTarget(const nlohmann::json& document, const network::FaultSpec* faults = nullptr);
 
 /// Reads and builds a scenario file. Throws network::ScenarioError (also when unreadable).
-[[nodiscard]] ExploreTarget ReadExploreTarget(const std::string& path);
+[[nodiscard]] ExploreTarget ReadExploreTarget(const std::string& path, const network::FaultSpec* faults = nullptr);
 
 }  // namespace cuvtrack::cli

@@ -82,7 +82,12 @@ int Run(const ReplayCommandOptions& options, std::ostream& out) {
   const net::TraceFile trace = ReadTrace(options.trace_path);
   const ExploreTarget target = [&] {
     try {
-      return BuildExploreTarget(trace.header["scenario"]);
+      if (!trace.header.contains("faults")) return BuildExploreTarget(trace.header["scenario"]);
+      if (!trace.header["faults"].is_string()) throw BadInput(options.trace_path + ": line 1: faults: not a string");
+      const net::FaultSpec faults = net::ParseFaultSpec(trace.header["faults"].get<std::string>());
+      return BuildExploreTarget(trace.header["scenario"], &faults);
+    } catch (const std::invalid_argument& e) {
+      throw BadInput(options.trace_path + ": line 1: " + e.what());
     } catch (const net::ScenarioError& e) {
       throw BadInput(options.trace_path + ": line 1: scenario." + e.what());
     }

@@ -121,6 +121,13 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
   if (!strategy || *strategy == network::Strategy::kExhaustive) {
     throw BadInput("--strategy: expected lockstep, random or pct, got \"" + o.strategy + "\"");
   }
+  if (!o.faults.empty()) {
+    try {
+      scenario.faults = network::ParseFaultSpec(o.faults);
+    } catch (const std::invalid_argument& e) {
+      throw BadInput(e.what());
+    }
+  }
   if (scenario.name.empty()) scenario.name = std::filesystem::path(o.scenario_path).stem().string();
   const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out_dir);
   std::error_code error;
@@ -134,6 +141,7 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
                                                        .check_oracle = o.check_oracle,
                                                        .strategy = *strategy,
                                                        .schedule_seed = o.schedule_seed,
+                                                       .faults = scenario.faults,
                                                        .progress = [&bar](int done, int total) { bar.Update(done, total); }});
   } catch (const network::ScenarioError& e) {
     throw BadInput(o.scenario_path + ": " + e.what());
@@ -141,6 +149,16 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
   nlohmann::json metrics = sim::MetricsJson(scenario, result.metrics);
   metrics["strategy"] = o.strategy;
   if (*strategy != network::Strategy::kLockstep) metrics["schedule_seed"] = o.schedule_seed;
+  if (scenario.faults.any()) {
+    metrics["faults"] = {{"spec", network::FormatFaultSpec(scenario.faults)},
+                         {"fault_steps", result.fault_steps},
+                         {"degraded_epochs", result.degraded_epochs}};
+    if (o.check_oracle && scenario.task == sim::Task::kTracking) {
+      metrics["faults"]["reconvergence_epochs"] = result.reconvergence_epochs;
+      metrics["faults"]["unconverged_episodes"] = result.unconverged;
+      metrics["faults"]["max_phd_divergence"] = result.max_divergence;
+    }
+  }
   if (o.check_oracle) {
     nlohmann::json checks;
     checks["properties"] = sim::LoopPropertyNames();
@@ -196,6 +214,10 @@ void AddRunCommand(CLI::App& app, CommandResult& result) {
       ->type_name("S");
   run->add_option("--schedule-seed", options->schedule_seed, "Seed of the random and pct delivery orders (default 1)")->type_name("N");
   run->add_option("--format", options->format, "Plot format: svg (default) or png")->type_name("FMT");
+  run->add_option("--faults", options->faults,
+                  "Faults (as 'cuv explore --faults'), e.g. drop=0.05,dup=0.01,delay=0.2,partition=1+2@3-5,crash=4@2[,seed=N]; "
+                  "default: the scenario's \"faults\"")
+      ->type_name("SPEC");
   run->add_flag("--quiet", options->quiet, "No progress bar");
   run->callback([options, &result] { result.exit_code = RunRun(*options, std::cout, std::cerr); });
 }

@@ -29,6 +29,7 @@ struct RunCommandOptions {
   std::string strategy = "lockstep";   ///< Delivery order: lockstep, random or pct.
   std::uint64_t schedule_seed = 1;     ///< Seed of the random and PCT delivery orders.
   std::string format = "svg";          ///< Plot format: svg or png.
+  std::string faults;                  ///< --faults SPEC; empty: the scenario's "faults".
   bool quiet = false;                  ///< No progress bar.
 };
 

@@ -17,6 +17,7 @@ cuvtrack_add_test(sim_test unit
   test/world_models_test.cpp
   test/trial_test.cpp
   test/closed_loop_test.cpp
+  test/closed_loop_faults_test.cpp
   test/sweep_test.cpp
 )
 target_link_libraries(sim_test PRIVATE cuvtrack_sim)

@@ -16,6 +16,7 @@
 #include "core/phd/extraction.h"
 #include "harness/network/phd_model.h"
 #include "harness/network/scheduler.h"
+#include "harness/network/strict_json.h"
 
 namespace cuvtrack::sim {
 namespace {
@@ -69,7 +70,8 @@ void WritePoints(messages::ByteWriter& w, const std::vector<Vec2>& points) {
 std::vector<std::string> LoopPropertyNames() {
   std::vector<std::string> names = {kCarSeparation,         kCellsMatchCentralized,        kCuvCoverage,
                                     network::kDeadlockFree, kExchangeSetsComplete,         network::kNoDoubleCounting,
-                                    network::kParticlesConserved, network::kPhdMatchesCentralized};
+                                    network::kParticlesConserved, network::kPhdMatchesCentralized, kEpochsProgress,
+                                    kMassAccounted,         kCrashCoverage};
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -81,6 +83,12 @@ ClosedLoop::ClosedLoop(std::shared_ptr<const SimScenario> scenario, LoopOptions 
   const SimScenario& s = *scenario_;
   environment_ = std::make_shared<const geometry::Environment>(EnvironmentPolygon(s));
   n_ = s.robots.count;
+  const network::FaultSpec& f = options_.faults;
+  const auto check_robot = [this](int robot) {
+    if (robot >= n_) throw network::ScenarioError("faults", "robot " + std::to_string(robot) + " does not exist (" + std::to_string(n_) + " robots)");
+  };
+  if (f.crash) check_robot(f.crash->robot);
+  if (f.partition) check_robot(f.partition->robots.back());
   steps_ = options_.steps ? std::min(*options_.steps, StepCount(s)) : StepCount(s);
   comm_range_ = s.comm_range.value_or(environment_->diameter() * (1.0 + 1e-9));
   std::mt19937_64 team_rng = StreamRng(s.seed, kTeam);
@@ -121,6 +129,7 @@ ClosedLoop::ClosedLoop(std::shared_ptr<const SimScenario> scenario, LoopOptions 
   for (int k = 0; k < n_; ++k) frame_robots_[k].goal = estimates_[k];
   reached_.assign(static_cast<std::size_t>(n_), false);
   if (Checking(network::kPhdMatchesCentralized) && phd_) oracle_filter_.emplace(s.filter);
+  if (Checking(network::kPhdMatchesCentralized) && phd_ && options_.faults.any()) reference_filter_.emplace(s.filter);
 }
 
 std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
@@ -140,6 +149,8 @@ std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
     c.phd = phd_;
     if (s.task == Task::kDensity) c.density_sigma = s.density.sigma;
     c.record_history = Checking(network::kNoDoubleCounting) || Checking(network::kParticlesConserved);
+    c.degrade_on_deadline = s.degrade_on_timeout;
+    if (options_.faults.any()) c.stale_beacon_epochs = kSilentEpochs;
     agents.push_back(std::make_unique<robot::RobotAgent>(std::move(c)));
   }
   return agents;
@@ -156,7 +167,8 @@ void ClosedLoop::AddFinding(const char* property, std::string detail) {
 std::vector<int> ClosedLoop::Reach(int sender) const {
   std::vector<int> receivers;
   for (int k = 0; k < n_; ++k) {
-    if (k != sender && (truth_[k] - truth_[sender]).norm() <= comm_range_) receivers.push_back(k);
+    if (k == sender || options_.faults.Cut(sender, k, epoch_)) continue;
+    if ((truth_[k] - truth_[sender]).norm() <= comm_range_) receivers.push_back(k);
   }
   return receivers;
 }
@@ -164,6 +176,7 @@ std::vector<int> ClosedLoop::Reach(int sender) const {
 std::vector<messages::Message> ClosedLoop::Ticks() {
   std::vector<messages::Message> ticks;
   for (int k = 0; k < n_; ++k) {
+    if (!Alive(k)) continue;  // crash-stop: it never acts again
     robot::TickInput tick;
     tick.epoch = epoch_;
     tick.estimate = estimates_[k];
@@ -187,23 +200,50 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
     if (r == nullptr) throw std::logic_error("ClosedLoop: robot " + std::to_string(k) + " is not a RobotAgent");
     robots.push_back(r);
   }
+  // Under faults an epoch may never complete: its robots get their deadline (the first half
+  // of the next tick) and end it degraded, so that what is measured is what they decided.
+  if (options_.faults.any() && !deadline_passed_) {
+    std::vector<messages::Message> deadlines;
+    for (const robot::RobotAgent* r : robots) {
+      if (Alive(r->id()) && r->epoch() == epoch_ && !r->finished()) deadlines.push_back(robot::EncodeDeadline(r->id(), epoch_));
+    }
+    if (!deadlines.empty()) {
+      deadline_passed_ = true;
+      return deadlines;
+    }
+  }
+  deadline_passed_ = false;
+  complete_now_ = !CutAt(epoch_);
   for (const robot::RobotAgent* r : robots) {
+    if (!Alive(r->id())) continue;
     if (!r->finished() || r->epoch() != epoch_) {
-      // Nothing is in flight and the robot still waits: the run cannot go on.
-      std::string detail = At(epoch_, r->id()) + ": the epoch did not finish";
+      // Nothing is in flight and the robot still waits, past its deadline if it had one: the
+      // run cannot go on.
+      std::string detail = At(epoch_, r->id()) + (options_.faults.any() ? ": the epoch neither finished nor degraded by its deadline"
+                                                                       : ": the epoch did not finish");
       if (check_stats_.uncertified_cells > 0) {
         detail += " (" + std::to_string(check_stats_.uncertified_cells) +
                   " robot-epochs so far had knowledge not certified by the radio range: comm_range is too short)";
       }
       AddFinding(network::kDeadlockFree, std::move(detail));
       done_ = true;
+    } else if (r->last_output().degraded) {
+      ++check_stats_.degraded_epochs;
+      if (!options_.faults.any()) AddFinding(kEpochsProgress, At(epoch_, r->id()) + ": degraded in a run without faults");
+      complete_now_ = false;
+    } else if (phd_ && epoch_ >= 1 && (r->phd() == nullptr || r->phd()->completed_epochs() != epoch_)) {
+      complete_now_ = false;  // its filter started late (its first epochs degraded): no step yet
     } else if (r->epoch_done() && !r->last_output().certified && r->last_output().epoch == epoch_) {
       ++check_stats_.uncertified_cells;
     }
   }
   if (done_) return {};
+  if (!complete_now_ && epoch_ >= 0) check_stats_.degraded_team_epochs += CutAt(epoch_) ? 0 : 1;
+  previous_weights_ = weights_;
   Measure(robots);
   if (!options_.checks.empty()) Check(robots);
+  complete_before_ = complete_now_;
+  pristine_ = pristine_ && complete_now_;
   if (options_.progress) options_.progress(epoch_, steps_);
   if (epoch_ == steps_) {
     Finish(robots);
@@ -226,6 +266,7 @@ void ClosedLoop::Measure(const std::vector<const robot::RobotAgent*>& robots) {
   if (phd_ && epoch_ >= 1) {
     weights_.assign(static_cast<std::size_t>(phd_->grid.size()), 0.0);
     for (const robot::RobotAgent* r : robots) {
+      if (!Alive(r->id()) || r->phd() == nullptr) continue;  // a crashed robot's particles are gone
       const agent::PhdAgent& p = *r->phd();
       for (std::size_t k = 0; k < p.particle_ids().size(); ++k) weights_[static_cast<std::size_t>(p.particle_ids()[k])] = p.particle_weights()[k];
     }
@@ -266,6 +307,7 @@ void ClosedLoop::SimulateStep(const std::vector<const robot::RobotAgent*>& robot
   if (targets_) targets_->Step(target_rng_);
   if (density_) density_->Step(density_rng_);
   for (int k = 0; k < n_; ++k) {
+    if (!Alive(k)) continue;  // crashed where it stands
     const control::MotionCommand& command = robots[k]->last_output().command;
     if (command.mode == control::MotionMode::kDeadlockAvoidance) ++m.deadlock_avoidance_steps;
     if (command.mode == control::MotionMode::kNoSafeRegion) ++m.no_safe_region_steps;
@@ -310,8 +352,9 @@ void ClosedLoop::Finish(const std::vector<const robot::RobotAgent*>& robots) {
   std::vector<Vec2> points = targets_ ? targets_->positions() : density_ ? density_->means() : std::vector<Vec2>{};
   snap.frame = Frame{steps_ * s.time_step, frame_robots_, std::move(points)};
   for (const robot::RobotAgent* r : robots) {
-    snap.cells.push_back(r->last_output().owned_cell);
-    snap.cars.push_back(s.method == Method::kCuv ? r->last_output().cells.car : std::nullopt);
+    const bool acted = !r->outputs().empty();  // a robot that crashed at epoch 0 never did
+    snap.cells.push_back(acted ? r->last_output().owned_cell : Polygon{});
+    snap.cars.push_back(acted && s.method == Method::kCuv ? r->last_output().cells.car : std::nullopt);
   }
   if (phd_) snap.phd = weights_;
   snap.estimated_targets = estimated_targets_;
@@ -321,7 +364,88 @@ void ClosedLoop::Check(const std::vector<const robot::RobotAgent*>& robots) {
   ++check_stats_.epochs_checked;
   CheckCells(robots);
   if (phd_) CheckFilter(robots);
+  if (phd_ && Checking(kMassAccounted)) CheckLedger(robots);
   CheckSafety(robots);
+  if (Checking(kCrashCoverage)) CheckCrashCoverage(robots);
+}
+
+bool ClosedLoop::CutAt(int epoch) const {
+  const network::FaultSpec& f = options_.faults;
+  return (f.partition && epoch >= f.partition->first && epoch <= f.partition->last) || (f.crash && f.crash->epoch == epoch);
+}
+
+std::vector<geometry::RobotCells> ClosedLoop::CentralCells(int k, bool baseline) const {
+  std::vector<geometry::RobotEstimate> team;
+  for (int j = 0; j < n_; ++j) {
+    if (Alive(j) && (j == k || !options_.faults.Cut(k, j, epoch_))) team.push_back({j, estimates_[j], baseline ? 0.0 : rho_[j]});
+  }
+  return geometry::ComputeDiagram(*environment_, team, result_.metrics.b_buffer);
+}
+
+void ClosedLoop::CheckLedger(const std::vector<const robot::RobotAgent*>& robots) {
+  if (epoch_ < 1) return;
+  const auto size = static_cast<std::size_t>(phd_->grid.size());
+  std::vector<char> held(size, 0);
+  for (int k = 0; k < n_; ++k) {
+    if (!Alive(k) || robots[k]->phd() == nullptr) continue;
+    const agent::PhdAgent& p = *robots[k]->phd();
+    for (const std::int32_t id : p.particle_ids()) held[static_cast<std::size_t>(id)] = 1;
+    if (p.completed_epochs() != epoch_) continue;  // no filter step yet (it joined late)
+    const agent::PhdStepRecord& r = p.last_record();
+    const std::optional<robot::DegradedEpoch>& d = robots[k]->last_output().degraded;
+    const bool booked = robots[k]->last_output().recovering && r.duplicates == 0 && r.unexpected == 0;
+    if (!d && !booked && (r.missing != 0 || r.duplicates != 0 || r.unexpected != 0 || r.degraded)) {
+      AddFinding(kMassAccounted, At(epoch_, k) + ": a complete epoch lost " + std::to_string(r.missing) + " particles, doubled " +
+                                     std::to_string(r.duplicates) + ", got " + std::to_string(r.unexpected) + " unrequested");
+    }
+    if (d && (d->missing_particles != r.missing || d->silent_suppliers != r.silent_suppliers || d->skipped_scans != r.skipped_scans)) {
+      AddFinding(kMassAccounted, At(epoch_, k) + ": its degraded epoch's ledger differs from its filter's record");
+    }
+  }
+  for (std::size_t id = 0; id < size; ++id) {
+    if (held[id] == 0) {
+      AddFinding(kMassAccounted, "epoch " + std::to_string(epoch_) + ": particle " + std::to_string(id) + " is held by no live robot");
+      break;
+    }
+  }
+}
+
+void ClosedLoop::CheckCrashCoverage(const std::vector<const robot::RobotAgent*>& robots) {
+  const network::FaultSpec& f = options_.faults;
+  if (!f.crash || epoch_ < f.crash->epoch + kSilentEpochs || !complete_now_ || f.crash->robot >= n_) return;
+  double area = 0.0;
+  bool holds_crashed = false;
+  for (int k = 0; k < n_; ++k) {
+    if (!Alive(k)) continue;
+    const Polygon& v = robots[k]->last_output().cells.voronoi;
+    area += geometry::Area(v);
+    holds_crashed = holds_crashed || geometry::Contains(v, truth_[f.crash->robot]);
+  }
+  const double total = geometry::Area(environment_->polygon());
+  if (std::abs(area - total) > 1e-6 * total || !holds_crashed) {
+    AddFinding(kCrashCoverage, "epoch " + std::to_string(epoch_) + ": the survivors' cells cover " + std::to_string(area) + " of " +
+                                   std::to_string(total) + (holds_crashed ? "" : ", and none holds the crashed robot's position"));
+  }
+}
+
+void ClosedLoop::MeasureReconvergence(const std::vector<phd::SensorScan>& scans) {
+  reference_filter_->Step(scans);
+  const std::span<const double> reference = reference_filter_->weights();
+  double distance = 0.0;
+  double mass = 0.0;
+  for (std::size_t j = 0; j < reference.size() && j < weights_.size(); ++j) {
+    distance += std::abs(weights_[j] - reference[j]);
+    mass += reference[j];
+  }
+  const double relative = mass > 0.0 ? distance / mass : distance;
+  check_stats_.max_divergence = std::max(check_stats_.max_divergence, relative);
+  if (!complete_now_) {
+    open_episode_ = epoch_;
+  } else if (open_episode_ && relative <= kReconvergedTolerance) {
+    check_stats_.reconvergence_epochs.push_back(epoch_ - *open_episode_);
+    open_episode_.reset();
+  }
+  if (epoch_ == steps_ && open_episode_) ++check_stats_.unconverged;
 }
 
 void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots) {
@@ -333,10 +457,16 @@ void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots)
   std::vector<Polygon> owned;
   for (const geometry::RobotCells& c : central) owned.push_back(baseline ? c.voronoi : c.cuv);
   const bool checking = Checking(kCellsMatchCentralized);
+  const bool cut = CutAt(epoch_) || (options_.faults.crash && epoch_ >= options_.faults.crash->epoch);
   for (int k = 0; k < n_; ++k) {
+    if (!Alive(k)) continue;
     const robot::EpochOutput& o = robots[k]->last_output();
     if (!checking || !o.certified) continue;
-    const geometry::RobotCells& c = central[k];
+    // Cut off from some robots, a robot can only know the diagram of those it can hear.
+    std::vector<geometry::RobotCells> side;
+    if (cut) side = CentralCells(k, baseline);
+    const auto own = std::find_if(side.begin(), side.end(), [k](const geometry::RobotCells& c) { return c.id == k; });
+    const geometry::RobotCells& c = cut ? *own : central[k];
     const bool car_same = baseline || (o.cells.car.has_value() == c.car.has_value() && (!c.car || SamePolygon(*o.cells.car, *c.car)));
     if (!SamePolygon(o.cells.voronoi, c.voronoi) || !SamePolygon(o.cells.cuv, c.cuv) || !car_same ||
         o.cells.cuv_neighbors != c.cuv_neighbors || o.cells.voronoi_neighbors != c.voronoi_neighbors ||
@@ -344,7 +474,8 @@ void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots)
       AddFinding(kCellsMatchCentralized, At(epoch_, k) + ": its certified cells differ from the centralized diagram's");
     }
   }
-  if (Checking(kExchangeSetsComplete) && phd_ && epoch_ >= 1 && !oracle_owned_.empty()) {
+  // The brute force knows every robot's cells of both epochs: only complete epochs compare.
+  if (Checking(kExchangeSetsComplete) && phd_ && epoch_ >= 1 && !oracle_owned_.empty() && complete_now_ && complete_before_ && !cut) {
     std::vector<int> ids;
     std::vector<std::vector<std::int32_t>> voronoi;
     for (int k = 0; k < n_; ++k) {
@@ -377,15 +508,25 @@ void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots)
 
 void ClosedLoop::CheckFilter(const std::vector<const robot::RobotAgent*>& robots) {
   if (epoch_ < 1) return;
+  std::vector<phd::SensorScan> scans;
+  for (int k = 0; k < n_; ++k) {
+    if (Alive(k)) scans.push_back({k, estimates_[k], scans_[k]});
+  }
   if (oracle_filter_) {
-    std::vector<phd::SensorScan> scans;
-    for (int k = 0; k < n_; ++k) scans.push_back({k, estimates_[k], scans_[k]});
+    // One centralized step from the team's own prior: bitwise equal whenever this epoch and
+    // the one before lost nothing (then every copy of a particle agrees). Without faults the
+    // resync is a no-op, since the team equalled the filter the epoch before.
+    if (!previous_weights_.empty()) oracle_filter_->set_weights(previous_weights_);
     oracle_filter_->Step(scans);
     const std::span<const double> expected = oracle_filter_->weights();
-    if (!std::equal(expected.begin(), expected.end(), weights_.begin(), weights_.end(), SameBits)) {
+    if (complete_now_ && pristine_ && !std::equal(expected.begin(), expected.end(), weights_.begin(), weights_.end(), SameBits)) {
       AddFinding(network::kPhdMatchesCentralized, "epoch " + std::to_string(epoch_) + ": the team's PHD differs from the centralized filter");
     }
   }
+  if (reference_filter_) MeasureReconvergence(scans);
+  // The copies agree, each particle has one designated holder and the gathers are exact in
+  // epochs that lost nothing after one that lost nothing; kMassAccounted covers the others.
+  if (!complete_now_ || !pristine_) return;
   const bool double_counting = Checking(network::kNoDoubleCounting);
   const bool conserved = Checking(network::kParticlesConserved);
   if (!double_counting && !conserved) return;
@@ -393,6 +534,7 @@ void ClosedLoop::CheckFilter(const std::vector<const robot::RobotAgent*>& robots
   std::vector<int> holders(size, 0);
   std::vector<int> designations(size, 0);
   for (int k = 0; k < n_; ++k) {
+    if (!Alive(k) || robots[k]->phd() == nullptr) continue;
     const agent::PhdAgent& p = *robots[k]->phd();
     if (p.history().empty()) continue;
     const agent::PhdStepRecord& r = p.history().back();
@@ -430,11 +572,12 @@ void ClosedLoop::CheckSafety(const std::vector<const robot::RobotAgent*>& robots
   if (scenario_->method != Method::kCuv) return;
   bool all_cars = true;
   for (int k = 0; k < n_; ++k) {
+    if (!Alive(k)) continue;
     const robot::EpochOutput& o = robots[k]->last_output();
     if (Checking(kCuvCoverage) && !geometry::Contains(o.cells.cuv, truth_[k])) {
       AddFinding(kCuvCoverage, At(epoch_, k) + ": the true position lies outside C_i");
     }
-    if (!o.cells.car) {
+    if (!(o.safety_cells ? o.safety_cells->car : o.cells.car)) {
       all_cars = false;
       ++check_stats_.empty_cars;
     }
@@ -457,6 +600,9 @@ void ClosedLoop::AppendState(std::string* out) const {
   messages::ByteWriter w(out);
   w.I32(epoch_);
   w.U8(done_ ? 1 : 0);
+  w.U8(deadline_passed_ ? 1 : 0);
+  w.U8(complete_before_ ? 1 : 0);
+  w.U8(pristine_ ? 1 : 0);
   WritePoints(w, truth_);
   WritePoints(w, estimates_);
   for (const LocalizationError& e : errors_) {
@@ -475,8 +621,8 @@ void ClosedLoop::AppendState(std::string* out) const {
   }
 }
 
-network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps) {
-  LoopOptions options{.record_frames = false, .checks = LoopPropertyNames(), .steps = steps, .progress = {}};
+network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps, const network::FaultSpec& faults) {
+  LoopOptions options{.record_frames = false, .checks = LoopPropertyNames(), .steps = steps, .progress = {}, .faults = faults};
   auto loop = std::make_unique<ClosedLoop>(std::make_shared<const SimScenario>(scenario), std::move(options));
   std::vector<std::unique_ptr<agent::Agent>> agents = loop->MakeAgents();
   network::Model model{.initial = network::World(std::move(agents), std::move(loop)), .properties = LoopPropertyNames(), .check = {}};

@@ -41,6 +41,24 @@ inline constexpr const char* kCellsMatchCentralized = "cells_match_centralized";
 inline constexpr const char* kExchangeSetsComplete = "exchange_sets_complete";
 inline constexpr const char* kCuvCoverage = "cuv_coverage";
 inline constexpr const char* kCarSeparation = "car_separation";
+/// Under faults: no epoch degrades in a run without faults, and every robot is at the current
+/// epoch after its deadline (with kDeadlockFree: every epoch completes or degrades by then).
+inline constexpr const char* kEpochsProgress = "epochs_progress";
+/// The per-epoch ledger: an epoch that neither ended degraded nor followed a degraded one lost
+/// and duplicated nothing (PhdStepRecord missing = duplicates = unexpected = 0); one after a
+/// degraded epoch may only miss prior particles (robot::EpochOutput::recovering, booked in its
+/// record); a degraded one booked every silent supplier and skipped scan in its
+/// robot::DegradedEpoch, equal to its filter's record; every particle is held by a live robot.
+inline constexpr const char* kMassAccounted = "mass_accounted";
+/// Crash-stop: from kSilentEpochs + 1 epochs after a crash on (once the crashed robot is
+/// declared gone, in epochs where no survivor degraded), the survivors' Voronoi cells tile E (Σ area = area(E)) and one of them holds the crashed robot's position.
+inline constexpr const char* kCrashCoverage = "crash_coverage";
+/// Under faults, the epochs a silent robot still shapes its neighbours' cells (its last beacon
+/// grown, robot::RobotConfig::stale_beacon_epochs) before it is declared gone.
+inline constexpr int kSilentEpochs = 2;
+/// Relative L1 distance Σ|w − w_ref| / Σ w_ref under which the team's PHD counts as converged
+/// back to the fault-free centralized filter after a degraded epoch.
+inline constexpr double kReconvergedTolerance = 1e-6;
 
 /// Every in-loop property, sorted.
 [[nodiscard]] std::vector<std::string> LoopPropertyNames();
@@ -56,6 +74,10 @@ struct LoopOptions {
   std::optional<int> steps;
   /// Called after every epoch with (steps done, total).
   std::function<void(int, int)> progress;
+  /// Partition and crash of the fault model: the radio does not reach across the cut, and a
+  /// crashed robot gets no tick and does not move. (Drops, duplicates and delays are the
+  /// network's: network::FaultInjector applies them, and the cut's unicasts, to deliveries.)
+  network::FaultSpec faults;
 };
 
 /// Counters of the in-loop checks.
@@ -63,6 +85,16 @@ struct LoopCheckStats {
   std::int64_t epochs_checked = 0;
   std::int64_t uncertified_cells = 0;  ///< Robot-epochs whose cell was not certified.
   std::int64_t empty_cars = 0;         ///< Robot-epochs with an empty CAR (CUV method).
+  std::int64_t degraded_epochs = 0;    ///< Robot-epochs that ended degraded at their deadline.
+  std::int64_t degraded_team_epochs = 0;  ///< Epochs in which some robot degraded.
+  /// Tracking under faults: for each episode of degraded epochs, the epochs from its last
+  /// degraded epoch until the team's PHD was within kReconvergedTolerance of the fault-free
+  /// centralized filter (on the live robots' scans); episodes still open at the end are counted
+  /// in `unconverged`.
+  std::vector<int> reconvergence_epochs;
+  int unconverged = 0;
+  /// The largest relative L1 distance to the fault-free filter seen.
+  double max_divergence = 0.0;
 };
 
 class ClosedLoop final : public network::Driver {
@@ -91,6 +123,8 @@ class ClosedLoop final : public network::Driver {
 
  private:
   [[nodiscard]] bool Checking(const char* property) const;
+  // False once robot k has crashed (FaultSpec::Crashed at the current epoch).
+  [[nodiscard]] bool Alive(int k) const { return !options_.faults.Crashed(k, epoch_); }
   void AddFinding(const char* property, std::string detail);
   [[nodiscard]] std::vector<messages::Message> Ticks();
   void Measure(const std::vector<const robot::RobotAgent*>& robots);
@@ -98,6 +132,13 @@ class ClosedLoop final : public network::Driver {
   void CheckCells(const std::vector<const robot::RobotAgent*>& robots);
   void CheckFilter(const std::vector<const robot::RobotAgent*>& robots);
   void CheckSafety(const std::vector<const robot::RobotAgent*>& robots);
+  void CheckLedger(const std::vector<const robot::RobotAgent*>& robots);
+  void CheckCrashCoverage(const std::vector<const robot::RobotAgent*>& robots);
+  void MeasureReconvergence(const std::vector<phd::SensorScan>& scans);
+  // True when a partition holds at `epoch`, or a robot crashes then.
+  [[nodiscard]] bool CutAt(int epoch) const;
+  // The centralized diagram robot k can know: the live robots it is not cut off from.
+  [[nodiscard]] std::vector<geometry::RobotCells> CentralCells(int k, bool baseline) const;
   void SimulateStep(const std::vector<const robot::RobotAgent*>& robots);
   void Finish(const std::vector<const robot::RobotAgent*>& robots);
 
@@ -131,6 +172,15 @@ class ClosedLoop final : public network::Driver {
   std::optional<phd::PhdFilter> oracle_filter_;
   std::vector<geometry::Polygon> oracle_owned_;  // the centralized owned cells of the last epoch
   bool all_cars_before_ = false;
+  bool deadline_passed_ = false;  // the deadlines of epoch_ went out
+  bool complete_now_ = true;      // epoch_: no robot degraded, nothing cut
+  bool complete_before_ = true;   // the same of epoch_ − 1
+  // No epoch so far lost anything: the copies of every particle still agree (a degraded
+  // epoch leaves copies in overlaps that never agree again; see the README's findings).
+  bool pristine_ = true;
+  std::vector<double> previous_weights_;  // the team's PHD after epoch_ − 1
+  std::optional<phd::PhdFilter> reference_filter_;  // fault-free, never resynced
+  std::optional<int> open_episode_;  // last degraded epoch not yet reconverged
   std::vector<network::Finding> findings_;
   std::map<std::string, int> finding_counts_;
   LoopCheckStats check_stats_;
@@ -141,6 +191,7 @@ class ClosedLoop final : public network::Driver {
 /// property checked every epoch; the check returns what the loop found (an epoch that does not
 /// finish ends the run, which the explorer reports as a deadlock with its wait-for graph).
 /// Throws network::ScenarioError when the team cannot be placed.
-[[nodiscard]] network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps = std::nullopt);
+[[nodiscard]] network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps = std::nullopt,
+                                                  const network::FaultSpec& faults = {});
 
 }  // namespace cuvtrack::sim

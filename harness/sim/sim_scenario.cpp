@@ -19,10 +19,11 @@ constexpr std::array<std::string_view, 2> kMethodNames = {"cuv", "baseline"};
 constexpr std::array<std::string_view, 3> kTaskNames = {"tracking", "density", "goals"};
 constexpr std::array<std::string_view, 3> kPlacementNames = {"boundary", "random", "explicit"};
 constexpr std::array<std::string_view, 2> kMotionNames = {"static", "random_walk"};
-constexpr std::array<std::string_view, 17> kTopKeys = {
+constexpr std::array<std::string_view, 19> kTopKeys = {
     "name",    "notes",  "environment", "duration",      "time_step", "seed",    "method",  "task",
     "robots",  "localization", "b_buffer", "deadlock_step", "density", "targets", "filter", "metrics",
-    "comm_range"};
+    "comm_range", "faults", "timeout"};
+constexpr std::array<std::string_view, 2> kTimeoutNames = {"degrade", "wait"};
 constexpr std::array<std::string_view, 11> kRobotKeys = {"count",      "placement",   "positions", "goals",
                                                          "sigma",      "confidence_c", "max_speed", "gain",
                                                          "body_radius", "goal_tolerance", "comment"};
@@ -234,6 +235,15 @@ SimScenario ParseSimScenarioJson(const json& document) {
   }
   if (const json* x = Find(body, "deadlock_step")) s.deadlock_step = Positive(*x, "deadlock_step");
   if (const json* x = Find(body, "comm_range")) s.comm_range = Positive(*x, "comm_range");
+  if (const json* x = Find(body, "faults")) {
+    if (!x->is_string()) throw ScenarioError("faults", "not a string (the --faults grammar)");
+    try {
+      s.faults = network::ParseFaultSpec(x->get<std::string>());
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError("faults", e.what());
+    }
+  }
+  if (const json* x = Find(body, "timeout")) s.degrade_on_timeout = Choice(*x, kTimeoutNames, "timeout") == 0;
   if (const json* x = Find(body, "density")) {
     if (s.task != Task::kDensity) throw ScenarioError("density", "given, but task is not \"density\"");
     Object(*x, "density");

@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/geometry/types.h"
+#include "harness/network/scheduler.h"
 #include "core/phd/phd_filter.h"
 
 namespace cuvtrack::sim {
@@ -141,6 +142,12 @@ struct SimScenario {
   /// r_comm: a broadcast reaches the robots within this distance of the sender's true
   /// position; nullopt: the environment's diameter (every robot hears every robot).
   std::optional<double> comm_range;
+  /// "faults": the faults `cuv explore` and `cuv run` apply when --faults is not given (the
+  /// --faults grammar, network::ParseFaultSpec); none by default.
+  network::FaultSpec faults;
+  /// "timeout": "degrade" (default) ends an epoch that has not completed by its deadline tick
+  /// degraded; "wait" is the protocol as printed, which waits for every message forever.
+  bool degrade_on_timeout = true;
   DensityConfig density;
   TargetsConfig targets;
   /// The filter (grid, target and sensor models). The grid is always E.

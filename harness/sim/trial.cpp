@@ -16,23 +16,35 @@ std::int64_t DeliveryBudget(int robots, int steps) {
   return (static_cast<std::int64_t>(steps) + 1) * (10'000 + 100'000 * static_cast<std::int64_t>(robots));
 }
 
-// Delivers until the loop is over, in the chosen order; returns the deliveries made.
-std::int64_t Deliver(network::World& world, const TrialOptions& options, std::int64_t budget) {
-  if (options.strategy == network::Strategy::kLockstep) return network::DeliverInLockstep(world, budget);
+// Delivers until the loop is over, in the chosen order (with faults when configured);
+// returns the deliveries made and counts the fault steps in `fault_steps`.
+std::int64_t Deliver(network::World& world, const TrialOptions& options, std::int64_t budget, std::int64_t* fault_steps) {
+  const bool faulty = options.faults.any();
+  if (options.strategy == network::Strategy::kLockstep && !faulty) return network::DeliverInLockstep(world, budget);
   std::unique_ptr<network::Policy> policy;
-  if (options.strategy == network::Strategy::kRandom) {
+  if (options.strategy == network::Strategy::kLockstep) {
+    policy = std::make_unique<network::LockstepPolicy>();
+  } else if (options.strategy == network::Strategy::kRandom) {
     policy = std::make_unique<network::RandomPolicy>(options.schedule_seed);
   } else if (options.strategy == network::Strategy::kPct) {
     policy = std::make_unique<network::PctPolicy>(options.schedule_seed, 3, std::max<std::int64_t>(1, budget / 1000));
   } else {
     throw std::invalid_argument("a closed-loop trial runs lockstep, random or pct delivery");
   }
+  network::FaultInjector injector(options.faults, network::Mix64(options.faults.seed.value_or(options.schedule_seed) ^ 0xfa17fa17fa17fa17ULL));
   std::int64_t steps = 0;
   std::vector<network::ChannelKey> enabled;
   while (!world.Quiescent()) {
     if (steps++ == budget) throw std::runtime_error("delivery did not settle within " + std::to_string(budget) + " steps");
     world.Enabled(&enabled);
-    world.Deliver(policy->Choose(world, enabled));
+    const network::ChannelKey channel = policy->Choose(world, enabled);
+    const network::Action action = faulty ? injector.Decide(world, channel) : network::Action::kDeliver;
+    if (action == network::Action::kDeliver) {
+      world.Deliver(channel);
+    } else {
+      ++*fault_steps;
+      (void)world.Apply(network::Step{channel, action});
+    }
   }
   return steps;
 }
@@ -43,11 +55,13 @@ TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
   LoopOptions loop_options{.record_frames = options.record_frames,
                            .checks = options.check_oracle ? LoopPropertyNames() : std::vector<std::string>{},
                            .steps = std::nullopt,
-                           .progress = options.progress};
+                           .progress = options.progress,
+                           .faults = options.faults};
   auto loop = std::make_unique<ClosedLoop>(std::make_shared<const SimScenario>(s), std::move(loop_options));
   std::vector<std::unique_ptr<agent::Agent>> agents = loop->MakeAgents();
   network::World world(std::move(agents), std::move(loop));
-  const std::int64_t deliveries = Deliver(world, options, DeliveryBudget(s.robots.count, StepCount(s)));
+  std::int64_t fault_steps = 0;
+  const std::int64_t deliveries = Deliver(world, options, DeliveryBudget(s.robots.count, StepCount(s)), &fault_steps);
   const auto& done = static_cast<const ClosedLoop&>(*world.driver());
   if (!done.done()) throw std::logic_error("RunTrial: the network fell quiet before the trial ended");
   for (const network::Finding& f : done.findings()) {
@@ -59,6 +73,11 @@ TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
   result.epochs_checked = done.check_stats().epochs_checked;
   result.uncertified_cells = done.check_stats().uncertified_cells;
   result.empty_cars = done.check_stats().empty_cars;
+  result.degraded_epochs = done.check_stats().degraded_epochs;
+  result.fault_steps = fault_steps;
+  result.reconvergence_epochs = done.check_stats().reconvergence_epochs;
+  result.unconverged = done.check_stats().unconverged;
+  result.max_divergence = done.check_stats().max_divergence;
   return result;
 }
 

@@ -99,6 +99,10 @@ struct TrialOptions {
   network::Strategy strategy = network::Strategy::kLockstep;
   /// Seed of the random and PCT orders.
   std::uint64_t schedule_seed = 1;
+  /// Faults (network::FaultSpec; none by default). Drops, duplicates and delays are drawn per
+  /// delivery from the spec's seed (default: schedule_seed); robots whose epoch cannot
+  /// complete get their deadline and end it degraded (the scenario's "timeout").
+  network::FaultSpec faults;
   /// Called after every step with (steps done, total).
   std::function<void(int, int)> progress;
 };
@@ -116,6 +120,13 @@ struct TrialResult {
   std::int64_t epochs_checked = 0;
   std::int64_t uncertified_cells = 0;
   std::int64_t empty_cars = 0;
+  /// Under faults: robot-epochs that ended degraded, fault steps applied, and (tracking, with
+  /// check_oracle) the epochs each degraded episode took to reconverge (LoopCheckStats).
+  std::int64_t degraded_epochs = 0;
+  std::int64_t fault_steps = 0;
+  std::vector<int> reconvergence_epochs;
+  int unconverged = 0;
+  double max_divergence = 0.0;
 };
 
 /// Runs the trial. Throws network::ScenarioError when the team cannot be placed, and

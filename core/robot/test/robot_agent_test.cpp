@@ -248,5 +248,97 @@ TEST(RobotAgent, TrackingIsTheSameUnderEveryDeliveryOrder) {
   }
 }
 
+TEST(RobotAgent, ALostBeaconEndsTheEpochDegradedAtItsDeadline) {
+  const auto tick = [](int epoch) { return EncodeTick(0, TickInput{.epoch = epoch, .estimate = Vec2(2, 2), .rho = 0.2}); };
+  const Message reach = agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1, 3});
+  Message beacon = agent::MakeMessage(Kind::kBeacon, 3, 0, 0);
+  beacon.values = {9.0, 9.0, 0.2};
+  RobotAgent robot(Config(0, 100.0));
+  (void)robot.OnTick(tick(0));
+  (void)robot.OnMessage(reach);
+  (void)robot.OnMessage(beacon);  // robot 1's beacon is lost
+  ASSERT_FALSE(robot.finished());
+  (void)robot.OnTick(EncodeDeadline(0, 1));  // not its epoch: ignored
+  EXPECT_EQ(robot.ignored_ticks(), 1);
+  ASSERT_FALSE(robot.finished());
+  const agent::Outbox out = robot.OnTick(EncodeDeadline(0, 0));
+  EXPECT_TRUE(out.empty()) << "nobody learns the cells of a degraded epoch";
+  ASSERT_TRUE(robot.finished());
+  const EpochOutput& o = robot.last_output();
+  ASSERT_TRUE(o.degraded.has_value());
+  EXPECT_EQ(o.degraded->stage, "beacons");
+  EXPECT_EQ(o.degraded->silent_peers, (std::vector<std::int32_t>{1}));
+  EXPECT_FALSE(o.certified);
+  EXPECT_EQ(o.heard, (std::vector<std::int32_t>{3}));
+  EXPECT_EQ(o.command.velocity, Vec2::Zero()) << "a degraded robot holds";
+  EXPECT_EQ(robot.degraded_epochs(), 1);
+  // The cells it kept are those of the beacons that came.
+  const std::vector<geometry::RobotEstimate> heard = {{0, Vec2(2, 2), 0.2}, {3, Vec2(9, 9), 0.2}};
+  EXPECT_TRUE(SamePolygon(o.cells.cuv, geometry::ComputeDiagram(geometry::Environment(kSquare), heard, 0.1)[0].cuv));
+  // A late copy of the lost beacon changes nothing; the next tick starts epoch 1.
+  Message late = beacon;
+  late.from = 1;
+  (void)robot.OnMessage(late);
+  (void)robot.OnTick(tick(1));
+  EXPECT_EQ(robot.epoch(), 1);
+}
+
+TEST(RobotAgent, TheNextTickIsTheTimeoutButNotForThePaperProtocol) {
+  const auto tick = [](int epoch) { return EncodeTick(0, TickInput{.epoch = epoch, .estimate = Vec2(2, 2), .rho = 0.2}); };
+  for (const bool degrade : {true, false}) {
+    RobotConfig c = Config(0, 100.0);
+    c.degrade_on_deadline = degrade;
+    RobotAgent robot(c);
+    (void)robot.OnTick(tick(0));
+    (void)robot.OnMessage(agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1}));
+    (void)robot.OnTick(EncodeDeadline(0, 0));
+    EXPECT_EQ(robot.finished(), degrade);
+    (void)robot.OnTick(tick(1));
+    EXPECT_EQ(robot.epoch(), degrade ? 1 : 0) << "as printed, the robot waits for robot 1 forever";
+    EXPECT_EQ(robot.ignored_ticks(), degrade ? 0 : 2);
+  }
+  // Without a deadline, the tick itself ends the epoch degraded.
+  RobotAgent robot(Config(0, 100.0));
+  (void)robot.OnTick(tick(0));
+  (void)robot.OnMessage(agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1}));
+  (void)robot.OnTick(tick(1));
+  EXPECT_EQ(robot.epoch(), 1);
+  ASSERT_EQ(robot.outputs().size(), 1u);
+  EXPECT_TRUE(robot.outputs()[0].degraded.has_value());
+}
+
+// One lost prior request in the middle of a tracking run: the requester ends that epoch
+// degraded, books the supplier as silent, and the next epoch completes for everybody.
+TEST(RobotAgent, ALostPhdRequestDegradesOneEpochAndNeverBlocks) {
+  const std::vector<geometry::RobotEstimate> team = Team();
+  network::World world = MakeWorld(team, 3, 100.0, SmallFilter());
+  std::optional<network::TraceEntry> dropped;
+  std::vector<network::ChannelKey> enabled;
+  while (!world.Quiescent()) {
+    world.Enabled(&enabled);
+    const network::ChannelKey c = enabled.front();
+    const Message& head = world.Head(c);
+    const bool drop = !dropped && head.kind == Kind::kRequest && head.session == 1;
+    const network::TraceEntry e = world.Apply(network::Step{c, drop ? network::Action::kDrop : network::Action::kDeliver});
+    if (drop) dropped = e;
+  }
+  ASSERT_TRUE(dropped.has_value());
+  for (const auto& r : team) {
+    const RobotAgent& a = Robot(world, r.id);
+    ASSERT_TRUE(a.finished()) << "robot " << r.id;
+    ASSERT_EQ(a.outputs().size(), 3u);
+    // Others may degrade too, by waiting on a robot that waits (a chain ending at the lost
+    // request); each names whom it waited for.
+    if (a.outputs()[1].degraded) EXPECT_FALSE(a.outputs()[1].degraded->silent_peers.empty()) << "robot " << r.id;
+    EXPECT_FALSE(a.outputs()[2].degraded.has_value()) << "robot " << r.id;
+  }
+  const EpochOutput& o = Robot(world, dropped->from).outputs()[1];
+  ASSERT_TRUE(o.degraded.has_value());
+  EXPECT_EQ(o.degraded->stage, "phd");
+  EXPECT_EQ(o.degraded->silent_peers, (std::vector<std::int32_t>{dropped->to}));
+  EXPECT_EQ(o.degraded->silent_suppliers, 1);
+  EXPECT_GT(o.degraded->missing_particles, 0);
+}
+
 }  // namespace
 }  // namespace cuvtrack::robot

@@ -1,0 +1,103 @@
+// The closed loop under the fault model: drops, duplicates, delays, a partition and a crash.
+// Every in-loop property is checked every epoch; none may fail, and a run never blocks.
+#include <gtest/gtest.h>
+
+#include "harness/network/explorer.h"
+#include "harness/network/scheduler.h"
+#include "harness/network/strict_json.h"
+#include "harness/sim/closed_loop.h"
+
+namespace cuvtrack::sim {
+namespace {
+
+SimScenario SmallTracking(const std::string& extra = "{}") {
+  nlohmann::json d = nlohmann::json::parse(R"({
+    "environment": {"width": 16, "height": 12}, "duration": 6, "time_step": 1, "seed": 5,
+    "task": "tracking", "robots": {"count": 5, "placement": "random", "sigma": [0.1, 0.3], "max_speed": 1},
+    "targets": {"count": 3, "motion": "random_walk", "birth_rate": 0.2},
+    "filter": {"sensor_range": 3, "clutter_rate": 0.5}})");
+  d.merge_patch(nlohmann::json::parse(extra));
+  return ParseSimScenarioJson(d);
+}
+
+TrialResult Faulty(const std::string& spec, std::uint64_t seed, const std::string& extra = "{}") {
+  TrialOptions options;
+  options.check_oracle = true;
+  options.strategy = network::Strategy::kRandom;
+  options.schedule_seed = seed;
+  options.faults = network::ParseFaultSpec(spec);
+  return RunTrial(SmallTracking(extra), options);
+}
+
+void ExpectNoFinding(const TrialResult& r, const std::string& label) {
+  for (const network::Finding& f : r.findings) ADD_FAILURE() << label << ": " << f.property << ": " << f.detail;
+}
+
+TEST(ClosedLoopFaults, LossyLinksDegradeEpochsAndKeepEveryClaim) {
+  std::int64_t degraded = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const TrialResult r = Faulty("drop=0.03,dup=0.03,delay=0.1", seed);
+    ExpectNoFinding(r, "seed " + std::to_string(seed));
+    EXPECT_GT(r.fault_steps, 0);
+    EXPECT_EQ(r.epochs_checked, 7);
+    degraded += r.degraded_epochs;
+  }
+  EXPECT_GT(degraded, 0) << "the faults must reach the protocol, or this test checks nothing";
+}
+
+TEST(ClosedLoopFaults, TheSameSeedGivesTheSameRun) {
+  const TrialResult a = Faulty("drop=0.05,dup=0.02", 3);
+  const TrialResult b = Faulty("drop=0.05,dup=0.02", 3);
+  EXPECT_EQ(a.ospa_series, b.ospa_series);
+  EXPECT_EQ(a.fault_steps, b.fault_steps);
+  EXPECT_EQ(a.degraded_epochs, b.degraded_epochs);
+  EXPECT_EQ(a.metrics.deliveries, b.metrics.deliveries);
+}
+
+TEST(ClosedLoopFaults, ACrashedRobotStopsAndTheSurvivorsCoverItsRegion) {
+  const TrialResult r = Faulty("crash=2@2", 1);
+  ExpectNoFinding(r, "crash");
+  ASSERT_EQ(r.frames.size(), 7u);
+  // It never moves again after its last command (epoch 1's moved it into frame 2).
+  for (std::size_t t = 3; t < r.frames.size(); ++t) EXPECT_EQ(r.frames[t].robots[2].truth, r.frames[2].robots[2].truth) << t;
+}
+
+TEST(ClosedLoopFaults, APartitionHealsAndTheFilterReconverges) {
+  const TrialResult r = Faulty("partition=0+1@2-3", 1);
+  ExpectNoFinding(r, "partition");
+  EXPECT_GT(r.max_divergence, 0.0) << "the cut loses prior particles";
+  // Epochs 2 and 3 are one episode: it either reconverged (and says after how many epochs) or
+  // is still open at the end of the run.
+  EXPECT_EQ(r.reconvergence_epochs.size() + static_cast<std::size_t>(r.unconverged), 1u);
+  for (const int k : r.reconvergence_epochs) EXPECT_GE(k, 1);
+}
+
+TEST(ClosedLoopFaults, FaultsNamingAbsentRobotsAreBadInput) {
+  TrialOptions options;
+  options.faults = network::ParseFaultSpec("crash=9@1");
+  EXPECT_THROW((void)RunTrial(SmallTracking(), options), network::ScenarioError);
+  options.faults = network::ParseFaultSpec("partition=1+5@1-2");
+  EXPECT_THROW((void)RunTrial(SmallTracking(), options), network::ScenarioError);
+}
+
+// The price of the paper's reliable-link assumption: as printed (timeout "wait"), one lost
+// message stops the loop, and the shrunk schedule needs exactly that one drop.
+TEST(ClosedLoopFaults, ThePaperProtocolDeadlocksUnderOneDrop) {
+  network::ExploreOptions options;
+  options.strategy = network::Strategy::kRandom;
+  options.schedules = 5;
+  options.faults = network::ParseFaultSpec("drop=0.002");
+  const SimScenario paper = SmallTracking(R"({"timeout": "wait"})");
+  const network::ExploreResult result = network::Explore(BuildClosedLoopModel(paper, 2, options.faults), options);
+  ASSERT_FALSE(result.deadlocks.empty());
+  const network::Report& r = result.deadlocks.front();
+  ASSERT_EQ(r.faults.size(), 1u) << r.detail;
+  EXPECT_EQ(r.faults.front().action, network::Action::kDrop);
+  // The same drops with the degrading protocol: no deadlock, nothing violated.
+  const network::ExploreResult degrading = network::Explore(BuildClosedLoopModel(SmallTracking(), 2, options.faults), options);
+  EXPECT_TRUE(degrading.deadlocks.empty());
+  for (const network::Report& v : degrading.violations) ADD_FAILURE() << v.property << ": " << v.detail;
+}
+
+}  // namespace
+}  // namespace cuvtrack::sim
