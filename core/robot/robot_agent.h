@@ -39,6 +39,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
+#include <tuple>
 #include <span>
 #include <string>
 #include <vector>
@@ -196,6 +198,8 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] std::int64_t rejected_messages() const { return rejected_messages_; }
   /// Epochs that ended degraded.
   [[nodiscard]] std::int64_t degraded_epochs() const { return degraded_epochs_; }
+  /// Exact repeats of a message already received (link-layer duplicates): ignored.
+  [[nodiscard]] std::int64_t duplicate_messages() const { return duplicate_messages_; }
   /// Messages of an epoch already over (late through a delay or duplicate): ignored.
   [[nodiscard]] std::int64_t stale_messages() const { return stale_messages_; }
   /// Scans received from robots whose field of view this robot's geometry says misses its
@@ -276,6 +280,11 @@ class RobotAgent final : public agent::Agent {
   std::map<std::int32_t, std::pair<int, geometry::RobotEstimate>> last_beacons_;
   std::int64_t degraded_epochs_ = 0;
   std::int64_t stale_messages_ = 0;
+  std::int64_t duplicate_messages_ = 0;
+  // (session, sender, kind, payload hash) of the messages of the last two epochs. Without
+  // faults no message repeats, so this never changes what a robot does and stays out of
+  // AppendState (exhaustive search, which merges states, runs without faults).
+  std::set<std::tuple<int, int, int, std::uint64_t>> received_;
 };
 
 }  // namespace cuvtrack::robot

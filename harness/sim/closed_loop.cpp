@@ -393,7 +393,10 @@ void ClosedLoop::CheckLedger(const std::vector<const robot::RobotAgent*>& robots
     if (p.completed_epochs() != epoch_) continue;  // no filter step yet (it joined late)
     const agent::PhdStepRecord& r = p.last_record();
     const std::optional<robot::DegradedEpoch>& d = robots[k]->last_output().degraded;
-    const bool booked = robots[k]->last_output().recovering && r.duplicates == 0 && r.unexpected == 0;
+    // After an epoch in which someone degraded, an unannounced cell or a designation nobody
+    // else knew of can leave prior particles unsupplied or supplied twice: the receiver books
+    // them (record.missing, record.duplicates; one copy is used) instead of hiding them.
+    const bool booked = (robots[k]->last_output().recovering || !complete_before_) && r.unexpected == 0;
     if (!d && !booked && (r.missing != 0 || r.duplicates != 0 || r.unexpected != 0 || r.degraded)) {
       AddFinding(kMassAccounted, At(epoch_, k) + ": a complete epoch lost " + std::to_string(r.missing) + " particles, doubled " +
                                      std::to_string(r.duplicates) + ", got " + std::to_string(r.unexpected) + " unrequested");
@@ -577,6 +580,9 @@ void ClosedLoop::CheckSafety(const std::vector<const robot::RobotAgent*>& robots
     if (Checking(kCuvCoverage) && !geometry::Contains(o.cells.cuv, truth_[k])) {
       AddFinding(kCuvCoverage, At(epoch_, k) + ": the true position lies outside C_i");
     }
+    // A robot that held at its deadline planned no motion in a CAR: Prop. 2 does not cover it.
+    const bool held = o.degraded && o.command.velocity == Vec2::Zero() && o.degraded->stage != "done";
+    if (held) all_cars = false;
     if (!(o.safety_cells ? o.safety_cells->car : o.cells.car)) {
       all_cars = false;
       ++check_stats_.empty_cars;

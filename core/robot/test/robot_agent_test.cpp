@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <bit>
 
+#include <set>
+#include <tuple>
+
 #include <gtest/gtest.h>
 
 #include "core/geometry/diagram.h"
@@ -338,6 +341,39 @@ TEST(RobotAgent, ALostPhdRequestDegradesOneEpochAndNeverBlocks) {
   EXPECT_EQ(o.degraded->silent_peers, (std::vector<std::int32_t>{dropped->to}));
   EXPECT_EQ(o.degraded->silent_suppliers, 1);
   EXPECT_GT(o.degraded->missing_particles, 0);
+}
+
+// Found by robot_loop_faults.json under random fault schedules: a duplicated walk visit or
+// return ended a FindExgSet walk early with a set missing robots. Repeats are now dropped, so
+// a run in which every walk message arrives twice finds exactly the fault-free sets.
+TEST(RobotAgent, DuplicatedMessagesChangeNothing) {
+  const std::vector<geometry::RobotEstimate> team = Team();
+  const auto phd = SmallFilter();
+  network::World clean = MakeWorld(team, 3, 100.0, phd);
+  network::DeliverInLockstep(clean, 1'000'000);
+  network::World doubled = MakeWorld(team, 3, 100.0, phd);
+  std::vector<network::ChannelKey> enabled;
+  std::set<std::tuple<int, int, std::uint64_t>> copied;  // (from, to, payload hash): each message once
+  while (!doubled.Quiescent()) {
+    doubled.Enabled(&enabled);
+    const network::ChannelKey c = enabled.back();  // another order than lockstep's, too
+    const bool twice = c.from != messages::kHarnessId && copied.insert({c.from, c.to, messages::PayloadHash(doubled.Head(c))}).second;
+    (void)doubled.Apply(network::Step{c, twice ? network::Action::kDuplicate : network::Action::kDeliver});
+  }
+  std::int64_t repeats = 0;
+  for (const auto& r : team) {
+    const RobotAgent& a = Robot(doubled, r.id);
+    const RobotAgent& b = Robot(clean, r.id);
+    ASSERT_TRUE(a.finished()) << "robot " << r.id;
+    repeats += a.duplicate_messages();
+    for (std::size_t t = 0; t < b.outputs().size(); ++t) {
+      EXPECT_EQ(a.outputs()[t].suppliers, b.outputs()[t].suppliers) << "robot " << r.id << ", epoch " << t;
+      EXPECT_EQ(a.outputs()[t].scan_holders, b.outputs()[t].scan_holders) << "robot " << r.id << ", epoch " << t;
+      EXPECT_FALSE(a.outputs()[t].degraded.has_value());
+    }
+    EXPECT_EQ(a.phd()->particle_weights(), b.phd()->particle_weights()) << "robot " << r.id;
+  }
+  EXPECT_GT(repeats, 0);
 }
 
 }  // namespace

@@ -16,9 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kLoopProperties = {"car_separation",         "cells_match_centralized", "cuv_coverage",
-                                                  "deadlock_free",          "exchange_sets_complete",  "no_double_counting",
-                                                  "particles_conserved",    "phd_matches_centralized"};
+const std::vector<std::string> kLoopProperties = {
+    "car_separation", "cells_match_centralized", "crash_coverage",      "cuv_coverage",        "deadlock_free",          "epochs_progress",
+    "exchange_sets_complete", "mass_accounted", "no_double_counting", "particles_conserved", "phd_matches_centralized"};
 
 TEST(RobotLoopIntegration, QuickstartIsByteIdenticalUnderRandomAndPctDelivery) {
   const fs::path dir = FreshDirectory("robot_loop_run");
@@ -42,9 +42,9 @@ TEST(RobotLoopIntegration, QuickstartIsByteIdenticalUnderRandomAndPctDelivery) {
   fs::remove_all(dir);
 }
 
-nlohmann::json Explore(const std::string& scenario, const std::string& strategy, const std::string& schedules) {
+nlohmann::json Explore(const std::string& scenario, const std::string& strategy, const std::string& schedules, int exit_code = 0) {
   const ProcessResult r = Cuv({"explore", Scenario(scenario), "--strategy", strategy, "--schedules", schedules, "--json"});
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.exit_code, exit_code) << r.out << r.err;
   return nlohmann::json::parse(r.out);
 }
 
@@ -66,6 +66,38 @@ TEST(RobotLoopIntegration, ThreeRobotsOverTwoEpochsPassCompleteExhaustiveSearch)
   EXPECT_GT(doc["states"].get<int>(), 1000);
   EXPECT_TRUE(doc["violations"].empty());
   EXPECT_TRUE(doc["deadlocks"].empty());
+}
+
+// The scenario's own faults (drop, dup, delay, a partition of robots 1 and 2 in epochs 2-3)
+// under a thousand random schedules: every in-loop claim holds and no robot ever blocks.
+TEST(RobotLoopIntegration, RobotLoopFaultsPassesAThousandRandomFaultSchedules) {
+  const nlohmann::json doc = Explore("robot_loop_faults.json", "random", "1000");
+  EXPECT_EQ(doc["schedules_run"], 1000);
+  EXPECT_GT(doc["distinct_traces"].get<int>(), 900);
+  EXPECT_EQ(doc["properties"], nlohmann::json(kLoopProperties));
+  EXPECT_TRUE(doc["violations"].empty()) << doc.dump();
+  EXPECT_TRUE(doc["deadlocks"].empty()) << doc.dump();
+}
+
+// The protocol as printed (timeout "wait") under rare drops: exit 1, and every deadlock's
+// shrunk schedule needs exactly one fault, the dropped message it names.
+TEST(RobotLoopIntegration, ThePaperProtocolAsPrintedDeadlocksUnderOneDrop) {
+  const nlohmann::json doc = Explore("robot_loop_paper_drop.json", "random", "2", 1);
+  ASSERT_FALSE(doc["deadlocks"].empty()) << doc.dump();
+  for (const nlohmann::json& d : doc["deadlocks"]) {
+    ASSERT_EQ(d["faults"].size(), 1u) << d.dump();
+    EXPECT_EQ(d["faults"][0]["action"], "drop");
+  }
+}
+
+TEST(RobotLoopIntegration, BadFaultSpecsAreOneLineAndExitTwo) {
+  ExpectOneErrorLine(Cuv({"explore", Scenario("robot_loop.json"), "--strategy", "random", "--faults", "drop=0.1,drop=0.2"}),
+                     "given twice");
+  ExpectOneErrorLine(Cuv({"explore", Scenario("robot_loop.json"), "--strategy", "random", "--faults", "partition=1+2@4-3"}),
+                     "ends before it starts");
+  ExpectOneErrorLine(Cuv({"run", Scenario("quickstart.json"), "--faults", "crash=99@1", "--quiet"}), "robot 99 does not exist");
+  ExpectOneErrorLine(Cuv({"run", Scenario("quickstart.json"), "--faults", "drop=1.5", "--quiet"}), "[0, 1]");
+  ExpectOneErrorLine(Cuv({"explore", Scenario("robot_loop_faults.json"), "--strategy", "exhaustive"}), "exhaustive");
 }
 
 TEST(RobotLoopIntegration, AClosedLoopScenarioWithABadFieldIsOneLineAndExitTwo) {
