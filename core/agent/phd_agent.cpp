@@ -173,7 +173,8 @@ void PhdAgent::StartEpoch(Outbox* out) {
         if (grid.InGrid(column, row)) needed[static_cast<std::size_t>(grid.Id(column, row) - lo)] = 1;
       }
     }
-    for (const std::int32_t id : ids_) {
+    // What r holds needs no request, unless it re-gathers: then only what it was designated for.
+    for (const std::int32_t id : plan.regather ? designated_ : ids_) {
       if (id >= lo && id <= hi) needed[static_cast<std::size_t>(id - lo)] = 0;
     }
     for (std::size_t k = 0; k < needed.size(); ++k) {

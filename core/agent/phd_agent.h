@@ -101,6 +101,10 @@ struct PhdStepPlan {
   std::vector<std::int32_t> holder_scans;
   /// kPaperLocalShortcut and F_r ⊂ int(C_r): update alone (Alg. 6 lines 1–2).
   bool local_update = false;
+  /// Re-gather: ask the suppliers for every source N_r that r was not the designated holder of
+  /// at t − 1, its own copies included, so that after a degraded epoch every holder predicts
+  /// from the designated holders' values and the copies in overlaps agree again.
+  bool regather = false;
 };
 
 /// A robot's configuration: its id, the shared models, the initial ownership and the plans of

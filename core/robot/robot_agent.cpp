@@ -200,10 +200,21 @@ Outbox RobotAgent::OnTick(const Message& tick) {
   k.self = geometry::RobotEstimate{config_.id, tick_.estimate, tick_.rho};
   Message beacon = agent::MakeMessage(Kind::kBeacon, config_.id, messages::kBroadcastId, epoch_);
   beacon.values = {tick_.estimate.x(), tick_.estimate.y(), tick_.rho};
+  // Under faults a beacon says when the sender's last epoch was unclean, so that its
+  // neighbours re-gather with it (without faults no epoch is, and beacons stay as they were).
+  if (config_.stale_beacon_epochs > 0 && LastEpochUnclean()) beacon.values.push_back(1.0);
   Send(&out, std::move(beacon));
   Redispatch(&out);
   Advance(&out);
   return out;
+}
+
+bool RobotAgent::LastEpochUnclean() const {
+  const auto before = knowledge_.find(epoch_ - 1);
+  if (before == knowledge_.end() || !before->second.output) return false;
+  if (before->second.unclean || before->second.output->degraded) return true;
+  // Losses booked by its filter (a supplier that did not answer in full, a repeat).
+  return phd_ && phd_->completed_epochs() == epoch_ - 1 && (phd_->last_record().missing != 0 || phd_->last_record().duplicates != 0);
 }
 
 Outbox RobotAgent::OnDeadline(int epoch) {
@@ -327,9 +338,10 @@ bool RobotAgent::Handle(const Message& message, Outbox* out) {
           }
         }
       } else if (message.kind == Kind::kBeacon) {
-        if (message.values.size() != 3) {
+        if (message.values.size() != 3 && !(message.values.size() == 4 && message.values[3] == 1.0)) {
           ++rejected_messages_;
         } else {
+          if (message.values.size() == 4) agent::ids::Insert(&k.unclean_peers, message.from);
           const geometry::RobotEstimate beacon{message.from, Vec2(message.values[0], message.values[1]), message.values[2]};
           if (k.beacons.insert_or_assign(message.from, beacon).second && in_reach(message.from)) ++k.reach_beacons;
         }
@@ -658,6 +670,14 @@ void RobotAgent::StartPhdStep(Outbox* out) {
   plan.scan = phd::SensorScan{config_.id, tick_.estimate, tick_.scan};
   plan.scan_holders = o.scan_holders;
   plan.holder_scans = o.holder_scans;
+  if (config_.stale_beacon_epochs > 0) {
+    // A robot heard again after a silence held its copies apart from ours: it counts as
+    // unclean this epoch, and the next epoch's neighbours re-gather too.
+    const std::vector<std::int32_t>& heard_before = before.output->heard;
+    for (const std::int32_t j : o.heard) now.unclean = now.unclean || !agent::ids::Contains(heard_before, j);
+    plan.regather = LastEpochUnclean() || !now.unclean_peers.empty() || now.unclean;
+    o.regathered = plan.regather;
+  }
   phd_->AppendStep(std::move(plan));
   SendAll(out, phd_->OnStart());
 }

@@ -141,6 +141,9 @@ struct EpochOutput {
   /// Set when the epoch ended at its deadline unfinished: the robot holds still (goal = q̂,
   /// u = 0, mode kNoSafeRegion), its cells are from the beacons it heard (not certified).
   std::optional<DegradedEpoch> degraded;
+  /// The filter re-gathered its sources from their designated holders (agent::PhdStepPlan::
+  /// regather): this robot's, or a heard neighbour's, last epoch was unclean.
+  bool regathered = false;
   /// The epoch after a degraded one: what that epoch left inconsistent (an unannounced cell, a
   /// designation nobody else knew of) may show here as prior particles nobody supplied, booked
   /// in the filter's record (PhdStepRecord::missing) rather than hidden.
@@ -220,6 +223,10 @@ class RobotAgent final : public agent::Agent {
     // Robots of `reach` whose beacon / cell arrived (kept so that a stage check is O(1)).
     std::size_t reach_beacons = 0;
     std::size_t reach_cells = 0;
+    // Under faults: robots whose beacon said their last epoch was unclean, and whether this
+    // epoch is (degraded, booked losses, or a robot heard again after a silence).
+    std::vector<std::int32_t> unclean_peers;
+    bool unclean = false;
   };
 
   [[nodiscard]] bool tracking() const { return config_.phd != nullptr; }
@@ -239,6 +246,8 @@ class RobotAgent final : public agent::Agent {
   void Advance(agent::Outbox* out);
   void Redispatch(agent::Outbox* out);
   [[nodiscard]] agent::Outbox OnDeadline(int epoch);
+  // True when epoch_ − 1 degraded, booked a loss, or heard a robot again after a silence.
+  [[nodiscard]] bool LastEpochUnclean() const;
   void Degrade(agent::Outbox* out);
   // The PHD step of a degraded epoch without exchanges: predict the own particles, no scans.
   void RunHeldStep(agent::Outbox* out);

@@ -243,7 +243,6 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
   Measure(robots);
   if (!options_.checks.empty()) Check(robots);
   complete_before_ = complete_now_;
-  pristine_ = pristine_ && complete_now_;
   if (options_.progress) options_.progress(epoch_, steps_);
   if (epoch_ == steps_) {
     Finish(robots);
@@ -265,10 +264,18 @@ void ClosedLoop::Measure(const std::vector<const robot::RobotAgent*>& robots) {
   const bool counted = time >= s.metrics.from - 1e-9 * s.time_step;
   if (phd_ && epoch_ >= 1) {
     weights_.assign(static_cast<std::size_t>(phd_->grid.size()), 0.0);
+    std::vector<char> held(weights_.size(), 0);
+    copies_agree_before_ = copies_agree_;
+    copies_agree_ = true;
     for (const robot::RobotAgent* r : robots) {
       if (!Alive(r->id()) || r->phd() == nullptr) continue;  // a crashed robot's particles are gone
       const agent::PhdAgent& p = *r->phd();
-      for (std::size_t k = 0; k < p.particle_ids().size(); ++k) weights_[static_cast<std::size_t>(p.particle_ids()[k])] = p.particle_weights()[k];
+      for (std::size_t k = 0; k < p.particle_ids().size(); ++k) {
+        const auto id = static_cast<std::size_t>(p.particle_ids()[k]);
+        copies_agree_ = copies_agree_ && (held[id] == 0 || SameBits(weights_[id], p.particle_weights()[k]));
+        held[id] = 1;
+        weights_[id] = p.particle_weights()[k];
+      }
     }
     estimated_targets_ = phd::ExtractTargetPositions(phd_->grid, weights_);
     const double ospa = metrics::Ospa(targets_->positions(), estimated_targets_, s.metrics.ospa_cutoff, s.metrics.ospa_order);
@@ -442,13 +449,6 @@ void ClosedLoop::MeasureReconvergence(const std::vector<phd::SensorScan>& scans)
   }
   const double relative = mass > 0.0 ? distance / mass : distance;
   check_stats_.max_divergence = std::max(check_stats_.max_divergence, relative);
-  if (!complete_now_) {
-    open_episode_ = epoch_;
-  } else if (open_episode_ && relative <= kReconvergedTolerance) {
-    check_stats_.reconvergence_epochs.push_back(epoch_ - *open_episode_);
-    open_episode_.reset();
-  }
-  if (epoch_ == steps_ && open_episode_) ++check_stats_.unconverged;
 }
 
 void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots) {
@@ -516,20 +516,31 @@ void ClosedLoop::CheckFilter(const std::vector<const robot::RobotAgent*>& robots
     if (Alive(k)) scans.push_back({k, estimates_[k], scans_[k]});
   }
   if (oracle_filter_) {
-    // One centralized step from the team's own prior: bitwise equal whenever this epoch and
-    // the one before lost nothing (then every copy of a particle agrees). Without faults the
-    // resync is a no-op, since the team equalled the filter the epoch before.
+    // One centralized step from the team's own prior: bitwise equal in every epoch that lost
+    // nothing after one whose copies of each particle all agreed (the prior is then the
+    // team's, whoever holds it). Without faults the resync is a no-op, since the team
+    // equalled the filter the epoch before.
     if (!previous_weights_.empty()) oracle_filter_->set_weights(previous_weights_);
     oracle_filter_->Step(scans);
     const std::span<const double> expected = oracle_filter_->weights();
-    if (complete_now_ && pristine_ && !std::equal(expected.begin(), expected.end(), weights_.begin(), weights_.end(), SameBits)) {
+    const bool comparable = complete_now_ && copies_agree_before_;
+    const bool equal = std::equal(expected.begin(), expected.end(), weights_.begin(), weights_.end(), SameBits);
+    if (comparable && !equal) {
       AddFinding(network::kPhdMatchesCentralized, "epoch " + std::to_string(epoch_) + ": the team's PHD differs from the centralized filter");
     }
+    // A degraded episode has reconverged once the team is again exactly the centralized filter.
+    if (!complete_now_) {
+      open_episode_ = epoch_;
+    } else if (open_episode_ && comparable && equal && copies_agree_) {
+      check_stats_.reconvergence_epochs.push_back(epoch_ - *open_episode_);
+      open_episode_.reset();
+    }
+    if (epoch_ == steps_ && open_episode_) ++check_stats_.unconverged;
   }
   if (reference_filter_) MeasureReconvergence(scans);
   // The copies agree, each particle has one designated holder and the gathers are exact in
   // epochs that lost nothing after one that lost nothing; kMassAccounted covers the others.
-  if (!complete_now_ || !pristine_) return;
+  if (!complete_now_ || !copies_agree_before_) return;
   const bool double_counting = Checking(network::kNoDoubleCounting);
   const bool conserved = Checking(network::kParticlesConserved);
   if (!double_counting && !conserved) return;
@@ -608,7 +619,7 @@ void ClosedLoop::AppendState(std::string* out) const {
   w.U8(done_ ? 1 : 0);
   w.U8(deadline_passed_ ? 1 : 0);
   w.U8(complete_before_ ? 1 : 0);
-  w.U8(pristine_ ? 1 : 0);
+  w.U8(copies_agree_ ? 1 : 0);
   WritePoints(w, truth_);
   WritePoints(w, estimates_);
   for (const LocalizationError& e : errors_) {

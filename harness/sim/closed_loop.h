@@ -56,9 +56,7 @@ inline constexpr const char* kCrashCoverage = "crash_coverage";
 /// Under faults, the epochs a silent robot still shapes its neighbours' cells (its last beacon
 /// grown, robot::RobotConfig::stale_beacon_epochs) before it is declared gone.
 inline constexpr int kSilentEpochs = 2;
-/// Relative L1 distance Σ|w − w_ref| / Σ w_ref under which the team's PHD counts as converged
-/// back to the fault-free centralized filter after a degraded epoch.
-inline constexpr double kReconvergedTolerance = 1e-6;
+
 
 /// Every in-loop property, sorted.
 [[nodiscard]] std::vector<std::string> LoopPropertyNames();
@@ -87,13 +85,14 @@ struct LoopCheckStats {
   std::int64_t empty_cars = 0;         ///< Robot-epochs with an empty CAR (CUV method).
   std::int64_t degraded_epochs = 0;    ///< Robot-epochs that ended degraded at their deadline.
   std::int64_t degraded_team_epochs = 0;  ///< Epochs in which some robot degraded.
-  /// Tracking under faults: for each episode of degraded epochs, the epochs from its last
-  /// degraded epoch until the team's PHD was within kReconvergedTolerance of the fault-free
-  /// centralized filter (on the live robots' scans); episodes still open at the end are counted
-  /// in `unconverged`.
+  /// Tracking, with phd_matches_centralized checked: for each episode of incomplete epochs
+  /// (someone degraded, or a cut), the epochs from its last incomplete epoch until the team's
+  /// PHD was again bitwise the centralized filter's step from the team's prior, every copy of
+  /// every particle agreeing; episodes still open at the end are counted in `unconverged`.
   std::vector<int> reconvergence_epochs;
   int unconverged = 0;
-  /// The largest relative L1 distance to the fault-free filter seen.
+  /// Under faults: the largest relative L1 distance Σ|w − w_ref| / Σ w_ref to the fault-free
+  /// centralized filter run on the live robots' scans (what was lost for good).
   double max_divergence = 0.0;
 };
 
@@ -175,9 +174,10 @@ class ClosedLoop final : public network::Driver {
   bool deadline_passed_ = false;  // the deadlines of epoch_ went out
   bool complete_now_ = true;      // epoch_: no robot degraded, nothing cut
   bool complete_before_ = true;   // the same of epoch_ − 1
-  // No epoch so far lost anything: the copies of every particle still agree (a degraded
-  // epoch leaves copies in overlaps that never agree again; see the README's findings).
-  bool pristine_ = true;
+  // Every live holder of each particle has the same weight, bit for bit, after epoch_ (and
+  // after epoch_ − 1): a degraded epoch leaves copies in overlaps apart until a re-gather.
+  bool copies_agree_ = true;
+  bool copies_agree_before_ = true;
   std::vector<double> previous_weights_;  // the team's PHD after epoch_ − 1
   std::optional<phd::PhdFilter> reference_filter_;  // fault-free, never resynced
   std::optional<int> open_episode_;  // last degraded epoch not yet reconverged

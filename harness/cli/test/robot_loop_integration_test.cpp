@@ -90,6 +90,24 @@ TEST(RobotLoopIntegration, ThePaperProtocolAsPrintedDeadlocksUnderOneDrop) {
   }
 }
 
+// A crash and a partition each degrade some epochs; the robots then re-gather and the team is
+// bitwise the centralized filter again (every claim checked, every episode closed).
+TEST(RobotLoopIntegration, AfterACrashOrAPartitionTheFilterReconverges) {
+  const fs::path dir = FreshDirectory("robot_loop_faults_run");
+  for (const char* spec : {"crash=3@20", "partition=0+1@10-12"}) {
+    const ProcessResult r = Cuv({"run", Scenario("quickstart.json"), "--faults", spec, "--check-oracle", "--quiet", "--out", dir.string()});
+    ASSERT_EQ(r.exit_code, 0) << spec << r.err;
+    const nlohmann::json metrics = nlohmann::json::parse(ReadFile(dir / "metrics.json"));
+    const nlohmann::json& faults = metrics["faults"];
+    EXPECT_GT(faults["degraded_epochs"].get<int>(), 0) << spec;
+    EXPECT_FALSE(faults["reconvergence_epochs"].empty()) << spec;
+    EXPECT_EQ(faults["unconverged_episodes"], 0) << spec;
+    EXPECT_EQ(metrics["collisions"], 0) << spec;
+    EXPECT_TRUE(metrics["checks"]["violations"].empty()) << spec << metrics.dump();
+  }
+  fs::remove_all(dir);
+}
+
 TEST(RobotLoopIntegration, BadFaultSpecsAreOneLineAndExitTwo) {
   ExpectOneErrorLine(Cuv({"explore", Scenario("robot_loop.json"), "--strategy", "random", "--faults", "drop=0.1,drop=0.2"}),
                      "given twice");
