@@ -233,6 +233,8 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
       complete_now_ = false;
     } else if (phd_ && epoch_ >= 1 && (r->phd() == nullptr || r->phd()->completed_epochs() != epoch_)) {
       complete_now_ = false;  // its filter started late (its first epochs degraded): no step yet
+    } else if (phd_ && epoch_ >= 1 && (r->phd()->last_record().missing != 0 || r->phd()->last_record().duplicates != 0)) {
+      complete_now_ = false;  // it booked a loss inherited from a degraded epoch
     } else if (r->epoch_done() && !r->last_output().certified && r->last_output().epoch == epoch_) {
       ++check_stats_.uncertified_cells;
     }
