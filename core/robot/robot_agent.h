@@ -28,6 +28,15 @@
 ///  5. Control: the target (control::ChooseTarget: goal, the PHD centroid of its particles or
 ///     the density centroid of its cell) and control::DecideMotion.
 ///
+/// Faults (README, "Faults and degraded epochs"). There is no clock: an epoch still unfinished
+/// at its deadline (EncodeDeadline, or the next tick) ends degraded (EpochOutput::degraded: the
+/// stage, the silent peers, the ledger of what it lost); the robot holds still, abandons its
+/// walks and finishes its PHD step with what it has (agent::PhdAgent::Degrade), so one lost
+/// message blocks nobody beyond that epoch. Exact repeats of a message are dropped. With
+/// RobotConfig::stale_beacon_epochs a silent robot still bounds the motion, its last beacon
+/// grown; and a beacon whose sender's last epoch was unclean makes its neighbours re-gather
+/// (agent::PhdStepPlan::regather), so the copies of every particle agree again.
+///
 /// Walk messages: kExgVisit / kExgReturn with ids = (origin, graph, |found|, found set…,
 /// robots visited that did not join…); a robot visits none of the latter again
 /// (agent::WalkGeometry::skip_checked), so each robot is visited at most once a walk. A visit
