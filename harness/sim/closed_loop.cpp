@@ -66,6 +66,24 @@ void WritePoints(messages::ByteWriter& w, const std::vector<Vec2>& points) {
 
 }  // namespace
 
+InitialWorld MakeInitialWorld(const SimScenario& s) {
+  InitialWorld w;
+  std::mt19937_64 team_rng = StreamRng(s.seed, kTeam);
+  w.localization_rng = StreamRng(s.seed, kLocalization);
+  w.target_rng = StreamRng(s.seed, kTargets);
+  w.measurement_rng = StreamRng(s.seed, kMeasurements);
+  w.density_rng = StreamRng(s.seed, kDensity);
+  const std::vector<double> sigma = DrawSigmas(s, team_rng);
+  for (const double x : sigma) w.rho.push_back(s.robots.confidence_c * x);
+  for (int k = 0; k < s.robots.count; ++k) w.errors.emplace_back(sigma[k], w.rho[k], s.localization, w.localization_rng);
+  w.b_buffer = s.b_buffer.value_or(DefaultBuffer(w.errors));
+  std::vector<double> clearance;
+  // The same start for both methods (common random numbers), safe for the CUV method.
+  for (int k = 0; k < s.robots.count; ++k) clearance.push_back(w.rho[k] + w.b_buffer);
+  w.truth = InitialPositions(s, clearance, team_rng);
+  return w;
+}
+
 std::vector<std::string> LoopPropertyNames() {
   std::vector<std::string> names = {kCarSeparation,         kCellsMatchCentralized,        kCuvCoverage,
                                     network::kDeadlockFree, kExchangeSetsComplete,         network::kNoDoubleCounting,
@@ -83,22 +101,17 @@ ClosedLoop::ClosedLoop(std::shared_ptr<const SimScenario> scenario, LoopOptions 
   n_ = s.robots.count;
   steps_ = options_.steps ? std::min(*options_.steps, StepCount(s)) : StepCount(s);
   comm_range_ = s.comm_range.value_or(environment_->diameter() * (1.0 + 1e-9));
-  std::mt19937_64 team_rng = StreamRng(s.seed, kTeam);
-  localization_rng_ = StreamRng(s.seed, kLocalization);
-  target_rng_ = StreamRng(s.seed, kTargets);
-  measurement_rng_ = StreamRng(s.seed, kMeasurements);
-  density_rng_ = StreamRng(s.seed, kDensity);
-
-  const std::vector<double> sigma = DrawSigmas(s, team_rng);
-  for (const double x : sigma) rho_.push_back(s.robots.confidence_c * x);
-  for (int k = 0; k < n_; ++k) errors_.emplace_back(sigma[k], rho_[k], s.localization, localization_rng_);
+  InitialWorld start = MakeInitialWorld(s);
+  rho_ = std::move(start.rho);
+  errors_ = std::move(start.errors);
+  truth_ = std::move(start.truth);
+  localization_rng_ = start.localization_rng;
+  target_rng_ = start.target_rng;
+  measurement_rng_ = start.measurement_rng;
+  density_rng_ = start.density_rng;
   TrialMetrics& m = result_.metrics;
   m.steps = steps_;
-  m.b_buffer = s.b_buffer.value_or(DefaultBuffer(errors_));
-  std::vector<double> clearance;
-  // The same start for both methods (common random numbers), safe for the CUV method.
-  for (int k = 0; k < n_; ++k) clearance.push_back(rho_[k] + m.b_buffer);
-  truth_ = InitialPositions(s, clearance, team_rng);
+  m.b_buffer = start.b_buffer;
   for (int k = 0; k < n_; ++k) estimates_.push_back(ClampToEnvironment(s, truth_[k] + errors_[k].error()));
   for (int k = 0; k < n_; ++k) {
     control::MotionParams p;

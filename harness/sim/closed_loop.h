@@ -45,6 +45,21 @@ inline constexpr const char* kCarSeparation = "car_separation";
 /// Every in-loop property, sorted.
 [[nodiscard]] std::vector<std::string> LoopPropertyNames();
 
+/// The world a closed loop starts from (step 0), from the scenario's seed alone: every robot's
+/// ρ_i = c σ_i and localization error process, the buffer b (given, or the largest step δ of
+/// the errors), the true starts (InitialPositions with clearance ρ_i + b) and the streams of
+/// the later draws. A simulator outside the harness (turtlebot3/) starts from the same world.
+struct InitialWorld {
+  std::vector<double> rho;
+  std::vector<LocalizationError> errors;
+  double b_buffer = 0.0;
+  std::vector<Vec2> truth;
+  std::mt19937_64 localization_rng, target_rng, measurement_rng, density_rng;
+};
+
+/// The world at step 0. Throws network::ScenarioError when the team cannot be placed.
+[[nodiscard]] InitialWorld MakeInitialWorld(const SimScenario& scenario);
+
 /// What a closed loop keeps and checks.
 struct LoopOptions {
   /// Keep every Frame (trajectories).

@@ -1,0 +1,59 @@
+# The TurtleBot3 side: ROS-free mapping libraries (always built and unit tested) and, when
+# pkg-config finds Debian's ROS 1 (CUVTRACK_ROS), the nodes and the rosmaster integration test.
+
+# Sensing and the pure topic <-> agent maps (no ROS types).
+add_library(cuvtrack_tb3 STATIC
+  agent_port.cpp
+  epoch_log.cpp
+  marker_detection.cpp
+  robot_bridge.cpp
+  ros_mapping.cpp
+  scan_render.cpp
+  sim_bridge.cpp
+  team_setup.cpp
+)
+target_include_directories(cuvtrack_tb3 PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cuvtrack_tb3 PUBLIC cuvtrack_robot cuvtrack_sim PRIVATE cuvtrack_warnings)
+
+cuvtrack_add_test(tb3_test unit
+  test/marker_detection_test.cpp
+  test/ros_mapping_test.cpp
+  test/epoch_log_test.cpp
+  test/agent_port_test.cpp
+)
+target_link_libraries(tb3_test PRIVATE cuvtrack_tb3)
+target_compile_definitions(tb3_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(NOT CUVTRACK_ROS_FOUND)
+  return()
+endif()
+
+# The ROS 1 message libraries are header-only; roscpp brings the transport.
+add_library(cuvtrack_ros_deps INTERFACE)
+target_link_libraries(cuvtrack_ros_deps INTERFACE PkgConfig::ROSCPP PkgConfig::ROS_MSGS)
+# ROS 1 headers are not -Wpedantic clean: include them as system headers.
+get_target_property(_ros_includes PkgConfig::ROSCPP INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(cuvtrack_ros_deps SYSTEM INTERFACE ${_ros_includes})
+
+# ROS 1's generated messages use std::allocator<void>::rebind (gone in C++20): the two ROS
+# translation units are C++17 and see the agent only through robot_bridge.h / sim_bridge.h.
+add_executable(cuvtrack_node robot_node.cpp)
+target_link_libraries(cuvtrack_node PRIVATE cuvtrack_tb3 cuvtrack_ros_deps cuvtrack_warnings)
+add_executable(cuvtrack_sim_node sim_node.cpp)
+target_link_libraries(cuvtrack_sim_node PRIVATE cuvtrack_tb3 cuvtrack_ros_deps cuvtrack_warnings)
+set_target_properties(cuvtrack_node cuvtrack_sim_node PROPERTIES CXX_STANDARD 17)
+
+add_executable(cuvtrack_ros_check ros_check.cpp)
+target_link_libraries(cuvtrack_ros_check PRIVATE cuvtrack_tb3 cuvtrack_warnings)
+
+# roslaunch finds nodes by package: the build directory is the package "cuvtrack"
+# (ROS_PACKAGE_PATH=<build>/turtlebot3, see turtlebot3/README.md).
+configure_file(package.xml ${CMAKE_CURRENT_BINARY_DIR}/package.xml COPYONLY)
+configure_file(launch/demo.launch ${CMAKE_CURRENT_BINARY_DIR}/launch/demo.launch COPYONLY)
+
+add_test(NAME ros_rosmaster_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/rosmaster_test.py
+          --bin ${CMAKE_CURRENT_BINARY_DIR}
+          --scenario ${PROJECT_SOURCE_DIR}/scenarios/hardware_4x4.json
+          --duration 60)
+set_tests_properties(ros_rosmaster_test PROPERTIES LABELS ros TIMEOUT 170 RUN_SERIAL ON)

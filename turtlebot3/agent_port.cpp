@@ -1,0 +1,75 @@
+#include "turtlebot3/agent_port.h"
+
+#include <deque>
+#include <stdexcept>
+
+#include "core/agent/agent.h"
+
+namespace cuvtrack::tb3 {
+
+messages::Message RosterReach(int robot, int team_size, int epoch) {
+  std::vector<std::int32_t> others;
+  for (int k = 0; k < team_size; ++k) {
+    if (k != robot) others.push_back(k);
+  }
+  return agent::MakeMessage(messages::Kind::kReach, messages::kHarnessId, robot, epoch, std::move(others));
+}
+
+AgentPort::AgentPort(robot::RobotAgent agent, int team_size) : agent_(std::move(agent)), team_size_(team_size) {
+  if (agent_.id() < 0 || agent_.id() >= team_size) throw std::invalid_argument("AgentPort: robot id outside the team");
+}
+
+AgentPort::Result AgentPort::Tick(const robot::TickInput& tick) {
+  try {
+    return Run(robot::EncodeTick(agent_.id(), tick), true);
+  } catch (const std::invalid_argument&) {
+    ++bad_ticks_;
+    return {};
+  }
+}
+
+AgentPort::Result AgentPort::Receive(std::span<const std::uint8_t> bytes) {
+  messages::DecodeResult decoded = messages::Decode(bytes);
+  if (!decoded) {
+    ++decode_errors_;
+    return {};
+  }
+  messages::Message& m = *decoded.message;
+  if (m.from == agent_.id() || (m.to != messages::kBroadcastId && m.to != agent_.id())) return {};
+  m.to = agent_.id();
+  ++received_;
+  return Run(m, false);
+}
+
+AgentPort::Result AgentPort::Run(const messages::Message& input, bool tick) {
+  Result result;
+  std::deque<messages::Message> local{input};
+  bool first = true;
+  while (!local.empty()) {
+    const messages::Message m = std::move(local.front());
+    local.pop_front();
+    const agent::Outbox out = first && tick ? agent_.OnTick(m) : agent_.OnMessage(m);
+    first = false;
+    for (const messages::Message& o : out) {
+      if (o.to == agent_.id()) {
+        local.push_back(o);
+        continue;
+      }
+      try {
+        result.radio.push_back(messages::Encode(o));
+      } catch (const std::invalid_argument&) {
+        ++encode_errors_;
+      }
+      if (o.kind == messages::Kind::kBeacon && o.to == messages::kBroadcastId) {
+        local.push_back(RosterReach(agent_.id(), team_size_, o.session));
+      }
+    }
+  }
+  if (agent_.epoch() > reported_epoch_ && agent_.epoch_done()) {
+    reported_epoch_ = agent_.epoch();
+    result.epoch_finished = true;
+  }
+  return result;
+}
+
+}  // namespace cuvtrack::tb3

@@ -1,0 +1,21 @@
+<!-- The simulator and four robot nodes of the 4 m x 4 m hardware setting on simulated time.
+     roslaunch cuvtrack demo.launch scenario:=/path/to/scenarios/hardware_4x4.json -->
+<launch>
+  <arg name="scenario"/>
+  <arg name="duration" default="300"/>
+  <arg name="lidar" default="lds01"/>
+  <param name="use_sim_time" value="true"/>
+  <node pkg="cuvtrack" type="cuvtrack_sim_node" name="cuvtrack_sim" output="screen" required="true">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="duration" value="$(arg duration)"/>
+    <param name="lidar" value="$(arg lidar)"/>
+  </node>
+  <group ns="tb3_0"><node pkg="cuvtrack" type="cuvtrack_node" name="cuvtrack" output="screen">
+    <param name="scenario" value="$(arg scenario)"/><param name="robot_id" value="0"/><param name="lidar" value="$(arg lidar)"/></node></group>
+  <group ns="tb3_1"><node pkg="cuvtrack" type="cuvtrack_node" name="cuvtrack" output="screen">
+    <param name="scenario" value="$(arg scenario)"/><param name="robot_id" value="1"/><param name="lidar" value="$(arg lidar)"/></node></group>
+  <group ns="tb3_2"><node pkg="cuvtrack" type="cuvtrack_node" name="cuvtrack" output="screen">
+    <param name="scenario" value="$(arg scenario)"/><param name="robot_id" value="2"/><param name="lidar" value="$(arg lidar)"/></node></group>
+  <group ns="tb3_3"><node pkg="cuvtrack" type="cuvtrack_node" name="cuvtrack" output="screen">
+    <param name="scenario" value="$(arg scenario)"/><param name="robot_id" value="3"/><param name="lidar" value="$(arg lidar)"/></node></group>
+</launch>

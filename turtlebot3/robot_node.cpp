@@ -1,0 +1,164 @@
+/// @file
+/// cuvtrack_node: one TurtleBot3's robot::RobotAgent on ROS 1 (C++17: see robot_bridge.h). It
+/// copies message fields into RobotBridge and its outputs into messages; nothing else.
+///
+/// In namespace <ns> (/tb3_<id>): subscribes amcl_pose (PoseWithCovarianceStamped) and scan
+/// (LaserScan with intensities); publishes cmd_vel (Twist), cuvtrack/cell (PolygonStamped, map),
+/// cuvtrack/targets (PoseArray, map), cuvtrack/status (String) and cuvtrack/epoch (Int32,
+/// latched: −1 once its radio reaches the whole team, then the last finished epoch). The radio is
+/// /cuvtrack/radio (UInt8MultiArray of wire bytes). Private parameters: ~scenario (the scenario
+/// JSON the harness runs), ~robot_id, ~lidar (lds01 | lds02), ~log (file for the checker).
+
+#include <string>
+
+#include <geometry_msgs/PolygonStamped.h>
+#include <geometry_msgs/PoseArray.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_msgs/Int32.h>
+#include <std_msgs/String.h>
+#include <std_msgs/UInt8MultiArray.h>
+
+#include "turtlebot3/robot_bridge.h"
+
+namespace cuvtrack::tb3 {
+namespace {
+
+constexpr int kRadioQueue = 100000;  // a dropped protocol message would stall the team
+
+class RobotNode {
+ public:
+  RobotNode(ros::NodeHandle& nh, RobotBridge& bridge) : bridge_(bridge) {
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    radio_pub_ = nh.advertise<std_msgs::UInt8MultiArray>("/cuvtrack/radio", kRadioQueue);
+    radio_sub_ = nh.subscribe("/cuvtrack/radio", kRadioQueue, &RobotNode::OnRadio, this, hints);
+    pose_sub_ = nh.subscribe("amcl_pose", 10, &RobotNode::OnPose, this, hints);
+    scan_sub_ = nh.subscribe("scan", 10, &RobotNode::OnScan, this, hints);
+    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+    cell_pub_ = nh.advertise<geometry_msgs::PolygonStamped>("cuvtrack/cell", 10);
+    targets_pub_ = nh.advertise<geometry_msgs::PoseArray>("cuvtrack/targets", 10);
+    status_pub_ = nh.advertise<std_msgs::String>("cuvtrack/status", 10);
+    epoch_pub_ = nh.advertise<std_msgs::Int32>("cuvtrack/epoch", 1, /*latch=*/true);
+    ready_timer_ = nh.createWallTimer(ros::WallDuration(0.02), &RobotNode::OnReadyCheck, this);
+    tick_timer_ = nh.createTimer(ros::Duration(bridge_.time_step() / 10.0), &RobotNode::OnTimer, this);
+  }
+
+ private:
+  void OnReadyCheck(const ros::WallTimerEvent&) {
+    if (ready_ || radio_pub_.getNumSubscribers() < static_cast<std::uint32_t>(bridge_.team_size())) return;
+    ready_ = true;
+    ready_timer_.stop();
+    PublishEpoch(-1);
+    ROS_INFO("cuvtrack_node %d: the radio reaches the team of %d", bridge_.id(), bridge_.team_size());
+  }
+
+  void OnPose(const geometry_msgs::PoseWithCovarianceStamped& msg) {
+    const auto& p = msg.pose.pose;
+    const auto& c = msg.pose.covariance;
+    if (!bridge_.OnPose(msg.header.stamp.toSec(), p.position.x, p.position.y, {p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w},
+                        {c[0], c[1], c[6], c[7]})) {
+      ROS_WARN_THROTTLE(5.0, "cuvtrack_node %d: ignored a pose with non-finite values or covariance", bridge_.id());
+    }
+  }
+
+  void OnScan(const sensor_msgs::LaserScan& msg) {
+    bridge_.OnScan(msg.header.stamp.toSec(), msg.angle_min, msg.angle_increment, msg.ranges, msg.intensities);
+  }
+
+  void OnRadio(const std_msgs::UInt8MultiArray& msg) {
+    const BridgeOutput out = bridge_.OnRadio(msg.data);
+    if (out.decode_error) {
+      ROS_WARN_THROTTLE(5.0, "cuvtrack_node %d: dropped undecodable radio bytes (%lld so far)", bridge_.id(),
+                        static_cast<long long>(bridge_.decode_errors()));
+    }
+    Publish(out);
+  }
+
+  void OnTimer(const ros::TimerEvent&) {
+    if (!ready_) return;
+    const BridgeOutput out = bridge_.OnTimer(ros::Time::now().toSec());
+    if (out.rejected_tick) ROS_WARN("cuvtrack_node %d: the agent rejected its tick (estimate outside E?)", bridge_.id());
+    Publish(out);
+  }
+
+  void Publish(const BridgeOutput& out) {
+    for (const std::vector<std::uint8_t>& b : out.radio) {
+      std_msgs::UInt8MultiArray msg;
+      msg.data = b;
+      radio_pub_.publish(msg);
+    }
+    if (!out.finished) return;
+    const EpochPublication& e = *out.finished;
+    geometry_msgs::Twist cmd;
+    cmd.linear.x = e.linear;
+    cmd.angular.z = e.angular;
+    cmd_pub_.publish(cmd);
+    geometry_msgs::PolygonStamped cell;
+    cell.header.stamp = ros::Time::now();
+    cell.header.frame_id = "map";
+    for (const BridgePoint& v : e.cell) {
+      geometry_msgs::Point32 p;
+      p.x = static_cast<float>(v.x);
+      p.y = static_cast<float>(v.y);
+      cell.polygon.points.push_back(p);
+    }
+    cell_pub_.publish(cell);
+    geometry_msgs::PoseArray targets;
+    targets.header = cell.header;
+    for (const BridgePoint& t : e.targets) {
+      geometry_msgs::Pose pose;
+      pose.position.x = t.x;
+      pose.position.y = t.y;
+      pose.orientation.w = 1.0;
+      targets.poses.push_back(pose);
+    }
+    targets_pub_.publish(targets);
+    std_msgs::String status;
+    status.data = e.status;
+    status_pub_.publish(status);
+    PublishEpoch(e.epoch);
+  }
+
+  void PublishEpoch(int epoch) {
+    std_msgs::Int32 msg;
+    msg.data = epoch;
+    epoch_pub_.publish(msg);
+  }
+
+  RobotBridge& bridge_;
+  bool ready_ = false;
+  ros::Publisher radio_pub_, cmd_pub_, cell_pub_, targets_pub_, status_pub_, epoch_pub_;
+  ros::Subscriber radio_sub_, pose_sub_, scan_sub_;
+  ros::WallTimer ready_timer_;
+  ros::Timer tick_timer_;
+};
+
+}  // namespace
+}  // namespace cuvtrack::tb3
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "cuvtrack_node");
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  std::string scenario, lidar, log;
+  int id = 0;
+  pnh.param<std::string>("scenario", scenario, "");
+  pnh.param<int>("robot_id", id, 0);
+  pnh.param<std::string>("lidar", lidar, "lds01");
+  pnh.param<std::string>("log", log, "");
+  try {
+    cuvtrack::tb3::RobotBridge bridge(scenario, id, lidar, log);
+    {
+      cuvtrack::tb3::RobotNode node(nh, bridge);
+      ros::spin();
+    }
+    bridge.WriteCounters();
+    ROS_INFO("%s", bridge.Counters().c_str());
+  } catch (const std::exception& e) {
+    ROS_FATAL("cuvtrack_node: %s", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,110 @@
+#include "turtlebot3/sim_bridge.h"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "harness/sim/closed_loop.h"
+#include "harness/sim/sim_scenario.h"
+#include "harness/sim/world_models.h"
+#include "turtlebot3/epoch_log.h"
+#include "turtlebot3/marker_detection.h"
+#include "turtlebot3/ros_mapping.h"
+#include "turtlebot3/scan_render.h"
+
+namespace cuvtrack::tb3 {
+
+using geometry::Vec2;
+
+struct SimBridge::Impl {
+  Impl(sim::SimScenario scenario, double duration, const std::string& lidar_name, const std::string& log_path)
+      : s(std::move(scenario)), world(sim::MakeInitialWorld(s)), targets(s, world.target_rng),
+        sensor(s.filter.sensor, s.filter.grid.resolution) {
+    if (lidar_name != "lds01" && lidar_name != "lds02") throw std::invalid_argument("lidar must be lds01 or lds02");
+    lidar = lidar_name == "lds02" ? Lds02() : Lds01();
+    steps = static_cast<int>(std::llround((duration > 0.0 ? duration : s.duration) / s.time_step));
+    const Vec2 centre(0.5 * s.width, 0.5 * s.height);
+    for (const Vec2& q : world.truth) {
+      const Vec2 to_centre = centre - q;
+      poses.push_back({q, std::atan2(to_centre.y(), to_centre.x())});
+    }
+    commands.assign(poses.size(), Twist2{});
+    if (!log_path.empty()) {
+      log.open(log_path, std::ios::trunc);
+      if (!log) throw std::runtime_error("cannot write " + log_path);
+    }
+  }
+
+  sim::SimScenario s;
+  sim::InitialWorld world;
+  sim::TargetTruth targets;
+  phd::SensorModel sensor;
+  LidarParams lidar;
+  int steps = 0;
+  std::vector<Pose2> poses;
+  std::vector<Twist2> commands;
+  std::ofstream log;
+};
+
+SimBridge::SimBridge(const std::string& scenario_path, double duration, const std::string& lidar, const std::string& log_path)
+    : impl_(std::make_unique<Impl>(sim::ReadSimScenario(scenario_path), duration, lidar, log_path)) {}
+
+SimBridge::~SimBridge() = default;
+
+int SimBridge::robots() const { return static_cast<int>(impl_->poses.size()); }
+int SimBridge::steps() const { return impl_->steps; }
+double SimBridge::time_step() const { return impl_->s.time_step; }
+double SimBridge::range_min() const { return impl_->lidar.range_min; }
+double SimBridge::range_max() const { return impl_->lidar.range_max; }
+double SimBridge::angle_increment() const { return 2.0 * std::numbers::pi / beams(); }
+
+void SimBridge::SetCommand(int k, double linear, double angular) {
+  const bool finite = std::isfinite(linear) && std::isfinite(angular);
+  impl_->commands.at(static_cast<std::size_t>(k)) = finite ? ClampTwist({linear, angular}, UnicycleLimits{}) : Twist2{};
+}
+
+void SimBridge::Move(double h) {
+  for (std::size_t k = 0; k < impl_->poses.size(); ++k) {
+    Pose2& p = impl_->poses[k];
+    p = IntegrateUnicycle(p, impl_->commands[k], h);
+    p.position = sim::ClampToEnvironment(impl_->s, p.position);
+  }
+}
+
+void SimBridge::StepWorld() {
+  impl_->targets.Step(impl_->world.target_rng);
+  for (sim::LocalizationError& e : impl_->world.errors) e.Step(impl_->world.localization_rng);
+}
+
+std::vector<SimRobotSensing> SimBridge::Sense(int epoch, double time) {
+  Impl& m = *impl_;
+  WorldRecord record{epoch, time, {}, m.targets.positions()};
+  std::vector<SimRobotSensing> out;
+  for (std::size_t k = 0; k < m.poses.size(); ++k) {
+    const Vec2 q = m.poses[k].position;
+    record.robots.push_back(q);
+    SimRobotSensing r;
+    r.x = q.x();
+    r.y = q.y();
+    r.heading = m.poses[k].heading;
+    const Vec2 estimate = sim::ClampToEnvironment(m.s, q + m.world.errors[k].error());
+    r.estimate_x = estimate.x();
+    r.estimate_y = estimate.y();
+    const double sigma = m.world.rho[k] / m.s.robots.confidence_c;
+    r.variance = sigma * sigma;
+    std::vector<Vec2> blobs;
+    if (epoch > 0) {
+      for (const phd::Measurement& z : m.sensor.Simulate(q, m.targets.positions(), m.world.measurement_rng)) {
+        blobs.push_back(q + z.range * Vec2(std::cos(z.bearing), std::sin(z.bearing)));
+      }
+    }
+    RenderedScan scan = RenderScan(q, r.heading, m.s.width, m.s.height, blobs, m.lidar, beams());
+    r.ranges = std::move(scan.ranges);
+    r.intensities = std::move(scan.intensities);
+    out.push_back(std::move(r));
+  }
+  if (m.log.is_open()) m.log << FormatWorldRecord(record) << std::endl;
+  return out;
+}
+
+}  // namespace cuvtrack::tb3
