@@ -8,7 +8,8 @@
 /// robot reported epoch t on cuvtrack/epoch and sent that epoch's cmd_vel, then integrates the
 /// unicycles under those commands in ~substeps steps of the next Δt, publishing the clock at
 /// each. So the team runs as fast as its protocol allows, on simulated time. It first waits
-/// until every robot reported −1 (its radio reaches the team). Private parameters:
+/// until every robot reported −1 (its radio reaches the team) and every topic between the
+/// robots and the world is connected. Private parameters:
 /// ~scenario, ~duration (s, default the scenario's), ~substeps (10), ~lidar (lds01 | lds02),
 /// ~log (world records for the checker), ~epoch_timeout (wall s, 20), ~lockstep (true).
 /// Exit status 0 when every epoch finished in time.
@@ -75,7 +76,14 @@ class SimNode {
 
   bool Run() {
     PublishClock(0.0);
-    if (!WaitUntil([this](int k) { return reported_[k] >= -1; }, 60.0)) {
+    // Every robot is up (its radio reaches the team) and every topic between it and the world
+    // is connected: a message published before its subscriber connects is lost.
+    const auto connected = [this](int k) {
+      return reported_[k] >= -1 && cmd_sub_[k].getNumPublishers() >= 1 && epoch_sub_[k].getNumPublishers() >= 1 &&
+             amcl_pub_[k].getNumSubscribers() >= 1 && scan_pub_[k].getNumSubscribers() >= 1 &&
+             clock_pub_.getNumSubscribers() >= static_cast<std::uint32_t>(world_.robots());
+    };
+    if (!WaitUntil(connected, 60.0)) {
       ROS_ERROR("cuvtrack_sim_node: not every robot node came up");
       return false;
     }
