@@ -11,7 +11,8 @@
 /// until every robot reported −1 (its radio reaches the team) and every topic between the
 /// robots and the world is connected. Private parameters:
 /// ~scenario, ~duration (s, default the scenario's), ~substeps (10), ~lidar (lds01 | lds02),
-/// ~log (world records for the checker), ~epoch_timeout (wall s, 20), ~lockstep (true).
+/// ~log (world records for the checker), ~epoch_timeout (wall s, 20), ~lockstep (true),
+/// ~real_time_factor (0: as fast as the team goes; r > 0: at most r simulated s per wall s).
 /// Exit status 0 when every epoch finished in time.
 
 #include <algorithm>
@@ -47,6 +48,7 @@ struct Options {
   int substeps = 10;
   double epoch_timeout = 20.0;
   bool lockstep = true;
+  double real_time_factor = 0.0;  // > 0: at most this many simulated seconds per wall second
 };
 
 class SimNode {
@@ -87,6 +89,7 @@ class SimNode {
       ROS_ERROR("cuvtrack_sim_node: not every robot node came up");
       return false;
     }
+    wall_start_ = ros::WallTime::now();
     const double dt = world_.time_step();
     const double h = dt / options_.substeps;
     int timeouts = 0;
@@ -159,6 +162,11 @@ class SimNode {
   }
 
   void PublishClock(double time) {
+    if (options_.real_time_factor > 0.0) {
+      const ros::WallTime due = wall_start_ + ros::WallDuration(time / options_.real_time_factor);
+      const ros::WallTime now = ros::WallTime::now();
+      if (due > now) (due - now).sleep();
+    }
     rosgraph_msgs::Clock c;
     c.clock = ros::Time(time);
     clock_pub_.publish(c);
@@ -166,6 +174,7 @@ class SimNode {
 
   SimBridge& world_;
   Options options_;
+  ros::WallTime wall_start_;
   std::vector<int> commands_;
   std::vector<int> reported_;
   ros::Publisher clock_pub_;
@@ -190,6 +199,7 @@ int main(int argc, char** argv) {
   pnh.param<std::string>("log", log, "");
   pnh.param<double>("epoch_timeout", options.epoch_timeout, 20.0);
   pnh.param<bool>("lockstep", options.lockstep, true);
+  pnh.param<double>("real_time_factor", options.real_time_factor, 0.0);
   try {
     if (options.substeps < 1) throw std::invalid_argument("~substeps must be at least 1");
     cuvtrack::tb3::SimBridge world(scenario, duration, lidar, log);

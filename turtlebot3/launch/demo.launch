@@ -4,11 +4,14 @@
   <arg name="scenario"/>
   <arg name="duration" default="300"/>
   <arg name="lidar" default="lds01"/>
+  <!-- Simulated seconds per wall second (0: as fast as the team goes). -->
+  <arg name="rate" default="2"/>
   <param name="use_sim_time" value="true"/>
   <node pkg="cuvtrack" type="cuvtrack_sim_node" name="cuvtrack_sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="duration" value="$(arg duration)"/>
     <param name="lidar" value="$(arg lidar)"/>
+    <param name="real_time_factor" value="$(arg rate)"/>
   </node>
   <group ns="tb3_0"><node pkg="cuvtrack" type="cuvtrack_node" name="cuvtrack" output="screen">
     <param name="scenario" value="$(arg scenario)"/><param name="robot_id" value="0"/><param name="lidar" value="$(arg lidar)"/></node></group>
