@@ -20,6 +20,7 @@ cuvtrack_add_test(tb3_test unit
   test/ros_mapping_test.cpp
   test/epoch_log_test.cpp
   test/agent_port_test.cpp
+  test/robot_bridge_test.cpp
 )
 target_link_libraries(tb3_test PRIVATE cuvtrack_tb3)
 target_compile_definitions(tb3_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
