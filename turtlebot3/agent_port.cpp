@@ -38,7 +38,14 @@ AgentPort::Result AgentPort::Receive(std::span<const std::uint8_t> bytes) {
   if (m.from == agent_.id() || (m.to != messages::kBroadcastId && m.to != agent_.id())) return {};
   m.to = agent_.id();
   ++received_;
-  return Run(m, false);
+  try {
+    return Run(m, false);
+  } catch (const std::exception&) {
+    // The agent rejects what it cannot place by counting it; a throw here is a bug it must
+    // not turn into a crash of the robot.
+    ++agent_errors_;
+    return {};
+  }
 }
 
 AgentPort::Result AgentPort::Run(const messages::Message& input, bool tick) {

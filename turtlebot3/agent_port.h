@@ -15,7 +15,8 @@
 ///
 /// Bad input never escapes: undecodable bytes are counted (decode_errors), a tick the agent
 /// rejects (an estimate outside E) is counted (bad_ticks), and so is a message the agent
-/// produced that cannot be encoded (encode_errors).
+/// produced that cannot be encoded (encode_errors), and so is a message on which the agent
+/// threw (agent_errors).
 
 #include <cstdint>
 #include <span>
@@ -53,6 +54,8 @@ class AgentPort {
   [[nodiscard]] std::int64_t decode_errors() const { return decode_errors_; }
   [[nodiscard]] std::int64_t bad_ticks() const { return bad_ticks_; }
   [[nodiscard]] std::int64_t encode_errors() const { return encode_errors_; }
+  /// Messages on which the agent threw (counted, never propagated).
+  [[nodiscard]] std::int64_t agent_errors() const { return agent_errors_; }
   [[nodiscard]] std::int64_t received() const { return received_; }
   [[nodiscard]] int team_size() const { return team_size_; }
 
@@ -64,6 +67,7 @@ class AgentPort {
   std::int64_t decode_errors_ = 0;
   std::int64_t bad_ticks_ = 0;
   std::int64_t encode_errors_ = 0;
+  std::int64_t agent_errors_ = 0;
   std::int64_t received_ = 0;
   int reported_epoch_ = -1;
 };

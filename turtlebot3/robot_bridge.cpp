@@ -87,7 +87,7 @@ struct RobotBridge::Impl {
   [[nodiscard]] std::string Counters() const {
     std::ostringstream s;
     s << "counters robot " << port.agent().id() << " epochs " << port.agent().epoch() + 1 << " decode_errors " << port.decode_errors()
-      << " bad_ticks " << port.bad_ticks() << " encode_errors " << port.encode_errors() << " skipped_ticks " << skipped_ticks
+      << " bad_ticks " << port.bad_ticks() << " encode_errors " << port.encode_errors() << " agent_errors " << port.agent_errors() << " skipped_ticks " << skipped_ticks
       << " bad_poses " << bad_poses << " rejected_messages " << port.agent().rejected_messages() << " received " << port.received();
     return s.str();
   }

@@ -3,6 +3,7 @@
 #include <bit>
 #include <deque>
 #include <memory>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +68,7 @@ TEST(AgentPort, TeamOnOneRadioMatchesTheCentralizedFilter) {
     std::vector<double> weights(central.weights().size(), -1.0);
     for (const AgentPort& p : team.ports) {
       EXPECT_EQ(p.decode_errors(), 0);
+      EXPECT_EQ(p.agent_errors(), 0);
       const agent::PhdAgent& a = *p.agent().phd();
       for (std::size_t j = 0; j < a.particle_ids().size(); ++j) weights[a.particle_ids()[j]] = a.particle_weights()[j];
     }
@@ -79,6 +81,37 @@ TEST(AgentPort, TeamOnOneRadioMatchesTheCentralizedFilter) {
     }
     targets.Step(w.target_rng);
   }
+}
+
+// Corrupted radio traffic (one byte of a real message changed) never escapes the port: it is
+// undecodable, or decodes to something the agent counts or ignores.
+TEST(AgentPort, CorruptedTrafficNeverThrows) {
+  const sim::SimScenario s = Hardware();
+  const sim::InitialWorld w = sim::MakeInitialWorld(s);
+  Team team;
+  for (int k = 0; k < s.robots.count; ++k) team.ports.emplace_back(MakeRobotAgent(s, k), s.robots.count);
+  std::vector<Bytes> traffic;
+  for (int k = 0; k < s.robots.count; ++k) {
+    const robot::TickInput tick{.epoch = 0, .estimate = sim::ClampToEnvironment(s, w.truth[k] + w.errors[k].error()), .rho = w.rho[k]};
+    const AgentPort::Result r = team.ports[k].Tick(tick);
+    traffic.insert(traffic.end(), r.radio.begin(), r.radio.end());
+    team.Take(k, r);
+  }
+  team.Drain();
+  std::mt19937_64 rng(7);
+  AgentPort& victim = team.ports[0];
+  std::int64_t corrupted = 0;
+  for (int round = 0; round < 200; ++round) {
+    Bytes b = traffic[static_cast<std::size_t>(round) % traffic.size()];
+    const std::size_t at = rng() % b.size();
+    const auto value = static_cast<std::uint8_t>(rng());
+    b[at] = value;
+    corrupted += messages::Decode(b) ? 0 : 1;
+    EXPECT_NO_THROW((void)victim.Receive(b));
+  }
+  EXPECT_EQ(victim.decode_errors(), corrupted);
+  EXPECT_GT(corrupted, 0);
+  EXPECT_EQ(victim.agent_errors(), 0);
 }
 
 TEST(AgentPort, BadInputIsCountedNotThrown) {

@@ -135,7 +135,7 @@ def main():
             failures.append(f"robot {k} logged no counters (no clean shutdown)")
             continue
         print(f"robot {k}: {c}")
-        for key in ("decode_errors", "encode_errors", "bad_ticks", "bad_poses"):
+        for key in ("decode_errors", "encode_errors", "agent_errors", "bad_ticks", "bad_poses"):
             if c.get(key, -1) != 0:
                 failures.append(f"robot {k}: {key} = {c.get(key)}")
         if c.get("epochs", 0) != steps + 1:
