@@ -9,12 +9,21 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(CUVTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CUVTRACK_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CUVTRACK_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+# Only core/ and its unit tests: the robot's own code, e.g. cross-built for the TurtleBot3's
+# aarch64 computer (preset aarch64). Needs Eigen only; GoogleTest is built from source.
+option(CUVTRACK_CORE_ONLY "Build only core/ and its unit tests" OFF)
 # The TurtleBot3 ROS 1 nodes: AUTO builds them when pkg-config finds roscpp (Debian's ROS 1).
 set(CUVTRACK_ROS AUTO CACHE STRING "Build the ROS 1 nodes in turtlebot3/ (AUTO, ON, OFF)")
 set_property(CACHE CUVTRACK_ROS PROPERTY STRINGS AUTO ON OFF)
 
 # Eigen in config mode: CGAL's own FindEigen3 would otherwise hide Eigen3::Eigen.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+if(CUVTRACK_CORE_ONLY)
+  set(CUVTRACK_BENCHMARKS OFF)
+  set(CUVTRACK_ROS OFF)
+  # Defines GTest::gtest and GTest::gtest_main.
+  add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+else()
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -40,6 +49,7 @@ find_package(rapidcheck REQUIRED)
 if(CUVTRACK_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+endif()
 
 # Warnings for project code only; every target of ours links this.
 add_library(cuvtrack_warnings INTERFACE)
@@ -59,14 +69,22 @@ include(CTest)
 enable_testing()
 include(GoogleTest)
 
-# Registers a GoogleTest executable with ctest under one label.
+# Registers a GoogleTest executable with ctest under one label. With CUVTRACK_CORE_ONLY only
+# unit tests are built (the others need RapidCheck or the harness).
 function(cuvtrack_add_test name label)
+  if(CUVTRACK_CORE_ONLY AND NOT label STREQUAL "unit")
+    add_executable(${name} EXCLUDE_FROM_ALL ${ARGN})
+    return()
+  endif()
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main cuvtrack_warnings)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)
+if(CUVTRACK_CORE_ONLY)
+  return()
+endif()
 add_subdirectory(harness)
 if(EXISTS ${PROJECT_SOURCE_DIR}/properties/CMakeLists.txt)
   add_subdirectory(properties)
