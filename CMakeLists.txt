@@ -10,9 +10,21 @@ option(CUVTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(CUVTRACK_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CUVTRACK_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(CUVTRACK_PCH "Precompile the heavy third-party headers (cmake/precompiled_headers.cmake)" ON)
+# Only core/ and its unit tests: the robot's own code, e.g. cross-built for the TurtleBot3's
+# aarch64 computer (preset aarch64). Needs Eigen only; GoogleTest is built from source.
+option(CUVTRACK_CORE_ONLY "Build only core/ and its unit tests" OFF)
+# The TurtleBot3 ROS 1 nodes: AUTO builds them when pkg-config finds roscpp (Debian's ROS 1).
+set(CUVTRACK_ROS AUTO CACHE STRING "Build the ROS 1 nodes in turtlebot3/ (AUTO, ON, OFF)")
+set_property(CACHE CUVTRACK_ROS PROPERTY STRINGS AUTO ON OFF)
 
 # Eigen in config mode: CGAL's own FindEigen3 would otherwise hide Eigen3::Eigen.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+if(CUVTRACK_CORE_ONLY)
+  set(CUVTRACK_BENCHMARKS OFF)
+  set(CUVTRACK_ROS OFF)
+  # Defines GTest::gtest and GTest::gtest_main.
+  add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+else()
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -20,9 +32,24 @@ find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(GTest REQUIRED)
+set(CUVTRACK_ROS_FOUND FALSE)
+if(NOT CUVTRACK_ROS STREQUAL "OFF")
+  set(_ros_required "")
+  if(CUVTRACK_ROS STREQUAL "ON")
+    set(_ros_required REQUIRED)
+  endif()
+  pkg_check_modules(ROSCPP ${_ros_required} IMPORTED_TARGET roscpp)
+  pkg_check_modules(ROS_MSGS ${_ros_required} IMPORTED_TARGET geometry_msgs sensor_msgs std_msgs rosgraph_msgs)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(ROSCPP_FOUND AND ROS_MSGS_FOUND AND Python3_FOUND)
+    set(CUVTRACK_ROS_FOUND TRUE)
+  endif()
+endif()
+message(STATUS "cuvtrack: ROS 1 nodes ${CUVTRACK_ROS_FOUND} (CUVTRACK_ROS=${CUVTRACK_ROS})")
 find_package(rapidcheck REQUIRED)
 if(CUVTRACK_BENCHMARKS)
   find_package(benchmark REQUIRED)
+endif()
 endif()
 
 # Warnings for project code only; every target of ours links this.
@@ -58,8 +85,13 @@ include(GoogleTest)
 set(CUVTRACK_SLOW_TEST_BINARIES robot_loop_integration_test protocol_properties geometry_properties
     phd_properties robot_properties sim_claims_test run_integration_test)
 
-# Registers a GoogleTest executable with ctest under one label.
+# Registers a GoogleTest executable with ctest under one label. With CUVTRACK_CORE_ONLY only
+# unit tests are built (the others need RapidCheck or the harness).
 function(cuvtrack_add_test name label)
+  if(CUVTRACK_CORE_ONLY AND NOT label STREQUAL "unit")
+    add_executable(${name} EXCLUDE_FROM_ALL ${ARGN})
+    return()
+  endif()
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main cuvtrack_warnings)
   set(cost 0)
@@ -71,26 +103,21 @@ endfunction()
 
 add_subdirectory(testing)
 add_subdirectory(core)
-add_subdirectory(harness)
-if(EXISTS ${PROJECT_SOURCE_DIR}/properties/CMakeLists.txt)
+if(NOT CUVTRACK_CORE_ONLY)
+  add_subdirectory(harness)
   add_subdirectory(properties)
-endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/properties/protocol/CMakeLists.txt AND NOT TARGET protocol_properties)
   add_subdirectory(properties/protocol)
-endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/properties/phd/CMakeLists.txt AND NOT TARGET phd_properties)
   add_subdirectory(properties/phd)
+  add_subdirectory(properties/robot)
+  add_subdirectory(turtlebot3)
+  if(CUVTRACK_FUZZERS)
+    add_subdirectory(fuzz)
+  endif()
+  include(cmake/install.cmake)
+  # Every file the code and the docs name exists in the repository (ci/check-references).
+  add_test(NAME DocumentReferencesResolve COMMAND ${PROJECT_SOURCE_DIR}/ci/check-references)
+  set_tests_properties(DocumentReferencesResolve PROPERTIES LABELS unit)
 endif()
-add_subdirectory(properties/robot)
-if(CUVTRACK_FUZZERS)
-  add_subdirectory(fuzz)
-endif()
-
-include(cmake/install.cmake)
-
-# Every file the code and the docs name exists in the repository (ci/check-references).
-add_test(NAME DocumentReferencesResolve COMMAND ${PROJECT_SOURCE_DIR}/ci/check-references)
-set_tests_properties(DocumentReferencesResolve PROPERTIES LABELS unit)
 
 if(CUVTRACK_PCH)
   include(cmake/precompiled_headers.cmake)
