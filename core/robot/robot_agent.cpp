@@ -541,14 +541,20 @@ void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
   o.cells = CellsOf(used, &o.rejected);
   std::map<std::int32_t, geometry::RobotEstimate> with_stale = used;
   AddStaleBeacons(&with_stale, &o.stale);
-  if (!o.stale.empty()) {
+  for (const auto& [j, obstacle] : gone_) {
+    if (!with_stale.contains(j)) with_stale.emplace(j, obstacle);
+  }
+  if (with_stale.size() > used.size()) {
     // The silent robots bound where it may move (CAR), not what it owns: their regions stay
     // held by the robots that hear no one there, so no particle is orphaned.
     std::vector<std::int32_t> ignored;
     o.safety_cells = CellsOf(with_stale, &ignored);
   }
   if (config_.stale_beacon_epochs > 0) {
-    for (const std::int32_t j : o.heard) last_beacons_[j] = {epoch_, k.beacons.at(j)};
+    for (const std::int32_t j : o.heard) {
+      last_beacons_[j] = {epoch_, k.beacons.at(j)};
+      gone_.erase(j);
+    }
   }
   const bool baseline = config_.method == control::CellMethod::kBaseline;
   o.owned_cell = baseline ? o.cells.voronoi : o.cells.cuv;
@@ -583,7 +589,15 @@ void RobotAgent::AddStaleBeacons(std::map<std::int32_t, geometry::RobotEstimate>
   for (auto it = last_beacons_.begin(); it != last_beacons_.end();) {
     const int age = epoch_ - it->second.first;
     if (age > config_.stale_beacon_epochs) {
-      it = last_beacons_.erase(it);  // silent too long: declared gone
+      // Silent too long: declared gone. It no longer owns a region, but it may have crashed
+      // where it stands, so it stays an obstacle. After its last beacon (estimate e₀, radius ρ)
+      // a crashed robot moved at most one step (v_max Δt) and its estimate stays within ρ of
+      // its true position, so every later estimate ball lies within 3ρ + v_max Δt of e₀;
+      // the obstacle is at least that, and never smaller than the stale ball it replaces.
+      geometry::RobotEstimate obstacle = it->second.second;
+      obstacle.rho = std::max(obstacle.rho + config_.stale_beacon_epochs * growth, 3.0 * obstacle.rho + growth);
+      if (it->first != config_.id) gone_[it->first] = obstacle;
+      it = last_beacons_.erase(it);
       continue;
     }
     if (age > 0 && it->first != config_.id && !used->contains(it->first)) {

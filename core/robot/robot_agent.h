@@ -296,6 +296,9 @@ class RobotAgent final : public agent::Agent {
   std::int64_t unexpected_scans_ = 0;
   // The last beacon heard from each robot, with its epoch (stale_beacon_epochs > 0).
   std::map<std::int32_t, std::pair<int, geometry::RobotEstimate>> last_beacons_;
+  // Robots declared gone (silent longer than stale_beacon_epochs): frozen obstacles for the
+  // CAR until heard again, since a crashed robot still stands where it stopped.
+  std::map<std::int32_t, geometry::RobotEstimate> gone_;
   std::int64_t degraded_epochs_ = 0;
   std::int64_t stale_messages_ = 0;
   std::int64_t duplicate_messages_ = 0;

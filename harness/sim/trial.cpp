@@ -18,8 +18,9 @@ std::int64_t DeliveryBudget(int robots, int steps) {
 
 // Delivers until the loop is over, in the chosen order (with faults when configured);
 // returns the deliveries made and counts the fault steps in `fault_steps`.
-std::int64_t Deliver(network::World& world, const TrialOptions& options, std::int64_t budget, std::int64_t* fault_steps) {
-  const bool faulty = options.faults.any();
+std::int64_t Deliver(network::World& world, const TrialOptions& options, const network::FaultSpec& faults,
+                     std::int64_t budget, std::int64_t* fault_steps) {
+  const bool faulty = faults.any();
   if (options.strategy == network::Strategy::kLockstep && !faulty) return network::DeliverInLockstep(world, budget);
   std::unique_ptr<network::Policy> policy;
   if (options.strategy == network::Strategy::kLockstep) {
@@ -31,7 +32,7 @@ std::int64_t Deliver(network::World& world, const TrialOptions& options, std::in
   } else {
     throw std::invalid_argument("a closed-loop trial runs lockstep, random or pct delivery");
   }
-  network::FaultInjector injector(options.faults, network::Mix64(options.faults.seed.value_or(options.schedule_seed) ^ 0xfa17fa17fa17fa17ULL));
+  network::FaultInjector injector(faults, network::Mix64(faults.seed.value_or(options.schedule_seed) ^ 0xfa17fa17fa17fa17ULL));
   std::int64_t steps = 0;
   std::vector<network::ChannelKey> enabled;
   while (!world.Quiescent()) {
@@ -52,16 +53,17 @@ std::int64_t Deliver(network::World& world, const TrialOptions& options, std::in
 }  // namespace
 
 TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
+  const network::FaultSpec faults = options.faults.value_or(s.faults);
   LoopOptions loop_options{.record_frames = options.record_frames,
                            .checks = options.check_oracle ? LoopPropertyNames() : std::vector<std::string>{},
                            .steps = std::nullopt,
                            .progress = options.progress,
-                           .faults = options.faults};
+                           .faults = faults};
   auto loop = std::make_unique<ClosedLoop>(std::make_shared<const SimScenario>(s), std::move(loop_options));
   std::vector<std::unique_ptr<agent::Agent>> agents = loop->MakeAgents();
   network::World world(std::move(agents), std::move(loop));
   std::int64_t fault_steps = 0;
-  const std::int64_t deliveries = Deliver(world, options, DeliveryBudget(s.robots.count, StepCount(s)), &fault_steps);
+  const std::int64_t deliveries = Deliver(world, options, faults, DeliveryBudget(s.robots.count, StepCount(s)), &fault_steps);
   const auto& done = static_cast<const ClosedLoop&>(*world.driver());
   if (!done.done()) throw std::logic_error("RunTrial: the network fell quiet before the trial ended");
   for (const network::Finding& f : done.findings()) {

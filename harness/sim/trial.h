@@ -99,10 +99,11 @@ struct TrialOptions {
   network::Strategy strategy = network::Strategy::kLockstep;
   /// Seed of the random and PCT orders.
   std::uint64_t schedule_seed = 1;
-  /// Faults (network::FaultSpec; none by default). Drops, duplicates and delays are drawn per
-  /// delivery from the spec's seed (default: schedule_seed); robots whose epoch cannot
-  /// complete get their deadline and end it degraded (the scenario's "timeout").
-  network::FaultSpec faults;
+  /// Faults (network::FaultSpec), replacing the scenario's "faults" when set; so a sweep axis
+  /// over "faults" and `cuv run --faults` reach the trial the same way. Drops, duplicates and
+  /// delays are drawn per delivery from the spec's seed (default: schedule_seed); robots whose
+  /// epoch cannot complete get their deadline and end it degraded (the scenario's "timeout").
+  std::optional<network::FaultSpec> faults;
   /// Called after every step with (steps done, total).
   std::function<void(int, int)> progress;
 };

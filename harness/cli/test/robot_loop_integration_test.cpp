@@ -117,6 +117,21 @@ TEST(RobotLoopIntegration, AfterACrashOrAPartitionTheFilterReconverges) {
   fs::remove_all(dir);
 }
 
+// Regression (README finding 22): with seed 10905525725756348110 robot 4 drove into crashed
+// robot 3 once robot 3 was declared gone (car_separation at epochs 25-27, 4 collisions). A robot
+// declared gone now stays a frozen obstacle for the CAR.
+TEST(RobotLoopIntegration, SurvivorsKeepClearOfACrashedRobot) {
+  const fs::path dir = FreshDirectory("robot_loop_crash_run");
+  const ProcessResult r = Cuv({"run", Scenario("quickstart.json"), "--seed", "10905525725756348110", "--faults", "crash=3@20",
+                               "--check-oracle", "--quiet", "--out", dir.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json metrics = nlohmann::json::parse(ReadFile(dir / "metrics.json"));
+  EXPECT_EQ(metrics["collisions"], 0);
+  EXPECT_GT(metrics["min_ball_gap"].get<double>(), 0.0);
+  EXPECT_TRUE(metrics["checks"]["violations"].empty()) << metrics.dump();
+  fs::remove_all(dir);
+}
+
 TEST(RobotLoopIntegration, BadFaultSpecsAreOneLineAndExitTwo) {
   ExpectOneErrorLine(Cuv({"explore", Scenario("robot_loop.json"), "--strategy", "random", "--faults", "drop=0.1,drop=0.2"}),
                      "given twice");

@@ -6,19 +6,12 @@
 #include "harness/network/scheduler.h"
 #include "harness/network/strict_json.h"
 #include "harness/sim/closed_loop.h"
+#include "harness/sim/test/small_scenarios.h"
 
 namespace cuvtrack::sim {
 namespace {
 
-SimScenario SmallTracking(const std::string& extra = "{}") {
-  nlohmann::json d = nlohmann::json::parse(R"({
-    "environment": {"width": 16, "height": 12}, "duration": 6, "time_step": 1, "seed": 5,
-    "task": "tracking", "robots": {"count": 5, "placement": "random", "sigma": [0.1, 0.3], "max_speed": 1},
-    "targets": {"count": 3, "motion": "random_walk", "birth_rate": 0.2},
-    "filter": {"sensor_range": 3, "clutter_rate": 0.5}})");
-  d.merge_patch(nlohmann::json::parse(extra));
-  return ParseSimScenarioJson(d);
-}
+using test::SmallTracking;
 
 TrialResult Faulty(const std::string& spec, std::uint64_t seed, const std::string& extra = "{}") {
   TrialOptions options;

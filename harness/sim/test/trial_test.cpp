@@ -1,16 +1,19 @@
 #include "harness/sim/trial.h"
 
+#include <string>
+
 #include <gtest/gtest.h>
+
+#include "harness/sim/test/small_scenarios.h"
 
 namespace cuvtrack::sim {
 namespace {
 
-SimScenario SmallTracking() {
-  return ParseSimScenarioJson(nlohmann::json::parse(R"({
-    "environment": {"width": 16, "height": 12}, "duration": 8, "time_step": 1, "seed": 3,
-    "task": "tracking", "robots": {"count": 4, "placement": "random", "sigma": [0.1, 0.3], "max_speed": 1},
-    "targets": {"count": 3, "motion": "random_walk", "birth_rate": 0.2},
-    "filter": {"sensor_range": 3, "clutter_rate": 0.5}})"));
+// Four robots for 8 steps (seed 3) of the shared small tracking scenario.
+SimScenario SmallTracking(const std::string& extra = "{}") {
+  nlohmann::json patch = nlohmann::json::parse(R"({"duration": 8, "seed": 3, "robots": {"count": 4}})");
+  patch.merge_patch(nlohmann::json::parse(extra));
+  return test::SmallTracking(patch.dump());
 }
 
 TEST(RunTrial, DistributedFilterInTheLoopMatchesTheCentralizedOracleBitwise) {
@@ -23,6 +26,19 @@ TEST(RunTrial, DistributedFilterInTheLoopMatchesTheCentralizedOracleBitwise) {
   EXPECT_EQ(r.ospa_series.size(), 8u);
   ASSERT_TRUE(r.metrics.messages_per_robot_step.has_value());
   EXPECT_GT(*r.metrics.messages_per_robot_step, 0.0);
+}
+
+// A scenario's "faults" reach the trial (as a sweep axis over "faults" needs); options replace them.
+TEST(RunTrial, TheScenariosFaultsApplyUnlessTheOptionsReplaceThem) {
+  const SimScenario s = SmallTracking(R"({"faults": "drop=0.3"})");
+  const TrialResult from_file = RunTrial(s);
+  EXPECT_GT(from_file.degraded_epochs, 0);
+  EXPECT_GT(from_file.fault_steps, 0);
+  TrialOptions without;
+  without.faults = network::FaultSpec{};
+  const TrialResult replaced = RunTrial(s, without);
+  EXPECT_EQ(replaced.degraded_epochs, 0);
+  EXPECT_EQ(replaced.fault_steps, 0);
 }
 
 TEST(RunTrial, SameSeedSameBytesOtherSeedOtherRun) {

@@ -1,0 +1,25 @@
+#pragma once
+/// @file
+/// Small closed-loop scenarios shared by the closed-loop tests.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "harness/sim/sim_scenario.h"
+
+namespace cuvtrack::sim::test {
+
+/// Five robots tracking three random-walk targets in 16 m × 12 m for 6 steps; `extra` is a JSON
+/// merge patch over it (e.g. R"({"faults": "drop=0.1"})").
+inline SimScenario SmallTracking(const std::string& extra = "{}") {
+  nlohmann::json d = nlohmann::json::parse(R"({
+    "environment": {"width": 16, "height": 12}, "duration": 6, "time_step": 1, "seed": 5,
+    "task": "tracking", "robots": {"count": 5, "placement": "random", "sigma": [0.1, 0.3], "max_speed": 1},
+    "targets": {"count": 3, "motion": "random_walk", "birth_rate": 0.2},
+    "filter": {"sensor_range": 3, "clutter_rate": 0.5}})");
+  d.merge_patch(nlohmann::json::parse(extra));
+  return ParseSimScenarioJson(d);
+}
+
+}  // namespace cuvtrack::sim::test
