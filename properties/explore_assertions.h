@@ -4,6 +4,7 @@
 /// fail the property with the first deadlock or violation found.
 
 #include <cstdint>
+#include <string>
 
 #include <rapidcheck.h>
 
@@ -22,8 +23,18 @@ namespace cuvtrack::properties {
   return network::Explore(model, options);
 }
 
-/// RC_FAIL with the first deadlock, else the first violation (property and detail).
+/// RC_FAIL naming the budget when an exhaustive search did not cover its space.
+inline void AssertComplete(const network::ExploreOptions& options, const network::ExploreResult& result) {
+  if (!result.complete) RC_FAIL("exhaustive search incomplete: " + network::DescribeStop(options, result));
+}
+
+/// RC_FAIL with the first deadlock, else the first violation (property and detail); also
+/// when the delivery budget ran out, so that a search that blows up fails with a reason.
 inline void AssertClean(const network::ExploreResult& result) {
+  if (result.budget_exceeded) {
+    RC_FAIL("exploration budget exceeded: " + std::to_string(result.deliveries) + " deliveries in " +
+            std::to_string(result.schedules_run) + " schedules");
+  }
   if (!result.deadlocks.empty()) RC_FAIL(result.deadlocks.front().detail);
   if (!result.violations.empty()) RC_FAIL(result.violations.front().property + ": " + result.violations.front().detail);
 }

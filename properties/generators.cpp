@@ -1,6 +1,7 @@
 #include "properties/generators.h"
 
 #include <algorithm>
+#include <ranges>
 #include <cmath>
 #include <cstdint>
 #include <iomanip>
@@ -308,15 +309,23 @@ std::vector<Vec2> Place(Placement placement, Polygon& environment, int n) {
   return {};
 }
 
-/// Ids 3·σ(k) + 1 for a random permutation σ: unique, unordered, never equal to the index.
-std::vector<int> PickIds(std::size_t n) {
-  std::vector<int> ids(n);
-  for (std::size_t k = 0; k < n; ++k) ids[k] = 3 * static_cast<int>(k) + 1;
-  for (std::size_t k = n; k > 1; --k) std::swap(ids[k - 1], ids[*GenIndex(k)]);
-  return ids;
-}
 
 }  // namespace
+
+rc::Gen<std::vector<int>> GenSparseIds(std::size_t n) {
+  return rc::gen::exec([n] {
+    std::vector<int> ids(n);
+    int next = static_cast<int>(*GenIndex(3));
+    for (std::size_t k = 0; k < n; ++k) {
+      ids[k] = next;
+      next += 1 + static_cast<int>(*GenIndex(*GenIndex(2) == 0 ? 3 : 1000));
+    }
+    for (std::size_t k = n; k > 1; --k) std::swap(ids[k - 1], ids[*GenIndex(k)]);
+    // Never the identity (index k listed with id k): code that confuses the two must show.
+    if (n > 1 && std::equal(ids.begin(), ids.end(), std::views::iota(0).begin())) std::swap(ids[0], ids[1]);
+    return ids;
+  });
+}
 
 void showValue(const Scenario& scenario, std::ostream& os) {
   const auto flags = os.flags();
@@ -363,7 +372,7 @@ rc::Gen<Scenario> GenScenario(Placement placement, RhoMode rho, int max_robots, 
     const std::vector<Vec2> points =
         Separate(scenario.environment, Place(where, scenario.environment, n));
     const std::vector<double> radii = AssignRho(points, how);
-    const std::vector<int> ids = PickIds(points.size());
+    const std::vector<int> ids = *GenSparseIds(points.size());
     for (std::size_t k = 0; k < points.size(); ++k) scenario.robots.push_back({ids[k], points[k], radii[k]});
     return scenario;
   });

@@ -60,6 +60,11 @@ void showValue(const Scenario& scenario, std::ostream& os);
 /// Uniform index in [0, n), independent of the size. Precondition: n > 0.
 [[nodiscard]] rc::Gen<std::size_t> GenIndex(std::size_t n);
 
+/// n distinct robot ids, sparse (gaps of 1–3, sometimes up to 1000) and in random order, never
+/// equal to their indices throughout: generated teams list robots out of id order, so code
+/// that uses the input order where the protocols demand ascending ids is exercised.
+[[nodiscard]] rc::Gen<std::vector<int>> GenSparseIds(std::size_t n);
+
 /// A rectangle or a random convex polygon (3–12 vertices on an ellipse), CCW.
 [[nodiscard]] rc::Gen<Polygon> GenEnvironment();
 

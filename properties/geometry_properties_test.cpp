@@ -24,6 +24,7 @@
 #include "core/geometry/cuv_cell.h"
 #include "core/geometry/diagram.h"
 #include "core/geometry/environment.h"
+#include "core/geometry/uv_cell.h"
 #include "core/geometry/voronoi.h"
 #include "properties/generators.h"
 #include "properties/oracles.h"
@@ -76,7 +77,10 @@ class Sampler {
   double Uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(engine_); }
 
   /// Uniform in the box.
-  Vec2 InBox(const Box& box) { return {Uniform(box.min.x(), box.max.x()), Uniform(box.min.y(), box.max.y())}; }
+  Vec2 InBox(const Box& box) {
+    const double x = Uniform(box.min.x(), box.max.x());  // x first: draws in a fixed order
+    return {x, Uniform(box.min.y(), box.max.y())};
+  }
 
   /// Uniform in a convex polygon, by rejection from its bounding box (its first vertex if the
   /// polygon is too thin to hit).
@@ -315,6 +319,58 @@ RC_GTEST_PROP(GeometryProperties, CuvCellContainsUvCell, ()) {
     const UvBoundary boundary = SampleUvBoundary(environment.polygon(), s.robots, i, cell.polygon);
     CheckContainsUvCell(s, environment, i, cell.polygon, boundary, 4000);
   }
+}
+
+// ---- The containment oracle, checked against the definition it stands for ----
+
+/// Def. 1 says U_i is the union over placements p_j ∈ B(q̂_j, ρ_j) of i's Voronoi cell. For a
+/// point x one placement decides: i at the point of its ball nearest x, every other robot at
+/// the point of its ball farthest from x (any other placement only brings the others closer or
+/// i farther). So x ∈ U_i exactly when x is nearest to i in that placement; and for any
+/// placement at all, x nearest to i implies x ∈ U_i. Both the oracle's SatisfiesUv (which
+/// the containment properties trust) and the core's IsInUvCell must agree with the placements,
+/// wherever the margin exceeds rounding (1e-9 · diam(E)).
+RC_GTEST_PROP(GeometryProperties, UvPredicatesMatchTheUnionOfVoronoiCells, ()) {
+  const Scenario s = *GenScenario();
+  const Environment environment(s.environment);
+  const double margin = 1e-9 * environment.diameter();
+  const std::size_t i = *GenIndex(s.robots.size());
+  const RobotEstimate& self = s.robots[i];
+  double spread = 0.0;
+  for (const RobotEstimate& r : s.robots) spread = std::max(spread, (r.position - self.position).norm() + r.rho);
+  Sampler sampler;
+  int decided_in = 0;
+  int decided_out = 0;
+  for (int k = 0; k < 600; ++k) {
+    const Vec2 x = k % 2 == 0 ? sampler.Near(self.position, 0.3 * spread) : sampler.InPolygon(environment.polygon());
+    // The deciding placement, written out as points.
+    std::vector<Vec2> placement;
+    for (std::size_t j = 0; j < s.robots.size(); ++j) {
+      const RobotEstimate& r = s.robots[j];
+      const Vec2 away = x - r.position;
+      const double d = away.norm();
+      if (j == i) {
+        placement.push_back(d <= r.rho ? x : Vec2(r.position + (r.rho / d) * away));
+      } else {
+        placement.push_back(d == 0.0 ? Vec2(r.position + Vec2(r.rho, 0.0)) : Vec2(r.position - (r.rho / d) * away));
+      }
+    }
+    double slack = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < s.robots.size(); ++j)
+      if (j != i) slack = std::min(slack, (x - placement[j]).norm() - (x - placement[i]).norm());
+    if (std::abs(slack) > margin) {
+      const bool in_union = slack > 0.0;
+      (in_union ? decided_in : decided_out) += 1;
+      RC_ASSERT(SatisfiesUv(s.robots, i, x) == in_union);
+      const bool in_environment = environment.Contains(x);
+      RC_ASSERT(geometry::IsInUvCell(environment, x, i, s.robots) == (in_union && in_environment));
+    }
+    // Any placement: a point nearest to i there lies in U_i.
+    std::vector<RobotEstimate> placed = s.robots;
+    for (RobotEstimate& r : placed) r.position = sampler.Near(r.position, r.rho);
+    if (SecondNearestDistance(placed, i, x) - (x - placed[i].position).norm() > margin) RC_ASSERT(SatisfiesUv(s.robots, i, x));
+  }
+  RC_CLASSIFY(decided_in > 0 && decided_out > 0, "points decided both ways");
 }
 
 // ---- Property 3: C_i = conv(U_i) within 1e-6 · diam(E), both ways ----

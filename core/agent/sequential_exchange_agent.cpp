@@ -1,5 +1,8 @@
 #include "core/agent/sequential_exchange_agent.h"
 
+#include <cstdio>
+#include <cstdlib>
+
 #include "core/messages/wire.h"
 
 namespace cuvtrack::agent {
@@ -29,7 +32,14 @@ Outbox SequentialExchangeAgent::OnStart() {
 Outbox SequentialExchangeAgent::Step() {
   Outbox out;
   if (!started_) return out;
-  while (!pending_.empty()) {
+  // Every pass of the loop either returns or retires the front of pending_: a pass that does
+  // neither is a bug in the turn logic, and it must abort here rather than spin forever.
+  const std::size_t passes = pending_.size();
+  for (std::size_t pass = 0; !pending_.empty(); ++pass) {
+    if (pass >= passes) {
+      std::fprintf(stderr, "SequentialExchangeAgent %d: turn loop made no progress\n", id_);
+      std::abort();
+    }
     const std::int32_t m = pending_.front();
     if (m == id_) {
       if (!turn_started_) {

@@ -88,6 +88,10 @@ void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResul
   const std::uint64_t runs = options.strategy == Strategy::kLockstep ? 1 : options.schedules;
   const std::uint64_t fault_seed = options.faults.seed.value_or(options.seed);
   for (std::uint64_t k = 0; k < runs; ++k) {
+    if (options.max_deliveries != 0 && result->deliveries >= options.max_deliveries) {
+      result->budget_exceeded = true;
+      break;
+    }
     const std::uint64_t seed = Mix64(options.seed + k);
     LockstepPolicy lockstep;
     RandomPolicy random(seed);
@@ -99,6 +103,7 @@ void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResul
     const RunOutcome run = RunWithPolicy(model, *policy, options.faults.any() ? &faults : nullptr, options.max_steps);
     hashes.insert(TraceHash(run.trace));
     ++result->schedules_run;
+    result->deliveries += run.trace.size();
     collector.Consider(run, k);
   }
   result->distinct_traces = hashes.size();
@@ -165,6 +170,11 @@ class ExhaustiveSearch {
         budget_hit = true;
         break;
       }
+      if (options_.max_deliveries != 0 && transitions_ >= options_.max_deliveries) {
+        budget_hit = true;
+        result_->budget_exceeded = true;
+        break;
+      }
       Frame& top = stack_.back();
       while (top.next < top.enabled.size() && SortedContains(top.sleep, top.enabled[top.next])) ++top.next;
       if (top.next == top.enabled.size()) {
@@ -189,6 +199,7 @@ class ExhaustiveSearch {
     }
     result_->schedules_run = executions_;
     result_->transitions = transitions_;
+    result_->deliveries = transitions_;
     result_->merged = merged_;
     result_->distinct_traces = hashes_.size();
     result_->states = visited_.size();
@@ -295,6 +306,17 @@ double CountInterleavings(const Model& model) {
   std::unordered_map<StateKey, double, StateKeyHash> memo;
   std::string scratch;
   return CountPaths(model.initial, &memo, &scratch);
+}
+
+std::string DescribeStop(const ExploreOptions& options, const ExploreResult& result) {
+  if (result.budget_exceeded) {
+    return "delivery budget of " + std::to_string(options.max_deliveries) + " spent after " +
+           std::to_string(result.schedules_run) + " schedules (" + std::to_string(result.merged) + " merged)";
+  }
+  if (options.strategy == Strategy::kExhaustive && !result.complete) {
+    return "schedule budget of " + std::to_string(options.schedules) + " spent before the search space was covered";
+  }
+  return "";
 }
 
 std::vector<Step> Shrink(const Model& model, const RunOutcome& failing, std::int64_t max_steps, int max_tests) {

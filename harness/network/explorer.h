@@ -40,6 +40,12 @@ struct ExploreOptions {
   FaultSpec faults;         ///< Not allowed with exhaustive (Explore throws).
   Reduction reduction = Reduction::kSleepSetsStateCache;
   std::int64_t max_steps = 1'000'000;  ///< Per run.
+  /// Budget of message deliveries over the whole exploration (every run, every step of the
+  /// exhaustive search; shrinking not counted); 0 = none. When it is spent the exploration
+  /// stops early, `complete` is false and `budget_exceeded` says so, so that a search that
+  /// blows up (a pruning bug, a livelocked protocol) fails fast with a reason instead of
+  /// running into a test timeout. 20 million deliveries take on the order of a minute.
+  std::uint64_t max_deliveries = 20'000'000;
   bool shrink = true;
   std::size_t max_reports = 8;  ///< Distinct findings kept per kind.
 };
@@ -65,6 +71,8 @@ struct ExploreResult {
   std::uint64_t states = 0;       ///< Exhaustive: distinct states stored (state cache only).
   std::uint64_t transitions = 0;  ///< Exhaustive: deliveries executed by the search.
   std::uint64_t merged = 0;       ///< Exhaustive: paths cut because their state was explored.
+  std::uint64_t deliveries = 0;   ///< Deliveries executed (what `max_deliveries` bounds).
+  bool budget_exceeded = false;   ///< Stopped because `max_deliveries` was spent.
   std::vector<Report> violations;
   std::vector<Report> deadlocks;
 };
@@ -77,6 +85,10 @@ struct ExploreResult {
 /// enumerating them: paths through the state graph, memoized per state. A double, since the
 /// count outgrows 64 bits quickly (exact below 2^53).
 [[nodiscard]] double CountInterleavings(const Model& model);
+
+/// One line saying why an exploration stopped before its end, e.g. "delivery budget of
+/// 20000000 spent after 812 schedules"; empty when it ran to its end.
+[[nodiscard]] std::string DescribeStop(const ExploreOptions& options, const ExploreResult& result);
 
 /// Delta debugging (Zeller's ddmin) over the steps of `failing`: the smallest sub-schedule
 /// found whose lenient replay fails in the same way (same property, or any deadlock).

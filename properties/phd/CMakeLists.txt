@@ -8,7 +8,7 @@ cuvtrack_add_test(phd_properties property
   phd_generators.cpp
 )
 cuvtrack_rapidcheck_defaults(phd_properties 300 100)
-target_link_libraries(phd_properties PRIVATE cuvtrack_network rapidcheck rapidcheck_gtest)
+target_link_libraries(phd_properties PRIVATE cuvtrack_property_support cuvtrack_network rapidcheck rapidcheck_gtest)
 target_compile_definitions(phd_properties PRIVATE CUV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
 # Message cost (messages and bytes per robot per epoch, 10 … 100 robots) and the step benchmark.

@@ -1,5 +1,7 @@
 #include "properties/phd/phd_generators.h"
 
+#include "properties/generators.h"
+
 #include <cmath>
 #include <iomanip>
 #include <numbers>
@@ -98,6 +100,10 @@ rc::Gen<PhdCase> GenPhdCase(int min_robots, int max_robots, int max_epochs) {
       const double radius = *rc::gen::element(1.0, 1.5, 2.0);
       MakeThreeWay(c.scenario, radius, radius * *rc::gen::element(0.3, 0.5, 0.7));
     }
+    // Sparse ids in random order (the same for every epoch): listing order is not id order.
+    const std::vector<int> ids = *GenSparseIds(c.scenario.team.front().size());
+    for (auto& epoch : c.scenario.team)
+      for (std::size_t k = 0; k < epoch.size(); ++k) epoch[k].id = ids[k];
     return c;
   });
 }

@@ -4,6 +4,7 @@
 cuvtrack_add_test(protocol_properties property
   exchange_set_properties_test.cpp
   sequential_properties_test.cpp
+  deadlock_properties_test.cpp
   protocol_generators.cpp
 )
 cuvtrack_rapidcheck_defaults(protocol_properties 100 25)

@@ -27,7 +27,11 @@ nlohmann::json CaseJson(const ExchangeCase& value) {
 
 nlohmann::json SetsJson(const ExchangeSets& value) {
   nlohmann::json sets = nlohmann::json::array();
-  for (std::size_t k = 0; k < value.sets.size(); ++k) sets.push_back({{"id", k}, {"set", value.sets[k]}});
+  for (std::size_t k = 0; k < value.sets.size(); ++k) {
+    std::vector<int> members;
+    for (const int j : value.sets[k]) members.push_back(value.ids[static_cast<std::size_t>(j)]);
+    sets.push_back({{"id", value.ids[k]}, {"set", members}});
+  }
   return sets;
 }
 
@@ -70,8 +74,10 @@ rc::Gen<ExchangeSets> GenExchangeSets(int min_robots, int max_robots) {
       for (int j = 0; j < n; ++j) {
         if (j == r || *GenUniform(0.0, 1.0) < density) set.push_back(j);
       }
+      for (std::size_t k = set.size(); k > 1; --k) std::swap(set[k - 1], set[*GenIndex(k)]);
       value.sets.push_back(std::move(set));
     }
+    value.ids = *GenSparseIds(static_cast<std::size_t>(n));
     return value;
   });
 }
@@ -82,7 +88,7 @@ network::Scenario SetsScenario(const ExchangeSets& value, network::Protocol prot
   doc["protocol"] = std::string(network::ProtocolName(protocol));
   nlohmann::json robots = nlohmann::json::array();
   for (std::size_t k = 0; k < value.sets.size(); ++k) {
-    robots.push_back({{"id", k}, {"position", {1.0 + 4.0 * static_cast<double>(k), 5.0}}, {"rho", 0.1}});
+    robots.push_back({{"id", value.ids[k]}, {"position", {1.0 + 4.0 * static_cast<double>(k), 5.0}}, {"rho", 0.1}});
   }
   doc["robots"] = robots;
   doc["exchange_sets"] = SetsJson(value);

@@ -33,11 +33,14 @@ void showValue(const ExchangeCase& value, std::ostream& os);
 /// The case as a validated network::Scenario running `protocol`.
 [[nodiscard]] network::Scenario ToNetworkScenario(const ExchangeCase& value, network::Protocol protocol);
 
-/// Exchange sets for robots 0 … n−1, n ∈ [min_robots, max_robots]: E_r contains r and each
-/// other robot independently with a per-case density, so sets are usually asymmetric. Sizes
-/// are uniform except that max_robots is half as likely (exhaustive search cost).
+/// Exchange sets for robots at indices 0 … n−1, n ∈ [min_robots, max_robots]: E_r contains r
+/// and each other robot independently with a per-case density, so sets are usually
+/// asymmetric. Sizes are uniform except that max_robots is half as likely (exhaustive search
+/// cost). The robots carry sparse ids in random order (GenSparseIds), and each set is listed
+/// in random order, so index order, listing order and id order all differ.
 struct ExchangeSets {
-  std::vector<std::vector<int>> sets;
+  std::vector<std::vector<int>> sets;  ///< Robot indices, in listing order.
+  std::vector<int> ids;                ///< ids[k] of the robot at index k.
 };
 
 /// Prints the sets as the "exchange_sets" array of a scenario.
@@ -46,7 +49,7 @@ void showValue(const ExchangeSets& value, std::ostream& os);
 /// See ExchangeSets.
 [[nodiscard]] rc::Gen<ExchangeSets> GenExchangeSets(int min_robots, int max_robots);
 
-/// A scenario of robots 0 … n−1 on a line with the given explicit exchange sets.
+/// A scenario of the robots (listed by index, with their ids) on a line with the given explicit exchange sets.
 [[nodiscard]] network::Scenario SetsScenario(const ExchangeSets& value, network::Protocol protocol);
 
 }  // namespace cuvtrack::properties

@@ -5,6 +5,7 @@
 
 #include <set>
 #include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
@@ -27,10 +28,60 @@ network::ExploreResult ExploreSets(const ExchangeSets& sets, Protocol protocol, 
 
 RC_GTEST_PROP(SequentialProperties, FixedPassesExhaustiveSearchUpTo5Robots, ()) {
   const ExchangeSets sets = *GenExchangeSets(2, 5);
-  const network::ExploreResult result = ExploreSets(sets, Protocol::kSequential, Strategy::kExhaustive, 2'000'000, 1);
-  RC_ASSERT(result.complete);
+  network::ExploreOptions options;
+  options.strategy = Strategy::kExhaustive;
+  options.schedules = 2'000'000;
+  // The largest 5-robot teams need about 400,000 deliveries; a pruning bug that loses
+  // the state cache's effect needs far more and must fail here, not at the test timeout.
+  options.max_deliveries = 5'000'000;
+  options.max_reports = 1;
+  const network::ExploreResult result = network::Explore(network::BuildModel(SetsScenario(sets, Protocol::kSequential)), options);
+  AssertComplete(options, result);
   AssertClean(result);
   RC_TAG(std::to_string(sets.sets.size()) + " robots");
+}
+
+// The reductions must be sound: on small teams every reduction reaches the same set of final
+// states (each recorded where the model checks it) and the same failures as plain
+// enumeration, and plain enumeration runs exactly as many complete interleavings as
+// CountInterleavings counts by memoized path counting.
+RC_GTEST_PROP(SequentialProperties, ReductionsReachEveryFinalState, ()) {
+  const ExchangeSets sets = *GenExchangeSets(2, 3);
+  const Protocol protocol = *rc::gen::element(Protocol::kSequential, Protocol::kSequentialPaper, Protocol::kNaiveBlocking);
+  const network::Model base = network::BuildModel(SetsScenario(sets, protocol));
+  const double interleavings = network::CountInterleavings(base);
+  RC_PRE(interleavings <= 20'000.0);
+  auto reached = [&base](network::Reduction reduction) {
+    std::set<std::string> finals;
+    network::Model model = base;
+    model.check = [&finals, &base](const network::World& world) {
+      std::string state;
+      world.AppendState(&state);
+      finals.insert(state);
+      return base.check(world);
+    };
+    network::ExploreOptions options;
+    options.strategy = Strategy::kExhaustive;
+    options.reduction = reduction;
+    options.schedules = 1'000'000;
+    options.shrink = false;
+    options.max_reports = 1000;
+    const network::ExploreResult result = network::Explore(model, options);
+    AssertComplete(options, result);
+    std::set<std::string> failures;
+    for (const network::Report& r : result.deadlocks) failures.insert(r.detail);
+    for (const network::Report& r : result.violations) failures.insert(r.detail);
+    return std::make_tuple(finals, failures, result.schedules_run);
+  };
+  const auto [all_finals, all_failures, all_runs] = reached(network::Reduction::kNone);
+  RC_ASSERT(static_cast<double>(all_runs) == interleavings);
+  for (const network::Reduction reduction : {network::Reduction::kSleepSets, network::Reduction::kSleepSetsStateCache}) {
+    const auto [finals, failures, runs] = reached(reduction);
+    RC_ASSERT(finals == all_finals);
+    RC_ASSERT(failures == all_failures);
+    RC_ASSERT(runs <= all_runs);
+  }
+  RC_TAG(std::string(network::ProtocolName(protocol)));
 }
 
 // The state cache must not lose outcomes: on small teams running the printed Alg. 7 (which
