@@ -49,7 +49,13 @@ Output: a summary, or with --json one object {"strategy", "schedules_run", "dist
 schedule (explicit choices, then lowest channel first); with --trace-out DIR each is written
 as DIR/<deadlock|violation>-<k>.jsonl, replayable with 'cuv replay'.
 
-Exit codes: 0 no violation and no deadlock; 1 at least one; 2 bad input (one error line).)";
+Budget: --max-deliveries N bounds the deliveries of the whole exploration (default
+20000000: about a minute of an exchange protocol, far longer for whole robots; 0 = none).
+When it runs out the exploration stops, prints INCOMPLETE with the reason and exits 1: a
+search that was cut short certifies nothing.
+
+Exit codes: 0 no violation and no deadlock; 1 at least one, or the delivery budget ran out;
+2 bad input (one error line).)";
 
 net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
   net::ExploreOptions o;
@@ -59,6 +65,7 @@ net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
   o.schedules = options.schedules != 0 ? options.schedules : o.strategy == net::Strategy::kExhaustive ? 1'000'000 : 100;
   o.seed = options.seed;
   o.depth = options.depth;
+  o.max_deliveries = options.max_deliveries;
   try {
     o.faults = net::ParseFaultSpec(options.faults);
   } catch (const std::invalid_argument& e) {
@@ -163,7 +170,8 @@ int Run(const ExploreCommandOptions& options, std::ostream& out) {
                          {"schedule", net::FormatSchedule(r.choices)}, {"schedule_index", r.schedule_index},
                          {"detail", r.detail}, {"faults", FaultsJson(r)}});
   }
-  const bool failed = !result.violations.empty() || !result.deadlocks.empty();
+  const bool failed = !result.violations.empty() || !result.deadlocks.empty() || result.budget_exceeded;
+  const std::string stop = net::DescribeStop(explore_options, result);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.json) {
     ordered_json doc;
@@ -171,6 +179,9 @@ int Run(const ExploreCommandOptions& options, std::ostream& out) {
     doc["schedules_run"] = result.schedules_run;
     doc["distinct_traces"] = result.distinct_traces;
     doc["complete"] = result.complete;
+    doc["deliveries"] = result.deliveries;
+    doc["budget_exceeded"] = result.budget_exceeded;
+    if (!stop.empty()) doc["stopped"] = stop;
     doc["properties"] = scenario.properties;
     doc["violations"] = violations;
     doc["deadlocks"] = deadlocks;
@@ -192,6 +203,7 @@ int Run(const ExploreCommandOptions& options, std::ostream& out) {
       names += p;
     }
     out << "properties: " << names << '\n';
+    if (!stop.empty()) out << (result.budget_exceeded ? "INCOMPLETE: " : "note: ") << stop << '\n';
     for (std::size_t k = 0; k < result.deadlocks.size(); ++k) PrintReport(out, "DEADLOCK", result.deadlocks[k], deadlock_paths[k]);
     for (std::size_t k = 0; k < result.violations.size(); ++k) PrintReport(out, "VIOLATION", result.violations[k], violation_paths[k]);
     out << (failed ? "FAILED" : "OK: no violation, no deadlock") << '\n';
@@ -218,6 +230,9 @@ void AddExploreCommand(CLI::App& app, CommandResult& result) {
       ->check(CLI::PositiveNumber);
   explore->add_option("--seed", options->seed, "Seed of the random and pct schedules (default 1)")->type_name("S");
   explore->add_option("--depth", options->depth, "PCT bug depth d >= 1 (default 3)")->type_name("D")->check(CLI::PositiveNumber);
+  explore->add_option("--max-deliveries", options->max_deliveries,
+                      "Delivery budget of the whole exploration (default 20000000; 0 = none)")
+      ->type_name("N");
   explore->add_option("--faults", options->faults, "Faults, e.g. drop=0.05,dup=0.01,delay=0.2,partition=1+2@3-5,crash=4@2[,seed=N]")->type_name("SPEC");
   explore->add_option("--trace-out", options->trace_out, "Write the trace of every failing run into this directory")->type_name("DIR");
   explore->add_flag("--json", options->json, "Print one JSON object instead of the summary");

@@ -21,13 +21,14 @@ struct ExploreCommandOptions {
   std::uint64_t schedules = 0;  ///< 0: the strategy's default (100, exhaustive: 1000000).
   std::uint64_t seed = 1;
   int depth = 3;
+  std::uint64_t max_deliveries = 20'000'000;  ///< Delivery budget of the whole exploration; 0: none.
   std::string faults;      ///< `drop=P,dup=P,delay=P[,seed=N]`; empty: none.
   std::string trace_out;   ///< Directory for failing traces; empty: none written.
   bool json = false;
 };
 
 /// Runs `cuv explore`. Returns kExitOk (no violation, no deadlock), kExitFailure (at least
-/// one; traces written to --trace-out), or kExitBadInput (one "error: ..." line on `err`).
+/// one, traces written to --trace-out; or the delivery budget ran out first), or kExitBadInput (one "error: ..." line on `err`).
 [[nodiscard]] int RunExplore(const ExploreCommandOptions& options, std::ostream& out, std::ostream& err);
 
 /// Registers the `explore` subcommand; its exit code lands in `result`.

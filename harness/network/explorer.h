@@ -44,7 +44,8 @@ struct ExploreOptions {
   /// exhaustive search; shrinking not counted); 0 = none. When it is spent the exploration
   /// stops early, `complete` is false and `budget_exceeded` says so, so that a search that
   /// blows up (a pruning bug, a livelocked protocol) fails fast with a reason instead of
-  /// running into a test timeout. 20 million deliveries take on the order of a minute.
+  /// running into a test timeout. Deterministic (no clock): 20 million deliveries of the exchange
+  /// protocols take about a minute; a whole-robot delivery costs up to a thousand times more.
   std::uint64_t max_deliveries = 20'000'000;
   bool shrink = true;
   std::size_t max_reports = 8;  ///< Distinct findings kept per kind.

@@ -57,6 +57,21 @@ TEST(ExploreIntegration, PrintedAlgorithm7DeadlocksOnTheSameRobots) {
   EXPECT_FALSE(nlohmann::json::parse(r.out)["deadlocks"].empty());
 }
 
+// A search cut short by its delivery budget certifies nothing: exit 1, the reason printed.
+TEST(ExploreIntegration, SpentDeliveryBudgetIsAFailureWithItsReason) {
+  for (const char* strategy : {"random", "exhaustive"}) {
+    const ProcessResult r = Cuv({"explore", Scenario("deadlock_sequential.json"), "--strategy", strategy, "--max-deliveries", "20"});
+    EXPECT_EQ(r.exit_code, 1) << strategy << ": " << r.out << r.err;
+    EXPECT_NE(r.out.find("INCOMPLETE: delivery budget of 20 spent"), std::string::npos) << r.out;
+    const ProcessResult json =
+        Cuv({"explore", Scenario("deadlock_sequential.json"), "--strategy", strategy, "--max-deliveries", "20", "--json"});
+    const nlohmann::json doc = nlohmann::json::parse(json.out);
+    EXPECT_EQ(doc["budget_exceeded"], true);
+    EXPECT_EQ(doc["complete"], false);
+    EXPECT_GE(doc["deliveries"].get<std::uint64_t>(), 20u);
+  }
+}
+
 TEST(ExploreIntegration, ExchangeSetScenarioIsExact) {
   for (const char* strategy : {"lockstep", "random", "pct"}) {
     const ProcessResult r = Cuv({"explore", Scenario("exchange_set.json"), "--strategy", strategy, "--schedules", "5", "--json"});
