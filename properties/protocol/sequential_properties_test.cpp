@@ -3,6 +3,7 @@
 /// interleaving for up to 5 robots (exhaustive search) and under random and PCT schedules for
 /// 20 robots; exchange sets are asymmetric.
 
+#include <optional>
 #include <set>
 #include <string>
 #include <tuple>
@@ -41,52 +42,96 @@ RC_GTEST_PROP(SequentialProperties, FixedPassesExhaustiveSearchUpTo5Robots, ()) 
   RC_TAG(std::to_string(sets.sets.size()) + " robots");
 }
 
-// The reductions must be sound: on small teams every reduction reaches the same set of final
-// states (each recorded where the model checks it) and the same failures as plain
-// enumeration, and plain enumeration runs exactly as many complete interleavings as
-// CountInterleavings counts by memoized path counting.
-RC_GTEST_PROP(SequentialProperties, ReductionsReachEveryFinalState, ()) {
-  const ExchangeSets sets = *GenExchangeSets(2, 3);
-  const Protocol protocol = *rc::gen::element(Protocol::kSequential, Protocol::kSequentialPaper, Protocol::kNaiveBlocking);
-  const network::Model base = network::BuildModel(SetsScenario(sets, protocol));
-  const double interleavings = network::CountInterleavings(base);
-  RC_PRE(interleavings <= 20'000.0);
-  auto reached = [&base](network::Reduction reduction) {
-    std::set<std::string> finals;
-    network::Model model = base;
-    model.check = [&finals, &base](const network::World& world) {
-      std::string state;
-      world.AppendState(&state);
-      finals.insert(state);
-      return base.check(world);
-    };
-    network::ExploreOptions options;
-    options.strategy = Strategy::kExhaustive;
-    options.reduction = reduction;
-    options.schedules = 1'000'000;
-    options.shrink = false;
-    options.max_reports = 1000;
-    const network::ExploreResult result = network::Explore(model, options);
-    AssertComplete(options, result);
-    std::set<std::string> failures;
-    for (const network::Report& r : result.deadlocks) failures.insert(r.detail);
-    for (const network::Report& r : result.violations) failures.insert(r.detail);
-    return std::make_tuple(finals, failures, result.schedules_run);
-  };
-  const auto [all_finals, all_failures, all_runs] = reached(network::Reduction::kNone);
-  RC_ASSERT(static_cast<double>(all_runs) == interleavings);
-  for (const network::Reduction reduction : {network::Reduction::kSleepSets, network::Reduction::kSleepSetsStateCache}) {
-    const auto [finals, failures, runs] = reached(reduction);
-    RC_ASSERT(finals == all_finals);
-    RC_ASSERT(failures == all_failures);
-    RC_ASSERT(runs <= all_runs);
+// What an exhaustive search reached: the final states (each recorded where the model checks
+// it), the failures, and the complete runs; nullopt when the search did not finish within
+// `max_deliveries`.
+struct Reached {
+  std::set<std::string> finals;
+  std::set<std::string> failures;
+  std::uint64_t runs = 0;
+  std::uint64_t states = 0;  ///< Distinct states the state cache stored.
+};
+
+// Every state reachable from the initial one by deliveries, the initial state left out
+// (breadth first over copies of the world, written here without the explorer), or nullopt
+// beyond `limit` states.
+std::optional<std::set<std::string>> ReachableStates(const network::Model& model, std::size_t limit) {
+  std::set<std::string> seen;
+  std::vector<network::World> frontier{model.initial};
+  while (!frontier.empty()) {
+    std::vector<network::World> next;
+    for (const network::World& world : frontier) {
+      for (const network::ChannelKey& channel : world.Enabled()) {
+        network::World child = world;
+        (void)child.Apply(network::Step{channel, network::Action::kDeliver});
+        std::string key;
+        child.AppendState(&key);
+        if (!seen.insert(std::move(key)).second) continue;
+        if (seen.size() > limit) return std::nullopt;
+        next.push_back(std::move(child));
+      }
+    }
+    frontier = std::move(next);
   }
-  RC_TAG(std::string(network::ProtocolName(protocol)));
+  return seen;
 }
 
-// The state cache must not lose outcomes: on small teams running the printed Alg. 7 (which
-// deadlocks in many ways), sleep sets alone and sleep sets + state cache reach the same set of
-// distinct final outcomes.
+std::optional<Reached> ReachExhaustively(const network::Model& base, network::Reduction reduction, std::uint64_t max_deliveries) {
+  Reached reached;
+  network::Model model = base;
+  model.check = [&reached, &base](const network::World& world) {
+    std::string state;
+    world.AppendState(&state);
+    reached.finals.insert(state);
+    return base.check(world);
+  };
+  network::ExploreOptions options;
+  options.strategy = Strategy::kExhaustive;
+  options.reduction = reduction;
+  options.schedules = 10'000'000;
+  options.max_deliveries = max_deliveries;
+  options.shrink = false;
+  options.max_reports = 1000;
+  const network::ExploreResult result = network::Explore(model, options);
+  if (!result.complete) return std::nullopt;
+  for (const network::Report& r : result.deadlocks) reached.failures.insert(r.detail);
+  for (const network::Report& r : result.violations) reached.failures.insert(r.detail);
+  reached.runs = result.schedules_run;
+  reached.states = result.states;
+  return reached;
+}
+
+// The reductions must be sound: the state cache stores every reachable state (sleep sets
+// prune transitions, never states) and reaches the same final states and failures as sleep
+// sets alone (teams of up to 4, where a state is met again with a different sleep set), and
+// sleep sets the same as plain enumeration where the team is small enough to
+// enumerate, which must run exactly as many complete interleavings as CountInterleavings
+// counts by memoized path counting. Teams too large for sleep sets alone are discarded.
+RC_GTEST_PROP(SequentialProperties, ReductionsReachEveryFinalState, ()) {
+  const ExchangeSets sets = *GenExchangeSets(2, 4);
+  const Protocol protocol = *rc::gen::element(Protocol::kSequential, Protocol::kSequentialPaper, Protocol::kNaiveBlocking);
+  const network::Model base = network::BuildModel(SetsScenario(sets, protocol));
+  const std::optional<Reached> sleep = ReachExhaustively(base, network::Reduction::kSleepSets, 300'000);
+  RC_PRE(sleep.has_value());
+  const std::optional<Reached> cache = ReachExhaustively(base, network::Reduction::kSleepSetsStateCache, 300'000);
+  if (!cache) RC_FAIL("the state cache explored more than sleep sets alone finished with");
+  RC_ASSERT(cache->finals == sleep->finals);
+  RC_ASSERT(cache->failures == sleep->failures);
+  const std::optional<std::set<std::string>> reachable = ReachableStates(base, 100'000);
+  if (reachable) RC_ASSERT(cache->states == reachable->size());
+  const double interleavings = network::CountInterleavings(base);
+  const bool enumerable = interleavings <= 20'000.0;
+  if (enumerable) {
+    const std::optional<Reached> all = ReachExhaustively(base, network::Reduction::kNone, 0);
+    RC_ASSERT(all.has_value());
+    RC_ASSERT(static_cast<double>(all->runs) == interleavings);
+    RC_ASSERT(sleep->finals == all->finals);
+    RC_ASSERT(sleep->failures == all->failures);
+    RC_ASSERT(sleep->runs <= all->runs);
+  }
+  RC_TAG(std::to_string(sets.sets.size()) + " robots" + (enumerable ? ", enumerated" : ""));
+}
+
 RC_GTEST_PROP(SequentialProperties, StateCacheKeepsEveryOutcome, ()) {
   const ExchangeSets sets = *GenExchangeSets(2, 3);
   const network::Model model = network::BuildModel(SetsScenario(sets, Protocol::kSequentialPaper));
