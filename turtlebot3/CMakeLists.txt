@@ -5,6 +5,7 @@
 add_library(cuvtrack_tb3 STATIC
   agent_port.cpp
   epoch_log.cpp
+  flight_recorder.cpp
   marker_detection.cpp
   robot_bridge.cpp
   ros_mapping.cpp
@@ -13,7 +14,7 @@ add_library(cuvtrack_tb3 STATIC
   team_setup.cpp
 )
 target_include_directories(cuvtrack_tb3 PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cuvtrack_tb3 PUBLIC cuvtrack_robot cuvtrack_sim PRIVATE cuvtrack_warnings)
+target_link_libraries(cuvtrack_tb3 PUBLIC cuvtrack_robot cuvtrack_sim cuvtrack_network PRIVATE cuvtrack_warnings)
 
 cuvtrack_add_test(tb3_test unit
   test/marker_detection_test.cpp
@@ -21,8 +22,9 @@ cuvtrack_add_test(tb3_test unit
   test/epoch_log_test.cpp
   test/agent_port_test.cpp
   test/robot_bridge_test.cpp
+  test/flight_recorder_test.cpp
 )
-target_link_libraries(tb3_test PRIVATE cuvtrack_tb3)
+target_link_libraries(tb3_test PRIVATE cuvtrack_tb3 cuvtrack_cli)
 target_compile_definitions(tb3_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(NOT CUVTRACK_ROS_FOUND)
@@ -56,5 +58,7 @@ add_test(NAME ros_rosmaster_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/rosmaster_test.py
           --bin ${CMAKE_CURRENT_BINARY_DIR}
           --scenario ${PROJECT_SOURCE_DIR}/scenarios/hardware_4x4.json
+          --cuv $<TARGET_FILE:cuv>
+          --deadlock-scenario ${PROJECT_SOURCE_DIR}/scenarios/deadlock_sequential_paper.json
           --duration 60)
 set_tests_properties(ros_rosmaster_test PROPERTIES LABELS ros TIMEOUT 170 RUN_SERIAL ON)

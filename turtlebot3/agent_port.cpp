@@ -15,13 +15,32 @@ messages::Message RosterReach(int robot, int team_size, int epoch) {
   return agent::MakeMessage(messages::Kind::kReach, messages::kHarnessId, robot, epoch, std::move(others));
 }
 
-AgentPort::AgentPort(robot::RobotAgent agent, int team_size) : agent_(std::move(agent)), team_size_(team_size) {
-  if (agent_.id() < 0 || agent_.id() >= team_size) throw std::invalid_argument("AgentPort: robot id outside the team");
+AgentPort::AgentPort(robot::RobotAgent agent, int team_size)
+    : AgentPort(std::make_unique<robot::RobotAgent>(std::move(agent)), team_size) {}
+
+AgentPort::AgentPort(std::unique_ptr<agent::Agent> agent, int team_size) : agent_(std::move(agent)), team_size_(team_size) {
+  if (!agent_) throw std::invalid_argument("AgentPort: null agent");
+  if (agent_->id() < 0 || agent_->id() >= team_size) throw std::invalid_argument("AgentPort: robot id outside the team");
+  robot_ = dynamic_cast<const robot::RobotAgent*>(agent_.get());
+}
+
+const robot::RobotAgent& AgentPort::agent() const {
+  if (robot_ == nullptr) throw std::logic_error("AgentPort: the agent is not a robot::RobotAgent");
+  return *robot_;
+}
+
+bool AgentPort::ready_for_tick() const { return robot_ == nullptr ? !started_ : robot_->epoch() < 0 || robot_->epoch_done(); }
+
+AgentPort::Result AgentPort::Start() {
+  if (started_) return {};
+  started_ = true;
+  return Run(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, agent_->id(), agent_->id()), true);
 }
 
 AgentPort::Result AgentPort::Tick(const robot::TickInput& tick) {
   try {
-    return Run(robot::EncodeTick(agent_.id(), tick), true);
+    started_ = true;
+    return Run(robot::EncodeTick(agent_->id(), tick), true);
   } catch (const std::invalid_argument&) {
     ++bad_ticks_;
     return {};
@@ -35,8 +54,8 @@ AgentPort::Result AgentPort::Receive(std::span<const std::uint8_t> bytes) {
     return {};
   }
   messages::Message& m = *decoded.message;
-  if (m.from == agent_.id() || (m.to != messages::kBroadcastId && m.to != agent_.id())) return {};
-  m.to = agent_.id();
+  if (m.from == agent_->id() || (m.to != messages::kBroadcastId && m.to != agent_->id())) return {};
+  m.to = agent_->id();
   ++received_;
   try {
     return Run(m, false);
@@ -48,6 +67,12 @@ AgentPort::Result AgentPort::Receive(std::span<const std::uint8_t> bytes) {
   }
 }
 
+bool AgentPort::TakeEpochFinished() {
+  if (robot_ == nullptr || robot_->epoch() <= reported_epoch_ || !robot_->epoch_done()) return false;
+  reported_epoch_ = robot_->epoch();
+  return true;
+}
+
 AgentPort::Result AgentPort::Run(const messages::Message& input, bool tick) {
   Result result;
   std::deque<messages::Message> local{input};
@@ -55,10 +80,11 @@ AgentPort::Result AgentPort::Run(const messages::Message& input, bool tick) {
   while (!local.empty()) {
     const messages::Message m = std::move(local.front());
     local.pop_front();
-    const agent::Outbox out = first && tick ? agent_.OnTick(m) : agent_.OnMessage(m);
+    const agent::Outbox out = first && tick ? agent_->OnTick(m) : agent_->OnMessage(m);
     first = false;
+    const std::size_t sent_before = result.radio.size();
     for (const messages::Message& o : out) {
-      if (o.to == agent_.id()) {
+      if (o.to == agent_->id()) {
         local.push_back(o);
         continue;
       }
@@ -68,13 +94,14 @@ AgentPort::Result AgentPort::Run(const messages::Message& input, bool tick) {
         ++encode_errors_;
       }
       if (o.kind == messages::Kind::kBeacon && o.to == messages::kBroadcastId) {
-        local.push_back(RosterReach(agent_.id(), team_size_, o.session));
+        local.push_back(RosterReach(agent_->id(), team_size_, o.session));
       }
     }
-  }
-  if (agent_.epoch() > reported_epoch_ && agent_.epoch_done()) {
-    reported_epoch_ = agent_.epoch();
-    result.epoch_finished = true;
+    const bool finished = TakeEpochFinished();
+    result.epoch_finished = result.epoch_finished || finished;
+    if (observer_ != nullptr) {
+      observer_->OnEvent(m, std::span<const Bytes>(result.radio).subspan(sent_before), *this, finished);
+    }
   }
   return result;
 }

@@ -17,8 +17,14 @@
 /// rejects (an estimate outside E) is counted (bad_ticks), and so is a message the agent
 /// produced that cannot be encoded (encode_errors), and so is a message on which the agent
 /// threw (agent_errors).
+///
+/// The agent is a robot::RobotAgent (the robot's whole pipeline) or any other agent::Agent of
+/// the harness's protocol scenarios (harness/network/README.md), which gets one start event
+/// (Start) and then only messages. Every event handed to the agent is reported, in order, to
+/// an EventObserver (the flight recorder, flight_recorder.h).
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -32,6 +38,22 @@ using Bytes = std::vector<std::uint8_t>;
 /// The kReach report of `robot`'s beacon of `epoch` in a team 0 … team_size − 1.
 [[nodiscard]] messages::Message RosterReach(int robot, int team_size, int epoch);
 
+class AgentPort;
+
+/// Told of every event the port hands to its agent, right after the agent handled it.
+class EventObserver {
+ public:
+  virtual ~EventObserver() = default;
+  /// `input`: the message as the agent got it (to = its id); `sent`: the wire bytes it sent in
+  /// response, in order; `epoch_finished`: the event finished the agent's epoch.
+  virtual void OnEvent(const messages::Message& input, std::span<const Bytes> sent, const AgentPort& port, bool epoch_finished) = 0;
+
+ protected:
+  EventObserver() = default;
+  EventObserver(const EventObserver&) = default;
+  EventObserver& operator=(const EventObserver&) = default;
+};
+
 class AgentPort {
  public:
   /// What a call produced.
@@ -42,15 +64,27 @@ class AgentPort {
 
   /// Throws std::invalid_argument unless 0 ≤ agent.id() < team_size.
   AgentPort(robot::RobotAgent agent, int team_size);
+  /// Any agent (a protocol scenario's). Throws std::invalid_argument as above or on null.
+  AgentPort(std::unique_ptr<agent::Agent> agent, int team_size);
 
   /// Hands the agent its tick (robot::EncodeTick).
   [[nodiscard]] Result Tick(const robot::TickInput& tick);
+  /// Hands the agent the harness's start event (agent::MakeMessage(kStart, kHarnessId, id, id),
+  /// as network::World queues it) once; later calls do nothing.
+  [[nodiscard]] Result Start();
   /// Hands the agent what the radio carried, if it is for it.
   [[nodiscard]] Result Receive(std::span<const std::uint8_t> bytes);
 
-  [[nodiscard]] const robot::RobotAgent& agent() const { return agent_; }
+  /// The robot agent. Throws std::logic_error when the port holds another kind of agent.
+  [[nodiscard]] const robot::RobotAgent& agent() const;
+  /// The robot agent, or null for a protocol scenario's agent.
+  [[nodiscard]] const robot::RobotAgent* robot_agent() const { return robot_; }
+  /// The agent, whatever its kind.
+  [[nodiscard]] const agent::Agent& base_agent() const { return *agent_; }
   /// True when the agent may take the next tick (none yet, or the current epoch is done).
-  [[nodiscard]] bool ready_for_tick() const { return agent_.epoch() < 0 || agent_.epoch_done(); }
+  [[nodiscard]] bool ready_for_tick() const;
+  /// Reports every later event to `observer` (null: none); the observer must outlive the port.
+  void set_observer(EventObserver* observer) { observer_ = observer; }
   [[nodiscard]] std::int64_t decode_errors() const { return decode_errors_; }
   [[nodiscard]] std::int64_t bad_ticks() const { return bad_ticks_; }
   [[nodiscard]] std::int64_t encode_errors() const { return encode_errors_; }
@@ -61,8 +95,13 @@ class AgentPort {
 
  private:
   Result Run(const messages::Message& input, bool tick);
+  // True (once per epoch) when the agent's current epoch is done and was not reported yet.
+  bool TakeEpochFinished();
 
-  robot::RobotAgent agent_;
+  std::unique_ptr<agent::Agent> agent_;
+  const robot::RobotAgent* robot_ = nullptr;  // agent_ when it is one
+  EventObserver* observer_ = nullptr;
+  bool started_ = false;
   int team_size_;
   std::int64_t decode_errors_ = 0;
   std::int64_t bad_ticks_ = 0;

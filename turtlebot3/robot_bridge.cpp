@@ -5,12 +5,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "harness/network/strict_json.h"
+#include "harness/sim/recorded_run.h"
 #include "harness/sim/sim_scenario.h"
 #include "turtlebot3/agent_port.h"
 #include "turtlebot3/epoch_log.h"
+#include "turtlebot3/flight_recorder.h"
 #include "turtlebot3/marker_detection.h"
 #include "turtlebot3/ros_mapping.h"
-#include "turtlebot3/team_setup.h"
 
 namespace cuvtrack::tb3 {
 namespace {
@@ -33,6 +35,27 @@ LidarParams LidarByName(const std::string& name) {
   throw std::invalid_argument("lidar must be lds01 or lds02, not \"" + name + "\"");
 }
 
+// The agent and its team size from a scenario document: a closed loop (with "task") or a
+// protocol scenario.
+struct TeamMember {
+  std::unique_ptr<agent::Agent> agent;
+  int team_size = 0;
+  double time_step = 0.1;  // protocol scenarios have no epochs; the timer only starts them
+  double confidence = 0.0;
+};
+
+TeamMember MakeMember(const nlohmann::json& document, int id) {
+  std::vector<std::unique_ptr<agent::Agent>> team = sim::MakeTeamAgents(document);
+  if (id < 0 || id >= static_cast<int>(team.size())) throw std::invalid_argument("robot id outside the team");
+  TeamMember member{std::move(team[static_cast<std::size_t>(id)]), static_cast<int>(team.size())};
+  if (document.contains("task")) {
+    const sim::SimScenario s = sim::ParseSimScenarioJson(document);
+    member.time_step = s.time_step;
+    member.confidence = s.robots.confidence_c;
+  }
+  return member;
+}
+
 std::vector<BridgePoint> Points(const std::vector<geometry::Vec2>& points) {
   std::vector<BridgePoint> out;
   for (const geometry::Vec2& p : points) out.push_back({p.x(), p.y()});
@@ -42,12 +65,18 @@ std::vector<BridgePoint> Points(const std::vector<geometry::Vec2>& points) {
 }  // namespace
 
 struct RobotBridge::Impl {
-  Impl(const sim::SimScenario& s, int id, const std::string& lidar_name, const std::string& log_path)
-      : time_step(s.time_step), confidence(s.robots.confidence_c), lidar(LidarByName(lidar_name)),
-        port(MakeRobotAgent(s, id), s.robots.count), clock(s.time_step) {
+  Impl(const nlohmann::json& document, TeamMember member, const std::string& lidar_name, const std::string& log_path,
+       const RecordSettings& record)
+      : time_step(member.time_step), confidence(member.confidence), lidar(LidarByName(lidar_name)),
+        port(std::move(member.agent), member.team_size), clock(member.time_step) {
     if (!log_path.empty()) {
       log.open(log_path, std::ios::trunc);
       if (!log) throw std::runtime_error("cannot write " + log_path);
+    }
+    if (!record.directory.empty()) {
+      recorder = std::make_unique<FlightRecorder>(record.directory, port.base_agent().id(), port.team_size(), document,
+                                                  RecorderLimits{.part_bytes = record.part_bytes, .max_bytes = record.max_bytes});
+      port.set_observer(recorder.get());
     }
   }
 
@@ -85,10 +114,12 @@ struct RobotBridge::Impl {
   }
 
   [[nodiscard]] std::string Counters() const {
+    const robot::RobotAgent* agent = port.robot_agent();
     std::ostringstream s;
-    s << "counters robot " << port.agent().id() << " epochs " << port.agent().epoch() + 1 << " decode_errors " << port.decode_errors()
-      << " bad_ticks " << port.bad_ticks() << " encode_errors " << port.encode_errors() << " agent_errors " << port.agent_errors() << " skipped_ticks " << skipped_ticks
-      << " bad_poses " << bad_poses << " rejected_messages " << port.agent().rejected_messages() << " received " << port.received();
+    s << "counters robot " << port.base_agent().id() << " epochs " << (agent != nullptr ? agent->epoch() + 1 : 0) << " decode_errors "
+      << port.decode_errors() << " bad_ticks " << port.bad_ticks() << " encode_errors " << port.encode_errors() << " agent_errors "
+      << port.agent_errors() << " skipped_ticks " << skipped_ticks << " bad_poses " << bad_poses << " rejected_messages "
+      << (agent != nullptr ? agent->rejected_messages() : 0) << " received " << port.received();
     return s.str();
   }
 
@@ -105,14 +136,30 @@ struct RobotBridge::Impl {
   std::int64_t skipped_ticks = 0;
   std::int64_t bad_poses = 0;
   std::ofstream log;
+  std::unique_ptr<FlightRecorder> recorder;  // destroyed before the port it observes
 };
 
-RobotBridge::RobotBridge(const std::string& scenario_path, int id, const std::string& lidar, const std::string& log_path)
-    : impl_(std::make_unique<Impl>(sim::ReadSimScenario(scenario_path), id, lidar, log_path)) {}
+namespace {
+
+nlohmann::json ReadScenarioDocument(const std::string& path) {
+  try {
+    return network::ParseStrictJson(network::ReadTextFile(path));
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+RobotBridge::RobotBridge(const std::string& scenario_path, int id, const std::string& lidar, const std::string& log_path,
+                         const RecordSettings& record) {
+  const nlohmann::json document = ReadScenarioDocument(scenario_path);
+  impl_ = std::make_unique<Impl>(document, MakeMember(document, id), lidar, log_path, record);
+}
 
 RobotBridge::~RobotBridge() = default;
 
-int RobotBridge::id() const { return impl_->port.agent().id(); }
+int RobotBridge::id() const { return impl_->port.base_agent().id(); }
 int RobotBridge::team_size() const { return impl_->port.team_size(); }
 double RobotBridge::time_step() const { return impl_->time_step; }
 
@@ -142,6 +189,7 @@ BridgeOutput RobotBridge::OnRadio(const std::vector<std::uint8_t>& bytes) {
 
 BridgeOutput RobotBridge::OnTimer(double now) {
   Impl& m = *impl_;
+  if (m.port.robot_agent() == nullptr) return m.Take(m.port.Start());
   if (!m.clock.Due(now)) return {};
   if (!m.port.ready_for_tick() || !m.pose) {
     ++m.skipped_ticks;
@@ -167,7 +215,28 @@ std::string RobotBridge::Counters() const { return impl_->Counters(); }
 std::int64_t RobotBridge::decode_errors() const { return impl_->port.decode_errors(); }
 
 void RobotBridge::WriteCounters() {
-  if (impl_->log.is_open()) impl_->log << Counters() << std::endl;
+  if (!impl_->log.is_open()) return;
+  impl_->log << Counters() << '\n';
+  const std::string waits = Waits();
+  if (!waits.empty()) impl_->log << waits << '\n';
+  impl_->log << RecordStatus() << std::endl;
+}
+
+std::string RobotBridge::Waits() const {
+  const std::vector<agent::Wait> waits = impl_->port.base_agent().waiting_for();
+  if (waits.empty()) return "";
+  std::string text = "waits robot " + std::to_string(id()) + ":";
+  for (std::size_t k = 0; k < waits.size(); ++k) {
+    text += (k == 0 ? " " : ", ") + std::string(messages::KindName(waits[k].kind)) + " from " + std::to_string(waits[k].peer);
+  }
+  return text;
+}
+
+std::string RobotBridge::RecordStatus() const {
+  const FlightRecorder* r = impl_->recorder.get();
+  if (r == nullptr) return "record off";
+  return "record events " + std::to_string(r->events()) + " bytes " + std::to_string(r->bytes()) + " parts " + std::to_string(r->parts()) +
+         " truncated " + std::to_string(r->truncated() ? 1 : 0) + " failed " + std::to_string(r->failed() ? 1 : 0);
 }
 
 }  // namespace cuvtrack::tb3

@@ -37,6 +37,13 @@ struct EpochPublication {
   std::string status;
 };
 
+/// The flight recorder's settings (flight_recorder.h); an empty directory turns it off.
+struct RecordSettings {
+  std::string directory;
+  std::int64_t part_bytes = 8 << 20;  ///< Rotate a part before it exceeds this many bytes.
+  std::int64_t max_bytes = 64 << 20;  ///< Stop recording before all parts exceed this.
+};
+
 struct BridgeOutput {
   std::vector<std::vector<std::uint8_t>> radio;  ///< Wire bytes to publish, in order.
   std::optional<EpochPublication> finished;      ///< Set when the agent finished an epoch.
@@ -46,10 +53,15 @@ struct BridgeOutput {
 
 class RobotBridge {
  public:
-  /// Reads the scenario (sim::ReadSimScenario) and builds robot `id`'s agent (MakeRobotAgent).
-  /// lidar is "lds01" or "lds02"; log_path (may be empty) receives epoch_log.h records.
-  /// Throws std::exception subclasses for a bad scenario, id or lidar name.
-  RobotBridge(const std::string& scenario_path, int id, const std::string& lidar, const std::string& log_path);
+  /// Reads the scenario and builds robot `id`'s agent: for a closed-loop scenario (one with a
+  /// "task", scenarios/README.md) the robot agent (MakeRobotAgent); for a protocol scenario
+  /// (harness/network/README.md) that protocol's agent, which starts once the radio reaches the
+  /// team and then only exchanges messages (poses and scans are ignored). lidar is "lds01" or
+  /// "lds02"; log_path (may be empty) receives epoch_log.h records; `record` the flight
+  /// recorder. Throws std::exception subclasses for a bad scenario, id, lidar name or record
+  /// directory.
+  RobotBridge(const std::string& scenario_path, int id, const std::string& lidar, const std::string& log_path,
+              const RecordSettings& record = {});
   ~RobotBridge();
   RobotBridge(const RobotBridge&) = delete;
   RobotBridge& operator=(const RobotBridge&) = delete;
@@ -71,8 +83,14 @@ class RobotBridge {
   /// One line of counters ("counters robot <i> epochs <n> decode_errors <n> …").
   [[nodiscard]] std::string Counters() const;
   [[nodiscard]] std::int64_t decode_errors() const;
-  /// Appends Counters() to the log.
+  /// Appends Counters() and, when the agent is blocked, Waits() to the log.
   void WriteCounters();
+  /// What the agent is blocked on: "waits robot <i>: <kind> from <peer>, …" (empty when it
+  /// is not blocked).
+  [[nodiscard]] std::string Waits() const;
+  /// One line about the flight recorder ("record events <n> bytes <n> parts <n> truncated
+  /// <0|1> failed <0|1>"), or "record off".
+  [[nodiscard]] std::string RecordStatus() const;
 
  private:
   struct Impl;

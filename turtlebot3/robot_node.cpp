@@ -7,8 +7,12 @@
 /// cuvtrack/targets (PoseArray, map), cuvtrack/status (String) and cuvtrack/epoch (Int32,
 /// latched: −1 once its radio reaches the whole team, then the last finished epoch). The radio is
 /// /cuvtrack/radio (UInt8MultiArray of wire bytes). Private parameters: ~scenario (the scenario
-/// JSON the harness runs), ~robot_id, ~lidar (lds01 | lds02), ~log (file for the checker).
+/// JSON the harness runs), ~robot_id, ~lidar (lds01 | lds02), ~log (file for the checker), and
+/// the flight recorder (flight_recorder.h): ~record (true), ~record_dir (the directory of the
+/// parts; default $ROS_HOME/cuvtrack_records, ROS_HOME defaulting to ~/.ros),
+/// ~record_part_bytes (8 MiB), ~record_max_bytes (64 MiB).
 
+#include <cstdlib>
 #include <string>
 
 #include <geometry_msgs/PolygonStamped.h>
@@ -135,6 +139,28 @@ class RobotNode {
   ros::Timer tick_timer_;
 };
 
+// $ROS_HOME/cuvtrack_records, ROS_HOME defaulting to ~/.ros as for ROS's own logs.
+std::string DefaultRecordDirectory() {
+  if (const char* home = std::getenv("ROS_HOME")) return std::string(home) + "/cuvtrack_records";
+  if (const char* home = std::getenv("HOME")) return std::string(home) + "/.ros/cuvtrack_records";
+  return "cuvtrack_records";
+}
+
+RecordSettings ReadRecordSettings(ros::NodeHandle& pnh) {
+  RecordSettings settings;
+  bool record = true;
+  int part_bytes = static_cast<int>(settings.part_bytes);
+  int max_bytes = static_cast<int>(settings.max_bytes);
+  pnh.param<bool>("record", record, true);
+  pnh.param<std::string>("record_dir", settings.directory, DefaultRecordDirectory());
+  pnh.param<int>("record_part_bytes", part_bytes, part_bytes);
+  pnh.param<int>("record_max_bytes", max_bytes, max_bytes);
+  settings.part_bytes = part_bytes;
+  settings.max_bytes = max_bytes;
+  if (!record) settings.directory.clear();
+  return settings;
+}
+
 }  // namespace
 }  // namespace cuvtrack::tb3
 
@@ -149,13 +175,14 @@ int main(int argc, char** argv) {
   pnh.param<std::string>("lidar", lidar, "lds01");
   pnh.param<std::string>("log", log, "");
   try {
-    cuvtrack::tb3::RobotBridge bridge(scenario, id, lidar, log);
+    cuvtrack::tb3::RobotBridge bridge(scenario, id, lidar, log, cuvtrack::tb3::ReadRecordSettings(pnh));
     {
       cuvtrack::tb3::RobotNode node(nh, bridge);
       ros::spin();
     }
     bridge.WriteCounters();
     ROS_INFO("%s", bridge.Counters().c_str());
+    ROS_INFO("%s", bridge.RecordStatus().c_str());
   } catch (const std::exception& e) {
     ROS_FATAL("cuvtrack_node: %s", e.what());
     return 2;

@@ -39,7 +39,8 @@ void ReadLog(const std::string& path, Logs* logs) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("counters", 0) == 0 || line.empty()) continue;
+    // The node's shutdown lines (RobotBridge::WriteCounters) are for people and the test script.
+    if (line.empty() || line.rfind("counters ", 0) == 0 || line.rfind("waits ", 0) == 0 || line.rfind("record ", 0) == 0) continue;
     if (const std::optional<WorldRecord> w = ParseWorldRecord(line)) {
       logs->world[w->epoch] = *w;
     } else if (const std::optional<EpochRecord> r = ParseEpochRecord(line)) {

@@ -9,6 +9,7 @@ add_library(cuvtrack_cli STATIC
   explore_model.cpp
   json_input.cpp
   ospa_command.cpp
+  recorded_command.cpp
   replay_command.cpp
   run_command.cpp
   sweep_command.cpp

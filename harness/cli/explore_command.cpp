@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "harness/cli/explore_model.h"
+#include "harness/cli/recorded_command.h"
 #include "harness/network/explorer.h"
 #include "harness/network/protocol_model.h"
 #include "harness/network/scenario.h"
@@ -49,6 +50,12 @@ Output: a summary, or with --json one object {"strategy", "schedules_run", "dist
 schedule (explicit choices, then lowest channel first); with --trace-out DIR each is written
 as DIR/<deadlock|violation>-<k>.jsonl, replayable with 'cuv replay'.
 
+A run recorded on the robots: --from-trace FILE... (its per-robot files or merged team trace)
+instead of SCENARIO, --from-step K (default 0): the first K recorded steps, then the strategy
+from there (ticks are the recorded ones, each handed out once the network is quiet and the
+robot finished its epoch); deadlocks are checked; no --faults. Traces written with
+--trace-out are team traces of the whole run, prefix included, replayable with 'cuv replay'.
+
 Exit codes: 0 no violation and no deadlock; 1 at least one; 2 bad input (one error line).)";
 
 net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
@@ -84,10 +91,21 @@ ordered_json WaitsJson(const net::Deadlock& deadlock) {
   return waits;
 }
 
+// A recorded run explored from a step (--from-trace).
+struct RecordedStart {
+  net::TraceFile team;
+  std::int64_t prefix = 0;
+};
+
 // Writes one report's trace; returns its path ("" when no directory was given).
 std::string WriteTrace(const std::string& directory, const std::string& name, const ExploreTarget& scenario,
-                       const net::ExploreOptions& options, const net::Report& report) {
+                       const net::ExploreOptions& options, const net::Report& report, const std::optional<RecordedStart>& recorded) {
   if (directory.empty()) return "";
+  if (recorded) {
+    const std::string path = (std::filesystem::path(directory) / (name + ".jsonl")).string();
+    WriteRecordedReport(path, recorded->team, recorded->prefix, report);
+    return path;
+  }
   nlohmann::json header;
   header["scenario"] = scenario.source;
   header["strategy"] = std::string(net::StrategyName(options.strategy));
@@ -124,7 +142,14 @@ void PrintReport(std::ostream& out, const char* label, const net::Report& report
 int Run(const ExploreCommandOptions& options, std::ostream& out) {
   const auto start = std::chrono::steady_clock::now();
   net::ExploreOptions explore_options = ToExploreOptions(options);
+  if (options.from_trace.empty() == options.scenario_path.empty()) throw BadInput("give either SCENARIO or --from-trace, not both");
+  std::optional<RecordedStart> recorded;
+  if (!options.from_trace.empty()) {
+    if (!options.faults.empty()) throw BadInput("--faults: cannot be combined with --from-trace");
+    recorded = RecordedStart{ReadRecordedRun(options.from_trace), options.from_step};
+  }
   const ExploreTarget scenario = [&] {
+    if (recorded) return RecordedExploreTarget(recorded->team, recorded->prefix);
     try {
       // --faults replaces a closed loop's own "faults".
       return ReadExploreTarget(options.scenario_path, options.faults.empty() ? nullptr : &explore_options.faults);
@@ -150,14 +175,14 @@ int Run(const ExploreCommandOptions& options, std::ostream& out) {
   std::vector<std::string> deadlock_paths;
   for (std::size_t k = 0; k < result.violations.size(); ++k) {
     const net::Report& r = result.violations[k];
-    violation_paths.push_back(WriteTrace(options.trace_out, "violation-" + std::to_string(k), scenario, explore_options, r));
+    violation_paths.push_back(WriteTrace(options.trace_out, "violation-" + std::to_string(k), scenario, explore_options, r, recorded));
     violations.push_back({{"property", r.property}, {"schedule", net::FormatSchedule(r.choices)},
                           {"trace", PathOrNull(violation_paths.back())}, {"detail", r.detail},
                           {"schedule_index", r.schedule_index}, {"faults", FaultsJson(r)}});
   }
   for (std::size_t k = 0; k < result.deadlocks.size(); ++k) {
     const net::Report& r = result.deadlocks[k];
-    deadlock_paths.push_back(WriteTrace(options.trace_out, "deadlock-" + std::to_string(k), scenario, explore_options, r));
+    deadlock_paths.push_back(WriteTrace(options.trace_out, "deadlock-" + std::to_string(k), scenario, explore_options, r, recorded));
     deadlocks.push_back({{"cycle", r.run.deadlock->cycle}, {"trace", PathOrNull(deadlock_paths.back())},
                          {"waits", WaitsJson(*r.run.deadlock)}, {"unfinished", r.run.deadlock->unfinished},
                          {"schedule", net::FormatSchedule(r.choices)}, {"schedule_index", r.schedule_index},
@@ -209,7 +234,12 @@ int RunExplore(const ExploreCommandOptions& options, std::ostream& out, std::ost
 void AddExploreCommand(CLI::App& app, CommandResult& result) {
   CLI::App* explore = app.add_subcommand("explore", kDescription);
   auto options = std::make_shared<ExploreCommandOptions>();
-  explore->add_option("SCENARIO", options->scenario_path, "Scenario JSON file (see the README)")->required();
+  explore->add_option("SCENARIO", options->scenario_path, "Scenario JSON file (see the README); or --from-trace");
+  explore->add_option("--from-trace", options->from_trace, "Explore a run recorded on the robots: its files or merged team trace")
+      ->type_name("FILE...");
+  explore->add_option("--from-step", options->from_step, "Recorded steps replayed before exploring (default 0)")
+      ->type_name("K")
+      ->check(CLI::NonNegativeNumber);
   explore->add_option("--strategy", options->strategy, "lockstep, random, pct or exhaustive")
       ->required()
       ->type_name("NAME");

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -23,6 +24,9 @@ struct ExploreCommandOptions {
   int depth = 3;
   std::string faults;      ///< `drop=P,dup=P,delay=P[,seed=N]`; empty: none.
   std::string trace_out;   ///< Directory for failing traces; empty: none written.
+  /// A run recorded on the robots (its files or merged team trace) instead of SCENARIO.
+  std::vector<std::string> from_trace;
+  std::int64_t from_step = 0;  ///< Steps of the recording replayed before exploring.
   bool json = false;
 };
 

@@ -11,6 +11,7 @@
 #include "harness/network/explorer.h"
 #include "harness/network/protocol_model.h"
 #include "harness/cli/explore_model.h"
+#include "harness/cli/recorded_command.h"
 #include "harness/network/scenario.h"
 #include "harness/network/trace.h"
 
@@ -26,7 +27,12 @@ constexpr const char* kDescription =
 
 constexpr const char* kFooter = R"(The trace's header embeds the scenario, so the trace file is all that is needed.
 Exit codes: 0 reproduced exactly; 1 diverged (the step and both versions are printed);
-2 bad input (unreadable or malformed trace, one error line).)";
+2 bad input (unreadable or malformed trace, one error line).
+A run recorded on the robots (cuvtrack_node's flight recorder) is given as all its files
+(robot_<i>.part<k>.jsonl, any order) or as one merged team trace (--merge-out writes it);
+it is replayed in the virtual network and checked bit for bit: every message handed over,
+every message sent, every motion command and particle weight; a divergence names the step,
+the robot and the robot's own event index.)";
 
 struct Divergence {
   std::int64_t index = -1;  // -1: the outcome differs
@@ -79,6 +85,12 @@ std::optional<Divergence> Compare(const net::Model& model, const net::TraceFile&
 }
 
 int Run(const ReplayCommandOptions& options, std::ostream& out) {
+  if (!options.more_paths.empty() || IsRecordedRun(options.trace_path)) {
+    std::vector<std::string> paths{options.trace_path};
+    paths.insert(paths.end(), options.more_paths.begin(), options.more_paths.end());
+    return ReplayRecordedRun(paths, options.json, options.merge_out, out);
+  }
+  if (!options.merge_out.empty()) throw BadInput("--merge-out: only for a run recorded on the robots");
   const net::TraceFile trace = ReadTrace(options.trace_path);
   const ExploreTarget target = [&] {
     try {
@@ -125,7 +137,9 @@ int RunReplay(const ReplayCommandOptions& options, std::ostream& out, std::ostre
 void AddReplayCommand(CLI::App& app, CommandResult& result) {
   CLI::App* replay = app.add_subcommand("replay", kDescription);
   auto options = std::make_shared<ReplayCommandOptions>();
-  replay->add_option("TRACE", options->trace_path, "Trace file (.jsonl) written by 'cuv explore --trace-out'")->required();
+  replay->add_option("TRACE", options->trace_path, "Trace file (.jsonl) written by 'cuv explore --trace-out', or a recorded run's file")->required();
+  replay->add_option("MORE", options->more_paths, "The other files of a recorded run (every robot's parts)");
+  replay->add_option("--merge-out", options->merge_out, "Write a recorded run's merged team trace to FILE")->type_name("FILE");
   replay->add_flag("--json", options->json, "Print one JSON object instead of the summary");
   replay->footer(kFooter);
   replay->callback([options, &result] { result.exit_code = RunReplay(*options, std::cout, std::cerr); });

@@ -1,10 +1,13 @@
 #pragma once
 /// @file
-/// `cuv replay TRACE [--json]`: re-runs a trace written by `cuv explore` and checks that every
-/// step and the outcome are reproduced exactly, or says where the run diverges.
+/// `cuv replay TRACE... [--json] [--merge-out FILE]`: re-runs a trace written by `cuv explore`
+/// and checks that every step and the outcome are reproduced exactly, or says where the run
+/// diverges. A run recorded on the robots (its per-robot files, or their merged team trace)
+/// is merged and replayed by recorded_command.h.
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -14,7 +17,9 @@ namespace cuvtrack::cli {
 
 /// What `cuv replay` was asked to do.
 struct ReplayCommandOptions {
-  std::string trace_path;
+  std::string trace_path;             ///< The first TRACE.
+  std::vector<std::string> more_paths;  ///< Further TRACE files (a recorded run's parts).
+  std::string merge_out;              ///< A recorded run's merged team trace goes here.
   bool json = false;
 };
 

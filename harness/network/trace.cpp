@@ -1,5 +1,6 @@
 #include "harness/network/trace.h"
 
+#include <bit>
 #include <charconv>
 #include <cinttypes>
 #include <cstdio>
@@ -33,6 +34,45 @@ int Checked32(std::int64_t value, const char* name, std::size_t line) {
   return static_cast<int>(value);
 }
 
+std::uint64_t Hex64Field(const nlohmann::json& object, const char* name, std::size_t line) {
+  const std::string hex = StringField(object, name, line);
+  std::uint64_t value = 0;
+  const auto [ptr, ec] = std::from_chars(hex.data(), hex.data() + hex.size(), value, 16);
+  if (hex.size() != 16 || ec != std::errc() || ptr != hex.data() + hex.size()) Fail(line, name, "not 16 hex digits");
+  return value;
+}
+
+std::vector<std::uint8_t> BytesOf(const nlohmann::json& value, const char* name, std::size_t line) {
+  if (!value.is_string()) Fail(line, name, "not a string");
+  std::optional<std::vector<std::uint8_t>> bytes = ParseHexBytes(value.get<std::string>());
+  if (!bytes) Fail(line, name, "not an even number of hex digits");
+  return std::move(*bytes);
+}
+
+RecordedEvent ParseRecorded(const nlohmann::json& object, std::size_t line) {
+  RecordedEvent r;
+  const auto bytes = object.find("bytes");
+  if (bytes == object.end()) Fail(line, "bytes", "missing");
+  r.bytes = BytesOf(*bytes, "bytes", line);
+  const auto sent = object.find("sent");
+  if (sent == object.end()) Fail(line, "sent", "missing");
+  if (!sent->is_array()) Fail(line, "sent", "not an array");
+  for (const nlohmann::json& m : *sent) r.sent.push_back(BytesOf(m, "sent", line));
+  const auto end = object.find("epoch_end");
+  if (end != object.end()) {
+    if (!end->is_object()) Fail(line, "epoch_end", "not an object");
+    EpochEnd e;
+    e.epoch = Checked32(IntField(*end, "epoch", line), "epoch_end.epoch", line);
+    e.velocity_x = Hex64Field(*end, "velocity_x", line);
+    e.velocity_y = Hex64Field(*end, "velocity_y", line);
+    e.mode = Checked32(IntField(*end, "mode", line), "epoch_end.mode", line);
+    e.particles = IntField(*end, "particles", line);
+    e.weights = Hex64Field(*end, "weights", line);
+    r.epoch_end = e;
+  }
+  return r;
+}
+
 TraceEntry ParseEntry(const nlohmann::json& object, std::size_t line) {
   if (!object.is_object()) Fail(line, "", "not a JSON object");
   TraceEntry e;
@@ -46,13 +86,70 @@ TraceEntry ParseEntry(const nlohmann::json& object, std::size_t line) {
   if (!kind) Fail(line, "kind", "unknown kind");
   e.kind = *kind;
   e.session = Checked32(IntField(object, "session", line), "session", line);
-  const std::string hash = StringField(object, "hash", line);
-  const auto [ptr, ec] = std::from_chars(hash.data(), hash.data() + hash.size(), e.hash, 16);
-  if (hash.size() != 16 || ec != std::errc() || ptr != hash.data() + hash.size()) Fail(line, "hash", "not 16 hex digits");
+  e.hash = Hex64Field(object, "hash", line);
   return e;
 }
 
+std::string Hex16(std::uint64_t value) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016" PRIx64, value);
+  return buffer;
+}
+
 }  // namespace
+
+std::uint64_t HashParticles(std::span<const int> ids, std::span<const double> weights) {
+  std::uint64_t h = 14695981039346656037ULL;
+  const auto mix = [&h](std::uint64_t word) {
+    for (int k = 0; k < 8; ++k) {
+      h ^= (word >> (8 * k)) & 0xffU;
+      h *= 1099511628211ULL;
+    }
+  };
+  for (const int id : ids) mix(static_cast<std::uint64_t>(static_cast<std::int64_t>(id)));
+  for (const double w : weights) mix(std::bit_cast<std::uint64_t>(w));
+  return h;
+}
+
+std::string HexBytes(std::span<const std::uint8_t> bytes) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string hex;
+  hex.reserve(2 * bytes.size());
+  for (const std::uint8_t b : bytes) {
+    hex += kDigits[b >> 4];
+    hex += kDigits[b & 0xfU];
+  }
+  return hex;
+}
+
+std::optional<std::vector<std::uint8_t>> ParseHexBytes(std::string_view hex) {
+  if (hex.size() % 2 != 0) return std::nullopt;
+  std::vector<std::uint8_t> bytes(hex.size() / 2);
+  for (std::size_t k = 0; k < bytes.size(); ++k) {
+    const auto [ptr, ec] = std::from_chars(hex.data() + 2 * k, hex.data() + 2 * k + 2, bytes[k], 16);
+    if (ec != std::errc() || ptr != hex.data() + 2 * k + 2) return std::nullopt;
+  }
+  return bytes;
+}
+
+std::string FormatTraceEntry(const TraceEntry& entry, const RecordedEvent& recorded) {
+  std::string line = FormatTraceEntry(entry);
+  line.pop_back();  // the closing brace
+  line += ",\"bytes\":\"" + HexBytes(recorded.bytes) + "\",\"sent\":[";
+  for (std::size_t k = 0; k < recorded.sent.size(); ++k) line += (k == 0 ? "\"" : ",\"") + HexBytes(recorded.sent[k]) + "\"";
+  line += "]";
+  if (const std::optional<EpochEnd>& e = recorded.epoch_end) {
+    line += ",\"epoch_end\":{\"epoch\":" + std::to_string(e->epoch) + ",\"velocity_x\":\"" + Hex16(e->velocity_x) +
+            "\",\"velocity_y\":\"" + Hex16(e->velocity_y) + "\",\"mode\":" + std::to_string(e->mode) +
+            ",\"particles\":" + std::to_string(e->particles) + ",\"weights\":\"" + Hex16(e->weights) + "\"}";
+  }
+  return line + "}";
+}
+
+std::string FormatRecordedHeader(nlohmann::json header) {
+  header["cuv_trace"] = kRecordedTraceVersion;
+  return header.dump();
+}
 
 std::string FormatTraceEntry(const TraceEntry& e) {
   char buffer[256];
@@ -79,6 +176,7 @@ std::vector<Step> TraceFile::Schedule() const {
 
 TraceFile ParseTrace(std::string_view text) {
   TraceFile file;
+  std::int64_t version = 0;
   std::size_t line_number = 0;
   std::size_t position = 0;
   while (position < text.size()) {
@@ -96,13 +194,15 @@ TraceFile ParseTrace(std::string_view text) {
     }
     if (line_number == 1) {
       if (!object.is_object()) Fail(1, "", "the header is not a JSON object");
-      if (IntField(object, "cuv_trace", 1) != kTraceVersion) Fail(1, "cuv_trace", "unsupported trace version");
+      version = IntField(object, "cuv_trace", 1);
+      if (version != kTraceVersion && version != kRecordedTraceVersion) Fail(1, "cuv_trace", "unsupported trace version");
       file.header = std::move(object);
       continue;
     }
     TraceEntry entry = ParseEntry(object, line_number);
     if (entry.index != static_cast<std::int64_t>(file.entries.size())) Fail(line_number, "index", "out of sequence");
     file.entries.push_back(entry);
+    if (version == kRecordedTraceVersion) file.recorded.push_back(ParseRecorded(object, line_number));
   }
   if (line_number == 0) Fail(1, "", "empty trace");
   return file;

@@ -2,6 +2,7 @@
 # around the agents, the scenario format of `cuv run` and `cuv sweep`.
 add_library(cuvtrack_sim STATIC
   closed_loop.cpp
+  recorded_run.cpp
   sim_scenario.cpp
   sweep.cpp
   trial.cpp

@@ -7,7 +7,15 @@ epoch with zero decode/encode errors and no rejected tick; cuvtrack_ros_check fi
 PHD bitwise equal to a centralized filter on the scans the robots used, no ball overlap or
 contact, and the mean OSPA within the tolerance of the virtual-network run; SIGINT shuts every
 process down cleanly (exit 0) and no process of the run is left behind.
+
+Then the flight recorder (turtlebot3/flight_recorder.h): `cuv replay` of the nodes' recordings
+is identical bit for bit; with one byte of one received message changed in robot 1's file it
+diverges, naming that robot and event. Last, a run of the printed Alg. 7 with asymmetric
+exchange sets (scenarios/deadlock_sequential_paper.json) on the same master deadlocks; its
+recording replays to the same waits the nodes reported when they were stopped.
 """
+import glob
+import json
 import argparse
 import os
 import re
@@ -72,10 +80,134 @@ def counters(path):
     return {words[k]: int(words[k + 1]) for k in range(1, len(words) - 1, 2)}
 
 
+def record_status(path):
+    with open(path) as f:
+        lines = [l for l in f if l.startswith("record ")]
+    if not lines:
+        return None
+    words = lines[-1].split()
+    return {words[k]: int(words[k + 1]) for k in range(1, len(words) - 1, 2)}
+
+
+def logged_waits(path):
+    """The waits a node logged when stopped: {(waiter, kind, peer)}."""
+    waits = set()
+    with open(path) as f:
+        for line in f:
+            m = re.match(r"waits robot (\d+): (.*)", line.strip())
+            if m:
+                for part in m.group(2).split(", "):
+                    kind, _, peer = part.split(" ")
+                    waits.add((int(m.group(1)), kind, int(peer)))
+    return waits
+
+
+def run_deadlock(args, work, api, launch, failures):
+    """The printed Alg. 7 on ROS: four nodes, wall time; stopped once the recordings stand
+    still (the protocol has no epochs, so a stuck team simply falls silent). Returns the waits
+    the nodes logged."""
+    api.setParam("/rosmaster_test", "/use_sim_time", False)
+    directory = os.path.join(work, "deadlock")
+    scenario = json.load(open(args.deadlock_scenario))
+    team = len(scenario["robots"])
+    nodes = []
+    for k in range(team):
+        nodes.append(launch(f"alg7_{k}", [
+            os.path.join(args.bin, "cuvtrack_node"), f"__ns:=/alg7_{k}", "__name:=cuvtrack",
+            f"_scenario:={args.deadlock_scenario}", f"_robot_id:={k}", f"_log:={os.path.join(work, f'alg7_{k}.log')}",
+            f"_record_dir:={directory}"]))
+    sizes, still, end = None, 0, time.monotonic() + 30.0
+    while time.monotonic() < end and still < 10:
+        time.sleep(0.05)
+        files = records(directory)
+        now = [os.path.getsize(f) for f in files]
+        started = len(files) == team and all(size_lines(f) > 1 for f in files)
+        still = still + 1 if started and now == sizes else 0
+        sizes = now
+    if still < 10:
+        failures.append("the Alg. 7 run did not fall silent within 30 s")
+    for k, node in enumerate(nodes):
+        stop(node, f"cuvtrack_node alg7 {k}", failures)
+    waits = set()
+    for k in range(team):
+        waits |= logged_waits(os.path.join(work, f"alg7_{k}.log"))
+    if not waits:
+        failures.append("the Alg. 7 nodes logged no waits: no deadlock on ROS")
+    return waits
+
+
+def size_lines(path):
+    with open(path) as f:
+        return sum(1 for _ in f)
+
+
+def check_deadlock_replay(cuv, directory, waits, failures):
+    """`cuv replay` of the deadlocked recording: identical, and the same waits as on ROS."""
+    code, doc, raw = replay(cuv, records(directory))
+    print("deadlock replay:", raw.strip()[:400])
+    outcome = (doc or {}).get("outcome") or ""
+    replayed = set()
+    for m in re.finditer(r"(\d+) waits for (\w+) from (\d+)", outcome):
+        replayed.add((int(m.group(1)), m.group(2), int(m.group(3))))
+    if code != 0 or not outcome.startswith("deadlock:"):
+        failures.append("cuv replay of the Alg. 7 recording did not reproduce a deadlock: " + raw.strip()[:500])
+    elif replayed != waits:
+        failures.append(f"replayed waits {sorted(replayed)} differ from the nodes' {sorted(waits)}")
+    else:
+        print("ROS waits reproduced:", sorted(waits))
+
+
+def records(directory):
+    return sorted(glob.glob(os.path.join(directory, "robot_*.part*.jsonl")))
+
+
+def replay(cuv, files, extra=()):
+    """Runs `cuv replay --json`; returns (exit status, parsed JSON or None, raw output)."""
+    run = subprocess.run([cuv, "replay", *files, "--json", *extra], capture_output=True, text=True)
+    try:
+        doc = json.loads(run.stdout)
+    except ValueError:
+        doc = None
+    return run.returncode, doc, run.stdout + run.stderr
+
+
+def check_replay(cuv, directory, failures):
+    """The recording replays bit for bit; one changed byte of a received message is named."""
+    files = records(directory)
+    if not files:
+        failures.append("no flight recordings in " + directory)
+        return
+    code, doc, raw = replay(cuv, files, ["--merge-out", os.path.join(directory, "team.jsonl")])
+    print("replay:", raw.strip()[:300])
+    if code != 0 or not doc or not doc.get("identical") or doc.get("steps", 0) == 0:
+        failures.append("cuv replay of the recording is not identical: " + raw.strip()[:500])
+    # Change one byte of the first message robot 1 received from a peer (its last byte: a
+    # payload byte, so the message still decodes and the merge is unchanged).
+    path = os.path.join(directory, "robot_1.part0.jsonl")
+    with open(path) as f:
+        lines = f.read().splitlines()
+    event = next(k for k in range(1, len(lines)) if json.loads(lines[k])["from"] >= 0) - 1
+    entry = json.loads(lines[event + 1])
+    last = int(entry["bytes"][-2:], 16) ^ 0x01
+    lines[event + 1] = lines[event + 1].replace('"bytes":"' + entry["bytes"], '"bytes":"' + entry["bytes"][:-2] + f"{last:02x}", 1)
+    changed = os.path.join(directory, "changed")
+    os.makedirs(changed)
+    for f in files:
+        target = os.path.join(changed, os.path.basename(f))
+        with open(target, "w") as out:
+            out.write("\n".join(lines) + "\n" if f == path else open(f).read())
+    code, doc, raw = replay(cuv, records(changed))
+    print("changed byte:", raw.strip()[:300])
+    if code != 1 or not doc or doc.get("robot") != 1 or doc.get("robot_event") != event or "received message" not in doc.get("what", ""):
+        failures.append(f"cuv replay did not name robot 1's event {event} after one changed byte: " + raw.strip()[:500])
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--bin", required=True, help="directory of cuvtrack_node, cuvtrack_sim_node, cuvtrack_ros_check")
     p.add_argument("--scenario", required=True)
+    p.add_argument("--cuv", required=True, help="the cuv tool")
+    p.add_argument("--deadlock-scenario", required=True, help="a protocol scenario that deadlocks (printed Alg. 7)")
     p.add_argument("--duration", type=float, default=60.0)
     p.add_argument("--robots", type=int, default=4)
     p.add_argument("--ospa-tolerance", type=float, default=0.5)
@@ -106,7 +238,8 @@ def main():
         for k in range(args.robots):
             nodes.append(launch(f"robot_{k}", [
                 os.path.join(args.bin, "cuvtrack_node"), f"__ns:=/tb3_{k}", "__name:=cuvtrack",
-                f"_scenario:={args.scenario}", f"_robot_id:={k}", f"_log:={os.path.join(work, f'robot_{k}.log')}"]))
+                f"_scenario:={args.scenario}", f"_robot_id:={k}", f"_log:={os.path.join(work, f'robot_{k}.log')}",
+                f"_record_dir:={os.path.join(work, 'records')}"]))
         sim = launch("sim", [
             os.path.join(args.bin, "cuvtrack_sim_node"), "__name:=cuvtrack_sim", f"_scenario:={args.scenario}",
             f"_duration:={args.duration}", f"_log:={os.path.join(work, 'world.log')}", "_epoch_timeout:=20.0"])
@@ -117,6 +250,12 @@ def main():
         except subprocess.TimeoutExpired:
             failures.append("cuvtrack_sim_node did not finish within 150 s")
         sim_wall = time.monotonic() - start
+        if sim is not None:
+            stop(sim, "cuvtrack_sim_node", failures)
+        for k, node in enumerate(nodes):
+            stop(node, f"cuvtrack_node {k}", failures)
+        nodes = []
+        deadlock_waits = run_deadlock(args, work, api, launch, failures)
     finally:
         if sim is not None:
             stop(sim, "cuvtrack_sim_node", failures)
@@ -147,6 +286,12 @@ def main():
     print(check.stdout.strip())
     if check.returncode != 0:
         failures.append("cuvtrack_ros_check failed: " + (check.stdout + check.stderr).strip())
+    for k in range(args.robots):
+        status = record_status(os.path.join(work, f"robot_{k}.log"))
+        if not status or status.get("events", 0) == 0 or status.get("truncated") != 0 or status.get("failed") != 0:
+            failures.append(f"robot {k}: flight recorder status {status}")
+    check_replay(args.cuv, os.path.join(work, "records"), failures)
+    check_deadlock_replay(args.cuv, os.path.join(work, "deadlock"), deadlock_waits, failures)
     print(f"wall: simulation {sim_wall:.1f} s, total {time.monotonic() - start:.1f} s; logs in {work}")
     if failures:
         for f in failures:

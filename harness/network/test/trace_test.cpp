@@ -31,7 +31,7 @@ TEST(TraceTest, RejectsBadLinesWithTheirNumber) {
     return std::string("accepted");
   };
   EXPECT_EQ(error(""), "line 1: empty trace");
-  EXPECT_EQ(error(R"({"cuv_trace":2})"), "line 1: cuv_trace: unsupported trace version");
+  EXPECT_EQ(error(R"({"cuv_trace":3})"), "line 1: cuv_trace: unsupported trace version");
   EXPECT_EQ(error(header + "\nnot json"), "line 2: not valid JSON");
   EXPECT_EQ(error(header + "\n" + R"({"index":0,"action":"deliver","from":-1,"to":0,"kind":"nope","session":0,"hash":"0000000000000000"})"),
             "line 2: kind: unknown kind");
