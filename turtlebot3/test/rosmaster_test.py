@@ -71,6 +71,15 @@ def stop(proc, name, failures, sig=signal.SIGINT, timeout=15.0):
         failures.append(f"{name} exited with status {code}")
 
 
+def stop_all(procs, failures):
+    """Stops (name, process) pairs: all signalled at once, then each waited for."""
+    for _, proc in procs:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+    for name, proc in procs:
+        stop(proc, name, failures)
+
+
 def counters(path):
     with open(path) as f:
         lines = [l for l in f if l.startswith("counters ")]
@@ -107,6 +116,7 @@ def run_deadlock(args, work, api, launch, failures):
     still (the protocol has no epochs, so a stuck team simply falls silent). Returns the waits
     the nodes logged."""
     api.setParam("/rosmaster_test", "/use_sim_time", False)
+    t0 = time.monotonic()
     directory = os.path.join(work, "deadlock")
     scenario = json.load(open(args.deadlock_scenario))
     team = len(scenario["robots"])
@@ -126,8 +136,8 @@ def run_deadlock(args, work, api, launch, failures):
         sizes = now
     if still < 10:
         failures.append("the Alg. 7 run did not fall silent within 30 s")
-    for k, node in enumerate(nodes):
-        stop(node, f"cuvtrack_node alg7 {k}", failures)
+    stop_all([(f"cuvtrack_node alg7 {k}", node) for k, node in enumerate(nodes)], failures)
+    print(f"Alg. 7 run: {time.monotonic() - t0:.1f} s wall")
     waits = set()
     for k in range(team):
         waits |= logged_waits(os.path.join(work, f"alg7_{k}.log"))
@@ -252,8 +262,7 @@ def main():
         sim_wall = time.monotonic() - start
         if sim is not None:
             stop(sim, "cuvtrack_sim_node", failures)
-        for k, node in enumerate(nodes):
-            stop(node, f"cuvtrack_node {k}", failures)
+        stop_all([(f"cuvtrack_node {k}", node) for k, node in enumerate(nodes)], failures)
         nodes = []
         deadlock_waits = run_deadlock(args, work, api, launch, failures)
     finally:
