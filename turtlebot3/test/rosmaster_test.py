@@ -80,22 +80,22 @@ def stop_all(procs, failures):
         stop(proc, name, failures)
 
 
-def counters(path):
+def last_fields(path, prefix):
+    """The last log line starting with `prefix` as {key: int} of its "key value" pairs."""
     with open(path) as f:
-        lines = [l for l in f if l.startswith("counters ")]
+        lines = [l for l in f if l.startswith(prefix + " ")]
     if not lines:
         return None
     words = lines[-1].split()
     return {words[k]: int(words[k + 1]) for k in range(1, len(words) - 1, 2)}
+
+
+def counters(path):
+    return last_fields(path, "counters")
 
 
 def record_status(path):
-    with open(path) as f:
-        lines = [l for l in f if l.startswith("record ")]
-    if not lines:
-        return None
-    words = lines[-1].split()
-    return {words[k]: int(words[k + 1]) for k in range(1, len(words) - 1, 2)}
+    return last_fields(path, "record")
 
 
 def logged_waits(path):
