@@ -142,7 +142,7 @@ void PrintReport(std::ostream& out, const char* label, const net::Report& report
 int Run(const ExploreCommandOptions& options, std::ostream& out) {
   const auto start = std::chrono::steady_clock::now();
   net::ExploreOptions explore_options = ToExploreOptions(options);
-  if (options.from_trace.empty() == options.scenario_path.empty()) throw BadInput("give either SCENARIO or --from-trace, not both");
+  if (options.from_trace.empty() == options.scenario_path.empty()) throw BadInput("give exactly one of SCENARIO and --from-trace");
   std::optional<RecordedStart> recorded;
   if (!options.from_trace.empty()) {
     if (!options.faults.empty()) throw BadInput("--faults: cannot be combined with --from-trace");

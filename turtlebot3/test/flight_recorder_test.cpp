@@ -100,7 +100,8 @@ std::vector<std::pair<std::string, network::TraceFile>> ReadAll(const std::strin
 network::TraceFile Merged(const std::string& directory) { return sim::MergeRecordings(sim::GroupRecordings(ReadAll(directory))); }
 
 // The recording of a team replays in the virtual network bit for bit, parts rotated or not;
-// the merged order keeps every robot's own order.
+// the merged order keeps every robot's own order. The files are read while the recorders are
+// still open: every line is on disk without a close (a killed node loses nothing written).
 TEST(FlightRecorder, RecordedTeamReplaysBitForBit) {
   const RecordedTeam team = Record("replay", 3, {.part_bytes = 16 << 10, .max_bytes = 64 << 20});
   std::int64_t events = 0;
@@ -273,6 +274,15 @@ TEST(FlightRecorder, PrintedAlg7DeadlockReplaysAndExplores) {
   EXPECT_EQ(cli::RunReplay({.trace_path = trace, .more_paths = {}, .merge_out = "", .json = false}, again, again_err), cli::kExitOk)
       << again.str() << again_err.str();
   EXPECT_NE(again.str().find("identical"), std::string::npos) << again.str();
+
+  // Part of a team, or a scenario and a recording at once, is bad input (exit 2, one line).
+  std::ostringstream part, part_err;
+  EXPECT_EQ(cli::RunReplay({.trace_path = files[0], .more_paths = {files[1]}, .merge_out = "", .json = false}, part, part_err), cli::kExitBadInput);
+  EXPECT_NE(part_err.str().find("no recording given"), std::string::npos) << part_err.str();
+  cli::ExploreCommandOptions both = explore;
+  both.scenario_path = scenario;
+  std::ostringstream both_out, both_err;
+  EXPECT_EQ(cli::RunExplore(both, both_out, both_err), cli::kExitBadInput);
 
   explore.from_step = steps + 1;
   std::ostringstream bad, bad_err;

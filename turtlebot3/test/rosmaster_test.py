@@ -249,7 +249,7 @@ def main():
             nodes.append(launch(f"robot_{k}", [
                 os.path.join(args.bin, "cuvtrack_node"), f"__ns:=/tb3_{k}", "__name:=cuvtrack",
                 f"_scenario:={args.scenario}", f"_robot_id:={k}", f"_log:={os.path.join(work, f'robot_{k}.log')}",
-                f"_record_dir:={os.path.join(work, 'records')}"]))
+                f"_record_dir:={os.path.join(work, 'records')}", "_record_part_bytes:=262144"]))
         sim = launch("sim", [
             os.path.join(args.bin, "cuvtrack_sim_node"), "__name:=cuvtrack_sim", f"_scenario:={args.scenario}",
             f"_duration:={args.duration}", f"_log:={os.path.join(work, 'world.log')}", "_epoch_timeout:=20.0"])
@@ -297,7 +297,8 @@ def main():
         failures.append("cuvtrack_ros_check failed: " + (check.stdout + check.stderr).strip())
     for k in range(args.robots):
         status = record_status(os.path.join(work, f"robot_{k}.log"))
-        if not status or status.get("events", 0) == 0 or status.get("truncated") != 0 or status.get("failed") != 0:
+        # 256 KiB parts: the run's 0.7-1.1 MB per robot is rotated a few times.
+        if not status or status.get("events", 0) == 0 or status.get("parts", 0) < 2 or status.get("truncated") != 0 or status.get("failed") != 0:
             failures.append(f"robot {k}: flight recorder status {status}")
     check_replay(args.cuv, os.path.join(work, "records"), failures)
     check_deadlock_replay(args.cuv, os.path.join(work, "deadlock"), deadlock_waits, failures)
