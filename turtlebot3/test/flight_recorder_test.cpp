@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -38,6 +39,17 @@ struct RecordedTeam {
   std::string directory;
   std::vector<std::unique_ptr<FlightRecorder>> recorders;
   std::vector<AgentPort> ports;
+  RecordedTeam() = default;
+  RecordedTeam(RecordedTeam&& other) noexcept
+      : directory(std::exchange(other.directory, {})), recorders(std::move(other.recorders)), ports(std::move(other.ports)) {}
+  RecordedTeam& operator=(RecordedTeam&&) = delete;
+  RecordedTeam(const RecordedTeam&) = delete;
+  RecordedTeam& operator=(const RecordedTeam&) = delete;
+  ~RecordedTeam() {
+    recorders.clear();
+    std::error_code ec;
+    if (!directory.empty()) std::filesystem::remove_all(directory, ec);
+  }
 };
 
 RecordedTeam Record(const std::string& name, int epochs, RecorderLimits limits) {
@@ -288,6 +300,7 @@ TEST(FlightRecorder, PrintedAlg7DeadlockReplaysAndExplores) {
   std::ostringstream bad, bad_err;
   EXPECT_EQ(cli::RunExplore(explore, bad, bad_err), cli::kExitBadInput);
   EXPECT_NE(bad_err.str().find("--from-step"), std::string::npos) << bad_err.str();
+  std::filesystem::remove_all(directory);
 }
 
 }  // namespace
