@@ -47,6 +47,8 @@ if(NOT CUVTRACK_ROS STREQUAL "OFF")
 endif()
 message(STATUS "cuvtrack: ROS 1 nodes ${CUVTRACK_ROS_FOUND} (CUVTRACK_ROS=${CUVTRACK_ROS})")
 find_package(rapidcheck REQUIRED)
+# The exact CUV oracle (core/oracle/exact_cuv.cpp) only: exact kernel with square roots (CORE).
+find_package(CGAL 5 REQUIRED COMPONENTS Core)
 if(CUVTRACK_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()

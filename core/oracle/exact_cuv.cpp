@@ -1,0 +1,391 @@
+#include "core/oracle/exact_cuv.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel_with_sqrt.h>
+#include <CGAL/convex_hull_2.h>
+
+namespace cuvtrack::oracle {
+namespace {
+
+using geometry::Polygon;
+using geometry::RobotEstimate;
+using geometry::Vec2;
+
+using Kernel = CGAL::Exact_predicates_exact_constructions_kernel_with_sqrt;
+using FT = Kernel::FT;  // exact real algebraic numbers (CORE::Expr): +, −, ×, ÷, √ and exact signs
+using Point = Kernel::Point_2;
+
+/// An exact vector of the plane (kept as two numbers: CORE builds one expression per coordinate).
+struct XVec {
+  FT x;
+  FT y;
+};
+
+XVec operator+(const XVec& l, const XVec& r) { return {l.x + r.x, l.y + r.y}; }
+XVec operator-(const XVec& l, const XVec& r) { return {l.x - r.x, l.y - r.y}; }
+XVec operator*(const FT& s, const XVec& v) { return {s * v.x, s * v.y}; }
+FT Dot(const XVec& l, const XVec& r) { return l.x * r.x + l.y * r.y; }
+FT Cross(const XVec& l, const XVec& r) { return l.x * r.y - l.y * r.x; }
+XVec Exact(const Vec2& v) { return {FT(v.x()), FT(v.y())}; }
+Vec2 Rounded(const XVec& v) { return {CGAL::to_double(v.x), CGAL::to_double(v.y)}; }
+
+/// Constraint j of robot i: p = q̂_j − q̂_i, a = ρ_i + ρ_j, h = (‖p‖² − a²)/2 (> 0: not vacuous).
+struct Constraint {
+  int id;
+  XVec p;
+  FT a;
+  FT h;
+};
+
+/// g(x) ≤ 0, i.e. ‖x‖ ≤ a + ‖x − p‖; squaring both (non-negative) sides gives
+/// L = ‖x‖² − ‖x − p‖² − a² = 2 p·x − ‖p‖² − a² ≤ 2 a ‖x − p‖, decided by L ≤ 0 or L² ≤ 4 a² ‖x − p‖².
+bool Satisfies(const Constraint& c, const XVec& x) {
+  const FT l = 2 * Dot(c.p, x) - Dot(c.p, c.p) - c.a * c.a;
+  if (CGAL::sign(l) != CGAL::POSITIVE) return true;
+  if (CGAL::is_zero(c.a)) return false;
+  const XVec to_focus = x - c.p;
+  return l * l <= 4 * c.a * c.a * Dot(to_focus, to_focus);
+}
+
+/// g(x) = 0 exactly: a ‖x‖ = p·x − h, i.e. p·x − h ≥ 0 and a² ‖x‖² = (p·x − h)².
+bool OnBranch(const Constraint& c, const XVec& x) {
+  const FT rhs = Dot(c.p, x) - c.h;
+  if (CGAL::sign(rhs) == CGAL::NEGATIVE) return false;
+  return c.a * c.a * Dot(x, x) == rhs * rhs;
+}
+
+/// Cheap float value of g at x, to avoid exact zero tests that cannot succeed.
+double ApproximateResidual(const Constraint& c, const Vec2& x) {
+  const Vec2 p = Rounded(c.p);
+  return x.norm() - (x - p).norm() - CGAL::to_double(c.a);
+}
+
+/// A corner candidate: the point, the constraints known to vanish at it (−1: none) and the
+/// wall it lies on (−1: none; a corner of E lies on two walls and carries `wall` = its index).
+struct Candidate {
+  XVec x;
+  int first = -1;
+  int second = -1;
+  int wall = -1;
+  bool corner_of_e = false;
+};
+
+/// Real roots t of A t² + B t + C = 0 (A, B not both zero), exactly.
+std::vector<FT> QuadraticRoots(const FT& a, const FT& b, const FT& c) {
+  if (CGAL::is_zero(a)) {
+    if (CGAL::is_zero(b)) return {};
+    return {-c / b};
+  }
+  const FT disc = b * b - 4 * a * c;
+  const CGAL::Sign s = CGAL::sign(disc);
+  if (s == CGAL::NEGATIVE) return {};
+  if (s == CGAL::ZERO) return {-b / (2 * a)};
+  const FT root = CGAL::sqrt(disc);
+  return {(-b - root) / (2 * a), (-b + root) / (2 * a)};
+}
+
+/// Points of the wall s + t·d, t ∈ [0, 1], on the branch of c.
+void WallBranch(const Constraint& c, int index, int wall, const XVec& s, const XVec& d, std::vector<Candidate>& out) {
+  const FT alpha = Dot(c.p, s) - c.h;
+  const FT beta = Dot(c.p, d);
+  std::vector<FT> roots;
+  if (CGAL::is_zero(c.a)) {
+    if (!CGAL::is_zero(beta)) roots.push_back(-alpha / beta);
+  } else {
+    const FT a2 = c.a * c.a;
+    roots = QuadraticRoots(a2 * Dot(d, d) - beta * beta, 2 * (a2 * Dot(s, d) - alpha * beta),
+                           a2 * Dot(s, s) - alpha * alpha);
+  }
+  for (const FT& t : roots)
+    if (CGAL::sign(t) != CGAL::NEGATIVE && t <= 1 && CGAL::sign(alpha + beta * t) != CGAL::NEGATIVE)
+      out.push_back({s + t * d, index, -1, wall, false});
+}
+
+/// Points on both branches: solve p_j·x = h_j + a_j r, p_k·x = h_k + a_k r for x, then r = ‖x‖.
+void BranchBranch(const Constraint& cj, int j, const Constraint& ck, int k, std::vector<Candidate>& out) {
+  const FT det = Cross(cj.p, ck.p);
+  const auto push = [&](const XVec& x) { out.push_back({x, j, k, -1, false}); };
+  if (!CGAL::is_zero(det)) {
+    // x = x₀ + r w by Cramer's rule.
+    const XVec x0{(cj.h * ck.p.y - ck.h * cj.p.y) / det, (cj.p.x * ck.h - ck.p.x * cj.h) / det};
+    const XVec w{(cj.a * ck.p.y - ck.a * cj.p.y) / det, (cj.p.x * ck.a - ck.p.x * cj.a) / det};
+    if (CGAL::is_zero(cj.a) && CGAL::is_zero(ck.a)) {
+      push(x0);  // two bisectors: r = ‖x₀‖ always fits
+      return;
+    }
+    for (const FT& r : QuadraticRoots(Dot(w, w) - 1, 2 * Dot(x0, w), Dot(x0, x0)))
+      if (CGAL::sign(r) != CGAL::NEGATIVE) push(x0 + r * w);
+    return;
+  }
+  // Foci collinear with q̂_i: p_k = λ p_j, so λ (h_j + a_j r) = h_k + a_k r fixes r, and the
+  // line p_j·x = c meets the circle ‖x‖ = r at (c p ± √(r² ‖p‖² − c²) p⊥) / ‖p‖².
+  const FT pp = Dot(cj.p, cj.p);
+  const FT lambda = Dot(ck.p, cj.p) / pp;
+  const FT slope = lambda * cj.a - ck.a;
+  if (CGAL::is_zero(slope)) return;  // parallel relations: no common point (the robots are distinct)
+  const FT r = (ck.h - lambda * cj.h) / slope;
+  if (CGAL::sign(r) == CGAL::NEGATIVE) return;
+  const FT c = cj.h + cj.a * r;
+  const FT m = r * r * pp - c * c;
+  const CGAL::Sign s = CGAL::sign(m);
+  if (s == CGAL::NEGATIVE) return;
+  const XVec base = (c / pp) * cj.p;
+  if (s == CGAL::ZERO) {
+    push(base);
+    return;
+  }
+  const XVec offset = (CGAL::sqrt(m) / pp) * XVec{-cj.p.y, cj.p.x};
+  push(base + offset);
+  push(base - offset);
+}
+
+/// The team seen from robot i, exactly.
+struct Frame {
+  std::vector<XVec> walls;  ///< E's vertices minus q̂_i, CCW.
+  std::vector<Constraint> constraints;
+  std::vector<int> ball_overlaps;
+};
+
+Frame MakeFrame(const geometry::Environment& environment, std::span<const RobotEstimate> robots, std::size_t index) {
+  if (index >= robots.size()) throw std::invalid_argument("exact CUV oracle: robot index out of range");
+  Frame frame;
+  const XVec origin = Exact(robots[index].position);
+  for (const Vec2& v : environment.polygon()) frame.walls.push_back(Exact(v) - origin);
+  std::vector<std::size_t> order(robots.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return robots[l].id < robots[r].id; });
+  for (std::size_t k : order) {
+    if (k == index) continue;
+    const XVec p = Exact(robots[k].position) - origin;
+    const FT a = FT(robots[index].rho) + FT(robots[k].rho);
+    if (Dot(p, p) <= a * a) {
+      frame.ball_overlaps.push_back(robots[k].id);
+      continue;
+    }
+    frame.constraints.push_back({robots[k].id, p, a, (Dot(p, p) - a * a) / 2});
+  }
+  return frame;
+}
+
+/// x ∈ E: left of (or on) every wall, skipping wall `skip` (x is known to lie on it).
+bool InWalls(const Frame& frame, const XVec& x, int skip = -1, int skip_too = -1) {
+  const std::size_t n = frame.walls.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (static_cast<int>(k) == skip || static_cast<int>(k) == skip_too) continue;
+    const XVec& a = frame.walls[k];
+    const XVec& b = frame.walls[(k + 1) % n];
+    if (CGAL::sign(Cross(b - a, x - a)) == CGAL::NEGATIVE) return false;
+  }
+  return true;
+}
+
+/// Every constraint except `skip` and `skip_too` holds at x.
+bool InConstraints(const Frame& frame, const XVec& x, int skip = -1, int skip_too = -1) {
+  for (std::size_t k = 0; k < frame.constraints.size(); ++k) {
+    if (static_cast<int>(k) == skip || static_cast<int>(k) == skip_too) continue;
+    if (!Satisfies(frame.constraints[k], x)) return false;
+  }
+  return true;
+}
+
+bool Accepted(const Frame& frame, const Candidate& c) {
+  const int n = static_cast<int>(frame.walls.size());
+  const int previous_wall = c.corner_of_e ? (c.wall + n - 1) % n : -1;
+  return InWalls(frame, c.x, c.wall, previous_wall) && InConstraints(frame, c.x, c.first, c.second);
+}
+
+/// All corners of U_i in the frame: every candidate that passes the exact membership test.
+std::vector<Candidate> CornersOfU(const Frame& frame) {
+  std::vector<Candidate> candidates;
+  const std::size_t n = frame.walls.size();
+  for (std::size_t w = 0; w < n; ++w) {
+    const XVec& s = frame.walls[w];
+    const XVec d = frame.walls[(w + 1) % n] - s;
+    candidates.push_back({s, -1, -1, static_cast<int>(w), true});
+    for (std::size_t j = 0; j < frame.constraints.size(); ++j)
+      WallBranch(frame.constraints[j], static_cast<int>(j), static_cast<int>(w), s, d, candidates);
+  }
+  for (std::size_t j = 0; j < frame.constraints.size(); ++j)
+    for (std::size_t k = j + 1; k < frame.constraints.size(); ++k)
+      BranchBranch(frame.constraints[j], static_cast<int>(j), frame.constraints[k], static_cast<int>(k), candidates);
+  std::vector<Candidate> accepted;
+  for (const Candidate& c : candidates)
+    if (Accepted(frame, c)) accepted.push_back(c);
+  return accepted;
+}
+
+/// Indices of the constraints vanishing exactly at x.
+std::vector<int> VanishingAt(const Frame& frame, const Candidate& c, double near) {
+  std::vector<int> out;
+  const Vec2 approx = Rounded(c.x);
+  for (std::size_t k = 0; k < frame.constraints.size(); ++k) {
+    const int index = static_cast<int>(k);
+    if (index == c.first || index == c.second) {
+      out.push_back(index);
+      continue;
+    }
+    if (std::abs(ApproximateResidual(frame.constraints[k], approx)) <= near && OnBranch(frame.constraints[k], c.x))
+      out.push_back(index);
+  }
+  return out;
+}
+
+/// Sum of the chords of the arcs of branch j that lie on ∂U_i. `on_branch` holds the corners
+/// of U_i on the branch. A branch is the graph r = h / (‖p‖ cos φ − a) over the angle φ from p,
+/// |φ| < π/2, so its corners sort by orientation about q̂_i; between consecutive corners every
+/// other constraint keeps its sign (a change would be a corner), so an arc is on ∂U_i exactly
+/// when the branch point in the direction of its chord midpoint is in U_i.
+FT ArcChords(const Frame& frame, int j, std::vector<XVec> on_branch) {
+  const Constraint& c = frame.constraints[static_cast<std::size_t>(j)];
+  std::sort(on_branch.begin(), on_branch.end(),
+            [](const XVec& l, const XVec& r) { return CGAL::sign(Cross(l, r)) == CGAL::POSITIVE; });
+  // Equal angles on one branch are the same point.
+  on_branch.erase(std::unique(on_branch.begin(), on_branch.end(),
+                              [](const XVec& l, const XVec& r) { return CGAL::is_zero(Cross(l, r)); }),
+                  on_branch.end());
+  FT total = 0;
+  for (std::size_t k = 0; k + 1 < on_branch.size(); ++k) {
+    const XVec u = on_branch[k] + on_branch[k + 1];
+    const FT t = c.h / (Dot(c.p, u) - c.a * CGAL::sqrt(Dot(u, u)));
+    const XVec middle = t * u;
+    if (InWalls(frame, middle) && InConstraints(frame, middle, j)) {
+      const XVec chord = on_branch[k + 1] - on_branch[k];
+      total = total + CGAL::sqrt(Dot(chord, chord));
+    }
+  }
+  return total;
+}
+
+/// The exact cell with its exact corners (local coordinates) kept for the certificate.
+struct ExactResult {
+  ExactCuvCell cell;
+  std::vector<XVec> corners;  ///< Exact corners of U_i, in the frame of q̂_i.
+};
+
+ExactResult Compute(const geometry::Environment& environment, std::span<const RobotEstimate> robots,
+                    std::size_t index) {
+  const Frame frame = MakeFrame(environment, robots, index);
+  const double diameter = environment.diameter();
+  const std::vector<Candidate> accepted = CornersOfU(frame);
+  ExactResult result;
+  result.cell.ball_overlaps = frame.ball_overlaps;
+  const Vec2& q = robots[index].position;
+
+  std::vector<std::vector<XVec>> per_branch(frame.constraints.size());
+  std::vector<Point> points;
+  for (const Candidate& c : accepted) {
+    for (int j : VanishingAt(frame, c, 1e-6 * diameter)) per_branch[static_cast<std::size_t>(j)].push_back(c.x);
+    points.emplace_back(c.x.x, c.x.y);
+  }
+  // Deduplicated corners: the same point can come from several pairs (a triple point).
+  std::sort(points.begin(), points.end());
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  for (const Point& p : points) {
+    result.corners.push_back({p.x(), p.y()});
+    result.cell.corners.push_back(q + Vec2(CGAL::to_double(p.x()), CGAL::to_double(p.y())));
+  }
+  std::vector<Point> hull;
+  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull));
+  for (const Point& p : hull) result.cell.hull.push_back(q + Vec2(CGAL::to_double(p.x()), CGAL::to_double(p.y())));
+
+  for (std::size_t j = 0; j < frame.constraints.size(); ++j) {
+    if (per_branch[j].size() < 2) continue;
+    const FT chords = ArcChords(frame, static_cast<int>(j), per_branch[j]);
+    if (CGAL::sign(chords) == CGAL::POSITIVE)
+      result.cell.neighbors.push_back({frame.constraints[j].id, CGAL::to_interval(chords).first});
+  }
+  return result;
+}
+
+/// Distance from x to a convex CCW polygon (0 inside), in doubles.
+double DistanceToPolygon(const Polygon& polygon, const Vec2& x) {
+  if (polygon.empty()) return std::numeric_limits<double>::infinity();
+  bool inside = polygon.size() >= 3;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2& a = polygon[k];
+    const Vec2& b = polygon[(k + 1) % polygon.size()];
+    const Vec2 d = b - a;
+    if (d.x() * (x - a).y() - d.y() * (x - a).x() < 0.0) inside = false;
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((x - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * d - x).norm());
+  }
+  return inside ? 0.0 : best;
+}
+
+double Hausdorff(const Polygon& a, const Polygon& b) {
+  double out = 0.0;
+  for (const Vec2& v : a) out = std::max(out, DistanceToPolygon(b, v));
+  for (const Vec2& v : b) out = std::max(out, DistanceToPolygon(a, v));
+  return out;
+}
+
+}  // namespace
+
+ExactCuvCell ComputeExactCuvCell(const geometry::Environment& environment, std::span<const RobotEstimate> robots,
+                                 std::size_t index) {
+  return Compute(environment, robots, index).cell;
+}
+
+bool IsInExactUvCell(const geometry::Environment& environment, std::span<const RobotEstimate> robots,
+                     std::size_t index, const Vec2& x) {
+  const Frame frame = MakeFrame(environment, robots, index);
+  const XVec local = Exact(x) - Exact(robots[index].position);
+  return InWalls(frame, local) && InConstraints(frame, local);
+}
+
+CellCertificate CertifyCuvCell(const geometry::Environment& environment, std::span<const RobotEstimate> robots,
+                               std::size_t index, const geometry::CuvCell& cell, const CertifyOptions& options) {
+  ExactResult exact = Compute(environment, robots, index);
+  CellCertificate out;
+  const double diameter = environment.diameter();
+  out.hausdorff_bound = options.hausdorff_fraction * diameter;
+
+  // C_i ⊇ conv(U_i) ⇔ every exact corner is left of (or on) every edge of the float polygon.
+  const XVec origin = Exact(robots[index].position);
+  std::vector<XVec> polygon;
+  for (const Vec2& v : cell.polygon) polygon.push_back(Exact(v) - origin);
+  out.contains = polygon.size() >= 3;
+  for (std::size_t k = 0; k < exact.corners.size(); ++k) {
+    bool inside = polygon.size() >= 3;
+    for (std::size_t e = 0; e < polygon.size() && inside; ++e)
+      if (CGAL::sign(Cross(polygon[(e + 1) % polygon.size()] - polygon[e], exact.corners[k] - polygon[e])) ==
+          CGAL::NEGATIVE)
+        inside = false;
+    if (!inside) {
+      out.contains = false;
+      out.outside = std::max(out.outside, DistanceToPolygon(cell.polygon, exact.cell.corners[k]));
+    }
+  }
+  out.hausdorff = Hausdorff(cell.polygon, exact.cell.hull);
+
+  const double arc = options.arc_fraction * diameter;
+  for (const ExactNeighbor& n : exact.cell.neighbors)
+    if (n.arc_lower_bound > arc && !std::binary_search(cell.cuv_neighbors.begin(), cell.cuv_neighbors.end(), n.id))
+      out.missing.push_back(n.id);
+  // Overlap lists: a disagreement is allowed only for a pair within the resolution of touching.
+  const auto gap = [&](int id) {
+    for (const RobotEstimate& r : robots)
+      if (r.id == id)
+        return std::abs((r.position - robots[index].position).norm() - r.rho - robots[index].rho);
+    return std::numeric_limits<double>::infinity();
+  };
+  std::vector<int> differ;
+  std::set_symmetric_difference(cell.ball_overlaps.begin(), cell.ball_overlaps.end(),
+                                exact.cell.ball_overlaps.begin(), exact.cell.ball_overlaps.end(),
+                                std::back_inserter(differ));
+  for (int id : differ)
+    if (gap(id) > options.touching_fraction * diameter) out.spurious.push_back(id);
+  std::sort(out.spurious.begin(), out.spurious.end());
+  out.spurious.erase(std::unique(out.spurious.begin(), out.spurious.end()), out.spurious.end());
+  out.exact = std::move(exact.cell);
+  return out;
+}
+
+}  // namespace cuvtrack::oracle
