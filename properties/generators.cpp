@@ -173,6 +173,70 @@ std::vector<Vec2> PlaceClustered(const Polygon& environment, int n) {
   return points;
 }
 
+/// Integer points (a, b) with a² + b² = 25² (20 of them).
+std::vector<Vec2> CircleLatticePoints() {
+  std::vector<Vec2> out;
+  for (int a = -25; a <= 25; ++a)
+    for (int b = -25; b <= 25; ++b)
+      if (a * a + b * b == 625) out.emplace_back(a, b);
+  return out;
+}
+
+/// Distance from c to the nearest wall of E (c inside).
+double WallClearance(const Polygon& environment, const Vec2& c) { return -SignedBoundaryDistance(environment, c); }
+
+std::vector<Vec2> PlaceCocircular(const Polygon& environment, int n) {
+  const Vec2 guess = PickPointIn(environment);
+  const double room = 0.9 * WallClearance(environment, guess);
+  std::vector<Vec2> points;
+  if (Chance(0.5)) {
+    // Exact: s a power of two with 25 s ≤ room, centre on the grid s ℤ², so every coordinate
+    // c + s·(a, b) is exact and the points are exactly cocircular.
+    const double s = std::exp2(std::floor(std::log2(room / 25.0)) - PickInt(0, 3));
+    const Vec2 c(s * std::round(guess.x() / s), s * std::round(guess.y() / s));
+    std::vector<Vec2> lattice = CircleLatticePoints();
+    for (int k = 0; k < n && !lattice.empty(); ++k) {
+      const std::size_t pick = *GenIndex(lattice.size());
+      points.push_back(c + s * lattice[pick]);
+      lattice.erase(lattice.begin() + static_cast<std::ptrdiff_t>(pick));
+    }
+    if (Chance(0.3)) points.push_back(c);
+  } else {
+    const double radius = room * Pick(0.1, 1.0);
+    for (int k = 0; k < n; ++k) {
+      const double phi = Pick(0, 2 * kPi);
+      points.push_back(guess + radius * Vec2(std::cos(phi), std::sin(phi)));
+    }
+    if (Chance(0.3)) points.push_back(guess);
+  }
+  const int uniform = Chance(0.3) ? PickInt(1, 2) : 0;
+  for (int k = 0; k < uniform; ++k) points.push_back(PickPointIn(environment));
+  return points;
+}
+
+/// In the wedge of corner v: v + r₁ e₁ + r₂ e₂ with e₁, e₂ the unit edge directions leaving v
+/// and r₁, r₂ ∈ [0, ε], ε = diam(E) · 10^u, u ∈ [−7, −4].
+std::vector<Vec2> PlaceNearCorner(const Polygon& environment, int n) {
+  const std::size_t k = *GenIndex(environment.size());
+  const std::size_t m = environment.size();
+  const Vec2& v = environment[k];
+  const Vec2 e1 = (environment[(k + 1) % m] - v).normalized();
+  const Vec2 e2 = (environment[(k + m - 1) % m] - v).normalized();
+  const double reach = PolygonDiameter(environment) * PickLog10(-7, -4);
+  std::vector<Vec2> points;
+  for (int j = 0; j < n; ++j) {
+    if (Chance(0.2)) {
+      points.push_back(PickPointIn(environment));
+      continue;
+    }
+    const double r1 = Pick(0, reach);
+    const double r2 = Pick(0, reach);
+    const Vec2 p = v + r1 * e1 + r2 * e2;
+    points.push_back(SignedBoundaryDistance(environment, p) < 0.0 ? p : PickPointIn(environment));
+  }
+  return points;
+}
+
 /// Keeps the first of any two points closer than 1e-7 · diam(E); tops up to two robots.
 std::vector<Vec2> Separate(const Polygon& environment, const std::vector<Vec2>& points) {
   const double min_separation = 1e-7 * PolygonDiameter(environment);
@@ -262,6 +326,8 @@ const char* Name(Placement placement) {
     case Placement::kGrid: return "grid";
     case Placement::kNearWalls: return "near-walls";
     case Placement::kClustered: return "clustered";
+    case Placement::kCocircular: return "cocircular";
+    case Placement::kNearCorner: return "near-corner";
   }
   return "?";
 }
@@ -304,6 +370,8 @@ std::vector<Vec2> Place(Placement placement, Polygon& environment, int n) {
     case Placement::kGrid: return PlaceGrid(environment, n);
     case Placement::kNearWalls: return PlaceNearWalls(environment, n);
     case Placement::kClustered: return PlaceClustered(environment, n);
+    case Placement::kCocircular: return PlaceCocircular(environment, n);
+    case Placement::kNearCorner: return PlaceNearCorner(environment, n);
   }
   return {};
 }

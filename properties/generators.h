@@ -2,7 +2,8 @@
 /// @file
 /// RapidCheck generators of environments and robot teams for the geometry properties: random
 /// teams and the adversarial configurations of docs/design.md §3 (collinear robots, grid-aligned
-/// positions, robots near walls, near-touching balls, ρ = 0, mixed ρ, clusters).
+/// positions, robots near walls or packed at a corner, cocircular robots, near-touching balls,
+/// ρ = 0, mixed ρ, clusters).
 
 #include <cstddef>
 #include <ostream>
@@ -28,6 +29,11 @@ enum class Placement {
   kGrid,       ///< Distinct points of an exact lattice inside an integer rectangle.
   kNearWalls,  ///< Within 1e-9 … 1e-2 · diam(E) of a wall, some next to corners.
   kClustered,  ///< Tight clusters plus a few lone robots (large, far-reaching cells).
+  kCocircular, ///< On one circle: half of the time exactly (integer points of x² + y² = 25² scaled
+               ///< by a power of two about a centre on that grid), else at random angles; sometimes
+               ///< a robot at the centre, and a few uniform ones.
+  kNearCorner, ///< Packed in the wedge of one corner of E, within 1e-7 … 1e-4 · diam(E) of it;
+               ///< a fifth uniform.
 };
 
 /// How the uncertainty radii are chosen; nn_i is robot i's nearest-neighbour distance.

@@ -24,6 +24,8 @@ struct Constraint {
   Vec2 p;
   double a;
   double h;
+  Vec2 q;      ///< q̂_j itself, and ρ_j: differences of two constraints are formed from these,
+  double rho;  ///< without the cancellation of p_j − p_k and a_j − a_k.
 };
 
 double Residual(const Constraint& c, const Vec2& x) { return x.norm() - (x - c.p).norm() - c.a; }
@@ -102,6 +104,10 @@ void WallBranchPoints(const Constraint& c, int index, const Vec2& s, const Vec2&
     if (alpha + beta * roots.t[k] >= -kSlack * (std::abs(alpha) + std::abs(beta))) keep(roots.t[k]);
 }
 
+/// Squared sine of the angle between the two unit plane normals below which the second plane
+/// is replaced by the difference of the two (a few significant digits are then left).
+constexpr double kNearlyParallelRows = 1e-6;
+
 /// Points on both branches. In (x₁, x₂, r) the two relations p·x − a·r = h are two planes;
 /// their intersection is a line X₀ + τ·n (n = row_j × row_k, X₀ the minimum-norm point), and
 /// the cone x₁² + x₂² = r² cuts it in a quadratic in τ. Unlike solving for x in terms of r,
@@ -109,11 +115,24 @@ void WallBranchPoints(const Constraint& c, int index, const Vec2& s, const Vec2&
 void BranchBranchPoints(const Constraint& cj, int j, const Constraint& ck, int k, std::vector<Candidate>& out) {
   using Vec3 = Eigen::Vector3d;
   const Vec3 raw_j(cj.p.x(), cj.p.y(), -cj.a);
-  const Vec3 raw_k(ck.p.x(), ck.p.y(), -ck.a);
+  Vec3 raw_k(ck.p.x(), ck.p.y(), -ck.a);
+  double h_k = ck.h;
+  // Foci nearly in the same direction from q̂_i with nearly equal a (e.g. two robots packed
+  // together far away): the two planes are nearly parallel and the line through them is lost
+  // to cancellation (finding 23). Relation j minus relation k, (q̂_j − q̂_k)·x − (ρ_j − ρ_k) r =
+  // h_j − h_k, describes the same line with a well-conditioned second plane, its coefficients
+  // formed from the inputs' differences directly.
+  if (raw_j.normalized().cross(raw_k.normalized()).squaredNorm() < kNearlyParallelRows) {
+    const Vec2 dq = cj.q - ck.q;
+    const double da = cj.rho - ck.rho;
+    raw_k = Vec3(dq.x(), dq.y(), -da);
+    h_k = 0.5 * (dq.dot(cj.p + ck.p) - da * (cj.a + ck.a));
+    if (raw_k.squaredNorm() == 0.0) return;
+  }
   const Vec3 row_j = raw_j / raw_j.norm();
   const Vec3 row_k = raw_k / raw_k.norm();
   const double b_j = cj.h / raw_j.norm();
-  const double b_k = ck.h / raw_k.norm();
+  const double b_k = h_k / raw_k.norm();
   const Vec3 n = row_j.cross(row_k);
   const double n2 = n.squaredNorm();  // = 1 − (row_j·row_k)² for unit rows
   if (n2 < 1e-24) return;             // (nearly) the same relation: nested or identical branches
@@ -215,7 +234,7 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
       cell.ball_overlaps.push_back(other.id);  // H_ij = ℝ²: the constraint is vacuous
       continue;
     }
-    constraints.push_back({other.id, p, a, 0.5 * (p.squaredNorm() - a * a)});
+    constraints.push_back({other.id, p, a, 0.5 * (p.squaredNorm() - a * a), other.position, other.rho});
   }
 
   Polygon walls = environment.polygon();

@@ -326,6 +326,25 @@ double Hausdorff(const Polygon& a, const Polygon& b) {
   return out;
 }
 
+/// For each edge (v_e, v_{e+1}) of the polygon: both ends within rounding of one wall line of E,
+/// 1e-13 · (diam(E) + the largest |coordinate| of E).
+std::vector<bool> EdgesOnWalls(const geometry::Environment& environment, const Polygon& polygon) {
+  const Polygon& walls = environment.polygon();
+  double scale = environment.diameter();
+  for (const Vec2& v : walls) scale = std::max(scale, v.cwiseAbs().maxCoeff());
+  const double slack = 1e-13 * scale;
+  const auto near_line = [&](std::size_t w, const Vec2& x) {
+    const Vec2& a = walls[w];
+    const Vec2 d = (walls[(w + 1) % walls.size()] - a).normalized();
+    return std::abs(d.x() * (x - a).y() - d.y() * (x - a).x()) <= slack;
+  };
+  std::vector<bool> out(polygon.size(), false);
+  for (std::size_t e = 0; e < polygon.size(); ++e)
+    for (std::size_t w = 0; w < walls.size() && !out[e]; ++w)
+      out[e] = near_line(w, polygon[e]) && near_line(w, polygon[(e + 1) % polygon.size()]);
+  return out;
+}
+
 }  // namespace
 
 ExactCuvCell ComputeExactCuvCell(const geometry::Environment& environment, std::span<const RobotEstimate> robots,
@@ -348,15 +367,19 @@ CellCertificate CertifyCuvCell(const geometry::Environment& environment, std::sp
   out.hausdorff_bound = options.hausdorff_fraction * diameter;
 
   // C_i ⊇ conv(U_i) ⇔ every exact corner is left of (or on) every edge of the float polygon.
+  // An edge of C_i along a wall of E stands for the wall itself: doubles cannot put a vertex
+  // exactly on an oblique wall, and the exact corners are in E by construction.
   const XVec origin = Exact(robots[index].position);
+  const std::vector<bool> on_wall = EdgesOnWalls(environment, cell.polygon);
   std::vector<XVec> polygon;
   for (const Vec2& v : cell.polygon) polygon.push_back(Exact(v) - origin);
   out.contains = polygon.size() >= 3;
   for (std::size_t k = 0; k < exact.corners.size(); ++k) {
     bool inside = polygon.size() >= 3;
     for (std::size_t e = 0; e < polygon.size() && inside; ++e)
-      if (CGAL::sign(Cross(polygon[(e + 1) % polygon.size()] - polygon[e], exact.corners[k] - polygon[e])) ==
-          CGAL::NEGATIVE)
+      if (!on_wall[e] &&
+          CGAL::sign(Cross(polygon[(e + 1) % polygon.size()] - polygon[e], exact.corners[k] - polygon[e])) ==
+              CGAL::NEGATIVE)
         inside = false;
     if (!inside) {
       out.contains = false;
@@ -365,23 +388,24 @@ CellCertificate CertifyCuvCell(const geometry::Environment& environment, std::sp
   }
   out.hausdorff = Hausdorff(cell.polygon, exact.cell.hull);
 
-  const double arc = options.arc_fraction * diameter;
-  for (const ExactNeighbor& n : exact.cell.neighbors)
-    if (n.arc_lower_bound > arc && !std::binary_search(cell.cuv_neighbors.begin(), cell.cuv_neighbors.end(), n.id))
-      out.missing.push_back(n.id);
-  // Overlap lists: a disagreement is allowed only for a pair within the resolution of touching.
-  const auto gap = [&](int id) {
+  // A pair within the resolution of touching may be a ball overlap on one side and a
+  // constraint on the other (its bite then has no width to speak of): not a disagreement.
+  const auto touching = [&](int id) {
     for (const RobotEstimate& r : robots)
       if (r.id == id)
-        return std::abs((r.position - robots[index].position).norm() - r.rho - robots[index].rho);
-    return std::numeric_limits<double>::infinity();
+        return std::abs((r.position - robots[index].position).norm() - r.rho - robots[index].rho) <=
+               options.touching_fraction * diameter;
+    return false;
   };
-  std::vector<int> differ;
+  const double arc = options.arc_fraction * diameter;
+  for (const ExactNeighbor& n : exact.cell.neighbors)
+    if (n.arc_lower_bound > arc && !std::binary_search(cell.cuv_neighbors.begin(), cell.cuv_neighbors.end(), n.id) &&
+        !(touching(n.id) && std::binary_search(cell.ball_overlaps.begin(), cell.ball_overlaps.end(), n.id)))
+      out.missing.push_back(n.id);
   std::set_symmetric_difference(cell.ball_overlaps.begin(), cell.ball_overlaps.end(),
                                 exact.cell.ball_overlaps.begin(), exact.cell.ball_overlaps.end(),
-                                std::back_inserter(differ));
-  for (int id : differ)
-    if (gap(id) > options.touching_fraction * diameter) out.spurious.push_back(id);
+                                std::back_inserter(out.spurious));
+  out.spurious.erase(std::remove_if(out.spurious.begin(), out.spurious.end(), touching), out.spurious.end());
   std::sort(out.spurious.begin(), out.spurious.end());
   out.spurious.erase(std::unique(out.spurious.begin(), out.spurious.end()), out.spurious.end());
   out.exact = std::move(exact.cell);

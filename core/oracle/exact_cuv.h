@@ -65,11 +65,15 @@ struct CertifyOptions {
 
 /// The comparison of one float cell with the exact one.
 struct CellCertificate {
-  bool contains = false;     ///< Every exact corner of U_i lies in the float polygon (exact orientation tests).
+  /// Every exact corner of U_i lies in the float polygon (exact orientation tests); an edge of
+  /// the polygon along a wall of E (both ends within 1e-13 of the coordinates' scale of the
+  /// wall line) stands for the wall, since doubles cannot lie exactly on an oblique wall.
+  bool contains = false;
   double outside = 0.0;      ///< Largest distance of an exact corner outside the float polygon (0 when contained).
   double hausdorff = 0.0;    ///< d_H(float polygon, exact hull), from the rounded exact hull, in metres.
   double hausdorff_bound = 0.0;  ///< The allowed d_H in metres.
-  std::vector<int> missing;  ///< Exact neighbours with arc bound above the resolution not reported.
+  std::vector<int> missing;  ///< Exact neighbours with arc bound above the resolution not reported (nor
+                             ///< reported as a ball overlap within touching_fraction of touching).
   std::vector<int> spurious; ///< Ball overlaps reported differently from the exact test, beyond touching_fraction.
   ExactCuvCell exact;        ///< The exact cell compared against.
   [[nodiscard]] bool certified() const {
