@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include <Eigen/Geometry>
@@ -51,9 +52,18 @@ struct Candidate {
   double t = 0.0;
 };
 
-/// Newton steps on the unsquared equations g_j = 0 (along the wall) — a few flops that remove
-/// the cancellation of the squared forms when a ≈ 0 or a ≈ ‖p‖.
-Vec2 PolishOnSegment(const Constraint& c, const Vec2& s, const Vec2& d, double t) {
+/// Wall parameters within this of [0, 1] are kept (then clamped onto the wall).
+constexpr double kWallSlack = 1e-9;
+
+/// Roots of the squared wall equation this far outside [0, 1] are still polished: near a
+/// (nearly) double root the quadratic loses half the digits of t (about 1e-8 relative), so a
+/// crossing just inside a corner of E can come out just beyond it (finding 24).
+constexpr double kWallPolishReach = 1e-6;
+
+/// Newton steps on the unsquared equations g_j = 0 (along the wall's line) — a few flops that
+/// remove the cancellation of the squared forms when a ≈ 0 or a ≈ ‖p‖. Returns the polished
+/// parameter, not clamped.
+double PolishOnSegment(const Constraint& c, const Vec2& s, const Vec2& d, double t) {
   for (int iteration = 0; iteration < 2; ++iteration) {
     const Vec2 x = s + t * d;
     const double slope = Gradient(c, x).dot(d);
@@ -62,7 +72,7 @@ Vec2 PolishOnSegment(const Constraint& c, const Vec2& s, const Vec2& d, double t
     if (!std::isfinite(next) || std::abs(Residual(c, s + next * d)) >= std::abs(Residual(c, x))) break;
     t = next;
   }
-  return s + std::clamp(t, 0.0, 1.0) * d;
+  return t;
 }
 
 Vec2 PolishPair(const Constraint& cj, const Constraint& ck, Vec2 x) {
@@ -86,11 +96,9 @@ Vec2 PolishPair(const Constraint& cj, const Constraint& ck, Vec2 x) {
 void WallBranchPoints(const Constraint& c, int index, const Vec2& s, const Vec2& d, std::vector<Candidate>& out) {
   const double alpha = c.p.dot(s) - c.h;
   const double beta = c.p.dot(d);
-  constexpr double kSlack = 1e-9;
   const auto keep = [&](double t) {
-    if (t < -kSlack || t > 1.0 + kSlack) return;
-    const double clamped = std::clamp(t, 0.0, 1.0);
-    out.push_back({s + clamped * d, index, -1, s, d, clamped});
+    if (t < -kWallPolishReach || t > 1.0 + kWallPolishReach) return;
+    out.push_back({s + std::clamp(t, 0.0, 1.0) * d, index, -1, s, d, t});
   };
   if (c.a == 0.0) {  // the bisector line: alpha + beta t = 0
     if (beta != 0.0) keep(-alpha / beta);
@@ -101,7 +109,7 @@ void WallBranchPoints(const Constraint& c, int index, const Vec2& s, const Vec2&
   const internal::QuadraticRoots roots = internal::SolveQuadratic(
       a2 * d.squaredNorm() - beta * beta, 2.0 * (a2 * s.dot(d) - alpha * beta), a2 * s.squaredNorm() - alpha * alpha);
   for (std::size_t k = 0; k < roots.count; ++k)
-    if (alpha + beta * roots.t[k] >= -kSlack * (std::abs(alpha) + std::abs(beta))) keep(roots.t[k]);
+    if (alpha + beta * roots.t[k] >= -kWallSlack * (std::abs(alpha) + std::abs(beta))) keep(roots.t[k]);
 }
 
 /// Squared sine of the angle between the two unit plane normals below which the second plane
@@ -147,10 +155,15 @@ void BranchBranchPoints(const Constraint& cj, int j, const Constraint& ck, int k
 }
 
 /// The candidate moved onto its constraint(s) exactly, as far as rounding allows.
-Vec2 Polish(const std::vector<Constraint>& constraints, const Candidate& candidate) {
+/// nullopt for a wall crossing that polishing moves off the wall segment.
+std::optional<Vec2> Polish(const std::vector<Constraint>& constraints, const Candidate& candidate) {
   if (candidate.first < 0) return candidate.x;  // a corner of E
   const Constraint& first = constraints[static_cast<std::size_t>(candidate.first)];
-  if (candidate.second < 0) return PolishOnSegment(first, candidate.wall_start, candidate.wall_direction, candidate.t);
+  if (candidate.second < 0) {
+    const double t = PolishOnSegment(first, candidate.wall_start, candidate.wall_direction, candidate.t);
+    if (t < -kWallSlack || t > 1.0 + kWallSlack) return std::nullopt;
+    return candidate.wall_start + std::clamp(t, 0.0, 1.0) * candidate.wall_direction;
+  }
   return PolishPair(first, constraints[static_cast<std::size_t>(candidate.second)], candidate.x);
 }
 
@@ -265,7 +278,9 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
   for (Candidate& candidate : candidates) {
     if (!Contains(walls, candidate.x, screening) || !Satisfies(constraints, nearest_first, candidate.x, screening))
       continue;
-    candidate.x = Polish(constraints, candidate);
+    const std::optional<Vec2> polished = Polish(constraints, candidate);
+    if (!polished) continue;
+    candidate.x = *polished;
     if (Contains(walls, candidate.x, tolerance) && Satisfies(constraints, nearest_first, candidate.x, tolerance))
       accepted.push_back(candidate);
   }
