@@ -23,7 +23,8 @@ install(TARGETS ${installed} cuvtrack_warnings EXPORT cuvtrackTargets
         INCLUDES DESTINATION ${CUVTRACK_INSTALL_INCLUDEDIR})
 install(TARGETS cuv RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY core/ DESTINATION ${CUVTRACK_INSTALL_INCLUDEDIR}/core
-        FILES_MATCHING PATTERN "*.h" PATTERN "test" EXCLUDE PATTERN "bench" EXCLUDE)
+        FILES_MATCHING PATTERN "*.h" PATTERN "test" EXCLUDE PATTERN "bench" EXCLUDE
+        PATTERN "exact_cuv.h" EXCLUDE)  # the exact oracle (CGAL) is not an installed library
 install(EXPORT cuvtrackTargets NAMESPACE cuvtrack:: DESTINATION ${CUVTRACK_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/cuvtrackConfig.cmake.in ${PROJECT_BINARY_DIR}/cuvtrackConfig.cmake
                               INSTALL_DESTINATION ${CUVTRACK_INSTALL_CMAKEDIR})

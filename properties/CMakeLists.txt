@@ -9,7 +9,3 @@ cuvtrack_add_test(geometry_properties property geometry_properties_test.cpp)
 cuvtrack_rapidcheck_defaults(geometry_properties 300 100)
 target_link_libraries(geometry_properties PRIVATE cuvtrack_property_support rapidcheck_gtest)
 
-# The float cells certified by the exact CUV oracle (CGAL; core/oracle/exact_cuv.h).
-cuvtrack_add_test(exact_cuv_properties property exact_cuv_properties_test.cpp)
-cuvtrack_rapidcheck_defaults(exact_cuv_properties 100 20)
-target_link_libraries(exact_cuv_properties PRIVATE cuvtrack_property_support cuvtrack_exact_oracle rapidcheck_gtest)

@@ -1,6 +1,7 @@
 # The `cuv` command-line tool. Subcommands live in a library so that tests can call them
 # without a process; `cuv` itself is only main.cpp.
 add_library(cuvtrack_cli STATIC
+  cells_certify.cpp
   cells_command.cpp
   cells_input.cpp
   cells_output.cpp
@@ -19,7 +20,7 @@ target_link_libraries(cuvtrack_cli
   PUBLIC cuvtrack_geometry cuvtrack_network cuvtrack_plot CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::CAIRO cuvtrack_warnings)
 
-target_link_libraries(cuvtrack_cli PUBLIC cuvtrack_metrics cuvtrack_sim)
+target_link_libraries(cuvtrack_cli PUBLIC cuvtrack_metrics cuvtrack_sim cuvtrack_exact_oracle)
 
 add_executable(cuv main.cpp)
 target_link_libraries(cuv PRIVATE cuvtrack_cli cuvtrack_warnings)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/geometry/diagram.h"
+#include "harness/cli/cells_certify.h"
 #include "harness/cli/cells_input.h"
 #include "harness/cli/cells_output.h"
 #include "harness/cli/svg_diagram.h"
@@ -37,8 +38,15 @@ printed so that they parse back to the same doubles:
   car is null when the CAR is empty or the robot's ball overlaps another
   (ball_overlaps lists those ids).
 
+--certify (slow) checks every CUV cell against an exact oracle (exact arithmetic
+with square roots): each robot gains "certificate": {"certified", "contains"
+(C_i contains the exact conv(U_i)), "gap" (Hausdorff distance to it, metres),
+"gap_bound", "outside", "missing" (exact CUV neighbours with an arc above the
+resolution not reported), "overlap_disagreements"}; one line per robot on stderr.
+
 Exit codes: 0 success; 2 bad input or usage (one "error: FIELD: problem" line on
-stderr, nothing on stdout); 1 the SVG could not be written or an internal error.)";
+stderr, nothing on stdout); 1 the SVG could not be written, an internal error, or
+(--certify) a cell that is not certified (the JSON is still printed).)";
 
 struct Computed {
   CellsInput input;
@@ -58,23 +66,45 @@ Computed Compute(const std::string& input_path) {
   }
 }
 
+/// Adds each robot's certificate to the document and reports it on `err`; true when all pass.
+bool Certify(const Computed& computed, nlohmann::ordered_json& document, std::ostream& err) {
+  const std::vector<oracle::CellCertificate> certificates =
+      CertifyCells(computed.input.environment, computed.input.robots, computed.cells);
+  bool all = true;
+  for (std::size_t k = 0; k < certificates.size(); ++k) {
+    const oracle::CellCertificate& c = certificates[k];
+    document["robots"][k]["certificate"] = CertificateToJson(c);
+    all = all && c.certified();
+    err << "certify: robot " << computed.cells[k].id << ": " << (c.certified() ? "yes" : "no") << ", gap "
+        << c.hausdorff << " m (bound " << c.hausdorff_bound << " m)";
+    if (!c.contains) err << ", an exact corner lies " << c.outside << " m outside";
+    if (!c.missing.empty()) err << ", " << c.missing.size() << " neighbour(s) missing";
+    if (!c.spurious.empty()) err << ", " << c.spurious.size() << " ball overlap(s) disagree";
+    err << '\n';
+  }
+  return all;
+}
+
 // Everything is produced before anything is printed, so that a failure leaves stdout empty.
-void Run(const CellsOptions& options, std::ostream& out) {
+// Returns false when --certify found a cell that is not certified.
+bool Run(const CellsOptions& options, std::ostream& out, std::ostream& err) {
   const Computed computed = Compute(options.input_path);
-  const std::string json = DumpCellsJson(CellsToJson(computed.cells));
+  nlohmann::ordered_json document = CellsToJson(computed.cells);
+  const bool certified = !options.certify || Certify(computed, document, err);
+  const std::string json = DumpCellsJson(document);
   if (!options.svg_path.empty()) {
     WriteTextFile(options.svg_path, RenderSvgDiagram(computed.input.environment, computed.input.robots, computed.cells));
   }
   out << json << '\n' << std::flush;
   if (!out) throw std::runtime_error("cannot write the JSON to standard output");
+  return certified;
 }
 
 }  // namespace
 
 int RunCells(const CellsOptions& options, std::ostream& out, std::ostream& err) {
   try {
-    Run(options, out);
-    return kExitOk;
+    return Run(options, out, err) ? kExitOk : kExitFailure;
   } catch (const InputError& e) {
     PrintError(err, e.what());
     return kExitBadInput;
@@ -92,6 +122,8 @@ void AddCellsCommand(CLI::App& app, CommandResult& result) {
       ->required();
   cells->add_option("--svg", options->svg_path, "Also draw the diagram (like the paper's Fig. 2 and 4) to this SVG file")
       ->type_name("OUT.svg");
+  cells->add_flag("--certify", options->certify,
+                  "Check every CUV cell against the exact oracle (slow); exit 1 if one fails");
   cells->footer(kFooter);
   cells->callback([options, &result] { result.exit_code = RunCells(*options, std::cout, std::cerr); });
 }

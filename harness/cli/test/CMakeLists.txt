@@ -3,6 +3,7 @@ set(CUV_EXAMPLES_DIR "${PROJECT_SOURCE_DIR}/scenarios/examples")
 
 # In-process tests of the parser, the JSON output and the SVG drawing.
 cuvtrack_add_test(cli_unit_test unit
+  cells_certify_test.cpp
   cells_input_test.cpp
   cells_output_test.cpp
   ospa_command_test.cpp

@@ -155,6 +155,31 @@ TEST_F(CuvCliTest, IssueExampleGivesTheContractDocument) {
   }
 }
 
+// --certify: the same document plus a certificate per robot, one stderr line per robot, exit 0
+// when every cell passes (every shipped example does).
+TEST_F(CuvCliTest, CertifyAddsACertificatePerRobot) {
+  const ProcessResult plain = Cuv({"cells", kDefaultExample});
+  const ProcessResult result = Cuv({"cells", "--certify", kDefaultExample});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const json document = json::parse(result.out);
+  const json& robots = document.at("robots");
+  json stripped = document;
+  for (auto& robot : stripped["robots"]) {
+    ASSERT_TRUE(robot.contains("certificate"));
+    const json& c = robot["certificate"];
+    EXPECT_TRUE(c["certified"].get<bool>()) << c.dump();
+    EXPECT_TRUE(c["contains"].get<bool>());
+    EXPECT_LE(c["gap"].get<double>(), c["gap_bound"].get<double>());
+    EXPECT_GT(c["gap_bound"].get<double>(), 0.0);
+    EXPECT_TRUE(c["missing"].empty());
+    robot.erase("certificate");
+  }
+  EXPECT_EQ(stripped, json::parse(plain.out)) << "--certify must not change the cells";
+  const std::vector<std::string> lines = Lines(result.err);
+  ASSERT_EQ(lines.size(), robots.size()) << result.err;
+  EXPECT_EQ(lines[0].rfind("certify: robot 0: yes, gap ", 0), 0u) << lines[0];
+}
+
 TEST_F(CuvCliTest, ReadsStandardInput) {
   const ProcessResult from_file = Cuv({"cells", kDefaultExample});
   const ProcessResult from_stdin = Cuv({"cells", "-"}, kDefaultExample);

@@ -4,7 +4,7 @@
 /// inside the float polygon by exact orientation tests), d_H(C_i, conv(U_i)) ≤ 4 ·
 /// tolerance_fraction · diam(E), and the CUV neighbours agree with the exact ones except for
 /// robots whose exact arc on ∂U_i is below 20 × the resolution. Small teams keep it cheap; a
-/// deeper search is `RC_PARAMS="max_success=3000" build/release/properties/exact_cuv_properties`
+/// deeper search is `RC_PARAMS="max_success=3000" build/release/properties/exact/exact_cuv_properties`
 /// (ci/deep). testing/rapidcheck_defaults.cpp explains RC_PARAMS and replays.
 
 #include <gtest/gtest.h>
