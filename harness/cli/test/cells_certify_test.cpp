@@ -11,7 +11,7 @@
 namespace cuvtrack::cli {
 namespace {
 
-CellsInput Example() { return ReadCellsInput(std::string(CUV_EXAMPLES_DIR) + "/cells_default.json"); }
+CellsInput Example() { return ReadCellsInput(CUV_EXAMPLES_DIR "/cells_default.json"); }
 
 TEST(CellsCertify, ShippedDiagramIsCertified) {
   const CellsInput input = Example();
