@@ -13,10 +13,12 @@
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/geometry/cuv_cell.h"
 #include "core/geometry/environment.h"
+#include "core/geometry/test/cuv_regression_teams.h"
 #include "core/oracle/exact_cuv.h"
 #include "properties/generators.h"
 
@@ -89,25 +91,10 @@ RC_GTEST_PROP(ExactCuvProperties, GridAlignedTeamsAreCertified, ()) {
 
 /// The teams of findings 23 and 24 (core/geometry/test/cuv_cell_test.cpp), certified.
 TEST(ExactCuvProperties, FindingTeamsAreCertified) {
-  const Scenario packed{"finding-23",
-                        {{-5.4234154128035961, 19.232105944063338}, {-4.0260223582249672, 17.790528983359227},
-                         {0.5477929645879327, 15.256131779423159}, {5.466483757898347, 14.599123180763025},
-                         {6.3075164925241074, 15.178210034631302}, {5.402644988973444, 17.592805766176067},
-                         {4.1672422129178814, 18.669737773450343}, {2.7726876239610343, 19.587021899810811},
-                         {-1.8108859513681805, 21.438164568241707}, {-5.5278723241660321, 21.255076075471862}},
-                        {{7, {-3.3180871618045855, 19.453638924431367}, 0.14031177617404433},
-                         {4, {-1.8108863911267445, 21.438164503665565}, 5.0683001540322548e-07},
-                         {1, {-1.8108849979583068, 21.438163894690678}, 1.9265476081214885e-07}}};
-  const Scenario corner{"finding-24",
-                        {{-27.983394066183369, -0.59951575418162051}, {-36.115407643780856, -9.2356222178723897},
-                         {-15.33189242682003, -35.946484928315243}, {4.7655955059623469, -33.636538351306356},
-                         {18.537776447584122, -27.515583687311722}, {32.268878862886964, -3.5437231301401155},
-                         {15.781284728354809, 9.1041294241545501}},
-                        {{4, {15.78127345260102, 9.10409148650003}, 0},
-                         {1, {15.781292124681924, 9.1040572263866348}, 3.9017969900043403e-14},
-                         {7, {15.781250786074052, 9.1041093571961014}, 2.5372642131436133e-14},
-                         {10, {15.781226879286129, 9.1041008579926146}, 2.5372642131436133e-14}}};
-  for (const Scenario& s : {packed, corner}) {
+  const geometry::test::RegressionTeam packed = geometry::test::PackedPairFarAway();
+  const geometry::test::RegressionTeam corner = geometry::test::CrossingJustInsideACorner();
+  for (const auto& [name, team] : {std::pair{"finding-23", packed}, std::pair{"finding-24", corner}}) {
+    const Scenario s{name, team.environment, team.robots};
     const Environment environment(s.environment);
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
       const geometry::CuvCell cell = geometry::ComputeCuvCell(environment, s.robots, i);

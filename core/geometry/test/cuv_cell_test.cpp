@@ -6,6 +6,7 @@
 
 #include "core/geometry/convex_polygon.h"
 #include "core/geometry/uv_cell.h"
+#include "core/geometry/test/cuv_regression_teams.h"
 #include "core/geometry/voronoi.h"
 
 namespace cuvtrack::geometry {
@@ -105,15 +106,8 @@ TEST(CuvCell, LocalDiscoveryEqualsWholeTeam) {
 // their arcs on ∂U_i was lost to cancellation: the polygon stayed right, both neighbours were
 // dropped. The exact oracle (core/oracle/exact_cuv.h) measures arcs of 10 m and 1.4 m.
 TEST(CuvCell, PackedPairFarAwayKeepsBothNeighbours) {
-  const Environment e({{-5.4234154128035961, 19.232105944063338}, {-4.0260223582249672, 17.790528983359227},
-                       {0.5477929645879327, 15.256131779423159}, {5.466483757898347, 14.599123180763025},
-                       {6.3075164925241074, 15.178210034631302}, {5.402644988973444, 17.592805766176067},
-                       {4.1672422129178814, 18.669737773450343}, {2.7726876239610343, 19.587021899810811},
-                       {-1.8108859513681805, 21.438164568241707}, {-5.5278723241660321, 21.255076075471862}});
-  const std::vector<RobotEstimate> robots = {{7, {-3.3180871618045855, 19.453638924431367}, 0.14031177617404433},
-                                             {4, {-1.8108863911267445, 21.438164503665565}, 5.0683001540322548e-07},
-                                             {1, {-1.8108849979583068, 21.438163894690678}, 1.9265476081214885e-07}};
-  EXPECT_EQ(ComputeCuvCell(e, robots, 0).cuv_neighbors, (std::vector<int>{1, 4}));
+  const test::RegressionTeam team = test::PackedPairFarAway();
+  EXPECT_EQ(ComputeCuvCell(Environment(team.environment), team.robots, 0).cuv_neighbors, (std::vector<int>{1, 4}));
 }
 
 // Finding 24: four robots within 1e-4 m of a corner of a 70 m environment. Robot 7's branch
@@ -121,15 +115,9 @@ TEST(CuvCell, PackedPairFarAwayKeepsBothNeighbours) {
 // wall quadratic a near double root that loses half its digits, the root came out beyond
 // 1 + 1e-9 and was dropped before polishing, and robot 7 (an arc of 6e-5 m) with it.
 TEST(CuvCell, CrossingJustInsideACornerIsKept) {
-  const Environment e({{-27.983394066183369, -0.59951575418162051}, {-36.115407643780856, -9.2356222178723897},
-                       {-15.33189242682003, -35.946484928315243}, {4.7655955059623469, -33.636538351306356},
-                       {18.537776447584122, -27.515583687311722}, {32.268878862886964, -3.5437231301401155},
-                       {15.781284728354809, 9.1041294241545501}});
-  const std::vector<RobotEstimate> robots = {{4, {15.78127345260102, 9.10409148650003}, 0},
-                                             {1, {15.781292124681924, 9.1040572263866348}, 3.9017969900043403e-14},
-                                             {7, {15.781250786074052, 9.1041093571961014}, 2.5372642131436133e-14},
-                                             {10, {15.781226879286129, 9.1041008579926146}, 2.5372642131436133e-14}};
-  EXPECT_EQ(ComputeCuvCell(e, robots, 0).cuv_neighbors, (std::vector<int>{1, 7, 10}));
+  const test::RegressionTeam team = test::CrossingJustInsideACorner();
+  EXPECT_EQ(ComputeCuvCell(Environment(team.environment), team.robots, 0).cuv_neighbors,
+            (std::vector<int>{1, 7, 10}));
 }
 
 }  // namespace
