@@ -32,6 +32,27 @@ XVec operator*(const FT& s, const XVec& v) { return {s * v.x, s * v.y}; }
 FT Dot(const XVec& l, const XVec& r) { return l.x * r.x + l.y * r.y; }
 FT Cross(const XVec& l, const XVec& r) { return l.x * r.y - l.y * r.x; }
 XVec Exact(const Vec2& v) { return {FT(v.x()), FT(v.y())}; }
+
+/// Exact rationals, for every quantity that is formed without a square root. CORE keeps a
+/// floating-point filter beside each expression and, when a divisor's filter is exactly 0 or a
+/// square root's is negative (rounding), appends a warning to a file "Core_Diagnostics" in the
+/// working directory (and exits if it cannot). Rationals have no filter; an expression made
+/// from a rational starts from its correctly rounded double, so the roots and quotients taken
+/// from them below never trip it.
+using Q = CORE::BigRat;
+struct QVec {
+  Q x;
+  Q y;
+};
+QVec operator+(const QVec& l, const QVec& r) { return {l.x + r.x, l.y + r.y}; }
+QVec operator-(const QVec& l, const QVec& r) { return {l.x - r.x, l.y - r.y}; }
+QVec operator*(const Q& s, const QVec& v) { return {s * v.x, s * v.y}; }
+Q Dot(const QVec& l, const QVec& r) { return l.x * r.x + l.y * r.y; }
+Q Cross(const QVec& l, const QVec& r) { return l.x * r.y - l.y * r.x; }
+QVec Rational(const Vec2& v) { return {Q(v.x()), Q(v.y())}; }
+FT Real(const Q& q) { return FT(q); }
+XVec Real(const QVec& v) { return {FT(v.x), FT(v.y)}; }
+int Sign(const Q& q) { return CORE::sign(q); }
 Vec2 Rounded(const XVec& v) { return {CGAL::to_double(v.x), CGAL::to_double(v.y)}; }
 
 /// Constraint j of robot i: p = q̂_j − q̂_i, a = ρ_i + ρ_j, h = (‖p‖² − a²)/2 (> 0: not vacuous).
@@ -40,6 +61,9 @@ struct Constraint {
   XVec p;
   FT a;
   FT h;
+  QVec qp;  ///< The same three numbers as rationals.
+  Q qa;
+  Q qh;
 };
 
 /// g(x) ≤ 0, i.e. ‖x‖ ≤ a + ‖x − p‖; squaring both (non-negative) sides gives
@@ -75,78 +99,79 @@ struct Candidate {
   bool corner_of_e = false;
 };
 
-/// Real roots t of A t² + B t + C = 0 (A, B not both zero), exactly.
-std::vector<FT> QuadraticRoots(const FT& a, const FT& b, const FT& c) {
-  if (CGAL::is_zero(a)) {
-    if (CGAL::is_zero(b)) return {};
-    return {-c / b};
+/// Real roots t of A t² + B t + C = 0 (A, B not both zero), exactly, from rational coefficients.
+std::vector<FT> QuadraticRoots(const Q& a, const Q& b, const Q& c) {
+  if (Sign(a) == 0) {
+    if (Sign(b) == 0) return {};
+    return {Real(-c / b)};
   }
-  const FT disc = b * b - 4 * a * c;
-  const CGAL::Sign s = CGAL::sign(disc);
-  if (s == CGAL::NEGATIVE) return {};
-  if (s == CGAL::ZERO) return {-b / (2 * a)};
-  const FT root = CGAL::sqrt(disc);
-  return {(-b - root) / (2 * a), (-b + root) / (2 * a)};
+  const Q disc = b * b - 4 * a * c;
+  const int s = Sign(disc);
+  if (s < 0) return {};
+  if (s == 0) return {Real(-b / (2 * a))};
+  const FT root = CGAL::sqrt(Real(disc));
+  return {(Real(-b) - root) / Real(2 * a), (Real(-b) + root) / Real(2 * a)};
 }
 
 /// Points of the wall s + t·d, t ∈ [0, 1], on the branch of c.
-void WallBranch(const Constraint& c, int index, int wall, const XVec& s, const XVec& d, std::vector<Candidate>& out) {
-  const FT alpha = Dot(c.p, s) - c.h;
-  const FT beta = Dot(c.p, d);
+void WallBranch(const Constraint& c, int index, int wall, const QVec& s, const QVec& d, std::vector<Candidate>& out) {
+  const Q alpha = Dot(c.qp, s) - c.qh;
+  const Q beta = Dot(c.qp, d);
   std::vector<FT> roots;
-  if (CGAL::is_zero(c.a)) {
-    if (!CGAL::is_zero(beta)) roots.push_back(-alpha / beta);
+  if (Sign(c.qa) == 0) {
+    if (Sign(beta) != 0) roots.push_back(Real(-alpha / beta));
   } else {
-    const FT a2 = c.a * c.a;
+    const Q a2 = c.qa * c.qa;
     roots = QuadraticRoots(a2 * Dot(d, d) - beta * beta, 2 * (a2 * Dot(s, d) - alpha * beta),
                            a2 * Dot(s, s) - alpha * alpha);
   }
   for (const FT& t : roots)
-    if (CGAL::sign(t) != CGAL::NEGATIVE && t <= 1 && CGAL::sign(alpha + beta * t) != CGAL::NEGATIVE)
-      out.push_back({s + t * d, index, -1, wall, false});
+    if (CGAL::sign(t) != CGAL::NEGATIVE && t <= 1 && CGAL::sign(Real(alpha) + Real(beta) * t) != CGAL::NEGATIVE)
+      out.push_back({Real(s) + t * Real(d), index, -1, wall, false});
 }
 
 /// Points on both branches: solve p_j·x = h_j + a_j r, p_k·x = h_k + a_k r for x, then r = ‖x‖.
 void BranchBranch(const Constraint& cj, int j, const Constraint& ck, int k, std::vector<Candidate>& out) {
-  const FT det = Cross(cj.p, ck.p);
+  const Q det = Cross(cj.qp, ck.qp);
   const auto push = [&](const XVec& x) { out.push_back({x, j, k, -1, false}); };
-  if (!CGAL::is_zero(det)) {
+  if (Sign(det) != 0) {
     // x = x₀ + r w by Cramer's rule.
-    const XVec x0{(cj.h * ck.p.y - ck.h * cj.p.y) / det, (cj.p.x * ck.h - ck.p.x * cj.h) / det};
-    const XVec w{(cj.a * ck.p.y - ck.a * cj.p.y) / det, (cj.p.x * ck.a - ck.p.x * cj.a) / det};
-    if (CGAL::is_zero(cj.a) && CGAL::is_zero(ck.a)) {
-      push(x0);  // two bisectors: r = ‖x₀‖ always fits
+    const QVec x0{(cj.qh * ck.qp.y - ck.qh * cj.qp.y) / det, (cj.qp.x * ck.qh - ck.qp.x * cj.qh) / det};
+    const QVec w{(cj.qa * ck.qp.y - ck.qa * cj.qp.y) / det, (cj.qp.x * ck.qa - ck.qp.x * cj.qa) / det};
+    if (Sign(cj.qa) == 0 && Sign(ck.qa) == 0) {
+      push(Real(x0));  // two bisectors: r = ‖x₀‖ always fits
       return;
     }
     for (const FT& r : QuadraticRoots(Dot(w, w) - 1, 2 * Dot(x0, w), Dot(x0, x0)))
-      if (CGAL::sign(r) != CGAL::NEGATIVE) push(x0 + r * w);
+      if (CGAL::sign(r) != CGAL::NEGATIVE) push(Real(x0) + r * Real(w));
     return;
   }
   // Foci collinear with q̂_i: p_k = λ p_j, so λ (h_j + a_j r) = h_k + a_k r fixes r, and the
   // line p_j·x = c meets the circle ‖x‖ = r at (c p ± √(r² ‖p‖² − c²) p⊥) / ‖p‖².
-  const FT pp = Dot(cj.p, cj.p);
-  const FT lambda = Dot(ck.p, cj.p) / pp;
-  const FT slope = lambda * cj.a - ck.a;
-  if (CGAL::is_zero(slope)) return;  // parallel relations: no common point (the robots are distinct)
-  const FT r = (ck.h - lambda * cj.h) / slope;
-  if (CGAL::sign(r) == CGAL::NEGATIVE) return;
-  const FT c = cj.h + cj.a * r;
-  const FT m = r * r * pp - c * c;
-  const CGAL::Sign s = CGAL::sign(m);
-  if (s == CGAL::NEGATIVE) return;
-  const XVec base = (c / pp) * cj.p;
-  if (s == CGAL::ZERO) {
+  const Q pp = Dot(cj.qp, cj.qp);
+  const Q lambda = Dot(ck.qp, cj.qp) / pp;
+  const Q slope = lambda * cj.qa - ck.qa;
+  if (Sign(slope) == 0) return;  // parallel relations: no common point (the robots are distinct)
+  const Q r = (ck.qh - lambda * cj.qh) / slope;
+  if (Sign(r) < 0) return;
+  const Q c = cj.qh + cj.qa * r;
+  const Q m = r * r * pp - c * c;
+  const int s = Sign(m);
+  if (s < 0) return;
+  const XVec base = Real((c / pp) * cj.qp);
+  if (s == 0) {
     push(base);
     return;
   }
-  const XVec offset = (CGAL::sqrt(m) / pp) * XVec{-cj.p.y, cj.p.x};
+  const XVec offset = (CGAL::sqrt(Real(m)) / Real(pp)) * XVec{Real(-cj.qp.y), Real(cj.qp.x)};
   push(base + offset);
   push(base - offset);
 }
 
 /// The team seen from robot i, exactly.
 struct Frame {
-  std::vector<XVec> walls;  ///< E's vertices minus q̂_i, CCW.
+  std::vector<XVec> walls;   ///< E's vertices minus q̂_i, CCW.
+  std::vector<QVec> qwalls;  ///< The same, as rationals.
   std::vector<Constraint> constraints;
   std::vector<int> ball_overlaps;
 };
@@ -154,20 +179,24 @@ struct Frame {
 Frame MakeFrame(const geometry::Environment& environment, std::span<const RobotEstimate> robots, std::size_t index) {
   if (index >= robots.size()) throw std::invalid_argument("exact CUV oracle: robot index out of range");
   Frame frame;
-  const XVec origin = Exact(robots[index].position);
-  for (const Vec2& v : environment.polygon()) frame.walls.push_back(Exact(v) - origin);
+  const QVec origin = Rational(robots[index].position);
+  for (const Vec2& v : environment.polygon()) {
+    frame.qwalls.push_back(Rational(v) - origin);
+    frame.walls.push_back(Real(frame.qwalls.back()));
+  }
   std::vector<std::size_t> order(robots.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   std::sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return robots[l].id < robots[r].id; });
   for (std::size_t k : order) {
     if (k == index) continue;
-    const XVec p = Exact(robots[k].position) - origin;
-    const FT a = FT(robots[index].rho) + FT(robots[k].rho);
+    const QVec p = Rational(robots[k].position) - origin;
+    const Q a = Q(robots[index].rho) + Q(robots[k].rho);
     if (Dot(p, p) <= a * a) {
       frame.ball_overlaps.push_back(robots[k].id);
       continue;
     }
-    frame.constraints.push_back({robots[k].id, p, a, (Dot(p, p) - a * a) / 2});
+    const Q h = (Dot(p, p) - a * a) / 2;
+    frame.constraints.push_back({robots[k].id, Real(p), Real(a), Real(h), p, a, h});
   }
   return frame;
 }
@@ -204,9 +233,9 @@ std::vector<Candidate> CornersOfU(const Frame& frame) {
   std::vector<Candidate> candidates;
   const std::size_t n = frame.walls.size();
   for (std::size_t w = 0; w < n; ++w) {
-    const XVec& s = frame.walls[w];
-    const XVec d = frame.walls[(w + 1) % n] - s;
-    candidates.push_back({s, -1, -1, static_cast<int>(w), true});
+    const QVec& s = frame.qwalls[w];
+    const QVec d = frame.qwalls[(w + 1) % n] - s;
+    candidates.push_back({frame.walls[w], -1, -1, static_cast<int>(w), true});
     for (std::size_t j = 0; j < frame.constraints.size(); ++j)
       WallBranch(frame.constraints[j], static_cast<int>(j), static_cast<int>(w), s, d, candidates);
   }
@@ -235,6 +264,25 @@ std::vector<int> VanishingAt(const Frame& frame, const Candidate& c, double near
   return out;
 }
 
+/// The point of c's branch in a direction strictly between x and y (both on the branch, x before
+/// y by angle): t u with t = h / (p·u − a‖u‖) = h (p·u + a‖u‖) /
+/// ((p·u)² − a² ‖u‖²). A rational u (the rounded chord midpoint direction) keeps that
+/// denominator rational, so it is never a floating-point zero (nearly touching balls cancel
+/// p·u − a‖u‖ to 0 in doubles); u = x + y when rounding puts that direction outside the arc.
+XVec BranchPointBetween(const Constraint& c, const XVec& x, const XVec& y) {
+  const Vec2 rounded = Rounded(x) + Rounded(y);
+  const QVec qu = Rational(rounded);
+  const XVec u = Real(qu);
+  if (CGAL::sign(Cross(x, u)) == CGAL::POSITIVE && CGAL::sign(Cross(u, y)) == CGAL::POSITIVE) {
+    const Q pu = Dot(c.qp, qu);
+    const Q denominator = pu * pu - c.qa * c.qa * Dot(qu, qu);
+    if (Sign(pu) > 0 && Sign(denominator) > 0)
+      return ((c.h * (Real(pu) + c.a * CGAL::sqrt(Real(Dot(qu, qu))))) / Real(denominator)) * u;
+  }
+  const XVec v = x + y;
+  return (c.h / (Dot(c.p, v) - c.a * CGAL::sqrt(Dot(v, v)))) * v;
+}
+
 /// Sum of the chords of the arcs of branch j that lie on ∂U_i. `on_branch` holds the corners
 /// of U_i on the branch. A branch is the graph r = h / (‖p‖ cos φ − a) over the angle φ from p,
 /// |φ| < π/2, so its corners sort by orientation about q̂_i; between consecutive corners every
@@ -250,9 +298,7 @@ FT ArcChords(const Frame& frame, int j, std::vector<XVec> on_branch) {
                   on_branch.end());
   FT total = 0;
   for (std::size_t k = 0; k + 1 < on_branch.size(); ++k) {
-    const XVec u = on_branch[k] + on_branch[k + 1];
-    const FT t = c.h / (Dot(c.p, u) - c.a * CGAL::sqrt(Dot(u, u)));
-    const XVec middle = t * u;
+    const XVec middle = BranchPointBetween(c, on_branch[k], on_branch[k + 1]);
     if (InWalls(frame, middle) && InConstraints(frame, middle, j)) {
       const XVec chord = on_branch[k + 1] - on_branch[k];
       total = total + CGAL::sqrt(Dot(chord, chord));

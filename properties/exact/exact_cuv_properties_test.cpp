@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 #include <string>
@@ -48,14 +49,18 @@ std::string Describe(const Scenario& s, std::size_t i, const geometry::CuvCell& 
   return os.str();
 }
 
-/// Certifies every robot's float cell (teams are small).
+/// Certifies every robot's float cell (teams are small). The exact kernel must not leave its
+/// "Core_Diagnostics" file in the working directory (exact_cuv.cpp, SafeSqrt).
 void CheckCertified(const Scenario& s) {
+  const bool diagnostics_before = std::filesystem::exists("Core_Diagnostics");
   const Environment environment(s.environment);
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const geometry::CuvCell cell = geometry::ComputeCuvCell(environment, s.robots, i);
     const oracle::CellCertificate certificate = oracle::CertifyCuvCell(environment, s.robots, i, cell);
     if (!certificate.certified()) RC_FAIL(Describe(s, i, cell, certificate, environment.diameter()));
   }
+  if (!diagnostics_before && std::filesystem::exists("Core_Diagnostics"))
+    RC_FAIL("the exact kernel wrote Core_Diagnostics (" + s.family + ")");
 }
 
 constexpr int kMaxRobots = 7;
