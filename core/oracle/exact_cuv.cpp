@@ -44,7 +44,6 @@ struct QVec {
   Q x;
   Q y;
 };
-QVec operator+(const QVec& l, const QVec& r) { return {l.x + r.x, l.y + r.y}; }
 QVec operator-(const QVec& l, const QVec& r) { return {l.x - r.x, l.y - r.y}; }
 QVec operator*(const Q& s, const QVec& v) { return {s * v.x, s * v.y}; }
 Q Dot(const QVec& l, const QVec& r) { return l.x * r.x + l.y * r.y; }
@@ -434,8 +433,9 @@ CellCertificate CertifyCuvCell(const geometry::Environment& environment, std::sp
   }
   out.hausdorff = Hausdorff(cell.polygon, exact.cell.hull);
 
-  // A pair within the resolution of touching may be a ball overlap on one side and a
-  // constraint on the other (its bite then has no width to speak of): not a disagreement.
+  // A pair within the resolution of touching is below what the float cell can decide: whether
+  // the constraint exists at all (overlap or not), so whether its needle-thin bite is reported
+  // (README finding 26). Not a disagreement either way.
   const auto touching = [&](int id) {
     for (const RobotEstimate& r : robots)
       if (r.id == id)
@@ -446,7 +446,7 @@ CellCertificate CertifyCuvCell(const geometry::Environment& environment, std::sp
   const double arc = options.arc_fraction * diameter;
   for (const ExactNeighbor& n : exact.cell.neighbors)
     if (n.arc_lower_bound > arc && !std::binary_search(cell.cuv_neighbors.begin(), cell.cuv_neighbors.end(), n.id) &&
-        !(touching(n.id) && std::binary_search(cell.ball_overlaps.begin(), cell.ball_overlaps.end(), n.id)))
+        !touching(n.id))
       out.missing.push_back(n.id);
   std::set_symmetric_difference(cell.ball_overlaps.begin(), cell.ball_overlaps.end(),
                                 exact.cell.ball_overlaps.begin(), exact.cell.ball_overlaps.end(),

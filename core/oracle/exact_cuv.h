@@ -72,8 +72,8 @@ struct CellCertificate {
   double outside = 0.0;      ///< Largest distance of an exact corner outside the float polygon (0 when contained).
   double hausdorff = 0.0;    ///< d_H(float polygon, exact hull), from the rounded exact hull, in metres.
   double hausdorff_bound = 0.0;  ///< The allowed d_H in metres.
-  std::vector<int> missing;  ///< Exact neighbours with arc bound above the resolution not reported (nor
-                             ///< reported as a ball overlap within touching_fraction of touching).
+  std::vector<int> missing;  ///< Exact neighbours with arc bound above the resolution not reported,
+                             ///< except pairs within touching_fraction of touching.
   std::vector<int> spurious; ///< Ball overlaps reported differently from the exact test, beyond touching_fraction.
   ExactCuvCell exact;        ///< The exact cell compared against.
   [[nodiscard]] bool certified() const {
