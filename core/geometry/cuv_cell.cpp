@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include <Eigen/Geometry>
@@ -24,6 +25,8 @@ struct Constraint {
   Vec2 p;
   double a;
   double h;
+  Vec2 q;      ///< q̂_j itself, and ρ_j: differences of two constraints are formed from these,
+  double rho;  ///< without the cancellation of p_j − p_k and a_j − a_k.
 };
 
 double Residual(const Constraint& c, const Vec2& x) { return x.norm() - (x - c.p).norm() - c.a; }
@@ -49,9 +52,18 @@ struct Candidate {
   double t = 0.0;
 };
 
-/// Newton steps on the unsquared equations g_j = 0 (along the wall) — a few flops that remove
-/// the cancellation of the squared forms when a ≈ 0 or a ≈ ‖p‖.
-Vec2 PolishOnSegment(const Constraint& c, const Vec2& s, const Vec2& d, double t) {
+/// Wall parameters within this of [0, 1] are kept (then clamped onto the wall).
+constexpr double kWallSlack = 1e-9;
+
+/// Roots of the squared wall equation this far outside [0, 1] are still polished: near a
+/// (nearly) double root the quadratic loses half the digits of t (about 1e-8 relative), so a
+/// crossing just inside a corner of E can come out just beyond it (finding 24).
+constexpr double kWallPolishReach = 1e-6;
+
+/// Newton steps on the unsquared equations g_j = 0 (along the wall's line) — a few flops that
+/// remove the cancellation of the squared forms when a ≈ 0 or a ≈ ‖p‖. Returns the polished
+/// parameter, not clamped.
+double PolishOnSegment(const Constraint& c, const Vec2& s, const Vec2& d, double t) {
   for (int iteration = 0; iteration < 2; ++iteration) {
     const Vec2 x = s + t * d;
     const double slope = Gradient(c, x).dot(d);
@@ -60,7 +72,7 @@ Vec2 PolishOnSegment(const Constraint& c, const Vec2& s, const Vec2& d, double t
     if (!std::isfinite(next) || std::abs(Residual(c, s + next * d)) >= std::abs(Residual(c, x))) break;
     t = next;
   }
-  return s + std::clamp(t, 0.0, 1.0) * d;
+  return t;
 }
 
 Vec2 PolishPair(const Constraint& cj, const Constraint& ck, Vec2 x) {
@@ -84,11 +96,9 @@ Vec2 PolishPair(const Constraint& cj, const Constraint& ck, Vec2 x) {
 void WallBranchPoints(const Constraint& c, int index, const Vec2& s, const Vec2& d, std::vector<Candidate>& out) {
   const double alpha = c.p.dot(s) - c.h;
   const double beta = c.p.dot(d);
-  constexpr double kSlack = 1e-9;
   const auto keep = [&](double t) {
-    if (t < -kSlack || t > 1.0 + kSlack) return;
-    const double clamped = std::clamp(t, 0.0, 1.0);
-    out.push_back({s + clamped * d, index, -1, s, d, clamped});
+    if (t < -kWallPolishReach || t > 1.0 + kWallPolishReach) return;
+    out.push_back({s + std::clamp(t, 0.0, 1.0) * d, index, -1, s, d, t});
   };
   if (c.a == 0.0) {  // the bisector line: alpha + beta t = 0
     if (beta != 0.0) keep(-alpha / beta);
@@ -99,8 +109,12 @@ void WallBranchPoints(const Constraint& c, int index, const Vec2& s, const Vec2&
   const internal::QuadraticRoots roots = internal::SolveQuadratic(
       a2 * d.squaredNorm() - beta * beta, 2.0 * (a2 * s.dot(d) - alpha * beta), a2 * s.squaredNorm() - alpha * alpha);
   for (std::size_t k = 0; k < roots.count; ++k)
-    if (alpha + beta * roots.t[k] >= -kSlack * (std::abs(alpha) + std::abs(beta))) keep(roots.t[k]);
+    if (alpha + beta * roots.t[k] >= -kWallSlack * (std::abs(alpha) + std::abs(beta))) keep(roots.t[k]);
 }
+
+/// Squared sine of the angle between the two unit plane normals below which the second plane
+/// is replaced by the difference of the two (a few significant digits are then left).
+constexpr double kNearlyParallelRows = 1e-6;
 
 /// Points on both branches. In (x₁, x₂, r) the two relations p·x − a·r = h are two planes;
 /// their intersection is a line X₀ + τ·n (n = row_j × row_k, X₀ the minimum-norm point), and
@@ -109,11 +123,24 @@ void WallBranchPoints(const Constraint& c, int index, const Vec2& s, const Vec2&
 void BranchBranchPoints(const Constraint& cj, int j, const Constraint& ck, int k, std::vector<Candidate>& out) {
   using Vec3 = Eigen::Vector3d;
   const Vec3 raw_j(cj.p.x(), cj.p.y(), -cj.a);
-  const Vec3 raw_k(ck.p.x(), ck.p.y(), -ck.a);
+  Vec3 raw_k(ck.p.x(), ck.p.y(), -ck.a);
+  double h_k = ck.h;
+  // Foci nearly in the same direction from q̂_i with nearly equal a (e.g. two robots packed
+  // together far away): the two planes are nearly parallel and the line through them is lost
+  // to cancellation (finding 23). Relation j minus relation k, (q̂_j − q̂_k)·x − (ρ_j − ρ_k) r =
+  // h_j − h_k, describes the same line with a well-conditioned second plane, its coefficients
+  // formed from the inputs' differences directly.
+  if (raw_j.normalized().cross(raw_k.normalized()).squaredNorm() < kNearlyParallelRows) {
+    const Vec2 dq = cj.q - ck.q;
+    const double da = cj.rho - ck.rho;
+    raw_k = Vec3(dq.x(), dq.y(), -da);
+    h_k = 0.5 * (dq.dot(cj.p + ck.p) - da * (cj.a + ck.a));
+    if (raw_k.squaredNorm() == 0.0) return;
+  }
   const Vec3 row_j = raw_j / raw_j.norm();
   const Vec3 row_k = raw_k / raw_k.norm();
   const double b_j = cj.h / raw_j.norm();
-  const double b_k = ck.h / raw_k.norm();
+  const double b_k = h_k / raw_k.norm();
   const Vec3 n = row_j.cross(row_k);
   const double n2 = n.squaredNorm();  // = 1 − (row_j·row_k)² for unit rows
   if (n2 < 1e-24) return;             // (nearly) the same relation: nested or identical branches
@@ -128,10 +155,15 @@ void BranchBranchPoints(const Constraint& cj, int j, const Constraint& ck, int k
 }
 
 /// The candidate moved onto its constraint(s) exactly, as far as rounding allows.
-Vec2 Polish(const std::vector<Constraint>& constraints, const Candidate& candidate) {
+/// nullopt for a wall crossing that polishing moves off the wall segment.
+std::optional<Vec2> Polish(const std::vector<Constraint>& constraints, const Candidate& candidate) {
   if (candidate.first < 0) return candidate.x;  // a corner of E
   const Constraint& first = constraints[static_cast<std::size_t>(candidate.first)];
-  if (candidate.second < 0) return PolishOnSegment(first, candidate.wall_start, candidate.wall_direction, candidate.t);
+  if (candidate.second < 0) {
+    const double t = PolishOnSegment(first, candidate.wall_start, candidate.wall_direction, candidate.t);
+    if (t < -kWallSlack || t > 1.0 + kWallSlack) return std::nullopt;
+    return candidate.wall_start + std::clamp(t, 0.0, 1.0) * candidate.wall_direction;
+  }
   return PolishPair(first, constraints[static_cast<std::size_t>(candidate.second)], candidate.x);
 }
 
@@ -215,7 +247,7 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
       cell.ball_overlaps.push_back(other.id);  // H_ij = ℝ²: the constraint is vacuous
       continue;
     }
-    constraints.push_back({other.id, p, a, 0.5 * (p.squaredNorm() - a * a)});
+    constraints.push_back({other.id, p, a, 0.5 * (p.squaredNorm() - a * a), other.position, other.rho});
   }
 
   Polygon walls = environment.polygon();
@@ -246,7 +278,9 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
   for (Candidate& candidate : candidates) {
     if (!Contains(walls, candidate.x, screening) || !Satisfies(constraints, nearest_first, candidate.x, screening))
       continue;
-    candidate.x = Polish(constraints, candidate);
+    const std::optional<Vec2> polished = Polish(constraints, candidate);
+    if (!polished) continue;
+    candidate.x = *polished;
     if (Contains(walls, candidate.x, tolerance) && Satisfies(constraints, nearest_first, candidate.x, tolerance))
       accepted.push_back(candidate);
   }

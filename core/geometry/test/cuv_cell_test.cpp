@@ -6,6 +6,7 @@
 
 #include "core/geometry/convex_polygon.h"
 #include "core/geometry/uv_cell.h"
+#include "core/geometry/test/cuv_regression_teams.h"
 #include "core/geometry/voronoi.h"
 
 namespace cuvtrack::geometry {
@@ -98,6 +99,25 @@ TEST(CuvCell, LocalDiscoveryEqualsWholeTeam) {
     EXPECT_EQ(local.cell.cuv_neighbors, global.cuv_neighbors);
     EXPECT_LT(local.discovery_radius, 10.0);
   }
+}
+
+// Finding 23: two robots packed 1.5e-6 m apart at a corner of E, seen from a robot 2.5 m away.
+// Their relations p·x − a r = h are nearly the same plane, and the branch–branch corner between
+// their arcs on ∂U_i was lost to cancellation: the polygon stayed right, both neighbours were
+// dropped. The exact oracle (core/oracle/exact_cuv.h) measures arcs of 10 m and 1.4 m.
+TEST(CuvCell, PackedPairFarAwayKeepsBothNeighbours) {
+  const test::RegressionTeam team = test::PackedPairFarAway();
+  EXPECT_EQ(ComputeCuvCell(Environment(team.environment), team.robots, 0).cuv_neighbors, (std::vector<int>{1, 4}));
+}
+
+// Finding 24: four robots within 1e-4 m of a corner of a 70 m environment. Robot 7's branch
+// crosses a wall 2e-7 m before the corner, at t ≈ 1 − 1e-8 of a 20 m wall; ρ ≈ 1e-14 makes the
+// wall quadratic a near double root that loses half its digits, the root came out beyond
+// 1 + 1e-9 and was dropped before polishing, and robot 7 (an arc of 6e-5 m) with it.
+TEST(CuvCell, CrossingJustInsideACornerIsKept) {
+  const test::RegressionTeam team = test::CrossingJustInsideACorner();
+  EXPECT_EQ(ComputeCuvCell(Environment(team.environment), team.robots, 0).cuv_neighbors,
+            (std::vector<int>{1, 7, 10}));
 }
 
 }  // namespace
