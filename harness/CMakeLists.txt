@@ -1,3 +1,4 @@
+add_subdirectory(io)
 foreach(module network plot sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

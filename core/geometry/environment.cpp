@@ -38,6 +38,10 @@ Polygon DropCollinear(const Polygon& polygon, double scale) {
 Environment::Environment(std::vector<Vec2> vertices) {
   CheckVerticesUsable(vertices);
   const double scale = Diameter(vertices);
+  // Beyond this, squared lengths (areas, the tolerances below) overflow a double and every
+  // polygon would look degenerate ("zero area" for a 1e300-wide square).
+  constexpr double kMaxDiameter = 1e150;
+  if (!(scale <= kMaxDiameter)) throw std::invalid_argument("is too large: its diameter must be at most 1e150");
   const double area = SignedArea(vertices);
   if (std::abs(area) <= 1e-12 * scale * scale) throw std::invalid_argument("has zero area");
   if (area < 0.0) std::reverse(vertices.begin(), vertices.end());

@@ -9,7 +9,8 @@
 namespace cuvtrack::geometry {
 
 /// A validated convex environment polygon E. Construction throws std::invalid_argument when
-/// the vertices are not finite, fewer than three, repeated, of zero area, or not convex.
+/// the vertices are not finite, fewer than three, repeated, of zero area, not convex, or of a
+/// diameter above 1e150 (its square would overflow a double).
 /// Either orientation is accepted; collinear vertices are dropped; the stored polygon is CCW.
 class Environment {
  public:

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "core/metrics/assignment.h"
 
@@ -19,6 +20,31 @@ void Validate(std::span<const Vec2> x, std::span<const Vec2> y, double cutoff, d
   }
 }
 
+// The assignment and its parts computed relative to a scale s > 0: with r_ij = d_c(x_i, y_j),
+// the costs are (r_ij / s)^p, so c^p never has to be formed (it overflows for c = 1e200,
+// p = 2, or c = 5, p = 1000). Costs above 2m + 2 are clamped there: an assignment that used
+// one would cost more than any assignment of costs ≤ 1, so the optimum is unchanged and no
+// sum can overflow.
+struct ScaledAssignment {
+  double matched = 0.0;  // Σ_i (r_{i,π(i)} / s)^p
+  double largest = 0.0;  // max_i r_{i,π(i)}
+};
+
+ScaledAssignment SolveScaled(const std::vector<double>& r, int m, int n, double scale, double order) {
+  const double clamp = 2.0 * m + 2.0;
+  CostMatrix cost{m, n, {}};
+  cost.values.reserve(r.size());
+  for (const double rij : r) cost.values.push_back(std::min(clamp, std::pow(rij / scale, order)));
+  const Assignment assignment = SolveAssignment(cost);
+  ScaledAssignment out;
+  for (int i = 0; i < m; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i) * static_cast<std::size_t>(n) + static_cast<std::size_t>(assignment.column_of_row[i]);
+    out.matched += cost.values[k];
+    out.largest = std::max(out.largest, r[k]);
+  }
+  return out;
+}
+
 }  // namespace
 
 OspaResult OspaComponents(std::span<const Vec2> x, std::span<const Vec2> y, double cutoff, double order) {
@@ -28,16 +54,43 @@ OspaResult OspaComponents(std::span<const Vec2> x, std::span<const Vec2> y, doub
   const int n = static_cast<int>(y.size());
   OspaResult result;
   if (n == 0) return result;
-  CostMatrix cost{m, n, {}};
-  cost.values.reserve(static_cast<std::size_t>(m) * static_cast<std::size_t>(n));
+  std::vector<double> r;
+  r.reserve(static_cast<std::size_t>(m) * static_cast<std::size_t>(n));
   for (const Vec2& xi : x) {
-    for (const Vec2& yj : y) cost.values.push_back(std::pow(std::min(cutoff, (xi - yj).norm()), order));
+    for (const Vec2& yj : y) r.push_back(std::min(cutoff, (xi - yj).norm()));
   }
-  const double matched = SolveAssignment(cost).cost;
-  const double unmatched = std::pow(cutoff, order) * (n - m);
-  result.localization = std::pow(matched / n, 1.0 / order);
-  result.cardinality = std::pow(unmatched / n, 1.0 / order);
-  result.distance = std::min(cutoff, std::pow((matched + unmatched) / n, 1.0 / order));
+  // localization = s (Σ (r/s)^p / n)^{1/p} for any s > 0. The first pass scales by the
+  // largest r, so nothing overflows; terms far below the scale may underflow to 0, which for
+  // large p changes the answer, so the assignment is re-solved with s = its own largest
+  // matched r until that scale stops changing (at most a few passes; one when nothing
+  // underflows, e.g. p = 1).
+  double localization = 0.0;
+  if (m > 0) {
+    double scale = *std::max_element(r.begin(), r.end());
+    if (scale > 0.0) {
+      double smallest = scale;
+      for (const double rij : r) smallest = rij > 0.0 ? std::min(smallest, rij) : smallest;
+      const bool may_underflow = std::pow(smallest / scale, order) < 1e-250;
+      ScaledAssignment pass = SolveScaled(r, m, n, scale, order);
+      for (int k = 0; may_underflow && k < 3 && pass.largest > 0.0 && pass.largest < scale; ++k) {
+        scale = pass.largest;
+        pass = SolveScaled(r, m, n, scale, order);
+      }
+      localization = scale * std::pow(pass.matched / n, 1.0 / order);
+      // distance^p = localization^p + c^p (n − m) / n, in units of c:
+      //   distance = c ((localization / c)^p + (n − m) / n)^{1/p}.
+      const double unmatched = static_cast<double>(n - m) / n;
+      result.distance = m == n ? localization
+                               : cutoff * std::pow(std::pow(localization / cutoff, order) + unmatched, 1.0 / order);
+    } else {
+      result.distance = cutoff * std::pow(static_cast<double>(n - m) / n, 1.0 / order);
+    }
+  } else {
+    result.distance = cutoff;
+  }
+  result.localization = localization;
+  result.cardinality = cutoff * std::pow(static_cast<double>(n - m) / n, 1.0 / order);
+  result.distance = std::min(cutoff, result.distance);
   return result;
 }
 

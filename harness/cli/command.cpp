@@ -1,7 +1,11 @@
 #include "harness/cli/command.h"
 
+#include <algorithm>
+#include <charconv>
 #include <iostream>
 #include <string>
+
+#include "harness/io/output_file.h"
 
 namespace cuvtrack::cli {
 
@@ -13,6 +17,22 @@ void PrintError(std::ostream& err, std::string_view message) {
     line.push_back(byte < 0x20 || byte == 0x7f ? ' ' : ch);
   }
   err << line << '\n' << std::flush;
+}
+
+CLI::Validator DecimalInteger(std::uint64_t min, std::uint64_t max) {
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  return CLI::Validator(
+      [min, max, range](const std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const bool digits = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (!digits || ec != std::errc() || ptr != end || value < min || value > max) {
+          return "must be a decimal integer in " + range + ", got \"" + text + "\"";
+        }
+        return {};
+      },
+      "INT in " + range);
 }
 
 int RunApp(CLI::App& app, int argc, const char* const* argv, const CommandResult& result) {
@@ -27,7 +47,16 @@ int RunApp(CLI::App& app, int argc, const char* const* argv, const CommandResult
     // failures for scripts; usage errors are bad input like any other.
     std::string help_command = app.get_name();
     for (const CLI::App* sub : app.get_subcommands()) help_command += " " + sub->get_name();
-    PrintError(std::cerr, std::string(e.what()) + " (run '" + help_command + " --help')");
+    std::string message = e.what();
+    // `cuv bogus`: CLI11 only says that a subcommand is required; name the word it did not know.
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
+      std::string names;
+      for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      }
+      message = "unknown subcommand '" + std::string(argv[1]) + "' (expected " + names + ")";
+    }
+    PrintError(std::cerr, message + " (run '" + help_command + " --help')");
     return kExitBadInput;
   }
   return result.exit_code;
@@ -35,10 +64,15 @@ int RunApp(CLI::App& app, int argc, const char* const* argv, const CommandResult
 
 int RunReportingErrors(const std::function<int()>& body, std::ostream& err) {
   try {
-    return body();
+    const int code = body();
+    io::FlushStandardOutput();
+    return code;
   } catch (const BadInput& e) {
     PrintError(err, e.what());
     return kExitBadInput;
+  } catch (const io::OutputError& e) {
+    PrintError(err, e.what());
+    return kExitFailure;
   } catch (const std::exception& e) {
     PrintError(err, std::string("internal error: ") + e.what());
     return kExitFailure;

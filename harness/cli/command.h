@@ -3,12 +3,15 @@
 /// What every `cuv` subcommand shares: exit codes, one-line error reporting, and the driver
 /// that parses the command line and maps CLI11's own exit codes onto ours.
 
+#include <cstdint>
 #include <functional>
 #include <ostream>
 #include <stdexcept>
 #include <string_view>
 
 #include <CLI/CLI.hpp>
+
+#include "harness/io/input_error.h"
 
 namespace cuvtrack::cli {
 
@@ -31,15 +34,23 @@ struct CommandResult {
 /// stderr line per failure.
 void PrintError(std::ostream& err, std::string_view message);
 
-/// Bad input found while running a subcommand: reported as one error line, kExitBadInput.
-class BadInput : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// Bad input found while running a subcommand: the tool's one input-error type
+/// (io::InputError, also network::ScenarioError and cli::InputError).
+using BadInput = io::InputError;
 
-/// Runs `body` and turns what escapes it into an exit code: BadInput gives one error line and
-/// kExitBadInput, any other exception an "internal error" line and kExitFailure.
+/// Runs `body` and turns what escapes it into an exit code, the one place where errors
+/// become exit codes: an input error (BadInput, whichever reader threw it) gives one error
+/// line and kExitBadInput; an output that could not be written (io::OutputError) one line and
+/// kExitFailure; any other exception an "internal error" line and kExitFailure. Standard
+/// output is flushed and checked before a success is reported, so output lost to a full disk
+/// or a closed pipe is a failure, never exit 0.
 [[nodiscard]] int RunReportingErrors(const std::function<int()>& body, std::ostream& err);
+
+/// A CLI11 check for an integer option: the text must be a plain decimal integer (digits
+/// only: no sign, no hex or octal prefix, no exponent, no fraction) in [min, max], otherwise
+/// a usage error "must be a decimal integer in [min, max], got TEXT". CLI11 alone would wrap
+/// -1 to 2^64 − 1, saturate 18446744073709551616 and accept 0x10 or 1e15.
+[[nodiscard]] CLI::Validator DecimalInteger(std::uint64_t min, std::uint64_t max);
 
 /// Parses the command line and runs the selected subcommand. `--help` prints to stdout and
 /// gives kExitOk; every usage error gives one error line on stderr and kExitBadInput.

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "harness/cli/explore_model.h"
+#include "harness/io/output_file.h"
 #include "harness/network/explorer.h"
 #include "harness/network/protocol_model.h"
 #include "harness/network/scenario.h"
@@ -50,6 +51,9 @@ schedule (explicit choices, then lowest channel first); with --trace-out DIR eac
 as DIR/<deadlock|violation>-<k>.jsonl, replayable with 'cuv replay'.
 
 Exit codes: 0 no violation and no deadlock; 1 at least one; 2 bad input (one error line).)";
+
+constexpr std::uint64_t kMaxSchedules = 10'000'000;  // ~a day of random schedules of a small scenario
+constexpr std::uint64_t kMaxDepth = 1000;             // PCT: d − 1 priority change points
 
 net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
   net::ExploreOptions o;
@@ -98,9 +102,7 @@ std::string WriteTrace(const std::string& directory, const std::string& name, co
   header["choices"] = net::FormatSchedule(report.choices);
   if (options.faults.any()) header["faults"] = net::FormatFaultSpec(options.faults);
   const std::string path = (std::filesystem::path(directory) / (name + ".jsonl")).string();
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  file << net::FormatTrace(header, report.run.trace);
-  if (!file) throw std::runtime_error("cannot write " + path);
+  io::WriteFileAtomically(path, net::FormatTrace(header, report.run.trace));
   return path;
 }
 
@@ -215,9 +217,11 @@ void AddExploreCommand(CLI::App& app, CommandResult& result) {
       ->type_name("NAME");
   explore->add_option("--schedules", options->schedules, "Schedules to run (exhaustive: the budget); default 100, exhaustive 1000000")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
-  explore->add_option("--seed", options->seed, "Seed of the random and pct schedules (default 1)")->type_name("S");
-  explore->add_option("--depth", options->depth, "PCT bug depth d >= 1 (default 3)")->type_name("D")->check(CLI::PositiveNumber);
+      ->check(DecimalInteger(1, kMaxSchedules));
+  explore->add_option("--seed", options->seed, "Seed of the random and pct schedules (default 1)")
+      ->type_name("S")
+      ->check(DecimalInteger(0, UINT64_MAX));
+  explore->add_option("--depth", options->depth, "PCT bug depth d >= 1 (default 3)")->type_name("D")->check(DecimalInteger(1, kMaxDepth));
   explore->add_option("--faults", options->faults, "Faults, e.g. drop=0.05,dup=0.01,delay=0.2,partition=1+2@3-5,crash=4@2[,seed=N]")->type_name("SPEC");
   explore->add_option("--trace-out", options->trace_out, "Write the trace of every failing run into this directory")->type_name("DIR");
   explore->add_flag("--json", options->json, "Print one JSON object instead of the summary");

@@ -17,67 +17,6 @@ namespace {
 
 using nlohmann::json;
 
-// Tracks where the parser is, so that a duplicate key can be reported by its field path.
-// The path is assembled only on error: building it per value would cost O(depth²) on deeply
-// nested (hostile) input.
-class DuplicateKeyGuard {
- public:
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        frames_.push_back(Frame{.is_array = false, .index = 0, .key = {}, .keys = {}});
-        break;
-      case json::parse_event_t::array_start:
-        frames_.push_back(Frame{.is_array = true, .index = 0, .key = {}, .keys = {}});
-        break;
-      case json::parse_event_t::key: {
-        Frame& frame = frames_.back();
-        frame.key = parsed.get<std::string>();
-        if (!frame.keys.insert(frame.key).second) throw InputError(CurrentPath(), "duplicate key");
-        break;
-      }
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames_.pop_back();
-        ElementDone();
-        break;
-      case json::parse_event_t::value:
-        ElementDone();
-        break;
-    }
-    return true;
-  }
-
- private:
-  struct Frame {
-    bool is_array = false;
-    std::size_t index = 0;  // Of the array element being parsed.
-    std::string key;        // Of the object member being parsed.
-    std::set<std::string> keys;
-  };
-
-  // Path of the value being parsed in the innermost container.
-  [[nodiscard]] std::string CurrentPath() const {
-    std::string path;
-    for (const Frame& frame : frames_) path = frame.is_array ? IndexPath(path, frame.index) : MemberPath(path, frame.key);
-    return path;
-  }
-
-  void ElementDone() {
-    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
-  }
-
-  std::vector<Frame> frames_;
-};
-
-// nlohmann's messages start with "[json.exception.parse_error.101] "; the tag means nothing
-// to a user.
-std::string WithoutExceptionTag(const char* what) {
-  const std::string message = what;
-  const std::size_t end = message.find("] ");
-  return message.rfind("[json.exception.", 0) == 0 && end != std::string::npos ? message.substr(end + 2) : message;
-}
-
 std::string AllowedKeys(std::span<const std::string_view> allowed) {
   std::string list;
   for (const std::string_view key : allowed) list += (list.empty() ? "" : ", ") + std::string(key);
@@ -90,26 +29,12 @@ std::string ReadAll(std::istream& in) {
 
 }  // namespace
 
-InputError::InputError(std::string field, std::string problem)
-    : std::runtime_error(field.empty() ? problem : field + ": " + problem),
-      field_(std::move(field)),
-      problem_(std::move(problem)) {}
-
 std::string MemberPath(const std::string& parent, std::string_view key) {
   return parent.empty() ? std::string(key) : parent + "." + std::string(key);
 }
 
 std::string IndexPath(const std::string& parent, std::size_t index) {
   return parent + "[" + std::to_string(index) + "]";
-}
-
-json ParseStrictJson(std::string_view text) {
-  try {
-    return json::parse(text.begin(), text.end(), DuplicateKeyGuard{});
-  } catch (const json::exception& e) {
-    // Syntax errors (parse_error) and numbers beyond double range (out_of_range.406).
-    throw InputError("", "invalid JSON: " + WithoutExceptionTag(e.what()));
-  }
 }
 
 std::string JsonTypeName(const json& value) {

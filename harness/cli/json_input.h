@@ -12,24 +12,14 @@
 #include <nlohmann/json.hpp>
 
 #include "core/geometry/types.h"
+#include "harness/io/input_error.h"
+#include "harness/network/strict_json.h"
 
 namespace cuvtrack::cli {
 
 /// Bad input, located by a field path such as `robots[1].covariance` (empty for the document
-/// as a whole). what() is `<field>: <problem>`, or the problem alone when there is no field.
-class InputError : public std::runtime_error {
- public:
-  InputError(std::string field, std::string problem);
-
-  /// The offending field, e.g. `robots[1].covariance`; empty for the whole document.
-  [[nodiscard]] const std::string& field() const { return field_; }
-  /// What is wrong with it, e.g. `not positive semi-definite`.
-  [[nodiscard]] const std::string& problem() const { return problem_; }
-
- private:
-  std::string field_;
-  std::string problem_;
-};
+/// as a whole): the tool's one input-error type.
+using InputError = io::InputError;
 
 /// The path of member `key` of the value at `parent`: `parent.key`, or `key` at the top.
 [[nodiscard]] std::string MemberPath(const std::string& parent, std::string_view key);
@@ -37,11 +27,8 @@ class InputError : public std::runtime_error {
 /// The path of element `index` of the array at `parent`: `parent[index]`.
 [[nodiscard]] std::string IndexPath(const std::string& parent, std::size_t index);
 
-/// Parses JSON text. Throws InputError on a syntax error or a number beyond double range
-/// (field empty, "invalid JSON: ..."), and on a repeated key in any object (field = the key's
-/// path, "duplicate key"): nlohmann::json keeps the last of repeated keys, other parsers the
-/// first, so such a file means different things to different tools.
-[[nodiscard]] nlohmann::json ParseStrictJson(std::string_view text);
+/// The tool's one strict JSON reader (see network::ParseStrictJson).
+using network::ParseStrictJson;
 
 /// "a number", "an array", ..., for error messages.
 [[nodiscard]] std::string JsonTypeName(const nlohmann::json& value);

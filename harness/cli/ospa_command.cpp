@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/metrics/ospa.h"
+#include "harness/io/output_file.h"
 
 namespace cuvtrack::cli {
 namespace {
@@ -18,8 +19,10 @@ constexpr const char* kDescription = "OSPA distance (eq. 11) between two point s
 
 constexpr const char* kFooter = R"(Input (FILE.json):
   {"X": [[0,0]], "Y": [[3,4],[100,100]]}
-  X, Y   arrays of points [x, y] (finite numbers), either may be empty.
-  No other keys are allowed.
+  X, Y   arrays of points [x, y] (finite numbers), either may be empty, at most
+         2000 points each (the optimal assignment takes O(n^3) time).
+  No other keys are allowed. --c: finite, > 0; --p: finite, >= 1 (any size: the
+  sum is formed in units of c, so c^p never overflows).
 
 Output (stdout): {"ospa": d}, d printed so that it parses back to the same
 double. With |X| = m <= |Y| = n, d_c(x, y) = min(c, |x - y|):
@@ -29,9 +32,15 @@ and 0 when both sets are empty. The example gives {"ospa": 7.5}.
 Exit codes: 0 success; 2 bad input or usage (one "error: FIELD: problem" line on
 stderr, nothing on stdout); 1 an internal error.)";
 
+// Most points per set: the assignment is O(n^3) time and O(n^2) memory (2000: ~1 s).
+constexpr std::size_t kMaxOspaPoints = 2000;
+
 std::vector<geometry::Vec2> ParseSet(const json& root, std::string_view key) {
   const std::string path(key);
   const json& array = RequireArray(RequireMember(root, key, ""), path);
+  if (array.size() > kMaxOspaPoints) {
+    throw InputError(path, "more than " + std::to_string(kMaxOspaPoints) + " points (got " + std::to_string(array.size()) + ")");
+  }
   std::vector<geometry::Vec2> points;
   points.reserve(array.size());
   for (std::size_t k = 0; k < array.size(); ++k) points.push_back(RequirePoint(array[k], IndexPath(path, k)));
@@ -50,7 +59,7 @@ int Run(const OspaOptions& options, std::ostream& out) {
   }();
   const std::string text = OspaToJson(metrics::Ospa(x, y, options.cutoff, options.order));
   out << text << '\n' << std::flush;
-  if (!out) throw std::runtime_error("cannot write the JSON to standard output");
+  if (!out) throw io::OutputError("cannot write standard output");
   return kExitOk;
 }
 

@@ -39,16 +39,17 @@ net::TraceFile ReadTrace(const std::string& path) {
   if (!file) throw BadInput(path + ": cannot be read");
   std::stringstream text;
   text << file.rdbuf();
+  net::TraceFile trace;
   try {
-    net::TraceFile trace = net::ParseTrace(text.str());
-    if (!trace.header.contains("scenario")) throw BadInput(path + ": line 1: scenario: missing");
-    if (!trace.header.contains("finding") || !trace.header["finding"].is_string()) {
-      throw BadInput(path + ": line 1: finding: missing or not a string");
-    }
-    return trace;
+    trace = net::ParseTrace(text.str());
   } catch (const std::invalid_argument& e) {
     throw BadInput(path + ": " + e.what());
   }
+  if (!trace.header.contains("scenario")) throw BadInput(path + ": line 1: scenario: missing");
+  if (!trace.header.contains("finding") || !trace.header["finding"].is_string()) {
+    throw BadInput(path + ": line 1: finding: missing or not a string");
+  }
+  return trace;
 }
 
 // Replays step by step; the first difference, if any.
@@ -80,16 +81,18 @@ std::optional<Divergence> Compare(const net::Model& model, const net::TraceFile&
 
 int Run(const ReplayCommandOptions& options, std::ostream& out) {
   const net::TraceFile trace = ReadTrace(options.trace_path);
+  if (trace.header.contains("faults") && !trace.header["faults"].is_string()) {
+    throw BadInput(options.trace_path + ": line 1: faults: not a string");
+  }
   const ExploreTarget target = [&] {
     try {
       if (!trace.header.contains("faults")) return BuildExploreTarget(trace.header["scenario"]);
-      if (!trace.header["faults"].is_string()) throw BadInput(options.trace_path + ": line 1: faults: not a string");
       const net::FaultSpec faults = net::ParseFaultSpec(trace.header["faults"].get<std::string>());
       return BuildExploreTarget(trace.header["scenario"], &faults);
+    } catch (const net::ScenarioError& e) {  // the one input-error type: the scenario's or the fault spec's
+      throw BadInput(options.trace_path + ": line 1: " + (e.field() == "--faults" ? "" : "scenario.") + e.what());
     } catch (const std::invalid_argument& e) {
       throw BadInput(options.trace_path + ": line 1: " + e.what());
-    } catch (const net::ScenarioError& e) {
-      throw BadInput(options.trace_path + ": line 1: scenario." + e.what());
     }
   }();
   const net::Model& model = target.model;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/control/coverage_control.h"
+#include "harness/io/output_file.h"
 #include "harness/network/strict_json.h"
 #include "harness/plot/image.h"
 #include "harness/plot/plots.h"
@@ -21,6 +22,9 @@ namespace {
 using geometry::Vec2;
 
 constexpr const char* kDescription = "Run one closed-loop search-and-tracking trial and write metrics, trajectories and plots";
+
+// Most robot-steps one run records (frames of ~64 bytes plus ~100 bytes of CSV each: ~350 MB).
+constexpr long long kMaxRecordedRobotSteps = 2'000'000;
 
 void WriteFile(const std::filesystem::path& path, const std::string& text) { plot::WriteFile(path.string(), text); }
 
@@ -117,6 +121,13 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
     throw BadInput(o.scenario_path + ": " + e.what());
   }
   if (o.seed) scenario.seed = *o.seed;
+  // `cuv run` keeps every step of every robot for trajectory.csv and the plots.
+  const double recorded = std::ceil(scenario.duration / scenario.time_step) * scenario.robots.count;
+  if (recorded > kMaxRecordedRobotSteps) {
+    throw BadInput(o.scenario_path + ": duration: 'cuv run' records every step of every robot, at most " +
+                   std::to_string(kMaxRecordedRobotSteps) + " robot-steps (duration / time_step × robots.count), got " +
+                   Number(recorded) + "; 'cuv sweep' records none");
+  }
   const std::optional<network::Strategy> strategy = network::StrategyFromName(o.strategy);
   if (!strategy || *strategy == network::Strategy::kExhaustive) {
     throw BadInput("--strategy: expected lockstep, random or pct, got \"" + o.strategy + "\"");
@@ -132,7 +143,11 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
   const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out_dir);
   std::error_code error;
   std::filesystem::create_directories(dir, error);
-  if (error) throw std::runtime_error(dir.string() + ": cannot be created (" + error.message() + ")");
+  if (error) throw io::OutputError(dir.string() + ": cannot be created (" + error.message() + ")");
+  // metrics.json marks a finished run: an old one goes first and the new one is written
+  // last, so a run that fails half-way never leaves a folder that looks finished.
+  std::filesystem::remove(dir / "metrics.json", error);
+  if (error) throw io::OutputError((dir / "metrics.json").string() + ": cannot be removed (" + error.message() + ")");
 
   ProgressBar bar(err, "run " + scenario.name, !o.quiet);
   sim::TrialResult result;
@@ -169,12 +184,16 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
     for (const network::Finding& f : result.findings) checks["violations"].push_back({{"property", f.property}, {"detail", f.detail}});
     metrics["checks"] = std::move(checks);
   }
-  WriteFile(dir / "metrics.json", metrics.dump(2) + "\n");
   WriteFile(dir / "trajectory.csv", TrajectoryCsv(result));
   if (scenario.task == sim::Task::kTracking) WriteFile(dir / "ospa.csv", OspaCsv(scenario, result));
   plot::WriteTrajectoryPlot((dir / ("trajectories." + o.format)).string(), Trajectories(scenario, result));
   plot::WriteSnapshotPlot((dir / ("snapshot." + o.format)).string(), SnapshotOf(scenario, result));
-  out << metrics.dump(2) << "\n";
+  // Standard output before metrics.json, so that output lost there (a full disk, a closed
+  // pipe) also leaves no finished-looking folder.
+  out << metrics.dump(2) << "\n" << std::flush;
+  if (!out) throw io::OutputError("cannot write standard output");
+  if (&out == &std::cout) io::FlushStandardOutput();
+  WriteFile(dir / "metrics.json", metrics.dump(2) + "\n");
   if (!result.findings.empty()) {
     for (const network::Finding& f : result.findings) PrintError(err, f.property + ": " + f.detail);
     return kExitFailure;
@@ -206,19 +225,28 @@ void AddRunCommand(CLI::App& app, CommandResult& result) {
   auto options = std::make_shared<RunCommandOptions>();
   run->add_option("SCENARIO", options->scenario_path, "Scenario JSON file (see scenarios/README.md)")->required();
   run->add_option("--out", options->out_dir, "Output directory (default out/<scenario name>)")->type_name("DIR");
-  run->add_option("--seed", options->seed, "Replace the scenario's seed")->type_name("S");
+  run->add_option("--seed", options->seed, "Replace the scenario's seed")->type_name("S")->check(DecimalInteger(0, UINT64_MAX));
   run->add_flag("--check-oracle", options->check_oracle,
                 "Check the robots against centralized oracles every epoch (cells, exchange sets, the PHD bit for bit, "
                 "particles, coverage, CAR separation); exit 1 on any violation");
   run->add_option("--strategy", options->strategy, "Delivery order of the robots' messages: lockstep (default), random or pct")
       ->type_name("S");
-  run->add_option("--schedule-seed", options->schedule_seed, "Seed of the random and pct delivery orders (default 1)")->type_name("N");
+  run->add_option("--schedule-seed", options->schedule_seed, "Seed of the random and pct delivery orders (default 1)")
+      ->type_name("N")
+      ->check(DecimalInteger(0, UINT64_MAX));
   run->add_option("--format", options->format, "Plot format: svg (default) or png")->type_name("FMT");
   run->add_option("--faults", options->faults,
                   "Faults (as 'cuv explore --faults'), e.g. drop=0.05,dup=0.01,delay=0.2,partition=1+2@3-5,crash=4@2[,seed=N]; "
                   "default: the scenario's \"faults\"")
       ->type_name("SPEC");
   run->add_flag("--quiet", options->quiet, "No progress bar");
+  run->footer(
+      "Limits: at most 2000000 recorded robot-steps (duration / time_step x robots.count); the scenario's own limits in "
+      "scenarios/README.md.\n"
+      "Output: every file is written complete or not at all (temporary name, then rename); DIR/metrics.json is written "
+      "last, so its presence marks a finished run.\n"
+      "Exit codes: 0 success; 1 an oracle violation (--check-oracle) or an output that could not be written; 2 bad "
+      "input or usage (one error line).");
   run->callback([options, &result] { result.exit_code = RunRun(*options, std::cout, std::cerr); });
 }
 

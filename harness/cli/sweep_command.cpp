@@ -118,13 +118,21 @@ void AddSweepCommand(CLI::App& app, CommandResult& result) {
   CLI::App* sweep = app.add_subcommand("sweep", kDescription);
   auto options = std::make_shared<SweepCommandOptions>();
   sweep->add_option("SCENARIO", options->scenario_path, "Scenario JSON file with a \"sweep\" object")->required();
-  sweep->add_option("-j,--jobs", options->jobs, "Trials run in parallel (default 1)")->type_name("N")->check(CLI::Range(1, 256));
+  sweep->add_option("-j,--jobs", options->jobs, "Trials run in parallel (default 1)")->type_name("N")->check(DecimalInteger(1, 256));
   sweep->add_option("--out", options->out_dir, "Output directory (default out/<scenario name>)")->type_name("DIR");
   sweep->add_option("--trials", options->trials, "Trials per configuration, replacing the scenario's")
       ->type_name("K")
-      ->check(CLI::Range(1, 1000000));
+      ->check(DecimalInteger(1, sim::kMaxSweepTrials));
   sweep->add_option("--format", options->format, "Plot format: svg (default) or png")->type_name("FMT");
   sweep->add_flag("--quiet", options->quiet, "No progress bar");
+  sweep->footer(
+      "Limits: at most 100000 trials (configurations x trials per configuration).\n"
+      "Resuming: each trial writes DIR/trials/<name>/metrics.json when done (complete or not at all) with a trial key "
+      "hashing the configured scenario, its seed and the tool version; a rerun reuses only trials with the same key, so an "
+      "interrupted sweep (Ctrl-C) resumes and an edited scenario reruns what changed. Two sweeps of the same scenario into "
+      "one --out compute the same bytes and never leave a torn file.\n"
+      "Exit codes: 0 success; 1 a trial failed or an output could not be written; 2 bad input or usage, also when found "
+      "inside a trial (one error line naming the trial).");
   sweep->callback([options, &result] { result.exit_code = RunSweepCommand(*options, std::cout, std::cerr); });
 }
 

@@ -61,6 +61,10 @@ class Collector {
       report.choices = run.schedule;
       report.run = run;
     }
+    // Filed under what the reported (shrunk) run shows first, so the label and the detail
+    // always agree: the shrunk run may show another violation before the original one
+    // (a report labelled particles_conserved whose detail described double counting).
+    report.property = FailureProperty(report.run);
     report.detail = DescribeFailure(report.run);
     if (report.detail != DescribeFailure(run) && !keys_.insert(report.detail).second) return;
     for (const TraceEntry& e : report.run.trace) {

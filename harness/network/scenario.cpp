@@ -69,8 +69,7 @@ std::vector<ScenarioRobot> ParseRobots(const json& value) {
 std::vector<ScenarioRobot> Generate(const json& value, const geometry::Environment& environment) {
   if (!value.is_object()) throw ScenarioError("generator", "not an object");
   CheckKeys(value, kGeneratorKeys, "generator");
-  const int count = Integer(Require(value, "count", "generator"), "generator.count");
-  if (count < 1 || count > 1000) throw ScenarioError("generator.count", "must be in [1, 1000]");
+  const int count = Integer(Require(value, "count", "generator"), "generator.count", 1, 1000);
   const int seed = Integer(Require(value, "seed", "generator"), "generator.seed");
   const auto [rho_lo, rho_hi] = Range(Require(value, "rho", "generator"), "generator.rho");
   std::optional<std::pair<double, double>> sensor;
@@ -168,10 +167,8 @@ PhdOptions ParsePhd(const json* value) {
   CheckKeys(*value, kPhdKeys, "phd");
   const json& v = *value;
   if (v.contains("resolution")) o.resolution = Positive(v["resolution"], "phd.resolution");
-  if (v.contains("epochs")) o.epochs = Integer(v["epochs"], "phd.epochs");
-  if (o.epochs < 1 || o.epochs > 100) throw ScenarioError("phd.epochs", "must be in [1, 100]");
-  if (v.contains("targets")) o.targets = Integer(v["targets"], "phd.targets");
-  if (o.targets > 1000) throw ScenarioError("phd.targets", "must be in [0, 1000]");
+  if (v.contains("epochs")) o.epochs = Integer(v["epochs"], "phd.epochs", 1, 100);
+  if (v.contains("targets")) o.targets = Integer(v["targets"], "phd.targets", 0, 1000);
   if (v.contains("seed")) o.seed = static_cast<std::uint64_t>(Integer(v["seed"], "phd.seed"));
   if (v.contains("robot_step")) o.robot_step = NonNegative(v["robot_step"], "phd.robot_step");
   if (v.contains("sensor_range")) o.sensor_range = Positive(v["sensor_range"], "phd.sensor_range");

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "harness/io/input_error.h"
+
 namespace cuvtrack::network {
 
 std::uint64_t Mix64(std::uint64_t x) {
@@ -95,7 +97,7 @@ ChannelKey PctPolicy::Choose(const World&, std::span<const ChannelKey> enabled) 
 
 namespace {
 
-[[noreturn]] void BadFaults(const std::string& what) { throw std::invalid_argument("--faults: " + what); }
+[[noreturn]] void BadFaults(const std::string& what) { throw io::InputError("--faults", what); }
 
 // A whole-string non-negative integer of at most 9 digits (robot ids, epochs).
 int SmallInt(const std::string& text, const std::string& what) {

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -12,37 +15,87 @@ namespace cuvtrack::network {
 
 using nlohmann::json;
 
-ScenarioError::ScenarioError(const std::string& field, const std::string& problem)
-    : std::runtime_error(field.empty() ? problem : field + ": " + problem) {}
+namespace {
 
-// Rejects duplicate keys, which JSON parsers silently resolve in different ways.
-json ParseStrictJson(std::string_view text) {
-  std::vector<std::set<std::string>> open;
-  std::string duplicate;
-  const json::parser_callback_t callback = [&open, &duplicate](int, json::parse_event_t event, json& parsed) {
-    if (event == json::parse_event_t::object_start) open.emplace_back();
-    if (event == json::parse_event_t::object_end && !open.empty()) open.pop_back();
-    if (event == json::parse_event_t::key && !open.empty() && !open.back().insert(parsed.get<std::string>()).second &&
-        duplicate.empty()) {
-      duplicate = parsed.get<std::string>();
+// Tracks where the parser is, so that a duplicate key can be reported by its field path.
+// The path is assembled only on error: building it per value would cost O(depth²) on deeply
+// nested (hostile) input.
+class DuplicateKeyGuard {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        frames_.push_back(Frame{.is_array = false, .index = 0, .key = {}, .keys = {}});
+        break;
+      case json::parse_event_t::array_start:
+        frames_.push_back(Frame{.is_array = true, .index = 0, .key = {}, .keys = {}});
+        break;
+      case json::parse_event_t::key: {
+        Frame& frame = frames_.back();
+        frame.key = parsed.get<std::string>();
+        if (!frame.keys.insert(frame.key).second) throw ScenarioError(CurrentPath(), "duplicate key");
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        ElementDone();
+        break;
+      case json::parse_event_t::value:
+        ElementDone();
+        break;
     }
     return true;
-  };
-  json document;
-  try {
-    document = json::parse(text, callback);
-  } catch (const json::parse_error& e) {
-    throw ScenarioError("", std::string("not valid JSON (") + e.what() + ")");
-  } catch (const json::out_of_range& e) {  // e.g. a number literal that overflows a double
-    throw ScenarioError("", std::string("not valid JSON (") + e.what() + ")");
   }
-  if (!duplicate.empty()) throw ScenarioError(duplicate, "duplicate key");
-  return document;
+
+ private:
+  struct Frame {
+    bool is_array = false;
+    std::size_t index = 0;  // Of the array element being parsed.
+    std::string key;        // Of the object member being parsed.
+    std::set<std::string> keys;
+  };
+
+  // Path of the value being parsed in the innermost container: a.b[2].c
+  [[nodiscard]] std::string CurrentPath() const {
+    std::string path;
+    for (const Frame& frame : frames_) {
+      path = frame.is_array ? path + "[" + std::to_string(frame.index) + "]" : json_fields::Join(path, frame.key);
+    }
+    return path;
+  }
+
+  void ElementDone() {
+    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
+  }
+
+  std::vector<Frame> frames_;
+};
+
+// nlohmann's messages start with "[json.exception.parse_error.101] "; the tag means nothing
+// to a user.
+std::string WithoutExceptionTag(const char* what) {
+  const std::string message = what;
+  const std::size_t end = message.find("] ");
+  return message.rfind("[json.exception.", 0) == 0 && end != std::string::npos ? message.substr(end + 2) : message;
+}
+
+}  // namespace
+
+json ParseStrictJson(std::string_view text) {
+  try {
+    return json::parse(text.begin(), text.end(), DuplicateKeyGuard{});
+  } catch (const json::exception& e) {
+    // Syntax errors (parse_error) and numbers beyond double range (out_of_range.406).
+    throw ScenarioError("", "invalid JSON: " + WithoutExceptionTag(e.what()));
+  }
 }
 
 std::string ReadTextFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ScenarioError(path, "cannot be read: is a directory");
   std::ifstream file(path, std::ios::binary);
-  if (!file) throw ScenarioError(path, "cannot be read");
+  if (!file) throw ScenarioError(path, std::string("cannot be read: ") + std::strerror(errno));
   std::stringstream text;
   text << file.rdbuf();
   if (file.bad()) throw ScenarioError(path, "cannot be read");
@@ -82,10 +135,12 @@ double NonNegative(const json& value, const std::string& field) {
   return x;
 }
 
-int Integer(const json& value, const std::string& field) {
+int Integer(const json& value, const std::string& field, int lo, int hi) {
   if (!value.is_number_integer()) throw ScenarioError(field, "not an integer");
-  const auto x = value.get<std::int64_t>();
-  if (x < 0 || x > 1'000'000) throw ScenarioError(field, "must be in [0, 1000000]");
+  // Unsigned values above INT64_MAX must not wrap to negative ones.
+  const bool too_big = value.is_number_unsigned() && value.get<std::uint64_t>() > static_cast<std::uint64_t>(hi);
+  const auto x = too_big ? std::int64_t{hi} + 1 : value.get<std::int64_t>();
+  if (x < lo || x > hi) throw ScenarioError(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return static_cast<int>(x);
 }
 

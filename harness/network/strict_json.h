@@ -14,20 +14,22 @@
 #include <nlohmann/json.hpp>
 
 #include "core/geometry/types.h"
+#include "harness/io/input_error.h"
 
 namespace cuvtrack::network {
 
-/// Bad scenario input; what() is "<field>: <problem>" (just the problem when field is empty).
-class ScenarioError : public std::runtime_error {
- public:
-  ScenarioError(const std::string& field, const std::string& problem);
-};
+/// Bad scenario input: the harness's one input-error type (io::InputError), under the name
+/// the scenario readers use. what() is "<field>: <problem>" (the problem alone without field).
+using ScenarioError = io::InputError;
 
-/// Parses JSON text; a syntax error, a number beyond double range or a duplicate key (which
-/// parsers resolve in different ways) is a ScenarioError.
+/// The one strict JSON reader of the tool (scenarios, traces, `cuv cells`, `cuv ospa`).
+/// Throws InputError on a syntax error or a number beyond double range (field empty,
+/// "invalid JSON: ..."), and on a repeated key in any object (field = the key's path, e.g.
+/// `robots[1].sigma`, "duplicate key"): nlohmann::json keeps the last of repeated keys,
+/// other parsers the first, so such a file means different things to different tools.
 [[nodiscard]] nlohmann::json ParseStrictJson(std::string_view text);
 
-/// The whole file at `path`. Throws ScenarioError(path, "cannot be read").
+/// The whole file at `path`. Throws ScenarioError(path, "cannot be read: <reason>").
 [[nodiscard]] std::string ReadTextFile(const std::string& path);
 
 /// Readers of one field each: `field` is the dotted path used in the error message.
@@ -45,8 +47,9 @@ void CheckKeys(const nlohmann::json& object, std::span<const std::string_view> a
 [[nodiscard]] double NonNegative(const nlohmann::json& value, const std::string& field);
 /// A finite number > 0.
 [[nodiscard]] double Positive(const nlohmann::json& value, const std::string& field);
-/// An integer in [0, 1000000].
-[[nodiscard]] int Integer(const nlohmann::json& value, const std::string& field);
+/// An integer in [lo, hi] (by default [0, 1000000]); the error message states the bound that
+/// applies to this field, so callers with a tighter limit pass it here.
+[[nodiscard]] int Integer(const nlohmann::json& value, const std::string& field, int lo = 0, int hi = 1'000'000);
 /// An [x, y] pair of finite numbers.
 [[nodiscard]] geometry::Vec2 Point(const nlohmann::json& value, const std::string& field);
 /// A [min, max] pair with 0 ≤ min ≤ max.

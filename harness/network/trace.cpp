@@ -6,12 +6,13 @@
 #include <stdexcept>
 
 #include "core/messages/message.h"
+#include "harness/network/strict_json.h"
 
 namespace cuvtrack::network {
 namespace {
 
 [[noreturn]] void Fail(std::size_t line, const std::string& field, const std::string& problem) {
-  throw std::invalid_argument("line " + std::to_string(line) + ": " + (field.empty() ? "" : field + ": ") + problem);
+  throw ScenarioError("line " + std::to_string(line) + (field.empty() ? "" : ": " + field), problem);
 }
 
 std::int64_t IntField(const nlohmann::json& object, const char* name, std::size_t line) {
@@ -90,9 +91,11 @@ TraceFile ParseTrace(std::string_view text) {
     if (line.empty()) continue;
     nlohmann::json object;
     try {
-      object = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::parse_error&) {
-      Fail(line_number, "", "not valid JSON");
+      object = ParseStrictJson(line);
+    } catch (const ScenarioError& e) {
+      // Malformed JSON, a number beyond double range (1e400), a repeated key.
+      const std::string problem = e.problem().rfind("invalid JSON: ", 0) == 0 ? e.problem().substr(14) : e.problem();
+      Fail(line_number, e.field(), e.field().empty() ? "not valid JSON (" + problem + ")" : problem);
     }
     if (line_number == 1) {
       if (!object.is_object()) Fail(1, "", "the header is not a JSON object");

@@ -39,7 +39,7 @@ struct TraceFile {
   [[nodiscard]] std::vector<Step> Schedule() const;
 };
 
-/// Parses a trace file. Throws std::invalid_argument "line N: <field>: <problem>" on
+/// Parses a trace file. Throws ScenarioError (an std::invalid_argument) "line N: <field>: <problem>" on
 /// malformed JSON, a missing or mistyped field, an unknown kind or action, a wrong version,
 /// or indices out of sequence.
 [[nodiscard]] TraceFile ParseTrace(std::string_view text);

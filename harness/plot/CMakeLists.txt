@@ -13,7 +13,7 @@ add_library(cuvtrack_plot STATIC
 )
 target_include_directories(cuvtrack_plot PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_plot
-  PUBLIC cuvtrack_geometry
+  PUBLIC cuvtrack_geometry cuvtrack_io
   PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG cuvtrack_warnings)
 
 cuvtrack_add_test(plot_test unit

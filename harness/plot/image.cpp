@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "harness/io/output_file.h"
+
 namespace cuvtrack::plot {
 
 ImageFormat FormatFromPath(const std::string& path) {
@@ -22,12 +24,6 @@ ImageFormat FormatFromPath(const std::string& path) {
   throw std::invalid_argument("cannot tell the image format of " + path + ": expected a .svg or .png file");
 }
 
-void WriteFile(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-}
+void WriteFile(const std::string& path, const std::string& bytes) { io::WriteFileAtomically(path, bytes); }
 
 }  // namespace cuvtrack::plot

@@ -13,8 +13,9 @@ enum class ImageFormat { kSvg, kPng };
 /// Throws std::invalid_argument for any other extension (or none).
 [[nodiscard]] ImageFormat FormatFromPath(const std::string& path);
 
-/// Writes `bytes` (e.g. a rendered SVG or PNG) to the file at `path`, replacing it. Throws
-/// std::runtime_error naming the path and the reason when the file cannot be written completely.
+/// Writes `bytes` (e.g. a rendered SVG or PNG) to the file at `path`, replacing it only when
+/// complete (io::WriteFileAtomically). Throws io::OutputError (a std::runtime_error) naming
+/// the path and the reason when the file cannot be written completely.
 void WriteFile(const std::string& path, const std::string& bytes);
 
 }  // namespace cuvtrack::plot

@@ -11,6 +11,8 @@ target_include_directories(cuvtrack_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
 target_link_libraries(cuvtrack_sim
   PUBLIC cuvtrack_network cuvtrack_robot cuvtrack_oracle cuvtrack_control cuvtrack_metrics cuvtrack_phd nlohmann_json::nlohmann_json
   PRIVATE cuvtrack_warnings Threads::Threads)
+# The tool version is part of every sweep trial key (a new version never reuses old trials).
+target_compile_definitions(cuvtrack_sim PRIVATE CUVTRACK_VERSION="${PROJECT_VERSION}")
 
 cuvtrack_add_test(sim_test unit
   test/sim_scenario_test.cpp

@@ -57,9 +57,7 @@ double Probability(const json& value, const std::string& field) {
 }
 
 int CountAtLeast(const json& value, const std::string& field, int lo, int hi) {
-  const int n = Integer(value, field);
-  if (n < lo || n > hi) throw ScenarioError(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return n;
+  return Integer(value, field, lo, hi);
 }
 
 std::vector<Vec2> Points(const json& value, const std::string& field) {

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "harness/io/output_file.h"
 #include "harness/network/scheduler.h"
 #include "harness/network/strict_json.h"
 #include "harness/sim/trial.h"
@@ -28,7 +29,6 @@ using namespace network::json_fields;  // NOLINT: the field readers are this fil
 constexpr std::array<std::string_view, 3> kSweepKeys = {"trials", "axes", "plots"};
 constexpr std::array<std::string_view, 2> kAxisKeys = {"key", "values"};
 constexpr std::array<std::string_view, 5> kPlotKeys = {"name", "metrics", "x", "series", "panels"};
-constexpr int kMaxTrials = 1'000'000;
 
 std::string Text(const json& value, const std::string& field) {
   if (!value.is_string() || value.get<std::string>().empty()) throw ScenarioError(field, "not a non-empty string");
@@ -71,20 +71,7 @@ std::uint64_t BaseSeed(const json& document) {
   return it != document.end() && it->is_number_unsigned() ? it->get<std::uint64_t>() : 1;
 }
 
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path temporary = path.string() + ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(temporary.string() + ": cannot be written");
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) throw std::runtime_error(path.string() + ": cannot be written (" + error.message() + ")");
-}
-
-// metrics.json of an earlier run of the same configuration, if complete.
+// metrics.json of an earlier run of the same trial (same key), if complete.
 std::optional<json> Reusable(const std::filesystem::path& path, const SweepTrial& trial) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
@@ -93,7 +80,7 @@ std::optional<json> Reusable(const std::filesystem::path& path, const SweepTrial
   try {
     json metrics = json::parse(text.str());
     if (metrics.is_object() && metrics.value("sweep_trial", std::string()) == trial.name &&
-        metrics.value("seed", std::uint64_t{0}) == trial.scenario.seed) {
+        metrics.value("trial_key", std::string()) == trial.key) {
       return metrics;
     }
   } catch (const json::exception&) {
@@ -102,6 +89,18 @@ std::optional<json> Reusable(const std::filesystem::path& path, const SweepTrial
 }
 
 }  // namespace
+
+std::string TrialKey(const json& configured, std::uint64_t seed) {
+  const std::string text = std::string("cuv ") + CUVTRACK_VERSION + "\n" + configured.dump() + "\nseed " + std::to_string(seed);
+  std::uint64_t hash = 0xcbf29ce484222325ULL;  // FNV-1a offset basis
+  for (const char c : text) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 0x100000001b3ULL;  // FNV prime
+  }
+  std::array<char, 17> hex{};
+  std::snprintf(hex.data(), hex.size(), "%016llx", static_cast<unsigned long long>(hash));
+  return hex.data();
+}
 
 std::string ValueText(const json& value) {
   if (value.is_number()) return FormatNumber(value.get<double>());
@@ -123,8 +122,7 @@ SweepSpec ParseSweepSpec(const json& document) {
   CheckKeys(v, kSweepKeys, "sweep");
   SweepSpec spec;
   if (const auto t = v.find("trials"); t != v.end()) {
-    spec.trials = Integer(*t, "sweep.trials");
-    if (spec.trials < 1 || spec.trials > kMaxTrials) throw ScenarioError("sweep.trials", "must be in [1, 1000000]");
+    spec.trials = Integer(*t, "sweep.trials", 1, kMaxSweepTrials);
   }
   const json& axes = Require(v, "axes", "sweep");
   if (!axes.is_array() || axes.empty()) throw ScenarioError("sweep.axes", "not a non-empty array");
@@ -187,7 +185,7 @@ json WithValue(json document, const std::string& key, const json& value) {
 std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> trials_override) {
   const SweepSpec spec = ParseSweepSpec(document);
   const int trials = trials_override.value_or(spec.trials);
-  if (trials < 1) throw ScenarioError("--trials", "must be >= 1");
+  if (trials < 1 || trials > kMaxSweepTrials) throw ScenarioError("--trials", "must be in [1, " + std::to_string(kMaxSweepTrials) + "]");
   json base = document;
   base.erase("sweep");
   const std::uint64_t seed = BaseSeed(document);
@@ -195,8 +193,8 @@ std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> tri
   for (const SweepAxis& axis : spec.axes) {
     configurations *= axis.values.size();
     // Checked per axis, so the product cannot overflow before it is caught.
-    if (configurations * static_cast<std::size_t>(trials) > kMaxTrials) {
-      throw ScenarioError("sweep", "more than 1000000 trials (configurations × trials)");
+    if (configurations * static_cast<std::size_t>(trials) > kMaxSweepTrials) {
+      throw ScenarioError("sweep", "more than " + std::to_string(kMaxSweepTrials) + " trials (configurations × trials)");
     }
   }
   std::vector<SweepTrial> out;
@@ -223,8 +221,9 @@ std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> tri
       throw ScenarioError("sweep (" + where + ")", e.what());
     }
     for (int k = 0; k < trials; ++k) {
-      SweepTrial t{static_cast<int>(c), k, values, name + "trial" + std::to_string(k), scenario};
+      SweepTrial t{static_cast<int>(c), k, values, name + "trial" + std::to_string(k), scenario, {}};
       t.scenario.seed = network::Mix64(seed + static_cast<std::uint64_t>(k));
+      t.key = TrialKey(configured, t.scenario.seed);
       out.push_back(std::move(t));
     }
   }
@@ -236,7 +235,7 @@ SweepOutcome RunSweep(const json& document, const SweepOptions& options) {
   const std::filesystem::path root = std::filesystem::path(options.out_dir) / "trials";
   std::error_code error;
   std::filesystem::create_directories(root, error);
-  if (error) throw std::runtime_error(root.string() + ": cannot be created (" + error.message() + ")");
+  if (error) throw io::OutputError(root.string() + ": cannot be created (" + error.message() + ")");
   const std::size_t total = outcome.trials.size();
   outcome.metrics.assign(total, json());
   std::atomic<std::size_t> next{0};
@@ -264,8 +263,11 @@ SweepOutcome RunSweep(const json& document, const SweepOptions& options) {
           const TrialResult result = RunTrial(trial.scenario, trial_options);
           metrics = MetricsJson(trial.scenario, result.metrics);
           (*metrics)["sweep_trial"] = trial.name;
-          std::filesystem::create_directories(dir);
-          WriteFileAtomically(file, metrics->dump(2) + "\n");
+          (*metrics)["trial_key"] = trial.key;
+          std::error_code dir_error;
+          std::filesystem::create_directories(dir, dir_error);
+          if (dir_error) throw io::OutputError(dir.string() + ": cannot be created (" + dir_error.message() + ")");
+          io::WriteFileAtomically(file, metrics->dump(2) + "\n");
         }
         outcome.metrics[k] = std::move(*metrics);
         const std::lock_guard<std::mutex> lock(mutex);
@@ -274,9 +276,15 @@ SweepOutcome RunSweep(const json& document, const SweepOptions& options) {
         if (options.progress) options.progress(done, static_cast<int>(total), trial, was_reused);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex);
+        // The trial is named, and the kind of failure kept: bad input stays bad input (exit 2),
+        // an unwritable file an output error, whichever thread found it.
         if (!failure) {
           try {
             throw;
+          } catch (const ScenarioError& e) {
+            failure = std::make_exception_ptr(ScenarioError("trial " + trial.name, e.what()));
+          } catch (const io::OutputError& e) {
+            failure = std::make_exception_ptr(io::OutputError("trial " + trial.name + ": " + e.what()));
           } catch (const std::exception& e) {
             failure = std::make_exception_ptr(std::runtime_error("trial " + trial.name + ": " + e.what()));
           }

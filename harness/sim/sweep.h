@@ -16,8 +16,10 @@
 /// Every configuration (the product of the axes, first axis slowest) runs `trials` trials.
 /// Trial k of every configuration has the same seed, Mix64(seed + k), so configurations
 /// are compared on the same random worlds (common random numbers). Each trial writes
-/// DIR/trials/<name>/metrics.json when it finishes; a rerun reuses the trials whose file is
-/// there and carries the same configuration, so an interrupted sweep resumes.
+/// DIR/trials/<name>/metrics.json when it finishes (atomically: complete or absent); a rerun
+/// reuses a trial only when its file carries the same trial key, a hash of everything that
+/// determines the trial (the configured scenario document, its seed, the tool version), so
+/// an interrupted sweep resumes and an edited scenario never reuses stale trials.
 
 #include <cstdint>
 #include <functional>
@@ -30,6 +32,10 @@
 #include "harness/sim/sim_scenario.h"
 
 namespace cuvtrack::sim {
+
+/// Most trials one sweep may have (configurations × trials); every trial is held in memory
+/// with its scenario while the sweep runs.
+inline constexpr int kMaxSweepTrials = 100'000;
 
 /// One axis of the grid.
 struct SweepAxis {
@@ -64,7 +70,15 @@ struct SweepTrial {
   /// separators, so it is also a plain CSV field).
   std::string name;
   SimScenario scenario;
+  /// TrialKey of this trial: 16 hex digits, stored in its metrics.json as "trial_key".
+  std::string key;
 };
+
+/// The reuse key of a trial: FNV-1a (64 bit) over the tool version, the configured scenario
+/// document (the sweep's scenario with this configuration's axis values set, "sweep"
+/// removed, as canonical JSON: keys sorted, no whitespace) and the trial's seed, as 16 hex
+/// digits. Two trials share a key only when they would compute the same metrics.
+[[nodiscard]] std::string TrialKey(const nlohmann::json& configured, std::uint64_t seed);
 
 /// Parses the "sweep" object of `document` (a scenario). Throws network::ScenarioError
 /// naming the field, e.g. "sweep.axes[1].key: unknown scenario key".
@@ -75,7 +89,7 @@ struct SweepTrial {
 [[nodiscard]] nlohmann::json WithValue(nlohmann::json document, const std::string& key, const nlohmann::json& value);
 
 /// Every trial of the grid, each scenario validated (a bad configuration is reported before
-/// any trial runs); more than 10⁶ trials in all is a ScenarioError. `trials_override` replaces SweepSpec::trials (e.g. a reduced CI sweep).
+/// any trial runs); more than kMaxSweepTrials trials in all is a ScenarioError. `trials_override` replaces SweepSpec::trials (e.g. a reduced CI sweep).
 [[nodiscard]] std::vector<SweepTrial> ExpandSweep(const nlohmann::json& document, std::optional<int> trials_override = {});
 
 /// How to run a sweep.
@@ -103,8 +117,9 @@ struct SweepOutcome {
 
 /// Runs (or reuses) every trial with `jobs` worker threads (trials are independent and
 /// deterministic, so the results do not depend on jobs), writing DIR/trials/*/metrics.json.
-/// Throws network::ScenarioError for a bad sweep, std::runtime_error when a file cannot be
-/// written or a trial fails (naming the trial).
+/// Throws network::ScenarioError for a bad sweep or a trial whose input is bad (naming the
+/// trial; an input error found in a worker thread stays an input error), io::OutputError
+/// when a file cannot be written, std::runtime_error when a trial fails otherwise.
 [[nodiscard]] SweepOutcome RunSweep(const nlohmann::json& document, const SweepOptions& options);
 
 /// summary.csv: one row per trial (name, configuration, trial, seed, the axis values, then

@@ -34,5 +34,17 @@ TEST(Environment, RejectsDegenerateOrNonConvex) {
   EXPECT_THROW(Environment({{0, 0}, {std::numeric_limits<double>::infinity(), 0}, {0, 1}}), std::invalid_argument);
 }
 
+// A 1e300-wide square has an area beyond double range; it used to be called "zero area".
+TEST(Environment, TooLargeIsNamedAsSuch) {
+  try {
+    const Environment e({{0, 0}, {1e300, 0}, {1e300, 1e300}, {0, 1e300}});
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "is too large: its diameter must be at most 1e150");
+  }
+  const Environment big({{0, 0}, {1e149, 0}, {1e149, 1e149}, {0, 1e149}});
+  EXPECT_EQ(big.polygon().size(), 4u);
+}
+
 }  // namespace
 }  // namespace cuvtrack::geometry

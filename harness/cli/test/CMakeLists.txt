@@ -37,3 +37,9 @@ endfunction()
 cuvtrack_add_scenario_test(explore_integration_test explore_integration_test.cpp)  # `cuv explore`, `cuv replay`
 cuvtrack_add_scenario_test(run_integration_test run_integration_test.cpp)          # `cuv run`, `cuv sweep`
 cuvtrack_add_scenario_test(robot_loop_integration_test robot_loop_integration_test.cpp)  # whole-robot agents: `cuv run --strategy`, `cuv explore` of closed loops
+
+# The reliability suite: hostile inputs for every subcommand against the built binary,
+# output failures, an interrupted and resumed sweep, two sweeps into one --out (a few seconds).
+add_test(NAME cuv_reliability
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:cuv> ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(cuv_reliability PROPERTIES LABELS reliability TIMEOUT 300)

@@ -62,7 +62,7 @@ TEST(RunIntegration, BadScenariosExitTwoNamingTheField) {
     std::ofstream(dir / name) << text;
     return (dir / name).string();
   };
-  ExpectOneErrorLine(Cuv({"run", write("syntax.json", "{\"environment\": ")}), "not valid JSON");
+  ExpectOneErrorLine(Cuv({"run", write("syntax.json", "{\"environment\": ")}), "invalid JSON");
   ExpectOneErrorLine(Cuv({"run", write("nan.json", R"({"environment": {"width": -3, "height": 5}, "duration": 5,
                                                         "task": "tracking", "robots": {"count": 2}})")}),
                      "environment.width: must be > 0");

@@ -42,7 +42,7 @@ TEST(ScenarioTest, ParsesAValidScenario) {
 }
 
 TEST(ScenarioTest, ErrorsNameTheField) {
-  EXPECT_EQ(ErrorOf("{").rfind("not valid JSON", 0), 0u);
+  EXPECT_EQ(ErrorOf("{").rfind("invalid JSON: ", 0), 0u);
   EXPECT_EQ(ErrorOf("[1]"), "the scenario is not a JSON object");
   EXPECT_EQ(ErrorOf(With("\"protocol\": \"sequential\"", "\"protocol\": \"gossip\"")).substr(0, 130),
             "protocol: unknown value \"gossip\" (expected one of find_exchange_set, find_exchange_set_paper, "

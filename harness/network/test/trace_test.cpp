@@ -32,7 +32,10 @@ TEST(TraceTest, RejectsBadLinesWithTheirNumber) {
   };
   EXPECT_EQ(error(""), "line 1: empty trace");
   EXPECT_EQ(error(R"({"cuv_trace":2})"), "line 1: cuv_trace: unsupported trace version");
-  EXPECT_EQ(error(header + "\nnot json"), "line 2: not valid JSON");
+  EXPECT_EQ(error(header + "\nnot json").rfind("line 2: not valid JSON (parse error at line 1", 0), 0u) << error(header + "\nnot json");
+  // A number beyond double range and a repeated key are input errors too, not internal ones.
+  EXPECT_EQ(error(header + "\n{\"index\": 1e400}").rfind("line 2: not valid JSON (number overflow", 0), 0u);
+  EXPECT_EQ(error(header + "\n{\"index\": 0, \"index\": 0}"), "line 2: index: duplicate key");
   EXPECT_EQ(error(header + "\n" + R"({"index":0,"action":"deliver","from":-1,"to":0,"kind":"nope","session":0,"hash":"0000000000000000"})"),
             "line 2: kind: unknown kind");
   EXPECT_EQ(error(header + "\n" + R"({"index":3,"action":"deliver","from":-1,"to":0,"kind":"start","session":0,"hash":"0000000000000000"})"),

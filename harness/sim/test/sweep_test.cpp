@@ -78,5 +78,68 @@ TEST(Sweep, RunsWritesAndResumes) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 14: after an edit of the scenario (here its duration) a rerun into the same directory
+// reused every old trial and summary.csv was stale. Only an unchanged trial is reused now.
+TEST(Sweep, AnEditedScenarioNeverReusesOldTrials) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "cuvtrack_sweep_edit_test";
+  std::filesystem::remove_all(dir);
+  SweepOptions options;
+  options.out_dir = dir.string();
+  options.trials = 1;
+  nlohmann::json d = Grid();
+  d["sweep"]["axes"].erase(1);
+  d["sweep"].erase("plots");
+  const SweepOutcome first = RunSweep(d, options);
+  ASSERT_EQ(first.trials.size(), 2u);
+  d["duration"] = 4;
+  const SweepOutcome edited = RunSweep(d, options);
+  EXPECT_EQ(edited.reused, 0);
+  EXPECT_NE(edited.metrics[0]["steps"], first.metrics[0]["steps"]);
+  // Only the configuration whose scenario changed reruns.
+  d["sweep"]["axes"][0]["values"] = {2, 4};
+  const SweepOutcome extended = RunSweep(d, options);
+  EXPECT_EQ(extended.reused, 1);
+  EXPECT_EQ(RunSweep(d, options).reused, 2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Sweep, TheTrialKeyCoversScenarioAndSeedButNotFormatting) {
+  const nlohmann::json a = nlohmann::json::parse(R"({"duration": 3, "robots": {"count": 2}})");
+  const nlohmann::json same = nlohmann::json::parse(R"({ "robots" : {"count":2},
+                                                         "duration":3 })");
+  EXPECT_EQ(TrialKey(a, 1), TrialKey(same, 1));
+  EXPECT_EQ(TrialKey(a, 1).size(), 16u);
+  EXPECT_NE(TrialKey(a, 1), TrialKey(a, 2));
+  nlohmann::json b = a;
+  b["robots"]["count"] = 3;
+  EXPECT_NE(TrialKey(a, 1), TrialKey(b, 1));
+  const std::vector<SweepTrial> trials = ExpandSweep(Grid());
+  std::set<std::string> keys;
+  for (const SweepTrial& t : trials) keys.insert(t.key);
+  EXPECT_EQ(keys.size(), trials.size());
+}
+
+// A grid point whose robots cannot be placed is bad input in a worker thread too (it was an
+// internal error in `cuv sweep`, exit 1, and bad input in `cuv run`, exit 2).
+TEST(Sweep, BadInputInAWorkerStaysBadInput) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "cuvtrack_sweep_bad_worker_test";
+  std::filesystem::remove_all(dir);
+  nlohmann::json d = Grid();
+  d["environment"] = {{"width", 2}, {"height", 2}};
+  d["robots"]["sigma"] = 0.4;
+  d["sweep"]["axes"] = {{{"key", "robots.count"}, {"values", {1, 60}}}};
+  d["sweep"].erase("plots");
+  SweepOptions options;
+  options.out_dir = dir.string();
+  options.jobs = 2;
+  try {
+    static_cast<void>(RunSweep(d, options));
+    FAIL() << "no error";
+  } catch (const network::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("trial robots.count=60__trial"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace cuvtrack::sim

@@ -1,0 +1,8 @@
+# What every part of the harness shares about talking to the outside: the one input-error
+# type (exit 2 in `cuv`) and the one way an output file is written (complete or not at all).
+add_library(cuvtrack_io STATIC output_file.cpp)
+target_include_directories(cuvtrack_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(cuvtrack_io PRIVATE cuvtrack_warnings)
+
+cuvtrack_add_test(io_test unit test/output_file_test.cpp)
+target_link_libraries(io_test PRIVATE cuvtrack_io)
