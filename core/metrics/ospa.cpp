@@ -45,6 +45,20 @@ ScaledAssignment SolveScaled(const std::vector<double>& r, int m, int n, double 
   return out;
 }
 
+// Eq. (11) as written, for powers that neither overflow nor underflow.
+OspaResult PlainOspa(const std::vector<double>& r, int m, int n, double cutoff, double order) {
+  CostMatrix cost{m, n, {}};
+  cost.values.reserve(r.size());
+  for (const double rij : r) cost.values.push_back(std::pow(rij, order));
+  const double matched = SolveAssignment(cost).cost;
+  const double unmatched = std::pow(cutoff, order) * (n - m);
+  OspaResult result;
+  result.localization = std::pow(matched / n, 1.0 / order);
+  result.cardinality = std::pow(unmatched / n, 1.0 / order);
+  result.distance = std::min(cutoff, std::pow((matched + unmatched) / n, 1.0 / order));
+  return result;
+}
+
 }  // namespace
 
 OspaResult OspaComponents(std::span<const Vec2> x, std::span<const Vec2> y, double cutoff, double order) {
@@ -59,20 +73,24 @@ OspaResult OspaComponents(std::span<const Vec2> x, std::span<const Vec2> y, doub
   for (const Vec2& xi : x) {
     for (const Vec2& yj : y) r.push_back(std::min(cutoff, (xi - yj).norm()));
   }
-  // localization = s (Σ (r/s)^p / n)^{1/p} for any s > 0. The first pass scales by the
+  // The plain formula of eq. (11) whenever every power is a normal double (always for the
+  // paper's c = 10, p = 1): same bits as ever.
+  double smallest = cutoff;
+  for (const double rij : r) smallest = rij > 0.0 ? std::min(smallest, rij) : smallest;
+  const double c_p = std::pow(cutoff, order);
+  if (c_p * n < 1e300 && std::pow(smallest, order) > 1e-250) return PlainOspa(r, m, n, cutoff, order);
+  // Otherwise localization = s (Σ (r/s)^p / n)^{1/p} for any s > 0. The first pass scales by the
   // largest r, so nothing overflows; terms far below the scale may underflow to 0, which for
   // large p changes the answer, so the assignment is re-solved with s = its own largest
-  // matched r until that scale stops changing (at most a few passes; one when nothing
+  // matched r until that scale stops changing (at most three passes; one when nothing
   // underflows, e.g. p = 1).
   double localization = 0.0;
   if (m > 0) {
     double scale = *std::max_element(r.begin(), r.end());
     if (scale > 0.0) {
-      double smallest = scale;
-      for (const double rij : r) smallest = rij > 0.0 ? std::min(smallest, rij) : smallest;
       const bool may_underflow = std::pow(smallest / scale, order) < 1e-250;
       ScaledAssignment pass = SolveScaled(r, m, n, scale, order);
-      for (int k = 0; may_underflow && k < 3 && pass.largest > 0.0 && pass.largest < scale; ++k) {
+      for (int k = 0; may_underflow && k < 2 && pass.largest > 0.0 && pass.largest < scale; ++k) {
         scale = pass.largest;
         pass = SolveScaled(r, m, n, scale, order);
       }

@@ -1,6 +1,10 @@
 #include "core/metrics/ospa.h"
 
+#include <algorithm>
+#include <limits>
 #include <cmath>
+#include <numeric>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -62,6 +66,46 @@ TEST(Ospa, LargeOrdersKeepSmallMatchedDistances) {
   const OspaResult r = OspaComponents(x, y, 1e6, 1000.0);
   EXPECT_NEAR(r.distance, std::pow((std::pow(0.5, 1000.0) + std::pow(0.25, 1000.0)) / 2.0, 1e-3), 1e-12);
   EXPECT_GT(r.distance, 0.49);
+}
+
+// Brute force over every assignment, each sum scaled by its own largest term (so no power
+// over- or underflows): ((1/n) min_π (Σ d_c^p + c^p (n − m)))^{1/p} for |X| ≤ |Y| ≤ 5.
+double BruteForceOspa(Set x, Set y, double c, double p) {
+  if (x.size() > y.size()) std::swap(x, y);
+  const std::size_t m = x.size();
+  const std::size_t n = y.size();
+  if (n == 0) return 0.0;
+  std::vector<int> columns(n);
+  std::iota(columns.begin(), columns.end(), 0);
+  double best = std::numeric_limits<double>::infinity();
+  do {
+    std::vector<double> terms(n - m, c);
+    for (std::size_t i = 0; i < m; ++i) terms.push_back(std::min(c, (x[i] - y[static_cast<std::size_t>(columns[i])]).norm()));
+    const double top = *std::max_element(terms.begin(), terms.end());
+    double sum = 0.0;
+    for (const double t : terms) sum += top > 0.0 ? std::pow(t / top, p) : 0.0;
+    best = std::min(best, top * std::pow(sum / static_cast<double>(n), 1.0 / p));
+  } while (std::next_permutation(columns.begin(), columns.end()));
+  return std::min(c, best);
+}
+
+TEST(Ospa, MatchesBruteForceForExtremeCutoffsAndOrders) {
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> coordinate(0.0, 1.0);
+  for (const double spread : {1e-3, 1.0, 1e6}) {
+    for (const double c : {0.5, 10.0, 1e200}) {
+      for (const double p : {1.0, 2.0, 50.0, 1000.0}) {
+        for (int trial = 0; trial < 3; ++trial) {
+          Set x(static_cast<std::size_t>(trial + 1));
+          Set y(4);
+          for (Vec2& v : x) v = spread * Vec2(coordinate(rng), coordinate(rng));
+          for (Vec2& v : y) v = spread * Vec2(coordinate(rng), coordinate(rng));
+          const double expected = BruteForceOspa(x, y, c, p);
+          EXPECT_NEAR(Ospa(x, y, c, p), expected, 1e-9 * expected) << "spread " << spread << " c " << c << " p " << p;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
