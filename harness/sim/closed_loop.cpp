@@ -8,6 +8,7 @@
 
 #include "core/geometry/convex_polygon.h"
 #include "core/geometry/diagram.h"
+#include "core/messages/message.h"
 #include "core/messages/wire.h"
 #include "core/metrics/coverage.h"
 #include "core/metrics/ospa.h"
@@ -342,7 +343,17 @@ void ClosedLoop::SimulateStep(const std::vector<const robot::RobotAgent*>& robot
     estimates_[k] = ClampToEnvironment(s, truth_[k] + errors_[k].error());
   }
   if (phd_) {
-    for (int k = 0; k < n_; ++k) scans_[k] = phd_->sensor.Simulate(truth_[k], targets_->positions(), measurement_rng_);
+    for (int k = 0; k < n_; ++k) {
+      scans_[k] = phd_->sensor.Simulate(truth_[k], targets_->positions(), measurement_rng_);
+      // A scan travels in one message (one sum per measurement): more is a scenario the
+      // protocol cannot carry, reported as such rather than as an encoding failure.
+      if (scans_[k].size() > messages::kMaxSums) {
+        throw network::ScenarioError("targets", "robot " + std::to_string(k) + " measured " + std::to_string(scans_[k].size()) +
+                                                    " returns in one scan, more than a message carries (" +
+                                                    std::to_string(messages::kMaxSums) +
+                                                    "); lower targets.count, targets.birth_rate or filter.clutter_rate");
+      }
+    }
   }
 }
 

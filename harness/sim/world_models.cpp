@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "core/control/robot_decision.h"
 #include "core/geometry/convex_polygon.h"
@@ -55,6 +56,16 @@ double Reflect(double x, double lo, double hi) {
   return y <= hi - lo ? lo + y : hi - (y - (hi - lo));
 }
 
+// The boundary start has no room: name both causes, the count and the balls' size.
+network::ScenarioError TooCrowded(const SimScenario& s, double clearance) {
+  std::ostringstream radius;
+  radius.precision(6);
+  radius << clearance;
+  return network::ScenarioError("robots", "cannot start " + std::to_string(s.robots.count) +
+                                              " robots along the boundary with disjoint balls of radius up to " + radius.str() +
+                                              " m (lower robots.count or robots.sigma)");
+}
+
 // `count` points uniform in E.
 std::vector<Vec2> UniformPoints(const SimScenario& s, int count, std::mt19937_64& rng) {
   std::vector<Vec2> points;
@@ -76,13 +87,11 @@ std::vector<Vec2> BoundaryPositions(const SimScenario& s, std::span<const double
     const double d = inset + ring * gap;
     const Vec2 lo(d, d);
     const Vec2 hi(s.width - d, s.height - d);
-    if (hi.x() - lo.x() < gap || hi.y() - lo.y() < gap) {
-      throw network::ScenarioError("robots.count", "too many robots to start along the boundary with disjoint balls");
-    }
+    if (hi.x() - lo.x() < gap || hi.y() - lo.y() < gap) throw TooCrowded(s, c);
     const double perimeter = 2.0 * ((hi.x() - lo.x()) + (hi.y() - lo.y()));
     // Arc spacing √2·gap keeps robots on either side of a corner gap apart in the plane.
     const int here = std::min(remaining, static_cast<int>(std::floor(perimeter / (std::sqrt(2.0) * gap))));
-    if (here < 1) throw network::ScenarioError("robots.count", "too many robots to start along the boundary with disjoint balls");
+    if (here < 1) throw TooCrowded(s, c);
     for (int k = 0; k < here; ++k) positions.push_back(OnRectangle(lo, hi, perimeter * k / here));
     remaining -= here;
   }

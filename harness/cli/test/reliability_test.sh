@@ -207,6 +207,17 @@ expect 2 "robots.count: must be in [1, 1000]" -- run "$(w many.json '{"environme
   "task": "tracking", "robots": {"count": 2000000}}')" --out "$WORK/run_bad" --quiet
 expect 2 "" -- run "$(w crowded.json '{"environment": {"width": 2, "height": 2}, "duration": 3, "task": "tracking",
   "robots": {"count": 60, "placement": "random", "sigma": 0.4}, "targets": {"count": 1}}')" --out "$WORK/run_bad" --quiet
+expect 2 "more than a message carries" -- run "$(w crowd_t.json '{"environment": {"width": 14, "height": 14}, "duration": 2,
+  "task": "tracking", "robots": {"count": 3}, "targets": {"count": 30000}}')" --out "$WORK/run_bad" --quiet
+expect 2 "lower robots.count or robots.sigma" -- run "$(w huge_sigma.json '{"environment": {"width": 14, "height": 14},
+  "duration": 2, "task": "tracking", "robots": {"count": 3, "sigma": 1e300}}')" --out "$WORK/run_bad" --quiet
+expect 2 "time_step: must be > 0" -- run "$(w ts0.json '{"environment": {"width": 14, "height": 14}, "duration": 2,
+  "time_step": 0, "task": "tracking", "robots": {"count": 3}}')" --quiet
+expect 2 "more than 1e7 steps" -- run "$(w ts_tiny.json '{"environment": {"width": 14, "height": 14}, "duration": 2,
+  "time_step": 1e-300, "task": "tracking", "robots": {"count": 3}}')" --quiet
+expect 2 "not a JSON object" -- run "$(w rnull.json 'null')" --quiet
+expect 2 "robot 99 does not exist" -- run "$(w rcrash.json '{"environment": {"width": 14, "height": 14}, "duration": 2,
+  "task": "tracking", "robots": {"count": 3}, "faults": "crash=99@1"}')" --quiet
 expect 2 "duplicate key" -- run "$(w rdup.json '{"duration": 3, "duration": 4}')" --quiet
 expect 2 "seed" -- run "$(w rseed.json '{"environment": {"width": 14, "height": 14}, "duration": 3, "seed": -1,
   "task": "tracking", "robots": {"count": 3}}')" --quiet
