@@ -37,7 +37,8 @@ constexpr const char* kFooter = R"(Strategies:
               --schedules is the budget; "complete": true when nothing was cut off
 
 Faults (random, pct, lockstep): --faults KEY=VALUE,... with each key at most once:
-  drop=P, dup=P, delay=P   rates in [0, 1] per delivery (delay: behind its channel's other messages)
+  drop=P, dup=P, delay=P   rates per delivery, drop in [0, 1], dup and delay in [0, 0.99]
+                           (delay: behind its channel's other messages)
   partition=R+R+...@A-B    robots R cut off from the rest for epochs A..B, then healed
   crash=R@E                robot R crash-stops at epoch E (never acts again)
   seed=N                   the fault stream's seed (default: --seed)

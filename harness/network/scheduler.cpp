@@ -109,7 +109,18 @@ int SmallInt(const std::string& text, const std::string& what) {
   return v;
 }
 
-double Rate(const std::string& key, const std::string& value) {
+std::string RateText(double p) {
+  std::ostringstream s;
+  s.precision(17);
+  s << p;
+  return s.str();
+}
+
+// dup and delay at rate 1 never end a run (every copy is copied again, every message waits
+// behind another forever), and near 1 the run grows as 1/(1 − p); 0.99 is still seconds.
+constexpr double kMaxRepeatRate = 0.99;
+
+double Rate(const std::string& key, const std::string& value, double max = 1.0) {
   std::size_t used = 0;
   double p = 0.0;
   // stod accepts leading blanks, hex and "inf"; the grammar takes plain decimals only.
@@ -120,7 +131,7 @@ double Rate(const std::string& key, const std::string& value) {
     used = 0;
   }
   if (used == 0 || used != value.size() || !std::isfinite(p)) BadFaults(key + " '" + value + "' is not a number");
-  if (p < 0.0 || p > 1.0) BadFaults(key + " must be in [0, 1], got " + value);
+  if (p < 0.0 || p > max) BadFaults(key + " must be in [0, " + (max == 1.0 ? "1" : "0.99") + "], got " + value);
   return p;
 }
 
@@ -149,12 +160,6 @@ Crash ParseCrash(const std::string& value) {
   return Crash{SmallInt(value.substr(0, at), "crash robot"), SmallInt(value.substr(at + 1), "crash epoch")};
 }
 
-std::string RateText(double p) {
-  std::ostringstream s;
-  s.precision(17);
-  s << p;
-  return s.str();
-}
 
 }  // namespace
 
@@ -185,9 +190,9 @@ FaultSpec ParseFaultSpec(const std::string& text) {
     } else if (key == "drop") {
       spec.drop = Rate(key, value);
     } else if (key == "dup") {
-      spec.duplicate = Rate(key, value);
+      spec.duplicate = Rate(key, value, kMaxRepeatRate);
     } else if (key == "delay") {
-      spec.delay = Rate(key, value);
+      spec.delay = Rate(key, value, kMaxRepeatRate);
     } else if (key == "partition") {
       spec.partition = ParsePartition(value);
     } else if (key == "crash") {

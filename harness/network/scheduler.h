@@ -105,8 +105,9 @@ struct Crash {
 };
 
 /// Faults, off by default. Grammar (comma-separated, each key at most once):
-///   drop=P, dup=P, delay=P      rates in [0, 1] per delivery (delay moves the head behind the
-///                               other messages of its channel: bounded by that channel's length);
+///   drop=P, dup=P, delay=P      rates per delivery, drop in [0, 1], dup and delay in [0, 0.99]
+///                               (at 1 a run never ends); delay moves the head behind the
+///                               other messages of its channel: bounded by that channel's length;
 ///   partition=R+R+…@A-B         robots R cut off for epochs A … B (0 ≤ A ≤ B);
 ///   crash=R@E                   robot R crash-stops at epoch E ≥ 0;
 ///   seed=N                      the fault stream's seed (default: the run's).

@@ -142,7 +142,8 @@ for bad in "--schedules 0" "--schedules -1" "--schedules 1e15" "--schedules 0x10
   eval "expect 2 \"must be a decimal integer\" -- explore \"\$small\" --strategy pct $bad"
 done
 for bad in "drop=0x1" "drop=1.5" "drop=-0.1" "drop=nan" "drop=inf" "drop=0.1,drop=0.2" "crash=a@1" "bogus=1" "drop" \
-           "drop=0.1," "partition=1+1@1-2" "partition=1@3-2" "seed=-1" "seed=0x2" "crash=1@99999999999"; do
+           "drop=0.1," "partition=1+1@1-2" "partition=1@3-2" "seed=-1" "seed=0x2" "crash=1@99999999999" \
+           "dup=1" "delay=1" "dup=0.995"; do
   expect 2 "--faults" -- explore "$small" --strategy random --schedules 1 --faults "$bad"
 done
 expect 2 "" -- explore "$small" --strategy exhaustive --faults drop=0.1

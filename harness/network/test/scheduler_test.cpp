@@ -67,6 +67,13 @@ TEST(SchedulerTest, ParsesTheFaultGrammar) {
   EXPECT_FALSE(ParseFaultSpec("").any());
   EXPECT_THROW((void)ParseFaultSpec("drop=2"), std::invalid_argument);
   EXPECT_THROW((void)ParseFaultSpec("lose=0.1"), std::invalid_argument);
+  // dup or delay at rate 1 never ends a run (issue 14: explore hung); 0.99 is the bound.
+  EXPECT_THROW((void)ParseFaultSpec("dup=1"), io::InputError);
+  EXPECT_THROW((void)ParseFaultSpec("delay=0.995"), io::InputError);
+  EXPECT_DOUBLE_EQ(ParseFaultSpec("dup=0.99").duplicate, 0.99);
+  EXPECT_DOUBLE_EQ(ParseFaultSpec("drop=1").drop, 1.0);
+  EXPECT_THROW((void)ParseFaultSpec("drop=0x1"), io::InputError);
+  EXPECT_THROW((void)ParseFaultSpec("drop=0.1,drop=0.1"), io::InputError);
   EXPECT_THROW((void)ParseFaultSpec("drop"), std::invalid_argument);
   EXPECT_THROW((void)ParseFaultSpec("drop=0.1x"), std::invalid_argument);
 }
