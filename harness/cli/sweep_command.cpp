@@ -1,5 +1,6 @@
 #include "harness/cli/sweep_command.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -102,6 +103,17 @@ int Run(const SweepCommandOptions& o, std::ostream& out, std::ostream& err) {
     }
   }
   WriteFile(dir / "table.md", sim::SummaryTable(outcome, table_metrics));
+  for (std::size_t k = 0; k < outcome.spec.plots.size(); ++k) {
+    // A metric no trial reports would be an empty plot with exit 0.
+    for (const std::string& metric : outcome.spec.plots[k].metrics) {
+      const bool reported = std::any_of(outcome.metrics.begin(), outcome.metrics.end(),
+                                        [&](const nlohmann::json& m) { return sim::MetricValue(m, metric).has_value(); });
+      if (!reported) {
+        throw BadInput(o.scenario_path + ": sweep.plots[" + std::to_string(k) + "].metrics: \"" + metric +
+                       "\" is reported by no trial (see the columns of summary.csv)");
+      }
+    }
+  }
   for (const sim::SweepPlot& p : outcome.spec.plots) WritePlots(outcome, p, dir, o.format, name);
   out << "{\"trials\": " << outcome.trials.size() << ", \"reused\": " << outcome.reused << ", \"summary\": "
       << nlohmann::json((dir / "summary.csv").string()).dump() << "}\n";

@@ -146,7 +146,12 @@ SweepSpec ParseSweepSpec(const json& document) {
       const json& q = (*p)[k];
       if (!q.is_object()) throw ScenarioError(where, "not an object");
       CheckKeys(q, kPlotKeys, where);
-      SweepPlot plot{Text(Require(q, "name", where), where + ".name"), Texts(Require(q, "metrics", where), where + ".metrics"),
+      const std::string plot_name = Text(Require(q, "name", where), where + ".name");
+      // It names files in the output directory: no separators, no "..", nothing hidden.
+      if (plot_name != Safe(plot_name) || plot_name.front() == '.') {
+        throw ScenarioError(where + ".name", "must be letters, digits, '-', '_', '=' or '.' and not start with '.' (it names a file)");
+      }
+      SweepPlot plot{plot_name, Texts(Require(q, "metrics", where), where + ".metrics"),
                      Text(Require(q, "x", where), where + ".x"), std::nullopt, {}};
       if (plot.metrics.empty()) throw ScenarioError(where + ".metrics", "empty");
       if (const auto s = q.find("series"); s != q.end()) plot.series = Text(*s, where + ".series");
@@ -198,6 +203,7 @@ std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> tri
     }
   }
   std::vector<SweepTrial> out;
+  std::map<std::string, std::size_t> configuration_of_name;
   for (std::size_t c = 0; c < configurations; ++c) {
     // Mixed radix, first axis slowest.
     std::vector<json> values(spec.axes.size());
@@ -211,6 +217,12 @@ std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> tri
     for (std::size_t a = 0; a < spec.axes.size(); ++a) {
       configured = WithValue(std::move(configured), spec.axes[a].key, values[a]);
       name += Safe(spec.axes[a].key + "=" + ValueText(values[a])) + "__";
+    }
+    // Trials of two configurations must never share a directory (values that print alike,
+    // e.g. 0.1 and 0.10000000001, or "a/b" and "a_b").
+    if (const auto [it, fresh] = configuration_of_name.emplace(name, c); !fresh) {
+      throw ScenarioError("sweep.axes", "configurations " + std::to_string(it->second) + " and " + std::to_string(c) +
+                                            " have the same trial name \"" + name + "\" (axis values that print alike)");
     }
     SimScenario scenario;
     try {

@@ -263,6 +263,18 @@ expect 2 "more than 100000 trials" -- sweep "$WORK/grid_huge.json" --out "$WORK/
 expect 2 "trial robots.count=60" -- sweep "$(w grid_crowded.json '{"environment": {"width": 2, "height": 2}, "duration": 3,
   "task": "tracking", "robots": {"count": 1, "placement": "random", "sigma": 0.4}, "targets": {"count": 1},
   "sweep": {"axes": [{"key": "robots.count", "values": [1, 60]}]}}')" --out "$WORK/sw_bad" --quiet -j 2
+base='"environment": {"width": 14, "height": 14}, "duration": 2, "task": "tracking", "robots": {"count": 3}'
+expect 2 "same trial name" -- sweep "$(w sw_alike.json "{$base, \"sweep\": {\"axes\": [{\"key\": \"robots.sigma\",
+  \"values\": [0.1, 0.10000000001]}]}}")" --out "$WORK/sw_bad" --quiet
+expect 2 "it names a file" -- sweep "$(w sw_escape.json "{$base, \"sweep\": {\"axes\": [{\"key\": \"robots.count\",
+  \"values\": [2]}], \"plots\": [{\"name\": \"../escape\", \"metrics\": [\"ospa_mean\"], \"x\": \"robots.count\"}]}}")" \
+  --out "$WORK/sw_bad" --quiet
+[ ! -e "$WORK/escape.svg" ] || fail "a plot name wrote outside --out"
+expect 2 "reported by no trial" -- sweep "$(w sw_nometric.json "{$base, \"sweep\": {\"axes\": [{\"key\": \"robots.count\",
+  \"values\": [2]}], \"plots\": [{\"name\": \"p\", \"metrics\": [\"nope\"], \"x\": \"robots.count\"}]}}")" \
+  --out "$WORK/sw_bad" --quiet
+expect 2 "robots: not an object" -- sweep "$(w sw_obj.json "{$base, \"sweep\": {\"axes\": [{\"key\": \"robots\",
+  \"values\": [1]}]}}")" --out "$WORK/sw_bad" --quiet
 expect_full 1 "standard output" -- sweep "$g" --out "$WORK/sw" --quiet
 expect 1 "cannot" -- sweep "$g" --out "$WORK/afile/sub" --quiet
 

@@ -57,6 +57,15 @@ TEST(Sweep, BadAxesAndPlotsAreNamed) {
   d = Grid();
   d["sweep"]["plots"][0]["x"] = "targets.count";
   EXPECT_THROW(static_cast<void>(ParseSweepSpec(d)), network::ScenarioError);
+  // A plot name is a file name inside the output directory, never a path out of it.
+  d = Grid();
+  d["sweep"]["plots"][0]["name"] = "../escape";
+  EXPECT_THROW(static_cast<void>(ParseSweepSpec(d)), network::ScenarioError);
+  // Two configurations whose values print alike would share one trial directory.
+  d = Grid();
+  d["sweep"].erase("plots");
+  d["sweep"]["axes"] = {{{"key", "robots.sigma"}, {"values", {0.1, 0.10000000001}}}};
+  EXPECT_THROW(static_cast<void>(ExpandSweep(d)), network::ScenarioError);
 }
 
 TEST(Sweep, RunsWritesAndResumes) {
