@@ -1,6 +1,7 @@
 #include "harness/cli/command.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <iostream>
 #include <string>
@@ -33,6 +34,16 @@ CLI::Validator DecimalInteger(std::uint64_t min, std::uint64_t max) {
         return {};
       },
       "INT in " + range);
+}
+
+std::string DefaultOutDir(const std::string& name) {
+  std::string safe = name.empty() ? std::string("_") : name;
+  for (char& c : safe) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '-' || c == '_' || c == '.';
+    if (!ok) c = '_';
+  }
+  if (safe.front() == '.') safe.front() = '_';
+  return "out/" + safe;
 }
 
 int RunApp(CLI::App& app, int argc, const char* const* argv, const CommandResult& result) {

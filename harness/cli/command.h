@@ -7,6 +7,7 @@
 #include <functional>
 #include <ostream>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 
 #include <CLI/CLI.hpp>
@@ -51,6 +52,11 @@ using BadInput = io::InputError;
 /// a usage error "must be a decimal integer in [min, max], got TEXT". CLI11 alone would wrap
 /// -1 to 2^64 − 1, saturate 18446744073709551616 and accept 0x10 or 1e15.
 [[nodiscard]] CLI::Validator DecimalInteger(std::uint64_t min, std::uint64_t max);
+
+/// out/<name>, the default output directory of `cuv run` and `cuv sweep`, with the scenario's
+/// name made a plain file name (characters other than letters, digits, '-', '_' and '.'
+/// become '_', and so does a leading '.'), so that a name like "../../x" stays inside out/.
+[[nodiscard]] std::string DefaultOutDir(const std::string& name);
 
 /// Parses the command line and runs the selected subcommand. `--help` prints to stdout and
 /// gives kExitOk; every usage error gives one error line on stderr and kExitBadInput.

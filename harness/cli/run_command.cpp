@@ -140,7 +140,7 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
     }
   }
   if (scenario.name.empty()) scenario.name = std::filesystem::path(o.scenario_path).stem().string();
-  const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out_dir);
+  const std::filesystem::path dir = o.out_dir.empty() ? DefaultOutDir(scenario.name) : o.out_dir;
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error) throw io::OutputError(dir.string() + ": cannot be created (" + error.message() + ")");

@@ -88,7 +88,7 @@ int Run(const SweepCommandOptions& o, std::ostream& out, std::ostream& err) {
   }
   name = document.contains("name") && document["name"].is_string() ? document["name"].get<std::string>()
                                                                   : std::filesystem::path(o.scenario_path).stem().string();
-  const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("out") / name : std::filesystem::path(o.out_dir);
+  const std::filesystem::path dir = o.out_dir.empty() ? DefaultOutDir(name) : o.out_dir;
   ProgressBar bar(err, "sweep " + name, !o.quiet);
   const sim::SweepOutcome outcome = sim::RunSweep(
       document, sim::SweepOptions{.jobs = o.jobs,

@@ -223,6 +223,12 @@ expect 2 "duplicate key" -- run "$(w rdup.json '{"duration": 3, "duration": 4}')
 expect 2 "seed" -- run "$(w rseed.json '{"environment": {"width": 14, "height": 14}, "duration": 3, "seed": -1,
   "task": "tracking", "robots": {"count": 3}}')" --quiet
 expect 1 "cannot be created" -- run "$loop" --out "$WORK/afile/sub" --quiet
+# A scenario name never takes the default output directory out of out/.
+mkdir -p "$WORK/cwd/deep"
+(cd "$WORK/cwd/deep" && timeout "$LIMIT" "$CUV" run "$(w escape.json '{"name": "../../escaped", "environment": {"width": 14,
+  "height": 14}, "duration": 2, "task": "tracking", "robots": {"count": 3}}')" --quiet >/dev/null 2>&1)
+[ -d "$WORK/cwd/deep/out/_._.._escaped" ] && [ ! -e "$WORK/cwd/escaped" ] && passed=$((passed + 1)) ||
+  fail "a scenario name led the default output directory out of out/"
 # A run that fails half-way (a plot cannot be written) leaves no metrics.json, not even an old one.
 cp -r "$WORK/run_ok" "$WORK/run_half"
 rm "$WORK/run_half/snapshot.svg"
