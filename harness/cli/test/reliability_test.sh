@@ -8,8 +8,8 @@
 #
 # Usage: reliability_test.sh CUV SCENARIOS_DIR
 set -u
-CUV=$1
-SCENARIOS=$2
+CUV=$(realpath "$1")
+SCENARIOS=$(realpath "$2")
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/cuv_reliability.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 passed=0
