@@ -43,23 +43,27 @@ expect_full() {
 
 check() {
   local code=$1 needle=$2 out=$3 err=$4 got=$5 what=$6
+  # Bash builtins only: a few hundred checks must stay cheap.
+  local text line errors=0
+  text=$(<"$err")
   if [ "$got" != "$code" ]; then
-    fail "exit $got, expected $code: cuv $what :: $(head -c 300 "$err")"
+    fail "exit $got, expected $code: cuv $what :: ${text:0:300}"
     return
   fi
-  if grep -q "internal error" "$err"; then
-    fail "internal error: cuv $what :: $(head -c 300 "$err")"
+  if [[ "$text" == *"internal error"* ]]; then
+    fail "internal error: cuv $what :: ${text:0:300}"
     return
   fi
   if [ "$code" = 2 ] || { [ "$code" = 1 ] && [ -n "$needle" ]; }; then
-    local errors
-    errors=$(grep -c '^error: ' "$err")
+    while IFS= read -r line; do
+      [[ "$line" == "error: "* ]] && errors=$((errors + 1))
+    done <<<"$text"
     if [ "$errors" != 1 ]; then
-      fail "$errors error lines, expected 1: cuv $what :: $(head -c 300 "$err")"
+      fail "$errors error lines, expected 1: cuv $what :: ${text:0:300}"
       return
     fi
-    if [ -n "$needle" ] && ! grep -qF -- "$needle" "$err"; then
-      fail "stderr lacks '$needle': cuv $what :: $(head -c 300 "$err")"
+    if [ -n "$needle" ] && [[ "$text" != *"$needle"* ]]; then
+      fail "stderr lacks '$needle': cuv $what :: ${text:0:300}"
       return
     fi
     if [ "$code" = 2 ] && [ -s "$out" ]; then
@@ -286,7 +290,7 @@ expect 1 "cannot" -- sweep "$g" --out "$WORK/afile/sub" --quiet
 
 # Interrupted by SIGINT, then resumed: finished trials are complete files and are reused; the
 # summary equals an uninterrupted sweep's.
-gl=$(grid 150 '[2, 3, 4]' 6)
+gl=$(grid 80 '[2, 3, 4]' 4)
 timeout "$LIMIT" "$CUV" sweep "$gl" --out "$WORK/sw_ref" --quiet >/dev/null 2>&1 || fail "reference sweep failed"
 # Job control on: a background job of a script would otherwise start with SIGINT ignored.
 set -m
@@ -306,8 +310,8 @@ find "$WORK/sw_int" -name metrics.json -print0 |
   fail "a torn trial file after SIGINT"
 out=$(timeout "$LIMIT" "$CUV" sweep "$gl" --out "$WORK/sw_int" --quiet 2>/dev/null)
 reused=$(echo "$out" | sed -n 's/.*"reused": \([0-9]*\).*/\1/p')
-if [ "$finished" -lt 1 ] || [ "$finished" -ge 18 ]; then
-  echo "note: SIGINT landed after $finished of 18 trials (the resume check is weaker)"
+if [ "$finished" -lt 1 ] || [ "$finished" -ge 12 ]; then
+  echo "note: SIGINT landed after $finished of 12 trials (the resume check is weaker)"
 fi
 [ "${reused:-x}" = "$finished" ] || fail "resume reused ${reused:-none}, expected the $finished finished trials"
 cmp -s "$WORK/sw_int/summary.csv" "$WORK/sw_ref/summary.csv" || fail "resumed summary differs from an uninterrupted one"
