@@ -142,7 +142,7 @@ expect 0 "" -- explore "$small" --strategy random --schedules 2 --seed 184467440
 expect 2 "--strategy" -- explore "$small" --strategy bogus
 for bad in "--schedules 0" "--schedules -1" "--schedules 1e15" "--schedules 0x10" "--schedules 99999999999" \
            "--seed -1" "--seed 18446744073709551616" "--seed 0x1" "--seed 1.5" "--seed 1e3" "--seed +1" "--seed ''" \
-           "--depth 0" "--depth 1e9" "--depth 1001" "--depth 3.5"; do
+           "--depth 0" "--depth 1e9" "--depth 1001" "--depth 3.5" "--max-deliveries -1" "--max-deliveries 0x10"; do
   eval "expect 2 \"must be a decimal integer\" -- explore \"\$small\" --strategy pct $bad"
 done
 for bad in "drop=0x1" "drop=1.5" "drop=-0.1" "drop=nan" "drop=inf" "drop=0.1,drop=0.2" "crash=a@1" "bogus=1" "drop" \
