@@ -1,5 +1,6 @@
 #include "harness/cli/sweep_command.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -87,7 +88,7 @@ int Run(const SweepCommandOptions& o, std::ostream& out, std::ostream& err) {
   }
   name = document.contains("name") && document["name"].is_string() ? document["name"].get<std::string>()
                                                                   : std::filesystem::path(o.scenario_path).stem().string();
-  const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("out") / name : std::filesystem::path(o.out_dir);
+  const std::filesystem::path dir = o.out_dir.empty() ? DefaultOutDir(name) : o.out_dir;
   ProgressBar bar(err, "sweep " + name, !o.quiet);
   const sim::SweepOutcome outcome = sim::RunSweep(
       document, sim::SweepOptions{.jobs = o.jobs,
@@ -102,6 +103,17 @@ int Run(const SweepCommandOptions& o, std::ostream& out, std::ostream& err) {
     }
   }
   WriteFile(dir / "table.md", sim::SummaryTable(outcome, table_metrics));
+  for (std::size_t k = 0; k < outcome.spec.plots.size(); ++k) {
+    // A metric no trial reports would be an empty plot with exit 0.
+    for (const std::string& metric : outcome.spec.plots[k].metrics) {
+      const bool reported = std::any_of(outcome.metrics.begin(), outcome.metrics.end(),
+                                        [&](const nlohmann::json& m) { return sim::MetricValue(m, metric).has_value(); });
+      if (!reported) {
+        throw BadInput(o.scenario_path + ": sweep.plots[" + std::to_string(k) + "].metrics: \"" + metric +
+                       "\" is reported by no trial (see the columns of summary.csv)");
+      }
+    }
+  }
   for (const sim::SweepPlot& p : outcome.spec.plots) WritePlots(outcome, p, dir, o.format, name);
   out << "{\"trials\": " << outcome.trials.size() << ", \"reused\": " << outcome.reused << ", \"summary\": "
       << nlohmann::json((dir / "summary.csv").string()).dump() << "}\n";
@@ -118,13 +130,21 @@ void AddSweepCommand(CLI::App& app, CommandResult& result) {
   CLI::App* sweep = app.add_subcommand("sweep", kDescription);
   auto options = std::make_shared<SweepCommandOptions>();
   sweep->add_option("SCENARIO", options->scenario_path, "Scenario JSON file with a \"sweep\" object")->required();
-  sweep->add_option("-j,--jobs", options->jobs, "Trials run in parallel (default 1)")->type_name("N")->check(CLI::Range(1, 256));
+  sweep->add_option("-j,--jobs", options->jobs, "Trials run in parallel (default 1)")->type_name("N")->check(DecimalInteger(1, 256));
   sweep->add_option("--out", options->out_dir, "Output directory (default out/<scenario name>)")->type_name("DIR");
   sweep->add_option("--trials", options->trials, "Trials per configuration, replacing the scenario's")
       ->type_name("K")
-      ->check(CLI::Range(1, 1000000));
+      ->check(DecimalInteger(1, sim::kMaxSweepTrials));
   sweep->add_option("--format", options->format, "Plot format: svg (default) or png")->type_name("FMT");
   sweep->add_flag("--quiet", options->quiet, "No progress bar");
+  sweep->footer(
+      "Limits: at most 100000 trials (configurations x trials per configuration).\n"
+      "Resuming: each trial writes DIR/trials/<name>/metrics.json when done (complete or not at all) with a trial key "
+      "hashing the configured scenario, its seed and the tool version; a rerun reuses only trials with the same key, so an "
+      "interrupted sweep (Ctrl-C) resumes and an edited scenario reruns what changed. Two sweeps of the same scenario into "
+      "one --out compute the same bytes and never leave a torn file.\n"
+      "Exit codes: 0 success; 1 a trial failed or an output could not be written; 2 bad input or usage, also when found "
+      "inside a trial (one error line naming the trial).");
   sweep->callback([options, &result] { result.exit_code = RunSweepCommand(*options, std::cout, std::cerr); });
 }
 

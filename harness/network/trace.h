@@ -83,9 +83,9 @@ struct TraceFile {
   [[nodiscard]] std::vector<Step> Schedule() const;
 };
 
-/// Parses a trace file (version 1 or 2). Throws std::invalid_argument "line N: <field>:
-/// <problem>" on malformed JSON, a missing or mistyped field, an unknown kind or action, a
-/// wrong version, or indices out of sequence.
+/// Parses a trace file (version 1 or 2). Throws ScenarioError (an std::invalid_argument)
+/// "line N: <field>: <problem>" on malformed JSON, a missing or mistyped field, an unknown
+/// kind or action, a wrong version, or indices out of sequence.
 [[nodiscard]] TraceFile ParseTrace(std::string_view text);
 
 /// A schedule for people: "start>0 0>1 drop(1>2) ..." (start>N: the harness starts robot N).

@@ -34,7 +34,10 @@ TEST(TraceTest, RejectsBadLinesWithTheirNumber) {
   const std::string header = R"({"cuv_trace":1})";
   EXPECT_EQ(ParseError(""), "line 1: empty trace");
   EXPECT_EQ(ParseError(R"({"cuv_trace":3})"), "line 1: cuv_trace: unsupported trace version");
-  EXPECT_EQ(ParseError(header + "\nnot json"), "line 2: not valid JSON");
+  EXPECT_EQ(ParseError(header + "\nnot json").rfind("line 2: not valid JSON (parse error at line 1", 0), 0u) << ParseError(header + "\nnot json");
+  // A number beyond double range and a repeated key are input errors too, not internal ones.
+  EXPECT_EQ(ParseError(header + "\n{\"index\": 1e400}").rfind("line 2: not valid JSON (number overflow", 0), 0u);
+  EXPECT_EQ(ParseError(header + "\n{\"index\": 0, \"index\": 0}"), "line 2: index: duplicate key");
   EXPECT_EQ(ParseError(header + "\n" + R"({"index":0,"action":"deliver","from":-1,"to":0,"kind":"nope","session":0,"hash":"0000000000000000"})"),
             "line 2: kind: unknown kind");
   EXPECT_EQ(ParseError(header + "\n" + R"({"index":3,"action":"deliver","from":-1,"to":0,"kind":"start","session":0,"hash":"0000000000000000"})"),
