@@ -332,7 +332,9 @@ TEST(RobotAgent, ALostPhdRequestDegradesOneEpochAndNeverBlocks) {
     ASSERT_EQ(a.outputs().size(), 3u);
     // Others may degrade too, by waiting on a robot that waits (a chain ending at the lost
     // request); each names whom it waited for.
-    if (a.outputs()[1].degraded) EXPECT_FALSE(a.outputs()[1].degraded->silent_peers.empty()) << "robot " << r.id;
+    if (a.outputs()[1].degraded) {
+      EXPECT_FALSE(a.outputs()[1].degraded->silent_peers.empty()) << "robot " << r.id;
+    }
     EXPECT_FALSE(a.outputs()[2].degraded.has_value()) << "robot " << r.id;
   }
   const EpochOutput& o = Robot(world, dropped->from).outputs()[1];
