@@ -1,7 +1,6 @@
 #include "properties/generators.h"
 
 #include <algorithm>
-#include <ranges>
 #include <cmath>
 #include <cstdint>
 #include <iomanip>
@@ -390,7 +389,9 @@ rc::Gen<std::vector<int>> GenSparseIds(std::size_t n) {
     }
     for (std::size_t k = n; k > 1; --k) std::swap(ids[k - 1], ids[*GenIndex(k)]);
     // Never the identity (index k listed with id k): code that confuses the two must show.
-    if (n > 1 && std::equal(ids.begin(), ids.end(), std::views::iota(0).begin())) std::swap(ids[0], ids[1]);
+    bool identity = true;
+    for (std::size_t k = 0; k < n; ++k) identity = identity && ids[k] == static_cast<int>(k);
+    if (n > 1 && identity) std::swap(ids[0], ids[1]);
     return ids;
   });
 }
