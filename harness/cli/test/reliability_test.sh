@@ -187,7 +187,7 @@ expect 2 "" -- replay "$WORK/missing.jsonl"
 expect 2 "empty trace" -- replay "$(w t_empty.jsonl '')"
 expect 2 "line 1" -- replay "$(w t_garbage.jsonl 'garbage')"
 expect 2 "line 1" -- replay "$(w t_array.jsonl '[1,2]')"
-expect 2 "unsupported trace version" -- replay "$(w t_v2.jsonl '{"cuv_trace":2}')"
+expect 2 "unsupported trace version" -- replay "$(w t_v3.jsonl '{"cuv_trace":3}')"
 expect 2 "scenario" -- replay "$(w t_noscen.jsonl '{"cuv_trace":1,"finding":"x"}')"
 
 # ---------------------------------------------------------------- run
