@@ -13,6 +13,7 @@ cuvtrack_add_test(agent_test unit
   test/agent_test_util.cpp
   test/exchange_set_test.cpp
   test/exchange_set_agent_test.cpp
+  test/exchange_walk_test.cpp
   test/naive_blocking_agent_test.cpp
   test/sequential_exchange_agent_test.cpp
 )

@@ -113,5 +113,36 @@ TEST(ExplorerTest, ShrinkKeepsTheFailure) {
   EXPECT_EQ(Replay(model, run.schedule, true, 10000).trace, run.trace);
 }
 
+// A model in which every run that completes fails a property, so a deadlocking schedule has
+// nearby schedules that fail differently: shrinking must keep the deadlock, not settle for
+// any failure. The fixed protocol deadlocks only through a dropped message, and the
+// canonical completion (no drop) finishes.
+TEST(ExplorerTest, ShrinkKeepsTheKindOfFailure) {
+  Model model = BuildModel(testing::LineScenario("sequential", kAllToAll4));
+  model.properties.push_back("never_finishes");
+  model.check = [](const World&) { return std::vector<Finding>{{"never_finishes", "every completed run fails"}}; };
+  const RunOutcome canonical = Replay(model, {}, /*strict=*/false, 10000);
+  ASSERT_FALSE(canonical.deadlock.has_value()) << "the canonical completion must finish for this test to mean anything";
+  ASSERT_FALSE(canonical.violations.empty());
+  int deadlocks = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    RandomPolicy policy(seed);
+    FaultInjector faults(ParseFaultSpec("drop=0.2"), seed);
+    const RunOutcome run = RunWithPolicy(model, policy, &faults, 10000);
+    if (!run.deadlock) continue;
+    ++deadlocks;
+    const RunOutcome shrunk = Replay(model, Shrink(model, run, 10000), /*strict=*/false, 10000);
+    ASSERT_TRUE(shrunk.deadlock.has_value()) << "seed " << seed << ": the shrunk schedule fails another way";
+    EXPECT_TRUE(shrunk.violations.empty()) << "seed " << seed;
+  }
+  ASSERT_GT(deadlocks, 0) << "no seed deadlocked";
+  // Explore files the shrunk deadlock as a deadlock as well.
+  ExploreOptions o = Options(Strategy::kRandom, 20);
+  o.faults = ParseFaultSpec("drop=0.2");
+  const ExploreResult result = Explore(model, o);
+  ASSERT_FALSE(result.deadlocks.empty());
+  for (const Report& report : result.deadlocks) EXPECT_TRUE(report.run.deadlock.has_value()) << report.detail;
+}
+
 }  // namespace
 }  // namespace cuvtrack::network
