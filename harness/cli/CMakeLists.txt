@@ -15,6 +15,7 @@ add_library(cuvtrack_cli STATIC
   run_command.cpp
   sweep_command.cpp
   svg_diagram.cpp
+  trajectory_recorder.cpp
 )
 target_include_directories(cuvtrack_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_cli

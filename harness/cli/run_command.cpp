@@ -5,12 +5,15 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <utility>
+#include <vector>
 #include <sstream>
 
 #include "core/control/coverage_control.h"
 #include "harness/io/output_file.h"
 #include "harness/network/strict_json.h"
 #include "harness/plot/image.h"
+#include "harness/cli/trajectory_recorder.h"
 #include "harness/plot/plots.h"
 #include "harness/sim/closed_loop.h"
 #include "harness/sim/trial.h"
@@ -23,58 +26,14 @@ using geometry::Vec2;
 
 constexpr const char* kDescription = "Run one closed-loop search-and-tracking trial and write metrics, trajectories and plots";
 
-// Most robot-steps one run records (frames of ~64 bytes plus ~100 bytes of CSV each: ~350 MB).
-constexpr long long kMaxRecordedRobotSteps = 2'000'000;
 
 void WriteFile(const std::filesystem::path& path, const std::string& text) { plot::WriteFile(path.string(), text); }
 
-std::string Number(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
-
-std::string TrajectoryCsv(const sim::TrialResult& r) {
-  std::ostringstream csv;
-  csv << "t,id,x,y,x_hat,y_hat,rho,goal_x,goal_y,mode\n";
-  for (const sim::Frame& f : r.frames) {
-    for (const sim::RobotFrame& robot : f.robots) {
-      csv << Number(f.time) << ',' << robot.id << ',' << Number(robot.truth.x()) << ',' << Number(robot.truth.y()) << ','
-          << Number(robot.estimate.x()) << ',' << Number(robot.estimate.y()) << ',' << Number(robot.rho) << ','
-          << Number(robot.goal.x()) << ',' << Number(robot.goal.y()) << ',' << control::MotionModeName(robot.mode) << '\n';
-    }
-  }
-  return csv.str();
-}
-
-plot::TrajectoryPlot Trajectories(const sim::SimScenario& s, const sim::TrialResult& r) {
-  plot::TrajectoryPlot p;
-  p.title = (s.name.empty() ? std::string("trial") : s.name) + ": true robot paths (" + std::string(sim::MethodName(s.method)) + ")";
-  p.environment = sim::EnvironmentPolygon(s);
-  const int n = s.robots.count;
-  p.robots.resize(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    p.robots[k].id = k;
-    if (s.task == sim::Task::kGoals) p.robots[k].goal = s.robots.goals[k];
-  }
-  for (const sim::Frame& f : r.frames) {
-    for (const sim::RobotFrame& robot : f.robots) p.robots[static_cast<std::size_t>(robot.id)].points.push_back(robot.truth);
-  }
-  // Static targets as single points; moving ones are drawn as their final positions only,
-  // since births and departures break the identity of a track.
-  if (s.task == sim::Task::kTracking && !r.frames.empty()) {
-    for (std::size_t k = 0; k < r.frames.back().targets.size(); ++k) {
-      p.targets.push_back(plot::Track{static_cast<int>(k), {r.frames.back().targets[k]}, std::nullopt});
-    }
-  }
-  return p;
-}
 
 plot::SnapshotPlot SnapshotOf(const sim::SimScenario& s, const sim::TrialResult& r) {
   const sim::Snapshot& snap = r.final_snapshot;
   plot::SnapshotPlot p;
-  p.title = (s.name.empty() ? std::string("trial") : s.name) + " at t = " + Number(snap.frame.time) + " s";
+  p.title = (s.name.empty() ? std::string("trial") : s.name) + " at t = " + RoundTripNumber(snap.frame.time) + " s";
   p.environment = sim::EnvironmentPolygon(s);
   for (std::size_t k = 0; k < snap.frame.robots.size(); ++k) {
     const sim::RobotFrame& robot = snap.frame.robots[k];
@@ -108,7 +67,7 @@ plot::SnapshotPlot SnapshotOf(const sim::SimScenario& s, const sim::TrialResult&
 std::string OspaCsv(const sim::SimScenario& s, const sim::TrialResult& r) {
   std::ostringstream csv;
   csv << "t,ospa\n";
-  for (std::size_t k = 0; k < r.ospa_series.size(); ++k) csv << Number((k + 1) * s.time_step) << ',' << Number(r.ospa_series[k]) << '\n';
+  for (std::size_t k = 0; k < r.ospa_series.size(); ++k) csv << RoundTripNumber((k + 1) * s.time_step) << ',' << RoundTripNumber(r.ospa_series[k]) << '\n';
   return csv.str();
 }
 
@@ -121,13 +80,6 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
     throw BadInput(o.scenario_path + ": " + e.what());
   }
   if (o.seed) scenario.seed = *o.seed;
-  // `cuv run` keeps every step of every robot for trajectory.csv and the plots.
-  const double recorded = std::ceil(scenario.duration / scenario.time_step) * scenario.robots.count;
-  if (recorded > kMaxRecordedRobotSteps) {
-    throw BadInput(o.scenario_path + ": duration: 'cuv run' records every step of every robot, at most " +
-                   std::to_string(kMaxRecordedRobotSteps) + " robot-steps (duration / time_step × robots.count), got " +
-                   Number(recorded) + "; 'cuv sweep' records none");
-  }
   const std::optional<network::Strategy> strategy = network::StrategyFromName(o.strategy);
   if (!strategy || *strategy == network::Strategy::kExhaustive) {
     throw BadInput("--strategy: expected lockstep, random or pct, got \"" + o.strategy + "\"");
@@ -150,9 +102,11 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
   if (error) throw io::OutputError((dir / "metrics.json").string() + ": cannot be removed (" + error.message() + ")");
 
   ProgressBar bar(err, "run " + scenario.name, !o.quiet);
+  TrajectoryRecorder trajectory(scenario, dir / "trajectory.csv", kMaxPlottedRobotSteps);
   sim::TrialResult result;
   try {
-    result = sim::RunTrial(scenario, sim::TrialOptions{.record_frames = true,
+    result = sim::RunTrial(scenario, sim::TrialOptions{.record_frames = false,
+                                                       .on_frame = [&trajectory](const sim::Frame& f) { trajectory.Add(f); },
                                                        .check_oracle = o.check_oracle,
                                                        .strategy = *strategy,
                                                        .schedule_seed = o.schedule_seed,
@@ -184,9 +138,9 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
     for (const network::Finding& f : result.findings) checks["violations"].push_back({{"property", f.property}, {"detail", f.detail}});
     metrics["checks"] = std::move(checks);
   }
-  WriteFile(dir / "trajectory.csv", TrajectoryCsv(result));
+  trajectory.Commit();
   if (scenario.task == sim::Task::kTracking) WriteFile(dir / "ospa.csv", OspaCsv(scenario, result));
-  plot::WriteTrajectoryPlot((dir / ("trajectories." + o.format)).string(), Trajectories(scenario, result));
+  plot::WriteTrajectoryPlot((dir / ("trajectories." + o.format)).string(), trajectory.Plot());
   plot::WriteSnapshotPlot((dir / ("snapshot." + o.format)).string(), SnapshotOf(scenario, result));
   // Standard output before metrics.json, so that output lost there (a full disk, a closed
   // pipe) also leaves no finished-looking folder.
@@ -241,8 +195,8 @@ void AddRunCommand(CLI::App& app, CommandResult& result) {
       ->type_name("SPEC");
   run->add_flag("--quiet", options->quiet, "No progress bar");
   run->footer(
-      "Limits: at most 2000000 recorded robot-steps (duration / time_step x robots.count); the scenario's own limits in "
-      "scenarios/README.md.\n"
+      "Limits: the scenario's own (scenarios/README.md); trajectory.csv is streamed to disk, and the trajectory plot "
+      "draws every k-th step once a run has more than " + std::to_string(kMaxPlottedRobotSteps) + " robot-steps.\n"
       "Output: every file is written complete or not at all (temporary name, then rename); DIR/metrics.json is written "
       "last, so its presence marks a finished run.\n"
       "Exit codes: 0 success; 1 an oracle violation (--check-oracle) or an output that could not be written; 2 bad "

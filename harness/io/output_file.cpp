@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <stdexcept>
+#include <utility>
 
 namespace cuvtrack::io {
 namespace {
@@ -21,45 +23,72 @@ std::filesystem::path TemporaryName(const std::filesystem::path& path) {
   throw OutputError("cannot write " + path.string() + ": " + reason);
 }
 
-// Writes and closes `file`, checking each; the errno of the first failure, 0 on success.
-int WriteAndClose(std::FILE* file, std::string_view bytes) {
-  errno = 0;
-  const bool written = bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
-  int error = written ? 0 : (errno != 0 ? errno : EIO);
-  if (std::fflush(file) != 0 && error == 0) error = errno != 0 ? errno : EIO;
-  if (std::fclose(file) != 0 && error == 0) error = errno != 0 ? errno : EIO;
-  return error;
+// The errno of a failed stdio call, EIO when it set none.
+int LastError() { return errno != 0 ? errno : EIO; }
+
+// A device or pipe the user named (/dev/stdout, a fifo) cannot be replaced by a rename.
+bool IsDevice(const std::filesystem::path& path) {
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  return !error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+         !std::filesystem::is_directory(status);
 }
 
 }  // namespace
 
+StreamingOutputFile::StreamingOutputFile(std::filesystem::path path) : path_(std::move(path)) {
+  if (!IsDevice(path_)) temporary_ = TemporaryName(path_);
+  errno = 0;
+  file_ = std::fopen((temporary_.empty() ? path_ : temporary_).c_str(), "wb");
+  if (file_ == nullptr) Fail(path_, std::strerror(LastError()));
+}
+
+StreamingOutputFile::~StreamingOutputFile() { Abandon(); }
+
+void StreamingOutputFile::Abandon() noexcept {
+  if (file_ != nullptr) std::fclose(file_);
+  file_ = nullptr;
+  if (!temporary_.empty()) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary_, ignored);
+    temporary_.clear();
+  }
+}
+
+void StreamingOutputFile::Write(std::string_view bytes) {
+  if (file_ == nullptr) throw std::logic_error("StreamingOutputFile::Write after Commit");
+  errno = 0;
+  if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
+    const int error = LastError();
+    Abandon();
+    Fail(path_, std::strerror(error));
+  }
+}
+
+void StreamingOutputFile::Commit() {
+  if (file_ == nullptr) throw std::logic_error("StreamingOutputFile::Commit called twice");
+  errno = 0;
+  int error = std::fflush(file_) != 0 ? LastError() : 0;
+  if (std::fclose(file_) != 0 && error == 0) error = LastError();
+  file_ = nullptr;
+  if (error != 0) {
+    Abandon();
+    Fail(path_, std::strerror(error));
+  }
+  if (temporary_.empty()) return;
+  std::error_code rename_error;
+  std::filesystem::rename(temporary_, path_, rename_error);
+  if (rename_error) {
+    Abandon();
+    Fail(path_, rename_error.message());
+  }
+  temporary_.clear();
+}
+
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
-  // A device or pipe the user named (/dev/stdout, a fifo) cannot be replaced by a rename:
-  // it is written in place, still checked.
-  std::error_code status_error;
-  const auto status = std::filesystem::status(path, status_error);
-  if (!status_error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
-      !std::filesystem::is_directory(status)) {
-    std::FILE* device = std::fopen(path.c_str(), "wb");
-    if (device == nullptr) Fail(path, std::strerror(errno));
-    if (const int error = WriteAndClose(device, bytes); error != 0) Fail(path, std::strerror(error));
-    return;
-  }
-  const std::filesystem::path temporary = TemporaryName(path);
-  std::FILE* file = std::fopen(temporary.c_str(), "wb");
-  if (file == nullptr) Fail(path, std::strerror(errno));
-  if (const int error = WriteAndClose(file, bytes); error != 0) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    Fail(path, std::strerror(error));
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    Fail(path, error.message());
-  }
+  StreamingOutputFile file(path);
+  file.Write(bytes);
+  file.Commit();
 }
 
 void FlushStandardOutput() {

@@ -8,6 +8,7 @@
 /// reader sees the old file or the new one, never half of one). On failure the temporary
 /// is removed and OutputError names the path and the reason.
 
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,32 @@ namespace cuvtrack::io {
 class OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// A file written piece by piece (a long run's trajectory) under the same contract as
+/// WriteFileAtomically: the bytes go to a temporary name beside `path`, every write is
+/// checked, and Commit() renames the complete file onto `path`. Destroyed uncommitted (an
+/// error or an interruption half-way), it removes the temporary and leaves `path` as it was.
+/// A device or pipe the user named is written in place.
+class StreamingOutputFile {
+ public:
+  /// Opens the temporary. Throws OutputError("cannot write <path>: <reason>").
+  explicit StreamingOutputFile(std::filesystem::path path);
+  StreamingOutputFile(const StreamingOutputFile&) = delete;
+  StreamingOutputFile& operator=(const StreamingOutputFile&) = delete;
+  ~StreamingOutputFile();
+
+  /// Appends `bytes`. Throws OutputError on a failed write.
+  void Write(std::string_view bytes);
+  /// Flushes, closes and renames onto the final path. Throws OutputError; call once.
+  void Commit();
+
+ private:
+  void Abandon() noexcept;
+
+  std::filesystem::path path_;
+  std::filesystem::path temporary_;  // empty when writing a device in place
+  std::FILE* file_ = nullptr;
 };
 
 /// Writes `bytes` to `path` through a temporary name and an atomic rename. Throws

@@ -321,7 +321,10 @@ void ClosedLoop::Measure(const std::vector<const robot::RobotAgent*>& robots) {
     frame_robots_[k].rho = rho_[k];
   }
   std::vector<Vec2> points = targets_ ? targets_->positions() : density_ ? density_->means() : std::vector<Vec2>{};
-  if (options_.record_frames) result_.frames.push_back(Frame{time, frame_robots_, std::move(points)});
+  if (!options_.record_frames && !options_.on_frame) return;
+  Frame frame{time, frame_robots_, std::move(points)};
+  if (options_.on_frame) options_.on_frame(frame);
+  if (options_.record_frames) result_.frames.push_back(std::move(frame));
 }
 
 void ClosedLoop::SimulateStep(const std::vector<const robot::RobotAgent*>& robots) {
@@ -665,7 +668,7 @@ void ClosedLoop::AppendState(std::string* out) const {
 }
 
 network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps, const network::FaultSpec& faults) {
-  LoopOptions options{.record_frames = false, .checks = LoopPropertyNames(), .steps = steps, .progress = {}, .faults = faults};
+  LoopOptions options{.record_frames = false, .on_frame = {}, .checks = LoopPropertyNames(), .steps = steps, .progress = {}, .faults = faults};
   auto loop = std::make_unique<ClosedLoop>(std::make_shared<const SimScenario>(scenario), std::move(options));
   std::vector<std::unique_ptr<agent::Agent>> agents = loop->MakeAgents();
   network::Model model{.initial = network::World(std::move(agents), std::move(loop)), .properties = LoopPropertyNames(), .check = {}};

@@ -80,6 +80,9 @@ struct InitialWorld {
 struct LoopOptions {
   /// Keep every Frame (trajectories).
   bool record_frames = true;
+  /// Called with every Frame (steps 0 … T) as it is made, whether kept or not: a long run
+  /// streams its trajectory instead of holding it.
+  std::function<void(const Frame&)> on_frame;
   /// The in-loop properties to check every epoch (LoopPropertyNames()); deadlock_free is
   /// always checked, since an unfinished epoch ends the run.
   std::vector<std::string> checks;

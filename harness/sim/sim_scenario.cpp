@@ -2,7 +2,9 @@
 
 #include <array>
 #include <cmath>
+#include <iomanip>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/control/coverage_control.h"
@@ -38,6 +40,7 @@ constexpr int kMaxRobots = 1000;
 constexpr int kMaxSteps = 10'000'000;
 constexpr double kMaxSide = 1e5;
 constexpr double kMinSide = 1e-3;
+constexpr double kDensityScaleFraction = 1e-6;
 constexpr int kMaxParticles = 1'000'000;
 
 const json* Find(const json& object, const char* key) {
@@ -165,6 +168,18 @@ void CheckPositions(const SimScenario& s) {
 
 // The models' own checks (e.g. a grid resolution that must divide the environment), reported
 // as bad input rather than found in the middle of a run.
+// A σ_env far below the environment's scale cannot be represented: the components' cut-off
+// boxes fall below the geometry's resolution, so the centroid quadrature and the dense region
+// come out as zero, and OSP and DIP with them, without any error.
+void CheckDensityScale(const SimScenario& s) {
+  const double smallest = kDensityScaleFraction * std::hypot(s.width, s.height);
+  if (s.density.sigma < smallest) {
+    std::ostringstream message;
+    message << std::setprecision(3) << "below " << smallest << " m (1e-6 x the environment's diameter): too small to integrate";
+    throw ScenarioError("density.sigma", message.str());
+  }
+}
+
 void CheckModels(const SimScenario& s) {
   try {
     if (s.task == Task::kTracking) static_cast<void>(phd::PhdFilter(s.filter));
@@ -250,6 +265,7 @@ SimScenario ParseSimScenarioJson(const json& document) {
     if (const json* y = Find(*x, "sigma")) s.density.sigma = Positive(*y, "density.sigma");
     if (const json* y = Find(*x, "max_speed")) s.density.max_speed = NonNegative(*y, "density.max_speed");
     if (const json* y = Find(*x, "dense_sigmas")) s.density.dense_sigmas = Positive(*y, "density.dense_sigmas");
+    CheckDensityScale(s);
   }
   if (const json* x = Find(body, "targets")) {
     if (s.task != Task::kTracking) throw ScenarioError("targets", "given, but task is not \"tracking\"");

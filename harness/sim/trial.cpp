@@ -55,6 +55,7 @@ std::int64_t Deliver(network::World& world, const TrialOptions& options, const n
 TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
   const network::FaultSpec faults = options.faults.value_or(s.faults);
   LoopOptions loop_options{.record_frames = options.record_frames,
+                           .on_frame = options.on_frame,
                            .checks = options.check_oracle ? LoopPropertyNames() : std::vector<std::string>{},
                            .steps = std::nullopt,
                            .progress = options.progress,

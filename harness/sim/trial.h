@@ -92,6 +92,8 @@ struct TrialMetrics {
 struct TrialOptions {
   /// Keep every Frame (trajectories); off for sweeps.
   bool record_frames = true;
+  /// Called with every Frame as it is made (LoopOptions::on_frame).
+  std::function<void(const Frame&)> on_frame;
   /// Check every in-loop property (LoopPropertyNames) against the centralized oracles every
   /// epoch: cells, exchange sets, the PHD bit for bit, particles, coverage and CAR separation.
   bool check_oracle = false;

@@ -204,7 +204,7 @@ expect 2 "--strategy" -- run "$loop" --out "$WORK/run_bad" --quiet --strategy ex
 expect 2 "--format" -- run "$loop" --out "$WORK/run_bad" --quiet --format gif
 expect 2 "--faults" -- run "$loop" --out "$WORK/run_bad" --quiet --faults drop=0x1
 expect 2 "--faults" -- run "$loop" --out "$WORK/run_bad" --quiet --faults drop=0.1,drop=0.1
-expect 2 "2000000 robot-steps" -- run "$(w long.json '{"environment": {"width": 14, "height": 14}, "duration": 1e7, "time_step": 1,
+expect 2 "more than 1e7 steps" -- run "$(w long.json '{"environment": {"width": 14, "height": 14}, "duration": 1e8, "time_step": 1,
   "task": "tracking", "robots": {"count": 3}}')" --out "$WORK/run_bad" --quiet
 expect 2 "environment" -- run "$(w wide.json '{"environment": {"width": 1e300, "height": 1e300}, "duration": 3,
   "task": "tracking", "robots": {"count": 3}}')" --out "$WORK/run_bad" --quiet
@@ -220,6 +220,8 @@ expect 2 "time_step: must be > 0" -- run "$(w ts0.json '{"environment": {"width"
   "time_step": 0, "task": "tracking", "robots": {"count": 3}}')" --quiet
 expect 2 "more than 1e7 steps" -- run "$(w ts_tiny.json '{"environment": {"width": 14, "height": 14}, "duration": 2,
   "time_step": 1e-300, "task": "tracking", "robots": {"count": 3}}')" --quiet
+expect 2 "density.sigma: below" -- run "$(w tiny_density.json '{"environment": {"width": 14, "height": 14},
+  "duration": 2, "task": "density", "robots": {"count": 3}, "density": {"sigma": 1e-300}}')" --quiet
 expect 2 "not a JSON object" -- run "$(w rnull.json 'null')" --quiet
 expect 2 "robot 99 does not exist" -- run "$(w rcrash.json '{"environment": {"width": 14, "height": 14}, "duration": 2,
   "task": "tracking", "robots": {"count": 3}, "faults": "crash=99@1"}')" --quiet

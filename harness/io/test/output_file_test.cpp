@@ -76,6 +76,44 @@ TEST(WriteFileAtomically, ConcurrentWritersNeverMixBytes) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
 }
 
+TEST(StreamingOutputFile, AppearsOnlyWhenCommitted) {
+  const auto dir = FreshDir("streaming");
+  WriteFileAtomically(dir / "t.csv", "old");
+  {
+    StreamingOutputFile file(dir / "t.csv");
+    file.Write("a,");
+    file.Write("b\n");
+    EXPECT_EQ(Slurp(dir / "t.csv"), "old");  // half-written bytes are never under the name
+    file.Commit();
+    EXPECT_THROW(file.Commit(), std::logic_error);
+  }
+  EXPECT_EQ(Slurp(dir / "t.csv"), "a,b\n");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
+}
+
+TEST(StreamingOutputFile, AnAbandonedFileLeavesTheOldOneAndNoTemporary) {
+  const auto dir = FreshDir("abandoned");
+  WriteFileAtomically(dir / "t.csv", "old");
+  {
+    StreamingOutputFile file(dir / "t.csv");
+    file.Write("partial");
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 2);
+  }  // an error or interruption half-way
+  EXPECT_EQ(Slurp(dir / "t.csv"), "old");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
+}
+
+TEST(StreamingOutputFile, DevFullFailsByCommitAtTheLatest) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  EXPECT_THROW(
+      {
+        StreamingOutputFile file("/dev/full");
+        for (int k = 0; k < 64; ++k) file.Write(std::string(1 << 16, 'x'));
+        file.Commit();
+      },
+      OutputError);
+}
+
 TEST(InputError, NamesTheFieldWhenThereIsOne) {
   EXPECT_STREQ(InputError("robots[1].sigma", "must be >= 0").what(), "robots[1].sigma: must be >= 0");
   EXPECT_STREQ(InputError("empty trace").what(), "empty trace");

@@ -1,5 +1,6 @@
 #include "harness/sim/sim_scenario.h"
 
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -87,6 +88,21 @@ TEST(SimScenario, ErrorsNameTheField) {
   d = Minimal();
   d.erase("task");
   EXPECT_EQ(ErrorOf(d), "task: missing");
+}
+
+// A σ_env the quadrature cannot resolve gave OSP and DIP of 0 with exit 0; now it is refused
+// with the bound (1e-6 × diam(E)), and a σ at the bound is accepted.
+TEST(SimScenario, DensityBelowTheEnvironmentsResolutionIsRefused) {
+  nlohmann::json d = Minimal();
+  d["task"] = "density";
+  d.erase("targets");
+  const double bound = 1e-6 * std::hypot(20.0, 10.0);
+  d["density"] = {{"sigma", 1e-300}};
+  EXPECT_EQ(ErrorOf(d), "density.sigma: below 2.24e-05 m (1e-6 x the environment's diameter): too small to integrate");
+  d["density"] = {{"sigma", 0.99 * bound}};
+  EXPECT_NE(ErrorOf(d), "");
+  d["density"] = {{"sigma", bound}};
+  EXPECT_EQ(ErrorOf(d), "");
 }
 
 TEST(SimScenario, SweepObjectIsKeptForTheSweepRunner) {
