@@ -36,7 +36,12 @@ RC_GTEST_PROP(SequentialProperties, FixedPassesExhaustiveSearchUpTo5Robots, ()) 
   // the state cache's effect needs far more and must fail here, not at the test timeout.
   options.max_deliveries = 5'000'000;
   options.max_reports = 1;
+  // The cases of the CI seed average 40,000 deliveries (4·10⁶ for 100 cases): three times
+  // that over the whole run, shrinking included, bounds a failure's cost at about a minute.
+  static SharedDeliveryBudget budget = SharedDeliveryBudget::PerCase(120'000);
+  budget.Cap(&options);
   const network::ExploreResult result = network::Explore(network::BuildModel(SetsScenario(sets, Protocol::kSequential)), options);
+  budget.Book(result);
   AssertComplete(options, result);
   AssertClean(result);
   RC_TAG(std::to_string(sets.sets.size()) + " robots");
