@@ -5,6 +5,7 @@ add_library(cuvtrack_geometry
   diagram.cpp
   environment.cpp
   internal/labelled_polygon.cpp
+  internal/point_index.cpp
   uncertainty.cpp
   uv_cell.cpp
   voronoi.cpp
@@ -16,6 +17,7 @@ cuvtrack_add_test(geometry_test unit
   test/car_test.cpp
   test/convex_polygon_test.cpp
   test/cuv_cell_test.cpp
+  test/diagram_test.cpp
   test/environment_test.cpp
   test/uncertainty_test.cpp
   test/voronoi_test.cpp

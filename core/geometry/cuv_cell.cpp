@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -225,6 +227,11 @@ std::vector<RobotEstimate> SortedById(std::span<const RobotEstimate> robots) {
   return out;
 }
 
+/// The margin of the discovery radius 2R + slack over rounding: 4 · tolerance.
+double DiscoverySlack(const Environment& environment, const CuvOptions& options) {
+  return 4.0 * options.tolerance_fraction * environment.diameter();
+}
+
 double FarthestVertex(const Polygon& polygon, const Vec2& from) {
   double best = 0.0;
   for (const Vec2& v : polygon) best = std::max(best, (v - from).norm());
@@ -316,16 +323,21 @@ CuvCell ComputePaperCuvCell(const Environment& environment, std::span<const Robo
   return ComputeCuvCellAgainst(environment, robots[index], neighbors, options);
 }
 
-LocalCuvCell ComputeLocalCuvCell(const Environment& environment, const RobotEstimate& self,
-                                 const NeighborhoodQuery& query, double initial_radius, const CuvOptions& options) {
+namespace {
+
+/// The loop of the local rule: build the cell from `known`, ask `more` (given the cell) for
+/// robots, and repeat until nobody new appears. `known` holds the first query's answer.
+LocalCuvCell Discover(const Environment& environment, const RobotEstimate& self, std::vector<RobotEstimate> known,
+                      const std::function<std::vector<RobotEstimate>(const LocalCuvCell&)>& more,
+                      const CuvOptions& options) {
   LocalCuvCell local;
-  std::vector<RobotEstimate> known = SortedById(query(initial_radius));
+  known = SortedById(known);
   local.rounds = 1;
-  const double slack = 4.0 * options.tolerance_fraction * environment.diameter();
+  const double slack = DiscoverySlack(environment, options);
   while (true) {
     local.cell = ComputeCuvCellAgainst(environment, self, known, options);
     local.discovery_radius = 2.0 * FarthestVertex(local.cell.polygon, self.position) + slack;
-    std::vector<RobotEstimate> found = SortedById(query(local.discovery_radius));
+    std::vector<RobotEstimate> found = SortedById(more(local));
     ++local.rounds;
     std::vector<RobotEstimate> merged;
     std::set_union(known.begin(), known.end(), found.begin(), found.end(), std::back_inserter(merged),
@@ -333,6 +345,31 @@ LocalCuvCell ComputeLocalCuvCell(const Environment& environment, const RobotEsti
     if (merged.size() == known.size()) return local;
     known = std::move(merged);
   }
+}
+
+}  // namespace
+
+LocalCuvCell ComputeLocalCuvCell(const Environment& environment, const RobotEstimate& self,
+                                 const NeighborhoodQuery& query, double initial_radius, const CuvOptions& options) {
+  return Discover(
+      environment, self, query(initial_radius), [&](const LocalCuvCell& local) { return query(local.discovery_radius); },
+      options);
+}
+
+std::vector<Disc> ShapingDiscs(const Polygon& polygon, const Vec2& self, double slack) {
+  std::vector<Disc> discs;
+  discs.reserve(polygon.size());
+  for (const Vec2& v : polygon) discs.push_back({v, (v - self).norm() + slack});
+  return discs;
+}
+
+LocalCuvCell ComputeLocalCuvCellInRegion(const Environment& environment, const RobotEstimate& self,
+                                         const RegionQuery& query, double initial_radius, const CuvOptions& options) {
+  const Disc first{self.position, initial_radius};
+  const double slack = DiscoverySlack(environment, options);
+  return Discover(
+      environment, self, query({&first, 1}),
+      [&](const LocalCuvCell& local) { return query(ShapingDiscs(local.cell.polygon, self.position, slack)); }, options);
 }
 
 }  // namespace cuvtrack::geometry

@@ -3,16 +3,71 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "core/geometry/car.h"
+#include "core/geometry/internal/point_index.h"
+#include "core/geometry/internal/voronoi_near.h"
 #include "core/geometry/voronoi.h"
 
 namespace cuvtrack::geometry {
 namespace {
 
-/// Robots within `radius` of robots[index], plus every robot whose ball overlaps its ball (those
-/// are reported as overlaps however far their centres are).
-NeighborhoodQuery RangeQuery(std::span<const RobotEstimate> robots, std::size_t index) {
+/// The team indexed once for every robot's queries: positions in a kd-tree, ids sorted for
+/// look-ups, and the largest ρ (a ball overlap can be any distance up to ρ_i + max ρ).
+class IndexedTeam {
+ public:
+  explicit IndexedTeam(std::span<const RobotEstimate> robots) : robots_(robots), positions_(Positions(robots)) {
+    by_id_.reserve(robots.size());
+    for (std::size_t k = 0; k < robots.size(); ++k) {
+      by_id_.emplace_back(robots[k].id, k);
+      max_rho_ = std::max(max_rho_, robots[k].rho);
+    }
+    std::sort(by_id_.begin(), by_id_.end());
+  }
+
+  [[nodiscard]] const internal::PointIndex& positions() const { return positions_; }
+
+  /// Distance from robots[index] to the farthest robot named in `ids` (ids present, sorted).
+  [[nodiscard]] double Reach(std::size_t index, const std::vector<int>& ids) const {
+    double reach = 0.0;
+    for (const int id : ids) {
+      const auto it = std::lower_bound(by_id_.begin(), by_id_.end(), std::pair<int, std::size_t>(id, 0));
+      reach = std::max(reach, (robots_[it->second].position - robots_[index].position).norm());
+    }
+    return reach;
+  }
+
+  /// The robots in the discs and those whose ball overlaps robots[index]'s, never itself.
+  [[nodiscard]] RegionQuery Query(std::size_t index) const {
+    return [this, index](std::span<const Disc> discs) {
+      std::vector<Disc> asked(discs.begin(), discs.end());
+      asked.push_back({robots_[index].position, robots_[index].rho + max_rho_});
+      std::vector<RobotEstimate> found;
+      for (const std::size_t j : positions_.InDiscs(asked))
+        if (j != index) found.push_back(robots_[j]);
+      return found;
+    };
+  }
+
+ private:
+  static std::vector<Vec2> Positions(std::span<const RobotEstimate> robots) {
+    std::vector<Vec2> out;
+    out.reserve(robots.size());
+    for (const RobotEstimate& r : robots) out.push_back(r.position);
+    return out;
+  }
+
+  std::span<const RobotEstimate> robots_;
+  internal::PointIndex positions_;
+  std::vector<std::pair<int, std::size_t>> by_id_;
+  double max_rho_ = 0.0;
+};
+
+/// The reference's range query: scans the team for the robots within `radius` of
+/// robots[index], plus every robot whose ball overlaps its ball (those are reported as
+/// overlaps however far their centres are).
+NeighborhoodQuery ScanQuery(std::span<const RobotEstimate> robots, std::size_t index) {
   return [robots, index](double radius) {
     const RobotEstimate& self = robots[index];
     std::vector<RobotEstimate> near;
@@ -25,9 +80,8 @@ NeighborhoodQuery RangeQuery(std::span<const RobotEstimate> robots, std::size_t 
   };
 }
 
-/// Distance to the farthest Voronoi neighbour: the first range query of the local rule.
-double VoronoiNeighborReach(std::span<const RobotEstimate> robots, std::size_t index,
-                            const std::vector<int>& neighbor_ids) {
+/// The reference's first query radius: the farthest Voronoi neighbour, found by a scan.
+double ScanReach(std::span<const RobotEstimate> robots, std::size_t index, const std::vector<int>& neighbor_ids) {
   double reach = 0.0;
   for (const RobotEstimate& r : robots)
     if (std::binary_search(neighbor_ids.begin(), neighbor_ids.end(), r.id))
@@ -35,19 +89,13 @@ double VoronoiNeighborReach(std::span<const RobotEstimate> robots, std::size_t i
   return reach;
 }
 
-}  // namespace
-
-RobotCells ComputeRobotCells(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
-                             double b_buffer, const CuvOptions& options) {
-  VoronoiCell voronoi = ComputeVoronoiCell(environment, robots, index);
-  LocalCuvCell local = ComputeLocalCuvCell(environment, robots[index], RangeQuery(robots, index),
-                                           VoronoiNeighborReach(robots, index, voronoi.neighbors), options);
+RobotCells Assemble(const RobotEstimate& self, VoronoiCell voronoi, LocalCuvCell local, double b_buffer) {
   CuvCell& cuv = local.cell;
   RobotCells out;
-  out.id = robots[index].id;
-  out.rho = robots[index].rho;
+  out.id = self.id;
+  out.rho = self.rho;
   // Def. 4 uses b_i = ρ_i; with overlapping balls the CAR guarantee is void (docs/design.md §3).
-  if (cuv.ball_overlaps.empty()) out.car = ComputeCar(voronoi.polygon, robots[index].rho, b_buffer);
+  if (cuv.ball_overlaps.empty()) out.car = ComputeCar(voronoi.polygon, self.rho, b_buffer);
   out.voronoi = std::move(voronoi.polygon);
   out.voronoi_neighbors = std::move(voronoi.neighbors);
   out.cuv = std::move(cuv.polygon);
@@ -57,14 +105,53 @@ RobotCells ComputeRobotCells(const Environment& environment, std::span<const Rob
   return out;
 }
 
-std::vector<RobotCells> ComputeDiagram(const Environment& environment, std::span<const RobotEstimate> robots,
-                                       double b_buffer, const CuvOptions& options) {
+RobotCells CellsFromIndex(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
+                          const IndexedTeam& team, double b_buffer, const CuvOptions& options) {
+  VoronoiCell voronoi = internal::ComputeVoronoiCellNear(environment, robots, index, team.positions());
+  LocalCuvCell local = ComputeLocalCuvCellInRegion(environment, robots[index], team.Query(index),
+                                                   team.Reach(index, voronoi.neighbors), options);
+  return Assemble(robots[index], std::move(voronoi), std::move(local), b_buffer);
+}
+
+RobotCells CellsByScan(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
+                       double b_buffer, const CuvOptions& options) {
+  VoronoiCell voronoi = ComputeVoronoiCell(environment, robots, index);
+  LocalCuvCell local = ComputeLocalCuvCell(environment, robots[index], ScanQuery(robots, index),
+                                           ScanReach(robots, index, voronoi.neighbors), options);
+  return Assemble(robots[index], std::move(voronoi), std::move(local), b_buffer);
+}
+
+void CheckBuffer(double b_buffer) {
   if (!std::isfinite(b_buffer) || b_buffer < 0.0)
     throw std::invalid_argument("b_buffer: must be finite and non-negative");
+}
+
+}  // namespace
+
+RobotCells ComputeRobotCells(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
+                             double b_buffer, const CuvOptions& options) {
+  return CellsFromIndex(environment, robots, index, IndexedTeam(robots), b_buffer, options);
+}
+
+std::vector<RobotCells> ComputeDiagram(const Environment& environment, std::span<const RobotEstimate> robots,
+                                       double b_buffer, const CuvOptions& options) {
+  CheckBuffer(b_buffer);
+  ValidateRobots(environment, robots);
+  const IndexedTeam team(robots);
+  std::vector<RobotCells> cells;
+  cells.reserve(robots.size());
+  for (std::size_t i = 0; i < robots.size(); ++i)
+    cells.push_back(CellsFromIndex(environment, robots, i, team, b_buffer, options));
+  return cells;
+}
+
+std::vector<RobotCells> ComputeDiagramByScan(const Environment& environment, std::span<const RobotEstimate> robots,
+                                             double b_buffer, const CuvOptions& options) {
+  CheckBuffer(b_buffer);
   ValidateRobots(environment, robots);
   std::vector<RobotCells> cells;
   cells.reserve(robots.size());
-  for (std::size_t i = 0; i < robots.size(); ++i) cells.push_back(ComputeRobotCells(environment, robots, i, b_buffer, options));
+  for (std::size_t i = 0; i < robots.size(); ++i) cells.push_back(CellsByScan(environment, robots, i, b_buffer, options));
   return cells;
 }
 

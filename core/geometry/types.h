@@ -23,4 +23,10 @@ struct RobotEstimate {
   double rho = 0.0;
 };
 
+/// The disc {x : ‖x − centre‖ ≤ radius}.
+struct Disc {
+  Vec2 centre = Vec2::Zero();
+  double radius = 0.0;
+};
+
 }  // namespace cuvtrack::geometry
