@@ -15,6 +15,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -584,6 +585,72 @@ RC_GTEST_PROP(GeometryProperties, LocalCellEqualsGlobalCell, ()) {
   for (const RobotEstimate& r : s.robots)
     if (std::binary_search(global.cuv_neighbors.begin(), global.cuv_neighbors.end(), r.id))
       RC_ASSERT((r.position - self.position).norm() <= local.discovery_radius);
+}
+
+/// The local rule with the shaping-disc query gives the radius rule's cell bit for bit, whether
+/// the region query returns exactly the robots in the discs or more.
+RC_GTEST_PROP(GeometryProperties, RegionCellEqualsRadiusCell, ()) {
+  const Scenario s = *GenScenario();
+  const std::size_t i = *GenIndex(s.robots.size());
+  const Environment environment(s.environment);
+  const double initial_radius = *rc::gen::element(0.0, 1.0) * *GenUniform(0.0, 1.0) * environment.diameter();
+  std::vector<bool> always_returned(s.robots.size(), false);
+  if (*rc::gen::element(false, true))
+    for (std::size_t j = 0; j < s.robots.size(); ++j) always_returned[j] = *rc::gen::element(false, true);
+
+  const RobotEstimate& self = s.robots[i];
+  const auto wanted = [&](std::size_t j, std::span<const geometry::Disc> discs) {
+    const double distance = (s.robots[j].position - self.position).norm();
+    if (always_returned[j] || distance <= self.rho + s.robots[j].rho) return true;
+    return std::any_of(discs.begin(), discs.end(),
+                       [&](const geometry::Disc& d) { return (s.robots[j].position - d.centre).norm() <= d.radius; });
+  };
+  const geometry::RegionQuery region = [&](std::span<const geometry::Disc> discs) {
+    std::vector<RobotEstimate> found;
+    for (std::size_t j = 0; j < s.robots.size(); ++j)
+      if (j != i && wanted(j, discs)) found.push_back(s.robots[j]);
+    return found;
+  };
+  const geometry::NeighborhoodQuery radius = [&](double r) {
+    const geometry::Disc disc{self.position, r};
+    return region({&disc, 1});
+  };
+  const geometry::LocalCuvCell sharp = geometry::ComputeLocalCuvCellInRegion(environment, self, region, initial_radius);
+  const geometry::LocalCuvCell wide = geometry::ComputeLocalCuvCell(environment, self, radius, initial_radius);
+  RC_ASSERT(sharp.cell.polygon == wide.cell.polygon);
+  RC_ASSERT(sharp.cell.cuv_neighbors == wide.cell.cuv_neighbors);
+  RC_ASSERT(sharp.cell.ball_overlaps == wide.cell.ball_overlaps);
+  RC_ASSERT(sharp.discovery_radius == wide.discovery_radius);
+}
+
+/// The point-index diagram (kd-tree, Voronoi ring search, shaping-disc local rule) is the
+/// team-scan diagram bit for bit; half of the cases first empty one side of a random line, so
+/// that cells reach far across an empty region.
+RC_GTEST_PROP(GeometryProperties, IndexedDiagramEqualsScan, ()) {
+  Scenario s = *GenScenario();
+  if (*rc::gen::element(false, true)) {
+    const double angle = *GenUniform(0.0, 2.0 * std::numbers::pi);
+    const Vec2 normal(std::cos(angle), std::sin(angle));
+    const Vec2 through = s.robots[*GenIndex(s.robots.size())].position;
+    std::vector<RobotEstimate> kept;
+    for (const RobotEstimate& r : s.robots)
+      if (normal.dot(r.position - through) <= 0.0) kept.push_back(r);
+    if (kept.size() >= 2) s.robots = std::move(kept);
+  }
+  const Environment environment(s.environment);
+  const double b_buffer = *rc::gen::element(0.0, 0.01) * environment.diameter();
+  const std::vector<geometry::RobotCells> indexed = geometry::ComputeDiagram(environment, s.robots, b_buffer);
+  const std::vector<geometry::RobotCells> scan = geometry::ComputeDiagramByScan(environment, s.robots, b_buffer);
+  RC_ASSERT(indexed.size() == scan.size());
+  for (std::size_t k = 0; k < scan.size(); ++k) {
+    RC_ASSERT(indexed[k].voronoi == scan[k].voronoi);
+    RC_ASSERT(indexed[k].voronoi_neighbors == scan[k].voronoi_neighbors);
+    RC_ASSERT(indexed[k].cuv == scan[k].cuv);
+    RC_ASSERT(indexed[k].cuv_neighbors == scan[k].cuv_neighbors);
+    RC_ASSERT(indexed[k].ball_overlaps == scan[k].ball_overlaps);
+    RC_ASSERT(indexed[k].car == scan[k].car);
+    RC_ASSERT(indexed[k].discovery_radius == scan[k].discovery_radius);
+  }
 }
 
 // ---- Degenerate cases of docs/design.md §3 ----

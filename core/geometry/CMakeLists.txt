@@ -4,8 +4,8 @@ add_library(cuvtrack_geometry
   cuv_cell.cpp
   diagram.cpp
   environment.cpp
+  point_index.cpp
   internal/labelled_polygon.cpp
-  internal/point_index.cpp
   uncertainty.cpp
   uv_cell.cpp
   voronoi.cpp
@@ -19,6 +19,7 @@ cuvtrack_add_test(geometry_test unit
   test/cuv_cell_test.cpp
   test/diagram_test.cpp
   test/environment_test.cpp
+  test/point_index_test.cpp
   test/uncertainty_test.cpp
   test/voronoi_test.cpp
 )

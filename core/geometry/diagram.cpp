@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "core/geometry/car.h"
-#include "core/geometry/internal/point_index.h"
+#include "core/geometry/point_index.h"
 #include "core/geometry/internal/voronoi_near.h"
 #include "core/geometry/voronoi.h"
 
@@ -26,7 +26,7 @@ class IndexedTeam {
     std::sort(by_id_.begin(), by_id_.end());
   }
 
-  [[nodiscard]] const internal::PointIndex& positions() const { return positions_; }
+  [[nodiscard]] const PointIndex& positions() const { return positions_; }
 
   /// Distance from robots[index] to the farthest robot named in `ids` (ids present, sorted).
   [[nodiscard]] double Reach(std::size_t index, const std::vector<int>& ids) const {
@@ -59,7 +59,7 @@ class IndexedTeam {
   }
 
   std::span<const RobotEstimate> robots_;
-  internal::PointIndex positions_;
+  PointIndex positions_;
   std::vector<std::pair<int, std::size_t>> by_id_;
   double max_rho_ = 0.0;
 };

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/geometry/internal/labelled_polygon.h"
-#include "core/geometry/internal/point_index.h"
+#include "core/geometry/point_index.h"
 #include "core/geometry/internal/voronoi_near.h"
 
 namespace cuvtrack::geometry {
@@ -148,7 +148,7 @@ void ValidateRobots(const Environment& environment, std::span<const RobotEstimat
   std::vector<Vec2> positions;
   positions.reserve(failed);
   for (std::size_t k = 0; k < failed; ++k) positions.push_back(robots[k].position);
-  const internal::PointIndex index(positions);
+  const PointIndex index(positions);
   const double coincidence = 1e-12 * environment.diameter();
   for (std::size_t k = 0; k < failed; ++k) {
     const Disc near{robots[k].position, coincidence};

@@ -22,6 +22,7 @@
 #include "core/geometry/cuv_cell.h"
 #include "core/geometry/diagram.h"
 #include "core/geometry/environment.h"
+#include "core/geometry/test/scale_teams.h"
 #include "core/geometry/uv_cell.h"
 #include "core/geometry/voronoi.h"
 
@@ -146,6 +147,35 @@ void BM_Diagram(benchmark::State& state) {
   state.counters["robots"] = static_cast<double>(robots.size());
 }
 BENCHMARK(BM_Diagram)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
+
+/// The scale benchmark (issue 12 §4): the full diagram of n robots, one per 100 m² (a 10 m
+/// lattice, test::LatticeTeam), over a whole square (`Spread`) or over the lower half of one
+/// (`HalfEmpty`: the top row's cells reach across the empty half, so 2R covers most of the
+/// team), by ComputeDiagram (point index) and by ComputeDiagramByScan (the team scanned, the
+/// code before the index) in the same run. Counter `us_per_robot`: time per robot (near-linear growth
+/// keeps it flat). Run: cuv_cell_bench --benchmark_filter=BM_Scale
+template <bool kHalfEmpty, bool kByScan>
+void BM_ScaleDiagram(benchmark::State& state) {
+  const test::ScaleTeam team = test::LatticeTeam(static_cast<int>(state.range(0)), kHalfEmpty);
+  for (auto _ : state) {
+    std::vector<RobotCells> cells = kByScan ? ComputeDiagramByScan(team.environment, team.robots, 0.05)
+                                            : ComputeDiagram(team.environment, team.robots, 0.05);
+    benchmark::DoNotOptimize(cells.data());
+  }
+  state.counters["robots"] = static_cast<double>(team.robots.size());
+  state.counters["us_per_robot"] = benchmark::Counter(static_cast<double>(team.robots.size()),
+                                                      benchmark::Counter::kIsIterationInvariantRate |
+                                                          benchmark::Counter::kInvert);
+}
+void BM_ScaleSpread(benchmark::State& state) { BM_ScaleDiagram<false, false>(state); }
+void BM_ScaleSpreadByScan(benchmark::State& state) { BM_ScaleDiagram<false, true>(state); }
+void BM_ScaleHalfEmpty(benchmark::State& state) { BM_ScaleDiagram<true, false>(state); }
+void BM_ScaleHalfEmptyByScan(benchmark::State& state) { BM_ScaleDiagram<true, true>(state); }
+// The scan of 10,000 robots next to the empty half would take many minutes: up to 1,000 only.
+BENCHMARK(BM_ScaleSpread)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScaleSpreadByScan)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ScaleHalfEmpty)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScaleHalfEmptyByScan)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 }  // namespace cuvtrack::geometry

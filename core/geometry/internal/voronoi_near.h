@@ -6,7 +6,7 @@
 #include <span>
 
 #include "core/geometry/environment.h"
-#include "core/geometry/internal/point_index.h"
+#include "core/geometry/point_index.h"
 #include "core/geometry/types.h"
 #include "core/geometry/voronoi.h"
 

@@ -11,7 +11,7 @@
 
 #include "core/geometry/types.h"
 
-namespace cuvtrack::geometry::internal {
+namespace cuvtrack::geometry {
 
 /// Points in a balanced kd-tree (split at the median of the wider side of each box, leaves of
 /// at most kLeafSize points, every node keeps the bounding box of its points).
@@ -51,4 +51,4 @@ class PointIndex {
   std::vector<std::int32_t> leaf_of_;  ///< leaf node of each point
 };
 
-}  // namespace cuvtrack::geometry::internal
+}  // namespace cuvtrack::geometry

@@ -1,11 +1,11 @@
-#include "core/geometry/internal/point_index.h"
+#include "core/geometry/point_index.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-namespace cuvtrack::geometry::internal {
+namespace cuvtrack::geometry {
 namespace {
 
 /// Relative slack of every disc test: a point reported by the tree is within (1 + kSlack) r.
@@ -104,4 +104,4 @@ double PointIndex::LeafReach(std::size_t k) const {
   return reach;
 }
 
-}  // namespace cuvtrack::geometry::internal
+}  // namespace cuvtrack::geometry
