@@ -587,8 +587,8 @@ RC_GTEST_PROP(GeometryProperties, LocalCellEqualsGlobalCell, ()) {
       RC_ASSERT((r.position - self.position).norm() <= local.discovery_radius);
 }
 
-/// The local rule with the shaping-disc query gives the radius rule's cell bit for bit, whether
-/// the region query returns exactly the robots in the discs or more.
+/// The local rule with the shaping-disc query gives the radius rule's cell bit for bit, from any
+/// starting polygon, whether the region query returns exactly the robots in the discs or more.
 RC_GTEST_PROP(GeometryProperties, RegionCellEqualsRadiusCell, ()) {
   const Scenario s = *GenScenario();
   const std::size_t i = *GenIndex(s.robots.size());
@@ -602,20 +602,33 @@ RC_GTEST_PROP(GeometryProperties, RegionCellEqualsRadiusCell, ()) {
   const auto wanted = [&](std::size_t j, std::span<const geometry::Disc> discs) {
     const double distance = (s.robots[j].position - self.position).norm();
     if (always_returned[j] || distance <= self.rho + s.robots[j].rho) return true;
-    return std::any_of(discs.begin(), discs.end(),
-                       [&](const geometry::Disc& d) { return (s.robots[j].position - d.centre).norm() <= d.radius; });
+    return std::any_of(discs.begin(), discs.end(), [&](const geometry::Disc& d) {
+      return (s.robots[j].position - d.centre).norm() <= d.radius;
+    });
   };
-  const geometry::RegionQuery region = [&](std::span<const geometry::Disc> discs) {
+  const auto in_disc = [&](std::size_t j, const geometry::Disc& d) { return (s.robots[j].position - d.centre).norm() <= d.radius; };
+  const geometry::RegionQuery region = [&](std::span<const geometry::Disc> discs, const geometry::Disc& within) {
     std::vector<RobotEstimate> found;
     for (std::size_t j = 0; j < s.robots.size(); ++j)
-      if (j != i && wanted(j, discs)) found.push_back(s.robots[j]);
+      if (j != i && (wanted(j, {}) || (in_disc(j, within) && wanted(j, discs)))) found.push_back(s.robots[j]);
     return found;
   };
   const geometry::NeighborhoodQuery radius = [&](double r) {
     const geometry::Disc disc{self.position, r};
-    return region({&disc, 1});
+    return region({&disc, 1}, disc);
   };
-  const geometry::LocalCuvCell sharp = geometry::ComputeLocalCuvCellInRegion(environment, self, region, initial_radius);
+  // Start from V_i (its Voronoi neighbours), from E (everyone), or from a square of the
+  // initial radius about q̂_i (maybe nobody).
+  Polygon start = environment.polygon();
+  switch (*rc::gen::inRange(0, 3)) {
+    case 0: start = geometry::ComputeVoronoiCell(environment, s.robots, i).polygon; break;
+    case 1: break;
+    default:
+      for (const Vec2& corner : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)})
+        start.push_back(self.position + initial_radius * corner);
+      start.erase(start.begin(), start.end() - 4);
+  }
+  const geometry::LocalCuvCell sharp = geometry::ComputeLocalCuvCellInRegion(environment, self, region, start);
   const geometry::LocalCuvCell wide = geometry::ComputeLocalCuvCell(environment, self, radius, initial_radius);
   RC_ASSERT(sharp.cell.polygon == wide.cell.polygon);
   RC_ASSERT(sharp.cell.cuv_neighbors == wide.cell.cuv_neighbors);

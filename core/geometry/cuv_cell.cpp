@@ -364,12 +364,32 @@ std::vector<Disc> ShapingDiscs(const Polygon& polygon, const Vec2& self, double 
 }
 
 LocalCuvCell ComputeLocalCuvCellInRegion(const Environment& environment, const RobotEstimate& self,
-                                         const RegionQuery& query, double initial_radius, const CuvOptions& options) {
-  const Disc first{self.position, initial_radius};
+                                         const RegionQuery& query, const Polygon& start, const CuvOptions& options) {
   const double slack = DiscoverySlack(environment, options);
-  return Discover(
-      environment, self, query({&first, 1}),
-      [&](const LocalCuvCell& local) { return query(ShapingDiscs(local.cell.polygon, self.position, slack)); }, options);
+  const Disc everywhere{self.position, std::numeric_limits<double>::infinity()};
+  std::vector<RobotEstimate> known = SortedById(query(ShapingDiscs(start, self.position, slack), everywhere));
+  double ring = slack;
+  for (const RobotEstimate& r : known) ring = std::max(ring, (r.position - self.position).norm());
+  LocalCuvCell local;
+  local.rounds = 1;
+  while (true) {
+    local.cell = ComputeCuvCellAgainst(environment, self, known, options);
+    local.discovery_radius = 2.0 * FarthestVertex(local.cell.polygon, self.position) + slack;
+    std::vector<RobotEstimate> merged;
+    while (true) {
+      const Disc within{self.position, std::min(ring, local.discovery_radius)};
+      const std::vector<RobotEstimate> found =
+          SortedById(query(ShapingDiscs(local.cell.polygon, self.position, slack), within));
+      ++local.rounds;
+      merged.clear();
+      std::set_union(known.begin(), known.end(), found.begin(), found.end(), std::back_inserter(merged),
+                     [](const RobotEstimate& l, const RobotEstimate& r) { return l.id < r.id; });
+      if (merged.size() > known.size()) break;
+      if (ring >= local.discovery_radius) return local;
+      ring *= 2.0;
+    }
+    known = std::move(merged);
+  }
 }
 
 }  // namespace cuvtrack::geometry

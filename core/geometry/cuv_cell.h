@@ -63,10 +63,10 @@ struct LocalCuvCell {
                                                const NeighborhoodQuery& query, double initial_radius,
                                                const CuvOptions& options = {});
 
-/// Answers "which robots have their estimate in at least one of these discs?"; must include at
-/// least every such robot (more is allowed) and every robot whose ball overlaps self's, never
-/// `self`.
-using RegionQuery = std::function<std::vector<RobotEstimate>(std::span<const Disc> discs)>;
+/// Answers "which robots have their estimate in at least one of these discs, and in `within`?";
+/// must include at least every such robot (more is allowed) and every robot whose ball overlaps
+/// self's, never `self`.
+using RegionQuery = std::function<std::vector<RobotEstimate>(std::span<const Disc> discs, const Disc& within)>;
 
 /// The discs that hold every robot able to shape a cell inside `polygon`, plus a margin: robot
 /// k is active at x only where ‖x − q̂_k‖ ≤ ‖x − q̂_i‖ − a_k ≤ ‖x − q̂_i‖, a half-plane (the
@@ -76,16 +76,20 @@ using RegionQuery = std::function<std::vector<RobotEstimate>(std::span<const Dis
 /// the margin the 2R rule gives (its disc B(q̂_i, 2R + slack) holds all of these discs).
 [[nodiscard]] std::vector<Disc> ShapingDiscs(const Polygon& polygon, const Vec2& self, double slack);
 
-/// The local discovery rule with the sharper query: start from the robots within
-/// `initial_radius`, build the cell, ask for the robots in its ShapingDiscs, and repeat until
-/// no new robot appears. A robot next to open space (a cell reaching far into an empty region,
-/// R large) asks for the few robots near its far vertices' circles, not for everyone within 2R.
-/// The result equals ComputeLocalCuvCell's and ComputeCuvCell's against the whole team, bit
-/// for bit (robots beyond the discs satisfy their constraints with margin everywhere in the
-/// cell, so they accept and reject no corner); discovery_radius is still 2R + slack, which
-/// bounds the discs.
+/// The local discovery rule with the sharper query: start from the robots in the ShapingDiscs
+/// of `start`, a polygon around q̂_i (V_i: its Voronoi neighbours, the paper's Alg. 1 set),
+/// build the cell, and ask for the robots in its ShapingDiscs within a ring B(q̂_i, r): r
+/// starts at the farthest robot known and doubles when a round brings nobody new; the cell
+/// is rebuilt whenever someone new appears; done when a round brings nobody and r ≥ 2R + slack
+/// (the ring holds every disc). A robot next to open space (its first cells reach far into an
+/// empty region, R large) so asks for its neighbourhood first, whose robots shrink the cell,
+/// not for everyone within 2R. The
+/// result equals ComputeLocalCuvCell's and ComputeCuvCell's against the whole team, bit for bit
+/// (robots beyond the discs satisfy their constraints with margin everywhere in the cell, so
+/// they accept and reject no corner); discovery_radius is still 2R + slack, which bounds the
+/// discs.
 [[nodiscard]] LocalCuvCell ComputeLocalCuvCellInRegion(const Environment& environment, const RobotEstimate& self,
-                                                       const RegionQuery& query, double initial_radius,
+                                                       const RegionQuery& query, const Polygon& start,
                                                        const CuvOptions& options = {});
 
 }  // namespace cuvtrack::geometry

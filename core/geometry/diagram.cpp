@@ -13,38 +13,27 @@
 namespace cuvtrack::geometry {
 namespace {
 
-/// The team indexed once for every robot's queries: positions in a kd-tree, ids sorted for
-/// look-ups, and the largest ρ (a ball overlap can be any distance up to ρ_i + max ρ).
+/// The team indexed once for every robot's queries: positions in a kd-tree, and the largest ρ
+/// (a ball overlap can be any distance up to ρ_i + max ρ).
 class IndexedTeam {
  public:
   explicit IndexedTeam(std::span<const RobotEstimate> robots) : robots_(robots), positions_(Positions(robots)) {
-    by_id_.reserve(robots.size());
-    for (std::size_t k = 0; k < robots.size(); ++k) {
-      by_id_.emplace_back(robots[k].id, k);
-      max_rho_ = std::max(max_rho_, robots[k].rho);
-    }
-    std::sort(by_id_.begin(), by_id_.end());
+    for (const RobotEstimate& r : robots) max_rho_ = std::max(max_rho_, r.rho);
   }
 
   [[nodiscard]] const PointIndex& positions() const { return positions_; }
 
-  /// Distance from robots[index] to the farthest robot named in `ids` (ids present, sorted).
-  [[nodiscard]] double Reach(std::size_t index, const std::vector<int>& ids) const {
-    double reach = 0.0;
-    for (const int id : ids) {
-      const auto it = std::lower_bound(by_id_.begin(), by_id_.end(), std::pair<int, std::size_t>(id, 0));
-      reach = std::max(reach, (robots_[it->second].position - robots_[index].position).norm());
-    }
-    return reach;
-  }
-
   /// The robots in the discs and those whose ball overlaps robots[index]'s, never itself.
   [[nodiscard]] RegionQuery Query(std::size_t index) const {
-    return [this, index](std::span<const Disc> discs) {
-      std::vector<Disc> asked(discs.begin(), discs.end());
-      asked.push_back({robots_[index].position, robots_[index].rho + max_rho_});
+    return [this, index](std::span<const Disc> discs, const Disc& within) {
+      const Disc overlaps{robots_[index].position, robots_[index].rho + max_rho_};
+      std::vector<std::size_t> near = positions_.InDiscs(discs, within);
+      const std::vector<std::size_t> touching = positions_.InDiscs({&overlaps, 1});
+      near.insert(near.end(), touching.begin(), touching.end());
+      std::sort(near.begin(), near.end());
+      near.erase(std::unique(near.begin(), near.end()), near.end());
       std::vector<RobotEstimate> found;
-      for (const std::size_t j : positions_.InDiscs(asked))
+      for (const std::size_t j : near)
         if (j != index) found.push_back(robots_[j]);
       return found;
     };
@@ -60,7 +49,6 @@ class IndexedTeam {
 
   std::span<const RobotEstimate> robots_;
   PointIndex positions_;
-  std::vector<std::pair<int, std::size_t>> by_id_;
   double max_rho_ = 0.0;
 };
 
@@ -108,8 +96,7 @@ RobotCells Assemble(const RobotEstimate& self, VoronoiCell voronoi, LocalCuvCell
 RobotCells CellsFromIndex(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
                           const IndexedTeam& team, double b_buffer, const CuvOptions& options) {
   VoronoiCell voronoi = internal::ComputeVoronoiCellNear(environment, robots, index, team.positions());
-  LocalCuvCell local = ComputeLocalCuvCellInRegion(environment, robots[index], team.Query(index),
-                                                   team.Reach(index, voronoi.neighbors), options);
+  LocalCuvCell local = ComputeLocalCuvCellInRegion(environment, robots[index], team.Query(index), voronoi.polygon, options);
   return Assemble(robots[index], std::move(voronoi), std::move(local), b_buffer);
 }
 

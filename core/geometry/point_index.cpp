@@ -66,14 +66,21 @@ std::int32_t PointIndex::Build(std::uint32_t begin, std::uint32_t end) {
 }
 
 std::vector<std::size_t> PointIndex::InDiscs(std::span<const Disc> discs) const {
+  return InDiscs(discs, Disc{Vec2::Zero(), std::numeric_limits<double>::infinity()});
+}
+
+std::vector<std::size_t> PointIndex::InDiscs(std::span<const Disc> discs, const Disc& within) const {
   std::vector<std::size_t> out;
   if (nodes_.empty() || discs.empty()) return out;
   std::vector<double> reach(discs.size());
   for (std::size_t d = 0; d < discs.size(); ++d) reach[d] = SlackSquared(discs[d].radius);
+  const double bound = SlackSquared(within.radius);
+  const bool bounded = std::isfinite(within.radius);
   std::vector<std::int32_t> stack{0};
   while (!stack.empty()) {
     const Node& node = nodes_[static_cast<std::size_t>(stack.back())];
     stack.pop_back();
+    if (bounded && SquaredDistanceToBox(within.centre, node.lo, node.hi) > bound) continue;
     bool meets = false;
     for (std::size_t d = 0; d < discs.size() && !meets; ++d)
       meets = SquaredDistanceToBox(discs[d].centre, node.lo, node.hi) <= reach[d];
@@ -85,6 +92,7 @@ std::vector<std::size_t> PointIndex::InDiscs(std::span<const Disc> discs) const 
     }
     for (std::uint32_t k = node.begin; k < node.end; ++k) {
       const Vec2& p = points_[order_[k]];
+      if (bounded && (p - within.centre).squaredNorm() > bound) continue;
       for (std::size_t d = 0; d < discs.size(); ++d) {
         if ((p - discs[d].centre).squaredNorm() <= reach[d]) {
           out.push_back(order_[k]);

@@ -27,6 +27,9 @@ class PointIndex {
   /// that need an exact predicate apply it themselves to this superset.
   [[nodiscard]] std::vector<std::size_t> InDiscs(std::span<const Disc> discs) const;
 
+  /// InDiscs(discs), restricted to the points in `within` (with the same slack).
+  [[nodiscard]] std::vector<std::size_t> InDiscs(std::span<const Disc> discs, const Disc& within) const;
+
   /// The distance from points[k] to the farthest point of its leaf: a local spacing (the
   /// distance to about the kLeafSize-th nearest point), 0 when k is alone.
   [[nodiscard]] double LeafReach(std::size_t k) const;

@@ -179,8 +179,13 @@ void ClosedLoop::AddFinding(const char* property, std::string detail) {
 }
 
 std::vector<int> ClosedLoop::Reach(int sender) const {
+  // The tree returns a superset of the radio disc in ascending index order; the exact test
+  // below keeps the receivers (and their order) a scan of the team would give.
+  if (!truth_index_) truth_index_.emplace(truth_);
+  const geometry::Disc radio{truth_[sender], comm_range_};
   std::vector<int> receivers;
-  for (int k = 0; k < n_; ++k) {
+  for (const std::size_t j : truth_index_->InDiscs({&radio, 1})) {
+    const int k = static_cast<int>(j);
     if (k == sender || options_.faults.Cut(sender, k, epoch_)) continue;
     if ((truth_[k] - truth_[sender]).norm() <= comm_range_) receivers.push_back(k);
   }
@@ -338,6 +343,7 @@ void ClosedLoop::SimulateStep(const std::vector<const robot::RobotAgent*>& robot
     frame_robots_[k].mode = command.mode;
     truth_[k] = ClampToEnvironment(s, truth_[k] + command.velocity * s.time_step);
   }
+  truth_index_.reset();
   for (int k = 0; k < n_; ++k) {
     errors_[k].Step(localization_rng_);
     estimates_[k] = ClampToEnvironment(s, truth_[k] + errors_[k].error());

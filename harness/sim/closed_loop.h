@@ -25,6 +25,7 @@
 #include "core/agent/phd_agent.h"
 #include "core/control/coverage_control.h"
 #include "core/geometry/environment.h"
+#include "core/geometry/point_index.h"
 #include "core/metrics/collisions.h"
 #include "core/robot/robot_agent.h"
 #include "harness/network/run.h"
@@ -170,6 +171,8 @@ class ClosedLoop final : public network::Driver {
   std::vector<LocalizationError> errors_;
   std::vector<control::MotionParams> motion_;
   std::vector<Vec2> truth_, estimates_;
+  /// truth_ in a kd-tree for Reach, built on first use after the robots moved.
+  mutable std::optional<geometry::PointIndex> truth_index_;
   std::vector<std::vector<phd::Measurement>> scans_;
   std::optional<TargetTruth> targets_;
   std::optional<InformationDensity> density_;

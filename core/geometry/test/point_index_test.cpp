@@ -28,6 +28,11 @@ TEST(PointIndex, FindsExactlyThePointsInTheDiscs) {
       if (std::any_of(discs.begin(), discs.end(), [&](const Disc& d) { return (points[k] - d.centre).norm() <= d.radius; }))
         want.push_back(k);
     EXPECT_EQ(index.InDiscs(discs), want) << "trial " << trial;
+    const Disc within{{100.0 * test::Unit(engine), 100.0 * test::Unit(engine)}, 40.0 * test::Unit(engine)};
+    std::vector<std::size_t> inside;
+    for (const std::size_t k : want)
+      if ((points[k] - within.centre).norm() <= within.radius) inside.push_back(k);
+    EXPECT_EQ(index.InDiscs(discs, within), inside) << "trial " << trial;
   }
   EXPECT_GT(index.LeafReach(0), 0.0);
   EXPECT_LT(index.LeafReach(0), 1.5);  // its leaf is in the unit cluster
