@@ -179,13 +179,8 @@ void ClosedLoop::AddFinding(const char* property, std::string detail) {
 }
 
 std::vector<int> ClosedLoop::Reach(int sender) const {
-  // The tree returns a superset of the radio disc in ascending index order; the exact test
-  // below keeps the receivers (and their order) a scan of the team would give.
-  if (!truth_index_) truth_index_.emplace(truth_);
-  const geometry::Disc radio{truth_[sender], comm_range_};
   std::vector<int> receivers;
-  for (const std::size_t j : truth_index_->InDiscs({&radio, 1})) {
-    const int k = static_cast<int>(j);
+  for (int k = 0; k < n_; ++k) {
     if (k == sender || options_.faults.Cut(sender, k, epoch_)) continue;
     if ((truth_[k] - truth_[sender]).norm() <= comm_range_) receivers.push_back(k);
   }
@@ -326,7 +321,10 @@ void ClosedLoop::Measure(const std::vector<const robot::RobotAgent*>& robots) {
     frame_robots_[k].rho = rho_[k];
   }
   std::vector<Vec2> points = targets_ ? targets_->positions() : density_ ? density_->means() : std::vector<Vec2>{};
-  if (options_.record_frames) result_.frames.push_back(Frame{time, frame_robots_, std::move(points)});
+  if (!options_.record_frames && !options_.on_frame) return;
+  Frame frame{time, frame_robots_, std::move(points)};
+  if (options_.on_frame) options_.on_frame(frame);
+  if (options_.record_frames) result_.frames.push_back(std::move(frame));
 }
 
 void ClosedLoop::SimulateStep(const std::vector<const robot::RobotAgent*>& robots) {
@@ -343,7 +341,6 @@ void ClosedLoop::SimulateStep(const std::vector<const robot::RobotAgent*>& robot
     frame_robots_[k].mode = command.mode;
     truth_[k] = ClampToEnvironment(s, truth_[k] + command.velocity * s.time_step);
   }
-  truth_index_.reset();
   for (int k = 0; k < n_; ++k) {
     errors_[k].Step(localization_rng_);
     estimates_[k] = ClampToEnvironment(s, truth_[k] + errors_[k].error());
@@ -671,7 +668,7 @@ void ClosedLoop::AppendState(std::string* out) const {
 }
 
 network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps, const network::FaultSpec& faults) {
-  LoopOptions options{.record_frames = false, .checks = LoopPropertyNames(), .steps = steps, .progress = {}, .faults = faults};
+  LoopOptions options{.record_frames = false, .on_frame = {}, .checks = LoopPropertyNames(), .steps = steps, .progress = {}, .faults = faults};
   auto loop = std::make_unique<ClosedLoop>(std::make_shared<const SimScenario>(scenario), std::move(options));
   std::vector<std::unique_ptr<agent::Agent>> agents = loop->MakeAgents();
   network::Model model{.initial = network::World(std::move(agents), std::move(loop)), .properties = LoopPropertyNames(), .check = {}};

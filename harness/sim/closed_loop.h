@@ -25,7 +25,6 @@
 #include "core/agent/phd_agent.h"
 #include "core/control/coverage_control.h"
 #include "core/geometry/environment.h"
-#include "core/geometry/point_index.h"
 #include "core/metrics/collisions.h"
 #include "core/robot/robot_agent.h"
 #include "harness/network/run.h"
@@ -81,6 +80,9 @@ struct InitialWorld {
 struct LoopOptions {
   /// Keep every Frame (trajectories).
   bool record_frames = true;
+  /// Called with every Frame (steps 0 … T) as it is made, whether kept or not: a long run
+  /// streams its trajectory instead of holding it.
+  std::function<void(const Frame&)> on_frame;
   /// The in-loop properties to check every epoch (LoopPropertyNames()); deadlock_free is
   /// always checked, since an unfinished epoch ends the run.
   std::vector<std::string> checks;
@@ -171,8 +173,6 @@ class ClosedLoop final : public network::Driver {
   std::vector<LocalizationError> errors_;
   std::vector<control::MotionParams> motion_;
   std::vector<Vec2> truth_, estimates_;
-  /// truth_ in a kd-tree for Reach, built on first use after the robots moved.
-  mutable std::optional<geometry::PointIndex> truth_index_;
   std::vector<std::vector<phd::Measurement>> scans_;
   std::optional<TargetTruth> targets_;
   std::optional<InformationDensity> density_;
