@@ -30,16 +30,16 @@ struct RobotCells {
 /// V_i, C_i and M_i of robots[index] from the robots it knows (`robots`, any order, itself
 /// included): what ComputeDiagram computes for one robot, and what a robot computes from the
 /// beacons it heard. Equal to the whole-team result whenever `robots` holds every robot within
-/// discovery_radius of q̂_i. Candidates come from a point index of `robots` (built here, O(n log n)),
-/// not a scan. Precondition: as ValidateRobots; b_buffer ≥ 0.
+/// discovery_radius of q̂_i. Candidates come from a point index of `robots` (built here,
+/// O(n log n)), not a scan, as in ComputeDiagram. Precondition: as ValidateRobots; b_buffer ≥ 0.
 [[nodiscard]] RobotCells ComputeRobotCells(const Environment& environment, std::span<const RobotEstimate> robots,
                                            std::size_t index, double b_buffer, const CuvOptions& options = {});
 
 /// Validates the team (ValidateRobots), then computes V_i, C_i and M_i for every robot, from
 /// one point index of the team (a kd-tree): V_i by the Voronoi ring search (the whole-team
 /// clips in their canonical order, stopped once no robot beyond lies in a vertex's circle), C_i
-/// by the local discovery rule with the shaping-disc query (ComputeLocalCuvCellInRegion, first
-/// query at the farthest Voronoi neighbour). Both are the whole-team cells bit for bit, at
+/// by the local discovery rule with the shaping-disc query (ComputeLocalCuvCellInRegion,
+/// starting from V_i's vertex circles, i.e. the Voronoi neighbours). Both are the whole-team cells bit for bit, at
 /// O(local · log n) per robot, also next to a large empty region. Throws std::invalid_argument
 /// on bad input or b_buffer < 0.
 [[nodiscard]] std::vector<RobotCells> ComputeDiagram(const Environment& environment,
