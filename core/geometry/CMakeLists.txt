@@ -4,6 +4,7 @@ add_library(cuvtrack_geometry
   cuv_cell.cpp
   diagram.cpp
   environment.cpp
+  point_index.cpp
   internal/labelled_polygon.cpp
   uncertainty.cpp
   uv_cell.cpp
@@ -16,7 +17,9 @@ cuvtrack_add_test(geometry_test unit
   test/car_test.cpp
   test/convex_polygon_test.cpp
   test/cuv_cell_test.cpp
+  test/diagram_test.cpp
   test/environment_test.cpp
+  test/point_index_test.cpp
   test/uncertainty_test.cpp
   test/voronoi_test.cpp
 )

@@ -3,16 +3,59 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "core/geometry/car.h"
+#include "core/geometry/point_index.h"
+#include "core/geometry/internal/voronoi_near.h"
 #include "core/geometry/voronoi.h"
 
 namespace cuvtrack::geometry {
 namespace {
 
-/// Robots within `radius` of robots[index], plus every robot whose ball overlaps its ball (those
-/// are reported as overlaps however far their centres are).
-NeighborhoodQuery RangeQuery(std::span<const RobotEstimate> robots, std::size_t index) {
+/// The team indexed once for every robot's queries: positions in a kd-tree, and the largest ρ
+/// (a ball overlap can be any distance up to ρ_i + max ρ).
+class IndexedTeam {
+ public:
+  explicit IndexedTeam(std::span<const RobotEstimate> robots) : robots_(robots), positions_(Positions(robots)) {
+    for (const RobotEstimate& r : robots) max_rho_ = std::max(max_rho_, r.rho);
+  }
+
+  [[nodiscard]] const PointIndex& positions() const { return positions_; }
+
+  /// The robots in the discs and those whose ball overlaps robots[index]'s, never itself.
+  [[nodiscard]] RegionQuery Query(std::size_t index) const {
+    return [this, index](std::span<const Disc> discs, const Disc& within) {
+      const Disc overlaps{robots_[index].position, robots_[index].rho + max_rho_};
+      std::vector<std::size_t> near = positions_.InDiscs(discs, within);
+      const std::vector<std::size_t> touching = positions_.InDiscs({&overlaps, 1});
+      near.insert(near.end(), touching.begin(), touching.end());
+      std::sort(near.begin(), near.end());
+      near.erase(std::unique(near.begin(), near.end()), near.end());
+      std::vector<RobotEstimate> found;
+      for (const std::size_t j : near)
+        if (j != index) found.push_back(robots_[j]);
+      return found;
+    };
+  }
+
+ private:
+  static std::vector<Vec2> Positions(std::span<const RobotEstimate> robots) {
+    std::vector<Vec2> out;
+    out.reserve(robots.size());
+    for (const RobotEstimate& r : robots) out.push_back(r.position);
+    return out;
+  }
+
+  std::span<const RobotEstimate> robots_;
+  PointIndex positions_;
+  double max_rho_ = 0.0;
+};
+
+/// The reference's range query: scans the team for the robots within `radius` of
+/// robots[index], plus every robot whose ball overlaps its ball (those are reported as
+/// overlaps however far their centres are).
+NeighborhoodQuery ScanQuery(std::span<const RobotEstimate> robots, std::size_t index) {
   return [robots, index](double radius) {
     const RobotEstimate& self = robots[index];
     std::vector<RobotEstimate> near;
@@ -25,9 +68,8 @@ NeighborhoodQuery RangeQuery(std::span<const RobotEstimate> robots, std::size_t 
   };
 }
 
-/// Distance to the farthest Voronoi neighbour: the first range query of the local rule.
-double VoronoiNeighborReach(std::span<const RobotEstimate> robots, std::size_t index,
-                            const std::vector<int>& neighbor_ids) {
+/// The reference's first query radius: the farthest Voronoi neighbour, found by a scan.
+double ScanReach(std::span<const RobotEstimate> robots, std::size_t index, const std::vector<int>& neighbor_ids) {
   double reach = 0.0;
   for (const RobotEstimate& r : robots)
     if (std::binary_search(neighbor_ids.begin(), neighbor_ids.end(), r.id))
@@ -35,19 +77,13 @@ double VoronoiNeighborReach(std::span<const RobotEstimate> robots, std::size_t i
   return reach;
 }
 
-}  // namespace
-
-RobotCells ComputeRobotCells(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
-                             double b_buffer, const CuvOptions& options) {
-  VoronoiCell voronoi = ComputeVoronoiCell(environment, robots, index);
-  LocalCuvCell local = ComputeLocalCuvCell(environment, robots[index], RangeQuery(robots, index),
-                                           VoronoiNeighborReach(robots, index, voronoi.neighbors), options);
+RobotCells Assemble(const RobotEstimate& self, VoronoiCell voronoi, LocalCuvCell local, double b_buffer) {
   CuvCell& cuv = local.cell;
   RobotCells out;
-  out.id = robots[index].id;
-  out.rho = robots[index].rho;
+  out.id = self.id;
+  out.rho = self.rho;
   // Def. 4 uses b_i = ρ_i; with overlapping balls the CAR guarantee is void (docs/design.md §3).
-  if (cuv.ball_overlaps.empty()) out.car = ComputeCar(voronoi.polygon, robots[index].rho, b_buffer);
+  if (cuv.ball_overlaps.empty()) out.car = ComputeCar(voronoi.polygon, self.rho, b_buffer);
   out.voronoi = std::move(voronoi.polygon);
   out.voronoi_neighbors = std::move(voronoi.neighbors);
   out.cuv = std::move(cuv.polygon);
@@ -57,14 +93,52 @@ RobotCells ComputeRobotCells(const Environment& environment, std::span<const Rob
   return out;
 }
 
-std::vector<RobotCells> ComputeDiagram(const Environment& environment, std::span<const RobotEstimate> robots,
-                                       double b_buffer, const CuvOptions& options) {
+RobotCells CellsFromIndex(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
+                          const IndexedTeam& team, double b_buffer, const CuvOptions& options) {
+  VoronoiCell voronoi = internal::ComputeVoronoiCellNear(environment, robots, index, team.positions());
+  LocalCuvCell local = ComputeLocalCuvCellInRegion(environment, robots[index], team.Query(index), voronoi.polygon, options);
+  return Assemble(robots[index], std::move(voronoi), std::move(local), b_buffer);
+}
+
+RobotCells CellsByScan(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
+                       double b_buffer, const CuvOptions& options) {
+  VoronoiCell voronoi = ComputeVoronoiCell(environment, robots, index);
+  LocalCuvCell local = ComputeLocalCuvCell(environment, robots[index], ScanQuery(robots, index),
+                                           ScanReach(robots, index, voronoi.neighbors), options);
+  return Assemble(robots[index], std::move(voronoi), std::move(local), b_buffer);
+}
+
+void CheckBuffer(double b_buffer) {
   if (!std::isfinite(b_buffer) || b_buffer < 0.0)
     throw std::invalid_argument("b_buffer: must be finite and non-negative");
+}
+
+}  // namespace
+
+RobotCells ComputeRobotCells(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
+                             double b_buffer, const CuvOptions& options) {
+  return CellsFromIndex(environment, robots, index, IndexedTeam(robots), b_buffer, options);
+}
+
+std::vector<RobotCells> ComputeDiagram(const Environment& environment, std::span<const RobotEstimate> robots,
+                                       double b_buffer, const CuvOptions& options) {
+  CheckBuffer(b_buffer);
+  ValidateRobots(environment, robots);
+  const IndexedTeam team(robots);
+  std::vector<RobotCells> cells;
+  cells.reserve(robots.size());
+  for (std::size_t i = 0; i < robots.size(); ++i)
+    cells.push_back(CellsFromIndex(environment, robots, i, team, b_buffer, options));
+  return cells;
+}
+
+std::vector<RobotCells> ComputeDiagramByScan(const Environment& environment, std::span<const RobotEstimate> robots,
+                                             double b_buffer, const CuvOptions& options) {
+  CheckBuffer(b_buffer);
   ValidateRobots(environment, robots);
   std::vector<RobotCells> cells;
   cells.reserve(robots.size());
-  for (std::size_t i = 0; i < robots.size(); ++i) cells.push_back(ComputeRobotCells(environment, robots, i, b_buffer, options));
+  for (std::size_t i = 0; i < robots.size(); ++i) cells.push_back(CellsByScan(environment, robots, i, b_buffer, options));
   return cells;
 }
 
