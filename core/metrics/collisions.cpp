@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 namespace cuvtrack::metrics {
@@ -105,6 +106,13 @@ void CollisionCounter::Observe(std::span<const RobotSample> team) {
   stats_.contact_pair_steps += static_cast<std::int64_t>(contact.pairs.size());
   stats_.min_ball_gap = overlap.min_gap;
   stats_.min_true_distance = contact.min_gap;
+  if (!overlap.pairs.empty()) {
+    std::vector<IdPair> ever;
+    std::set_union(ever_overlapping_.begin(), ever_overlapping_.end(), overlap.pairs.begin(), overlap.pairs.end(),
+                   std::back_inserter(ever));
+    ever_overlapping_ = std::move(ever);
+    stats_.ball_overlap_pairs = static_cast<std::int64_t>(ever_overlapping_.size());
+  }
   overlapping_ = std::move(overlap.pairs);
   contact_ = std::move(contact.pairs);
 }

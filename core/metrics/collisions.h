@@ -37,6 +37,9 @@ struct CollisionStats {
   std::int64_t ball_overlap_events = 0;
   /// Σ_steps |{pairs in ball overlap}|.
   std::int64_t ball_overlap_pair_steps = 0;
+  /// |{pairs that were in ball overlap at some step}|: a pair that flickers in and out of
+  /// overlap counts once (another reading of "collisions per trial", for comparison).
+  std::int64_t ball_overlap_pairs = 0;
   /// Σ_pairs (number of times the pair entered contact).
   std::int64_t contact_events = 0;
   /// Σ_steps |{pairs in contact}|.
@@ -84,6 +87,7 @@ class CollisionCounter {
   double body_radius_;
   CollisionStats stats_;
   std::vector<IdPair> overlapping_;
+  std::vector<IdPair> ever_overlapping_;  // sorted
   std::vector<IdPair> contact_;
 };
 

@@ -22,36 +22,40 @@ std::vector<int> ByWeight(std::span<const double> weights) {
   return ids;
 }
 
+// Σ w, Σ w x, Σ w y over the particles added (positive weights only), summed exactly.
+class WeightedMean {
+ public:
+  void Add(double w, const Vec2& x) {
+    if (!(w > 0.0)) return;
+    mass_.Add(w);
+    sum_x_.Add(w * x.x());
+    sum_y_.Add(w * x.y());
+  }
+  [[nodiscard]] TargetEstimate Estimate() const {
+    const double m = mass_.Round();
+    return {Vec2(sum_x_.Round() / m, sum_y_.Round() / m), m};
+  }
+
+ private:
+  ExactSum mass_;
+  ExactSum sum_x_;
+  ExactSum sum_y_;
+};
+
 // Absorbs the unsuppressed neighbourhood of `peak` into one estimate and suppresses it.
 TargetEstimate Absorb(const ParticleGrid& grid, std::span<const double> weights, int peak, double radius,
                       std::vector<bool>& suppressed) {
-  ExactSum mass;
-  ExactSum sum_x;
-  ExactSum sum_y;
+  WeightedMean mean;
   for (const int id : grid.IdsInDisc(grid.Position(peak), radius)) {
     if (suppressed[static_cast<std::size_t>(id)]) continue;
     suppressed[static_cast<std::size_t>(id)] = true;
-    const double w = weights[static_cast<std::size_t>(id)];
-    if (!(w > 0.0)) continue;
-    const Vec2 x = grid.Position(id);
-    mass.Add(w);
-    sum_x.Add(w * x.x());
-    sum_y.Add(w * x.y());
+    mean.Add(weights[static_cast<std::size_t>(id)], grid.Position(id));
   }
-  const double m = mass.Round();
-  return {Vec2(sum_x.Round() / m, sum_y.Round() / m), m};
+  return mean.Estimate();
 }
 
-}  // namespace
-
-std::vector<TargetEstimate> ExtractTargets(const ParticleGrid& grid, std::span<const double> weights,
-                                           const ExtractionParams& params) {
-  if (weights.size() != static_cast<std::size_t>(grid.size())) {
-    throw std::invalid_argument("ExtractTargets: weights must hold one weight per particle");
-  }
-  if (!std::isfinite(params.suppression_radius) || params.suppression_radius < 0.0) {
-    throw std::invalid_argument("ExtractionParams: suppression_radius must be finite and >= 0");
-  }
+std::vector<TargetEstimate> RoundedMass(const ParticleGrid& grid, std::span<const double> weights,
+                                        const ExtractionParams& params) {
   const double expected = ExactTotal(weights);
   const auto count = static_cast<std::size_t>(std::max(0.0, std::round(expected)));
   std::vector<TargetEstimate> estimates;
@@ -63,6 +67,80 @@ std::vector<TargetEstimate> ExtractTargets(const ParticleGrid& grid, std::span<c
     estimates.push_back(Absorb(grid, weights, id, params.suppression_radius, suppressed));
   }
   return estimates;
+}
+
+// The window of half-width k around `id`, clipped to the grid: column and row ranges.
+struct Window {
+  int column_lo, column_hi, row_lo, row_hi;
+  [[nodiscard]] int cells() const { return (column_hi - column_lo + 1) * (row_hi - row_lo + 1); }
+};
+
+Window WindowAround(const ParticleGrid& grid, int id, int k) {
+  const int c = grid.Column(id);
+  const int r = grid.Row(id);
+  return {std::max(0, c - k), std::min(grid.columns() - 1, c + k), std::max(0, r - k), std::min(grid.rows() - 1, r + k)};
+}
+
+// True when no other particle of the window outranks `id`: a heavier one, or an equal one
+// with a lower id (so exactly one particle of a plateau can be its peak).
+bool IsWindowMaximum(const ParticleGrid& grid, std::span<const double> weights, int id, const Window& window) {
+  const double w = weights[static_cast<std::size_t>(id)];
+  for (int row = window.row_lo; row <= window.row_hi; ++row) {
+    for (int column = window.column_lo; column <= window.column_hi; ++column) {
+      const int j = grid.Id(column, row);
+      const double v = weights[static_cast<std::size_t>(j)];
+      if (v > w || (v == w && j < id)) return false;
+    }
+  }
+  return true;
+}
+
+TargetEstimate WindowEstimate(const ParticleGrid& grid, std::span<const double> weights, const Window& window) {
+  WeightedMean mean;
+  for (int row = window.row_lo; row <= window.row_hi; ++row) {
+    for (int column = window.column_lo; column <= window.column_hi; ++column) {
+      const int j = grid.Id(column, row);
+      mean.Add(weights[static_cast<std::size_t>(j)], grid.Position(j));
+    }
+  }
+  return mean.Estimate();
+}
+
+std::vector<TargetEstimate> LocalMaxima(const ParticleGrid& grid, std::span<const double> weights, const ExtractionParams& params) {
+  std::vector<TargetEstimate> estimates;
+  for (int id = 0; id < grid.size(); ++id) {
+    const double w = weights[static_cast<std::size_t>(id)];
+    if (!(w > 0.0)) continue;
+    const Window window = WindowAround(grid, id, params.window_half_width);
+    // A window maximum's window holds at most cells · w_p, and rounding is monotone, so
+    // fl(cells · w_p) < threshold rules the particle out exactly, without summing.
+    if (static_cast<double>(window.cells()) * w < params.window_mass_threshold) continue;
+    if (!IsWindowMaximum(grid, weights, id, window)) continue;
+    TargetEstimate e = WindowEstimate(grid, weights, window);
+    if (e.mass >= params.window_mass_threshold) estimates.push_back(e);
+  }
+  return estimates;
+}
+
+}  // namespace
+
+std::string_view ExtractionMethodName(ExtractionMethod method) {
+  return method == ExtractionMethod::kLocalMaxima ? "local_maxima" : "rounded_mass";
+}
+
+std::vector<TargetEstimate> ExtractTargets(const ParticleGrid& grid, std::span<const double> weights,
+                                           const ExtractionParams& params) {
+  if (weights.size() != static_cast<std::size_t>(grid.size())) {
+    throw std::invalid_argument("ExtractTargets: weights must hold one weight per particle");
+  }
+  if (!std::isfinite(params.suppression_radius) || params.suppression_radius < 0.0) {
+    throw std::invalid_argument("ExtractionParams: suppression_radius must be finite and >= 0");
+  }
+  if (params.window_half_width < 0) throw std::invalid_argument("ExtractionParams: window_half_width must be >= 0");
+  if (!std::isfinite(params.window_mass_threshold) || !(params.window_mass_threshold > 0.0)) {
+    throw std::invalid_argument("ExtractionParams: window_mass_threshold must be finite and > 0");
+  }
+  return params.method == ExtractionMethod::kLocalMaxima ? LocalMaxima(grid, weights, params) : RoundedMass(grid, weights, params);
 }
 
 std::vector<Vec2> ExtractTargetPositions(const ParticleGrid& grid, std::span<const double> weights,

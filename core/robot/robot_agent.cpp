@@ -148,6 +148,9 @@ RobotAgent::RobotAgent(RobotConfig config) : config_(std::move(config)), walk_(c
   if (!std::isfinite(config_.density_sigma) || config_.density_sigma < 0.0) {
     throw std::invalid_argument("RobotConfig.density_sigma must be finite and >= 0");
   }
+  if (!std::isfinite(config_.density_cutoff_sigmas) || !(config_.density_cutoff_sigmas > 0.0)) {
+    throw std::invalid_argument("RobotConfig.density_cutoff_sigmas must be finite and > 0");
+  }
   control::ValidateMotionParams(config_.motion);
 }
 
@@ -709,7 +712,9 @@ std::optional<Vec2> RobotAgent::WeightedCentroid(const Polygon& cell) const {
     if (!(mass > 0.0)) return std::nullopt;
     return Vec2(moment / mass);
   }
-  if (config_.density_sigma > 0.0) return control::GaussianMixtureCentroid(cell, tick_.density_means, config_.density_sigma);
+  if (config_.density_sigma > 0.0) {
+    return control::GaussianMixtureCentroid(cell, tick_.density_means, config_.density_sigma, config_.density_cutoff_sigmas);
+  }
   return std::nullopt;
 }
 

@@ -102,6 +102,8 @@ struct RobotConfig {
   std::shared_ptr<const agent::PhdContext> phd;
   /// σ of the information density, > 0 when the robot covers it (density task).
   double density_sigma = 0.0;
+  /// Components cut off beyond density_cutoff_sigmas · density_sigma (GaussianMixtureCentroid).
+  double density_cutoff_sigmas = 5.0;
   /// Keep every epoch's output (tests and oracles); otherwise only the last.
   bool record_history = false;
   /// On its deadline (EncodeDeadline), end an unfinished epoch degraded. False: the protocol

@@ -102,6 +102,12 @@ int Run(const SweepCommandOptions& o, std::ostream& out, std::ostream& err) {
       if (std::find(table_metrics.begin(), table_metrics.end(), m) == table_metrics.end()) table_metrics.push_back(m);
     }
   }
+  // OSPA with both target extractions side by side, whichever the scenario chose.
+  if (std::find(table_metrics.begin(), table_metrics.end(), "ospa_mean") != table_metrics.end()) {
+    for (const char* m : {"ospa_mean_local_maxima", "ospa_mean_rounded_mass"}) {
+      if (std::find(table_metrics.begin(), table_metrics.end(), m) == table_metrics.end()) table_metrics.push_back(m);
+    }
+  }
   WriteFile(dir / "table.md", sim::SummaryTable(outcome, table_metrics));
   for (std::size_t k = 0; k < outcome.spec.plots.size(); ++k) {
     // A metric no trial reports would be an empty plot with exit 0.

@@ -161,7 +161,10 @@ std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
     c.motion = motion_[k];
     if (s.task == Task::kGoals) c.goal = s.robots.goals[k];
     c.phd = phd_;
-    if (s.task == Task::kDensity) c.density_sigma = s.density.sigma;
+    if (s.task == Task::kDensity) {
+      c.density_sigma = s.density.sigma;
+      c.density_cutoff_sigmas = s.density.cutoff_sigmas;
+    }
     c.record_history = Checking(network::kNoDoubleCounting) || Checking(network::kParticlesConserved);
     c.degrade_on_deadline = s.degrade_on_timeout;
     if (options_.faults.any()) c.stale_beacon_epochs = kSilentEpochs;
@@ -293,12 +296,19 @@ void ClosedLoop::Measure(const std::vector<const robot::RobotAgent*>& robots) {
         weights_[id] = p.particle_weights()[k];
       }
     }
-    estimated_targets_ = phd::ExtractTargetPositions(phd_->grid, weights_);
-    const double ospa = metrics::Ospa(targets_->positions(), estimated_targets_, s.metrics.ospa_cutoff, s.metrics.ospa_order);
-    result_.ospa_series.push_back(ospa);
-    if (counted) {
-      ospa_sum_ += ospa;
-      ++ospa_count_;
+    // Both extractions every step, so one run compares them; the scenario's drives the rest.
+    for (const phd::ExtractionMethod method : {phd::ExtractionMethod::kLocalMaxima, phd::ExtractionMethod::kRoundedMass}) {
+      std::vector<Vec2> estimated = phd::ExtractTargetPositions(phd_->grid, weights_, phd::ExtractionParams{.method = method});
+      const double ospa = metrics::Ospa(targets_->positions(), estimated, s.metrics.ospa_cutoff, s.metrics.ospa_order);
+      if (counted) ospa_sum_by_extraction_[static_cast<std::size_t>(method)] += ospa;
+      if (method != s.metrics.extraction) continue;
+      estimated_targets_ = std::move(estimated);
+      result_.ospa_series.push_back(ospa);
+      if (counted) {
+        ospa_sum_ += ospa;
+        count_error_sum_ += static_cast<double>(estimated_targets_.size()) - static_cast<double>(targets_->positions().size());
+        ++ospa_count_;
+      }
     }
   }
   const int sample_every = std::max(1, static_cast<int>(std::llround(1.0 / s.time_step)));
@@ -363,7 +373,11 @@ void ClosedLoop::Finish(const std::vector<const robot::RobotAgent*>& robots) {
   m.collisions = collisions_.stats();
   m.uncertified_cells = check_stats_.uncertified_cells;
   if (phd_) {
-    m.ospa_mean = ospa_count_ > 0 ? ospa_sum_ / ospa_count_ : 0.0;
+    const auto mean = [this](double sum) { return ospa_count_ > 0 ? sum / ospa_count_ : 0.0; };
+    m.ospa_mean = mean(ospa_sum_);
+    m.ospa_mean_local_maxima = mean(ospa_sum_by_extraction_[static_cast<std::size_t>(phd::ExtractionMethod::kLocalMaxima)]);
+    m.ospa_mean_rounded_mass = mean(ospa_sum_by_extraction_[static_cast<std::size_t>(phd::ExtractionMethod::kRoundedMass)]);
+    m.target_count_error_mean = mean(count_error_sum_);
     m.ospa_final = result_.ospa_series.empty() ? 0.0 : result_.ospa_series.back();
     if (oracle_filter_) m.oracle_mismatches = static_cast<int>(finding_counts_[network::kPhdMatchesCentralized]);
   }

@@ -15,6 +15,7 @@
 ///  3. hand every robot its tick t + 1.
 /// A broadcast reaches the robots within r_comm of the sender's true position.
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -178,6 +179,9 @@ class ClosedLoop final : public network::Driver {
   std::vector<RobotFrame> frame_robots_;
   std::vector<bool> reached_;
   double ospa_sum_ = 0.0, osp_sum_ = 0.0, dip_sum_ = 0.0;
+  // Per phd::ExtractionMethod: Σ OSPA over the counted steps; and Σ (N̂ − N) of the scenario's.
+  std::array<double, 2> ospa_sum_by_extraction_ = {0.0, 0.0};
+  double count_error_sum_ = 0.0;
   int ospa_count_ = 0, coverage_samples_ = 0;
   std::vector<double> weights_;  // the team's PHD after the last epoch
   std::vector<Vec2> estimated_targets_;

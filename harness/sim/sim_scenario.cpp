@@ -28,12 +28,14 @@ constexpr std::array<std::string_view, 11> kRobotKeys = {"count",      "placemen
                                                          "sigma",      "confidence_c", "max_speed", "gain",
                                                          "body_radius", "goal_tolerance", "comment"};
 constexpr std::array<std::string_view, 2> kLocalizationKeys = {"correlation", "step_sigmas"};
-constexpr std::array<std::string_view, 4> kDensityKeys = {"components", "sigma", "max_speed", "dense_sigmas"};
+constexpr std::array<std::string_view, 5> kDensityKeys = {"components", "sigma", "max_speed", "dense_sigmas", "cutoff_sigmas"};
 constexpr std::array<std::string_view, 4> kTargetKeys = {"count", "motion", "max_speed", "birth_rate"};
 constexpr std::array<std::string_view, 9> kFilterKeys = {"resolution",  "initial_weight",    "survival",
                                                          "birth_rate",  "sensor_range",      "range_sigma",
                                                          "bearing_sigma_deg", "clutter_rate", "grid_spread"};
-constexpr std::array<std::string_view, 3> kMetricKeys = {"from", "ospa_cutoff", "ospa_order"};
+constexpr std::array<std::string_view, 4> kMetricKeys = {"from", "ospa_cutoff", "ospa_order", "extraction"};
+// In the order of phd::ExtractionMethod.
+constexpr std::array<std::string_view, 2> kExtractionNames = {"local_maxima", "rounded_mass"};
 constexpr int kMaxRobots = 1000;
 constexpr int kMaxSteps = 10'000'000;
 constexpr double kMaxSide = 1e5;
@@ -250,6 +252,7 @@ SimScenario ParseSimScenarioJson(const json& document) {
     if (const json* y = Find(*x, "sigma")) s.density.sigma = Positive(*y, "density.sigma");
     if (const json* y = Find(*x, "max_speed")) s.density.max_speed = NonNegative(*y, "density.max_speed");
     if (const json* y = Find(*x, "dense_sigmas")) s.density.dense_sigmas = Positive(*y, "density.dense_sigmas");
+    if (const json* y = Find(*x, "cutoff_sigmas")) s.density.cutoff_sigmas = Positive(*y, "density.cutoff_sigmas");
   }
   if (const json* x = Find(body, "targets")) {
     if (s.task != Task::kTracking) throw ScenarioError("targets", "given, but task is not \"tracking\"");
@@ -276,6 +279,9 @@ SimScenario ParseSimScenarioJson(const json& document) {
     if (const json* y = Find(*x, "ospa_order")) {
       s.metrics.ospa_order = Number(*y, "metrics.ospa_order");
       if (s.metrics.ospa_order < 1.0) throw ScenarioError("metrics.ospa_order", "must be >= 1");
+    }
+    if (const json* y = Find(*x, "extraction")) {
+      s.metrics.extraction = static_cast<phd::ExtractionMethod>(Choice(*y, kExtractionNames, "metrics.extraction"));
     }
   }
   if (s.metrics.from >= s.duration) throw ScenarioError("metrics.from", "not before the end of the trial");

@@ -25,6 +25,7 @@
 
 #include "core/geometry/types.h"
 #include "harness/network/scheduler.h"
+#include "core/phd/extraction.h"
 #include "core/phd/phd_filter.h"
 
 namespace cuvtrack::sim {
@@ -102,6 +103,9 @@ struct DensityConfig {
   double max_speed = 5.0;
   /// DIP and OSP use the dense region ⋃ B(μ_k, dense_sigmas · σ_env) (paper: 3).
   double dense_sigmas = 3.0;
+  /// Each component is cut off beyond cutoff_sigmas · σ_env, in the world and in the robots'
+  /// centroids (ours: 5; the paper integrates by sampling and gives no cut-off).
+  double cutoff_sigmas = 5.0;
 };
 
 /// The true targets (Task::kTracking).
@@ -120,6 +124,11 @@ struct MetricsConfig {
   double from = 0.0;
   double ospa_cutoff = 10.0;
   double ospa_order = 1.0;
+  /// The target extraction behind ospa_mean and ospa_final ("metrics.extraction"): local
+  /// maxima over a 5 × 5 window with window mass ≥ 0.5 (default, the paper's lineage) or the
+  /// rounded total mass. Both are reported in every tracking trial either way
+  /// (ospa_mean_local_maxima, ospa_mean_rounded_mass).
+  phd::ExtractionMethod extraction = phd::ExtractionMethod::kLocalMaxima;
 };
 
 /// A whole trial.

@@ -95,6 +95,7 @@ nlohmann::json MetricsJson(const SimScenario& s, const TrialMetrics& m) {
   const metrics::CollisionStats& c = m.collisions;
   j["collisions"] = c.ball_overlap_events;
   j["collision_pair_steps"] = c.ball_overlap_pair_steps;
+  j["collision_pairs"] = c.ball_overlap_pairs;
   j["contacts"] = c.contact_events;
   j["contact_pair_steps"] = c.contact_pair_steps;
   j["min_ball_gap"] = std::isfinite(c.min_ball_gap) ? nlohmann::json(c.min_ball_gap) : nlohmann::json(nullptr);
@@ -107,6 +108,9 @@ nlohmann::json MetricsJson(const SimScenario& s, const TrialMetrics& m) {
   };
   put("ospa_mean", m.ospa_mean);
   put("ospa_final", m.ospa_final);
+  put("ospa_mean_local_maxima", m.ospa_mean_local_maxima);
+  put("ospa_mean_rounded_mass", m.ospa_mean_rounded_mass);
+  put("target_count_error_mean", m.target_count_error_mean);
   put("osp", m.osp);
   put("dip", m.dip);
   put("reached_goals", m.reached_goals);

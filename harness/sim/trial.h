@@ -68,8 +68,15 @@ struct TrialMetrics {
   std::int64_t deadlock_avoidance_steps = 0;
   std::int64_t no_safe_region_steps = 0;
   /// Tracking: mean OSPA over steps with t ≥ metrics.from, and the last step's.
+  /// (Both with the scenario's metrics.extraction.)
   std::optional<double> ospa_mean;
   std::optional<double> ospa_final;
+  /// Tracking: ospa_mean with each extraction (phd::ExtractionMethod), from the same run.
+  std::optional<double> ospa_mean_local_maxima;
+  std::optional<double> ospa_mean_rounded_mass;
+  /// Tracking: mean over the same steps of N̂ − N, estimated minus true targets (scenario's
+  /// extraction): positive = ghosts, negative = missed targets.
+  std::optional<double> target_count_error_mean;
   /// Density: OSP and DIP averaged over the samples (once per second) with t ≥ metrics.from.
   std::optional<double> osp;
   std::optional<double> dip;

@@ -13,7 +13,6 @@
 namespace cuvtrack::sim {
 namespace {
 
-constexpr double kCutoffSigmas = 5.0;
 constexpr int kPlacementTries = 10'000;
 
 Vec2 GaussianStep(std::mt19937_64& rng, double sigma) {
@@ -193,7 +192,8 @@ void InformationDensity::Step(std::mt19937_64& rng) {
 }
 
 double InformationDensity::operator()(const Vec2& x) const {
-  const double cutoff2 = kCutoffSigmas * kCutoffSigmas * sigma_ * sigma_;
+  const double cutoff = scenario_->density.cutoff_sigmas;
+  const double cutoff2 = cutoff * cutoff * sigma_ * sigma_;
   const double norm = 1.0 / (2.0 * std::numbers::pi * sigma_ * sigma_);
   double sum = 0.0;
   for (const Vec2& m : means_) {
@@ -204,7 +204,7 @@ double InformationDensity::operator()(const Vec2& x) const {
 }
 
 std::optional<Vec2> InformationDensity::Centroid(const Polygon& polygon) const {
-  return control::GaussianMixtureCentroid(polygon, means_, sigma_, kCutoffSigmas);
+  return control::GaussianMixtureCentroid(polygon, means_, sigma_, scenario_->density.cutoff_sigmas);
 }
 
 }  // namespace cuvtrack::sim

@@ -40,6 +40,20 @@ TEST(CollisionCounter, EnterStayLeaveReenterIsTwoEvents) {
   EXPECT_TRUE(counter.overlapping_pairs().empty());
 }
 
+TEST(CollisionCounter, DistinctPairsCountAFlickeringPairOnce) {
+  CollisionCounter counter(0.1);
+  // Robot 1 flickers in and out of robot 0's ball (3 events); robot 2 enters robot 0's once.
+  const auto team = [](double x1, double x2) {
+    return Team{At(0, 0.0, 1.0, Vec2(0, 0)), At(1, x1, 1.0, Vec2(0, 100)), At(2, -x2, 1.0, Vec2(0, 200))};
+  };
+  for (const auto& [x1, x2] : std::vector<std::pair<double, double>>{{1.0, 5.0}, {3.0, 5.0}, {1.0, 1.5}, {3.0, 1.5}, {1.5, 5.0}}) {
+    counter.Observe(team(x1, x2));
+  }
+  EXPECT_EQ(counter.stats().ball_overlap_events, 4);
+  EXPECT_EQ(counter.stats().ball_overlap_pair_steps, 5);
+  EXPECT_EQ(counter.stats().ball_overlap_pairs, 2);
+}
+
 TEST(CollisionCounter, TouchingBallsDoNotOverlapAndGiveGapZero) {
   CollisionCounter counter(0.1);
   counter.Observe(TwoAt(2.0));

@@ -87,6 +87,20 @@ TEST(SimScenario, ErrorsNameTheField) {
   d = Minimal();
   d.erase("task");
   EXPECT_EQ(ErrorOf(d), "task: missing");
+  d = Minimal();
+  d["metrics"] = {{"extraction", "peaks"}};
+  EXPECT_NE(ErrorOf(d).find("metrics.extraction"), std::string::npos) << ErrorOf(d);
+  d["metrics"] = {{"extraction", 1}};
+  EXPECT_NE(ErrorOf(d).find("metrics.extraction"), std::string::npos) << ErrorOf(d);
+}
+
+TEST(SimScenario, ExtractionDefaultsToLocalMaximaAndNamesMatchTheMethods) {
+  EXPECT_EQ(ParseSimScenarioJson(Minimal()).metrics.extraction, phd::ExtractionMethod::kLocalMaxima);
+  for (const phd::ExtractionMethod m : {phd::ExtractionMethod::kLocalMaxima, phd::ExtractionMethod::kRoundedMass}) {
+    nlohmann::json d = Minimal();
+    d["metrics"] = {{"extraction", std::string(phd::ExtractionMethodName(m))}};
+    EXPECT_EQ(ParseSimScenarioJson(d).metrics.extraction, m);
+  }
 }
 
 TEST(SimScenario, SweepObjectIsKeptForTheSweepRunner) {

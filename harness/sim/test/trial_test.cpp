@@ -41,6 +41,21 @@ TEST(RunTrial, TheScenariosFaultsApplyUnlessTheOptionsReplaceThem) {
   EXPECT_EQ(replaced.fault_steps, 0);
 }
 
+// One run reports OSPA with both extractions; metrics.extraction picks which one ospa_mean is,
+// and does not change the run itself.
+TEST(RunTrial, OspaIsReportedWithBothExtractionsAndTheScenarioPicksTheMain) {
+  const TrialMetrics maxima = RunTrial(SmallTracking()).metrics;
+  const TrialMetrics rounded = RunTrial(SmallTracking(R"({"metrics": {"extraction": "rounded_mass"}})")).metrics;
+  ASSERT_TRUE(maxima.ospa_mean_local_maxima && maxima.ospa_mean_rounded_mass && maxima.target_count_error_mean);
+  EXPECT_EQ(*maxima.ospa_mean, *maxima.ospa_mean_local_maxima);
+  EXPECT_EQ(*rounded.ospa_mean, *rounded.ospa_mean_rounded_mass);
+  EXPECT_EQ(*rounded.ospa_mean_local_maxima, *maxima.ospa_mean_local_maxima);
+  EXPECT_EQ(*rounded.ospa_mean_rounded_mass, *maxima.ospa_mean_rounded_mass);
+  EXPECT_EQ(rounded.collisions.min_ball_gap, maxima.collisions.min_ball_gap);
+  const nlohmann::json j = MetricsJson(SmallTracking(), maxima);
+  EXPECT_TRUE(j.contains("ospa_mean_local_maxima") && j.contains("ospa_mean_rounded_mass") && j.contains("target_count_error_mean"));
+}
+
 TEST(RunTrial, SameSeedSameBytesOtherSeedOtherRun) {
   const SimScenario s = SmallTracking();
   const std::string a = MetricsJson(s, RunTrial(s).metrics).dump();
