@@ -38,6 +38,9 @@ double Gaussian(double error, double sigma) {
   return std::exp(-0.5 * t * t) / (sigma * std::sqrt(2.0 * std::numbers::pi));
 }
 
+// The variance of a bearing uniform on [−π, π).
+constexpr double kUniformBearingVariance = std::numbers::pi * std::numbers::pi / 3.0;
+
 }  // namespace
 
 double WrapAngle(double angle) {
@@ -53,10 +56,7 @@ SensorModel::SensorModel(const SensorParams& params, double cell_size) : params_
   table_range_.reserve(params.detection_table_range.size());
   for (const double r : params.detection_table_range) table_range_.push_back(r * scale);
   table_range_.back() = params.range;
-  if (params.grid_spread_in_likelihood) {
-    cell_variance_ = cell_size * cell_size / 12.0;
-    half_cell_ = 0.5 * cell_size;
-  }
+  if (params.grid_spread_in_likelihood) cell_variance_ = cell_size * cell_size / 12.0;
 }
 
 double SensorModel::DetectionProbability(double range) const {
@@ -80,8 +80,10 @@ double SensorModel::Likelihood(const Measurement& z, const Vec2& x, const Vec2& 
   const double range = d.norm();
   const double bearing = std::atan2(d.y(), d.x());
   const double sigma_r = std::sqrt(params_.range_sigma * params_.range_sigma + cell_variance_);
-  const double lever = std::max(range, half_cell_);
-  const double tangential = lever > 0.0 ? cell_variance_ / (lever * lever) : 0.0;
+  // h²/(12 r̂²) is the bearing variance of a target uniform in the cell while the cell
+  // subtends a small angle; as the sensor comes into the cell the bearing becomes uniform
+  // on the circle, whose variance π²/3 caps it (finding 33).
+  const double tangential = cell_variance_ > 0.0 ? std::min(cell_variance_ / (range * range), kUniformBearingVariance) : 0.0;
   const double sigma_b = std::sqrt(params_.bearing_sigma * params_.bearing_sigma + tangential);
   return Gaussian(z.range - range, sigma_r) * Gaussian(WrapAngle(z.bearing - bearing), sigma_b);
 }

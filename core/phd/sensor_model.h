@@ -74,9 +74,11 @@ class SensorModel {
 
   /// g(z | x, q) = N(r_z − r̂; σ_r′) · N(wrap(b_z − b̂); σ_b′), r̂ = ‖x − q‖, b̂ = atan2(x − q),
   /// N(e; σ) = exp(−e²/(2σ²)) / (σ√(2π)). With the grid spread, σ_r′² = σ_r² + h²/12 and
-  /// σ_b′² = σ_b² + h²/(12 max(r̂, h/2)²): the measurement density of a target uniform in a
+  /// σ_b′² = σ_b² + min(h²/(12 r̂²), π²/3): the measurement density of a target uniform in a
   /// cell of side h, matched in its first two moments (h²/12 is the variance of the uniform
-  /// cell along any direction); without it σ′ = σ.
+  /// cell along any direction, seen under the angle h/r̂); as the sensor comes into the cell the
+  /// bearing tends to uniform on the circle, whose variance π²/3 caps the term (README finding
+  /// 33); without the spread σ′ = σ.
   [[nodiscard]] double Likelihood(const Measurement& z, const Vec2& x, const Vec2& q) const;
 
   /// ψ_{z,q}(x) = g(z | x, q) p_d(x | q), eq. (10d); 0 outside the field of view.
@@ -97,7 +99,6 @@ class SensorModel {
   SensorParams params_;
   std::vector<double> table_range_;  // scaled to R
   double cell_variance_ = 0.0;       // h²/12 or 0
-  double half_cell_ = 0.0;
 };
 
 /// b wrapped to (−π, π].

@@ -79,6 +79,27 @@ TEST(PhdFilter, SingleTargetIsLocalizedAfterSomeSteps) {
   EXPECT_LT((peaks.front().position - target).norm(), 0.8);
 }
 
+// Finding 33, in the filter: a robot parked on a static target (where the coverage controller
+// takes it) keeps the target's mass under the default clutter, and the default extraction
+// finds it.
+TEST(PhdFilter, StaticTargetUnderTheRobotKeepsItsMassUnderClutter) {
+  PhdParams params;
+  params.target = StaticTargetParams();  // default sensor: clutter 0.04 per scan, p_d 0.99 near
+  PhdFilter filter(params);
+  const Vec2 target(20.8, 30.3);
+  const Vec2 robot(20.2, 30.6);  // in the same cell, 0.67 m away
+  const std::vector<Vec2> truth = {target};
+  std::mt19937_64 rng(5);
+  for (int step = 0; step < 30; ++step) {
+    const SensorScan scan{0, robot, filter.sensor_model().Simulate(robot, truth, rng)};
+    filter.Step(std::span<const SensorScan>(&scan, 1));
+  }
+  EXPECT_GT(MassNear(filter, target, 1.5), 0.9);
+  const std::vector<TargetEstimate> peaks = ExtractTargets(filter.grid(), filter.weights());
+  ASSERT_EQ(peaks.size(), 1u);
+  EXPECT_LT((peaks.front().position - target).norm(), 0.8);
+}
+
 TEST(PhdFilter, MovingTargetIsTracked) {
   PhdParams params;  // dynamic defaults: random walk, v_max = 1 m/s, boundary births
   params.sensor = PerfectSensor();

@@ -66,6 +66,26 @@ TEST(SensorModel, GridSpreadWidensTheLikelihood) {
   EXPECT_GT(spread.Likelihood(z, Vec2(3.5, 0.0), q), 0.1 * spread.Likelihood(z, Vec2(3.0, 0.0), q));
 }
 
+// Finding 33: a target in the cell the sensor stands in can lie at any bearing. The spread
+// h²/(12 r̂²) grows as r̂ → 0 up to π²/3, the variance of a uniform bearing; with the old floor
+// r̂ ≥ h/2 the opposite side of the cell had likelihood ~1e-7 of the near side, so such a
+// detection was taken for clutter and the target's mass decayed by (1 − p_d) each scan.
+TEST(SensorModel, TargetInTheSensorsOwnCellIsNotTakenForClutter) {
+  const SensorModel sensor(SensorParams{}, 1.0);
+  const Vec2 q(10.3, 10.5);
+  const Vec2 cell_centre(10.5, 10.5);  // r̂ = 0.2 m at bearing 0
+  const double near_side = sensor.Likelihood(Measurement{0.2, 0.0}, cell_centre, q);
+  const double far_side = sensor.Likelihood(Measurement{0.2, std::numbers::pi - 1e-9}, cell_centre, q);
+  EXPECT_GT(far_side / near_side, 0.05);  // σ_b′² = 0.02² + 1/(12 · 0.04) ≈ 2.08: ratio e^{-π²/4.17} ≈ 0.094
+  EXPECT_LT(far_side / near_side, 0.15);
+  // On top of the cell centre the bearing is uniform-like: the capped variance π²/3.
+  const double at_centre = sensor.Likelihood(Measurement{0.0, 0.0}, cell_centre, cell_centre);
+  const double opposite = sensor.Likelihood(Measurement{0.0, std::numbers::pi - 1e-9}, cell_centre, cell_centre);
+  EXPECT_TRUE(std::isfinite(at_centre));
+  const double sigma_b2 = std::pow(SensorParams{}.bearing_sigma, 2) + std::numbers::pi * std::numbers::pi / 3.0;
+  EXPECT_NEAR(opposite / at_centre, std::exp(-0.5 * std::numbers::pi * std::numbers::pi / sigma_b2), 1e-6);
+}
+
 TEST(SensorModel, SimulationIsDeterministicAndWithinTheFieldOfView) {
   SensorParams p;
   p.clutter_rate = 2.0;
