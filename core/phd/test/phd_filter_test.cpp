@@ -60,6 +60,36 @@ TEST(PhdFilter, SingleClutterFreeMeasurementAddsOneTarget) {
   EXPECT_NEAR(filter.ExpectedCount(), outside + 1.0, 1e-12);
 }
 
+// Eq. (5) written out with clutter: v'(x) = (1 − p_D(x)) v(x) + Σ_z ψ_z(x) v(x) / η_z with
+// η_z = κ(z) + Σ_j ψ_z(x_j) v(x_j), summed here in long double over every particle.
+TEST(PhdFilter, UpdateFollowsTheFormulaWithClutter) {
+  PhdParams params;
+  params.target = StaticTargetParams();
+  params.sensor.clutter_rate = 0.5;
+  PhdFilter filter(params);
+  const SensorScan scan{0, Vec2(30.3, 29.6), {{2.0, 0.4}, {4.5, -1.2}}};
+  const SensorModel& sensor = filter.sensor_model();
+  const std::vector<double> before(filter.weights().begin(), filter.weights().end());
+  std::vector<long double> eta;
+  for (const Measurement& z : scan.measurements) {
+    long double sum = 0.0L;
+    for (int id = 0; id < filter.grid().size(); ++id) {
+      sum += static_cast<long double>(sensor.Psi(z, filter.grid().Position(id), scan.position)) * before[static_cast<std::size_t>(id)];
+    }
+    const double clutter = sensor.ClutterDensity(z);
+    ASSERT_GT(clutter, 1e-2 * static_cast<double>(sum)) << "clutter must matter for the test to mean anything";
+    eta.push_back(sum + clutter);
+  }
+  filter.Update(std::span<const SensorScan>(&scan, 1));
+  for (int id = 0; id < filter.grid().size(); ++id) {
+    const Vec2 x = filter.grid().Position(id);
+    const double w = before[static_cast<std::size_t>(id)];
+    long double expected = (1.0L - sensor.DetectionProbability(x, scan.position)) * w;
+    for (std::size_t k = 0; k < eta.size(); ++k) expected += sensor.Psi(scan.measurements[k], x, scan.position) * w / eta[k];
+    EXPECT_NEAR(filter.weights()[static_cast<std::size_t>(id)], static_cast<double>(expected), 1e-12 * w) << id;
+  }
+}
+
 TEST(PhdFilter, SingleTargetIsLocalizedAfterSomeSteps) {
   PhdParams params;
   params.target = StaticTargetParams();
