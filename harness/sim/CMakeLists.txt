@@ -5,6 +5,8 @@ add_library(cuvtrack_sim STATIC
   recorded_run.cpp
   sim_scenario.cpp
   sweep.cpp
+  sweep_merge.cpp
+  paper_claims.cpp
   trial.cpp
   world_models.cpp
 )
@@ -22,6 +24,8 @@ cuvtrack_add_test(sim_test unit
   test/closed_loop_test.cpp
   test/closed_loop_faults_test.cpp
   test/sweep_test.cpp
+  test/sweep_merge_test.cpp
+  test/paper_claims_test.cpp
 )
 target_link_libraries(sim_test PRIVATE cuvtrack_sim)
 

@@ -193,6 +193,7 @@ SimScenario ParseSimScenarioJson(const json& document) {
     s.sweep = *it;
     body.erase(it);
   }
+  body.erase("paper");  // the paper's claims about a sweep (sim::ParsePaperBlock), no part of a trial
   CheckKeys(body, kTopKeys, "");
   if (const json* x = Find(body, "name")) {
     if (!x->is_string()) throw ScenarioError("name", "not a string");

@@ -73,19 +73,22 @@ std::uint64_t BaseSeed(const json& document) {
 
 // metrics.json of an earlier run of the same trial (same key), if complete.
 std::optional<json> Reusable(const std::filesystem::path& path, const SweepTrial& trial) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream text;
-  text << in.rdbuf();
-  try {
-    json metrics = json::parse(text.str());
-    if (metrics.is_object() && metrics.value("sweep_trial", std::string()) == trial.name &&
-        metrics.value("trial_key", std::string()) == trial.key) {
-      return metrics;
-    }
-  } catch (const json::exception&) {
+  std::optional<json> metrics = ReadTrialMetrics(path);
+  if (metrics && metrics->value("sweep_trial", std::string()) == trial.name && metrics->value("trial_key", std::string()) == trial.key) {
+    return metrics;
   }
   return std::nullopt;
+}
+
+// A plain decimal integer: digits only, no leading zero but "0" itself, at most 9 digits.
+std::optional<int> PlainDecimal(std::string_view text) {
+  if (text.empty() || text.size() > 9 || (text.size() > 1 && text.front() == '0')) return std::nullopt;
+  int value = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    value = value * 10 + (c - '0');
+  }
+  return value;
 }
 
 }  // namespace
@@ -101,6 +104,8 @@ std::string TrialKey(const json& configured, std::uint64_t seed) {
   std::snprintf(hex.data(), hex.size(), "%016llx", static_cast<unsigned long long>(hash));
   return hex.data();
 }
+
+std::string ShortNumber(double x) { return FormatNumber(std::round(x * 1000.0) / 1000.0); }
 
 std::string ValueText(const json& value) {
   if (value.is_number()) return FormatNumber(value.get<double>());
@@ -193,6 +198,7 @@ std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> tri
   if (trials < 1 || trials > kMaxSweepTrials) throw ScenarioError("--trials", "must be in [1, " + std::to_string(kMaxSweepTrials) + "]");
   json base = document;
   base.erase("sweep");
+  base.erase("paper");  // the paper's claims judge the trials; they never change one
   const std::uint64_t seed = BaseSeed(document);
   std::size_t configurations = 1;
   for (const SweepAxis& axis : spec.axes) {
@@ -242,8 +248,46 @@ std::vector<SweepTrial> ExpandSweep(const json& document, std::optional<int> tri
   return out;
 }
 
+std::filesystem::path TrialFile(const std::filesystem::path& out_dir, const SweepTrial& trial) {
+  return out_dir / "trials" / trial.name / "metrics.json";
+}
+
+std::optional<json> ReadTrialMetrics(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    json metrics = json::parse(text.str());
+    if (metrics.is_object()) return metrics;
+  } catch (const json::exception&) {
+  }
+  return std::nullopt;
+}
+
+SweepShard ParseSweepShard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  const auto bad = [&](const std::string& why) { return ScenarioError("--shard", why + ", got \"" + text + "\""); };
+  if (slash == std::string::npos) throw bad("expected I/N (shard I of N, 0 <= I < N)");
+  const std::optional<int> index = PlainDecimal(std::string_view(text).substr(0, slash));
+  const std::optional<int> count = PlainDecimal(std::string_view(text).substr(slash + 1));
+  if (!index || !count) throw bad("expected I/N with I and N plain decimal integers");
+  if (*count < 1 || *count > kMaxSweepShards) throw bad("N must be in [1, " + std::to_string(kMaxSweepShards) + "]");
+  if (*index >= *count) throw bad("I must be in [0, N)");
+  return SweepShard{*index, *count};
+}
+
 SweepOutcome RunSweep(const json& document, const SweepOptions& options) {
-  SweepOutcome outcome{ParseSweepSpec(document), ExpandSweep(document, options.trials), {}, 0};
+  if (options.shard.count < 1 || options.shard.index < 0 || options.shard.index >= options.shard.count) {
+    throw std::invalid_argument("RunSweep: shard " + options.shard.Text() + " is not I/N with 0 <= I < N");
+  }
+  SweepOutcome outcome{ParseSweepSpec(document), {}, {}, 0};
+  {
+    std::vector<SweepTrial> all = ExpandSweep(document, options.trials);
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      if (options.shard.Holds(k)) outcome.trials.push_back(std::move(all[k]));
+    }
+  }
   const std::filesystem::path root = std::filesystem::path(options.out_dir) / "trials";
   std::error_code error;
   std::filesystem::create_directories(root, error);
@@ -264,8 +308,8 @@ SweepOutcome RunSweep(const json& document, const SweepOptions& options) {
         if (failure) return;
       }
       const SweepTrial& trial = outcome.trials[k];
-      const std::filesystem::path dir = root / trial.name;
-      const std::filesystem::path file = dir / "metrics.json";
+      const std::filesystem::path file = TrialFile(options.out_dir, trial);
+      const std::filesystem::path dir = file.parent_path();
       try {
         std::optional<json> metrics = Reusable(file, trial);
         const bool was_reused = metrics.has_value();
@@ -375,8 +419,7 @@ std::string SummaryTable(const SweepOutcome& outcome, const std::vector<std::str
       double sum = 0.0;
       for (const double x : xs) sum += x;
       const auto [lo, hi] = std::minmax_element(xs.begin(), xs.end());
-      md << " " << FormatNumber(std::round(sum / xs.size() * 1000.0) / 1000.0) << " (" << FormatNumber(std::round(*lo * 1000.0) / 1000.0)
-         << "–" << FormatNumber(std::round(*hi * 1000.0) / 1000.0) << ") |";
+      md << " " << ShortNumber(sum / xs.size()) << " (" << ShortNumber(*lo) << "–" << ShortNumber(*hi) << ") |";
     }
     md << "\n";
   }

@@ -22,6 +22,7 @@
 /// an interrupted sweep resumes and an edited scenario never reuses stale trials.
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -92,11 +93,33 @@ struct SweepTrial {
 /// any trial runs); more than kMaxSweepTrials trials in all is a ScenarioError. `trials_override` replaces SweepSpec::trials (e.g. a reduced CI sweep).
 [[nodiscard]] std::vector<SweepTrial> ExpandSweep(const nlohmann::json& document, std::optional<int> trials_override = {});
 
+/// Which trials of the grid one run computes: trial number k of the expansion order (every
+/// configuration's trials in turn, ExpandSweep) belongs to shard k mod count. Round robin
+/// spreads every configuration's cost over the shards, so N shards take about equally long.
+struct SweepShard {
+  int index = 0;  ///< I, in [0, count).
+  int count = 1;  ///< N ≥ 1; 1 is the whole grid.
+  /// "I/N".
+  [[nodiscard]] std::string Text() const { return std::to_string(index) + "/" + std::to_string(count); }
+  /// Whether trial number k of the expansion belongs to this shard.
+  [[nodiscard]] bool Holds(std::size_t k) const { return k % static_cast<std::size_t>(count) == static_cast<std::size_t>(index); }
+};
+
+/// Most shards of one sweep (as many as trials).
+inline constexpr int kMaxSweepShards = kMaxSweepTrials;
+
+/// Parses "I/N" strictly: two plain decimal integers (digits only, no sign, no leading zero
+/// except "0" itself, no spaces) with 0 ≤ I < N ≤ kMaxSweepShards. Throws
+/// network::ScenarioError("--shard", …) quoting the text otherwise.
+[[nodiscard]] SweepShard ParseSweepShard(const std::string& text);
+
 /// How to run a sweep.
 struct SweepOptions {
   int jobs = 1;
   std::string out_dir;
   std::optional<int> trials;
+  /// Runs only this shard's trials (SweepOutcome::trials holds only those).
+  SweepShard shard;
   /// Called once per trial when it is done (from worker threads, one at a time).
   std::function<void(int done, int total, const SweepTrial& trial, bool reused)> progress;
 };
@@ -110,17 +133,24 @@ struct SweepRow {
 /// What RunSweep did.
 struct SweepOutcome {
   SweepSpec spec;
-  std::vector<SweepTrial> trials;
+  std::vector<SweepTrial> trials;  ///< The grid's trials (a shard's only, when run as one).
   std::vector<nlohmann::json> metrics;  ///< Parallel to trials.
   int reused = 0;
 };
 
-/// Runs (or reuses) every trial with `jobs` worker threads (trials are independent and
+/// Runs (or reuses) every trial of options.shard with `jobs` worker threads (trials are independent and
 /// deterministic, so the results do not depend on jobs), writing DIR/trials/*/metrics.json.
 /// Throws network::ScenarioError for a bad sweep or a trial whose input is bad (naming the
 /// trial; an input error found in a worker thread stays an input error), io::OutputError
 /// when a file cannot be written, std::runtime_error when a trial fails otherwise.
 [[nodiscard]] SweepOutcome RunSweep(const nlohmann::json& document, const SweepOptions& options);
+
+/// DIR/trials/<name>/metrics.json, where a sweep into DIR keeps a trial's result.
+[[nodiscard]] std::filesystem::path TrialFile(const std::filesystem::path& out_dir, const SweepTrial& trial);
+
+/// The JSON object in a trial's metrics.json; nullopt when the file is absent, unreadable or
+/// not a complete JSON object.
+[[nodiscard]] std::optional<nlohmann::json> ReadTrialMetrics(const std::filesystem::path& path);
 
 /// summary.csv: one row per trial (name, configuration, trial, seed, the axis values, then
 /// every metric that any trial reported, columns sorted by name).
@@ -131,6 +161,10 @@ struct SweepOutcome {
 
 /// A metric of one trial as a number (booleans as 0/1); nullopt when absent or null.
 [[nodiscard]] std::optional<double> MetricValue(const nlohmann::json& metrics, const std::string& key);
+
+/// x rounded to 3 decimals, printed with up to 10 significant digits ("0.333", "1085", "-0.9"):
+/// the numbers of table.md and comparison.md.
+[[nodiscard]] std::string ShortNumber(double x);
 
 /// Text of an axis value for names, labels and CSV: numbers as written, [a, b] as "a-b".
 [[nodiscard]] std::string ValueText(const nlohmann::json& value);

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -104,6 +105,58 @@ TEST(RunIntegration, SweepWritesTheSummaryAndResumes) {
   EXPECT_EQ(ReadFile(dir / "summary.csv"), summary);
   fs::remove_all(dir);
   fs::remove_all(scenario_dir);
+}
+
+// Every file of a sweep's output directory, by path relative to it.
+std::map<std::string, std::string> Tree(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = ReadFile(e.path());
+  }
+  return files;
+}
+
+// Issue 13: a grid split over machines (`--shard I/N`) and merged (`--merge`) leaves the same
+// bytes as one run: summary, table, comparison page, plots, manifest and trials.
+TEST(RunIntegration, ShardedSweepMergesToTheBytesOfOneRun) {
+  const fs::path scenario_dir = FreshDirectory("shard_scenario");
+  fs::create_directories(scenario_dir);
+  const fs::path scenario = scenario_dir / "tiny_grid.json";
+  std::ofstream(scenario) << R"({"name": "tiny_grid",
+    "environment": {"width": 12, "height": 12}, "duration": 4, "seed": 5, "task": "tracking",
+    "robots": {"count": 3, "placement": "random", "sigma": 0.1}, "targets": {"count": 2}, "filter": {"sensor_range": 3},
+    "sweep": {"trials": 2, "axes": [{"key": "robots.count", "values": [2, 3]}, {"key": "method", "values": ["cuv", "baseline"]}],
+              "plots": [{"name": "ospa", "metrics": ["ospa_mean"], "x": "robots.count", "panels": ["method"]}]},
+    "paper": {"source": "a test", "claims": [{"claim": "trend", "metric": "ospa_mean", "axis": "robots.count",
+              "direction": "decreasing", "min_change": 0, "source": "S", "statement": "falls"}]}})";
+  const fs::path whole = FreshDirectory("shard_whole");
+  const fs::path merged = FreshDirectory("shard_merged");
+  std::vector<std::string> shards;
+  ASSERT_EQ(Cuv({"sweep", scenario.string(), "--out", whole.string(), "--quiet"}).exit_code, 0);
+  for (const char* shard : {"0/3", "1/3", "2/3"}) {
+    shards.push_back(FreshDirectory(std::string("shard_") + shard[0]).string());
+    const ProcessResult r = Cuv({"sweep", scenario.string(), "--shard", shard, "--out", shards.back(), "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["shard"], shard);
+    EXPECT_FALSE(fs::exists(fs::path(shards.back()) / "summary.csv"));  // a part of the grid has no summary
+  }
+  std::vector<std::string> merge = {"sweep", "--merge"};
+  merge.insert(merge.end(), shards.begin(), shards.end());
+  merge.insert(merge.end(), {"--out", merged.string(), "--quiet"});
+  const ProcessResult r = Cuv(merge);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::map<std::string, std::string> expected = Tree(whole);
+  EXPECT_TRUE(expected.contains("summary.csv") && expected.contains("table.md") && expected.contains("ospa_cuv.svg"));
+  EXPECT_TRUE(expected.contains("sweep.json") && expected.contains("comparison.md"));
+  EXPECT_EQ(Tree(merged), expected);
+  // A shard left out: exit 2, the missing trials named.
+  ExpectOneErrorLine(Cuv({"sweep", "--merge", shards[0], shards[1], "--out", merged.string()}), "trials are in none of the directories");
+  for (const char* bad : {"3/3", "1/0", "-1/3", "a/b", "1 /3", "01/3"}) {
+    ExpectOneErrorLine(Cuv({"sweep", scenario.string(), "--shard", bad, "--out", merged.string()}), "--shard");
+  }
+  ExpectOneErrorLine(Cuv({"sweep", scenario.string(), "--merge", shards[0]}), "takes no SCENARIO");
+  for (const fs::path& d : {scenario_dir, whole, merged}) fs::remove_all(d);
+  for (const std::string& d : shards) fs::remove_all(d);
 }
 
 }  // namespace
