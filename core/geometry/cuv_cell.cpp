@@ -253,7 +253,10 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
   Polygon walls = environment.polygon();
   for (Vec2& v : walls) v -= self.position;
 
-  std::vector<Candidate> candidates;
+  // Reused between calls (cleared, capacity kept): with 50 neighbours there are thousands of
+  // candidates, and growing a fresh vector each call was a fifteenth of a density step.
+  thread_local std::vector<Candidate> candidates;
+  candidates.clear();
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const Vec2& s = walls[k];
     const Vec2 d = walls[(k + 1) % walls.size()] - s;

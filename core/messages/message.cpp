@@ -232,7 +232,11 @@ DecodeResult Decode(std::span<const std::uint8_t> bytes) {
 }
 
 std::uint64_t PayloadHash(const Message& message) {
-  std::string bytes;
+  // Every message a robot receives is hashed: one buffer per thread, reused, instead of a
+  // fresh string grown byte by byte (a tenth of a closed-loop step went to that).
+  thread_local std::string bytes;
+  bytes.clear();
+  bytes.reserve(EncodedSize(message));
   AppendEncoded(message, &bytes);
   return Fnv1a64(bytes);
 }

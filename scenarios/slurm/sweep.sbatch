@@ -8,8 +8,11 @@
 #   scenarios/slurm/sweep.sbatch scenarios/fig11_ospa_static.json 40 [OUT_ROOT]
 # SCENARIO: the scenario file; N: the number of shards (array tasks); OUT_ROOT (default
 # out/slurm/<file stem>): shard I writes OUT_ROOT/shard-I, the merge OUT_ROOT/merged.
-# Each task runs `cuv sweep -j $SLURM_CPUS_PER_TASK`. A task that fails or is preempted can be
-# resubmitted alone (`sbatch --array=I ...`): finished trials are reused. Environment:
+# Each task runs `cuv sweep -j $SLURM_CPUS_PER_TASK`. A task that failed or was preempted is
+# resubmitted alone, and reuses its finished trials; then the merge by hand:
+#   sbatch --array=I --export=ALL,SWEEP_STEP=shard scenarios/slurm/sweep.sbatch SCENARIO N OUT_ROOT
+#   sbatch --export=ALL,SWEEP_STEP=merge scenarios/slurm/sweep.sbatch SCENARIO N OUT_ROOT
+# Environment:
 #   CUV              the cuv binary (default build/release/harness/cli/cuv)
 #   SWEEP_SBATCH     extra sbatch options for both steps (e.g. "--partition=short --account=lab")
 #   SWEEP_TIME       time limit of one array task (default 02:00:00)
