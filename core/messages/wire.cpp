@@ -1,5 +1,6 @@
 #include "core/messages/wire.h"
 
+#include <array>
 #include <bit>
 #include <cstring>
 
@@ -7,14 +8,20 @@ namespace cuvtrack::messages {
 
 void ByteWriter::U8(std::uint8_t value) { out_->push_back(static_cast<char>(value)); }
 
+// Whole words are appended at once (every received message is encoded to be hashed, and
+// byte-wise appends were a twentieth of a closed-loop step); the bytes are the same.
 void ByteWriter::U32(std::uint32_t value) {
-  for (int shift = 0; shift < 32; shift += 8) U8(static_cast<std::uint8_t>(value >> shift));
+  std::array<char, 4> bytes{};
+  for (int k = 0; k < 4; ++k) bytes[k] = static_cast<char>(static_cast<std::uint8_t>(value >> (8 * k)));
+  out_->append(bytes.data(), bytes.size());
 }
 
 void ByteWriter::I32(std::int32_t value) { U32(static_cast<std::uint32_t>(value)); }
 
 void ByteWriter::U64(std::uint64_t value) {
-  for (int shift = 0; shift < 64; shift += 8) U8(static_cast<std::uint8_t>(value >> shift));
+  std::array<char, 8> bytes{};
+  for (int k = 0; k < 8; ++k) bytes[k] = static_cast<char>(static_cast<std::uint8_t>(value >> (8 * k)));
+  out_->append(bytes.data(), bytes.size());
 }
 
 void ByteWriter::F64(double value) { U64(std::bit_cast<std::uint64_t>(value)); }

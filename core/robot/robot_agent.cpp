@@ -192,7 +192,8 @@ Outbox RobotAgent::OnTick(const Message& tick) {
   tick_ = *input;
   stage_ = Stage::kBeacons;
   knowledge_.erase(knowledge_.begin(), knowledge_.lower_bound(epoch_ - 1));
-  received_.erase(received_.begin(), received_.lower_bound(epoch_ - 1));
+  received_.erase(received_.begin(), std::lower_bound(received_.begin(), received_.end(),
+                                                     std::tuple<int, int, int, std::uint64_t>{epoch_ - 1, std::numeric_limits<int>::min(), 0, 0}));
   walk_.ForgetResultsBefore(WalkKey(epoch_, 0, 0));
   walk_regions_.erase(walk_regions_.begin(), walk_regions_.lower_bound(WalkKey(epoch_ - 1, 0, 0)));
   expanded_.erase(expanded_.begin(), expanded_.lower_bound({epoch_ - 1, std::numeric_limits<std::int32_t>::min()}));
@@ -309,10 +310,14 @@ Outbox RobotAgent::OnMessage(const Message& message) {
   // No robot ever sends the same message twice (one beacon, cell, visit, return, request,
   // reply, scan, partial, normalizer per peer, walk and epoch), so a repeat is a link-layer
   // duplicate: handling it again would end a walk early with a set that misses robots.
-  if (!received_[message.session].insert({message.from, static_cast<int>(message.kind), messages::PayloadHash(message)}).second) {
+  const std::tuple<int, int, int, std::uint64_t> key{message.session, message.from, static_cast<int>(message.kind),
+                                                      messages::PayloadHash(message)};
+  const auto at = std::lower_bound(received_.begin(), received_.end(), key);
+  if (at != received_.end() && *at == key) {
     ++duplicate_messages_;
     return out;
   }
+  received_.insert(at, key);
   if (!Handle(message, &out)) deferred_.push_back(message);
   Advance(&out);
   return out;

@@ -50,7 +50,6 @@
 #include <optional>
 #include <set>
 #include <tuple>
-#include <unordered_set>
 #include <span>
 #include <string>
 #include <vector>
@@ -303,26 +302,12 @@ class RobotAgent final : public agent::Agent {
   std::int64_t degraded_epochs_ = 0;
   std::int64_t stale_messages_ = 0;
   std::int64_t duplicate_messages_ = 0;
-  // (sender, kind, payload hash) of a message received, within its session.
-  struct Received {
-    int from = 0;
-    int kind = 0;
-    std::uint64_t hash = 0;
-    friend bool operator==(const Received&, const Received&) = default;
-  };
-  struct ReceivedHash {
-    // The payload hash is already FNV-1a; sender and kind only need folding in.
-    std::size_t operator()(const Received& r) const {
-      return static_cast<std::size_t>(r.hash ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(r.from)) << 8) ^
-                                      static_cast<std::uint64_t>(r.kind));
-    }
-  };
-  // Per session, the messages of the last two epochs (and any early ones). Without faults no
-  // message repeats, so this never changes what a robot does and stays out of AppendState
-  // (exhaustive search, which merges states, runs without faults). Only membership is asked,
-  // never an order: a hash set per session (an ordered set of tuples was a tenth of a
-  // crowded closed-loop step).
-  std::map<int, std::unordered_set<Received, ReceivedHash>> received_;
+  // (session, sender, kind, payload hash) of the messages of the last two epochs, sorted.
+  // Without faults no message repeats, so this never changes what a robot does and stays out
+  // of AppendState (exhaustive search, which merges states, runs without faults). A sorted
+  // vector rather than a std::set: new keys land in the current session's block at the end,
+  // and a node per message was a tenth of a crowded closed-loop step.
+  std::vector<std::tuple<int, int, int, std::uint64_t>> received_;
 };
 
 }  // namespace cuvtrack::robot
