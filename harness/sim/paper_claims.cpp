@@ -29,13 +29,8 @@ constexpr std::array<std::string_view, 1> kBoundKeys = {"threshold"};
 constexpr std::array<std::string_view, 2> kRatioKeys = {"other", "factor"};
 constexpr std::array<std::string_view, 4> kTrendKeys = {"axis", "direction", "min_change", "max_change"};
 
-std::string Text(const json& value, const std::string& field) {
-  if (!value.is_string() || value.get<std::string>().empty()) throw ScenarioError(field, "not a non-empty string");
-  return value.get<std::string>();
-}
-
 std::size_t AxisOf(const SweepSpec& spec, const json& key, const std::string& field) {
-  const std::string name = Text(key, field);
+  const std::string name = NonEmptyString(key, field);
   for (std::size_t a = 0; a < spec.axes.size(); ++a) {
     if (spec.axes[a].key == name) return a;
   }
@@ -107,12 +102,12 @@ PaperClaim ParseClaim(const json& c, const SweepSpec& spec, const std::string& w
     case ClaimKind::kTrend: allow(kTrendKeys); break;
   }
   CheckKeys(c, allowed, where);
-  claim.metric = Text(Require(c, "metric", where), Join(where, "metric"));
-  claim.source = Text(Require(c, "source", where), Join(where, "source"));
+  claim.metric = NonEmptyString(Require(c, "metric", where), Join(where, "metric"));
+  claim.source = NonEmptyString(Require(c, "source", where), Join(where, "source"));
   if (const auto w = c.find("where"); w != c.end()) claim.where = ParseWhere(*w, spec, Join(where, "where"));
   const bool numeric = claim.kind == ClaimKind::kValue || claim.kind == ClaimKind::kTable;
   if (const auto s = c.find("statement"); s != c.end()) {
-    claim.statement = Text(*s, Join(where, "statement"));
+    claim.statement = NonEmptyString(*s, Join(where, "statement"));
   } else if (!numeric) {
     throw ScenarioError(Join(where, "statement"), "missing (what the paper says, in our words)");
   }
@@ -120,7 +115,7 @@ PaperClaim ParseClaim(const json& c, const SweepSpec& spec, const std::string& w
     const std::string field = Join(where, "reason");
     if (!r->is_object()) throw ScenarioError(field, "not an object {\"text\", \"link\"}");
     CheckKeys(*r, kReasonKeys, field);
-    ClaimReason reason{Text(Require(*r, "text", field), Join(field, "text")), Text(Require(*r, "link", field), Join(field, "link"))};
+    ClaimReason reason{NonEmptyString(Require(*r, "text", field), Join(field, "text")), NonEmptyString(Require(*r, "link", field), Join(field, "link"))};
     if (reason.link.find_first_of(" ()\n") != std::string::npos) throw ScenarioError(Join(field, "link"), "not a link (no spaces or parentheses)");
     claim.reason = std::move(reason);
   }
@@ -143,7 +138,7 @@ PaperClaim ParseClaim(const json& c, const SweepSpec& spec, const std::string& w
     case ClaimKind::kAtMost:
     case ClaimKind::kAtLeast: claim.threshold = Number(Require(c, "threshold", where), Join(where, "threshold")); break;
     case ClaimKind::kRatioAtLeast:
-      claim.other = Text(Require(c, "other", where), Join(where, "other"));
+      claim.other = NonEmptyString(Require(c, "other", where), Join(where, "other"));
       claim.factor = Positive(Require(c, "factor", where), Join(where, "factor"));
       break;
     case ClaimKind::kTrend: {
@@ -374,7 +369,7 @@ std::optional<PaperBlock> ParsePaperBlock(const json& document, const SweepSpec&
   if (!v.is_object()) throw ScenarioError("paper", "not an object");
   CheckKeys(v, kBlockKeys, "paper");
   PaperBlock block;
-  block.source = Text(Require(v, "source", "paper"), "paper.source");
+  block.source = NonEmptyString(Require(v, "source", "paper"), "paper.source");
   const json& claims = Require(v, "claims", "paper");
   if (!claims.is_array() || claims.empty()) throw ScenarioError("paper.claims", "not a non-empty array");
   for (std::size_t k = 0; k < claims.size(); ++k) block.claims.push_back(ParseClaim(claims[k], spec, "paper.claims[" + std::to_string(k) + "]"));

@@ -30,15 +30,10 @@ constexpr std::array<std::string_view, 3> kSweepKeys = {"trials", "axes", "plots
 constexpr std::array<std::string_view, 2> kAxisKeys = {"key", "values"};
 constexpr std::array<std::string_view, 5> kPlotKeys = {"name", "metrics", "x", "series", "panels"};
 
-std::string Text(const json& value, const std::string& field) {
-  if (!value.is_string() || value.get<std::string>().empty()) throw ScenarioError(field, "not a non-empty string");
-  return value.get<std::string>();
-}
-
 std::vector<std::string> Texts(const json& value, const std::string& field) {
   if (!value.is_array()) throw ScenarioError(field, "not an array of strings");
   std::vector<std::string> texts;
-  for (std::size_t k = 0; k < value.size(); ++k) texts.push_back(Text(value[k], field + "[" + std::to_string(k) + "]"));
+  for (std::size_t k = 0; k < value.size(); ++k) texts.push_back(NonEmptyString(value[k], field + "[" + std::to_string(k) + "]"));
   return texts;
 }
 
@@ -105,6 +100,11 @@ std::string TrialKey(const json& configured, std::uint64_t seed) {
   return hex.data();
 }
 
+std::string NonEmptyString(const json& value, const std::string& field) {
+  if (!value.is_string() || value.get<std::string>().empty()) throw ScenarioError(field, "not a non-empty string");
+  return value.get<std::string>();
+}
+
 std::string ShortNumber(double x) { return FormatNumber(std::round(x * 1000.0) / 1000.0); }
 
 std::string ValueText(const json& value) {
@@ -136,7 +136,7 @@ SweepSpec ParseSweepSpec(const json& document) {
     const std::string where = "sweep.axes[" + std::to_string(a) + "]";
     if (!axes[a].is_object()) throw ScenarioError(where, "not an object");
     CheckKeys(axes[a], kAxisKeys, where);
-    SweepAxis axis{Text(Require(axes[a], "key", where), where + ".key"), {}};
+    SweepAxis axis{NonEmptyString(Require(axes[a], "key", where), where + ".key"), {}};
     if (axis.key == "seed" || axis.key == "sweep") throw ScenarioError(where + ".key", "cannot be swept");
     if (!keys.insert(axis.key).second) throw ScenarioError(where + ".key", "repeated axis \"" + axis.key + "\"");
     const json& values = Require(axes[a], "values", where);
@@ -151,15 +151,15 @@ SweepSpec ParseSweepSpec(const json& document) {
       const json& q = (*p)[k];
       if (!q.is_object()) throw ScenarioError(where, "not an object");
       CheckKeys(q, kPlotKeys, where);
-      const std::string plot_name = Text(Require(q, "name", where), where + ".name");
+      const std::string plot_name = NonEmptyString(Require(q, "name", where), where + ".name");
       // It names files in the output directory: no separators, no "..", nothing hidden.
       if (plot_name != Safe(plot_name) || plot_name.front() == '.') {
         throw ScenarioError(where + ".name", "must be letters, digits, '-', '_', '=' or '.' and not start with '.' (it names a file)");
       }
       SweepPlot plot{plot_name, Texts(Require(q, "metrics", where), where + ".metrics"),
-                     Text(Require(q, "x", where), where + ".x"), std::nullopt, {}};
+                     NonEmptyString(Require(q, "x", where), where + ".x"), std::nullopt, {}};
       if (plot.metrics.empty()) throw ScenarioError(where + ".metrics", "empty");
-      if (const auto s = q.find("series"); s != q.end()) plot.series = Text(*s, where + ".series");
+      if (const auto s = q.find("series"); s != q.end()) plot.series = NonEmptyString(*s, where + ".series");
       if (const auto s = q.find("panels"); s != q.end()) plot.panels = Texts(*s, where + ".panels");
       if (plot.series && plot.metrics.size() > 1) throw ScenarioError(where, "either several metrics or a series axis");
       std::vector<std::string> used = plot.panels;

@@ -162,6 +162,10 @@ struct SweepOutcome {
 /// A metric of one trial as a number (booleans as 0/1); nullopt when absent or null.
 [[nodiscard]] std::optional<double> MetricValue(const nlohmann::json& metrics, const std::string& key);
 
+/// A scenario field that must be a non-empty string; throws network::ScenarioError(field,
+/// "not a non-empty string") otherwise.
+[[nodiscard]] std::string NonEmptyString(const nlohmann::json& value, const std::string& field);
+
 /// x rounded to 3 decimals, printed with up to 10 significant digits ("0.333", "1085", "-0.9"):
 /// the numbers of table.md and comparison.md.
 [[nodiscard]] std::string ShortNumber(double x);

@@ -126,5 +126,26 @@ TEST(PaperClaims, BadBlocksAreNamedAndAbsentMetricsRefused) {
   EXPECT_THROW(static_cast<void>(ComparisonPage(*block, o, "grid")), network::ScenarioError);
 }
 
+// The shipped experiment scenarios' claims parse (strictly) against their own grids, and a
+// "paper" block never changes a trial key: editing a claim reruns no trial.
+TEST(PaperClaims, ShippedBlocksParseAndLeaveTrialKeysAlone) {
+  int blocks = 0;
+  for (const char* name : {"table2_baseline.json", "table2_cuv.json", "fig9_coverage.json", "fig11_ospa_static.json",
+                           "fig11_ospa_dynamic.json", "fig11_ospa_dynamic_baseline.json"}) {
+    const json document = network::ParseStrictJson(network::ReadTextFile(std::string(CUVTRACK_SOURCE_DIR) + "/scenarios/" + name));
+    const std::optional<PaperBlock> block = ParsePaperBlock(document, ParseSweepSpec(document));
+    ASSERT_TRUE(block.has_value()) << name;
+    EXPECT_FALSE(block->claims.empty()) << name;
+    ++blocks;
+    json without = document;
+    without.erase("paper");
+    without["sweep"]["trials"] = 1;
+    json with = without;
+    with["paper"] = document["paper"];
+    EXPECT_EQ(ExpandSweep(with).front().key, ExpandSweep(without).front().key) << name;
+  }
+  EXPECT_EQ(blocks, 6);
+}
+
 }  // namespace
 }  // namespace cuvtrack::sim
