@@ -77,7 +77,7 @@ SweepManifest ReadManifest(const std::filesystem::path& dir) {
   const std::filesystem::path path = dir / kManifestFile;
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) {
-    throw ScenarioError(dir.string(), "not a sweep output directory (no sweep.json; written by cuv sweep since shards exist)");
+    throw ScenarioError(dir.string(), "not a sweep output directory (no sweep.json, which cuv sweep writes first)");
   }
   const std::string where = path.string();
   const json j = network::ParseStrictJson(network::ReadTextFile(where));
