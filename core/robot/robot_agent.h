@@ -304,10 +304,12 @@ class RobotAgent final : public agent::Agent {
   std::int64_t degraded_epochs_ = 0;
   std::int64_t stale_messages_ = 0;
   std::int64_t duplicate_messages_ = 0;
-  // (session, sender, kind, payload hash) of the messages of the last two epochs. Without
-  // faults no message repeats, so this never changes what a robot does and stays out of
-  // AppendState (exhaustive search, which merges states, runs without faults).
-  std::set<std::tuple<int, int, int, std::uint64_t>> received_;
+  // (session, sender, kind, payload hash) of the messages of the last two epochs, sorted.
+  // Without faults no message repeats, so this never changes what a robot does and stays out
+  // of AppendState (exhaustive search, which merges states, runs without faults). A sorted
+  // vector rather than a std::set: new keys land in the current session's block at the end,
+  // and a node per message was a tenth of a crowded closed-loop step.
+  std::vector<std::tuple<int, int, int, std::uint64_t>> received_;
 };
 
 }  // namespace cuvtrack::robot

@@ -5,6 +5,8 @@ add_library(cuvtrack_sim STATIC
   recorded_run.cpp
   sim_scenario.cpp
   sweep.cpp
+  sweep_merge.cpp
+  paper_claims.cpp
   trial.cpp
   world_models.cpp
 )
@@ -22,8 +24,11 @@ cuvtrack_add_test(sim_test unit
   test/closed_loop_test.cpp
   test/closed_loop_faults_test.cpp
   test/sweep_test.cpp
+  test/sweep_merge_test.cpp
+  test/paper_claims_test.cpp
 )
 target_link_libraries(sim_test PRIVATE cuvtrack_sim)
+target_compile_definitions(sim_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 cuvtrack_add_test(sim_claims_test claims test/headline_claims_test.cpp)
 target_link_libraries(sim_claims_test PRIVATE cuvtrack_sim)
