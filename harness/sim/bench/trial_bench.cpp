@@ -139,7 +139,7 @@ struct Stepped {
 
 Stepped MakeStepped(const sim::SimScenario& scenario) {
   auto loop = std::make_unique<sim::ClosedLoop>(std::make_shared<const sim::SimScenario>(scenario),
-                                                sim::LoopOptions{.record_frames = false, .on_frame = {}, .checks = {}, .steps = std::nullopt, .progress = {}});
+                                                sim::LoopOptions{.record_frames = false, .on_frame = {}, .checks = {}, .steps = std::nullopt, .progress = {}, .faults = {}});
   std::vector<std::unique_ptr<cuvtrack::agent::Agent>> agents = loop->MakeAgents();
   auto driver = std::make_unique<SteppedLoop>(std::move(loop));
   Stepped s;
