@@ -8,7 +8,6 @@
 #include <string>
 
 #include <rapidcheck.h>
-#include <rapidcheck/detail/Configuration.h>
 
 #include "harness/network/explorer.h"
 
@@ -48,40 +47,38 @@ inline void AssertClean(const network::ExploreResult& result) {
   if (std::string failure = FailureOf(result); !failure.empty()) RC_FAIL(failure);
 }
 
-/// Deliveries shared by every case of one property, shrinking included. RapidCheck shrinks a
-/// failure by running ever smaller cases; when each is an exhaustive search that runs up to its
-/// own budget, shrinking alone outlasts any test timeout (a mutant of Alg. 7's turn logic did,
-/// at 5·10⁶ deliveries a case). Keep one as a function-local `static` in the property: once it
-/// is spent, every further case fails at once with a message that names the first failure
-/// seen, so the property fails fast, and the message says where to look.
-class SharedDeliveryBudget {
+/// Deliveries left for shrinking a property's failure. RapidCheck shrinks a failure by running
+/// ever smaller cases; when each is an exhaustive search of up to its own budget, shrinking
+/// alone outlasts any test timeout (a mutant of Alg. 7's turn logic did, at 5·10⁶ deliveries
+/// a case). Keep one as a function-local `static` in the property. Cases before the first
+/// failure run with their own budget only, so a passing run never depends on it; after it,
+/// every case draws on what is left, and once that is spent every further case fails at once
+/// with a message that names the first failure and its case: the property fails fast, and
+/// the message (not the last shrunk case) says where to look.
+class ShrinkBudget {
  public:
-  explicit SharedDeliveryBudget(std::uint64_t total) : left_(total), total_(total) {}
+  explicit ShrinkBudget(std::uint64_t deliveries) : left_(deliveries), total_(deliveries) {}
 
-  /// `per_case` deliveries for every case the run is configured for (RC_PARAMS max_success),
-  /// so a deeper search (ci/deep) gets a proportionally larger budget.
-  [[nodiscard]] static SharedDeliveryBudget PerCase(std::uint64_t per_case) {
-    const int cases = rc::detail::configuration().testParams.maxSuccess;
-    return SharedDeliveryBudget(per_case * static_cast<std::uint64_t>(std::max(cases, 1)));
-  }
-
-  /// Caps options->max_deliveries at what is left; RC_FAIL when nothing is left.
+  /// After a failure: caps options->max_deliveries at what is left, RC_FAIL when nothing is.
   void Cap(network::ExploreOptions* options) const {
+    if (first_failure_.empty()) return;
     if (left_ == 0) {
-      RC_FAIL("the property's " + std::to_string(total_) + " deliveries over all cases, shrinking included, are spent" +
-              (first_failure_.empty() ? std::string() : "; first failure: " + first_failure_));
+      RC_FAIL("the " + std::to_string(total_) + " deliveries for shrinking are spent; the first failure was: " + first_failure_);
     }
     options->max_deliveries = std::min(options->max_deliveries, left_);
   }
 
-  /// Books what `result` spent, and its failure when it is the first.
-  void Book(const network::ExploreResult& result) {
-    left_ -= std::min(left_, result.deliveries);
-    if (first_failure_.empty()) first_failure_ = FailureOf(result);
+  /// Books what `result` spent after a failure, or records its failure (an incomplete search
+  /// counts; `description` is the case) when it is the first.
+  void Book(const network::ExploreOptions& options, const network::ExploreResult& result, const std::string& description) {
+    if (!first_failure_.empty()) {
+      left_ -= std::min(left_, result.deliveries);
+      return;
+    }
+    std::string failure = FailureOf(result);
+    if (failure.empty() && !result.complete) failure = "exhaustive search incomplete: " + network::DescribeStop(options, result);
+    if (!failure.empty()) first_failure_ = failure + " (case: " + description + ")";
   }
-
-  /// Deliveries not spent yet.
-  [[nodiscard]] std::uint64_t left() const { return left_; }
 
  private:
   std::uint64_t left_;

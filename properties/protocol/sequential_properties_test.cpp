@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <tuple>
 
@@ -36,12 +37,14 @@ RC_GTEST_PROP(SequentialProperties, FixedPassesExhaustiveSearchUpTo5Robots, ()) 
   // the state cache's effect needs far more and must fail here, not at the test timeout.
   options.max_deliveries = 5'000'000;
   options.max_reports = 1;
-  // The cases of the CI seed average 40,000 deliveries (4·10⁶ for 100 cases): three times
-  // that over the whole run, shrinking included, bounds a failure's cost at about a minute.
-  static SharedDeliveryBudget budget = SharedDeliveryBudget::PerCase(120'000);
-  budget.Cap(&options);
+  // Shrinking a failure gets 2·10⁶ deliveries in all (about 12 s; the 100 passing cases of the
+  // CI seed take 4·10⁶).
+  static ShrinkBudget shrinking(2'000'000);
+  shrinking.Cap(&options);
   const network::ExploreResult result = network::Explore(network::BuildModel(SetsScenario(sets, Protocol::kSequential)), options);
-  budget.Book(result);
+  std::ostringstream description;
+  showValue(sets, description);
+  shrinking.Book(options, result, description.str());
   AssertComplete(options, result);
   AssertClean(result);
   RC_TAG(std::to_string(sets.sets.size()) + " robots");
