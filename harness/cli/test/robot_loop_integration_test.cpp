@@ -77,12 +77,19 @@ TEST(RobotLoopIntegration, ThreeRobotsOverTwoEpochsPassCompleteExhaustiveSearch)
   EXPECT_TRUE(doc["deadlocks"].empty());
 }
 
+// 1000 fault schedules; 250 in the sanitizer pass (67 s there for 1000).
+#if defined(CUVTRACK_SANITIZED)
+constexpr int kFaultSchedules = 250;
+#else
+constexpr int kFaultSchedules = 1000;
+#endif
+
 // The scenario's own faults (drop, dup, delay, a partition of robots 1 and 2 in epochs 2-3)
-// under a thousand random schedules: every in-loop claim holds and no robot ever blocks.
-TEST(RobotLoopIntegration, RobotLoopFaultsPassesAThousandRandomFaultSchedules) {
-  const nlohmann::json doc = Explore("robot_loop_faults.json", "random", "1000");
-  EXPECT_EQ(doc["schedules_run"], 1000);
-  EXPECT_GT(doc["distinct_traces"].get<int>(), 900);
+// under random schedules: every in-loop claim holds and no robot ever blocks.
+TEST(RobotLoopIntegration, RobotLoopFaultsPassesRandomFaultSchedules) {
+  const nlohmann::json doc = Explore("robot_loop_faults.json", "random", std::to_string(kFaultSchedules));
+  EXPECT_EQ(doc["schedules_run"], kFaultSchedules);
+  EXPECT_GT(doc["distinct_traces"].get<int>(), kFaultSchedules * 9 / 10);
   EXPECT_EQ(doc["properties"], nlohmann::json(kLoopProperties));
   EXPECT_TRUE(doc["violations"].empty()) << doc.dump();
   EXPECT_TRUE(doc["deadlocks"].empty()) << doc.dump();
