@@ -120,5 +120,20 @@ TEST(CuvCell, CrossingJustInsideACornerIsKept) {
             (std::vector<int>{1, 7, 10}));
 }
 
+// Two robots mirrored in the box's diagonal, ρ = 0: their bisector is the diagonal, which
+// meets the walls exactly at two corners of E (t = 0 or 1 on each wall), and rounding puts
+// the computed crossing a hair on either side. Both crossings must be kept (the wall slack),
+// or the whole-diagonal arc loses an end and the neighbour goes unreported.
+TEST(CuvCell, ABisectorThroughTwoCornersKeepsItsNeighbour) {
+  for (int k = 0; k < 30; ++k) {
+    const double a = -4.3 + 0.29 * k;
+    const double b = 3.7 - 0.23 * k;
+    if (std::abs(a - b) < 0.1) continue;
+    const std::vector<RobotEstimate> robots = {{1, {a, b}, 0.0}, {2, {b, a}, 0.0}};
+    EXPECT_EQ(ComputeCuvCell(kBox, robots, 0).cuv_neighbors, std::vector<int>{2}) << "a = " << a << ", b = " << b;
+    EXPECT_EQ(ComputeCuvCell(kBox, robots, 1).cuv_neighbors, std::vector<int>{1}) << "a = " << a << ", b = " << b;
+  }
+}
+
 }  // namespace
 }  // namespace cuvtrack::geometry
