@@ -1,5 +1,6 @@
 #include "harness/io/output_file.h"
 
+#include <cstddef>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -13,6 +14,11 @@
 
 namespace cuvtrack::io {
 namespace {
+
+// How many entries `dir` holds (a leftover temporary shows up here).
+std::ptrdiff_t EntryCount(const std::filesystem::path& dir) {
+  return std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator());
+}
 
 std::filesystem::path FreshDir(const std::string& name) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("cuvtrack_io_test_" + name);
@@ -34,7 +40,7 @@ TEST(WriteFileAtomically, WritesTheBytesAndLeavesNoTemporary) {
   EXPECT_EQ(Slurp(dir / "a.txt"), "hello\n");
   WriteFileAtomically(dir / "a.txt", "");
   EXPECT_EQ(Slurp(dir / "a.txt"), "");
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
+  EXPECT_EQ(EntryCount(dir), 1);
 }
 
 TEST(WriteFileAtomically, AFailedWriteKeepsTheOldFileAndNamesThePath) {
@@ -50,7 +56,7 @@ TEST(WriteFileAtomically, AFailedWriteKeepsTheOldFileAndNamesThePath) {
   }
   EXPECT_THROW(WriteFileAtomically(dir / "missing" / "c.txt", "x"), OutputError);
   EXPECT_EQ(Slurp(dir / "a.txt"), "old");
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 2);
+  EXPECT_EQ(EntryCount(dir), 2);
 }
 
 TEST(WriteFileAtomically, DevFullIsAnError) {
@@ -73,7 +79,7 @@ TEST(WriteFileAtomically, ConcurrentWritersNeverMixBytes) {
   for (std::thread& w : writers) w.join();
   const std::string text = Slurp(dir / "same.txt");
   EXPECT_TRUE(text == a || text == b);
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
+  EXPECT_EQ(EntryCount(dir), 1);
 }
 
 TEST(StreamingOutputFile, AppearsOnlyWhenCommitted) {
@@ -88,7 +94,7 @@ TEST(StreamingOutputFile, AppearsOnlyWhenCommitted) {
     EXPECT_THROW(file.Commit(), std::logic_error);
   }
   EXPECT_EQ(Slurp(dir / "t.csv"), "a,b\n");
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
+  EXPECT_EQ(EntryCount(dir), 1);
 }
 
 TEST(StreamingOutputFile, AnAbandonedFileLeavesTheOldOneAndNoTemporary) {
@@ -97,10 +103,10 @@ TEST(StreamingOutputFile, AnAbandonedFileLeavesTheOldOneAndNoTemporary) {
   {
     StreamingOutputFile file(dir / "t.csv");
     file.Write("partial");
-    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 2);
+    EXPECT_EQ(EntryCount(dir), 2);
   }  // an error or interruption half-way
   EXPECT_EQ(Slurp(dir / "t.csv"), "old");
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
+  EXPECT_EQ(EntryCount(dir), 1);
 }
 
 TEST(StreamingOutputFile, DevFullFailsByCommitAtTheLatest) {
