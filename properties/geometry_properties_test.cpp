@@ -27,6 +27,7 @@
 #include "core/geometry/environment.h"
 #include "core/geometry/uv_cell.h"
 #include "core/geometry/voronoi.h"
+#include "core/geometry/test/cuv_regression_teams.h"
 #include "properties/generators.h"
 #include "properties/oracles.h"
 
@@ -228,8 +229,9 @@ void CheckTight(const Scenario& s, const Environment& environment, std::size_t i
              " outside conv(U_i) (oracle hull " + Show(boundary.hull) + ")";
     });
   }
-  // Balls touching up to rounding make a bite of zero width: whether it is "on ∂U_i" is then
-  // decided by the last bit, differently here and in the implementation. Def. 3 asks for a UV
+  // Balls touching up to the resolution make a needle bite whose existence the float code
+  // cannot decide (README finding 26; the exact certificate exempts the same pairs), and at
+  // zero width whether it is "on ∂U_i" is decided by the last bit. Def. 3 asks for a UV
   // edge on ∂U_i; like a Voronoi edge it must have positive length, and a stretch of boundary
   // shorter than a few times the cell's resolution (tolerance_fraction · diam(E), within which
   // corners are merged and accepted) cannot be told from a point, so robots seen only along a
@@ -237,7 +239,7 @@ void CheckTight(const Scenario& s, const Environment& environment, std::size_t i
   std::vector<std::size_t> clear_cut;
   for (std::size_t j : boundary.active_robots) {
     const double gap = (s.robots[j].position - s.robots[i].position).norm() - s.robots[i].rho - s.robots[j].rho;
-    if (gap > 1e-12 * environment.diameter() &&
+    if (gap > geometry::CuvOptions{}.tolerance_fraction * environment.diameter() &&
         BoundaryStretch(boundary, static_cast<int>(j)) >
             20.0 * geometry::CuvOptions{}.tolerance_fraction * environment.diameter())
       clear_cut.push_back(j);
@@ -675,9 +677,10 @@ RC_GTEST_PROP(GeometryProperties, ZeroRadiiGiveVoronoiCells, ()) {
   const Environment environment(s.environment);
   const CuvCell cell = geometry::ComputeCuvCell(environment, s.robots, i);
   const geometry::VoronoiCell voronoi = geometry::ComputeVoronoiCell(environment, s.robots, i);
-  // The documented bound: within 2 · tolerance_fraction · diam(E) (the square dilation).
+  // The documented bound, (1 + √2) · tolerance_fraction · diam(E): a corner kept within the
+  // tolerance, then the square dilation.
   RC_ASSERT(HausdorffConvex(cell.polygon, voronoi.polygon) <=
-            2.0 * geometry::CuvOptions{}.tolerance_fraction * environment.diameter());
+            geometry::CuvOptions{}.hausdorff_fraction() * environment.diameter());
   Require(cell.cuv_neighbors == voronoi.neighbors, [&] {
     return "cuv_neighbors " + Show(cell.cuv_neighbors) + " != Voronoi neighbours " + Show(voronoi.neighbors);
   });
@@ -694,6 +697,22 @@ RC_GTEST_PROP(GeometryProperties, NearTouchingBallsCellIsExact, ()) {
 RC_GTEST_PROP(GeometryProperties, CollinearTeamsCellIsExact, ()) {
   const Scenario s = *GenScenario(Placement::kCollinear);
   CheckCellExact(s, *GenIndex(s.robots.size()), 2000);
+}
+
+/// The teams the deep searches found (core/geometry/test/cuv_regression_teams.h) against the
+/// sampling oracles: finding 34's cell contains U_i and is tight; the ρ = 0 team whose cell is
+/// 2.37 × the tolerance from V_i stays within the documented (1 + √2).
+RC_GTEST_PROP(GeometryProperties, FindingTeamsMeetTheOracles, ()) {
+  const geometry::test::RegressionTeam needle = geometry::test::NeedleIntoACorner();
+  CheckCellExact(Scenario{"finding-34", needle.environment, needle.robots}, *GenIndex(needle.robots.size()), 200);
+  const geometry::test::RegressionTeam parallel = geometry::test::NearlyParallelBisectors();
+  const Environment environment(parallel.environment);
+  for (std::size_t i = 0; i < parallel.robots.size(); ++i) {
+    const CuvCell cell = geometry::ComputeCuvCell(environment, parallel.robots, i);
+    const geometry::VoronoiCell voronoi = geometry::ComputeVoronoiCell(environment, parallel.robots, i);
+    RC_ASSERT(HausdorffConvex(cell.polygon, voronoi.polygon) <=
+              geometry::CuvOptions{}.hausdorff_fraction() * environment.diameter());
+  }
 }
 
 /// Robots 1e-9 … 1e-2 · diam(E) from a wall: rays from q̂_i graze the walls.

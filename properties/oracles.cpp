@@ -21,12 +21,19 @@ double PointSegmentDistance(const Vec2& x, const Vec2& a, const Vec2& b) {
   return Norm(x - (a + t * ab));
 }
 
+/// The side of x from the line through a and b: +1 left, −1 right, 0 when the cross product is
+/// within rounding of its terms (then x is on the line as far as doubles can tell).
+int SideOf(const Vec2& a, const Vec2& b, const Vec2& x) {
+  const double cross = Cross2(b - a, x - a);
+  const double noise = 1e-13 * Norm(b - a) * Norm(x - a);
+  return cross > noise ? 1 : cross < -noise ? -1 : 0;
+}
+
 double SegmentSegmentDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const double d1 = Cross2(b - a, c - a);
-  const double d2 = Cross2(b - a, d - a);
-  const double d3 = Cross2(d - c, a - c);
-  const double d4 = Cross2(d - c, b - c);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return 0.0;
+  // Only a proper crossing, with each end strictly on its side, is distance 0. Collinear
+  // segments end to end (the CAR edges of two robots along one wall) have cross products of
+  // rounding noise and random signs; the endpoint distances are right for them.
+  if (SideOf(a, b, c) * SideOf(a, b, d) < 0 && SideOf(c, d, a) * SideOf(c, d, b) < 0) return 0.0;
   return std::min({PointSegmentDistance(a, c, d), PointSegmentDistance(b, c, d), PointSegmentDistance(c, a, b),
                    PointSegmentDistance(d, a, b)});
 }

@@ -1,6 +1,7 @@
 #include "core/geometry/cuv_cell.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <iterator>
@@ -52,7 +53,48 @@ struct Candidate {
   Vec2 wall_start = Vec2::Zero();
   Vec2 wall_direction = Vec2::Zero();
   double t = 0.0;
+  Vec2 previous_wall = Vec2::Zero();  ///< For a corner of E: the wall that ends there.
 };
+
+/// Directions along which a candidate may slide while staying on the curves that define it
+/// (the walls and branches through it), as unit vectors; at most two. `own` are the indices of
+/// those branches (-1: none), which x lies on and so does not slide off.
+struct Slides {
+  std::array<Vec2, 2> along{};
+  std::size_t count = 0;
+  std::array<int, 2> own{-1, -1};
+  void Add(const Vec2& direction) {
+    const double length = direction.norm();
+    if (length > 0.0 && count < along.size()) along[count++] = direction / length;
+  }
+};
+
+/// The tangent of constraint c's branch at x (zero where ∇g vanishes).
+Vec2 BranchTangent(const Constraint& c, const Vec2& x) {
+  const Vec2 gradient = Gradient(c, x);
+  return Vec2(-gradient.y(), gradient.x());
+}
+
+/// The slides of a candidate: along both walls at a corner of E, along the wall and the branch
+/// for a wall crossing, along both branches for a branch–branch point.
+Slides SlidesOf(const std::vector<Constraint>& constraints, const Candidate& candidate) {
+  Slides slides;
+  slides.own = {candidate.first, candidate.second};
+  const auto branch = [&](int index) {
+    slides.Add(BranchTangent(constraints[static_cast<std::size_t>(index)], candidate.x));
+  };
+  if (candidate.first < 0) {
+    slides.Add(candidate.wall_direction);
+    slides.Add(candidate.previous_wall);
+  } else if (candidate.second < 0) {
+    slides.Add(candidate.wall_direction);
+    branch(candidate.first);
+  } else {
+    branch(candidate.first);
+    branch(candidate.second);
+  }
+  return slides;
+}
 
 /// Wall parameters within this of [0, 1] are kept (then clamped onto the wall).
 constexpr double kWallSlack = 1e-9;
@@ -94,24 +136,50 @@ Vec2 PolishPair(const Constraint& cj, const Constraint& ck, Vec2 x) {
   return x;
 }
 
+/// a²‖v‖² − (p·v + k)² for the branch of c, in the one of two equal forms that loses less to
+/// rounding: as written, or, with a² = ‖p‖² − 2h and ‖p‖²‖v‖² − (p·v)² = (p × v)², as
+/// (p × v)² − 2h‖v‖² − 2k (p·v) − k². Each form's terms bound its rounding error. The first
+/// cancels when a ≈ ‖p‖ (a nearly touching pair: h → 0), the second when a ≈ 0.
+double SquaredBranchGap(const Constraint& c, const Vec2& v, double k) {
+  const double along = c.p.dot(v);
+  const double across = Cross(c.p, v);
+  const double v2 = v.squaredNorm();
+  const double direct_first = c.a * c.a * v2;
+  const double direct_second = (along + k) * (along + k);
+  const double identity_size = across * across + 2.0 * std::abs(c.h) * v2 + 2.0 * std::abs(k * along) + k * k;
+  if (direct_first + direct_second <= identity_size) return direct_first - direct_second;
+  return across * across - 2.0 * c.h * v2 - 2.0 * k * along - k * k;
+}
+
 /// Intersections of the segment s + t·d, t ∈ [0, 1], with the branch of c.
+///
+/// Solved about q̂_j, where the branch lies (every branch point is nearer q̂_j than q̂_i): with
+/// y = x − p, the branch is a‖y‖ = p·y + h on the side p·y + h ≥ 0. The wall is written from
+/// the foot f of q̂_j on its line, y = f + τ·d with f·d = 0, so the squared relation is
+/// A τ² + B τ + C = 0 with A = a²‖d‖² − (p·d)², B = −2γ (p·d), C = a²‖f‖² − γ², γ = p·f + h;
+/// A and C come from SquaredBranchGap. Written about q̂_i from a wall vertex, the terms of A
+/// and C grow to ‖p‖⁴ and a nearly touching pair's needle lost its crossings to cancellation.
 void WallBranchPoints(const Constraint& c, int index, const Vec2& s, const Vec2& d, std::vector<Candidate>& out) {
-  const double alpha = c.p.dot(s) - c.h;
+  const double d2 = d.squaredNorm();
+  if (d2 == 0.0) return;
+  const Vec2 start = s - c.p;
+  const double t_foot = -start.dot(d) / d2;
+  const Vec2 f = start + t_foot * d;
+  const double gamma = c.p.dot(f) + c.h;
   const double beta = c.p.dot(d);
-  const auto keep = [&](double t) {
+  const auto keep = [&](double tau) {
+    const double t = t_foot + tau;
     if (t < -kWallPolishReach || t > 1.0 + kWallPolishReach) return;
     out.push_back({s + std::clamp(t, 0.0, 1.0) * d, index, -1, s, d, t});
   };
-  if (c.a == 0.0) {  // the bisector line: alpha + beta t = 0
-    if (beta != 0.0) keep(-alpha / beta);
+  if (c.a == 0.0) {  // the bisector line: gamma + beta τ = 0
+    if (beta != 0.0) keep(-gamma / beta);
     return;
   }
-  // (alpha + beta t)² = a² ‖s + t d‖², on the side alpha + beta t ≥ 0.
-  const double a2 = c.a * c.a;
-  const internal::QuadraticRoots roots = internal::SolveQuadratic(
-      a2 * d.squaredNorm() - beta * beta, 2.0 * (a2 * s.dot(d) - alpha * beta), a2 * s.squaredNorm() - alpha * alpha);
+  const internal::QuadraticRoots roots =
+      internal::SolveQuadratic(SquaredBranchGap(c, d, 0.0), -2.0 * gamma * beta, SquaredBranchGap(c, f, c.h));
   for (std::size_t k = 0; k < roots.count; ++k)
-    if (alpha + beta * roots.t[k] >= -kWallSlack * (std::abs(alpha) + std::abs(beta))) keep(roots.t[k]);
+    if (gamma + beta * roots.t[k] >= -kWallSlack * (std::abs(gamma) + std::abs(beta))) keep(roots.t[k]);
 }
 
 /// Squared sine of the angle between the two unit plane normals below which the second plane
@@ -169,13 +237,22 @@ std::optional<Vec2> Polish(const std::vector<Constraint>& constraints, const Can
   return PolishPair(first, constraints[static_cast<std::size_t>(candidate.second)], candidate.x);
 }
 
+/// Rounding in g = ‖x‖ − ‖x − p‖ − a itself: a violation this small is noise, not distance.
+constexpr double kResidualRounding = 1e-14;
+
 /// x satisfies every constraint up to a distance `tolerance`: a violation g(x) > 0 is judged by
 /// its first-order distance g/‖∇g‖ to the branch, since ‖∇g‖ → 0 in the thin bite of nearly
 /// touching balls and a residual test would keep points far outside U_i. `order` lists the
 /// constraints nearest first: their bites are the largest, so violations show up early.
 /// Constraint `skip` is not checked.
+///
+/// A corner of U_i is where the curves through x meet a violated branch, not the foot of the
+/// perpendicular: when x slides along its curves `slides`, reaching g = 0 takes about
+/// g / max_d |∇g·d|, which is tolerance / sin θ for a branch meeting them at the angle θ
+/// (finding 25). So with slides given, that distance must be within the tolerance too, unless
+/// g is below the rounding of its own terms.
 bool Satisfies(const std::vector<Constraint>& constraints, const std::vector<std::size_t>& order, const Vec2& x,
-               double tolerance, std::size_t skip = static_cast<std::size_t>(-1)) {
+               double tolerance, std::size_t skip = static_cast<std::size_t>(-1), const Slides& slides = {}) {
   const double r = x.norm();
   for (std::size_t k : order) {
     if (k == skip) continue;
@@ -187,6 +264,13 @@ bool Satisfies(const std::vector<Constraint>& constraints, const std::vector<std
     Vec2 gradient = -(x - c.p) / s;
     if (r > 0.0) gradient += x / r;
     if (g > tolerance * gradient.norm()) return false;
+    const int index = static_cast<int>(k);
+    if (slides.count == 0 || index == slides.own[0] || index == slides.own[1] ||
+        g <= kResidualRounding * (r + s + c.a))
+      continue;
+    double steepest = 0.0;
+    for (std::size_t m = 0; m < slides.count; ++m) steepest = std::max(steepest, std::abs(gradient.dot(slides.along[m])));
+    if (g > tolerance * steepest) return false;
   }
   return true;
 }
@@ -267,7 +351,7 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const Vec2& s = walls[k];
     const Vec2 d = walls[(k + 1) % walls.size()] - s;
-    candidates.push_back({s, -1, -1});
+    candidates.push_back({s, -1, -1, s, d, 0.0, s - walls[(k + walls.size() - 1) % walls.size()]});
     for (std::size_t j = 0; j < constraints.size(); ++j)
       WallBranchPoints(constraints[j], static_cast<int>(j), s, d, candidates);
   }
@@ -291,7 +375,9 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
     const std::optional<Vec2> polished = Polish(constraints, candidate);
     if (!polished) continue;
     candidate.x = *polished;
-    if (Contains(walls, candidate.x, tolerance) && Satisfies(constraints, nearest_first, candidate.x, tolerance))
+    if (Contains(walls, candidate.x, tolerance) &&
+        Satisfies(constraints, nearest_first, candidate.x, tolerance, static_cast<std::size_t>(-1),
+                  SlidesOf(constraints, candidate)))
       accepted.push_back(candidate);
   }
   std::vector<Vec2> corners;

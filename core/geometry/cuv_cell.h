@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -17,10 +18,14 @@ namespace cuvtrack::geometry {
 
 /// Tuning of the CUV construction.
 struct CuvOptions {
-  /// Candidate corners violating a constraint by at most this fraction of diam(E) are kept,
-  /// and the hull is dilated by it, so rounding errs outward (C_i ⊇ U_i). The result lies
-  /// within about 2 · tolerance · diam(E) of conv(U_i).
+  /// Candidate corners within this fraction of diam(E) of every constraint are kept (measured
+  /// along the walls and branches through them, finding 25), and the hull is dilated by it, so
+  /// rounding errs outward (C_i ⊇ U_i).
   double tolerance_fraction = 1e-8;
+  /// The bound on d_H(C_i, conv(U_i)) / diam(E) that follows: a kept corner is within the
+  /// tolerance of U_i and the square dilation moves a vertex by at most √2 times it, so
+  /// (1 + √2) · tolerance_fraction.
+  [[nodiscard]] double hausdorff_fraction() const { return (1.0 + std::numbers::sqrt2) * tolerance_fraction; }
 };
 
 /// The cell and what shaped it.

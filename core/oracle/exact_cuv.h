@@ -53,9 +53,9 @@ struct ExactCuvCell {
 
 /// What a float cell must meet to be certified, as fractions of diam(E).
 struct CertifyOptions {
-  /// d_H(C_i, conv(U_i)) allowed: 4 · CuvOptions::tolerance_fraction (the construction dilates
-  /// by the tolerance, corners within it are accepted, and a dilated corner moves √2 times it).
-  double hausdorff_fraction = 4.0 * geometry::CuvOptions{}.tolerance_fraction;
+  /// d_H(C_i, conv(U_i)) allowed: CuvOptions::hausdorff_fraction, (1 + √2) · tolerance_fraction
+  /// (a corner kept within the tolerance, then the square dilation).
+  double hausdorff_fraction = geometry::CuvOptions{}.hausdorff_fraction();
   /// A neighbour whose exact arc bound exceeds this must be reported, and a robot may be
   /// reported or not only below it: 20 × the cell's resolution (README, "Status and known limits").
   double arc_fraction = 20.0 * geometry::CuvOptions{}.tolerance_fraction;

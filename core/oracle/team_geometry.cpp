@@ -7,8 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "core/agent/exchange_set.h"
-#include "core/geometry/cuv_cell.h"
-#include "core/geometry/voronoi.h"
+#include "core/geometry/diagram.h"
 
 namespace cuvtrack::oracle {
 
@@ -60,16 +59,16 @@ TeamGeometry MakeTeamGeometry(std::vector<int> ids, std::vector<geometry::Polygo
 
 TeamGeometry ComputeTeamGeometry(const geometry::Environment& environment,
                                  std::span<const geometry::RobotEstimate> robots) {
-  geometry::ValidateRobots(environment, robots);
-  const std::size_t n = robots.size();
+  // The indexed diagram, not one ComputeCuvCell per robot against the whole team: that costs
+  // O(n) candidates per constraint pair, O(n³) for the team, and a 400-robot exploration spent
+  // 97 % of its time here. ComputeDiagram equals the scan bit for bit (IndexedDiagramEqualsScan).
   std::vector<int> ids;
   std::vector<geometry::Polygon> cuv;
   std::vector<std::vector<std::int32_t>> voronoi_neighbors;
-  for (std::size_t i = 0; i < n; ++i) {
-    ids.push_back(robots[i].id);
-    cuv.push_back(geometry::ComputeCuvCell(environment, robots, i).polygon);
-    const std::vector<int> voronoi = geometry::ComputeVoronoiCell(environment, robots, i).neighbors;
-    voronoi_neighbors.emplace_back(voronoi.begin(), voronoi.end());
+  for (geometry::RobotCells& cells : geometry::ComputeDiagram(environment, robots, 0.0)) {
+    ids.push_back(cells.id);
+    cuv.push_back(std::move(cells.cuv));
+    voronoi_neighbors.emplace_back(cells.voronoi_neighbors.begin(), cells.voronoi_neighbors.end());
   }
   return MakeTeamGeometry(std::move(ids), std::move(cuv), std::move(voronoi_neighbors), environment.diameter());
 }

@@ -38,7 +38,8 @@ struct TeamGeometry {
                                             std::vector<std::vector<std::int32_t>> voronoi_neighbors,
                                             double environment_diameter);
 
-/// Computes TeamGeometry. Overlap uses a tolerance of 10⁻⁹ · diam(E) so that touching cells
+/// Computes TeamGeometry: the cells and Voronoi neighbours of geometry::ComputeDiagram (the
+/// whole-team cells, found through a point index, O(n log n) for a spread team). Overlap uses a tolerance of 10⁻⁹ · diam(E) so that touching cells
 /// count as neighbours (extra edges only cost messages; a missing one could lose a robot).
 /// Throws std::invalid_argument on an invalid team (geometry::ValidateRobots).
 [[nodiscard]] TeamGeometry ComputeTeamGeometry(const geometry::Environment& environment,

@@ -1,5 +1,6 @@
 #include "harness/cli/explore_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -61,13 +62,16 @@ robot finished its epoch); deadlocks are checked; no --faults. Traces written wi
 Budget: --max-deliveries N bounds the deliveries of the whole exploration (default
 20000000: about a minute of an exchange protocol, far longer for whole robots; 0 = none).
 When it runs out the exploration stops, prints INCOMPLETE with the reason and exits 1: a
-search that was cut short certifies nothing.
+search that was cut short certifies nothing. --max-steps N bounds one run (default 1000000):
+a run still busy after N deliveries is a violation (it does not settle). A closed loop of n
+robots in radio range delivers about n² beacons an epoch, so 1000 robots need more.
 
 Exit codes: 0 no violation and no deadlock; 1 at least one, or the delivery budget ran out;
 2 bad input (one error line).)";
 
 constexpr std::uint64_t kMaxSchedules = 10'000'000;  // ~a day of random schedules of a small scenario
 constexpr std::uint64_t kMaxDepth = 1000;             // PCT: d − 1 priority change points
+constexpr std::uint64_t kMaxStepsPerRun = 100'000'000;  // a run's trace is kept: ~40 GB at this bound
 
 net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
   net::ExploreOptions o;
@@ -78,6 +82,7 @@ net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
   o.seed = options.seed;
   o.depth = options.depth;
   o.max_deliveries = options.max_deliveries;
+  o.max_steps = options.max_steps;
   try {
     o.faults = net::ParseFaultSpec(options.faults);
   } catch (const std::invalid_argument& e) {
@@ -232,6 +237,11 @@ int Run(const ExploreCommandOptions& options, std::ostream& out) {
     }
     out << "properties: " << names << '\n';
     if (!stop.empty()) out << (result.budget_exceeded ? "INCOMPLETE: " : "note: ") << stop << '\n';
+    if (std::any_of(result.violations.begin(), result.violations.end(),
+                    [](const net::Report& r) { return r.run.step_limit_hit; })) {
+      out << "note: a run was still busy after " << explore_options.max_steps
+          << " deliveries (--max-steps); a large team may need more\n";
+    }
     for (std::size_t k = 0; k < result.deadlocks.size(); ++k) PrintReport(out, "DEADLOCK", result.deadlocks[k], deadlock_paths[k]);
     for (std::size_t k = 0; k < result.violations.size(); ++k) PrintReport(out, "VIOLATION", result.violations[k], violation_paths[k]);
     out << (failed ? "FAILED" : "OK: no violation, no deadlock") << '\n';
@@ -269,6 +279,10 @@ void AddExploreCommand(CLI::App& app, CommandResult& result) {
                       "Delivery budget of the whole exploration (default 20000000; 0 = none)")
       ->type_name("N")
       ->check(DecimalInteger(0, UINT64_MAX));
+  explore->add_option("--max-steps", options->max_steps,
+                      "Deliveries of one run before it fails as not settling (default 1000000, at most 100000000)")
+      ->type_name("N")
+      ->check(DecimalInteger(1, kMaxStepsPerRun));
   explore->add_option("--faults", options->faults, "Faults, e.g. drop=0.05,dup=0.01,delay=0.2,partition=1+2@3-5,crash=4@2[,seed=N]")->type_name("SPEC");
   explore->add_option("--trace-out", options->trace_out, "Write the trace of every failing run into this directory")->type_name("DIR");
   explore->add_flag("--json", options->json, "Print one JSON object instead of the summary");

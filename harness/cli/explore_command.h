@@ -23,6 +23,7 @@ struct ExploreCommandOptions {
   std::uint64_t seed = 1;
   int depth = 3;
   std::uint64_t max_deliveries = 20'000'000;  ///< Delivery budget of the whole exploration; 0: none.
+  std::int64_t max_steps = 1'000'000;         ///< Deliveries of one run before it counts as not settling.
   std::string faults;      ///< `drop=P,dup=P,delay=P[,seed=N]`; empty: none.
   std::string trace_out;   ///< Directory for failing traces; empty: none written.
   /// A run recorded on the robots (its files or merged team trace) instead of SCENARIO.

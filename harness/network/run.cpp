@@ -33,7 +33,11 @@ RunOutcome RunWithPolicy(const Model& model, Policy& policy, FaultInjector* faul
   RunOutcome outcome;
   std::vector<ChannelKey> enabled;
   while (!world.Quiescent() && world.steps() < max_steps) {
-    world.Enabled(&enabled);
+    if (policy.ReadsEnabled(world)) {
+      world.Enabled(&enabled);
+    } else {
+      enabled.clear();
+    }
     const ChannelKey channel = policy.Choose(world, enabled);
     const Action action = faults != nullptr ? faults->Decide(world, channel) : Action::kDeliver;
     Record(world, Step{channel, action}, &outcome);
@@ -57,11 +61,8 @@ RunOutcome Replay(const Model& model, std::span<const Step> schedule, bool stric
     Record(world, step, &outcome);
   }
   if (!strict) {
-    FirstEnabledPolicy first;
-    std::vector<ChannelKey> enabled;
     while (!world.Quiescent() && world.steps() < max_steps) {
-      world.Enabled(&enabled);
-      Record(world, Step{first.Choose(world, enabled), Action::kDeliver}, &outcome);
+      Record(world, Step{world.FirstEnabled(), Action::kDeliver}, &outcome);
     }
   }
   Finish(model, world, &outcome);

@@ -28,9 +28,13 @@ std::uint64_t BoundedDraw(std::mt19937_64& rng, std::uint64_t bound) {
 
 double UnitDraw(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
-ChannelKey LockstepPolicy::Choose(const World& world, std::span<const ChannelKey> enabled) {
+bool LockstepPolicy::ReadsEnabled(const World& world) {
   while (!round_.empty() && !world.IsEnabled(round_.back())) round_.pop_back();  // faults may remove some
-  if (round_.empty()) {
+  return round_.empty();
+}
+
+ChannelKey LockstepPolicy::Choose(const World& world, std::span<const ChannelKey> enabled) {
+  if (ReadsEnabled(world)) {
     for (auto it = enabled.rbegin(); it != enabled.rend(); ++it) {
       round_.insert(round_.end(), world.Pending(*it), *it);
     }

@@ -30,8 +30,13 @@ namespace cuvtrack::network {
 class Policy {
  public:
   virtual ~Policy() = default;
-  /// One of `enabled` (ascending, never empty).
+  /// One of `enabled` (ascending, never empty), or, when ReadsEnabled(world) said no, any
+  /// channel with a message in flight (then `enabled` may be empty).
   [[nodiscard]] virtual ChannelKey Choose(const World& world, std::span<const ChannelKey> enabled) = 0;
+  /// Whether the next Choose needs the list of enabled channels. Listing them costs
+  /// O(channels) a step, and a closed loop of n robots in radio range has n² of them in
+  /// flight after a beacon round: a policy that needs the list only now and then says so here.
+  [[nodiscard]] virtual bool ReadsEnabled(const World& /*world*/) { return true; }
 };
 
 /// Rounds: the messages in flight when a round starts are delivered in canonical (channel,
@@ -39,6 +44,8 @@ class Policy {
 class LockstepPolicy final : public Policy {
  public:
   [[nodiscard]] ChannelKey Choose(const World& world, std::span<const ChannelKey> enabled) override;
+  /// Only at the start of a round.
+  [[nodiscard]] bool ReadsEnabled(const World& world) override;
 
  private:
   std::vector<ChannelKey> round_;  // remaining deliveries of this round, reversed
@@ -84,7 +91,10 @@ class PctPolicy final : public Policy {
 /// Smallest enabled channel: the canonical completion of a partial schedule.
 class FirstEnabledPolicy final : public Policy {
  public:
-  [[nodiscard]] ChannelKey Choose(const World&, std::span<const ChannelKey> enabled) override { return enabled.front(); }
+  [[nodiscard]] ChannelKey Choose(const World& world, std::span<const ChannelKey> /*enabled*/) override {
+    return world.FirstEnabled();
+  }
+  [[nodiscard]] bool ReadsEnabled(const World& /*world*/) override { return false; }
 };
 
 /// A set of robots cut off from the rest of the team for epochs [first, last], then healed:

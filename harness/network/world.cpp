@@ -84,6 +84,11 @@ void World::Enabled(std::vector<ChannelKey>* out) const {
   for (const auto& [key, queue] : channels_) out->push_back(key);
 }
 
+ChannelKey World::FirstEnabled() const {
+  if (channels_.empty()) throw std::logic_error("FirstEnabled: nothing is in flight");
+  return channels_.begin()->first;
+}
+
 bool World::IsEnabled(const ChannelKey& channel) const { return channels_.contains(channel); }
 
 std::size_t World::Pending(const ChannelKey& channel) const {

@@ -104,6 +104,9 @@ class World {
   /// Appends the enabled channels (ascending) to `out` after clearing it; no allocation when
   /// `out` has capacity.
   void Enabled(std::vector<ChannelKey>* out) const;
+  /// The smallest channel with a message in flight, in O(1). Throws std::logic_error when
+  /// nothing is in flight.
+  [[nodiscard]] ChannelKey FirstEnabled() const;
   /// True when `channel` has a message in flight.
   [[nodiscard]] bool IsEnabled(const ChannelKey& channel) const;
   /// Messages in flight on `channel`.

@@ -94,11 +94,15 @@ RC_GTEST_PROP(ExactCuvProperties, GridAlignedTeamsAreCertified, ()) {
   CheckCertified(*GenScenario(Placement::kGrid, RhoMode::kAny, kMaxRobots));
 }
 
-/// The teams of findings 23 and 24 (core/geometry/test/cuv_cell_test.cpp), certified.
+/// The teams of findings 23, 24, 25 and 34 and the ρ = 0 team at 2.37 × the tolerance
+/// (core/geometry/test/cuv_regression_teams.h), certified.
 TEST(ExactCuvProperties, FindingTeamsAreCertified) {
-  const geometry::test::RegressionTeam packed = geometry::test::PackedPairFarAway();
-  const geometry::test::RegressionTeam corner = geometry::test::CrossingJustInsideACorner();
-  for (const auto& [name, team] : {std::pair{"finding-23", packed}, std::pair{"finding-24", corner}}) {
+  namespace t = geometry::test;
+  const std::pair<const char*, t::RegressionTeam> teams[] = {
+      {"finding-23", t::PackedPairFarAway()},   {"finding-24", t::CrossingJustInsideACorner()},
+      {"finding-25", t::ShallowCorner()},       {"finding-34", t::NeedleIntoACorner()},
+      {"parallel-bisectors", t::NearlyParallelBisectors()}};
+  for (const auto& [name, team] : teams) {
     const Scenario s{name, team.environment, team.robots};
     const Environment environment(s.environment);
     for (std::size_t i = 0; i < s.robots.size(); ++i) {

@@ -120,6 +120,18 @@ TEST(CuvCell, CrossingJustInsideACornerIsKept) {
             (std::vector<int>{1, 7, 10}));
 }
 
+// Finding 34: a pair 1e-9 m from touching, both 1e-8 m below the top wall, robot 0 2e-6 m from
+// the right wall. Robot 0's needle bite takes only a sliver of E off robot 1's cell; the wall
+// quadratics written about robot 1 cancelled to a double root on the needle's axis and lost
+// both crossings, and C_1 was cut along a diagonal of the box (half of E missing).
+TEST(CuvCell, NeedleIntoACornerKeepsItsWallCrossings) {
+  const test::RegressionTeam team = test::NeedleIntoACorner();
+  const Environment environment(team.environment);
+  const CuvCell cell = ComputeCuvCell(environment, team.robots, 0);
+  EXPECT_GT(Area(cell.polygon), (1.0 - 1e-6) * Area(environment.polygon()));
+  EXPECT_TRUE(Contains(cell.polygon, Vec2(-3.9999880876674343, -49.0)));  // on the right wall, in U_1
+}
+
 // Two robots mirrored in the box's diagonal, ρ = 0: their bisector is the diagonal, which
 // meets the walls exactly at two corners of E (t = 0 or 1 on each wall), and rounding puts
 // the computed crossing a hair on either side. Both crossings must be kept (the wall slack),
