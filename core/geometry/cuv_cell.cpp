@@ -1,7 +1,6 @@
 #include "core/geometry/cuv_cell.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <functional>
 #include <iterator>
@@ -30,9 +29,20 @@ struct Constraint {
   double h;
   Vec2 q;      ///< q̂_j itself, and ρ_j: differences of two constraints are formed from these,
   double rho;  ///< without the cancellation of p_j − p_k and a_j − a_k.
+  double p2;   ///< ‖p‖².
+  double size; ///< ‖p‖ + a: the scale of g's rounding error (see ResidualFrom).
 };
 
-double Residual(const Constraint& c, const Vec2& x) { return x.norm() - (x - c.p).norm() - c.a; }
+/// g(x) from r = ‖x‖ and s = ‖x − p‖, written as (‖x‖² − ‖x − p‖²)/(r + s) − a =
+/// (2 p·x − ‖p‖²)/(r + s) − a. The difference r − s of two distances loses ε·max(r, s) to
+/// rounding, far more than g itself when x is far from two nearby foci (a nearly touching
+/// pair's needle across E has |∇g| ≈ 1e-9 there, so that noise moved its wall crossing by
+/// micrometres, finding 34); the quotient loses only about ε·(‖p‖ + a).
+double ResidualFrom(const Constraint& c, const Vec2& x, double r, double s) {
+  return (2.0 * c.p.dot(x) - c.p2) / (r + s) - c.a;
+}
+
+double Residual(const Constraint& c, const Vec2& x) { return ResidualFrom(c, x, x.norm(), (x - c.p).norm()); }
 
 /// ∇g = x/‖x‖ − (x − p)/‖x − p‖ (zero where undefined).
 Vec2 Gradient(const Constraint& c, const Vec2& x) {
@@ -53,48 +63,7 @@ struct Candidate {
   Vec2 wall_start = Vec2::Zero();
   Vec2 wall_direction = Vec2::Zero();
   double t = 0.0;
-  Vec2 previous_wall = Vec2::Zero();  ///< For a corner of E: the wall that ends there.
 };
-
-/// Directions along which a candidate may slide while staying on the curves that define it
-/// (the walls and branches through it), as unit vectors; at most two. `own` are the indices of
-/// those branches (-1: none), which x lies on and so does not slide off.
-struct Slides {
-  std::array<Vec2, 2> along{};
-  std::size_t count = 0;
-  std::array<int, 2> own{-1, -1};
-  void Add(const Vec2& direction) {
-    const double length = direction.norm();
-    if (length > 0.0 && count < along.size()) along[count++] = direction / length;
-  }
-};
-
-/// The tangent of constraint c's branch at x (zero where ∇g vanishes).
-Vec2 BranchTangent(const Constraint& c, const Vec2& x) {
-  const Vec2 gradient = Gradient(c, x);
-  return Vec2(-gradient.y(), gradient.x());
-}
-
-/// The slides of a candidate: along both walls at a corner of E, along the wall and the branch
-/// for a wall crossing, along both branches for a branch–branch point.
-Slides SlidesOf(const std::vector<Constraint>& constraints, const Candidate& candidate) {
-  Slides slides;
-  slides.own = {candidate.first, candidate.second};
-  const auto branch = [&](int index) {
-    slides.Add(BranchTangent(constraints[static_cast<std::size_t>(index)], candidate.x));
-  };
-  if (candidate.first < 0) {
-    slides.Add(candidate.wall_direction);
-    slides.Add(candidate.previous_wall);
-  } else if (candidate.second < 0) {
-    slides.Add(candidate.wall_direction);
-    branch(candidate.first);
-  } else {
-    branch(candidate.first);
-    branch(candidate.second);
-  }
-  return slides;
-}
 
 /// Wall parameters within this of [0, 1] are kept (then clamped onto the wall).
 constexpr double kWallSlack = 1e-9;
@@ -237,42 +206,93 @@ std::optional<Vec2> Polish(const std::vector<Constraint>& constraints, const Can
   return PolishPair(first, constraints[static_cast<std::size_t>(candidate.second)], candidate.x);
 }
 
-/// Rounding in g = ‖x‖ − ‖x − p‖ − a itself: a violation this small is noise, not distance.
+/// Rounding in g (ResidualFrom) relative to ‖p‖ + a: a violation this small is noise, not distance.
 constexpr double kResidualRounding = 1e-14;
 
 /// x satisfies every constraint up to a distance `tolerance`: a violation g(x) > 0 is judged by
 /// its first-order distance g/‖∇g‖ to the branch, since ‖∇g‖ → 0 in the thin bite of nearly
 /// touching balls and a residual test would keep points far outside U_i. `order` lists the
 /// constraints nearest first: their bites are the largest, so violations show up early.
-/// Constraint `skip` is not checked.
-///
-/// A corner of U_i is where the curves through x meet a violated branch, not the foot of the
-/// perpendicular: when x slides along its curves `slides`, reaching g = 0 takes about
-/// g / max_d |∇g·d|, which is tolerance / sin θ for a branch meeting them at the angle θ
-/// (finding 25). So with slides given, that distance must be within the tolerance too, unless
-/// g is below the rounding of its own terms.
+/// Constraint `skip` is not checked. A g within the rounding of ResidualFrom counts as zero.
 bool Satisfies(const std::vector<Constraint>& constraints, const std::vector<std::size_t>& order, const Vec2& x,
-               double tolerance, std::size_t skip = static_cast<std::size_t>(-1), const Slides& slides = {}) {
+               double tolerance, std::size_t skip = static_cast<std::size_t>(-1)) {
   const double r = x.norm();
   for (std::size_t k : order) {
     if (k == skip) continue;
     const Constraint& c = constraints[k];
     const double s = (x - c.p).norm();
-    const double g = r - s - c.a;
-    if (g <= 0.0) continue;
+    const double g = ResidualFrom(c, x, r, s);
+    if (g <= kResidualRounding * c.size) continue;  // zero as far as rounding can tell
     if (g > 2.0 * tolerance || s == 0.0) return false;  // ‖∇g‖ ≤ 2
     Vec2 gradient = -(x - c.p) / s;
     if (r > 0.0) gradient += x / r;
     if (g > tolerance * gradient.norm()) return false;
-    const int index = static_cast<int>(k);
-    if (slides.count == 0 || index == slides.own[0] || index == slides.own[1] ||
-        g <= kResidualRounding * (r + s + c.a))
-      continue;
-    double steepest = 0.0;
-    for (std::size_t m = 0; m < slides.count; ++m) steepest = std::max(steepest, std::abs(gradient.dot(slides.along[m])));
-    if (g > tolerance * steepest) return false;
   }
   return true;
+}
+
+/// n·y ≤ b: one constraint linearised at a candidate x, in y = (point − x).
+struct HalfPlane {
+  Vec2 n;
+  double b;
+};
+
+/// Some y with ‖y‖ ≤ radius meets every half-plane (up to rounding). The nearest point of a
+/// polygon to the origin is the origin, the foot of the perpendicular on an edge's line, or a
+/// vertex where two lines meet, so those are tried. O(m³) for m half-planes; m is a handful.
+bool DiscMeetsHalfPlanes(const std::vector<HalfPlane>& planes, double radius) {
+  const auto feasible = [&](const Vec2& y) {
+    if (!y.allFinite() || y.norm() > radius) return false;
+    for (const HalfPlane& h : planes)
+      if (h.n.dot(y) > h.b + 1e-9 * radius * h.n.norm()) return false;
+    return true;
+  };
+  if (feasible(Vec2::Zero())) return true;
+  for (const HalfPlane& h : planes) {
+    const double n2 = h.n.squaredNorm();
+    if (n2 > 0.0 && feasible((h.b / n2) * h.n)) return true;
+  }
+  for (std::size_t k = 0; k < planes.size(); ++k)
+    for (std::size_t l = k + 1; l < planes.size(); ++l) {
+      const HalfPlane& u = planes[k];
+      const HalfPlane& v = planes[l];
+      const double det = Cross(u.n, v.n);
+      if (det == 0.0) continue;
+      if (feasible(Vec2((u.b * v.n.y() - v.b * u.n.y()) / det, (u.n.x() * v.b - v.n.x() * u.b) / det))) return true;
+    }
+  return false;
+}
+
+/// Whether a candidate that passed Satisfies lies within `tolerance` of U_i, to first order:
+/// some point within the tolerance meets every wall and every constraint linearised at x,
+/// g_k(x) + ∇g_k·y ≤ 0 (those whose boundary is beyond the tolerance cannot bind). Satisfies
+/// judges each constraint alone, by its perpendicular distance; but where a branch meets a wall
+/// or another branch at a small angle θ, a point within the tolerance of each can be
+/// tolerance / sin θ from their meeting point, the corner of U_i (finding 25), and chains of
+/// such points a few tolerances away. The candidate's own constraints are among those kept.
+bool NearUvCell(const std::vector<Constraint>& constraints, const Polygon& walls, const Vec2& x, double tolerance) {
+  thread_local std::vector<HalfPlane> planes;
+  planes.clear();
+  const double r = x.norm();
+  for (const Constraint& c : constraints) {
+    const double s = (x - c.p).norm();
+    if (s == 0.0 || r == 0.0) continue;  // x at a focus: Satisfies has judged it
+    const double g = ResidualFrom(c, x, r, s);
+    const Vec2 gradient = x / r - (x - c.p) / s;
+    if (g < -tolerance * gradient.norm()) continue;
+    planes.push_back({gradient, g <= kResidualRounding * c.size ? std::max(-g, 0.0) : -g});
+  }
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const Vec2& a = walls[k];
+    const Vec2 d = walls[(k + 1) % walls.size()] - a;
+    const double length = d.norm();
+    if (length == 0.0) continue;
+    const Vec2 outward(d.y() / length, -d.x() / length);  // E is CCW: inside is left of each wall
+    const double out = outward.dot(x - a);
+    if (out < -tolerance) continue;
+    planes.push_back({outward, out <= kResidualRounding * (a.norm() + x.norm()) ? std::max(-out, 0.0) : -out});
+  }
+  return DiscMeetsHalfPlanes(planes, tolerance);
 }
 
 /// Def. 3: constraint j is a CUV neighbour when its UV edge bounds U_i along an arc of positive
@@ -338,7 +358,8 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
       cell.ball_overlaps.push_back(other.id);  // H_ij = ℝ²: the constraint is vacuous
       continue;
     }
-    constraints.push_back({other.id, p, a, 0.5 * (p.squaredNorm() - a * a), other.position, other.rho});
+    constraints.push_back(
+        {other.id, p, a, 0.5 * (p.squaredNorm() - a * a), other.position, other.rho, p.squaredNorm(), p.norm() + a});
   }
 
   Polygon walls = environment.polygon();
@@ -351,7 +372,7 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const Vec2& s = walls[k];
     const Vec2 d = walls[(k + 1) % walls.size()] - s;
-    candidates.push_back({s, -1, -1, s, d, 0.0, s - walls[(k + walls.size() - 1) % walls.size()]});
+    candidates.push_back({s, -1, -1});
     for (std::size_t j = 0; j < constraints.size(); ++j)
       WallBranchPoints(constraints[j], static_cast<int>(j), s, d, candidates);
   }
@@ -375,9 +396,8 @@ CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimat
     const std::optional<Vec2> polished = Polish(constraints, candidate);
     if (!polished) continue;
     candidate.x = *polished;
-    if (Contains(walls, candidate.x, tolerance) &&
-        Satisfies(constraints, nearest_first, candidate.x, tolerance, static_cast<std::size_t>(-1),
-                  SlidesOf(constraints, candidate)))
+    if (Contains(walls, candidate.x, tolerance) && Satisfies(constraints, nearest_first, candidate.x, tolerance) &&
+        NearUvCell(constraints, walls, candidate.x, tolerance))
       accepted.push_back(candidate);
   }
   std::vector<Vec2> corners;

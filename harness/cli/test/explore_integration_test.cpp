@@ -72,6 +72,19 @@ TEST(ExploreIntegration, SpentDeliveryBudgetIsAFailureWithItsReason) {
   }
 }
 
+// A run that does not settle within --max-steps deliveries is a violation that names the limit;
+// the limit itself is checked like every count.
+TEST(ExploreIntegration, RunStepLimitIsNamedAndChecked) {
+  const ProcessResult r = Cuv({"explore", Scenario("deadlock_sequential.json"), "--strategy", "lockstep", "--max-steps", "5"});
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("still busy after 5 deliveries (--max-steps)"), std::string::npos) << r.out;
+  for (const char* bad : {"0", "100000001", "-3", "1e6"}) {
+    const ProcessResult b = Cuv({"explore", Scenario("deadlock_sequential.json"), "--strategy", "lockstep", "--max-steps", bad});
+    EXPECT_EQ(b.exit_code, 2) << bad << ": " << b.out << b.err;
+    EXPECT_NE(b.err.find("--max-steps"), std::string::npos) << b.err;
+  }
+}
+
 TEST(ExploreIntegration, ExchangeSetScenarioIsExact) {
   for (const char* strategy : {"lockstep", "random", "pct"}) {
     const ProcessResult r = Cuv({"explore", Scenario("exchange_set.json"), "--strategy", strategy, "--schedules", "5", "--json"});

@@ -46,6 +46,47 @@ TEST(SchedulerTest, DeliverInLockstepFollowsTheLockstepPolicy) {
   EXPECT_THROW(static_cast<void>(DeliverInLockstep(again, 2)), std::runtime_error);
 }
 
+/// Lockstep as it was before ReadsEnabled: handed the enabled channels before every delivery.
+class ListingEveryStep final : public Policy {
+ public:
+  ChannelKey Choose(const World& world, std::span<const ChannelKey> enabled) override {
+    ++listings;
+    return lockstep.Choose(world, enabled);
+  }
+  LockstepPolicy lockstep;
+  int listings = 0;
+};
+
+/// Counts the steps at which the lockstep policy asks for the channels.
+class CountingLockstep final : public Policy {
+ public:
+  ChannelKey Choose(const World& world, std::span<const ChannelKey> enabled) override {
+    return lockstep.Choose(world, enabled);
+  }
+  bool ReadsEnabled(const World& world) override {
+    const bool reads = lockstep.ReadsEnabled(world);
+    listings += reads ? 1 : 0;
+    return reads;
+  }
+  LockstepPolicy lockstep;
+  int listings = 0;
+};
+
+// A closed loop of n robots in radio range has n² channels in flight after a beacon round:
+// listing them before each delivery made a lockstep run O(n⁴). Lockstep asks once a round and
+// delivers the same steps.
+TEST(SchedulerTest, LockstepListsTheChannelsOnceARound) {
+  const Model model = BuildModel(testing::LineScenario("sequential", {{0, 1, 2, 3}, {0, 1, 2, 3}, {0, 1, 2, 3}, {0, 3}}));
+  ListingEveryStep every;
+  const RunOutcome reference = RunWithPolicy(model, every, nullptr, 10000);
+  CountingLockstep counting;
+  const RunOutcome run = RunWithPolicy(model, counting, nullptr, 10000);
+  EXPECT_EQ(run.trace, reference.trace);
+  EXPECT_EQ(every.listings, static_cast<int>(reference.trace.size()));
+  EXPECT_GT(counting.listings, 0);
+  EXPECT_LT(2 * counting.listings, static_cast<int>(run.trace.size())) << counting.listings << " listings";
+}
+
 TEST(SchedulerTest, RandomAndPctAreDeterministicPerSeed) {
   const Model model = BuildModel(testing::LineScenario("sequential", {{0, 1, 2}, {0, 1, 2}, {1, 2}}));
   RandomPolicy r1(5);

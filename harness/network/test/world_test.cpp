@@ -26,6 +26,15 @@ TEST(WorldTest, StartsAreInFlightAndAgentsSorted) {
   EXPECT_THROW((void)world.agent(2), std::invalid_argument);
 }
 
+TEST(WorldTest, FirstEnabledIsTheSmallestChannelInFlight) {
+  World world = Pair();
+  while (!world.Quiescent()) {
+    EXPECT_EQ(world.FirstEnabled(), world.Enabled().front());
+    (void)world.Apply(Step{world.FirstEnabled(), Action::kDeliver});
+  }
+  EXPECT_THROW((void)world.FirstEnabled(), std::logic_error);
+}
+
 TEST(WorldTest, DeliveringRecordsTheEntryAndPostsReplies) {
   World world = Pair();
   const TraceEntry start = world.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
