@@ -1,12 +1,16 @@
 #include "harness/io/output_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <mutex>
 #include <stdexcept>
 #include <utility>
 
@@ -17,6 +21,60 @@ namespace {
 std::filesystem::path TemporaryName(const std::filesystem::path& path) {
   static std::atomic<unsigned long long> counter{0};
   return path.string() + ".tmp-" + std::to_string(static_cast<long long>(::getpid())) + "-" + std::to_string(counter++);
+}
+
+// The temporaries open right now, so that SIGINT, SIGTERM or SIGHUP (Ctrl-C, a kill, a closed
+// terminal) can remove them before the process dies: a slot holds a path when its flag is set.
+// Fixed buffers, because the handler may only read memory and call unlink (async-signal-safe);
+// a path that does not fit, or a 65th open file, is simply not registered (SIGKILL leaves
+// temporaries behind anyway). A write in flight when the signal lands is lost with the process.
+constexpr std::size_t kSlots = 64;
+std::array<std::atomic<bool>, kSlots> slot_used{};
+std::array<std::array<char, PATH_MAX>, kSlots> slot_path{};
+std::mutex slot_mutex;  // registration only, never in the handler
+
+void RemoveTemporariesAndDie(int signal_number) {
+  for (std::size_t k = 0; k < kSlots; ++k)
+    if (slot_used[k].load(std::memory_order_acquire)) ::unlink(slot_path[k].data());
+  ::signal(signal_number, SIG_DFL);
+  ::raise(signal_number);
+}
+
+// Installs the handler for each signal still at its default (a parent's SIG_IGN, e.g. nohup,
+// or a handler of the embedding program is kept).
+void InstallHandlersOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction old {};
+      if (::sigaction(signal_number, nullptr, &old) != 0 || old.sa_handler != SIG_DFL) continue;
+      struct sigaction action {};
+      action.sa_handler = RemoveTemporariesAndDie;
+      sigemptyset(&action.sa_mask);
+      ::sigaction(signal_number, &action, nullptr);
+    }
+  });
+}
+
+// The slot now holding `temporary`, or -1 when none is free or the path is too long.
+int RegisterTemporary(const std::filesystem::path& temporary) {
+  const std::string& path = temporary.native();
+  if (path.size() + 1 > PATH_MAX) return -1;
+  InstallHandlersOnce();
+  const std::lock_guard<std::mutex> lock(slot_mutex);
+  for (std::size_t k = 0; k < kSlots; ++k) {
+    if (slot_used[k].load(std::memory_order_relaxed)) continue;
+    std::memcpy(slot_path[k].data(), path.c_str(), path.size() + 1);
+    slot_used[k].store(true, std::memory_order_release);
+    return static_cast<int>(k);
+  }
+  return -1;
+}
+
+void UnregisterTemporary(int slot) {
+  if (slot < 0) return;
+  const std::lock_guard<std::mutex> lock(slot_mutex);
+  slot_used[static_cast<std::size_t>(slot)].store(false, std::memory_order_release);
 }
 
 [[noreturn]] void Fail(const std::filesystem::path& path, const std::string& reason) {
@@ -37,10 +95,17 @@ bool IsDevice(const std::filesystem::path& path) {
 }  // namespace
 
 StreamingOutputFile::StreamingOutputFile(std::filesystem::path path) : path_(std::move(path)) {
-  if (!IsDevice(path_)) temporary_ = TemporaryName(path_);
+  if (!IsDevice(path_)) {
+    temporary_ = TemporaryName(path_);
+    slot_ = RegisterTemporary(temporary_);  // before the file exists, so no signal can miss it
+  }
   errno = 0;
   file_ = std::fopen((temporary_.empty() ? path_ : temporary_).c_str(), "wb");
-  if (file_ == nullptr) Fail(path_, std::strerror(LastError()));
+  if (file_ == nullptr) {
+    const int error = LastError();
+    UnregisterTemporary(std::exchange(slot_, -1));
+    Fail(path_, std::strerror(error));
+  }
 }
 
 StreamingOutputFile::~StreamingOutputFile() { Abandon(); }
@@ -53,6 +118,7 @@ void StreamingOutputFile::Abandon() noexcept {
     std::filesystem::remove(temporary_, ignored);
     temporary_.clear();
   }
+  UnregisterTemporary(std::exchange(slot_, -1));
 }
 
 void StreamingOutputFile::Write(std::string_view bytes) {
@@ -83,6 +149,7 @@ void StreamingOutputFile::Commit() {
     Fail(path_, rename_error.message());
   }
   temporary_.clear();
+  UnregisterTemporary(std::exchange(slot_, -1));
 }
 
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {

@@ -25,8 +25,10 @@ class OutputError : public std::runtime_error {
 /// A file written piece by piece (a long run's trajectory) under the same contract as
 /// WriteFileAtomically: the bytes go to a temporary name beside `path`, every write is
 /// checked, and Commit() renames the complete file onto `path`. Destroyed uncommitted (an
-/// error or an interruption half-way), it removes the temporary and leaves `path` as it was.
-/// A device or pipe the user named is written in place.
+/// error or an interruption half-way), it removes the temporary and leaves `path` as it was;
+/// so does a process ended by SIGINT, SIGTERM or SIGHUP (a handler, installed where the signal
+/// was at its default, removes every open temporary and re-raises). A device or pipe the user
+/// named is written in place.
 class StreamingOutputFile {
  public:
   /// Opens the temporary. Throws OutputError("cannot write <path>: <reason>").
@@ -46,6 +48,7 @@ class StreamingOutputFile {
   std::filesystem::path path_;
   std::filesystem::path temporary_;  // empty when writing a device in place
   std::FILE* file_ = nullptr;
+  int slot_ = -1;  // where the temporary is registered for removal on SIGINT/SIGTERM/SIGHUP
 };
 
 /// Writes `bytes` to `path` through a temporary name and an atomic rename. Throws

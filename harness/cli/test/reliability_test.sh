@@ -306,6 +306,7 @@ done
 kill -INT "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 finished=$(find "$WORK/sw_int" -name metrics.json | wc -l)
+find "$WORK/sw_int" -name '*.tmp-*' | grep -q . && fail "temporary files left behind by SIGINT"
 # Every finished trial is whole JSON (one interpreter start for all of them).
 find "$WORK/sw_int" -name metrics.json -print0 |
   xargs -0 -r python3 -c 'import json,sys; [json.load(open(f)) for f in sys.argv[1:]]' 2>/dev/null ||

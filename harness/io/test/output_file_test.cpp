@@ -1,6 +1,8 @@
 #include "harness/io/output_file.h"
 
+#include <csignal>
 #include <cstddef>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -107,6 +109,32 @@ TEST(StreamingOutputFile, AnAbandonedFileLeavesTheOldOneAndNoTemporary) {
   }  // an error or interruption half-way
   EXPECT_EQ(Slurp(dir / "t.csv"), "old");
   EXPECT_EQ(EntryCount(dir), 1);
+}
+
+// Ctrl-C, a kill or a closed terminal ends the process with its files half-written: the
+// handler removes the temporaries (two open at once here) and the signal still ends it.
+TEST(StreamingOutputFile, ASignalRemovesTheOpenTemporaries) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");  // the child runs this test afresh, up to the statement
+  // A job started from a script inherits SIGINT ignored, and then no handler is installed (the
+  // parent's choice is kept); start from the defaults, before the first file installs them.
+  for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) std::signal(signal_number, SIG_DFL);
+  for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+    const auto dir = FreshDir("signal_" + std::to_string(signal_number));
+    WriteFileAtomically(dir / "a.csv", "old");
+    EXPECT_EXIT(
+        {
+          StreamingOutputFile a(dir / "a.csv");
+          StreamingOutputFile b(dir / "b.csv");
+          a.Write("partial");
+          b.Write("partial");
+          if (EntryCount(dir) != 3) std::_Exit(3);  // both temporaries are on disk
+          std::raise(signal_number);
+          std::_Exit(4);
+        },
+        ::testing::KilledBySignal(signal_number), "");
+    EXPECT_EQ(EntryCount(dir), 1) << "signal " << signal_number;
+    EXPECT_EQ(Slurp(dir / "a.csv"), "old");
+  }
 }
 
 TEST(StreamingOutputFile, DevFullFailsByCommitAtTheLatest) {
