@@ -102,5 +102,23 @@ TEST(PhdScenario, PaperProtocolsFailOnTheIdentityScenario) {
   EXPECT_FALSE(network::Explore(network::BuildModel(s), options).violations.empty());
 }
 
+// A report is filed under the property its (shrunk) run's detail describes: the paper's
+// protocols break several properties at once, and a shrunk run may show another one first (a
+// report once said particles_conserved over a detail about double counting).
+TEST(PhdScenario, EveryReportIsFiledUnderThePropertyItsDetailDescribes) {
+  network::Scenario s = network::ReadScenario(std::string(CUV_SCENARIOS_DIR) + "/phd_identity.json");
+  s.protocol = network::Protocol::kPhdPaperNoBarrier;
+  network::ExploreOptions options;
+  options.strategy = network::Strategy::kRandom;
+  options.schedules = 50;
+  const network::ExploreResult result = network::Explore(network::BuildModel(s), options);
+  ASSERT_FALSE(result.violations.empty());
+  for (const network::Report& report : result.violations) {
+    ASSERT_FALSE(report.run.violations.empty()) << report.detail;
+    EXPECT_EQ(report.property, report.run.violations.front().property) << report.detail;
+    EXPECT_EQ(report.detail.rfind(report.property + ": ", 0), 0u) << report.property << " / " << report.detail;
+  }
+}
+
 }  // namespace
 }  // namespace cuvtrack::properties
