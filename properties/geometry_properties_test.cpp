@@ -229,9 +229,8 @@ void CheckTight(const Scenario& s, const Environment& environment, std::size_t i
              " outside conv(U_i) (oracle hull " + Show(boundary.hull) + ")";
     });
   }
-  // Balls touching up to the resolution make a needle bite whose existence the float code
-  // cannot decide (README finding 26; the exact certificate exempts the same pairs), and at
-  // zero width whether it is "on ∂U_i" is decided by the last bit. Def. 3 asks for a UV
+  // Balls touching up to rounding make a bite of zero width: whether it is "on ∂U_i" is then
+  // decided by the last bit, differently here and in the implementation. Def. 3 asks for a UV
   // edge on ∂U_i; like a Voronoi edge it must have positive length, and a stretch of boundary
   // shorter than a few times the cell's resolution (tolerance_fraction · diam(E), within which
   // corners are merged and accepted) cannot be told from a point, so robots seen only along a
@@ -239,7 +238,7 @@ void CheckTight(const Scenario& s, const Environment& environment, std::size_t i
   std::vector<std::size_t> clear_cut;
   for (std::size_t j : boundary.active_robots) {
     const double gap = (s.robots[j].position - s.robots[i].position).norm() - s.robots[i].rho - s.robots[j].rho;
-    if (gap > geometry::CuvOptions{}.tolerance_fraction * environment.diameter() &&
+    if (gap > 1e-12 * environment.diameter() &&
         BoundaryStretch(boundary, static_cast<int>(j)) >
             20.0 * geometry::CuvOptions{}.tolerance_fraction * environment.diameter())
       clear_cut.push_back(j);
