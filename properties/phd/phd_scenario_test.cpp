@@ -92,26 +92,26 @@ TEST(PhdScenario, SameSeedGivesTheSameTraceAndState) {
   EXPECT_NE(run(9).first, run(10).first);
 }
 
-TEST(PhdScenario, PaperProtocolsFailOnTheIdentityScenario) {
+/// 50 random schedules of the identity scenario under Alg. 4/5 without a barrier.
+network::ExploreResult ExplorePaperNoBarrier(bool shrink) {
   network::Scenario s = network::ReadScenario(std::string(CUV_SCENARIOS_DIR) + "/phd_identity.json");
   s.protocol = network::Protocol::kPhdPaperNoBarrier;
   network::ExploreOptions options;
   options.strategy = network::Strategy::kRandom;
   options.schedules = 50;
-  options.shrink = false;
-  EXPECT_FALSE(network::Explore(network::BuildModel(s), options).violations.empty());
+  options.shrink = shrink;
+  return network::Explore(network::BuildModel(s), options);
+}
+
+TEST(PhdScenario, PaperProtocolsFailOnTheIdentityScenario) {
+  EXPECT_FALSE(ExplorePaperNoBarrier(/*shrink=*/false).violations.empty());
 }
 
 // A report is filed under the property its (shrunk) run's detail describes: the paper's
 // protocols break several properties at once, and a shrunk run may show another one first (a
 // report once said particles_conserved over a detail about double counting).
 TEST(PhdScenario, EveryReportIsFiledUnderThePropertyItsDetailDescribes) {
-  network::Scenario s = network::ReadScenario(std::string(CUV_SCENARIOS_DIR) + "/phd_identity.json");
-  s.protocol = network::Protocol::kPhdPaperNoBarrier;
-  network::ExploreOptions options;
-  options.strategy = network::Strategy::kRandom;
-  options.schedules = 50;
-  const network::ExploreResult result = network::Explore(network::BuildModel(s), options);
+  const network::ExploreResult result = ExplorePaperNoBarrier(/*shrink=*/true);
   ASSERT_FALSE(result.violations.empty());
   for (const network::Report& report : result.violations) {
     ASSERT_FALSE(report.run.violations.empty()) << report.detail;
