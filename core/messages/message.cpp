@@ -241,4 +241,57 @@ std::uint64_t PayloadHash(const Message& message) {
   return Fnv1a64(bytes);
 }
 
+namespace {
+
+/// Folds one 64-bit word into the running hash: a multiply by an odd constant spreads it over
+/// the high bits, the xor-shift brings them back down (the SplitMix64 finaliser's steps).
+class WordHasher {
+ public:
+  void Add(std::uint64_t word) {
+    state_ = (state_ ^ word) * 0x9e3779b97f4a7c15ULL;
+    state_ ^= state_ >> 32;
+  }
+  void Add(double value) { Add(std::bit_cast<std::uint64_t>(value)); }
+
+  [[nodiscard]] std::uint64_t Finish() const {
+    std::uint64_t z = state_;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+
+ private:
+  std::uint64_t state_ = 0xcbf29ce484222325ULL;
+};
+
+std::uint64_t Pack(std::int32_t high, std::int32_t low) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(high)) << 32) | static_cast<std::uint32_t>(low);
+}
+
+}  // namespace
+
+std::uint64_t ContentHash(const Message& message) {
+  WordHasher h;
+  h.Add(Pack(static_cast<std::int32_t>(message.kind), message.session));
+  h.Add(Pack(message.from, message.to));
+  // Each count goes in before its items, so no two field layouts give the same word stream.
+  h.Add(Pack(static_cast<std::int32_t>(message.ids.size()), static_cast<std::int32_t>(message.region.size())));
+  h.Add(Pack(static_cast<std::int32_t>(message.values.size()), static_cast<std::int32_t>(message.sums.size())));
+  for (std::size_t k = 0; k + 1 < message.ids.size(); k += 2) h.Add(Pack(message.ids[k], message.ids[k + 1]));
+  if (message.ids.size() % 2 == 1) h.Add(Pack(message.ids.back(), 0));
+  for (const geometry::Vec2& v : message.region) {
+    h.Add(v.x());
+    h.Add(v.y());
+  }
+  for (const double v : message.values) h.Add(v);
+  for (const ExactSumPayload& sum : message.sums) {
+    h.Add(Pack(sum.flags, static_cast<std::int32_t>(sum.limbs.size())));
+    for (const ExactSumLimb& limb : sum.limbs) {
+      h.Add(static_cast<std::uint64_t>(limb.index));
+      h.Add(static_cast<std::uint64_t>(limb.value));
+    }
+  }
+  return h.Finish();
+}
+
 }  // namespace cuvtrack::messages

@@ -128,4 +128,11 @@ struct [[nodiscard]] DecodeResult {
 /// FNV-1a 64 of the encoding: the payload hash printed in traces.
 [[nodiscard]] std::uint64_t PayloadHash(const Message& message);
 
+/// A 64-bit hash of every field (kind, from, to, session, and each id, coordinate, value and
+/// limb bit for bit, with the counts), for telling messages apart in memory: equal messages
+/// hash equal, and distinct ones collide with probability about 2⁻⁶⁴. Word-wise multiply–xor
+/// mixing, several times faster than PayloadHash (which encodes first and hashes bytes), and
+/// integer arithmetic only, so it is the same on every compiler. Not a wire or trace value.
+[[nodiscard]] std::uint64_t ContentHash(const Message& message);
+
 }  // namespace cuvtrack::messages

@@ -314,7 +314,7 @@ Outbox RobotAgent::OnMessage(const Message& message) {
   // reply, scan, partial, normalizer per peer, walk and epoch), so a repeat is a link-layer
   // duplicate: handling it again would end a walk early with a set that misses robots.
   const std::tuple<int, int, int, std::uint64_t> key{message.session, message.from, static_cast<int>(message.kind),
-                                                      messages::PayloadHash(message)};
+                                                      messages::ContentHash(message)};
   const auto at = std::lower_bound(received_.begin(), received_.end(), key);
   if (at != received_.end() && *at == key) {
     ++duplicate_messages_;

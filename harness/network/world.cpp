@@ -41,6 +41,23 @@ World::World(std::vector<std::unique_ptr<agent::Agent>> agents, std::unique_ptr<
   Refill();
 }
 
+std::vector<messages::Message>& World::QueueOf(const ChannelKey& channel) {
+  const auto it = channels_.lower_bound(channel);
+  if (it != channels_.end() && it->first == channel) return it->second;
+  if (spare_.empty()) return channels_.emplace_hint(it, channel, std::vector<messages::Message>())->second;
+  auto node = std::move(spare_.back());
+  spare_.pop_back();
+  node.key() = channel;
+  return channels_.insert(it, std::move(node))->second;
+}
+
+void World::Retire(std::map<ChannelKey, std::vector<messages::Message>>::iterator channel) {
+  // Bounded: after a burst of open channels the world keeps no more than this many nodes.
+  constexpr std::size_t kMaxSpares = 1 << 16;
+  auto node = channels_.extract(channel);
+  if (spare_.size() < kMaxSpares) spare_.push_back(std::move(node));
+}
+
 void World::Refill() {
   if (!driver_ || !channels_.empty()) return;
   for (messages::Message& tick : driver_->OnQuiet(*this)) Tick(std::move(tick));
@@ -52,11 +69,11 @@ void World::Tick(messages::Message tick) {
   }
   const int id = tick.to;
   static_cast<void>(IndexOf(id));
-  channels_[ChannelKey{messages::kHarnessId, id}].push_back(std::move(tick));
+  QueueOf(ChannelKey{messages::kHarnessId, id}).push_back(std::move(tick));
 }
 
 void World::QueueStart(int id) {
-  channels_[ChannelKey{messages::kHarnessId, id}].push_back(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, id, id));
+  QueueOf(ChannelKey{messages::kHarnessId, id}).push_back(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, id, id));
 }
 
 World::World(const World& other)
@@ -139,12 +156,12 @@ void World::Post(int sender, agent::Outbox outbox) {
         (void)IndexOf(to);
         messages::Message copy = m;
         copy.to = to;
-        channels_[ChannelKey{m.from, to}].push_back(std::move(copy));
+        QueueOf(ChannelKey{m.from, to}).push_back(std::move(copy));
       }
       // Neighbour discovery: a beacon's sender learns whom it reached (other broadcasts reach
       // the same robots within an epoch, so they need no report).
       if (m.kind == messages::Kind::kBeacon) {
-        channels_[ChannelKey{messages::kHarnessId, sender}].push_back(agent::MakeMessage(
+        QueueOf(ChannelKey{messages::kHarnessId, sender}).push_back(agent::MakeMessage(
             messages::Kind::kReach, messages::kHarnessId, sender, m.session, {receivers.begin(), receivers.end()}));
       }
       continue;
@@ -154,7 +171,7 @@ void World::Post(int sender, agent::Outbox outbox) {
     } catch (const std::invalid_argument&) {
       throw std::runtime_error("robot " + std::to_string(sender) + " sent a message to unknown robot " + std::to_string(m.to));
     }
-    channels_[ChannelKey{m.from, m.to}].push_back(std::move(m));
+    QueueOf(ChannelKey{m.from, m.to}).push_back(std::move(m));
   }
 }
 
@@ -172,7 +189,7 @@ void World::Deliver(const ChannelKey& channel) {
   ++steps_;
   messages::Message message = std::move(it->second.front());
   it->second.erase(it->second.begin());
-  if (it->second.empty()) channels_.erase(it);
+  if (it->second.empty()) Retire(it);
   Dispatch(message);
   Refill();
 }
@@ -212,7 +229,7 @@ TraceEntry World::Apply(const Step& step) {
       message = queue.front();
       break;
   }
-  if (queue.empty()) channels_.erase(it);
+  if (queue.empty()) Retire(it);
   if (step.action == Action::kDeliver || step.action == Action::kDuplicate) Dispatch(message);
   Refill();
   return entry;

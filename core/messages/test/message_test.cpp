@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <set>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -134,6 +135,36 @@ TEST(MessageTest, PayloadHashIsStable) {
   other.ids.push_back(9);
   EXPECT_NE(PayloadHash(other), PayloadHash(Sample()));
   EXPECT_EQ(Fnv1a64(std::string("a")), 0xaf63dc4c8601ec8cULL);
+}
+
+TEST(MessageTest, ContentHashTellsApartEveryField) {
+  Message with_sum = Sample();
+  with_sum.values = {0.5, -1.0};
+  with_sum.sums = {ExactSumPayload{.flags = 0, .limbs = {ExactSumLimb{.index = 2, .value = 7}}}};
+  EXPECT_EQ(ContentHash(with_sum), ContentHash(Message(with_sum)));
+  // One change per field, including moving an item from one field to the next: each must
+  // give a hash different from the original and from every other change.
+  std::vector<Message> changed(13, with_sum);
+  changed[0].kind = Kind::kExgReturn;
+  changed[1].from = 4;
+  changed[2].to = 8;
+  changed[3].session = 4;
+  changed[4].ids.push_back(9);
+  changed[5].ids.back() = 6;
+  changed[6].region[1].y() = -0.0;  // bit for bit: −0 is not +0
+  changed[7].region.pop_back();
+  changed[8].values[0] = 0.25;
+  changed[9].values.clear();
+  changed[10].sums[0].limbs[0].value = 8;
+  changed[11].sums[0].flags = 1;
+  changed[12].ids = {0, 3};
+  std::set<std::uint64_t> hashes = {ContentHash(with_sum)};
+  for (std::size_t k = 0; k < changed.size(); ++k) EXPECT_TRUE(hashes.insert(ContentHash(changed[k])).second) << "change " << k;
+}
+
+TEST(MessageTest, ContentHashIsPinned) {
+  // Integer arithmetic only: every compiler gives this value.
+  EXPECT_EQ(ContentHash(Sample()), 0xc58bfcf8425ecaaeULL);
 }
 
 }  // namespace
