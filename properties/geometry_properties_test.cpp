@@ -667,6 +667,41 @@ RC_GTEST_PROP(GeometryProperties, IndexedDiagramEqualsScan, ()) {
   }
 }
 
+/// Where the local rule starts does not change the cells: ComputeRobotCellsFrom is
+/// ComputeRobotCells bit for bit from the robot's own cell (what a robot passes: last epoch's,
+/// nearly the same), a neighbour's cell (not around q̂_i), E (everyone), a small square
+/// anywhere in E (maybe nobody) or nothing (V_i).
+RC_GTEST_PROP(GeometryProperties, RobotCellsDoNotDependOnTheDiscoveryStart, ()) {
+  const Scenario s = *GenScenario();
+  const std::size_t i = *GenIndex(s.robots.size());
+  const Environment environment(s.environment);
+  const double b_buffer = *rc::gen::element(0.0, 0.01) * environment.diameter();
+  const geometry::RobotCells reference = geometry::ComputeRobotCells(environment, s.robots, i, b_buffer);
+  Polygon start;
+  switch (*rc::gen::inRange(0, 5)) {
+    case 0: start = reference.cuv; break;
+    case 1: start = geometry::ComputeRobotCells(environment, s.robots, *GenIndex(s.robots.size()), b_buffer).cuv; break;
+    case 2: start = environment.polygon(); break;
+    case 3: {
+      const Box box = BoundingBox(environment.polygon());
+      const double x = *GenUniform(box.min.x(), box.max.x());
+      const double y = *GenUniform(box.min.y(), box.max.y());
+      const Vec2 centre(x, y);
+      const double half = *GenUniform(1e-3, 0.1) * environment.diameter();
+      for (const Vec2& corner : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)}) start.push_back(centre + half * corner);
+      break;
+    }
+    default: break;
+  }
+  const geometry::RobotCells from = geometry::ComputeRobotCellsFrom(environment, s.robots, i, start, b_buffer);
+  RC_ASSERT(from.voronoi == reference.voronoi);
+  RC_ASSERT(from.cuv == reference.cuv);
+  RC_ASSERT(from.cuv_neighbors == reference.cuv_neighbors);
+  RC_ASSERT(from.ball_overlaps == reference.ball_overlaps);
+  RC_ASSERT(from.car == reference.car);
+  RC_ASSERT(from.discovery_radius == reference.discovery_radius);
+}
+
 // ---- Degenerate cases of docs/design.md §3 ----
 
 /// ρ = 0: U_i is the Voronoi cell, so the CUV cell and neighbours are the Voronoi ones.

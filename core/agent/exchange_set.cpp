@@ -16,17 +16,43 @@ bool RegionMeetsCell(const geometry::Polygon& region, const geometry::Polygon& c
   return !region.empty() && !cell.empty() && geometry::Intersects(region, cell);
 }
 
+namespace {
+
+/// (cos θ_k, sin θ_k) for θ_k = 2πk / sides, k = 0 .. sides − 1, and cos(π / sides): the
+/// regular polygons' directions, computed once per thread for the last `sides` asked for
+/// (regions and expansions are built for every walk message, with one or two side counts).
+struct RegularDirections {
+  int sides = 0;
+  double half_step_cosine = 0.0;
+  std::vector<geometry::Vec2> unit;
+};
+
+const RegularDirections& DirectionsFor(int sides) {
+  thread_local RegularDirections cached;
+  if (cached.sides != sides) {
+    cached.sides = sides;
+    cached.half_step_cosine = std::cos(std::numbers::pi / sides);
+    cached.unit.clear();
+    for (int k = 0; k < sides; ++k) {
+      const double angle = 2.0 * std::numbers::pi * k / sides;
+      cached.unit.emplace_back(std::cos(angle), std::sin(angle));
+    }
+  }
+  return cached;
+}
+
+}  // namespace
+
 geometry::Polygon DiscPolygon(const geometry::Vec2& center, double radius, int sides) {
   if (!(radius >= 0.0) || !std::isfinite(radius)) throw std::invalid_argument("DiscPolygon: radius must be >= 0");
   if (sides < 3) throw std::invalid_argument("DiscPolygon: sides must be >= 3");
   // A regular n-gon with apothem r has circumradius r / cos(π/n).
-  const double circumradius = radius / std::cos(std::numbers::pi / sides);
+  const RegularDirections& directions = DirectionsFor(sides);
+  const double circumradius = radius / directions.half_step_cosine;
   geometry::Polygon polygon;
   polygon.reserve(static_cast<std::size_t>(sides));
-  for (int k = 0; k < sides; ++k) {
-    const double angle = 2.0 * std::numbers::pi * k / sides;
-    polygon.emplace_back(center.x() + circumradius * std::cos(angle), center.y() + circumradius * std::sin(angle));
-  }
+  for (const geometry::Vec2& u : directions.unit)
+    polygon.emplace_back(center.x() + circumradius * u.x(), center.y() + circumradius * u.y());
   return polygon;
 }
 
@@ -37,13 +63,11 @@ geometry::Polygon ExpandPolygon(const geometry::Polygon& polygon, double distanc
   // DiscPolygon around every vertex, with its offsets computed once (the same expressions, so
   // the same points as DiscPolygon(v, distance, sides)).
   const double step = 2.0 * std::numbers::pi / sides;
-  const double circumradius = distance / std::cos(std::numbers::pi / sides);
+  const RegularDirections& directions = DirectionsFor(sides);
+  const double circumradius = distance / directions.half_step_cosine;
   std::vector<geometry::Vec2> offsets;
   offsets.reserve(static_cast<std::size_t>(sides));
-  for (int k = 0; k < sides; ++k) {
-    const double angle = 2.0 * std::numbers::pi * k / sides;
-    offsets.emplace_back(circumradius * std::cos(angle), circumradius * std::sin(angle));
-  }
+  for (const geometry::Vec2& u : directions.unit) offsets.emplace_back(circumradius * u.x(), circumradius * u.y());
   // Only the offsets whose direction lies in the vertex's normal cone (between the outward
   // normals of its two edges) can be vertices of the hull; the others lie inside it by a margin
   // of the order of `distance`. Keeping the cone widened by two steps either side keeps every
@@ -52,15 +76,22 @@ geometry::Polygon ExpandPolygon(const geometry::Polygon& polygon, double distanc
   const bool convex = n >= 3 && geometry::IsConvexCcw(polygon);
   std::vector<geometry::Vec2> points;
   points.reserve(convex ? 4 * n + offsets.size() : n * offsets.size());
+  // The outward normal's angle of edge (i, i + 1), for the cones: each edge is shared by two.
+  std::vector<double> normal_angles;
+  if (convex) {
+    normal_angles.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const geometry::Vec2 edge = polygon[(i + 1) % n] - polygon[i];
+      normal_angles.push_back(std::atan2(-edge.x(), edge.y()));
+    }
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const geometry::Vec2& v = polygon[i];
     double from = 0.0;
     double span = 2.0 * std::numbers::pi;
     if (convex) {
-      const geometry::Vec2 in = v - polygon[(i + n - 1) % n];
-      const geometry::Vec2 out = polygon[(i + 1) % n] - v;
-      const double normal_in = std::atan2(-in.x(), in.y());  // outward normals of the two edges
-      const double normal_out = std::atan2(-out.x(), out.y());
+      const double normal_in = normal_angles[(i + n - 1) % n];  // outward normals of the two edges
+      const double normal_out = normal_angles[i];
       double cone = std::remainder(normal_out - normal_in, 2.0 * std::numbers::pi);
       if (cone < 0.0) cone += 2.0 * std::numbers::pi;
       from = normal_in - 2.0 * step;

@@ -93,10 +93,12 @@ RobotCells Assemble(const RobotEstimate& self, VoronoiCell voronoi, LocalCuvCell
   return out;
 }
 
+/// `start` seeds the local rule's first query; empty means V_i.
 RobotCells CellsFromIndex(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
-                          const IndexedTeam& team, double b_buffer, const CuvOptions& options) {
+                          const IndexedTeam& team, double b_buffer, const CuvOptions& options, const Polygon& start = {}) {
   VoronoiCell voronoi = internal::ComputeVoronoiCellNear(environment, robots, index, team.positions());
-  LocalCuvCell local = ComputeLocalCuvCellInRegion(environment, robots[index], team.Query(index), voronoi.polygon, options);
+  LocalCuvCell local = ComputeLocalCuvCellInRegion(environment, robots[index], team.Query(index),
+                                                   start.empty() ? voronoi.polygon : start, options);
   return Assemble(robots[index], std::move(voronoi), std::move(local), b_buffer);
 }
 
@@ -118,6 +120,11 @@ void CheckBuffer(double b_buffer) {
 RobotCells ComputeRobotCells(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
                              double b_buffer, const CuvOptions& options) {
   return CellsFromIndex(environment, robots, index, IndexedTeam(robots), b_buffer, options);
+}
+
+RobotCells ComputeRobotCellsFrom(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
+                                 const Polygon& start, double b_buffer, const CuvOptions& options) {
+  return CellsFromIndex(environment, robots, index, IndexedTeam(robots), b_buffer, options, start);
 }
 
 std::vector<RobotCells> ComputeDiagram(const Environment& environment, std::span<const RobotEstimate> robots,

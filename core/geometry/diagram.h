@@ -35,6 +35,16 @@ struct RobotCells {
 [[nodiscard]] RobotCells ComputeRobotCells(const Environment& environment, std::span<const RobotEstimate> robots,
                                            std::size_t index, double b_buffer, const CuvOptions& options = {});
 
+/// ComputeRobotCells with the local discovery's first query made from the vertex circles of
+/// `start` instead of V_i's. The local rule's result does not depend on where it starts, so the
+/// cells are the same bit for bit; a `start` close to C_i (the robot's CUV cell one epoch
+/// earlier: robots move little per epoch) finds C_i's robots at once, so the cell is built once
+/// instead of two or three times (V_i's circles hold only the Voronoi neighbours, and C_i ⊋ V_i
+/// when ρ > 0). An empty `start` means V_i.
+[[nodiscard]] RobotCells ComputeRobotCellsFrom(const Environment& environment, std::span<const RobotEstimate> robots,
+                                               std::size_t index, const Polygon& start, double b_buffer,
+                                               const CuvOptions& options = {});
+
 /// Validates the team (ValidateRobots), then computes V_i, C_i and M_i for every robot, from
 /// one point index of the team (a kd-tree): V_i by the Voronoi ring search (the whole-team
 /// clips in their canonical order, stopped once no robot beyond lies in a vertex's circle), C_i

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 #include "core/phd/exact_sum.h"
@@ -10,17 +9,41 @@
 namespace cuvtrack::phd {
 namespace {
 
-// Particle ids ordered by weight descending, ties by ascending id.
-std::vector<int> ByWeight(std::span<const double> weights) {
-  std::vector<int> ids(weights.size());
-  std::iota(ids.begin(), ids.end(), 0);
-  std::sort(ids.begin(), ids.end(), [&](int a, int b) {
-    const double wa = weights[static_cast<std::size_t>(a)];
-    const double wb = weights[static_cast<std::size_t>(b)];
-    return wa != wb ? wa > wb : a < b;
-  });
-  return ids;
-}
+// Particle ids by weight descending, ties by ascending id, as a heap popped one at a time:
+// extraction stops after a few peaks, so sorting the whole grid (every step, for OSPA) was
+// most of its cost. The order is total, so the pops come out as a full sort would give them.
+class ByWeight {
+ public:
+  explicit ByWeight(std::span<const double> weights) : weights_(weights) {
+    ids_.reserve(weights.size());
+    for (std::size_t k = 0; k < weights.size(); ++k)
+      if (weights[k] > 0.0) ids_.push_back(static_cast<int>(k));
+    std::make_heap(ids_.begin(), ids_.end(), Lighter{weights_});
+  }
+
+  /// The heaviest id not yet popped, or -1 when no positive weight is left.
+  int Pop() {
+    if (ids_.empty()) return -1;
+    std::pop_heap(ids_.begin(), ids_.end(), Lighter{weights_});
+    const int id = ids_.back();
+    ids_.pop_back();
+    return id;
+  }
+
+ private:
+  // a ranks below b: lighter, or as heavy with a larger id.
+  struct Lighter {
+    std::span<const double> weights;
+    bool operator()(int a, int b) const {
+      const double wa = weights[static_cast<std::size_t>(a)];
+      const double wb = weights[static_cast<std::size_t>(b)];
+      return wa != wb ? wa < wb : a > b;
+    }
+  };
+
+  std::span<const double> weights_;
+  std::vector<int> ids_;
+};
 
 // Σ w, Σ w x, Σ w y over the particles added (positive weights only), summed exactly.
 class WeightedMean {
@@ -60,10 +83,11 @@ std::vector<TargetEstimate> RoundedMass(const ParticleGrid& grid, std::span<cons
   const auto count = static_cast<std::size_t>(std::max(0.0, std::round(expected)));
   std::vector<TargetEstimate> estimates;
   std::vector<bool> suppressed(weights.size(), false);
-  for (const int id : ByWeight(weights)) {
-    if (estimates.size() >= count) break;
+  ByWeight heaviest(weights);
+  while (estimates.size() < count) {
+    const int id = heaviest.Pop();
+    if (id < 0) break;
     if (suppressed[static_cast<std::size_t>(id)]) continue;
-    if (!(weights[static_cast<std::size_t>(id)] > 0.0)) break;
     estimates.push_back(Absorb(grid, weights, id, params.suppression_radius, suppressed));
   }
   return estimates;

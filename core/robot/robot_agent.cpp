@@ -584,8 +584,12 @@ geometry::RobotCells RobotAgent::CellsOf(const std::map<std::int32_t, geometry::
     for (geometry::RobotEstimate& r : robots) r.rho = 0.0;
   }
   const auto self = std::find_if(robots.begin(), robots.end(), [this](const auto& r) { return r.id == config_.id; });
-  geometry::RobotCells cells =
-      geometry::ComputeRobotCells(*config_.environment, robots, static_cast<std::size_t>(self - robots.begin()), config_.b_buffer);
+  // Discovery starts from last epoch's cell when there is one: the same cells, built once.
+  const auto before = knowledge_.find(epoch_ - 1);
+  geometry::Polygon start;
+  if (before != knowledge_.end() && before->second.output) start = before->second.output->cells.cuv;
+  geometry::RobotCells cells = geometry::ComputeRobotCellsFrom(*config_.environment, robots, static_cast<std::size_t>(self - robots.begin()),
+                                                               start, config_.b_buffer);
   if (baseline) cells.car.reset();
   return cells;
 }
