@@ -277,9 +277,11 @@ bool PhdAgent::UpdateStep(Outbox* out) {
         fov_slots_.push_back(slots[f]);
         const double pd = sensor.DetectionProbability(x, scan.position);
         fov_pd_.push_back(pd);
+        const phd::SensorModel::ExpectedReading expected =
+            pd != 0.0 && nz > 0 ? sensor.Expect(x, scan.position) : phd::SensorModel::ExpectedReading{};
         for (std::size_t z = 0; z < nz; ++z) {
-          // SensorModel::Psi's expression, with p_d computed once.
-          fov_psi_.push_back(pd == 0.0 ? 0.0 : sensor.Likelihood(scan.measurements[z], x, scan.position) * pd);
+          // SensorModel::Psi's expression, with p_d and the expected reading computed once.
+          fov_psi_.push_back(pd == 0.0 ? 0.0 : sensor.Likelihood(scan.measurements[z], expected) * pd);
           if (designated[f] != std::string::npos) sums[z].Add(fov_psi_.back() * w);
         }
       }

@@ -75,7 +75,7 @@ double SensorModel::DetectionProbability(const Vec2& x, const Vec2& q) const {
   return DetectionProbability((x - q).norm());
 }
 
-double SensorModel::Likelihood(const Measurement& z, const Vec2& x, const Vec2& q) const {
+SensorModel::ExpectedReading SensorModel::Expect(const Vec2& x, const Vec2& q) const {
   const Vec2 d = x - q;
   const double range = d.norm();
   const double bearing = std::atan2(d.y(), d.x());
@@ -85,7 +85,16 @@ double SensorModel::Likelihood(const Measurement& z, const Vec2& x, const Vec2& 
   // on the circle, whose variance π²/3 caps it (finding 33).
   const double tangential = cell_variance_ > 0.0 ? std::min(cell_variance_ / (range * range), kUniformBearingVariance) : 0.0;
   const double sigma_b = std::sqrt(params_.bearing_sigma * params_.bearing_sigma + tangential);
-  return Gaussian(z.range - range, sigma_r) * Gaussian(WrapAngle(z.bearing - bearing), sigma_b);
+  return {range, bearing, sigma_r, sigma_b};
+}
+
+double SensorModel::Likelihood(const Measurement& z, const ExpectedReading& expected) const {
+  return Gaussian(z.range - expected.range, expected.range_sigma) *
+         Gaussian(WrapAngle(z.bearing - expected.bearing), expected.bearing_sigma);
+}
+
+double SensorModel::Likelihood(const Measurement& z, const Vec2& x, const Vec2& q) const {
+  return Likelihood(z, Expect(x, q));
 }
 
 double SensorModel::Psi(const Measurement& z, const Vec2& x, const Vec2& q) const {

@@ -81,6 +81,21 @@ class SensorModel {
   /// 33); without the spread σ′ = σ.
   [[nodiscard]] double Likelihood(const Measurement& z, const Vec2& x, const Vec2& q) const;
 
+  /// The parts of g(z | x, q) that do not depend on z: r̂, b̂, σ_r′ and σ_b′.
+  struct ExpectedReading {
+    double range;
+    double bearing;
+    double range_sigma;
+    double bearing_sigma;
+  };
+
+  /// r̂, b̂, σ_r′, σ_b′ of a target at x seen from q, for the Likelihood of every measurement
+  /// of a scan from one computation (an atan2 and three square roots per particle, not per pair).
+  [[nodiscard]] ExpectedReading Expect(const Vec2& x, const Vec2& q) const;
+
+  /// g(z | x, q) from Expect(x, q): bit for bit Likelihood(z, x, q).
+  [[nodiscard]] double Likelihood(const Measurement& z, const ExpectedReading& expected) const;
+
   /// ψ_{z,q}(x) = g(z | x, q) p_d(x | q), eq. (10d); 0 outside the field of view.
   [[nodiscard]] double Psi(const Measurement& z, const Vec2& x, const Vec2& q) const;
 

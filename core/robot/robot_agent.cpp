@@ -45,14 +45,22 @@ std::vector<geometry::RobotEstimate> KnownRobots(const geometry::Environment& en
                                                  const std::map<std::int32_t, geometry::RobotEstimate>& beacons,
                                                  std::vector<std::int32_t>* rejected) {
   std::vector<geometry::RobotEstimate> robots = {self};
-  for (const auto& entry : beacons) {
-    const std::int32_t id = entry.first;
-    const geometry::RobotEstimate& b = entry.second;
-    const bool taken = std::any_of(robots.begin(), robots.end(), [&](const auto& r) { return r.position == b.position; });
-    if (id == self.id || taken || !environment.Contains(b.position) || !(b.rho >= 0.0)) {
+  robots.reserve(beacons.size() + 1);
+  // The positions taken so far, sorted (x, then y) for an O(log n) look-up: the first robot at
+  // a position keeps it. Only finite points go in, so the order never meets a NaN.
+  const auto before = [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); };
+  std::vector<Vec2> taken;
+  taken.reserve(beacons.size() + 1);
+  if (self.position.allFinite()) taken.push_back(self.position);
+  for (const auto& [id, b] : beacons) {
+    bool accepted = id != self.id && b.position.allFinite() && environment.Contains(b.position) && b.rho >= 0.0;
+    const auto at = accepted ? std::lower_bound(taken.begin(), taken.end(), b.position, before) : taken.end();
+    if (accepted && at != taken.end() && *at == b.position) accepted = false;
+    if (!accepted) {
       rejected->push_back(id);
       continue;
     }
+    taken.insert(at, b.position);
     robots.push_back(b);
   }
   std::sort(robots.begin(), robots.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
@@ -547,16 +555,18 @@ void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
   std::map<std::int32_t, geometry::RobotEstimate> used;
   for (const std::int32_t j : o.heard) used.emplace(j, k.beacons.at(j));
   o.cells = CellsOf(used, &o.rejected);
-  std::map<std::int32_t, geometry::RobotEstimate> with_stale = used;
-  AddStaleBeacons(&with_stale, &o.stale);
+  std::map<std::int32_t, geometry::RobotEstimate> silent;
+  AddStaleBeacons(used, &silent, &o.stale);
   for (const auto& [j, obstacle] : gone_) {
-    if (!with_stale.contains(j)) with_stale.emplace(j, obstacle);
+    if (!used.contains(j)) silent.emplace(j, obstacle);  // no-op when already stale
   }
-  if (with_stale.size() > used.size()) {
+  if (!silent.empty()) {
     // The silent robots bound where it may move (CAR), not what it owns: their regions stay
     // held by the robots that hear no one there, so no particle is orphaned.
+    std::map<std::int32_t, geometry::RobotEstimate> with_silent = used;
+    with_silent.merge(silent);
     std::vector<std::int32_t> ignored;
-    o.safety_cells = CellsOf(with_stale, &ignored);
+    o.safety_cells = CellsOf(with_silent, &ignored);
   }
   if (config_.stale_beacon_epochs > 0) {
     for (const std::int32_t j : o.heard) {
@@ -594,7 +604,8 @@ geometry::RobotCells RobotAgent::CellsOf(const std::map<std::int32_t, geometry::
   return cells;
 }
 
-void RobotAgent::AddStaleBeacons(std::map<std::int32_t, geometry::RobotEstimate>* used, std::vector<std::int32_t>* stale) {
+void RobotAgent::AddStaleBeacons(const std::map<std::int32_t, geometry::RobotEstimate>& used,
+                                 std::map<std::int32_t, geometry::RobotEstimate>* silent, std::vector<std::int32_t>* stale) {
   // k epochs after its beacon a robot can be anywhere within k (v_max Δt + δ) of it, δ ≤ b
   // the estimate's largest change per epoch: that ball keeps stale knowledge safe.
   const double growth = config_.motion.max_speed * config_.motion.time_step + config_.b_buffer;
@@ -612,10 +623,10 @@ void RobotAgent::AddStaleBeacons(std::map<std::int32_t, geometry::RobotEstimate>
       it = last_beacons_.erase(it);
       continue;
     }
-    if (age > 0 && it->first != config_.id && !used->contains(it->first)) {
+    if (age > 0 && it->first != config_.id && !used.contains(it->first)) {
       geometry::RobotEstimate grown = it->second.second;
       grown.rho += age * growth;
-      used->emplace(it->first, grown);
+      silent->emplace(it->first, grown);
       stale->push_back(it->first);
     }
     ++it;

@@ -271,8 +271,10 @@ class RobotAgent final : public agent::Agent {
   // The epoch's cells from the beacons of `heard` (which all arrived).
   void BuildOutput(std::vector<std::int32_t> heard);
   void LearnGraph();
-  // Adds the silent robots' grown last beacons to `used`, naming them in `stale`.
-  void AddStaleBeacons(std::map<std::int32_t, geometry::RobotEstimate>* used, std::vector<std::int32_t>* stale);
+  // Puts the grown last beacons of the robots silent this epoch (those not in `used`) in
+  // `silent`, naming them in `stale`.
+  void AddStaleBeacons(const std::map<std::int32_t, geometry::RobotEstimate>& used,
+                       std::map<std::int32_t, geometry::RobotEstimate>* silent, std::vector<std::int32_t>* stale);
   void StartWalks(int graph, agent::Outbox* out);
   void StartPhdStep(agent::Outbox* out);
   void FinishEpoch();
