@@ -41,17 +41,27 @@ World::World(std::vector<std::unique_ptr<agent::Agent>> agents, std::unique_ptr<
   Refill();
 }
 
-std::vector<messages::Message>& World::QueueOf(const ChannelKey& channel) {
-  const auto it = channels_.lower_bound(channel);
-  if (it != channels_.end() && it->first == channel) return it->second;
-  if (spare_.empty()) return channels_.emplace_hint(it, channel, std::vector<messages::Message>())->second;
+std::vector<messages::Message>& World::QueueOf(const ChannelKey& channel) { return OpenChannel(channel, channels_.end())->second; }
+
+World::Channels::iterator World::OpenChannel(const ChannelKey& channel, Channels::iterator after) {
+  // `after` is a channel before `channel` (or end): when the next one is not before it either,
+  // that is where `channel` is or goes, without a search from the root.
+  Channels::iterator it;
+  if (after != channels_.end() && after->first < channel) {
+    it = std::next(after);
+    if (it != channels_.end() && it->first < channel) it = channels_.lower_bound(channel);
+  } else {
+    it = channels_.lower_bound(channel);
+  }
+  if (it != channels_.end() && it->first == channel) return it;
+  if (spare_.empty()) return channels_.emplace_hint(it, channel, std::vector<messages::Message>());
   auto node = std::move(spare_.back());
   spare_.pop_back();
   node.key() = channel;
-  return channels_.insert(it, std::move(node))->second;
+  return channels_.insert(it, std::move(node));
 }
 
-void World::Retire(std::map<ChannelKey, std::vector<messages::Message>>::iterator channel) {
+void World::Retire(Channels::iterator channel) {
   // Bounded: after a burst of open channels the world keeps no more than this many nodes.
   constexpr std::size_t kMaxSpares = 1 << 16;
   auto node = channels_.extract(channel);
@@ -152,11 +162,14 @@ void World::Post(int sender, agent::Outbox outbox) {
           if (a->id() != sender) receivers.push_back(a->id());
         }
       }
+      // Receivers come in ascending order, so each channel is found next to the previous one.
+      auto previous = channels_.end();
       for (const int to : receivers) {
         (void)IndexOf(to);
         messages::Message copy = m;
         copy.to = to;
-        QueueOf(ChannelKey{m.from, to}).push_back(std::move(copy));
+        previous = OpenChannel(ChannelKey{m.from, to}, previous);
+        previous->second.push_back(std::move(copy));
       }
       // Neighbour discovery: a beacon's sender learns whom it reached (other broadcasts reach
       // the same robots within an epoch, so they need no report).

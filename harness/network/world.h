@@ -154,20 +154,23 @@ class World {
   void Dispatch(const messages::Message& message);
   // Asks the driver for the next ticks when nothing is in flight.
   void Refill();
+  using Channels = std::map<ChannelKey, std::vector<messages::Message>>;
   // The queue of `channel`, made when it is not in flight (from a spare node when one is kept).
   std::vector<messages::Message>& QueueOf(const ChannelKey& channel);
+  // QueueOf's channel, looked for first just after `after` (a channel before it, or end()).
+  Channels::iterator OpenChannel(const ChannelKey& channel, Channels::iterator after);
   // Takes an emptied channel out of flight and keeps its node, queue capacity included.
-  void Retire(std::map<ChannelKey, std::vector<messages::Message>>::iterator channel);
+  void Retire(Channels::iterator channel);
 
   std::vector<std::unique_ptr<agent::Agent>> agents_;
   std::vector<int> ids_;  // agents_' ids, ascending (looked up for every message)
   // Non-empty channels only. Channels hold a few messages, so a vector (cheap to copy, which
   // the exhaustive search does at every step) beats a deque.
-  std::map<ChannelKey, std::vector<messages::Message>> channels_;
+  Channels channels_;
   // Nodes of channels that emptied, for the next channels to open: in lockstep nearly every
   // delivery empties a channel and nearly every send opens one, and allocating the node and
   // its queue each time was a tenth of a closed-loop step. Never copied; not part of the state.
-  std::vector<std::map<ChannelKey, std::vector<messages::Message>>::node_type> spare_;
+  std::vector<Channels::node_type> spare_;
   std::int64_t steps_ = 0;
   std::unique_ptr<Driver> driver_;
 };
