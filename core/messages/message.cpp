@@ -253,12 +253,7 @@ class WordHasher {
   }
   void Add(double value) { Add(std::bit_cast<std::uint64_t>(value)); }
 
-  [[nodiscard]] std::uint64_t Finish() const {
-    std::uint64_t z = state_;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
+  [[nodiscard]] std::uint64_t Finish() const { return SplitMix64Finalize(state_); }
 
  private:
   std::uint64_t state_ = 0xcbf29ce484222325ULL;

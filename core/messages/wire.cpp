@@ -64,6 +64,12 @@ std::optional<double> ByteReader::F64() {
   return std::bit_cast<double>(*raw);
 }
 
+std::uint64_t SplitMix64Finalize(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 std::uint64_t Fnv1a64(std::span<const std::uint8_t> bytes, std::uint64_t seed) {
   std::uint64_t hash = seed;
   for (const std::uint8_t b : bytes) {

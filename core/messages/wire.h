@@ -62,6 +62,11 @@ class ByteReader {
   std::size_t position_ = 0;
 };
 
+/// The SplitMix64 output function: z ^= z >> 30, z *= 0xbf58476d1ce4e5b9, z ^= z >> 27,
+/// z *= 0x94d049bb133111eb, z ^= z >> 31. A bijection of 64-bit words that spreads every input
+/// bit over the output; integer arithmetic only, so the same on every platform.
+[[nodiscard]] std::uint64_t SplitMix64Finalize(std::uint64_t z);
+
 /// 64-bit FNV-1a of a byte string: the payload hash printed in traces. Stable across
 /// platforms and runs (unlike std::hash).
 [[nodiscard]] std::uint64_t Fnv1a64(std::span<const std::uint8_t> bytes, std::uint64_t seed = 0xcbf29ce484222325ULL);

@@ -53,10 +53,9 @@ std::vector<geometry::RobotEstimate> KnownRobots(const geometry::Environment& en
   taken.reserve(beacons.size() + 1);
   if (self.position.allFinite()) taken.push_back(self.position);
   for (const auto& [id, b] : beacons) {
-    bool accepted = id != self.id && b.position.allFinite() && environment.Contains(b.position) && b.rho >= 0.0;
-    const auto at = accepted ? std::lower_bound(taken.begin(), taken.end(), b.position, before) : taken.end();
-    if (accepted && at != taken.end() && *at == b.position) accepted = false;
-    if (!accepted) {
+    const bool valid = id != self.id && b.position.allFinite() && environment.Contains(b.position) && b.rho >= 0.0;
+    const auto at = valid ? std::lower_bound(taken.begin(), taken.end(), b.position, before) : taken.end();
+    if (!valid || (at != taken.end() && *at == b.position)) {
       rejected->push_back(id);
       continue;
     }

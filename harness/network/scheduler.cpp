@@ -7,16 +7,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/messages/wire.h"
 #include "harness/io/input_error.h"
 
 namespace cuvtrack::network {
 
-std::uint64_t Mix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+std::uint64_t Mix64(std::uint64_t x) { return messages::SplitMix64Finalize(x + 0x9e3779b97f4a7c15ULL); }
 
 std::uint64_t BoundedDraw(std::mt19937_64& rng, std::uint64_t bound) {
   // Reject the top partial block so every residue is equally likely.
