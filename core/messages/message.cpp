@@ -12,7 +12,7 @@ namespace {
 
 constexpr std::array<std::string_view, kMaxKind + 1> kKindNames = {
     "invalid", "start", "exg_visit", "exg_return", "request", "reply", "turn_query", "turn_done",
-    "scan",    "partial", "normalizer", "beacon", "cell", "reach"};
+    "scan",    "partial", "normalizer", "beacon", "cell", "reach", "pull"};
 
 constexpr std::array<std::uint8_t, 4> kMagic = {'C', 'U', 'V', 'M'};
 

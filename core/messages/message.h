@@ -55,10 +55,11 @@ enum class Kind : std::uint8_t {
   kBeacon = 11,     ///< Robot agent: pose beacon of epoch `session`, values = (q̂_x, q̂_y, ρ).
   kCell = 12,       ///< Robot agent: the sender's owned cell of epoch `session` in `region`.
   kReach = 13,      ///< Network to a broadcaster: ids = the robots its broadcast reached.
+  kPull = 14,       ///< Robot agent: "resend what you sent me of these kinds"; ids = the kinds.
 };
 
 /// Largest valid Kind value.
-inline constexpr std::uint8_t kMaxKind = 13;
+inline constexpr std::uint8_t kMaxKind = 14;
 /// Receiver id of a broadcast: the network delivers a copy to every robot within range.
 inline constexpr std::int32_t kBroadcastId = -2;
 

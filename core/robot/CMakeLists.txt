@@ -1,5 +1,18 @@
 # The whole robot as one agent: beacons, cells, exchange sets, the PHD protocol and control.
-add_library(cuvtrack_robot robot_agent.cpp)
+# One file a room: the reactor, the tick codec, cells, walks, step planning, silent peers,
+# degraded epochs, retransmission, control and state.
+add_library(cuvtrack_robot
+  robot_agent.cpp
+  tick.cpp
+  cells.cpp
+  walks.cpp
+  phd_step.cpp
+  silent_peers.cpp
+  degraded.cpp
+  motion.cpp
+  state.cpp
+  retransmission.cpp
+  internal/bounds.cpp)
 target_include_directories(cuvtrack_robot PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_robot PUBLIC cuvtrack_phd_agent cuvtrack_control cuvtrack_geometry PRIVATE cuvtrack_warnings)
 

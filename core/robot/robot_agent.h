@@ -48,124 +48,19 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <set>
-#include <tuple>
 #include <span>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/agent/agent.h"
 #include "core/agent/exchange_walk.h"
 #include "core/agent/phd_agent.h"
-#include "core/control/coverage_control.h"
-#include "core/control/robot_decision.h"
-#include "core/geometry/diagram.h"
-#include "core/geometry/environment.h"
-#include "core/phd/sensor_model.h"
+#include "core/robot/epoch_output.h"
+#include "core/robot/robot_config.h"
+#include "core/robot/tick.h"
 
 namespace cuvtrack::robot {
-
-/// What a robot senses at the start of epoch t.
-struct TickInput {
-  int epoch = 0;                                  ///< t ≥ 0.
-  geometry::Vec2 estimate = geometry::Vec2::Zero();  ///< q̂_i^t, inside E.
-  double rho = 0.0;                               ///< ρ_i^t ≥ 0.
-  std::vector<phd::Measurement> scan = {};        ///< Z_i^t (tracking, t ≥ 1).
-  std::vector<geometry::Vec2> density_means = {}; ///< μ_k of the information density (density task).
-  [[nodiscard]] bool operator==(const TickInput&) const = default;
-};
-
-/// The tick as a kStart message from the harness to `robot`: session = epoch, values =
-/// (q̂_x, q̂_y, ρ, |Z|, r_1, b_1, …, μ_1x, μ_1y, …). Throws std::invalid_argument on a
-/// negative epoch or non-finite values.
-[[nodiscard]] messages::Message EncodeTick(int robot, const TickInput& tick);
-
-/// The deadline of epoch `epoch` for `robot`: a kStart with session = epoch and no payload.
-/// The harness hands it out when the network falls quiet with the robot's epoch unfinished
-/// (the next tick's first half: the tick is the only timeout, there is no clock).
-[[nodiscard]] messages::Message EncodeDeadline(int robot, int epoch);
-
-/// The tick of a kStart message, or nullopt with `error` set when the payload is malformed.
-[[nodiscard]] std::optional<TickInput> DecodeTick(const messages::Message& message, std::string* error);
-
-/// A robot's fixed knowledge: its id, the environment, its method and parameters.
-struct RobotConfig {
-  int id = 0;
-  std::shared_ptr<const geometry::Environment> environment;  ///< E (required).
-  control::CellMethod method = control::CellMethod::kCuv;
-  double b_buffer = 0.0;        ///< Of Def. 4, ≥ 0.
-  double comm_range = 1e300;    ///< r_comm > 0 (the certification of step 2).
-  double max_rho = 0.0;         ///< ρ̄ ≥ every robot's ρ (a team-wide bound, as r_comm).
-  control::MotionParams motion; ///< Its controller.
-  std::optional<geometry::Vec2> goal;  ///< A fixed goal (the antipodal experiment).
-  /// The PHD models when the robot tracks targets; null otherwise.
-  std::shared_ptr<const agent::PhdContext> phd;
-  /// σ of the information density, > 0 when the robot covers it (density task).
-  double density_sigma = 0.0;
-  /// Components cut off beyond density_cutoff_sigmas · density_sigma (GaussianMixtureCentroid).
-  double density_cutoff_sigmas = 5.0;
-  /// Keep every epoch's output (tests and oracles); otherwise only the last.
-  bool record_history = false;
-  /// On its deadline (EncodeDeadline), end an unfinished epoch degraded. False: the protocol
-  /// as printed, which assumes reliable links and waits for every message forever.
-  bool degrade_on_deadline = true;
-  /// For how many epochs a robot that fell silent (its beacon no longer arrives: lost, cut off,
-  /// crashed) still shapes the cells, as its last beacon with ρ grown by
-  /// age · (v_max Δt + b_buffer), b_buffer ≥ the estimate's largest change per epoch. After
-  /// that it is declared gone and the cells grow over its region. 0: never (without faults
-  /// a robot out of radio range is simply not a neighbour).
-  int stale_beacon_epochs = 0;
-};
-
-/// Why an epoch ended degraded, and what it lost (the robot's ledger of that epoch).
-struct DegradedEpoch {
-  std::string stage;                        ///< "beacons", "cells", "walks", "phd" or "done".
-  std::vector<std::int32_t> silent_peers;   ///< Whom it still waited for, ascending.
-  std::int64_t missing_particles = 0;       ///< Prior particles it asked for and never got.
-  std::int64_t silent_suppliers = 0;        ///< Suppliers that never answered.
-  std::int64_t skipped_scans = 0;           ///< Scans on its cell it could not apply.
-  bool held_plan = false;                   ///< The PHD ran a step without exchanges (no plan yet).
-  [[nodiscard]] bool operator==(const DegradedEpoch&) const = default;
-};
-
-/// What one epoch produced.
-struct EpochOutput {
-  int epoch = 0;
-  geometry::RobotCells cells;         ///< V_i, C_i, M_i and neighbours (ρ = 0 for the baseline).
-  geometry::Polygon owned_cell;       ///< C_i (CUV) or V_i (baseline): what it covers and filters.
-  bool certified = true;              ///< False: "cell not certified" (see the file comment).
-  std::vector<std::int32_t> heard;    ///< Robots its beacon reached (whose beacons it used).
-  std::vector<std::int32_t> rejected; ///< Beacons left out: outside E or on another estimate.
-  /// Silent robots whose last beacon, grown (RobotConfig::stale_beacon_epochs), bounds the
-  /// motion; the cells are then not certified.
-  std::vector<std::int32_t> stale;
-  /// With stale robots: the cells with their grown balls, whose V_i and CAR the motion uses
-  /// (`cells` and the owned cell ignore them, so their region stays owned).
-  std::optional<geometry::RobotCells> safety_cells;
-  std::vector<std::int32_t> overlap_neighbors;  ///< {j : C_i ∩ C_j ≠ ∅} among the heard.
-  std::vector<std::int32_t> suppliers;     ///< E_i(C̃_i) over epoch t−1 without i (tracking, t ≥ 1).
-  std::vector<std::int32_t> customers;     ///< Robots that ask i for the prior.
-  std::vector<std::int32_t> scan_holders;  ///< E_i(F_i) over epoch t.
-  std::vector<std::int32_t> holder_scans;  ///< Scans i applies, ascending.
-  geometry::Vec2 target = geometry::Vec2::Zero();  ///< c of Alg. 2.
-  control::MotionCommand command;     ///< The motion for the next Δt (holding when degraded).
-  /// Set when the epoch ended at its deadline unfinished: the robot holds still (goal = q̂,
-  /// u = 0, mode kNoSafeRegion), its cells are from the beacons it heard (not certified).
-  std::optional<DegradedEpoch> degraded;
-  /// The filter re-gathered its sources from their designated holders (agent::PhdStepPlan::
-  /// regather): this robot's, or a heard neighbour's, last epoch was unclean.
-  bool regathered = false;
-  /// The epoch after a degraded one: what that epoch left inconsistent (an unannounced cell, a
-  /// designation nobody else knew of) may show here as prior particles nobody supplied, booked
-  /// in the filter's record (PhdStepRecord::missing) rather than hidden.
-  bool recovering = false;
-};
-
-/// Messages and bytes a robot sent (a broadcast counts once, as one radio transmission).
-struct RobotTraffic {
-  std::int64_t messages = 0;
-  std::int64_t bytes = 0;
-};
 
 /// One robot; see the file comment.
 class RobotAgent final : public agent::Agent {
@@ -219,6 +114,12 @@ class RobotAgent final : public agent::Agent {
   /// Scans received from robots whose field of view this robot's geometry says misses its
   /// cell (possible only with uncertified knowledge): answered with empty partial sums.
   [[nodiscard]] std::int64_t unexpected_scans() const { return unexpected_scans_; }
+  /// Retransmission timer rounds it acted on (RobotConfig::retransmit).
+  [[nodiscard]] std::int64_t timer_rounds() const { return timer_rounds_; }
+  /// Pulls it sent: one per peer it waited for, per timer round.
+  [[nodiscard]] std::int64_t pulls_sent() const { return pulls_sent_; }
+  /// Messages it sent again: prompts on its timers and answers to pulls (counted in traffic()).
+  [[nodiscard]] std::int64_t resent_messages() const { return resent_messages_; }
 
  private:
   enum class Stage : std::uint8_t { kWaitTick = 0, kBeacons = 1, kCells = 2, kWalks = 3, kPhd = 4, kDone = 5 };
@@ -253,15 +154,33 @@ class RobotAgent final : public agent::Agent {
                                                    std::span<const double> position);
   // agent::ExpandedCell of robot `origin`'s cell of `epoch`, computed once: the walk visits
   // and the customer test both need it.
-  const geometry::Polygon& ExpandedCellOf(int epoch, std::int32_t origin, const geometry::Polygon& cell);
+  const geometry::Polygon& ExpandedCellOf(int epoch, std::int32_t origin, const geometry::Polygon& cell) const;
   void Advance(agent::Outbox* out);
   void Redispatch(agent::Outbox* out);
   [[nodiscard]] agent::Outbox OnDeadline(int epoch);
+  // Retransmission timer round `round` of `epoch` (retransmission.cpp).
+  [[nodiscard]] agent::Outbox OnTimer(int epoch, double round);
+  // Resends from the log what `pull` asks for.
+  void AnswerPull(const messages::Message& pull, agent::Outbox* out);
+  // Keeps a message of this epoch for later pulls (RobotConfig::retransmit).
+  void LogSent(const messages::Message& message);
+  // Sends a logged message again, to `to`.
+  void Resend(agent::Outbox* out, const messages::Message& logged, std::int32_t to);
   // True when epoch_ − 1 degraded, booked a loss, or heard a robot again after a silence.
   [[nodiscard]] bool LastEpochUnclean() const;
   void Degrade(agent::Outbox* out);
   // The PHD step of a degraded epoch without exchanges: predict the own particles, no scans.
   void RunHeldStep(agent::Outbox* out);
+  // The cells of this epoch's lower-id overlap neighbours: where i is not the designated
+  // holder of a particle.
+  [[nodiscard]] std::vector<geometry::Polygon> LowerOverlapCells() const;
+  // The part of this epoch's step plan that needs no exchange: owned cell, lower-id overlap
+  // cells, own scan.
+  [[nodiscard]] agent::PhdStepPlan LocalStepPlan() const;
+  // Customers: the heard robots k whose expanded cell C̃_k^t meets C_i^{t−1}.
+  [[nodiscard]] std::vector<std::int32_t> CustomersOfOldCell() const;
+  // Scans to apply: the sensors s (i and the heard) whose field of view F_s meets C_i^t.
+  [[nodiscard]] std::vector<std::int32_t> ScansOnOwnCell() const;
   // Creates the PHD agent on this epoch's owned cell (its first step is the next epoch's).
   void StartPhd(agent::Outbox* out);
   // The cells of this robot among `beacons` (the baseline with ρ = 0 and no CAR).
@@ -290,7 +209,7 @@ class RobotAgent final : public agent::Agent {
   std::vector<messages::Message> deferred_;  // in arrival order
   // ExpandedCellOf's results by (epoch, robot): the cell and its expansion. A function of the
   // messages received, so not part of AppendState.
-  std::map<std::pair<int, std::int32_t>, std::pair<geometry::Polygon, geometry::Polygon>> expanded_;
+  mutable std::map<std::pair<int, std::int32_t>, std::pair<geometry::Polygon, geometry::Polygon>> expanded_;
   // The compact form of S of every walk passing through (cell or sensor position), by key.
   std::map<std::int64_t, std::pair<geometry::Polygon, std::vector<double>>> walk_regions_;
   std::vector<EpochOutput> outputs_;
@@ -312,6 +231,14 @@ class RobotAgent final : public agent::Agent {
   // vector rather than a std::set: new keys land in the current session's block at the end,
   // and a node per message was a tenth of a crowded closed-loop step.
   std::vector<std::tuple<int, int, int, std::uint64_t>> received_;
+  // What it sent in this epoch (but pulls), in order: what pulls and timers resend. Like
+  // received_ it changes what a robot does only once a timer has fired, which happens only
+  // under faults, so it stays out of AppendState.
+  std::vector<messages::Message> sent_;
+  std::int64_t timer_rounds_ = 0;
+  std::int64_t pulls_sent_ = 0;
+  std::int64_t resent_messages_ = 0;
 };
 
 }  // namespace cuvtrack::robot
+

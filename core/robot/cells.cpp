@@ -1,0 +1,130 @@
+// A robot's own cells by local discovery from the beacons it heard, their certification,
+// and the overlap graph of the announced cells.
+#include "core/robot/robot_agent.h"
+
+#include <algorithm>
+
+#include "core/agent/exchange_set.h"
+#include "core/robot/internal/bounds.h"
+#include "core/robot/internal/walk_graphs.h"
+
+namespace cuvtrack::robot {
+
+using agent::Outbox;
+using geometry::Polygon;
+using geometry::Vec2;
+using messages::Kind;
+using messages::Message;
+using internal::FarthestVertex;
+using internal::kPreviousCells;
+
+namespace {
+
+// The robots a cell computation uses: itself and the heard beacons, ascending by id, without
+// beacons outside E or on an estimate already taken (they would make the diagram undefined).
+std::vector<geometry::RobotEstimate> KnownRobots(const geometry::Environment& environment,
+                                                 const geometry::RobotEstimate& self,
+                                                 const std::map<std::int32_t, geometry::RobotEstimate>& beacons,
+                                                 std::vector<std::int32_t>* rejected) {
+  std::vector<geometry::RobotEstimate> robots = {self};
+  robots.reserve(beacons.size() + 1);
+  // The positions taken so far, sorted (x, then y) for an O(log n) look-up: the first robot at
+  // a position keeps it. Only finite points go in, so the order never meets a NaN.
+  const auto before = [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); };
+  std::vector<Vec2> taken;
+  taken.reserve(beacons.size() + 1);
+  if (self.position.allFinite()) taken.push_back(self.position);
+  for (const auto& [id, b] : beacons) {
+    const bool valid = id != self.id && b.position.allFinite() && environment.Contains(b.position) && b.rho >= 0.0;
+    const auto at = valid ? std::lower_bound(taken.begin(), taken.end(), b.position, before) : taken.end();
+    if (!valid || (at != taken.end() && *at == b.position)) {
+      rejected->push_back(id);
+      continue;
+    }
+    taken.insert(at, b.position);
+    robots.push_back(b);
+  }
+  std::sort(robots.begin(), robots.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  return robots;
+}
+
+}  // namespace
+
+void RobotAgent::ComputeCells(Outbox* out) {
+  BuildOutput(*knowledge_.at(epoch_).reach);
+  // One broadcast: it reaches the same robots as the beacon (nobody moves within an epoch).
+  Send(out, agent::MakeMessage(Kind::kCell, config_.id, messages::kBroadcastId, epoch_, {}, knowledge_.at(epoch_).output->owned_cell));
+  if (tracking() && epoch_ >= 1) StartWalks(kPreviousCells, out);
+}
+
+void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
+  Knowledge& k = knowledge_.at(epoch_);
+  EpochOutput o;
+  o.epoch = epoch_;
+  o.heard = std::move(heard);
+  std::map<std::int32_t, geometry::RobotEstimate> used;
+  for (const std::int32_t j : o.heard) used.emplace(j, k.beacons.at(j));
+  o.cells = CellsOf(used, &o.rejected);
+  std::map<std::int32_t, geometry::RobotEstimate> silent;
+  AddStaleBeacons(used, &silent, &o.stale);
+  for (const auto& [j, obstacle] : gone_) {
+    if (!used.contains(j)) silent.emplace(j, obstacle);  // no-op when already stale
+  }
+  if (!silent.empty()) {
+    // The silent robots bound where it may move (CAR), not what it owns: their regions stay
+    // held by the robots that hear no one there, so no particle is orphaned.
+    std::map<std::int32_t, geometry::RobotEstimate> with_silent = used;
+    with_silent.merge(silent);
+    std::vector<std::int32_t> ignored;
+    o.safety_cells = CellsOf(with_silent, &ignored);
+  }
+  if (config_.stale_beacon_epochs > 0) {
+    for (const std::int32_t j : o.heard) {
+      last_beacons_[j] = {epoch_, k.beacons.at(j)};
+      gone_.erase(j);
+    }
+  }
+  const bool baseline = config_.method == control::CellMethod::kBaseline;
+  o.owned_cell = baseline ? o.cells.voronoi : o.cells.cuv;
+  // Who must have been heard: every robot within 2R of q̂_i (it may shape the cells) and, when
+  // tracking, every robot whose field of view can meet C_i (its scan updates i's particles).
+  double needed = baseline ? 2.0 * FarthestVertex(o.cells.voronoi, tick_.estimate) : o.cells.discovery_radius;
+  if (tracking()) needed = std::max(needed, FarthestVertex(o.owned_cell, tick_.estimate) + agent::FieldOfViewReach(*config_.phd));
+  // Estimates lie within ρ of the truth, and nobody is farther away than E is wide.
+  const double diameter = config_.environment->diameter();
+  o.certified = std::min(needed + tick_.rho + config_.max_rho, diameter) <= config_.comm_range && o.stale.empty();
+  k.output = std::move(o);
+}
+
+geometry::RobotCells RobotAgent::CellsOf(const std::map<std::int32_t, geometry::RobotEstimate>& beacons,
+                                        std::vector<std::int32_t>* rejected) const {
+  std::vector<geometry::RobotEstimate> robots = KnownRobots(*config_.environment, knowledge_.at(epoch_).self, beacons, rejected);
+  const bool baseline = config_.method == control::CellMethod::kBaseline;
+  if (baseline) {
+    for (geometry::RobotEstimate& r : robots) r.rho = 0.0;
+  }
+  const auto self = std::find_if(robots.begin(), robots.end(), [this](const auto& r) { return r.id == config_.id; });
+  // Discovery starts from last epoch's cell when there is one: the same cells, built once.
+  const auto before = knowledge_.find(epoch_ - 1);
+  geometry::Polygon start;
+  if (before != knowledge_.end() && before->second.output) start = before->second.output->cells.cuv;
+  geometry::RobotCells cells = geometry::ComputeRobotCellsFrom(*config_.environment, robots, static_cast<std::size_t>(self - robots.begin()),
+                                                               start, config_.b_buffer);
+  if (baseline) cells.car.reset();
+  return cells;
+}
+
+void RobotAgent::LearnGraph() {
+  Knowledge& k = knowledge_.at(epoch_);
+  EpochOutput& o = *k.output;
+  o.overlap_neighbors.clear();
+  for (const std::int32_t j : o.heard) {
+    const auto cell = k.cells.find(j);  // absent only in a degraded epoch (lost kCell)
+    if (cell != k.cells.end() && agent::CellsOverlap(o.owned_cell, cell->second, config_.environment->diameter())) {
+      o.overlap_neighbors.push_back(j);
+    }
+  }
+  k.graph_ready = true;
+}
+
+}  // namespace cuvtrack::robot

@@ -1,0 +1,89 @@
+// The canonical bytes of a robot's state (what exhaustive exploration merges on).
+#include "core/robot/robot_agent.h"
+
+#include "core/messages/wire.h"
+
+namespace cuvtrack::robot {
+
+using agent::Outbox;
+using geometry::Polygon;
+using geometry::Vec2;
+using messages::Kind;
+using messages::Message;
+
+namespace {
+
+void WritePolygon(messages::ByteWriter& w, const Polygon& polygon) {
+  w.U32(static_cast<std::uint32_t>(polygon.size()));
+  for (const Vec2& p : polygon) {
+    w.F64(p.x());
+    w.F64(p.y());
+  }
+}
+
+}  // namespace
+
+void RobotAgent::AppendState(std::string* out) const {
+  messages::ByteWriter w(out);
+  w.I32(config_.id);
+  w.I32(epoch_);
+  w.U8(static_cast<std::uint8_t>(stage_));
+  if (epoch_ >= 0) messages::AppendEncoded(EncodeTick(config_.id, tick_), out);
+  w.U32(static_cast<std::uint32_t>(knowledge_.size()));
+  for (const auto& [epoch, k] : knowledge_) {
+    w.I32(epoch);
+    w.U8(k.reach ? 1 : 0);
+    if (k.reach) w.I32List(*k.reach);
+    w.U32(static_cast<std::uint32_t>(k.beacons.size()));
+    for (const auto& [id, b] : k.beacons) {
+      w.I32(id);
+      w.F64(b.position.x());
+      w.F64(b.position.y());
+      w.F64(b.rho);
+    }
+    w.U32(static_cast<std::uint32_t>(k.cells.size()));
+    for (const auto& [id, cell] : k.cells) {
+      w.I32(id);
+      WritePolygon(w, cell);
+    }
+    w.U8(k.graph_ready ? 1 : 0);
+    w.U8(k.output ? 1 : 0);
+    if (k.output) {
+      const EpochOutput& o = *k.output;
+      WritePolygon(w, o.owned_cell);
+      w.I32List(o.overlap_neighbors);
+      w.F64(o.command.goal.x());
+      w.F64(o.command.goal.y());
+    }
+  }
+  w.U32(static_cast<std::uint32_t>(last_beacons_.size()));
+  for (const auto& [id, last] : last_beacons_) {
+    w.I32(id);
+    w.I32(last.first);
+    w.F64(last.second.position.x());
+    w.F64(last.second.position.y());
+    w.F64(last.second.rho);
+  }
+  walk_.AppendState(out);
+  w.U32(static_cast<std::uint32_t>(walk_regions_.size()));
+  for (const auto& [key, compact] : walk_regions_) {
+    w.U64(static_cast<std::uint64_t>(key));
+    WritePolygon(w, compact.first);
+    w.U32(static_cast<std::uint32_t>(compact.second.size()));
+    for (const double v : compact.second) w.F64(v);
+  }
+  w.U8(phd_ ? 1 : 0);
+  if (phd_) phd_->AppendState(out);
+  w.U32(static_cast<std::uint32_t>(deferred_.size()));
+  for (const Message& m : deferred_) messages::AppendEncoded(m, out);
+  w.U32(static_cast<std::uint32_t>(outputs_.size()));
+  for (const EpochOutput& o : outputs_) {
+    w.I32(o.epoch);
+    w.F64(o.command.velocity.x());
+    w.F64(o.command.velocity.y());
+    w.U8(static_cast<std::uint8_t>(o.command.mode));
+    w.U8(o.degraded ? 1 : 0);
+  }
+}
+
+}  // namespace cuvtrack::robot

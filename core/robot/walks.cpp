@@ -1,0 +1,140 @@
+// Exchange sets: the FindExgSet walks a robot starts, serves and returns (graph 0 over the
+// owned cells of t − 1, graph 1 over those of t), and the compact form of S they carry.
+#include "core/robot/robot_agent.h"
+
+#include <Eigen/Geometry>
+
+#include "core/agent/exchange_set.h"
+#include "core/robot/internal/bounds.h"
+#include "core/robot/internal/walk_graphs.h"
+
+namespace cuvtrack::robot {
+
+using agent::Outbox;
+using geometry::Polygon;
+using geometry::Vec2;
+using messages::Kind;
+using messages::Message;
+using internal::kCurrentCells;
+using internal::kPreviousCells;
+using internal::BoxesMeet;
+using internal::GrownBox;
+
+std::int64_t RobotAgent::WalkKey(int epoch, std::int32_t origin, int graph) const {
+  return (static_cast<std::int64_t>(epoch) << 33) | (static_cast<std::int64_t>(static_cast<std::uint32_t>(origin)) << 1) | graph;
+}
+
+bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
+  // ids = (origin, graph, |found|, found…, checked…).
+  const std::vector<std::int32_t>& ids = message.ids;
+  if (ids.size() < 3 || (ids[1] != kPreviousCells && ids[1] != kCurrentCells) || ids[2] < 0 ||
+      static_cast<std::size_t>(ids[2]) > ids.size() - 3) {
+    ++rejected_messages_;
+    return true;
+  }
+  const int epoch = message.session;
+  if (epoch < epoch_ || (epoch == epoch_ && knowledge_.at(epoch).output && knowledge_.at(epoch).output->degraded)) {
+    ++stale_messages_;  // its walk was abandoned at a deadline (never happens without faults)
+    return true;
+  }
+  const std::int32_t origin = ids[0];
+  const int graph = ids[1];
+  const auto split = ids.begin() + 3 + ids[2];
+  std::vector<std::int32_t> found(ids.begin() + 3, split);
+  std::vector<std::int32_t> checked(split, ids.end());
+  const std::int64_t key = WalkKey(epoch, origin, graph);
+  if (message.kind == Kind::kExgReturn) {
+    SendWalk(epoch, origin, graph, walk_.OnReturn(key, message.from, std::move(found), std::move(checked)), out);
+    return true;
+  }
+  const int cells_epoch = epoch - 1 + graph;
+  if (cells_epoch > epoch_) return false;
+  const auto known = knowledge_.find(cells_epoch);
+  if (known != knowledge_.end() && !known->second.graph_ready) return false;
+  // Declines to join: what the walk decides when S misses the cell.
+  const auto decline = [&] {
+    checked = agent::ids::Canonical(std::move(checked));
+    agent::ids::Insert(&checked, config_.id);
+    SendWalk(epoch, origin, graph,
+             agent::WalkMessage{.visit = false, .to = message.from, .found = agent::ids::Canonical(std::move(found)), .region = {},
+                                .checked = std::move(checked)},
+             out);
+  };
+  if (known == knowledge_.end() || !known->second.output) {
+    decline();  // cells too old to be kept (or never had)
+    return true;
+  }
+  const EpochOutput& o = *known->second.output;
+  const bool well_formed = tracking() && (graph == kPreviousCells ? message.region.size() >= 3 && message.values.empty()
+                                                                  : message.region.empty() && message.values.size() == 2);
+  if (!well_formed) {
+    ++rejected_messages_;
+    return true;
+  }
+  const Eigen::AlignedBox2d box = graph == kPreviousCells
+                                      ? GrownBox(message.region, agent::ExpandedCellReach(*config_.phd))
+                                      : GrownBox({Vec2(message.values[0], message.values[1])}, agent::FieldOfViewReach(*config_.phd));
+  if (!BoxesMeet(box, GrownBox(o.owned_cell, 0.0)) && !agent::ids::Contains(found, config_.id)) {
+    decline();  // S cannot meet the cell: settled without building S
+    return true;
+  }
+  const Polygon region = ExpandWalkRegion(epoch, origin, graph, message.region, message.values);
+  walk_regions_.try_emplace(key, message.region, message.values);
+  const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
+  SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry, std::move(checked)), out);
+  return true;
+}
+
+Polygon RobotAgent::ExpandWalkRegion(int epoch, std::int32_t origin, int graph, const Polygon& cell,
+                                     std::span<const double> position) {
+  if (graph == kPreviousCells) return ExpandedCellOf(epoch, origin, cell);
+  return agent::FieldOfViewPolygon(*config_.phd, Vec2(position[0], position[1]));
+}
+
+const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const Polygon& cell) const {
+  auto [it, added] = expanded_.try_emplace({epoch, origin});
+  if (added || it->second.first != cell) it->second = {cell, agent::ExpandedCell(*config_.phd, cell)};
+  return it->second.second;
+}
+
+void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
+  if (!step) return;
+  std::vector<std::int32_t> ids = {origin, graph, static_cast<std::int32_t>(step->found.size())};
+  ids.insert(ids.end(), step->found.begin(), step->found.end());
+  ids.insert(ids.end(), step->checked.begin(), step->checked.end());
+  Message m = agent::MakeMessage(step->visit ? Kind::kExgVisit : Kind::kExgReturn, config_.id, step->to, epoch, std::move(ids));
+  if (step->visit) {
+    const auto& [cell, position] = walk_regions_.at(WalkKey(epoch, origin, graph));
+    m.region = cell;
+    m.values = position;
+  }
+  Send(out, std::move(m));
+}
+
+void RobotAgent::StartWalks(int graph, Outbox* out) {
+  const Knowledge& now = knowledge_.at(epoch_);
+  const EpochOutput& o = *now.output;
+  if (graph == kPreviousCells) {
+    const Knowledge& before = knowledge_.at(epoch_ - 1);
+    const EpochOutput& b = *before.output;
+    const Polygon region = ExpandedCellOf(epoch_, config_.id, o.owned_cell);
+    // A walk starts at a robot that meets S; when the robot's own old cell does not, every
+    // robot it knows to meet S (from the cells it heard at t − 1) is a first visit.
+    std::vector<std::int32_t> seeds;
+    if (!agent::RegionMeetsCell(region, b.owned_cell)) {
+      for (const auto& [j, cell] : before.cells) {
+        if (agent::RegionMeetsCell(region, cell)) seeds.push_back(j);
+      }
+    }
+    const agent::WalkGeometry geometry{.cell = &b.owned_cell, .neighbors = b.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
+    walk_regions_[WalkKey(epoch_, config_.id, graph)] = {o.owned_cell, {}};
+    SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, seeds), out);
+  } else {
+    const Polygon region = agent::FieldOfViewPolygon(*config_.phd, tick_.estimate);
+    const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
+    walk_regions_[WalkKey(epoch_, config_.id, graph)] = {{}, {tick_.estimate.x(), tick_.estimate.y()}};
+    SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry), out);
+  }
+}
+
+}  // namespace cuvtrack::robot
