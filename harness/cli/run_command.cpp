@@ -91,6 +91,7 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
       throw BadInput(e.what());
     }
   }
+  if (o.retransmit) scenario.retransmit_rounds = *o.retransmit;
   if (scenario.name.empty()) scenario.name = std::filesystem::path(o.scenario_path).stem().string();
   const std::filesystem::path dir = o.out_dir.empty() ? DefaultOutDir(scenario.name) : o.out_dir;
   std::error_code error;
@@ -121,7 +122,11 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
   if (scenario.faults.any()) {
     metrics["faults"] = {{"spec", network::FormatFaultSpec(scenario.faults)},
                          {"fault_steps", result.fault_steps},
-                         {"degraded_epochs", result.degraded_epochs}};
+                         {"degraded_epochs", result.degraded_epochs},
+                         {"retransmit_rounds", scenario.retransmit_rounds},
+                         {"timer_rounds", result.timer_rounds},
+                         {"pulls", result.pulls},
+                         {"resent_messages", result.resent_messages}};
     if (o.check_oracle && scenario.task == sim::Task::kTracking) {
       metrics["faults"]["reconvergence_epochs"] = result.reconvergence_epochs;
       metrics["faults"]["unconverged_episodes"] = result.unconverged;
@@ -193,6 +198,11 @@ void AddRunCommand(CLI::App& app, CommandResult& result) {
                   "Faults (as 'cuv explore --faults'), e.g. drop=0.05,dup=0.01,delay=0.2,partition=1+2@3-5,crash=4@2[,seed=N]; "
                   "default: the scenario's \"faults\"")
       ->type_name("SPEC");
+  run->add_option("--retransmit", options->retransmit,
+                  "Retransmission timer rounds per epoch under faults, before the deadline (0: none); default: the "
+                  "scenario's \"retransmit\", else " + std::to_string(sim::kDefaultRetransmitRounds))
+      ->type_name("N")
+      ->check(DecimalInteger(0, 256));
   run->add_flag("--quiet", options->quiet, "No progress bar");
   run->footer(
       "Limits: the scenario's own (scenarios/README.md); trajectory.csv is streamed to disk, and the trajectory plot "

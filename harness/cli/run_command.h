@@ -30,6 +30,7 @@ struct RunCommandOptions {
   std::uint64_t schedule_seed = 1;     ///< Seed of the random and PCT delivery orders.
   std::string format = "svg";          ///< Plot format: svg or png.
   std::string faults;                  ///< --faults SPEC; empty: the scenario's "faults".
+  std::optional<int> retransmit;       ///< --retransmit N: replaces the scenario's "retransmit".
   bool quiet = false;                  ///< No progress bar.
 };
 

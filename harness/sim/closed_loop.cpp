@@ -168,6 +168,7 @@ std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
     c.record_history = Checking(network::kNoDoubleCounting) || Checking(network::kParticlesConserved);
     c.degrade_on_deadline = s.degrade_on_timeout;
     if (options_.faults.any()) c.stale_beacon_epochs = kSilentEpochs;
+    c.retransmit = s.retransmit_rounds > 0;
     agents.push_back(std::make_unique<robot::RobotAgent>(std::move(c)));
   }
   return agents;
@@ -217,8 +218,20 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
     if (r == nullptr) throw std::logic_error("ClosedLoop: robot " + std::to_string(k) + " is not a RobotAgent");
     robots.push_back(r);
   }
-  // Under faults an epoch may never complete: its robots get their deadline (the first half
-  // of the next tick) and end it degraded, so that what is measured is what they decided.
+  // Under faults an epoch may stall: its unfinished robots get up to retransmit_rounds timer
+  // rounds, each when the network has fallen quiet, to ask again for what they wait for.
+  if (options_.faults.any() && !deadline_passed_ && timer_rounds_ < scenario_->retransmit_rounds) {
+    std::vector<messages::Message> timers;
+    for (const robot::RobotAgent* r : robots) {
+      if (Alive(r->id()) && r->epoch() == epoch_ && !r->finished()) timers.push_back(robot::EncodeTimer(r->id(), epoch_, timer_rounds_ + 1));
+    }
+    if (!timers.empty()) {
+      ++timer_rounds_;
+      return timers;
+    }
+  }
+  // Then an epoch that still did not complete gets its deadline (the first half of the next
+  // tick) and ends degraded, so that what is measured is what the robots decided.
   if (options_.faults.any() && !deadline_passed_) {
     std::vector<messages::Message> deadlines;
     for (const robot::RobotAgent* r : robots) {
@@ -230,6 +243,7 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
     }
   }
   deadline_passed_ = false;
+  timer_rounds_ = 0;
   complete_now_ = !CutAt(epoch_);
   for (const robot::RobotAgent* r : robots) {
     if (!Alive(r->id())) continue;
@@ -389,6 +403,9 @@ void ClosedLoop::Finish(const std::vector<const robot::RobotAgent*>& robots) {
   for (const robot::RobotAgent* r : robots) {
     messages += r->traffic().messages;
     bytes += r->traffic().bytes;
+    result_.timer_rounds += r->timer_rounds();
+    result_.pulls += r->pulls_sent();
+    result_.resent_messages += r->resent_messages();
   }
   const double robot_steps = static_cast<double>(n_) * std::max(1, steps_);
   m.messages_per_robot_step = static_cast<double>(messages) / robot_steps;
@@ -661,6 +678,7 @@ void ClosedLoop::AppendState(std::string* out) const {
   w.I32(epoch_);
   w.U8(done_ ? 1 : 0);
   w.U8(deadline_passed_ ? 1 : 0);
+  w.I32(timer_rounds_);
   w.U8(complete_before_ ? 1 : 0);
   w.U8(copies_agree_ ? 1 : 0);
   WritePoints(w, truth_);

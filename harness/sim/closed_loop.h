@@ -194,6 +194,7 @@ class ClosedLoop final : public network::Driver {
   std::vector<geometry::Polygon> oracle_owned_;  // the centralized owned cells of the last epoch
   bool all_cars_before_ = false;
   bool deadline_passed_ = false;  // the deadlines of epoch_ went out
+  int timer_rounds_ = 0;          // retransmission timer rounds of epoch_ that went out
   bool complete_now_ = true;      // epoch_: no robot degraded, nothing cut
   bool complete_before_ = true;   // the same of epoch_ − 1
   // Every live holder of each particle has the same weight, bit for bit, after epoch_ (and

@@ -131,6 +131,10 @@ struct MetricsConfig {
   phd::ExtractionMethod extraction = phd::ExtractionMethod::kLocalMaxima;
 };
 
+/// Retransmission timer rounds per epoch under faults when a scenario does not say (SimScenario::
+/// retransmit_rounds).
+inline constexpr int kDefaultRetransmitRounds = 32;
+
 /// A whole trial.
 struct SimScenario {
   std::string name;
@@ -157,6 +161,10 @@ struct SimScenario {
   /// "timeout": "degrade" (default) ends an epoch that has not completed by its deadline tick
   /// degraded; "wait" is the protocol as printed, which waits for every message forever.
   bool degrade_on_timeout = true;
+  /// "retransmit": under faults, how many retransmission timer rounds an unfinished epoch gets
+  /// before its deadline (robot::EncodeTimer; each fires when the network has fallen quiet);
+  /// 0 is the protocol without retransmission.
+  int retransmit_rounds = kDefaultRetransmitRounds;
   DensityConfig density;
   TargetsConfig targets;
   /// The filter (grid, target and sensor models). The grid is always E.

@@ -134,6 +134,11 @@ struct TrialResult {
   /// check_oracle) the epochs each degraded episode took to reconverge (LoopCheckStats).
   std::int64_t degraded_epochs = 0;
   std::int64_t fault_steps = 0;
+  /// Retransmission, summed over the team: timer rounds the robots acted on, pulls they sent,
+  /// and messages they sent again (robot::RobotAgent::timer_rounds and the like).
+  std::int64_t timer_rounds = 0;
+  std::int64_t pulls = 0;
+  std::int64_t resent_messages = 0;
   std::vector<int> reconvergence_epochs;
   int unconverged = 0;
   double max_divergence = 0.0;

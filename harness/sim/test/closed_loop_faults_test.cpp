@@ -26,16 +26,36 @@ void ExpectNoFinding(const TrialResult& r, const std::string& label) {
   for (const network::Finding& f : r.findings) ADD_FAILURE() << label << ": " << f.property << ": " << f.detail;
 }
 
+// Without retransmission every loss reaches the degraded path.
 TEST(ClosedLoopFaults, LossyLinksDegradeEpochsAndKeepEveryClaim) {
   std::int64_t degraded = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const TrialResult r = Faulty("drop=0.03,dup=0.03,delay=0.1", seed);
+    const TrialResult r = Faulty("drop=0.03,dup=0.03,delay=0.1", seed, R"({"retransmit": 0})");
     ExpectNoFinding(r, "seed " + std::to_string(seed));
     EXPECT_GT(r.fault_steps, 0);
     EXPECT_EQ(r.epochs_checked, 7);
     degraded += r.degraded_epochs;
   }
   EXPECT_GT(degraded, 0) << "the faults must reach the protocol, or this test checks nothing";
+}
+
+// With retransmission (the default) the same links lose nothing for good: the timer rounds pull
+// every lost message again, no epoch degrades, and every claim holds, the PHD bit for bit.
+TEST(ClosedLoopFaults, RetransmissionRecoversWhatLossyLinksLose) {
+  std::int64_t degraded = 0;
+  std::int64_t without = 0;
+  std::int64_t resent = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const TrialResult r = Faulty("drop=0.03,dup=0.03,delay=0.1", seed);
+    ExpectNoFinding(r, "seed " + std::to_string(seed));
+    EXPECT_EQ(r.epochs_checked, 7);
+    degraded += r.degraded_epochs;
+    resent += r.resent_messages;
+    without += Faulty("drop=0.03,dup=0.03,delay=0.1", seed, R"({"retransmit": 0})").degraded_epochs;
+  }
+  EXPECT_GT(resent, 0) << "the faults must reach the protocol, or this test checks nothing";
+  EXPECT_GT(without, 0);
+  EXPECT_EQ(degraded, 0) << "against " << without << " degraded robot-epochs without retransmission";
 }
 
 TEST(ClosedLoopFaults, TheSameSeedGivesTheSameRun) {
@@ -80,7 +100,8 @@ TEST(ClosedLoopFaults, ThePaperProtocolDeadlocksUnderOneDrop) {
   options.strategy = network::Strategy::kRandom;
   options.schedules = 5;
   options.faults = network::ParseFaultSpec("drop=0.002");
-  const SimScenario paper = SmallTracking(R"({"timeout": "wait"})");
+  // The protocol as printed: no deadline and no retransmission.
+  const SimScenario paper = SmallTracking(R"({"timeout": "wait", "retransmit": 0})");
   const network::ExploreResult result = network::Explore(BuildClosedLoopModel(paper, 2, options.faults), options);
   ASSERT_FALSE(result.deadlocks.empty());
   const network::Report& r = result.deadlocks.front();
@@ -90,6 +111,10 @@ TEST(ClosedLoopFaults, ThePaperProtocolDeadlocksUnderOneDrop) {
   const network::ExploreResult degrading = network::Explore(BuildClosedLoopModel(SmallTracking(), 2, options.faults), options);
   EXPECT_TRUE(degrading.deadlocks.empty());
   for (const network::Report& v : degrading.violations) ADD_FAILURE() << v.property << ": " << v.detail;
+  // Retransmission alone, still without a deadline, pulls the dropped message again.
+  const network::ExploreResult repaired = network::Explore(BuildClosedLoopModel(SmallTracking(R"({"timeout": "wait"})"), 2, options.faults), options);
+  EXPECT_TRUE(repaired.deadlocks.empty());
+  for (const network::Report& v : repaired.violations) ADD_FAILURE() << v.property << ": " << v.detail;
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ TEST(RunTrial, DistributedFilterInTheLoopMatchesTheCentralizedOracleBitwise) {
 
 // A scenario's "faults" reach the trial (as a sweep axis over "faults" needs); options replace them.
 TEST(RunTrial, TheScenariosFaultsApplyUnlessTheOptionsReplaceThem) {
-  const SimScenario s = SmallTracking(R"({"faults": "drop=0.3"})");
+  // Without retransmission, so that the drops reach the degraded path.
+  const SimScenario s = SmallTracking(R"({"faults": "drop=0.3", "retransmit": 0})");
   const TrialResult from_file = RunTrial(s);
   EXPECT_GT(from_file.degraded_epochs, 0);
   EXPECT_GT(from_file.fault_steps, 0);
@@ -39,6 +40,18 @@ TEST(RunTrial, TheScenariosFaultsApplyUnlessTheOptionsReplaceThem) {
   const TrialResult replaced = RunTrial(s, without);
   EXPECT_EQ(replaced.degraded_epochs, 0);
   EXPECT_EQ(replaced.fault_steps, 0);
+}
+
+// "retransmit" reaches the robots: the same drops with timer rounds are pulled again.
+TEST(RunTrial, TheScenariosRetransmitRoundsReachTheRobots) {
+  const TrialResult none = RunTrial(SmallTracking(R"({"faults": "drop=0.3", "retransmit": 0})"));
+  const TrialResult some = RunTrial(SmallTracking(R"({"faults": "drop=0.3", "retransmit": 32})"));
+  EXPECT_EQ(none.timer_rounds, 0);
+  EXPECT_EQ(none.pulls, 0);
+  EXPECT_GT(some.timer_rounds, 0);
+  EXPECT_GT(some.pulls, 0);
+  EXPECT_GT(some.resent_messages, 0);
+  EXPECT_LT(some.degraded_epochs, none.degraded_epochs);
 }
 
 // One run reports OSPA with both extractions; metrics.extraction picks which one ospa_mean is,
