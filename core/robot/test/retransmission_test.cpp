@@ -1,0 +1,263 @@
+// Retransmission: timers pull what a robot waits for, pulls are answered from the log of what
+// it sent, and a run that loses one message of every kind ends exactly as the lossless one.
+#include <algorithm>
+#include <bit>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "core/robot/robot_agent.h"
+#include "harness/network/world.h"
+
+namespace cuvtrack::robot {
+namespace {
+
+using geometry::Polygon;
+using geometry::Vec2;
+using messages::Kind;
+using messages::Message;
+
+const Polygon kSquare = {Vec2(0, 0), Vec2(12, 0), Vec2(12, 12), Vec2(0, 12)};
+
+RobotConfig Config(int id) {
+  RobotConfig c;
+  c.id = id;
+  c.environment = std::make_shared<const geometry::Environment>(kSquare);
+  c.b_buffer = 0.1;
+  c.max_rho = 0.4;
+  c.record_history = true;
+  return c;
+}
+
+std::shared_ptr<const agent::PhdContext> SmallFilter() {
+  phd::PhdParams p;
+  p.grid = phd::GridParams{.origin = Vec2::Zero(), .width = 12, .height = 12, .resolution = 1};
+  p.sensor.range = 4;
+  p.target = phd::DynamicTargetParams();
+  return std::make_shared<const agent::PhdContext>(p);
+}
+
+std::vector<geometry::RobotEstimate> Team() {
+  return {{7, Vec2(2.5, 3.0), 0.3}, {2, Vec2(9.0, 2.0), 0.2}, {11, Vec2(6.0, 9.5), 0.4}, {4, Vec2(6.2, 5.1), 0.1}};
+}
+
+// Static robots for `epochs` epochs, everyone in range. When the network falls quiet with an
+// epoch unfinished, up to `rounds` timer rounds go to the unfinished robots, then deadlines.
+class TimedDriver final : public network::Driver {
+ public:
+  TimedDriver(std::vector<geometry::RobotEstimate> team, int epochs, int rounds) : team_(std::move(team)), epochs_(epochs), rounds_(rounds) {}
+  [[nodiscard]] std::unique_ptr<network::Driver> Clone() const override { return std::make_unique<TimedDriver>(*this); }
+  [[nodiscard]] std::vector<int> Reach(int sender) const override {
+    std::vector<int> out;
+    for (const auto& r : team_) {
+      if (r.id != sender) out.push_back(r.id);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  [[nodiscard]] std::vector<Message> OnQuiet(const network::World& world) override {
+    std::vector<Message> out;
+    if (epoch_ >= 0) {
+      for (const auto& r : team_) {
+        const auto& a = static_cast<const RobotAgent&>(world.agent(r.id));
+        if (a.finished()) continue;
+        out.push_back(round_ < rounds_ ? EncodeTimer(r.id, epoch_, round_ + 1) : EncodeDeadline(r.id, epoch_));
+      }
+      if (!out.empty() && round_ <= rounds_) {
+        ++round_;
+        return out;
+      }
+    }
+    out.clear();
+    round_ = 0;
+    if (++epoch_ >= epochs_) return {};
+    for (const auto& r : team_) out.push_back(EncodeTick(r.id, TickInput{.epoch = epoch_, .estimate = r.position, .rho = r.rho}));
+    return out;
+  }
+  void AppendState(std::string* out) const override {
+    out->push_back(static_cast<char>(epoch_));
+    out->push_back(static_cast<char>(round_));
+  }
+
+ private:
+  std::vector<geometry::RobotEstimate> team_;
+  int epochs_;
+  int rounds_;
+  int epoch_ = -1;
+  int round_ = 0;
+};
+
+network::World MakeWorld(int epochs, int rounds) {
+  std::vector<std::unique_ptr<agent::Agent>> agents;
+  const auto phd = SmallFilter();
+  for (const auto& r : Team()) {
+    RobotConfig c = Config(r.id);
+    c.phd = phd;
+    agents.push_back(std::make_unique<RobotAgent>(std::move(c)));
+  }
+  return network::World(std::move(agents), std::make_unique<TimedDriver>(Team(), epochs, rounds));
+}
+
+const RobotAgent& Robot(const network::World& world, int id) { return static_cast<const RobotAgent&>(world.agent(id)); }
+
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](double x, double y) { return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y); });
+}
+
+// Runs in canonical order, dropping the first delivery of each robot-protocol kind in each
+// epoch ≥ 1 (and, when `prompts_too`, the first repeat of each as well). Returns the drops.
+std::int64_t RunDroppingOneOfEachKind(network::World& world, bool prompts_too) {
+  std::set<std::tuple<int, int, int>> dropped;  // (session, kind, attempt)
+  std::int64_t drops = 0;
+  std::vector<network::ChannelKey> enabled;
+  while (!world.Quiescent()) {
+    world.Enabled(&enabled);
+    const network::ChannelKey c = enabled.front();
+    const Message& head = world.Head(c);
+    bool drop = false;
+    if (c.from != messages::kHarnessId && head.session >= 1 && head.kind != Kind::kPull) {
+      drop = dropped.insert({head.session, static_cast<int>(head.kind), 0}).second ||
+             (prompts_too && dropped.insert({head.session, static_cast<int>(head.kind), 1}).second);
+    }
+    drops += drop ? 1 : 0;
+    (void)world.Apply(network::Step{c, drop ? network::Action::kDrop : network::Action::kDeliver});
+  }
+  return drops;
+}
+
+void ExpectSameRun(const network::World& a, const network::World& b) {
+  for (const auto& r : Team()) {
+    const RobotAgent& x = Robot(a, r.id);
+    const RobotAgent& y = Robot(b, r.id);
+    ASSERT_TRUE(x.finished()) << "robot " << r.id;
+    ASSERT_EQ(x.outputs().size(), y.outputs().size()) << "robot " << r.id;
+    for (std::size_t t = 0; t < y.outputs().size(); ++t) {
+      EXPECT_FALSE(x.outputs()[t].degraded.has_value()) << "robot " << r.id << ", epoch " << t;
+      EXPECT_EQ(x.outputs()[t].heard, y.outputs()[t].heard) << "robot " << r.id << ", epoch " << t;
+      EXPECT_EQ(x.outputs()[t].suppliers, y.outputs()[t].suppliers) << "robot " << r.id << ", epoch " << t;
+      EXPECT_EQ(x.outputs()[t].scan_holders, y.outputs()[t].scan_holders) << "robot " << r.id << ", epoch " << t;
+      EXPECT_EQ(x.outputs()[t].command.velocity, y.outputs()[t].command.velocity) << "robot " << r.id << ", epoch " << t;
+    }
+    EXPECT_EQ(x.phd()->particle_ids(), y.phd()->particle_ids()) << "robot " << r.id;
+    EXPECT_TRUE(SameBits(x.phd()->particle_weights(), y.phd()->particle_weights())) << "robot " << r.id;
+  }
+}
+
+TEST(RobotTimer, EncodesItsRoundAndIsToldApartFromTicksAndDeadlines) {
+  const Message timer = EncodeTimer(3, 5, 2);
+  EXPECT_EQ(timer.kind, Kind::kStart);
+  EXPECT_EQ(timer.to, 3);
+  EXPECT_EQ(timer.session, 5);
+  EXPECT_EQ(StartKindOf(timer), StartKind::kTimer);
+  EXPECT_EQ(StartKindOf(EncodeDeadline(3, 5)), StartKind::kDeadline);
+  EXPECT_EQ(StartKindOf(EncodeTick(3, TickInput{.epoch = 5})), StartKind::kTick);
+  EXPECT_THROW((void)EncodeTimer(3, -1, 1), std::invalid_argument);
+  EXPECT_THROW((void)EncodeTimer(3, 0, 0), std::invalid_argument);
+}
+
+// Every kind a robot waits for is lost once per epoch, some twice (the first resend too): the
+// timers pull each again, nobody degrades, and the team ends bit for bit as without loss.
+TEST(Retransmission, OneLossOfEveryKindEndsAsTheLosslessRun) {
+  network::World clean = MakeWorld(4, 8);
+  std::vector<network::ChannelKey> enabled;
+  while (!clean.Quiescent()) {
+    clean.Enabled(&enabled);
+    clean.Deliver(enabled.front());
+  }
+  for (const bool twice : {false, true}) {
+    network::World lossy = MakeWorld(4, 8);
+    const std::int64_t drops = RunDroppingOneOfEachKind(lossy, twice);
+    EXPECT_GE(drops, 3 * 9) << "every kind of the robot protocol in each of epochs 1-3";
+    ExpectSameRun(lossy, clean);
+    std::int64_t pulls = 0;
+    std::int64_t resent = 0;
+    for (const auto& r : Team()) {
+      pulls += Robot(lossy, r.id).pulls_sent();
+      resent += Robot(lossy, r.id).resent_messages();
+      EXPECT_EQ(Robot(clean, r.id).pulls_sent(), 0) << "a lossless run fires no timer";
+      EXPECT_EQ(Robot(clean, r.id).timer_rounds(), 0);
+    }
+    EXPECT_GT(pulls, 0);
+    EXPECT_GT(resent, 0);
+  }
+}
+
+// The same losses without retransmission degrade epochs: the test above checks something.
+TEST(Retransmission, WithoutItTheSameLossesDegradeEpochs) {
+  network::World lossy = MakeWorld(4, 0);
+  (void)RunDroppingOneOfEachKind(lossy, false);
+  std::int64_t degraded = 0;
+  for (const auto& r : Team()) degraded += Robot(lossy, r.id).degraded_epochs();
+  EXPECT_GT(degraded, 0);
+}
+
+TEST(Retransmission, ATimerPullsEachPeerItWaitsForOnce) {
+  RobotAgent robot(Config(0));
+  (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 0, .estimate = Vec2(2, 2), .rho = 0.2}));
+  (void)robot.OnMessage(agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1, 3}));
+  const agent::Outbox first = robot.OnTick(EncodeTimer(0, 0, 1));
+  ASSERT_EQ(first.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(first[k].kind, Kind::kPull);
+    EXPECT_EQ(first[k].to, k == 0 ? 1 : 3);
+    EXPECT_EQ(first[k].ids, (std::vector<std::int32_t>{static_cast<std::int32_t>(Kind::kBeacon)}));
+    EXPECT_EQ(first[k].values, (std::vector<double>{1.0}));
+  }
+  // Each round's pull differs, so the receiver's duplicate filter keeps it.
+  const agent::Outbox second = robot.OnTick(EncodeTimer(0, 0, 2));
+  ASSERT_EQ(second.size(), 2u);
+  EXPECT_NE(messages::ContentHash(first[0]), messages::ContentHash(second[0]));
+  EXPECT_EQ(robot.pulls_sent(), 4);
+  EXPECT_EQ(robot.timer_rounds(), 2);
+  // Another epoch's timer is ignored and counted.
+  EXPECT_TRUE(robot.OnTick(EncodeTimer(0, 1, 1)).empty());
+  EXPECT_EQ(robot.ignored_ticks(), 1);
+}
+
+TEST(Retransmission, APullIsAnsweredFromTheLogOfThisEpoch) {
+  RobotAgent robot(Config(0));
+  (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 0, .estimate = Vec2(2, 2), .rho = 0.2}));
+  (void)robot.OnMessage(agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1}));
+  Message beacon = agent::MakeMessage(Kind::kBeacon, 1, 0, 0);
+  beacon.values = {8.0, 8.0, 0.2};
+  const agent::Outbox cell = robot.OnMessage(beacon);
+  ASSERT_EQ(cell.size(), 1u);
+  Message pull = agent::MakeMessage(Kind::kPull, 1, 0, 0, {static_cast<std::int32_t>(Kind::kBeacon), static_cast<std::int32_t>(Kind::kCell)});
+  pull.values = {1.0};
+  const agent::Outbox again = robot.OnMessage(pull);
+  ASSERT_EQ(again.size(), 2u);
+  EXPECT_EQ(again[0].kind, Kind::kBeacon);
+  EXPECT_EQ(again[1].kind, Kind::kCell);
+  for (const Message& m : again) EXPECT_EQ(m.to, 1) << "a broadcast goes again as the copy the puller would have got";
+  EXPECT_EQ(again[1].region, cell[0].region);
+  EXPECT_EQ(robot.resent_messages(), 2);
+  // Malformed pulls are counted, never trusted.
+  Message no_kinds = pull;
+  no_kinds.ids.clear();
+  no_kinds.values = {2.0};
+  Message bad_kind = pull;
+  bad_kind.ids = {static_cast<std::int32_t>(Kind::kStart)};
+  bad_kind.values = {3.0};
+  Message no_round = pull;
+  no_round.values.clear();
+  for (const Message& m : {no_kinds, bad_kind, no_round}) EXPECT_TRUE(robot.OnMessage(m).empty());
+  EXPECT_EQ(robot.rejected_messages(), 3);
+}
+
+TEST(Retransmission, SwitchedOffTimersAndPullsAreIgnored) {
+  RobotConfig c = Config(0);
+  c.retransmit = false;
+  RobotAgent robot(c);
+  (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 0, .estimate = Vec2(2, 2), .rho = 0.2}));
+  (void)robot.OnMessage(agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1}));
+  EXPECT_TRUE(robot.OnTick(EncodeTimer(0, 0, 1)).empty());
+  Message pull = agent::MakeMessage(Kind::kPull, 1, 0, 0, {static_cast<std::int32_t>(Kind::kBeacon)});
+  pull.values = {1.0};
+  EXPECT_TRUE(robot.OnMessage(pull).empty()) << "nothing logged, nothing to resend";
+  EXPECT_EQ(robot.timer_rounds(), 0);
+}
+
+}  // namespace
+}  // namespace cuvtrack::robot
