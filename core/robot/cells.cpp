@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "core/agent/exchange_set.h"
+#include "core/geometry/convex_polygon.h"
 #include "core/robot/internal/bounds.h"
 #include "core/robot/internal/walk_graphs.h"
 
@@ -48,7 +49,31 @@ std::vector<geometry::RobotEstimate> KnownRobots(const geometry::Environment& en
   return robots;
 }
 
+// A gone robot plans nothing, so Prop. 2's argument (each robot keeps its ball inside its own
+// Voronoi cell) does not cover it: its obstacle ball B(e, R) may reach across the bisector into
+// V_i (finding 35). Every estimate x the CAR allows must keep i's ball off it, ‖x − e‖ ≥ R + ρ_i:
+// the CAR is cut by the half-plane tangent to B(e, R + ρ_i) that faces q̂_i, which keeps it
+// convex. Empty (nullopt) when nothing is left, or when q̂_i is at e.
+std::optional<Polygon> ClearOf(const Polygon& car, const Vec2& self, double rho, const geometry::RobotEstimate& obstacle) {
+  const Vec2 away = self - obstacle.position;
+  const double length = away.norm();
+  if (!(length > 0.0)) return std::nullopt;
+  const Vec2 u = away / length;
+  Polygon clipped = geometry::ClipByHalfPlane(car, -u, -u.dot(obstacle.position) - (obstacle.rho + rho));
+  if (clipped.size() < 3 || !(geometry::Area(clipped) > 0.0)) return std::nullopt;
+  return clipped;
+}
+
 }  // namespace
+
+std::optional<Polygon> RobotAgent::ClearOfObstacles(const Polygon& car, const std::vector<geometry::RobotEstimate>& silent_balls,
+                                                    const std::vector<std::int32_t>& gone) const {
+  std::optional<Polygon> out = car;
+  for (const geometry::RobotEstimate& ball : silent_balls) {
+    if (out && agent::ids::Contains(gone, ball.id)) out = ClearOf(*out, tick_.estimate, tick_.rho, ball);
+  }
+  return out;
+}
 
 void RobotAgent::ComputeCells(Outbox* out) {
   BuildOutput(*knowledge_.at(epoch_).reach);
@@ -70,6 +95,10 @@ void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
   for (const auto& [j, obstacle] : gone_) {
     if (!used.contains(j)) silent.emplace(j, obstacle);  // no-op when already stale
   }
+  for (const auto& [j, ball] : silent) {
+    o.silent_balls.push_back(ball);
+    if (!agent::ids::Contains(o.stale, j)) o.gone.push_back(j);
+  }
   if (!silent.empty()) {
     // The silent robots bound where it may move (CAR), not what it owns: their regions stay
     // held by the robots that hear no one there, so no particle is orphaned.
@@ -77,6 +106,7 @@ void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
     with_silent.merge(silent);
     std::vector<std::int32_t> ignored;
     o.safety_cells = CellsOf(with_silent, &ignored);
+    if (o.safety_cells->car && config_.seeded_bug != SeededBug::kCarIgnoresObstacles) o.safety_cells->car = ClearOfObstacles(*o.safety_cells->car, o.silent_balls, o.gone);
   }
   if (config_.stale_beacon_epochs > 0) {
     for (const std::int32_t j : o.heard) {

@@ -34,6 +34,12 @@ struct EpochOutput {
   /// Silent robots whose last beacon, grown (RobotConfig::stale_beacon_epochs), bounds the
   /// motion; the cells are then not certified.
   std::vector<std::int32_t> stale;
+  /// The balls its motion kept clear of for robots it did not hear, ascending by id: a stale
+  /// robot's last beacon with ρ grown by age, or the frozen obstacle of a robot declared gone
+  /// (listed in `gone`). What the safety properties check against the world.
+  std::vector<geometry::RobotEstimate> silent_balls;
+  /// The robots among silent_balls declared gone (frozen obstacles), ascending.
+  std::vector<std::int32_t> gone;
   /// With stale robots: the cells with their grown balls, whose V_i and CAR the motion uses
   /// (`cells` and the owned cell ignore them, so their region stays owned).
   std::optional<geometry::RobotCells> safety_cells;

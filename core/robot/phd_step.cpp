@@ -103,7 +103,7 @@ void RobotAgent::StartPhdStep(Outbox* out) {
     // unclean this epoch, and the next epoch's neighbours re-gather too.
     const std::vector<std::int32_t>& heard_before = knowledge_.at(epoch_ - 1).output->heard;
     for (const std::int32_t j : o.heard) now.unclean = now.unclean || !agent::ids::Contains(heard_before, j);
-    plan.regather = LastEpochUnclean() || !now.unclean_peers.empty() || now.unclean;
+    plan.regather = (LastEpochUnclean() || !now.unclean_peers.empty() || now.unclean) && config_.seeded_bug != SeededBug::kRegatherSkipped;
     o.regathered = plan.regather;
   }
   phd_->AppendStep(std::move(plan));

@@ -190,6 +190,10 @@ class RobotAgent final : public agent::Agent {
   // The epoch's cells from the beacons of `heard` (which all arrived).
   void BuildOutput(std::vector<std::int32_t> heard);
   void LearnGraph();
+  // The CAR without what lies within R + ρ_i of a gone robot's obstacle (cells.cpp).
+  [[nodiscard]] std::optional<geometry::Polygon> ClearOfObstacles(const geometry::Polygon& car,
+                                                                  const std::vector<geometry::RobotEstimate>& silent_balls,
+                                                                  const std::vector<std::int32_t>& gone) const;
   // Puts the grown last beacons of the robots silent this epoch (those not in `used`) in
   // `silent`, naming them in `stale`.
   void AddStaleBeacons(const std::map<std::int32_t, geometry::RobotEstimate>& used,

@@ -2,6 +2,7 @@
 /// @file
 /// A robot's fixed knowledge: what it is configured with before its first tick.
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 
@@ -11,6 +12,16 @@
 #include "core/geometry/environment.h"
 
 namespace cuvtrack::robot {
+
+/// A deliberately wrong robot, for the tests that show a safety property fires (never set
+/// outside them): each breaks one bound of the silent-peer rules.
+enum class SeededBug : std::uint8_t {
+  kNone = 0,
+  kStaleBallNotGrown,   ///< A silent robot's last beacon is used as it was, ρ not grown with age.
+  kObstacleUnderBound,  ///< A gone robot's obstacle keeps its last ρ, below the crash bound.
+  kRegatherSkipped,     ///< No re-gather after an unclean epoch: copies stay apart.
+  kCarIgnoresObstacles, ///< The CAR is not cut clear of gone robots' obstacles (finding 35).
+};
 
 /// A robot's fixed knowledge: its id, the environment, its method and parameters.
 struct RobotConfig {
@@ -43,6 +54,8 @@ struct RobotConfig {
   /// timer (EncodeTimer) pull what it waits for and resend its prompts. False: timers and
   /// pulls are ignored (the protocol without retransmission).
   bool retransmit = true;
+  /// Tests only: a deliberately unsafe variant (SeededBug); kNone otherwise.
+  SeededBug seeded_bug = SeededBug::kNone;
 };
 
 }  // namespace cuvtrack::robot

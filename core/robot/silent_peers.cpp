@@ -32,14 +32,16 @@ void RobotAgent::AddStaleBeacons(const std::map<std::int32_t, geometry::RobotEst
       // its true position, so every later estimate ball lies within 3ρ + v_max Δt of e₀;
       // the obstacle is at least that, and never smaller than the stale ball it replaces.
       geometry::RobotEstimate obstacle = it->second.second;
-      obstacle.rho = std::max(obstacle.rho + config_.stale_beacon_epochs * growth, 3.0 * obstacle.rho + growth);
+      if (config_.seeded_bug != SeededBug::kObstacleUnderBound) {
+        obstacle.rho = std::max(obstacle.rho + config_.stale_beacon_epochs * growth, 3.0 * obstacle.rho + growth);
+      }
       if (it->first != config_.id) gone_[it->first] = obstacle;
       it = last_beacons_.erase(it);
       continue;
     }
     if (age > 0 && it->first != config_.id && !used.contains(it->first)) {
       geometry::RobotEstimate grown = it->second.second;
-      grown.rho += age * growth;
+      if (config_.seeded_bug != SeededBug::kStaleBallNotGrown) grown.rho += age * growth;
       silent->emplace(it->first, grown);
       stale->push_back(it->first);
     }

@@ -138,6 +138,9 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
     checks["properties"] = sim::LoopPropertyNames();
     checks["epochs_checked"] = result.epochs_checked;
     checks["uncertified_cells"] = result.uncertified_cells;
+    checks["silent_balls_checked"] = result.silent_balls_checked;
+    checks["gone_obstacles_checked"] = result.gone_obstacles_checked;
+    checks["regathers_checked"] = result.regathers_checked;
     checks["empty_cars"] = result.empty_cars;
     checks["violations"] = nlohmann::json::array();
     for (const network::Finding& f : result.findings) checks["violations"].push_back({{"property", f.property}, {"detail", f.detail}});

@@ -90,7 +90,7 @@ std::vector<std::string> LoopPropertyNames() {
   std::vector<std::string> names = {kCarSeparation,         kCellsMatchCentralized,        kCuvCoverage,
                                     network::kDeadlockFree, kExchangeSetsComplete,         network::kNoDoubleCounting,
                                     network::kParticlesConserved, network::kPhdMatchesCentralized, kEpochsProgress,
-                                    kMassAccounted,         kCrashCoverage};
+                                    kMassAccounted,         kCrashCoverage, kSilentBounds, kGoneObstacleClear, kRegatherConverges};
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -169,6 +169,7 @@ std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
     c.degrade_on_deadline = s.degrade_on_timeout;
     if (options_.faults.any()) c.stale_beacon_epochs = kSilentEpochs;
     c.retransmit = s.retransmit_rounds > 0;
+    c.seeded_bug = options_.seeded_bug;
     agents.push_back(std::make_unique<robot::RobotAgent>(std::move(c)));
   }
   return agents;
@@ -434,6 +435,58 @@ void ClosedLoop::Check(const std::vector<const robot::RobotAgent*>& robots) {
   if (phd_ && Checking(kMassAccounted)) CheckLedger(robots);
   CheckSafety(robots);
   if (Checking(kCrashCoverage)) CheckCrashCoverage(robots);
+  CheckSilentPeers(robots);
+  if (phd_ && Checking(kRegatherConverges)) CheckRegather();
+}
+
+void ClosedLoop::CheckSilentPeers(const std::vector<const robot::RobotAgent*>& robots) {
+  const bool bounds = Checking(kSilentBounds);
+  const bool clear = Checking(kGoneObstacleClear) && scenario_->method == Method::kCuv;
+  if (!bounds && !clear) return;
+  for (int k = 0; k < n_; ++k) {
+    if (!Alive(k) || !robots[k]->epoch_done() || robots[k]->last_output().epoch != epoch_) continue;
+    const robot::EpochOutput& o = robots[k]->last_output();
+    const std::optional<geometry::Polygon>& car = o.safety_cells ? o.safety_cells->car : o.cells.car;
+    for (const geometry::RobotEstimate& ball : o.silent_balls) {
+      const int j = ball.id;
+      if (j < 0 || j >= n_) continue;
+      if (bounds) {
+        ++check_stats_.silent_balls_checked;
+        // A live robot's estimate ball must lie inside; a crashed one has no estimate, but
+        // stands at its true position.
+        const double reach = Alive(j) ? (estimates_[j] - ball.position).norm() + rho_[j] : (truth_[j] - ball.position).norm();
+        if (!(reach <= ball.rho)) {
+          AddFinding(kSilentBounds, At(epoch_, k) + ": robot " + std::to_string(j) + (Alive(j) ? "'s estimate ball" : "'s true position") +
+                                        " reaches " + std::to_string(reach) + " from the ball it used, of radius " + std::to_string(ball.rho));
+        }
+      }
+      if (clear && car && agent::ids::Contains(o.gone, j)) {
+        ++check_stats_.gone_obstacles_checked;
+        const double gap = (geometry::ClosestPoint(*car, ball.position) - ball.position).norm();
+        // The CAR touches B(e, R + ρ_i) at most (it is cut by a tangent half-plane): allow rounding.
+        if (gap < (ball.rho + rho_[k]) * (1.0 - 1e-9)) {
+          AddFinding(kGoneObstacleClear, At(epoch_, k) + ": its CAR comes within " + std::to_string(gap) + " of gone robot " + std::to_string(j) +
+                                             "'s obstacle centre, radius " + std::to_string(ball.rho) + " plus its own " + std::to_string(rho_[k]));
+        }
+      }
+    }
+  }
+}
+
+void ClosedLoop::CheckRegather() {
+  if (epoch_ < 1) return;
+  if (!complete_now_) {
+    complete_epochs_since_incomplete_ = 0;
+    any_incomplete_ = true;
+    return;
+  }
+  ++complete_epochs_since_incomplete_;
+  if (!any_incomplete_ || complete_epochs_since_incomplete_ < kRegatherEpochs) return;
+  ++check_stats_.regathers_checked;
+  if (!copies_agree_) {
+    AddFinding(kRegatherConverges, "epoch " + std::to_string(epoch_) + ": the copies of some particle still differ " +
+                                       std::to_string(complete_epochs_since_incomplete_) + " complete epochs after the last incomplete one");
+  }
 }
 
 bool ClosedLoop::CutAt(int epoch) const {
@@ -679,6 +732,8 @@ void ClosedLoop::AppendState(std::string* out) const {
   w.U8(done_ ? 1 : 0);
   w.U8(deadline_passed_ ? 1 : 0);
   w.I32(timer_rounds_);
+  w.I32(complete_epochs_since_incomplete_);
+  w.U8(any_incomplete_ ? 1 : 0);
   w.U8(complete_before_ ? 1 : 0);
   w.U8(copies_agree_ ? 1 : 0);
   WritePoints(w, truth_);

@@ -54,6 +54,19 @@ inline constexpr const char* kMassAccounted = "mass_accounted";
 /// Crash-stop: from kSilentEpochs + 1 epochs after a crash on (once the crashed robot is
 /// declared gone, in epochs where no survivor degraded), the survivors' Voronoi cells tile E (Σ area = area(E)) and one of them holds the crashed robot's position.
 inline constexpr const char* kCrashCoverage = "crash_coverage";
+/// Under faults: every ball a robot's motion kept clear of for a robot it did not hear
+/// (robot::EpochOutput::silent_balls) holds that robot: a live one's current estimate ball
+/// B(q̂_j, ρ_j) lies inside it, a crashed one's true position too. Computed from the world.
+inline constexpr const char* kSilentBounds = "silent_bounds";
+/// Under faults: no survivor's CAR comes near a gone robot's obstacle B(e, R): every estimate
+/// x in the CAR has ‖x − e‖ > R + ρ_i, so the survivor's ball never meets the obstacle.
+inline constexpr const char* kGoneObstacleClear = "gone_obstacle_clear";
+/// Under faults: once kRegatherEpochs complete epochs (nobody degraded, nothing cut) followed
+/// an incomplete one (the first: a robot heard again is unclean; the second: its neighbours
+/// re-gather with it), every live copy of every particle has the same weight, bit for bit.
+inline constexpr const char* kRegatherConverges = "regather_converges";
+/// Complete epochs within which the copies must agree again (kRegatherConverges).
+inline constexpr int kRegatherEpochs = 2;
 /// Under faults, the epochs a silent robot still shapes its neighbours' cells (its last beacon
 /// grown, robot::RobotConfig::stale_beacon_epochs) before it is declared gone.
 inline constexpr int kSilentEpochs = 2;
@@ -95,6 +108,8 @@ struct LoopOptions {
   /// crashed robot gets no tick and does not move. (Drops, duplicates and delays are the
   /// network's: network::FaultInjector applies them, and the cut's unicasts, to deliveries.)
   network::FaultSpec faults;
+  /// Tests only: every robot is this deliberately unsafe variant (robot::SeededBug).
+  robot::SeededBug seeded_bug = robot::SeededBug::kNone;
 };
 
 /// Counters of the in-loop checks.
@@ -104,6 +119,12 @@ struct LoopCheckStats {
   std::int64_t empty_cars = 0;         ///< Robot-epochs with an empty CAR (CUV method).
   std::int64_t degraded_epochs = 0;    ///< Robot-epochs that ended degraded at their deadline.
   std::int64_t degraded_team_epochs = 0;  ///< Epochs in which some robot degraded.
+  /// What the silent-peer properties examined: balls of silent robots checked against the
+  /// world (kSilentBounds), survivor CARs checked against gone obstacles (kGoneObstacleClear),
+  /// and epochs whose copies were checked after an incomplete one (kRegatherConverges).
+  std::int64_t silent_balls_checked = 0;
+  std::int64_t gone_obstacles_checked = 0;
+  std::int64_t regathers_checked = 0;
   /// Tracking, with phd_matches_centralized checked: for each episode of incomplete epochs
   /// (someone degraded, or a cut), the epochs from its last incomplete epoch until the team's
   /// PHD was again bitwise the centralized filter's step from the team's prior, every copy of
@@ -152,6 +173,8 @@ class ClosedLoop final : public network::Driver {
   void CheckSafety(const std::vector<const robot::RobotAgent*>& robots);
   void CheckLedger(const std::vector<const robot::RobotAgent*>& robots);
   void CheckCrashCoverage(const std::vector<const robot::RobotAgent*>& robots);
+  void CheckSilentPeers(const std::vector<const robot::RobotAgent*>& robots);
+  void CheckRegather();
   void MeasureReconvergence(const std::vector<phd::SensorScan>& scans);
   // True when a partition holds at `epoch`, or a robot crashes then.
   [[nodiscard]] bool CutAt(int epoch) const;
@@ -203,6 +226,8 @@ class ClosedLoop final : public network::Driver {
   bool copies_agree_before_ = true;
   std::vector<double> previous_weights_;  // the team's PHD after epoch_ − 1
   std::optional<phd::PhdFilter> reference_filter_;  // fault-free, never resynced
+  int complete_epochs_since_incomplete_ = 0;  // kRegatherConverges: complete epochs since the last incomplete one
+  bool any_incomplete_ = false;               // some epoch so far was incomplete
   std::optional<int> open_episode_;  // last degraded epoch not yet reconverged
   std::vector<network::Finding> findings_;
   std::map<std::string, int> finding_counts_;

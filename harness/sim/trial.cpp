@@ -59,7 +59,8 @@ TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
                            .checks = options.check_oracle ? LoopPropertyNames() : std::vector<std::string>{},
                            .steps = std::nullopt,
                            .progress = options.progress,
-                           .faults = faults};
+                           .faults = faults,
+                           .seeded_bug = options.seeded_bug};
   auto loop = std::make_unique<ClosedLoop>(std::make_shared<const SimScenario>(s), std::move(loop_options));
   std::vector<std::unique_ptr<agent::Agent>> agents = loop->MakeAgents();
   network::World world(std::move(agents), std::move(loop));
@@ -78,6 +79,9 @@ TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
   result.empty_cars = done.check_stats().empty_cars;
   result.degraded_epochs = done.check_stats().degraded_epochs;
   result.fault_steps = fault_steps;
+  result.silent_balls_checked = done.check_stats().silent_balls_checked;
+  result.gone_obstacles_checked = done.check_stats().gone_obstacles_checked;
+  result.regathers_checked = done.check_stats().regathers_checked;
   result.reconvergence_epochs = done.check_stats().reconvergence_epochs;
   result.unconverged = done.check_stats().unconverged;
   result.max_divergence = done.check_stats().max_divergence;

@@ -23,6 +23,7 @@
 
 #include "core/control/coverage_control.h"
 #include "core/metrics/collisions.h"
+#include "core/robot/robot_config.h"
 #include "harness/network/explorer.h"
 #include "harness/network/run.h"
 #include "harness/sim/sim_scenario.h"
@@ -115,6 +116,8 @@ struct TrialOptions {
   std::optional<network::FaultSpec> faults;
   /// Called after every step with (steps done, total).
   std::function<void(int, int)> progress;
+  /// Tests only: every robot is this deliberately unsafe variant (robot::SeededBug).
+  robot::SeededBug seeded_bug = robot::SeededBug::kNone;
 };
 
 /// The result of RunTrial.
@@ -136,6 +139,10 @@ struct TrialResult {
   std::int64_t fault_steps = 0;
   /// Retransmission, summed over the team: timer rounds the robots acted on, pulls they sent,
   /// and messages they sent again (robot::RobotAgent::timer_rounds and the like).
+  /// What the silent-peer properties examined (LoopCheckStats).
+  std::int64_t silent_balls_checked = 0;
+  std::int64_t gone_obstacles_checked = 0;
+  std::int64_t regathers_checked = 0;
   std::int64_t timer_rounds = 0;
   std::int64_t pulls = 0;
   std::int64_t resent_messages = 0;

@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string> kLoopProperties = {
     "car_separation", "cells_match_centralized", "crash_coverage",      "cuv_coverage",        "deadlock_free",          "epochs_progress",
-    "exchange_sets_complete", "mass_accounted", "no_double_counting", "particles_conserved", "phd_matches_centralized"};
+    "exchange_sets_complete", "gone_obstacle_clear", "mass_accounted", "no_double_counting", "particles_conserved", "phd_matches_centralized",
+    "regather_converges", "silent_bounds"};
 
 TEST(RobotLoopIntegration, QuickstartIsByteIdenticalUnderRandomAndPctDelivery) {
   const fs::path dir = FreshDirectory("robot_loop_run");
