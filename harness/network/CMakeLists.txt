@@ -1,6 +1,7 @@
 add_library(cuvtrack_network
   deadlock.cpp
   explorer.cpp
+  faults.cpp
   phd_model.cpp
   protocol_model.cpp
   run.cpp
@@ -18,6 +19,7 @@ target_link_libraries(cuvtrack_network
 cuvtrack_add_test(network_test unit
   test/deadlock_test.cpp
   test/explorer_test.cpp
+  test/faults_test.cpp
   test/paper_counterexamples_test.cpp
   test/scenario_test.cpp
   test/scheduler_test.cpp
