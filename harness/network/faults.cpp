@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "core/messages/message.h"
 #include "harness/io/input_error.h"
@@ -76,8 +78,37 @@ Crash ParseCrash(const std::string& value) {
   return Crash{SmallInt(value.substr(0, at), "crash robot"), SmallInt(value.substr(at + 1), "crash epoch")};
 }
 
+// Every piece of `text` between separators, empty ones included ("a::b" has three).
+std::vector<std::string> Split(const std::string& text, char separator) {
+  std::vector<std::string> pieces(1);
+  for (const char c : text) {
+    if (c == separator) {
+      pieces.emplace_back();
+    } else {
+      pieces.back() += c;
+    }
+  }
+  return pieces;
+}
+
+// "X:Y", two rates in [0, 1]; errors call them `key first` and `key second`.
+std::pair<double, double> RatePair(const std::string& key, const std::string& value, const std::string& first,
+                                   const std::string& second) {
+  const std::vector<std::string> parts = Split(value, ':');
+  if (parts.size() != 2) BadFaults(key + " '" + value + "' is not " + first + ":" + second);
+  const double x = Rate(key + " " + first, parts[0]);
+  return {x, Rate(key + " " + second, parts[1])};
+}
+
+std::string RatePairText(double x, double y) { return RateText(x) + ":" + RateText(y); }
 
 }  // namespace
+
+double BurstLoss::MeanLoss() const {
+  if (good_to_bad == 0.0) return loss_good;
+  const double bad = good_to_bad / (good_to_bad + bad_to_good);
+  return (1.0 - bad) * loss_good + bad * loss_bad;
+}
 
 bool FaultSpec::Cut(int from, int to, int epoch) const {
   if (Crashed(from, epoch) || Crashed(to, epoch)) return true;
@@ -88,6 +119,7 @@ bool FaultSpec::Cut(int from, int to, int epoch) const {
 
 FaultSpec ParseFaultSpec(const std::string& text) {
   FaultSpec spec;
+  std::optional<std::pair<double, double>> burst_loss;
   std::vector<std::string> seen;
   std::stringstream items(text);
   std::string item;
@@ -109,15 +141,24 @@ FaultSpec ParseFaultSpec(const std::string& text) {
       spec.duplicate = Rate(key, value, kMaxRepeatRate);
     } else if (key == "delay") {
       spec.delay = Rate(key, value, kMaxRepeatRate);
+    } else if (key == "burst") {
+      const auto [good_to_bad, bad_to_good] = RatePair(key, value, "PGB", "PBG");
+      spec.burst = BurstLoss{.good_to_bad = good_to_bad, .bad_to_good = bad_to_good};
+    } else if (key == "burst_loss") {
+      burst_loss = RatePair(key, value, "LG", "LB");
     } else if (key == "partition") {
       spec.partition = ParsePartition(value);
     } else if (key == "crash") {
       spec.crash = ParseCrash(value);
     } else {
-      BadFaults("unknown key '" + key + "' (expected drop, dup, delay, partition, crash, seed)");
+      BadFaults("unknown key '" + key + "' (expected drop, dup, delay, burst, burst_loss, partition, crash, seed)");
     }
   }
   if (!text.empty() && text.back() == ',') BadFaults("trailing ','");
+  if (burst_loss) {
+    if (!spec.burst) BadFaults("burst_loss needs burst");
+    std::tie(spec.burst->loss_good, spec.burst->loss_bad) = *burst_loss;
+  }
   return spec;
 }
 
@@ -126,6 +167,12 @@ std::string FormatFaultSpec(const FaultSpec& spec) {
   if (spec.drop > 0.0) items.push_back("drop=" + RateText(spec.drop));
   if (spec.duplicate > 0.0) items.push_back("dup=" + RateText(spec.duplicate));
   if (spec.delay > 0.0) items.push_back("delay=" + RateText(spec.delay));
+  if (const std::optional<BurstLoss>& b = spec.burst) {
+    items.push_back("burst=" + RatePairText(b->good_to_bad, b->bad_to_good));
+    if (b->loss_good != BurstLoss{}.loss_good || b->loss_bad != BurstLoss{}.loss_bad) {
+      items.push_back("burst_loss=" + RatePairText(b->loss_good, b->loss_bad));
+    }
+  }
   if (spec.partition) {
     std::string robots;
     for (const int r : spec.partition->robots) robots += (robots.empty() ? "" : "+") + std::to_string(r);
@@ -138,12 +185,25 @@ std::string FormatFaultSpec(const FaultSpec& spec) {
   return text;
 }
 
+bool FaultInjector::Chance(double p) { return p > 0.0 && UnitDraw(rng_) < p; }
+
+bool FaultInjector::BurstLoses(const ChannelKey& channel) {
+  const BurstLoss& chain = *spec_.burst;
+  bool& bad = bad_[channel];  // a new link starts Good
+  const bool lost = Chance(bad ? chain.loss_bad : chain.loss_good);
+  if (Chance(bad ? chain.bad_to_good : chain.good_to_bad)) bad = !bad;
+  return lost;
+}
+
 Action FaultInjector::Decide(const World& world, const ChannelKey& channel) {
   if (!spec_.any() || channel.from == messages::kHarnessId) return Action::kDeliver;  // starts are not network traffic
   if (spec_.Cut(channel.from, channel.to, world.Head(channel).session)) return Action::kDrop;
-  if (spec_.drop > 0.0 && UnitDraw(rng_) < spec_.drop) return Action::kDrop;
-  if (spec_.duplicate > 0.0 && UnitDraw(rng_) < spec_.duplicate) return Action::kDuplicate;
-  if (spec_.delay > 0.0 && world.Pending(channel) > 1 && UnitDraw(rng_) < spec_.delay) return Action::kDelay;
+  // Both losses are drawn, in this order, so that the chain steps once per attempt.
+  const bool dropped = Chance(spec_.drop);
+  const bool burst_lost = spec_.burst && BurstLoses(channel);
+  if (dropped || burst_lost) return Action::kDrop;
+  if (Chance(spec_.duplicate)) return Action::kDuplicate;
+  if (world.Pending(channel) > 1 && Chance(spec_.delay)) return Action::kDelay;
   return Action::kDeliver;
 }
 

@@ -4,6 +4,7 @@
 /// parser and formatter, and the injector that turns a scheduled delivery into a fault.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
@@ -30,43 +31,70 @@ struct Crash {
   [[nodiscard]] bool operator==(const Crash&) const = default;
 };
 
+/// Bursty loss after Gilbert and Elliott: every directed link between robots has its own
+/// two-state Markov chain, Good and Bad. A delivery attempted on the link is lost with the
+/// loss probability of the link's current state, then the chain makes one transition
+/// (Good → Bad with probability good_to_bad, Bad → Good with bad_to_good). Chains start Good.
+/// Stationary mean loss: π_B = PGB / (PGB + PBG), π_G = 1 − π_B, mean = π_G·LG + π_B·LB
+/// (MeanLoss). With LG = 0 and LB = 1 a burst of losses lasts 1 / PBG deliveries on average.
+struct BurstLoss {
+  double good_to_bad = 0.0;  ///< PGB: per delivery on the link, Good → Bad.
+  double bad_to_good = 0.0;  ///< PBG: per delivery on the link, Bad → Good.
+  double loss_good = 0.0;    ///< LG: loss probability in Good.
+  double loss_bad = 1.0;     ///< LB: loss probability in Bad.
+  /// π_G·LG + π_B·LB with π_B = PGB / (PGB + PBG); LG when PGB = 0 (the chain never leaves Good).
+  [[nodiscard]] double MeanLoss() const;
+  [[nodiscard]] bool operator==(const BurstLoss&) const = default;
+};
+
 /// Faults, off by default. Grammar (comma-separated, each key at most once):
 ///   drop=P, dup=P, delay=P      rates per delivery, drop in [0, 1], dup and delay in [0, 0.99]
 ///                               (at 1 a run never ends); delay moves the head behind the
 ///                               other messages of its channel: bounded by that channel's length;
+///   burst=PGB:PBG               Gilbert–Elliott loss on every link (BurstLoss), switching
+///                               probabilities per delivery on that link, each in [0, 1];
+///   burst_loss=LG:LB            the chain's loss in Good and in Bad (default 0:1; needs burst);
 ///   partition=R+R+…@A-B         robots R cut off for epochs A … B (0 ≤ A ≤ B);
 ///   crash=R@E                   robot R crash-stops at epoch E ≥ 0;
 ///   seed=N                      the fault stream's seed (default: the run's).
+/// The chain's loss and `drop` are independent: a link loses with 1 − (1 − drop)(1 − mean).
 /// Reordering across channels is the schedule's business (random, pct): every channel is FIFO.
 struct FaultSpec {
   double drop = 0.0;
   double duplicate = 0.0;
   double delay = 0.0;
   std::optional<Partition> partition;
+  std::optional<BurstLoss> burst;     ///< Gilbert–Elliott loss on every link, when set.
   std::optional<Crash> crash;
   std::optional<std::uint64_t> seed;  ///< Defaults to the run's seed.
 
-  /// True when any fault is configured.
-  [[nodiscard]] bool any() const { return drop > 0.0 || duplicate > 0.0 || delay > 0.0 || partition || crash; }
+  /// True when any fault is configured (any key but seed).
+  [[nodiscard]] bool any() const { return drop > 0.0 || duplicate > 0.0 || delay > 0.0 || burst || partition || crash; }
   /// True when robot `robot` has crashed by `epoch`.
   [[nodiscard]] bool Crashed(int robot, int epoch) const { return crash && crash->robot == robot && epoch >= crash->epoch; }
   /// True when a message of `epoch` from `from` to `to` (robots, not the harness) cannot pass:
   /// the partition separates them, or either has crashed.
   [[nodiscard]] bool Cut(int from, int to, int epoch) const;
+  /// Same configuration, key for key (rates compared exactly).
+  [[nodiscard]] bool operator==(const FaultSpec&) const = default;
 };
 
 /// Parses the `--faults` grammar. Throws std::invalid_argument with a one-line message
 /// naming the offending item (unknown or repeated key, bad number, rate outside [0, 1], bad
-/// robot set or epoch span).
+/// robot set or epoch span, burst_loss without burst). An io::InputError on field "--faults".
 [[nodiscard]] FaultSpec ParseFaultSpec(const std::string& text);
 
-/// The spec in its grammar (ParseFaultSpec(FormatFaultSpec(s)) == s up to rate rounding).
+/// The spec in its grammar (ParseFaultSpec(FormatFaultSpec(s)) == s: rates are written with 17
+/// significant digits, which read back to the same double).
 [[nodiscard]] std::string FormatFaultSpec(const FaultSpec& spec);
 
 /// Turns a chosen delivery into a fault: a drop when FaultSpec::Cut holds for the head
-/// message (its session is the epoch), else by the configured rates, checked in the order
-/// drop, dup, delay (delay only when the channel holds another message to overtake it).
-/// Harness messages (ticks, delivery reports) are never faulted.
+/// message (its session is the epoch); else a drop when the `drop` draw loses it or the link's
+/// Gilbert–Elliott chain does (the chain takes its step on every delivery attempted on the
+/// link that is not cut, whatever the other draw said); else dup, then delay (delay only when
+/// the channel holds another message to overtake it). Each draw is made only when its
+/// probability is positive, so a spec without burst draws exactly what it drew before burst
+/// existed. Harness messages (ticks, delivery reports) are never faulted.
 class FaultInjector {
  public:
   FaultInjector(const FaultSpec& spec, std::uint64_t seed) : spec_(spec), rng_(seed) {}
@@ -74,8 +102,14 @@ class FaultInjector {
   [[nodiscard]] Action Decide(const World& world, const ChannelKey& channel);
 
  private:
+  // True with probability p (one draw when 0 < p).
+  [[nodiscard]] bool Chance(double p);
+  // Whether the chain of `channel` loses this delivery; then advances it one transition.
+  [[nodiscard]] bool BurstLoses(const ChannelKey& channel);
+
   FaultSpec spec_;
   std::mt19937_64 rng_;
+  std::map<ChannelKey, bool> bad_;  // Gilbert–Elliott state per link: true = Bad (absent = Good)
 };
 
 }  // namespace cuvtrack::network
