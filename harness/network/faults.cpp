@@ -100,6 +100,30 @@ std::pair<double, double> RatePair(const std::string& key, const std::string& va
   return {x, Rate(key + " " + second, parts[1])};
 }
 
+// "A>B:P+C>D:Q+…".
+std::map<ChannelKey, double> ParseLinks(const std::string& value) {
+  std::map<ChannelKey, double> links;
+  for (const std::string& item : Split(value, '+')) {
+    const std::size_t arrow = item.find('>');
+    const std::size_t colon = item.find(':', arrow == std::string::npos ? 0 : arrow);
+    if (arrow == std::string::npos || colon == std::string::npos) BadFaults("link '" + item + "' is not FROM>TO:P");
+    const std::string name = item.substr(0, colon);
+    const ChannelKey link{SmallInt(item.substr(0, arrow), "link robot"), SmallInt(item.substr(arrow + 1, colon - arrow - 1), "link robot")};
+    if (link.from == link.to) BadFaults("link '" + name + "' leads from a robot to itself");
+    const double p = Rate("link " + name, item.substr(colon + 1));
+    if (!links.emplace(link, p).second) BadFaults("link '" + name + "' given twice");
+  }
+  return links;
+}
+
+std::string LinksText(const std::map<ChannelKey, double>& links) {
+  std::string text;
+  for (const auto& [link, p] : links) {
+    text += (text.empty() ? "" : "+") + std::to_string(link.from) + ">" + std::to_string(link.to) + ":" + RateText(p);
+  }
+  return text;
+}
+
 std::string RatePairText(double x, double y) { return RateText(x) + ":" + RateText(y); }
 
 }  // namespace
@@ -141,6 +165,8 @@ FaultSpec ParseFaultSpec(const std::string& text) {
       spec.duplicate = Rate(key, value, kMaxRepeatRate);
     } else if (key == "delay") {
       spec.delay = Rate(key, value, kMaxRepeatRate);
+    } else if (key == "link") {
+      spec.links = ParseLinks(value);
     } else if (key == "burst") {
       const auto [good_to_bad, bad_to_good] = RatePair(key, value, "PGB", "PBG");
       spec.burst = BurstLoss{.good_to_bad = good_to_bad, .bad_to_good = bad_to_good};
@@ -151,7 +177,7 @@ FaultSpec ParseFaultSpec(const std::string& text) {
     } else if (key == "crash") {
       spec.crash = ParseCrash(value);
     } else {
-      BadFaults("unknown key '" + key + "' (expected drop, dup, delay, burst, burst_loss, partition, crash, seed)");
+      BadFaults("unknown key '" + key + "' (expected drop, dup, delay, link, burst, burst_loss, partition, crash, seed)");
     }
   }
   if (!text.empty() && text.back() == ',') BadFaults("trailing ','");
@@ -167,6 +193,7 @@ std::string FormatFaultSpec(const FaultSpec& spec) {
   if (spec.drop > 0.0) items.push_back("drop=" + RateText(spec.drop));
   if (spec.duplicate > 0.0) items.push_back("dup=" + RateText(spec.duplicate));
   if (spec.delay > 0.0) items.push_back("delay=" + RateText(spec.delay));
+  if (!spec.links.empty()) items.push_back("link=" + LinksText(spec.links));
   if (const std::optional<BurstLoss>& b = spec.burst) {
     items.push_back("burst=" + RatePairText(b->good_to_bad, b->bad_to_good));
     if (b->loss_good != BurstLoss{}.loss_good || b->loss_bad != BurstLoss{}.loss_bad) {
@@ -199,7 +226,7 @@ Action FaultInjector::Decide(const World& world, const ChannelKey& channel) {
   if (!spec_.any() || channel.from == messages::kHarnessId) return Action::kDeliver;  // starts are not network traffic
   if (spec_.Cut(channel.from, channel.to, world.Head(channel).session)) return Action::kDrop;
   // Both losses are drawn, in this order, so that the chain steps once per attempt.
-  const bool dropped = Chance(spec_.drop);
+  const bool dropped = Chance(spec_.DropRate(channel));
   const bool burst_lost = spec_.burst && BurstLoses(channel);
   if (dropped || burst_lost) return Action::kDrop;
   if (Chance(spec_.duplicate)) return Action::kDuplicate;

@@ -51,25 +51,37 @@ struct BurstLoss {
 ///   drop=P, dup=P, delay=P      rates per delivery, drop in [0, 1], dup and delay in [0, 0.99]
 ///                               (at 1 a run never ends); delay moves the head behind the
 ///                               other messages of its channel: bounded by that channel's length;
+///   link=A>B:P+C>D:Q+…          the directed link A → B loses with probability P in [0, 1]
+///                               instead of `drop` (B → A keeps `drop` unless listed too);
+///                               A ≠ B, each link at most once;
 ///   burst=PGB:PBG               Gilbert–Elliott loss on every link (BurstLoss), switching
 ///                               probabilities per delivery on that link, each in [0, 1];
 ///   burst_loss=LG:LB            the chain's loss in Good and in Bad (default 0:1; needs burst);
 ///   partition=R+R+…@A-B         robots R cut off for epochs A … B (0 ≤ A ≤ B);
 ///   crash=R@E                   robot R crash-stops at epoch E ≥ 0;
 ///   seed=N                      the fault stream's seed (default: the run's).
-/// The chain's loss and `drop` are independent: a link loses with 1 − (1 − drop)(1 − mean).
+/// The chain's loss and the link's i.i.d. rate p (its `link` rate, else `drop`) are
+/// independent: a link loses with 1 − (1 − p)(1 − mean).
 /// Reordering across channels is the schedule's business (random, pct): every channel is FIFO.
 struct FaultSpec {
   double drop = 0.0;
   double duplicate = 0.0;
   double delay = 0.0;
   std::optional<Partition> partition;
+  std::map<ChannelKey, double> links;  ///< `link` rates, replacing `drop` on those links.
   std::optional<BurstLoss> burst;     ///< Gilbert–Elliott loss on every link, when set.
   std::optional<Crash> crash;
   std::optional<std::uint64_t> seed;  ///< Defaults to the run's seed.
 
   /// True when any fault is configured (any key but seed).
-  [[nodiscard]] bool any() const { return drop > 0.0 || duplicate > 0.0 || delay > 0.0 || burst || partition || crash; }
+  [[nodiscard]] bool any() const {
+    return drop > 0.0 || duplicate > 0.0 || delay > 0.0 || !links.empty() || burst || partition || crash;
+  }
+  /// The i.i.d. loss rate of a link: its `link` rate when listed, else `drop`.
+  [[nodiscard]] double DropRate(const ChannelKey& link) const {
+    const auto it = links.find(link);
+    return it == links.end() ? drop : it->second;
+  }
   /// True when robot `robot` has crashed by `epoch`.
   [[nodiscard]] bool Crashed(int robot, int epoch) const { return crash && crash->robot == robot && epoch >= crash->epoch; }
   /// True when a message of `epoch` from `from` to `to` (robots, not the harness) cannot pass:
@@ -81,7 +93,7 @@ struct FaultSpec {
 
 /// Parses the `--faults` grammar. Throws std::invalid_argument with a one-line message
 /// naming the offending item (unknown or repeated key, bad number, rate outside [0, 1], bad
-/// robot set or epoch span, burst_loss without burst). An io::InputError on field "--faults".
+/// robot set or epoch span, burst_loss without burst, a malformed, looping or repeated link). An io::InputError on field "--faults".
 [[nodiscard]] FaultSpec ParseFaultSpec(const std::string& text);
 
 /// The spec in its grammar (ParseFaultSpec(FormatFaultSpec(s)) == s: rates are written with 17
@@ -89,12 +101,13 @@ struct FaultSpec {
 [[nodiscard]] std::string FormatFaultSpec(const FaultSpec& spec);
 
 /// Turns a chosen delivery into a fault: a drop when FaultSpec::Cut holds for the head
-/// message (its session is the epoch); else a drop when the `drop` draw loses it or the link's
+/// message (its session is the epoch); else a drop when the link's i.i.d. draw
+/// (FaultSpec::DropRate) loses it or the link's
 /// Gilbert–Elliott chain does (the chain takes its step on every delivery attempted on the
 /// link that is not cut, whatever the other draw said); else dup, then delay (delay only when
 /// the channel holds another message to overtake it). Each draw is made only when its
-/// probability is positive, so a spec without burst draws exactly what it drew before burst
-/// existed. Harness messages (ticks, delivery reports) are never faulted.
+/// probability is positive, so a spec without burst and link draws exactly what it drew
+/// before they existed. Harness messages (ticks, delivery reports) are never faulted.
 class FaultInjector {
  public:
   FaultInjector(const FaultSpec& spec, std::uint64_t seed) : spec_(spec), rng_(seed) {}

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -142,7 +143,7 @@ TEST(FaultsTest, RejectsBadFaultSpecsNamingTheProblem) {
   EXPECT_EQ(message("crash=3"), "--faults: crash '3' is not ROBOT@EPOCH");
   EXPECT_EQ(message("crash=3@-1"), "--faults: crash epoch '-1' is not a non-negative integer");
   EXPECT_EQ(message("seed="), "--faults: seed '' is not an unsigned integer");
-  EXPECT_EQ(message("loss=0.1"), "--faults: unknown key 'loss' (expected drop, dup, delay, burst, burst_loss, partition, crash, seed)");
+  EXPECT_EQ(message("loss=0.1"), "--faults: unknown key 'loss' (expected drop, dup, delay, link, burst, burst_loss, partition, crash, seed)");
 }
 
 TEST(FaultsTest, InjectorDropsWhatCrossesTheCut) {
@@ -263,14 +264,81 @@ TEST(FaultsTest, WithoutNewKeysDecisionsAreThoseOfTheOldInjector) {
     std::mt19937_64 reference(2024);
     FaultSpec inert = spec;
     inert.burst = BurstLoss{.good_to_bad = 0.0, .bad_to_good = 0.0, .loss_good = 0.0, .loss_bad = 1.0};
+    inert.links[ChannelKey{5, 6}] = 0.9;  // a link no message takes
     FaultInjector with_inert(inert, 2024);
     for (int k = 0; k < 5000; ++k) {
       const ChannelKey& link = k % 2 == 0 ? kLink01 : kLink10;
       const Action expected = DecideAsBefore(spec, reference, world, link);
       ASSERT_EQ(faults.Decide(world, link), expected) << text << " decision " << k;
-      ASSERT_EQ(with_inert.Decide(world, link), expected) << text << " with burst=0:0, decision " << k;
+      ASSERT_EQ(with_inert.Decide(world, link), expected) << text << " with burst=0:0 and link=5>6:0.9, decision " << k;
     }
   }
+}
+
+TEST(FaultsTest, ParsesAndFormatsLinks) {
+  const FaultSpec spec = ParseFaultSpec("link=2>0:0.5+0>1:0.25,drop=0.125");
+  EXPECT_EQ(spec.links, (std::map<ChannelKey, double>{{{0, 1}, 0.25}, {{2, 0}, 0.5}}));
+  EXPECT_EQ(FormatFaultSpec(spec), "drop=0.125,link=0>1:0.25+2>0:0.5") << "links ascending";
+  EXPECT_EQ(ParseFaultSpec(FormatFaultSpec(spec)), spec);
+  EXPECT_EQ(spec.DropRate({0, 1}), 0.25);
+  EXPECT_EQ(spec.DropRate({1, 0}), 0.125) << "the other direction keeps drop";
+  EXPECT_EQ(spec.DropRate({2, 0}), 0.5);
+  EXPECT_TRUE(ParseFaultSpec("link=0>1:0").any());
+  const FaultSpec odd = ParseFaultSpec("link=3>1:0.1+1>3:0.30000000000000004,burst=0.5:0.5");
+  EXPECT_EQ(ParseFaultSpec(FormatFaultSpec(odd)), odd);
+}
+
+TEST(FaultsTest, RejectsBadLinksNamingTheItem) {
+  EXPECT_EQ(ErrorOf("link=0-1:0.3"), "--faults: link '0-1:0.3' is not FROM>TO:P");
+  EXPECT_EQ(ErrorOf("link=0>1"), "--faults: link '0>1' is not FROM>TO:P");
+  EXPECT_EQ(ErrorOf("link=0:0.1>1"), "--faults: link '0:0.1>1' is not FROM>TO:P");
+  EXPECT_EQ(ErrorOf("link="), "--faults: link '' is not FROM>TO:P");
+  EXPECT_EQ(ErrorOf("link=0>1:0.1+"), "--faults: link '' is not FROM>TO:P");
+  EXPECT_EQ(ErrorOf("link=1>1:0.2"), "--faults: link '1>1' leads from a robot to itself");
+  EXPECT_EQ(ErrorOf("link=0>1:0.2+2>0:0.1+0>1:0.3"), "--faults: link '0>1' given twice");
+  EXPECT_EQ(ErrorOf("link=0>1:1.5"), "--faults: link 0>1 must be in [0, 1], got 1.5");
+  EXPECT_EQ(ErrorOf("link=0>1:"), "--faults: link 0>1 '' is not a number");
+  EXPECT_EQ(ErrorOf("link=0>x:0.1"), "--faults: link robot 'x' is not a non-negative integer");
+  EXPECT_EQ(ErrorOf("link=-1>0:0.1"), "--faults: link robot '-1' is not a non-negative integer");
+  EXPECT_EQ(ErrorOf("link=0>1:0.1,link=1>0:0.1"), "--faults: key 'link' given twice");
+}
+
+TEST(FaultsTest, LinkLossIsAsymmetric) {
+  constexpr int kDeliveries = 100000;
+  const World world = TwoWayWorld();
+  const auto rate = [&](const std::string& text, const ChannelKey& link) {
+    FaultInjector faults(ParseFaultSpec(text), 9);
+    return LossRate(Losses(faults, world, link, kDeliveries));
+  };
+  const double tolerance = 4.0 * std::sqrt(0.25 / kDeliveries);
+  EXPECT_NEAR(rate("link=0>1:0.3", kLink01), 0.3, tolerance);
+  EXPECT_EQ(rate("link=0>1:0.3", kLink10), 0.0) << "1→0 is clean";
+  EXPECT_NEAR(rate("drop=0.2,link=0>1:0.5", kLink10), 0.2, tolerance) << "an unlisted link keeps drop";
+  EXPECT_NEAR(rate("drop=0.2,link=0>1:0.5", kLink01), 0.5, tolerance) << "a listed link's rate replaces drop";
+  EXPECT_EQ(rate("drop=0.2,link=1>0:0", kLink10), 0.0);
+  // Both links in one run: each keeps its own rate whatever the other does.
+  FaultInjector both(ParseFaultSpec("link=0>1:0.4+1>0:0.1"), 4);
+  std::vector<bool> forward;
+  std::vector<bool> backward;
+  for (int k = 0; k < kDeliveries; ++k) {
+    forward.push_back(both.Decide(world, kLink01) == Action::kDrop);
+    backward.push_back(both.Decide(world, kLink10) == Action::kDrop);
+  }
+  EXPECT_NEAR(LossRate(forward), 0.4, tolerance);
+  EXPECT_NEAR(LossRate(backward), 0.1, tolerance);
+}
+
+// A link's i.i.d. rate and its chain lose independently: 1 − (1 − p)(1 − mean).
+TEST(FaultsTest, LinkRateAndBurstCombineIndependently) {
+  constexpr int kDeliveries = 200000;
+  const World world = TwoWayWorld();
+  const FaultSpec spec = ParseFaultSpec("link=0>1:0.25,burst=0.02:0.2");
+  FaultInjector faults(spec, 21);
+  const double expected = 1.0 - (1.0 - 0.25) * (1.0 - spec.burst->MeanLoss());
+  EXPECT_NEAR(LossRate(Losses(faults, world, kLink01, kDeliveries)), expected, 4.0 * BurstStandardError(*spec.burst, kDeliveries));
+  FaultInjector other_way(spec, 21);
+  EXPECT_NEAR(LossRate(Losses(other_way, world, kLink10, kDeliveries)), spec.burst->MeanLoss(),
+              4.0 * BurstStandardError(*spec.burst, kDeliveries));
 }
 
 }  // namespace
