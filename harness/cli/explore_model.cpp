@@ -1,5 +1,6 @@
 #include "harness/cli/explore_model.h"
 
+#include "harness/network/faults.h"
 #include "harness/network/protocol_model.h"
 #include "harness/network/scenario.h"
 #include "harness/network/strict_json.h"
@@ -13,17 +14,20 @@ ExploreTarget BuildExploreTarget(const nlohmann::json& document, const network::
     const sim::SimScenario scenario = sim::ParseSimScenarioJson(document);
     const network::FaultSpec spec = faults != nullptr ? *faults : scenario.faults;
     network::Model model = sim::BuildClosedLoopModel(scenario, std::nullopt, spec);
+    network::ConfigureWorld(spec, &model.initial);
     std::vector<std::string> properties = model.properties;
     return ExploreTarget{
         .model = std::move(model), .source = document, .properties = std::move(properties), .protocol = "robot", .faults = spec};
   }
   network::Scenario scenario = network::ParseScenarioJson(document);
   network::Model model = network::BuildModel(scenario);
+  network::FaultSpec spec = faults != nullptr ? *faults : network::FaultSpec{};
+  network::ConfigureWorld(spec, &model.initial);
   return ExploreTarget{.model = std::move(model),
                        .source = scenario.source,
                        .properties = scenario.properties,
                        .protocol = std::string(network::ProtocolName(scenario.protocol)),
-                       .faults = faults != nullptr ? *faults : network::FaultSpec{}};
+                       .faults = std::move(spec)};
 }
 
 ExploreTarget ReadExploreTarget(const std::string& path, const network::FaultSpec* faults) {

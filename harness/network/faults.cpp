@@ -78,6 +78,15 @@ Crash ParseCrash(const std::string& value) {
   return Crash{SmallInt(value.substr(0, at), "crash robot"), SmallInt(value.substr(at + 1), "crash epoch")};
 }
 
+// "P" or "P@K".
+LateDelivery ParseLate(const std::string& value) {
+  const std::size_t at = value.find('@');
+  LateDelivery late{.rate = Rate("late", value.substr(0, at)), .epochs = 1};
+  if (at != std::string::npos) late.epochs = SmallInt(value.substr(at + 1), "late epochs");
+  if (late.epochs < 1) BadFaults("late '" + value + "' must wait at least 1 epoch");
+  return late;
+}
+
 // Every piece of `text` between separators, empty ones included ("a::b" has three).
 std::vector<std::string> Split(const std::string& text, char separator) {
   std::vector<std::string> pieces(1);
@@ -172,12 +181,14 @@ FaultSpec ParseFaultSpec(const std::string& text) {
       spec.burst = BurstLoss{.good_to_bad = good_to_bad, .bad_to_good = bad_to_good};
     } else if (key == "burst_loss") {
       burst_loss = RatePair(key, value, "LG", "LB");
+    } else if (key == "late") {
+      spec.late = ParseLate(value);
     } else if (key == "partition") {
       spec.partition = ParsePartition(value);
     } else if (key == "crash") {
       spec.crash = ParseCrash(value);
     } else {
-      BadFaults("unknown key '" + key + "' (expected drop, dup, delay, link, burst, burst_loss, partition, crash, seed)");
+      BadFaults("unknown key '" + key + "' (expected drop, dup, delay, link, burst, burst_loss, late, partition, crash, seed)");
     }
   }
   if (!text.empty() && text.back() == ',') BadFaults("trailing ','");
@@ -200,6 +211,7 @@ std::string FormatFaultSpec(const FaultSpec& spec) {
       items.push_back("burst_loss=" + RatePairText(b->loss_good, b->loss_bad));
     }
   }
+  if (spec.late) items.push_back("late=" + RateText(spec.late->rate) + "@" + std::to_string(spec.late->epochs));
   if (spec.partition) {
     std::string robots;
     for (const int r : spec.partition->robots) robots += (robots.empty() ? "" : "+") + std::to_string(r);
@@ -211,6 +223,8 @@ std::string FormatFaultSpec(const FaultSpec& spec) {
   for (const std::string& i : items) text += (text.empty() ? "" : ",") + i;
   return text;
 }
+
+void ConfigureWorld(const FaultSpec& spec, World* world) { world->set_late_epochs(spec.late ? spec.late->epochs : 1); }
 
 bool FaultInjector::Chance(double p) { return p > 0.0 && UnitDraw(rng_) < p; }
 
@@ -229,6 +243,7 @@ Action FaultInjector::Decide(const World& world, const ChannelKey& channel) {
   const bool dropped = Chance(spec_.DropRate(channel));
   const bool burst_lost = spec_.burst && BurstLoses(channel);
   if (dropped || burst_lost) return Action::kDrop;
+  if (spec_.late && Chance(spec_.late->rate)) return Action::kLate;
   if (Chance(spec_.duplicate)) return Action::kDuplicate;
   if (world.Pending(channel) > 1 && Chance(spec_.delay)) return Action::kDelay;
   return Action::kDeliver;

@@ -47,6 +47,17 @@ struct BurstLoss {
   [[nodiscard]] bool operator==(const BurstLoss&) const = default;
 };
 
+/// Delivery after the run has moved on: a message is parked (Action::kLate) and comes back
+/// to the tail of its channel once a harness message of session ≥ its session + `epochs` is
+/// queued (World::late_epochs). In a closed loop that is a tick `epochs` epochs later, so the
+/// receiver gets it in a later epoch (and counts it stale); in a world without a driver no
+/// later session comes and a late message is lost.
+struct LateDelivery {
+  double rate = 0.0;  ///< Probability per delivery, in [0, 1].
+  int epochs = 1;     ///< K ≥ 1.
+  [[nodiscard]] bool operator==(const LateDelivery&) const = default;
+};
+
 /// Faults, off by default. Grammar (comma-separated, each key at most once):
 ///   drop=P, dup=P, delay=P      rates per delivery, drop in [0, 1], dup and delay in [0, 0.99]
 ///                               (at 1 a run never ends); delay moves the head behind the
@@ -57,6 +68,8 @@ struct BurstLoss {
 ///   burst=PGB:PBG               Gilbert–Elliott loss on every link (BurstLoss), switching
 ///                               probabilities per delivery on that link, each in [0, 1];
 ///   burst_loss=LG:LB            the chain's loss in Good and in Bad (default 0:1; needs burst);
+///   late=P or late=P@K          else (not lost) the message is parked with probability P and
+///                               delivered K ≥ 1 epochs later (LateDelivery; K = 1 by default);
 ///   partition=R+R+…@A-B         robots R cut off for epochs A … B (0 ≤ A ≤ B);
 ///   crash=R@E                   robot R crash-stops at epoch E ≥ 0;
 ///   seed=N                      the fault stream's seed (default: the run's).
@@ -70,12 +83,13 @@ struct FaultSpec {
   std::optional<Partition> partition;
   std::map<ChannelKey, double> links;  ///< `link` rates, replacing `drop` on those links.
   std::optional<BurstLoss> burst;     ///< Gilbert–Elliott loss on every link, when set.
+  std::optional<LateDelivery> late;   ///< Parking, when set.
   std::optional<Crash> crash;
   std::optional<std::uint64_t> seed;  ///< Defaults to the run's seed.
 
   /// True when any fault is configured (any key but seed).
   [[nodiscard]] bool any() const {
-    return drop > 0.0 || duplicate > 0.0 || delay > 0.0 || !links.empty() || burst || partition || crash;
+    return drop > 0.0 || duplicate > 0.0 || delay > 0.0 || !links.empty() || burst || late || partition || crash;
   }
   /// The i.i.d. loss rate of a link: its `link` rate when listed, else `drop`.
   [[nodiscard]] double DropRate(const ChannelKey& link) const {
@@ -93,21 +107,26 @@ struct FaultSpec {
 
 /// Parses the `--faults` grammar. Throws std::invalid_argument with a one-line message
 /// naming the offending item (unknown or repeated key, bad number, rate outside [0, 1], bad
-/// robot set or epoch span, burst_loss without burst, a malformed, looping or repeated link). An io::InputError on field "--faults".
+/// robot set or epoch span, burst_loss without burst, a malformed, looping or repeated link,
+/// a late delay below one epoch). An io::InputError on field "--faults".
 [[nodiscard]] FaultSpec ParseFaultSpec(const std::string& text);
 
 /// The spec in its grammar (ParseFaultSpec(FormatFaultSpec(s)) == s: rates are written with 17
 /// significant digits, which read back to the same double).
 [[nodiscard]] std::string FormatFaultSpec(const FaultSpec& spec);
 
+/// Tells `world` what it must know itself of `spec`: how long a parked message waits
+/// (World::set_late_epochs). Whoever builds a world that runs under `spec` calls it.
+void ConfigureWorld(const FaultSpec& spec, World* world);
+
 /// Turns a chosen delivery into a fault: a drop when FaultSpec::Cut holds for the head
 /// message (its session is the epoch); else a drop when the link's i.i.d. draw
 /// (FaultSpec::DropRate) loses it or the link's
 /// Gilbert–Elliott chain does (the chain takes its step on every delivery attempted on the
-/// link that is not cut, whatever the other draw said); else dup, then delay (delay only when
+/// link that is not cut, whatever the other draw said); else late; else dup, then delay (delay only when
 /// the channel holds another message to overtake it). Each draw is made only when its
-/// probability is positive, so a spec without burst and link draws exactly what it drew
-/// before they existed. Harness messages (ticks, delivery reports) are never faulted.
+/// probability is positive, so a spec without burst, link and late draws exactly what it
+/// drew before they existed. Harness messages (ticks, delivery reports) are never faulted.
 class FaultInjector {
  public:
   FaultInjector(const FaultSpec& spec, std::uint64_t seed) : spec_(spec), rng_(seed) {}

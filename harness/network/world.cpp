@@ -8,7 +8,7 @@
 
 namespace cuvtrack::network {
 namespace {
-constexpr std::array<std::string_view, 4> kActionNames = {"deliver", "drop", "dup", "delay"};
+constexpr std::array<std::string_view, 5> kActionNames = {"deliver", "drop", "dup", "delay", "late"};
 }  // namespace
 
 std::string_view ActionName(Action action) { return kActionNames.at(static_cast<std::size_t>(action)); }
@@ -77,17 +77,37 @@ void World::Tick(messages::Message tick) {
   if (tick.kind != messages::Kind::kStart || tick.from != messages::kHarnessId) {
     throw std::invalid_argument("World::Tick: a tick is a start message from the harness");
   }
-  const int id = tick.to;
-  static_cast<void>(IndexOf(id));
-  QueueOf(ChannelKey{messages::kHarnessId, id}).push_back(std::move(tick));
+  static_cast<void>(IndexOf(tick.to));
+  QueueFromHarness(std::move(tick));
 }
 
-void World::QueueStart(int id) {
-  QueueOf(ChannelKey{messages::kHarnessId, id}).push_back(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, id, id));
+void World::QueueStart(int id) { QueueFromHarness(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, id, id)); }
+
+void World::QueueFromHarness(messages::Message message) {
+  const int session = message.session;
+  QueueOf(ChannelKey{messages::kHarnessId, message.to}).push_back(std::move(message));
+  Unpark(session);
+}
+
+void World::Unpark(int session) {
+  if (parked_.empty()) return;
+  const auto due = std::stable_partition(parked_.begin(), parked_.end(), [session](const ParkedMessage& p) { return p.release > session; });
+  for (auto it = due; it != parked_.end(); ++it) QueueOf(it->channel).push_back(std::move(it->message));
+  parked_.erase(due, parked_.end());
+}
+
+void World::set_late_epochs(int epochs) {
+  if (epochs < 1) throw std::invalid_argument("World: late epochs must be >= 1, got " + std::to_string(epochs));
+  late_epochs_ = epochs;
 }
 
 World::World(const World& other)
-    : ids_(other.ids_), channels_(other.channels_), steps_(other.steps_), driver_(other.driver_ ? other.driver_->Clone() : nullptr) {
+    : ids_(other.ids_),
+      channels_(other.channels_),
+      parked_(other.parked_),
+      late_epochs_(other.late_epochs_),
+      steps_(other.steps_),
+      driver_(other.driver_ ? other.driver_->Clone() : nullptr) {
   agents_.reserve(other.agents_.size());
   for (const auto& a : other.agents_) agents_.push_back(a->Clone());
 }
@@ -174,8 +194,8 @@ void World::Post(int sender, agent::Outbox outbox) {
       // Neighbour discovery: a beacon's sender learns whom it reached (other broadcasts reach
       // the same robots within an epoch, so they need no report).
       if (m.kind == messages::Kind::kBeacon) {
-        QueueOf(ChannelKey{messages::kHarnessId, sender}).push_back(agent::MakeMessage(
-            messages::Kind::kReach, messages::kHarnessId, sender, m.session, {receivers.begin(), receivers.end()}));
+        QueueFromHarness(
+            agent::MakeMessage(messages::Kind::kReach, messages::kHarnessId, sender, m.session, {receivers.begin(), receivers.end()}));
       }
       continue;
     }
@@ -241,6 +261,10 @@ TraceEntry World::Apply(const Step& step) {
     case Action::kDuplicate:
       message = queue.front();
       break;
+    case Action::kLate:
+      parked_.push_back(ParkedMessage{queue.front().session + std::int64_t{late_epochs_}, step.channel, std::move(queue.front())});
+      queue.erase(queue.begin());
+      break;
   }
   if (queue.empty()) Retire(it);
   if (step.action == Action::kDeliver || step.action == Action::kDuplicate) Dispatch(message);
@@ -257,6 +281,11 @@ void World::AppendState(std::string* out) const {
     w.I32(key.to);
     w.U32(static_cast<std::uint32_t>(queue.size()));
     for (const messages::Message& m : queue) messages::AppendEncoded(m, out);
+  }
+  w.U32(static_cast<std::uint32_t>(parked_.size()));
+  for (const ParkedMessage& p : parked_) {
+    w.U64(static_cast<std::uint64_t>(p.release));
+    messages::AppendEncoded(p.message, out);  // the message names its channel
   }
   if (driver_) driver_->AppendState(out);
 }

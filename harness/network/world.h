@@ -30,9 +30,10 @@ enum class Action : std::uint8_t {
   kDrop = 1,       ///< Discard the head (fault).
   kDuplicate = 2,  ///< Hand a copy of the head to its receiver and keep the head (fault).
   kDelay = 3,      ///< Move the head behind the other messages of its channel (fault).
+  kLate = 4,       ///< Park the head until the run has moved on by World::late_epochs() (fault).
 };
 
-/// "deliver", "drop", "dup", "delay".
+/// "deliver", "drop", "dup", "delay", "late".
 [[nodiscard]] std::string_view ActionName(Action action);
 /// The Action with that name, or nullopt.
 [[nodiscard]] std::optional<Action> ActionFromName(std::string_view name);
@@ -82,6 +83,11 @@ class Driver {
 };
 
 /// Agents and in-flight messages. Copying a World deep-copies every agent (Agent::Clone).
+/// A message parked by a kLate step is not in flight: it goes back to the tail of its channel
+/// as soon as a harness message (tick, start or delivery report) of session ≥ its session +
+/// late_epochs() is queued, in the order the messages were parked; when the run ends first it
+/// is never delivered. The World knows no epochs, only sessions: in a closed loop a
+/// message's session is its epoch and the ticks of epoch e have session e.
 /// A message addressed to messages::kBroadcastId reaches every robot of Driver::Reach (all
 /// other robots without a driver) as one copy each; the sender of a kBeacon broadcast gets a
 /// kReach message from the harness listing them (the link layer's delivery report).
@@ -113,8 +119,14 @@ class World {
   [[nodiscard]] std::size_t Pending(const ChannelKey& channel) const;
   /// The next message of `channel`. Throws std::invalid_argument when it has none.
   [[nodiscard]] const messages::Message& Head(const ChannelKey& channel) const;
-  /// True when nothing is in flight.
+  /// True when nothing is in flight (parked messages are not).
   [[nodiscard]] bool Quiescent() const { return channels_.empty(); }
+  /// Messages parked by kLate steps and not yet back in their channels.
+  [[nodiscard]] std::size_t Parked() const { return parked_.size(); }
+  /// How many sessions a parked message waits (default 1; FaultSpec's late=P@K sets K).
+  [[nodiscard]] int late_epochs() const { return late_epochs_; }
+  /// Sets late_epochs(). Throws std::invalid_argument when `epochs` < 1.
+  void set_late_epochs(int epochs);
 
   /// Applies one step and returns its record. Throws std::invalid_argument when the channel
   /// has nothing in flight, and std::runtime_error when an agent addresses an unknown robot
@@ -151,6 +163,10 @@ class World {
   [[nodiscard]] std::size_t IndexOf(int id) const;
   void Post(int sender, agent::Outbox outbox);
   void QueueStart(int id);
+  // Queues a message from the harness, then takes back what its session releases.
+  void QueueFromHarness(messages::Message message);
+  // Puts every parked message whose release session is ≤ `session` at the tail of its channel.
+  void Unpark(int session);
   void Dispatch(const messages::Message& message);
   // Asks the driver for the next ticks when nothing is in flight.
   void Refill();
@@ -171,6 +187,14 @@ class World {
   // delivery empties a channel and nearly every send opens one, and allocating the node and
   // its queue each time was a tenth of a closed-loop step. Never copied; not part of the state.
   std::vector<Channels::node_type> spare_;
+  // A message out of flight until a harness message of session ≥ `release` is queued.
+  struct ParkedMessage {
+    std::int64_t release = 0;
+    ChannelKey channel;
+    messages::Message message;
+  };
+  std::vector<ParkedMessage> parked_;  // in the order parked
+  int late_epochs_ = 1;
   std::int64_t steps_ = 0;
   std::unique_ptr<Driver> driver_;
 };

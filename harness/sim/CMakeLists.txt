@@ -23,6 +23,7 @@ cuvtrack_add_test(sim_test unit
   test/trial_test.cpp
   test/closed_loop_test.cpp
   test/closed_loop_faults_test.cpp
+  test/network_faults_test.cpp
   test/sweep_test.cpp
   test/sweep_merge_test.cpp
   test/paper_claims_test.cpp

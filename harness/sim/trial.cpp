@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "harness/network/faults.h"
 #include "harness/network/scheduler.h"
 #include "harness/sim/closed_loop.h"
 
@@ -63,6 +64,7 @@ TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
   auto loop = std::make_unique<ClosedLoop>(std::make_shared<const SimScenario>(s), std::move(loop_options));
   std::vector<std::unique_ptr<agent::Agent>> agents = loop->MakeAgents();
   network::World world(std::move(agents), std::move(loop));
+  network::ConfigureWorld(faults, &world);
   std::int64_t fault_steps = 0;
   const std::int64_t deliveries = Deliver(world, options, faults, DeliveryBudget(s.robots.count, StepCount(s)), &fault_steps);
   const auto& done = static_cast<const ClosedLoop&>(*world.driver());

@@ -2,15 +2,22 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <utility>
+
 #include <cmath>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "core/agent/agent.h"
+#include "core/messages/wire.h"
 #include "harness/io/input_error.h"
 #include "harness/network/run.h"
 #include "harness/network/scheduler.h"
 #include "harness/network/test/test_models.h"
+#include "harness/network/explorer.h"
+#include "harness/network/trace.h"
 
 namespace cuvtrack::network {
 namespace {
@@ -143,7 +150,7 @@ TEST(FaultsTest, RejectsBadFaultSpecsNamingTheProblem) {
   EXPECT_EQ(message("crash=3"), "--faults: crash '3' is not ROBOT@EPOCH");
   EXPECT_EQ(message("crash=3@-1"), "--faults: crash epoch '-1' is not a non-negative integer");
   EXPECT_EQ(message("seed="), "--faults: seed '' is not an unsigned integer");
-  EXPECT_EQ(message("loss=0.1"), "--faults: unknown key 'loss' (expected drop, dup, delay, link, burst, burst_loss, partition, crash, seed)");
+  EXPECT_EQ(message("loss=0.1"), "--faults: unknown key 'loss' (expected drop, dup, delay, link, burst, burst_loss, late, partition, crash, seed)");
 }
 
 TEST(FaultsTest, InjectorDropsWhatCrossesTheCut) {
@@ -339,6 +346,257 @@ TEST(FaultsTest, LinkRateAndBurstCombineIndependently) {
   FaultInjector other_way(spec, 21);
   EXPECT_NEAR(LossRate(Losses(other_way, world, kLink10, kDeliveries)), spec.burst->MeanLoss(),
               4.0 * BurstStandardError(*spec.burst, kDeliveries));
+}
+
+// ---- late delivery --------------------------------------------------------------------
+
+// On each tick (session = epoch) sends one request to every other robot; notes the session
+// of every message it receives and the epoch it was in then.
+class EpochAgent final : public agent::Agent {
+ public:
+  EpochAgent(int id, int team) : id_(id), team_(team) {}
+  [[nodiscard]] int id() const override { return id_; }
+  [[nodiscard]] agent::Outbox OnStart() override { return {}; }
+  [[nodiscard]] agent::Outbox OnTick(const messages::Message& tick) override {
+    epoch_ = tick.session;
+    agent::Outbox out;
+    for (int k = 0; k < team_; ++k) {
+      if (k != id_) out.push_back(agent::MakeMessage(messages::Kind::kRequest, id_, k, epoch_));
+    }
+    return out;
+  }
+  [[nodiscard]] agent::Outbox OnMessage(const messages::Message& message) override {
+    received.emplace_back(message.session, epoch_);
+    return {};
+  }
+  [[nodiscard]] std::vector<agent::Wait> waiting_for() const override { return {}; }
+  [[nodiscard]] bool finished() const override { return true; }
+  [[nodiscard]] std::unique_ptr<agent::Agent> Clone() const override { return std::make_unique<EpochAgent>(*this); }
+  void AppendState(std::string* out) const override {
+    messages::ByteWriter w(out);
+    w.I32(epoch_);
+    for (const auto& [session, epoch] : received) {
+      w.I32(session);
+      w.I32(epoch);
+    }
+  }
+  std::vector<std::pair<int, int>> received;  // (session, epoch at receipt)
+
+ private:
+  int id_;
+  int team_;
+  int epoch_ = -1;
+};
+
+// Ticks every robot once per epoch, epochs 0 … epochs − 1, whenever the network is quiet.
+class EpochDriver final : public Driver {
+ public:
+  EpochDriver(int team, int epochs) : team_(team), epochs_(epochs) {}
+  [[nodiscard]] std::unique_ptr<Driver> Clone() const override { return std::make_unique<EpochDriver>(*this); }
+  [[nodiscard]] std::vector<int> Reach(int sender) const override {
+    std::vector<int> others;
+    for (int k = 0; k < team_; ++k) {
+      if (k != sender) others.push_back(k);
+    }
+    return others;
+  }
+  [[nodiscard]] std::vector<messages::Message> OnQuiet(const World& /*world*/) override {
+    std::vector<messages::Message> ticks;
+    if (next_ == epochs_) return ticks;
+    for (int k = 0; k < team_; ++k) ticks.push_back(agent::MakeMessage(messages::Kind::kStart, kHarnessId, k, next_));
+    ++next_;
+    return ticks;
+  }
+  void AppendState(std::string* out) const override { messages::ByteWriter(out).I32(next_); }
+
+ private:
+  int team_;
+  int epochs_;
+  int next_ = 0;
+};
+
+World EpochWorld(int team, int epochs, int late_epochs = 1) {
+  std::vector<std::unique_ptr<agent::Agent>> agents;
+  for (int k = 0; k < team; ++k) agents.push_back(std::make_unique<EpochAgent>(k, team));
+  World world(std::move(agents), std::make_unique<EpochDriver>(team, epochs));
+  world.set_late_epochs(late_epochs);
+  return world;
+}
+
+const EpochAgent& AgentOf(const World& world, int id) { return dynamic_cast<const EpochAgent&>(world.agent(id)); }
+
+void Deliver(World* world, const ChannelKey& channel) { (void)world->Apply(Step{channel, Action::kDeliver}); }
+
+TEST(FaultsTest, ParsesAndFormatsLate) {
+  const FaultSpec once = ParseFaultSpec("late=0.25");
+  ASSERT_TRUE(once.late.has_value());
+  EXPECT_EQ(*once.late, (LateDelivery{.rate = 0.25, .epochs = 1}));
+  EXPECT_TRUE(once.any());
+  EXPECT_EQ(FormatFaultSpec(once), "late=0.25@1");
+  const FaultSpec later = ParseFaultSpec("drop=0.5,late=0.125@3,crash=1@2");
+  EXPECT_EQ(later.late->epochs, 3);
+  EXPECT_EQ(FormatFaultSpec(later), "drop=0.5,late=0.125@3,crash=1@2");
+  for (const FaultSpec& spec : {once, later, ParseFaultSpec("late=0.1@7,link=1>0:0.2,burst=0.1:0.5,burst_loss=0:0.5,seed=4")}) {
+    EXPECT_EQ(ParseFaultSpec(FormatFaultSpec(spec)), spec) << FormatFaultSpec(spec);
+  }
+  EXPECT_EQ(ErrorOf("late=1.5"), "--faults: late must be in [0, 1], got 1.5");
+  EXPECT_EQ(ErrorOf("late=@2"), "--faults: late '' is not a number");
+  EXPECT_EQ(ErrorOf("late=0.1@0"), "--faults: late '0.1@0' must wait at least 1 epoch");
+  EXPECT_EQ(ErrorOf("late=0.1@x"), "--faults: late epochs 'x' is not a non-negative integer");
+  EXPECT_EQ(ErrorOf("late=0.1@"), "--faults: late epochs '' is not a non-negative integer");
+  World world = EpochWorld(2, 1);
+  ConfigureWorld(later, &world);
+  EXPECT_EQ(world.late_epochs(), 3);
+  ConfigureWorld(FaultSpec{}, &world);
+  EXPECT_EQ(world.late_epochs(), 1);
+  EXPECT_THROW(world.set_late_epochs(0), std::invalid_argument);
+}
+
+// A message parked in epoch 0 with K = 2 stays out of flight through epoch 1 and comes back,
+// behind whatever its channel holds, when the ticks of epoch 2 are queued.
+TEST(FaultsTest, AParkedMessageComesBackKEpochsLater) {
+  World world = EpochWorld(2, 4, 2);
+  Deliver(&world, {kHarnessId, 0});
+  Deliver(&world, {kHarnessId, 1});
+  const TraceEntry late = world.Apply(Step{kLink01, Action::kLate});
+  EXPECT_EQ(late.action, Action::kLate);
+  EXPECT_EQ(late.session, 0);
+  EXPECT_EQ(world.Parked(), 1u);
+  EXPECT_FALSE(world.IsEnabled(kLink01));
+  Deliver(&world, kLink10);  // quiet: the ticks of epoch 1 (session 1 < 0 + 2)
+  EXPECT_EQ(world.Parked(), 1u);
+  Deliver(&world, {kHarnessId, 0});
+  Deliver(&world, {kHarnessId, 1});
+  Deliver(&world, kLink01);
+  Deliver(&world, kLink10);  // quiet again: the ticks of epoch 2 release it
+  EXPECT_EQ(world.Parked(), 0u);
+  ASSERT_TRUE(world.IsEnabled(kLink01));
+  EXPECT_EQ(world.Head(kLink01).session, 0);
+  EXPECT_EQ(messages::PayloadHash(world.Head(kLink01)), late.hash);
+  Deliver(&world, {kHarnessId, 0});  // robot 0's request of epoch 2 queues behind it
+  Deliver(&world, {kHarnessId, 1});
+  EXPECT_EQ(world.Pending(kLink01), 2u);
+  Deliver(&world, kLink01);
+  EXPECT_EQ(AgentOf(world, 1).received.back(), (std::pair<int, int>{0, 2})) << "session 0, received in epoch 2";
+  Deliver(&world, kLink01);
+  EXPECT_EQ(AgentOf(world, 1).received.back(), (std::pair<int, int>{2, 2}));
+}
+
+TEST(FaultsTest, AParkedMessageIsPartOfTheStateAndOfCopies) {
+  World world = EpochWorld(2, 3);
+  Deliver(&world, {kHarnessId, 0});
+  Deliver(&world, {kHarnessId, 1});
+  World dropped = world;
+  (void)world.Apply(Step{kLink01, Action::kLate});
+  (void)dropped.Apply(Step{kLink01, Action::kDrop});
+  std::string parked_state;
+  std::string dropped_state;
+  world.AppendState(&parked_state);
+  dropped.AppendState(&dropped_state);
+  EXPECT_NE(parked_state, dropped_state) << "equal encodings must mean equal futures";
+  World copy = world;
+  EXPECT_EQ(copy.Parked(), 1u);
+  while (!world.Quiescent()) Deliver(&world, world.FirstEnabled());
+  while (!copy.Quiescent()) Deliver(&copy, copy.FirstEnabled());
+  EXPECT_EQ(AgentOf(copy, 1).received, AgentOf(world, 1).received);
+  EXPECT_EQ(AgentOf(world, 1).received.size(), 3u) << "epochs 0 (late, in 1), 1 and 2";
+}
+
+// The ticks of a later epoch never come: the run ends and the parked message is never delivered.
+TEST(FaultsTest, AMessageParkedInTheLastEpochIsNeverDelivered) {
+  World world = EpochWorld(2, 1);
+  Deliver(&world, {kHarnessId, 0});
+  Deliver(&world, {kHarnessId, 1});
+  (void)world.Apply(Step{kLink01, Action::kLate});
+  Deliver(&world, kLink10);
+  EXPECT_TRUE(world.Quiescent());
+  EXPECT_EQ(world.Parked(), 1u);
+  EXPECT_TRUE(AgentOf(world, 1).received.empty());
+}
+
+TEST(FaultsTest, InjectorParksWhatIsNotLost) {
+  const World world = TwoWayWorld();
+  FaultInjector always(ParseFaultSpec("late=1"), 1);
+  EXPECT_EQ(always.Decide(world, kLink01), Action::kLate);
+  EXPECT_EQ(always.Decide(world, {kHarnessId, 0}), Action::kDeliver) << "harness messages are never faulted";
+  FaultInjector lost_first(ParseFaultSpec("drop=1,late=1"), 1);
+  EXPECT_EQ(lost_first.Decide(world, kLink01), Action::kDrop);
+  FaultInjector parked_first(ParseFaultSpec("late=1,dup=0.5"), 1);
+  EXPECT_EQ(parked_first.Decide(world, kLink01), Action::kLate);
+}
+
+// Late steps are trace steps like the other faults: the run, written as a trace and read
+// back, replays step for step, and every late message reaches its receiver K epochs on.
+TEST(FaultsTest, ARunWithLateStepsReplaysFromItsTrace) {
+  constexpr int kTeam = 3;
+  constexpr int kEpochs = 6;
+  const FaultSpec spec = ParseFaultSpec("late=0.2@2,drop=0.05");
+  Model model{.initial = EpochWorld(kTeam, kEpochs), .properties = {}, .check = nullptr};
+  ConfigureWorld(spec, &model.initial);
+  RandomPolicy policy(8);
+  FaultInjector faults(spec, 8);
+  const RunOutcome run = RunWithPolicy(model, policy, &faults, 100000);
+  EXPECT_FALSE(run.failed());
+  int lates = 0;
+  for (const TraceEntry& e : run.trace) lates += e.action == Action::kLate ? 1 : 0;
+  ASSERT_GT(lates, 3);
+  const TraceFile file = ParseTrace(FormatTrace(nlohmann::json{{"faults", FormatFaultSpec(spec)}}, run.trace));
+  EXPECT_EQ(file.entries, run.trace);
+  EXPECT_NE(FormatSchedule(file.Schedule()).find("late("), std::string::npos);
+  const RunOutcome replayed = Replay(model, file.Schedule(), /*strict=*/true, 100000);
+  EXPECT_EQ(replayed.trace, run.trace);
+  // Rebuilt from the spec the header records, as `cuv replay` does.
+  Model rebuilt{.initial = EpochWorld(kTeam, kEpochs), .properties = {}, .check = nullptr};
+  ConfigureWorld(ParseFaultSpec(file.header["faults"].get<std::string>()), &rebuilt.initial);
+  EXPECT_EQ(Replay(rebuilt, file.Schedule(), /*strict=*/true, 100000).trace, run.trace);
+  // What arrived late was released with the ticks of epoch session + 2; a receiver whose own
+  // tick of that epoch is still in flight is one epoch behind.
+  const auto late_arrivals = [&](const RunOutcome& outcome, int min_lag) {
+    World world = model.initial;
+    for (const Step& step : outcome.schedule) (void)world.Apply(step);
+    int count = 0;
+    for (int k = 0; k < kTeam; ++k) {
+      for (const auto& [session, epoch] : AgentOf(world, k).received) {
+        if (epoch <= session) continue;  // on time, or before the receiver's own tick
+        EXPECT_GE(epoch, session + min_lag) << "session " << session;
+        ++count;
+      }
+    }
+    return count;
+  };
+  EXPECT_GT(late_arrivals(run, 1), 0);
+  // Lockstep hands out the ticks (channels from the harness come first) before anything else.
+  LockstepPolicy lockstep;
+  FaultInjector lockstep_faults(spec, 8);
+  EXPECT_GT(late_arrivals(RunWithPolicy(model, lockstep, &lockstep_faults, 100000), 2), 0);
+}
+
+// The shrinker treats a late step like any other fault: it keeps the one a failure needs
+// (here: "robot 1 got a message in a later epoch than it was sent in") and drops the rest.
+TEST(FaultsTest, ShrinkingKeepsTheLateStepAFailureNeeds) {
+  const auto robot_1_on_time = [](const World& w) {
+    std::vector<Finding> findings;
+    for (const auto& [session, epoch] : AgentOf(w, 1).received) {
+      if (epoch != session) findings.push_back(Finding{"on_time", "robot 1 got a message of epoch " + std::to_string(session) + " late"});
+    }
+    return findings;
+  };
+  const Model model{.initial = EpochWorld(2, 3), .properties = {"on_time"}, .check = robot_1_on_time};
+  const FaultSpec spec = ParseFaultSpec("late=0.3,dup=0.2");
+  RunOutcome run;
+  for (std::uint64_t seed = 0; !run.failed() && seed < 50; ++seed) {
+    FaultInjector faults(spec, seed);
+    RandomPolicy policy(seed);
+    run = RunWithPolicy(model, policy, &faults, 10000);
+  }
+  ASSERT_TRUE(run.failed());
+  const std::vector<Step> shrunk = Shrink(model, run, 10000);
+  std::vector<Step> faults;
+  for (const Step& s : shrunk) {
+    if (s.action != Action::kDeliver) faults.push_back(s);
+  }
+  EXPECT_EQ(faults, (std::vector<Step>{Step{kLink01, Action::kLate}})) << FormatSchedule(shrunk);
+  EXPECT_FALSE(Replay(model, shrunk, /*strict=*/false, 10000).violations.empty());
 }
 
 }  // namespace
