@@ -224,7 +224,19 @@ std::string FormatFaultSpec(const FaultSpec& spec) {
   return text;
 }
 
-void ConfigureWorld(const FaultSpec& spec, World* world) { world->set_late_epochs(spec.late ? spec.late->epochs : 1); }
+void ConfigureWorld(const FaultSpec& spec, World* world) {
+  const auto& agents = world->agents();
+  const auto has = [&agents](int id) { return std::any_of(agents.begin(), agents.end(), [id](const auto& a) { return a->id() == id; }); };
+  for (const auto& [link, p] : spec.links) {
+    for (const int robot : {link.from, link.to}) {
+      if (!has(robot)) {
+        throw io::InputError("faults", "link " + std::to_string(link.from) + ">" + std::to_string(link.to) + ": robot " +
+                                           std::to_string(robot) + " does not exist (" + std::to_string(agents.size()) + " robots)");
+      }
+    }
+  }
+  world->set_late_epochs(spec.late ? spec.late->epochs : 1);
+}
 
 bool FaultInjector::Chance(double p) { return p > 0.0 && UnitDraw(rng_) < p; }
 

@@ -116,7 +116,8 @@ struct FaultSpec {
 [[nodiscard]] std::string FormatFaultSpec(const FaultSpec& spec);
 
 /// Tells `world` what it must know itself of `spec`: how long a parked message waits
-/// (World::set_late_epochs). Whoever builds a world that runs under `spec` calls it.
+/// (World::set_late_epochs). Whoever builds a world that runs under `spec` calls it. Throws
+/// io::InputError on field "faults" when a `link` names a robot the world does not have.
 void ConfigureWorld(const FaultSpec& spec, World* world);
 
 /// Turns a chosen delivery into a fault: a drop when FaultSpec::Cut holds for the head

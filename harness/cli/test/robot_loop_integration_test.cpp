@@ -146,6 +146,13 @@ TEST(RobotLoopIntegration, BadFaultSpecsAreOneLineAndExitTwo) {
                      "ends before it starts");
   ExpectOneErrorLine(Cuv({"run", Scenario("quickstart.json"), "--faults", "crash=99@1", "--quiet"}), "robot 99 does not exist");
   ExpectOneErrorLine(Cuv({"run", Scenario("quickstart.json"), "--faults", "drop=1.5", "--quiet"}), "[0, 1]");
+  ExpectOneErrorLine(Cuv({"run", Scenario("quickstart.json"), "--faults", "link=1>1:0.2", "--quiet"}), "link '1>1' leads from a robot to itself");
+  ExpectOneErrorLine(Cuv({"explore", Scenario("robot_loop.json"), "--strategy", "random", "--faults", "burst=0.1"}),
+                     "burst '0.1' is not PGB:PBG");
+  ExpectOneErrorLine(Cuv({"run", Scenario("quickstart.json"), "--faults", "late=0.1@0", "--quiet"}), "must wait at least 1 epoch");
+  ExpectOneErrorLine(Cuv({"run", Scenario("quickstart.json"), "--faults", "link=0>99:0.5", "--quiet"}), "robot 99 does not exist");
+  ExpectOneErrorLine(Cuv({"explore", Scenario("robot_loop.json"), "--strategy", "random", "--faults", "link=99>0:0.5"}),
+                     "robot 99 does not exist");
   ExpectOneErrorLine(Cuv({"explore", Scenario("robot_loop_faults.json"), "--strategy", "exhaustive"}), "exhaustive");
 }
 

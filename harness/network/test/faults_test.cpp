@@ -450,6 +450,12 @@ TEST(FaultsTest, ParsesAndFormatsLate) {
   ConfigureWorld(FaultSpec{}, &world);
   EXPECT_EQ(world.late_epochs(), 1);
   EXPECT_THROW(world.set_late_epochs(0), std::invalid_argument);
+  try {
+    ConfigureWorld(ParseFaultSpec("link=0>1:0.1+1>2:0.5"), &world);
+    ADD_FAILURE() << "robot 2 is not in the team";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "faults: link 1>2: robot 2 does not exist (2 robots)");
+  }
 }
 
 // A message parked in epoch 0 with K = 2 stays out of flight through epoch 1 and comes back,
