@@ -77,13 +77,13 @@ struct LateDelivery {
 /// independent: a link loses with 1 − (1 − p)(1 − mean).
 /// Reordering across channels is the schedule's business (random, pct): every channel is FIFO.
 struct FaultSpec {
-  double drop = 0.0;
-  double duplicate = 0.0;
-  double delay = 0.0;
-  std::optional<Partition> partition;
+  double drop = 0.0;                   ///< i.i.d. loss rate of every link not in `links`.
+  double duplicate = 0.0;              ///< `dup`.
+  double delay = 0.0;                  ///< `delay`.
   std::map<ChannelKey, double> links;  ///< `link` rates, replacing `drop` on those links.
-  std::optional<BurstLoss> burst;     ///< Gilbert–Elliott loss on every link, when set.
-  std::optional<LateDelivery> late;   ///< Parking, when set.
+  std::optional<BurstLoss> burst;      ///< Gilbert–Elliott loss on every link, when set.
+  std::optional<LateDelivery> late;    ///< Parking, when set.
+  std::optional<Partition> partition;
   std::optional<Crash> crash;
   std::optional<std::uint64_t> seed;  ///< Defaults to the run's seed.
 
@@ -122,12 +122,12 @@ void ConfigureWorld(const FaultSpec& spec, World* world);
 
 /// Turns a chosen delivery into a fault: a drop when FaultSpec::Cut holds for the head
 /// message (its session is the epoch); else a drop when the link's i.i.d. draw
-/// (FaultSpec::DropRate) loses it or the link's
-/// Gilbert–Elliott chain does (the chain takes its step on every delivery attempted on the
-/// link that is not cut, whatever the other draw said); else late; else dup, then delay (delay only when
-/// the channel holds another message to overtake it). Each draw is made only when its
-/// probability is positive, so a spec without burst, link and late draws exactly what it
-/// drew before they existed. Harness messages (ticks, delivery reports) are never faulted.
+/// (FaultSpec::DropRate) or its Gilbert–Elliott chain loses it (the chain steps on every
+/// delivery attempted on the link that is not cut, whatever the other draw said); else late;
+/// else dup; else delay (only when the channel holds another message to overtake it). Each
+/// draw is made only for a positive probability, so a spec without link, burst and late
+/// draws exactly what it drew before they existed. The chains are kept per link in an
+/// ordered map. Harness messages (ticks, delivery reports) are never faulted.
 class FaultInjector {
  public:
   FaultInjector(const FaultSpec& spec, std::uint64_t seed) : spec_(spec), rng_(seed) {}

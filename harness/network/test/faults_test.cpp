@@ -150,7 +150,8 @@ TEST(FaultsTest, RejectsBadFaultSpecsNamingTheProblem) {
   EXPECT_EQ(message("crash=3"), "--faults: crash '3' is not ROBOT@EPOCH");
   EXPECT_EQ(message("crash=3@-1"), "--faults: crash epoch '-1' is not a non-negative integer");
   EXPECT_EQ(message("seed="), "--faults: seed '' is not an unsigned integer");
-  EXPECT_EQ(message("loss=0.1"), "--faults: unknown key 'loss' (expected drop, dup, delay, link, burst, burst_loss, late, partition, crash, seed)");
+  EXPECT_EQ(message("loss=0.1"),
+            "--faults: unknown key 'loss' (expected drop, dup, delay, link, burst, burst_loss, late, partition, crash, seed)");
 }
 
 TEST(FaultsTest, InjectorDropsWhatCrossesTheCut) {
