@@ -18,26 +18,33 @@ namespace {
 
 using test::SmallTracking;
 
-TrialResult Faulty(const std::string& spec, std::uint64_t seed) {
+TrialResult Faulty(const std::string& spec, std::uint64_t seed, const std::string& extra = "{}") {
   TrialOptions options;
   options.check_oracle = true;
   options.strategy = network::Strategy::kRandom;
   options.schedule_seed = seed;
   options.faults = network::ParseFaultSpec(spec);
-  return RunTrial(SmallTracking(), options);
+  return RunTrial(SmallTracking(extra), options);
 }
 
 TEST(NetworkFaults, BurstyAsymmetricAndLateLinksKeepEveryClaim) {
   const std::string spec = "burst=0.02:0.3,link=0>1:0.5+1>0:0,late=0.05@1";
   std::int64_t degraded = 0;
+  std::int64_t resent = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const TrialResult r = Faulty(spec, seed);
-    for (const network::Finding& f : r.findings) ADD_FAILURE() << "seed " << seed << ": " << f.property << ": " << f.detail;
-    EXPECT_GT(r.fault_steps, 0);
-    EXPECT_EQ(r.epochs_checked, 7);
-    degraded += r.degraded_epochs;
+    // Without retransmission the losses reach the degraded path; with it they are pulled again.
+    const TrialResult without = Faulty(spec, seed, R"({"retransmit": 0})");
+    const TrialResult with = Faulty(spec, seed);
+    for (const TrialResult* r : {&without, &with}) {
+      for (const network::Finding& f : r->findings) ADD_FAILURE() << "seed " << seed << ": " << f.property << ": " << f.detail;
+      EXPECT_GT(r->fault_steps, 0);
+      EXPECT_EQ(r->epochs_checked, 7);
+    }
+    degraded += without.degraded_epochs;
+    resent += with.resent_messages;
   }
   EXPECT_GT(degraded, 0) << "the faults must reach the protocol, or this test checks nothing";
+  EXPECT_GT(resent, 0);
   const TrialResult a = Faulty(spec, 2);
   const TrialResult b = Faulty(spec, 2);
   EXPECT_EQ(a.ospa_series, b.ospa_series);
