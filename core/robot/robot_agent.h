@@ -28,8 +28,11 @@
 ///  5. Control: the target (control::ChooseTarget: goal, the PHD centroid of its particles or
 ///     the density centroid of its cell) and control::DecideMotion.
 ///
-/// Faults (README, "Faults and degraded epochs"). There is no clock: an epoch still unfinished
-/// at its deadline (EncodeDeadline, or the next tick) ends degraded (EpochOutput::degraded: the
+/// Faults (README, "Faults and degraded epochs"). There is no clock. A stalled epoch first gets
+/// retransmission timers (EncodeTimer, retransmission.cpp): on each the robot pulls what it
+/// waits for from each peer (kPull) and resends what prompts it; pulls are answered from the
+/// log of the epoch's sent messages. An epoch still unfinished at its deadline
+/// (EncodeDeadline, or the next tick) ends degraded (EpochOutput::degraded: the
 /// stage, the silent peers, the ledger of what it lost); the robot holds still, abandons its
 /// walks and finishes its PHD step with what it has (agent::PhdAgent::Degrade), so one lost
 /// message blocks nobody beyond that epoch. Exact repeats of a message are dropped. With

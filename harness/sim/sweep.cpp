@@ -277,6 +277,17 @@ SweepShard ParseSweepShard(const std::string& text) {
   return SweepShard{*index, *count};
 }
 
+namespace {
+
+// A sweep whose trials may see faults (a scenario "faults" or an axis over it or "retransmit")
+// also reports what they cost: the degraded robot-epochs and the messages sent again.
+bool ReportsFaults(const json& document, const SweepSpec& spec) {
+  if (document.contains("faults")) return true;
+  return std::any_of(spec.axes.begin(), spec.axes.end(), [](const SweepAxis& a) { return a.key == "faults" || a.key == "retransmit"; });
+}
+
+}  // namespace
+
 SweepOutcome RunSweep(const json& document, const SweepOptions& options) {
   if (options.shard.count < 1 || options.shard.index < 0 || options.shard.index >= options.shard.count) {
     throw std::invalid_argument("RunSweep: shard " + options.shard.Text() + " is not I/N with 0 <= I < N");
@@ -293,6 +304,7 @@ SweepOutcome RunSweep(const json& document, const SweepOptions& options) {
   std::filesystem::create_directories(root, error);
   if (error) throw io::OutputError(root.string() + ": cannot be created (" + error.message() + ")");
   const std::size_t total = outcome.trials.size();
+  const bool reports_faults = ReportsFaults(document, outcome.spec);
   outcome.metrics.assign(total, json());
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
@@ -318,6 +330,10 @@ SweepOutcome RunSweep(const json& document, const SweepOptions& options) {
           trial_options.record_frames = false;
           const TrialResult result = RunTrial(trial.scenario, trial_options);
           metrics = MetricsJson(trial.scenario, result.metrics);
+          if (reports_faults) {
+            (*metrics)["degraded_epochs"] = result.degraded_epochs;
+            (*metrics)["resent_messages"] = result.resent_messages;
+          }
           (*metrics)["sweep_trial"] = trial.name;
           (*metrics)["trial_key"] = trial.key;
           std::error_code dir_error;

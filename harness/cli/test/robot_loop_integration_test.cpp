@@ -107,6 +107,32 @@ TEST(RobotLoopIntegration, ThePaperProtocolAsPrintedDeadlocksUnderOneDrop) {
   }
 }
 
+// Timers are steps of the trace: a team that waits forever (timeout "wait") on links too lossy
+// for its few retransmission rounds deadlocks, the shrunk schedule keeps the timer rounds it
+// needs, and `cuv replay` reproduces it step for step.
+TEST(RobotLoopIntegration, TimerRoundsAreTracedShrunkAndReplayed) {
+  const fs::path dir = FreshDirectory("robot_loop_timers");
+  nlohmann::json scenario = nlohmann::json::parse(ReadFile(Scenario("robot_loop_paper_drop.json")));
+  scenario["faults"] = "drop=0.3";
+  scenario["retransmit"] = 1;
+  scenario["duration"] = 2;
+  fs::create_directories(dir);
+  const fs::path file = dir / "lossy_wait.json";
+  std::ofstream(file) << scenario.dump(2);
+  const ProcessResult r = Cuv({"explore", file.string(), "--strategy", "random", "--schedules", "1", "--json", "--trace-out", (dir / "traces").string()});
+  ASSERT_EQ(r.exit_code, 1) << r.out << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  ASSERT_FALSE(doc["deadlocks"].empty()) << doc.dump();
+  const std::string trace = doc["deadlocks"][0]["trace"].get<std::string>();
+  // A timer is a start from the harness with one value: the trace names its round.
+  const std::string text = ReadFile(trace);
+  EXPECT_NE(text.find("\"kind\":\"pull\""), std::string::npos) << "the timers made the robots pull";
+  const ProcessResult replay = Cuv({"replay", trace});
+  EXPECT_EQ(replay.exit_code, 0) << replay.out << replay.err;
+  EXPECT_NE(replay.out.find("identical"), std::string::npos) << replay.out;
+  fs::remove_all(dir);
+}
+
 // A crash and a partition each degrade some epochs; the robots then re-gather and the team is
 // bitwise the centralized filter again (every claim checked, every episode closed).
 TEST(RobotLoopIntegration, AfterACrashOrAPartitionTheFilterReconverges) {

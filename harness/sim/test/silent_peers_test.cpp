@@ -2,6 +2,9 @@
 // the ball its neighbours grew for it, a gone robot's obstacle holds it and no survivor's CAR
 // comes near it, and the copies of every particle agree again after a silence. Each property
 // examines something, and fires on a robot that breaks its bound on purpose.
+#include <algorithm>
+#include <iostream>
+
 #include <gtest/gtest.h>
 
 #include "harness/network/scheduler.h"
@@ -72,7 +75,12 @@ TEST(SilentPeers, AnObstacleBelowTheCrashBoundIsCaught) {
 // plans nothing and so is not kept behind the bisector by Prop. 2.
 TEST(SilentPeers, ACarNotCutClearOfAGoneObstacleIsCaught) {
   int fired = 0;
-  for (std::uint64_t seed = 1; seed <= 2; ++seed) fired += Count(RunSilent("crash=4@1", seed, robot::SeededBug::kCarIgnoresObstacles), kGoneObstacleClear);
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    const TrialResult r = RunSilent("crash=4@1", seed, robot::SeededBug::kCarIgnoresObstacles);
+    fired += Count(r, kGoneObstacleClear);
+    const auto first = std::find_if(r.findings.begin(), r.findings.end(), [](const network::Finding& f) { return f.property == kGoneObstacleClear; });
+    if (seed == 1 && first != r.findings.end()) std::cout << "finding 35, uncut CAR: " << first->detail << "\n";
+  }
   EXPECT_GT(fired, 0);
 }
 
