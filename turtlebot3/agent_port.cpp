@@ -47,6 +47,11 @@ AgentPort::Result AgentPort::Tick(const robot::TickInput& tick) {
   }
 }
 
+AgentPort::Result AgentPort::Timer(int epoch, int round) {
+  if (epoch < 0 || round < 1) return {};
+  return Run(robot::EncodeTimer(agent_->id(), epoch, round), true);
+}
+
 AgentPort::Result AgentPort::Receive(std::span<const std::uint8_t> bytes) {
   messages::DecodeResult decoded = messages::Decode(bytes);
   if (!decoded) {

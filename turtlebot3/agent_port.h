@@ -69,6 +69,9 @@ class AgentPort {
 
   /// Hands the agent its tick (robot::EncodeTick).
   [[nodiscard]] Result Tick(const robot::TickInput& tick);
+  /// Hands the agent retransmission timer `round` (≥ 1) of `epoch` (robot::EncodeTimer): a
+  /// stalled robot pulls what it waits for. Nothing for a bad epoch or round.
+  [[nodiscard]] Result Timer(int epoch, int round);
   /// Hands the agent the harness's start event (agent::MakeMessage(kStart, kHarnessId, id, id),
   /// as network::World queues it) once; later calls do nothing.
   [[nodiscard]] Result Start();

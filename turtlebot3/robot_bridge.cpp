@@ -119,7 +119,9 @@ struct RobotBridge::Impl {
     s << "counters robot " << port.base_agent().id() << " epochs " << (agent != nullptr ? agent->epoch() + 1 : 0) << " decode_errors "
       << port.decode_errors() << " bad_ticks " << port.bad_ticks() << " encode_errors " << port.encode_errors() << " agent_errors "
       << port.agent_errors() << " skipped_ticks " << skipped_ticks << " bad_poses " << bad_poses << " rejected_messages "
-      << (agent != nullptr ? agent->rejected_messages() : 0) << " received " << port.received();
+      << (agent != nullptr ? agent->rejected_messages() : 0) << " received " << port.received() << " timer_rounds "
+      << (agent != nullptr ? agent->timer_rounds() : 0) << " pulls " << (agent != nullptr ? agent->pulls_sent() : 0) << " resent "
+      << (agent != nullptr ? agent->resent_messages() : 0);
     return s.str();
   }
 
@@ -135,6 +137,7 @@ struct RobotBridge::Impl {
   EpochRecord record;
   std::int64_t skipped_ticks = 0;
   std::int64_t bad_poses = 0;
+  int timer_round = 0;  // retransmission timer rounds of the current epoch
   std::ofstream log;
   std::unique_ptr<FlightRecorder> recorder;  // destroyed before the port it observes
 };
@@ -190,11 +193,28 @@ BridgeOutput RobotBridge::OnRadio(const std::vector<std::uint8_t>& bytes) {
 BridgeOutput RobotBridge::OnTimer(double now) {
   Impl& m = *impl_;
   if (m.port.robot_agent() == nullptr) return m.Take(m.port.Start());
-  if (!m.clock.Due(now)) return {};
-  if (!m.port.ready_for_tick() || !m.pose) {
+  if (m.clock.Due(now)) {
+    if (m.port.ready_for_tick() && m.pose) return TickAt(now);
     ++m.skipped_ticks;
-    return {};
   }
+  return RetransmitIfStalled(now);
+}
+
+BridgeOutput RobotBridge::RetransmitIfStalled(double now) {
+  // As the harness's timer rounds: a stalled epoch pulls again what it waits for, round k at
+  // k Δt / kTimerRoundsPerEpoch after its tick, while the epoch lasts (rounds 1 … n − 1).
+  Impl& m = *impl_;
+  const robot::RobotAgent& a = m.port.agent();
+  const int next = m.timer_round + 1;
+  if (a.epoch() < 0 || a.finished() || next >= kTimerRoundsPerEpoch) return {};
+  if (now < m.record.tick_time + next * m.time_step / kTimerRoundsPerEpoch) return {};
+  m.timer_round = next;
+  return m.Take(m.port.Timer(a.epoch(), next));
+}
+
+BridgeOutput RobotBridge::TickAt(double now) {
+  Impl& m = *impl_;
+  m.timer_round = 0;
   const int epoch = m.port.agent().epoch() + 1;
   m.record = EpochRecord{.robot = id(), .epoch = epoch, .tick_time = now, .pose_stamp = m.pose->stamp, .scan_stamp = -1.0,
                          .estimate = m.pose->position, .rho = m.pose->rho};

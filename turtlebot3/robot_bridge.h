@@ -51,6 +51,9 @@ struct BridgeOutput {
   bool decode_error = false;                     ///< The radio bytes did not decode.
 };
 
+/// Retransmission timer rounds per epoch on ROS time: rounds 1 … n − 1 at k Δt / n after the tick.
+inline constexpr int kTimerRoundsPerEpoch = 10;
+
 class RobotBridge {
  public:
   /// Reads the scenario and builds robot `id`'s agent: for a closed-loop scenario (one with a
@@ -77,7 +80,9 @@ class RobotBridge {
   void OnScan(double stamp, double angle_min, double angle_increment, const std::vector<float>& ranges,
               const std::vector<float>& intensities);
   [[nodiscard]] BridgeOutput OnRadio(const std::vector<std::uint8_t>& bytes);
-  /// Called with the ROS time by a timer faster than Δt.
+  /// Called with the ROS time by a timer faster than Δt: ticks the agent on the clock, and
+  /// in between fires its retransmission timer (robot::EncodeTimer) while its epoch is stalled,
+  /// round k at k Δt / kTimerRoundsPerEpoch after the tick.
   [[nodiscard]] BridgeOutput OnTimer(double now);
 
   /// One line of counters ("counters robot <i> epochs <n> decode_errors <n> …").
@@ -93,6 +98,9 @@ class RobotBridge {
   [[nodiscard]] std::string RecordStatus() const;
 
  private:
+  [[nodiscard]] BridgeOutput TickAt(double now);
+  [[nodiscard]] BridgeOutput RetransmitIfStalled(double now);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

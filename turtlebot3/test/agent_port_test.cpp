@@ -83,6 +83,66 @@ TEST(AgentPort, TeamOnOneRadioMatchesTheCentralizedFilter) {
   }
 }
 
+// A radio that loses every fifth publication: the ports' timers (AgentPort::Timer, as the
+// bridge fires them while an epoch is stalled) pull the lost messages again, and every epoch
+// finishes as on a lossless radio.
+TEST(AgentPort, TimersRepairALossyRadio) {
+  const sim::SimScenario s = Hardware();
+  sim::InitialWorld w = sim::MakeInitialWorld(s);
+  Team lossless;
+  Team lossy;
+  for (int k = 0; k < s.robots.count; ++k) {
+    lossless.ports.emplace_back(MakeRobotAgent(s, k), s.robots.count);
+    lossy.ports.emplace_back(MakeRobotAgent(s, k), s.robots.count);
+  }
+  std::int64_t published = 0;
+  std::int64_t lost = 0;
+  const auto drain_losing = [&](Team& team) {
+    while (!team.air.empty()) {
+      const auto [from, bytes] = std::move(team.air.front());
+      team.air.pop_front();
+      if (++published % 5 == 0) {
+        ++lost;
+        continue;
+      }
+      for (std::size_t k = 0; k < team.ports.size(); ++k) {
+        if (static_cast<int>(k) != from) team.Take(static_cast<int>(k), team.ports[k].Receive(bytes));
+      }
+    }
+  };
+  for (int epoch = 0; epoch < 3; ++epoch) {
+    lossless.finished = 0;
+    lossy.finished = 0;
+    for (int k = 0; k < s.robots.count; ++k) {
+      const robot::TickInput tick{.epoch = epoch, .estimate = sim::ClampToEnvironment(s, w.truth[k] + w.errors[k].error()), .rho = w.rho[k]};
+      lossless.Take(k, lossless.ports[k].Tick(tick));
+      lossy.Take(k, lossy.ports[k].Tick(tick));
+    }
+    lossless.Drain();
+    drain_losing(lossy);
+    for (int round = 1; round <= 20 && lossy.finished < s.robots.count; ++round) {
+      for (int k = 0; k < s.robots.count; ++k) {
+        if (!lossy.ports[k].agent().finished()) lossy.Take(k, lossy.ports[k].Timer(epoch, round));
+      }
+      drain_losing(lossy);
+    }
+    ASSERT_EQ(lossy.finished, s.robots.count) << "epoch " << epoch;
+    for (int k = 0; k < s.robots.count; ++k) {
+      const robot::EpochOutput& a = lossy.ports[k].agent().last_output();
+      const robot::EpochOutput& b = lossless.ports[k].agent().last_output();
+      EXPECT_FALSE(a.degraded.has_value());
+      EXPECT_EQ(a.heard, b.heard);
+      EXPECT_EQ(a.command.velocity, b.command.velocity) << "robot " << k << ", epoch " << epoch;
+    }
+  }
+  EXPECT_GT(lost, 0);
+  std::int64_t pulls = 0;
+  for (const AgentPort& p : lossy.ports) pulls += p.agent().pulls_sent();
+  EXPECT_GT(pulls, 0);
+  EXPECT_TRUE(lossy.ports[0].Timer(-1, 1).radio.empty());
+  EXPECT_TRUE(lossy.ports[0].Timer(0, 0).radio.empty());
+}
+
 // Corrupted radio traffic (one byte of a real message changed) never escapes the port: it is
 // undecodable, or decodes to something the agent counts or ignores.
 TEST(AgentPort, CorruptedTrafficNeverThrows) {
