@@ -168,7 +168,9 @@ std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
     c.record_history = Checking(network::kNoDoubleCounting) || Checking(network::kParticlesConserved);
     c.degrade_on_deadline = s.degrade_on_timeout;
     if (options_.faults.any()) c.stale_beacon_epochs = kSilentEpochs;
-    c.retransmit = s.retransmit_rounds > 0;
+    // Without faults no timer fires, so nothing would read the log of sent messages: the
+    // robots keep none (a copy of every message sent is a few per cent of a lossless step).
+    c.retransmit = options_.faults.any() && s.retransmit_rounds > 0;
     c.seeded_bug = options_.seeded_bug;
     agents.push_back(std::make_unique<robot::RobotAgent>(std::move(c)));
   }
