@@ -50,7 +50,7 @@ void RobotAgent::Degrade(Outbox* out) {
     StartPhd(out);  // its filter starts on the cell it has: the initial weight, no step yet
   } else if (tracking()) {
     if (stage_ < Stage::kPhd && phd_->planned_epochs() < epoch_) {
-      RunHeldStep(out);
+      why.local_scan = RunHeldStep(out);
       why.held_plan = true;
     }
     SendAll(out, phd_->Degrade());

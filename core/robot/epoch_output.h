@@ -20,6 +20,9 @@ struct DegradedEpoch {
   std::int64_t silent_suppliers = 0;        ///< Suppliers that never answered.
   std::int64_t skipped_scans = 0;           ///< Scans on its cell it could not apply.
   bool held_plan = false;                   ///< The PHD ran a step without exchanges (no plan yet).
+  /// With held_plan: its own scan met its cell and was applied to its own particles,
+  /// normalized over them alone (an approximation: the other holders' terms are missing).
+  bool local_scan = false;
   [[nodiscard]] bool operator==(const DegradedEpoch&) const = default;
 };
 

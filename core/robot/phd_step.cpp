@@ -50,9 +50,21 @@ void RobotAgent::StartPhd(Outbox* out) {
   SendAll(out, phd_->OnStart());
 }
 
-void RobotAgent::RunHeldStep(Outbox* out) {
-  phd_->AppendStep(LocalStepPlan());
+bool RobotAgent::RunHeldStep(Outbox* out) {
+  // What arrived is used. Without a plan (the epoch stalled before its walks ended) the robot
+  // has no exchanges, but it still has its own scan: it applies it to its own particles,
+  // normalized over them alone. The normalizer η_z then lacks the other holders' terms, so a
+  // target another robot's particles also see weighs more in this robot's copy for this epoch;
+  // the next epoch re-gathers from the designated holders (README, "Faults and degraded epochs").
+  agent::PhdStepPlan plan = LocalStepPlan();
+  const bool local_scan = agent::RegionMeetsCell(agent::FieldOfViewPolygon(*config_.phd, tick_.estimate), plan.cell);
+  if (local_scan) {
+    plan.scan_holders = {config_.id};
+    plan.holder_scans = {config_.id};
+  }
+  phd_->AppendStep(std::move(plan));
   SendAll(out, phd_->OnStart());
+  return local_scan;
 }
 
 std::vector<std::int32_t> RobotAgent::CustomersOfOldCell() const {

@@ -172,8 +172,10 @@ class RobotAgent final : public agent::Agent {
   // True when epoch_ − 1 degraded, booked a loss, or heard a robot again after a silence.
   [[nodiscard]] bool LastEpochUnclean() const;
   void Degrade(agent::Outbox* out);
-  // The PHD step of a degraded epoch without exchanges: predict the own particles, no scans.
-  void RunHeldStep(agent::Outbox* out);
+  // The PHD step of a degraded epoch without exchanges: predict the own particles and apply the
+  // own scan to them alone.
+  // Returns true when it applied its own scan (normalized over its own particles only).
+  bool RunHeldStep(agent::Outbox* out);
   // The cells of this epoch's lower-id overlap neighbours: where i is not the designated
   // holder of a particle.
   [[nodiscard]] std::vector<geometry::Polygon> LowerOverlapCells() const;

@@ -170,7 +170,7 @@ std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
     if (options_.faults.any()) c.stale_beacon_epochs = kSilentEpochs;
     // Without faults no timer fires, so nothing would read the log of sent messages: the
     // robots keep none (a copy of every message sent is a few per cent of a lossless step).
-    c.retransmit = options_.faults.any() && s.retransmit_rounds > 0;
+    c.retransmit = (options_.faults.any() || options_.real_radio) && s.retransmit_rounds > 0;
     c.seeded_bug = options_.seeded_bug;
     agents.push_back(std::make_unique<robot::RobotAgent>(std::move(c)));
   }

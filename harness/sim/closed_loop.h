@@ -110,6 +110,10 @@ struct LoopOptions {
   network::FaultSpec faults;
   /// Tests only: every robot is this deliberately unsafe variant (robot::SeededBug).
   robot::SeededBug seeded_bug = robot::SeededBug::kNone;
+  /// The agents are for a real radio (the ROS node, and replays of its recordings): they keep
+  /// the log of sent messages that pulls are answered from, faults or not. In the harness
+  /// they keep it only under faults, since without them no timer fires.
+  bool real_radio = false;
 };
 
 /// Counters of the in-loop checks.

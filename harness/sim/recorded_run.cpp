@@ -208,6 +208,7 @@ std::vector<std::unique_ptr<agent::Agent>> MakeTeamAgents(const nlohmann::json& 
 std::vector<std::unique_ptr<agent::Agent>> MakeTeamAgents(const SimScenario& scenario) {
   LoopOptions options;
   options.record_frames = false;
+  options.real_radio = true;
   return ClosedLoop(std::make_shared<const SimScenario>(scenario), options).MakeAgents();
 }
 

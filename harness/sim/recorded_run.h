@@ -36,7 +36,8 @@
 namespace cuvtrack::sim {
 
 /// The team of a scenario document as the robots run it: one robot::RobotAgent per robot for
-/// a closed-loop scenario (with "task", configured as sim::ClosedLoop does), else the agents of
+/// a closed-loop scenario (with "task", configured as sim::ClosedLoop does for a real radio:
+/// LoopOptions::real_radio), else the agents of
 /// the protocol scenario's network::BuildModel. Throws network::ScenarioError naming the field.
 [[nodiscard]] std::vector<std::unique_ptr<agent::Agent>> MakeTeamAgents(const nlohmann::json& document);
 /// The robot agents of a closed-loop scenario. Throws network::ScenarioError.

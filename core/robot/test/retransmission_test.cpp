@@ -193,6 +193,33 @@ TEST(Retransmission, WithoutItTheSameLossesDegradeEpochs) {
   EXPECT_GT(degraded, 0);
 }
 
+// Without retransmission, walks that never return leave a robot without a plan at its
+// deadline: it still applies its own scan to its own particles (DegradedEpoch::local_scan), books
+// no skipped scan, and the next epoch completes for everybody.
+TEST(DegradedEpoch, AHeldStepAppliesTheOwnScan) {
+  network::World world = MakeWorld(3, 0);
+  std::vector<network::ChannelKey> enabled;
+  while (!world.Quiescent()) {
+    world.Enabled(&enabled);
+    const network::ChannelKey c = enabled.front();
+    const bool drop = world.Head(c).kind == Kind::kExgReturn && world.Head(c).session == 1;
+    (void)world.Apply(network::Step{c, drop ? network::Action::kDrop : network::Action::kDeliver});
+  }
+  int held = 0;
+  for (const auto& r : Team()) {
+    const RobotAgent& a = Robot(world, r.id);
+    ASSERT_EQ(a.outputs().size(), 3u);
+    const std::optional<DegradedEpoch>& d = a.outputs()[1].degraded;
+    if (d && d->held_plan) {
+      ++held;
+      EXPECT_TRUE(d->local_scan) << "robot " << r.id << ": its field of view meets its cell";
+      EXPECT_EQ(d->skipped_scans, 0);
+    }
+    EXPECT_FALSE(a.outputs()[2].degraded.has_value()) << "robot " << r.id;
+  }
+  EXPECT_GT(held, 0);
+}
+
 TEST(Retransmission, ATimerPullsEachPeerItWaitsForOnce) {
   RobotAgent robot(Config(0));
   (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 0, .estimate = Vec2(2, 2), .rho = 0.2}));
