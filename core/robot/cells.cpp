@@ -15,7 +15,6 @@ using agent::Outbox;
 using geometry::Polygon;
 using geometry::Vec2;
 using messages::Kind;
-using messages::Message;
 using internal::FarthestVertex;
 using internal::kPreviousCells;
 

@@ -9,9 +9,6 @@
 namespace cuvtrack::robot {
 
 using agent::Outbox;
-using geometry::Polygon;
-using geometry::Vec2;
-using messages::Kind;
 using messages::Message;
 
 namespace {

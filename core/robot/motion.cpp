@@ -5,11 +5,8 @@
 
 namespace cuvtrack::robot {
 
-using agent::Outbox;
 using geometry::Polygon;
 using geometry::Vec2;
-using messages::Kind;
-using messages::Message;
 
 std::optional<Vec2> RobotAgent::WeightedCentroid(const Polygon& cell) const {
   if (phd_) {

@@ -14,8 +14,6 @@ namespace cuvtrack::robot {
 using agent::Outbox;
 using geometry::Polygon;
 using geometry::Vec2;
-using messages::Kind;
-using messages::Message;
 using internal::kCurrentCells;
 using internal::kPreviousCells;
 using internal::BoxesMeet;

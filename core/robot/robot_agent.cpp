@@ -12,7 +12,6 @@
 namespace cuvtrack::robot {
 
 using agent::Outbox;
-using geometry::Polygon;
 using geometry::Vec2;
 using messages::Kind;
 using messages::Message;

@@ -4,12 +4,6 @@
 
 namespace cuvtrack::robot {
 
-using agent::Outbox;
-using geometry::Polygon;
-using geometry::Vec2;
-using messages::Kind;
-using messages::Message;
-
 bool RobotAgent::LastEpochUnclean() const {
   const auto before = knowledge_.find(epoch_ - 1);
   if (before == knowledge_.end() || !before->second.output) return false;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/robot/robot_agent.h"
+#include "core/robot/test/test_team.h"
 #include "harness/network/world.h"
 
 namespace cuvtrack::robot {
@@ -17,30 +18,11 @@ using geometry::Polygon;
 using geometry::Vec2;
 using messages::Kind;
 using messages::Message;
-
-const Polygon kSquare = {Vec2(0, 0), Vec2(12, 0), Vec2(12, 12), Vec2(0, 12)};
-
-RobotConfig Config(int id) {
-  RobotConfig c;
-  c.id = id;
-  c.environment = std::make_shared<const geometry::Environment>(kSquare);
-  c.b_buffer = 0.1;
-  c.max_rho = 0.4;
-  c.record_history = true;
-  return c;
-}
-
-std::shared_ptr<const agent::PhdContext> SmallFilter() {
-  phd::PhdParams p;
-  p.grid = phd::GridParams{.origin = Vec2::Zero(), .width = 12, .height = 12, .resolution = 1};
-  p.sensor.range = 4;
-  p.target = phd::DynamicTargetParams();
-  return std::make_shared<const agent::PhdContext>(p);
-}
-
-std::vector<geometry::RobotEstimate> Team() {
-  return {{7, Vec2(2.5, 3.0), 0.3}, {2, Vec2(9.0, 2.0), 0.2}, {11, Vec2(6.0, 9.5), 0.4}, {4, Vec2(6.2, 5.1), 0.1}};
-}
+using test::Config;
+using test::kSquare;
+using test::Robot;
+using test::SmallFilter;
+using test::Team;
 
 // Static robots for `epochs` epochs, everyone in range. When the network falls quiet with an
 // epoch unfinished, up to `rounds` timer rounds go to the unfinished robots, then deadlines.
@@ -98,8 +80,6 @@ network::World MakeWorld(int epochs, int rounds) {
   }
   return network::World(std::move(agents), std::make_unique<TimedDriver>(Team(), epochs, rounds));
 }
-
-const RobotAgent& Robot(const network::World& world, int id) { return static_cast<const RobotAgent&>(world.agent(id)); }
 
 bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(),

@@ -10,6 +10,7 @@
 
 #include "core/geometry/diagram.h"
 #include "harness/network/scheduler.h"
+#include "core/robot/test/test_team.h"
 #include "harness/network/world.h"
 
 namespace cuvtrack::robot {
@@ -19,8 +20,11 @@ using geometry::Polygon;
 using geometry::Vec2;
 using messages::Kind;
 using messages::Message;
-
-const Polygon kSquare = {Vec2(0, 0), Vec2(12, 0), Vec2(12, 12), Vec2(0, 12)};
+using test::Config;
+using test::kSquare;
+using test::Robot;
+using test::SmallFilter;
+using test::Team;
 
 // Robots that stand still (truth = estimate) for `epochs` epochs; radio range `range`.
 class StaticDriver final : public network::Driver {
@@ -54,22 +58,6 @@ class StaticDriver final : public network::Driver {
   int epoch_ = -1;
 };
 
-std::vector<geometry::RobotEstimate> Team() {
-  // Sparse ids, listed out of order: nothing may rely on input order or contiguous ids.
-  return {{7, Vec2(2.5, 3.0), 0.3}, {2, Vec2(9.0, 2.0), 0.2}, {11, Vec2(6.0, 9.5), 0.4}, {4, Vec2(6.2, 5.1), 0.1}};
-}
-
-RobotConfig Config(int id, double range) {
-  RobotConfig c;
-  c.id = id;
-  c.environment = std::make_shared<const geometry::Environment>(kSquare);
-  c.b_buffer = 0.1;
-  c.comm_range = range;
-  c.max_rho = 0.4;
-  c.record_history = true;
-  return c;
-}
-
 network::World MakeWorld(const std::vector<geometry::RobotEstimate>& team, int epochs, double range,
                          std::shared_ptr<const agent::PhdContext> phd = nullptr) {
   std::vector<std::unique_ptr<agent::Agent>> agents;
@@ -81,21 +69,11 @@ network::World MakeWorld(const std::vector<geometry::RobotEstimate>& team, int e
   return network::World(std::move(agents), std::make_unique<StaticDriver>(team, epochs, range));
 }
 
-const RobotAgent& Robot(const network::World& world, int id) { return static_cast<const RobotAgent&>(world.agent(id)); }
-
 bool SamePolygon(const Polygon& a, const Polygon& b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const Vec2& p, const Vec2& q) {
            return std::bit_cast<std::uint64_t>(p.x()) == std::bit_cast<std::uint64_t>(q.x()) &&
                   std::bit_cast<std::uint64_t>(p.y()) == std::bit_cast<std::uint64_t>(q.y());
          });
-}
-
-std::shared_ptr<const agent::PhdContext> SmallFilter() {
-  phd::PhdParams p;
-  p.grid = phd::GridParams{.origin = Vec2::Zero(), .width = 12, .height = 12, .resolution = 1};
-  p.sensor.range = 4;
-  p.target = phd::DynamicTargetParams();
-  return std::make_shared<const agent::PhdContext>(p);
 }
 
 TEST(RobotTick, RoundTripsAndRejectsMalformedPayloads) {

@@ -11,16 +11,8 @@
 namespace cuvtrack::sim {
 namespace {
 
+using test::FaultyTrial;
 using test::SmallTracking;
-
-TrialResult Faulty(const std::string& spec, std::uint64_t seed, const std::string& extra = "{}") {
-  TrialOptions options;
-  options.check_oracle = true;
-  options.strategy = network::Strategy::kRandom;
-  options.schedule_seed = seed;
-  options.faults = network::ParseFaultSpec(spec);
-  return RunTrial(SmallTracking(extra), options);
-}
 
 void ExpectNoFinding(const TrialResult& r, const std::string& label) {
   for (const network::Finding& f : r.findings) ADD_FAILURE() << label << ": " << f.property << ": " << f.detail;
@@ -30,7 +22,7 @@ void ExpectNoFinding(const TrialResult& r, const std::string& label) {
 TEST(ClosedLoopFaults, LossyLinksDegradeEpochsAndKeepEveryClaim) {
   std::int64_t degraded = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const TrialResult r = Faulty("drop=0.03,dup=0.03,delay=0.1", seed, R"({"retransmit": 0})");
+    const TrialResult r = FaultyTrial("drop=0.03,dup=0.03,delay=0.1", seed, R"({"retransmit": 0})");
     ExpectNoFinding(r, "seed " + std::to_string(seed));
     EXPECT_GT(r.fault_steps, 0);
     EXPECT_EQ(r.epochs_checked, 7);
@@ -46,12 +38,12 @@ TEST(ClosedLoopFaults, RetransmissionRecoversWhatLossyLinksLose) {
   std::int64_t without = 0;
   std::int64_t resent = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const TrialResult r = Faulty("drop=0.03,dup=0.03,delay=0.1", seed);
+    const TrialResult r = FaultyTrial("drop=0.03,dup=0.03,delay=0.1", seed);
     ExpectNoFinding(r, "seed " + std::to_string(seed));
     EXPECT_EQ(r.epochs_checked, 7);
     degraded += r.degraded_epochs;
     resent += r.resent_messages;
-    without += Faulty("drop=0.03,dup=0.03,delay=0.1", seed, R"({"retransmit": 0})").degraded_epochs;
+    without += FaultyTrial("drop=0.03,dup=0.03,delay=0.1", seed, R"({"retransmit": 0})").degraded_epochs;
   }
   EXPECT_GT(resent, 0) << "the faults must reach the protocol, or this test checks nothing";
   EXPECT_GT(without, 0);
@@ -59,8 +51,8 @@ TEST(ClosedLoopFaults, RetransmissionRecoversWhatLossyLinksLose) {
 }
 
 TEST(ClosedLoopFaults, TheSameSeedGivesTheSameRun) {
-  const TrialResult a = Faulty("drop=0.05,dup=0.02", 3);
-  const TrialResult b = Faulty("drop=0.05,dup=0.02", 3);
+  const TrialResult a = FaultyTrial("drop=0.05,dup=0.02", 3);
+  const TrialResult b = FaultyTrial("drop=0.05,dup=0.02", 3);
   EXPECT_EQ(a.ospa_series, b.ospa_series);
   EXPECT_EQ(a.fault_steps, b.fault_steps);
   EXPECT_EQ(a.degraded_epochs, b.degraded_epochs);
@@ -68,7 +60,7 @@ TEST(ClosedLoopFaults, TheSameSeedGivesTheSameRun) {
 }
 
 TEST(ClosedLoopFaults, ACrashedRobotStopsAndTheSurvivorsCoverItsRegion) {
-  const TrialResult r = Faulty("crash=2@2", 1);
+  const TrialResult r = FaultyTrial("crash=2@2", 1);
   ExpectNoFinding(r, "crash");
   ASSERT_EQ(r.frames.size(), 7u);
   // It never moves again after its last command (epoch 1's moved it into frame 2).
@@ -76,7 +68,7 @@ TEST(ClosedLoopFaults, ACrashedRobotStopsAndTheSurvivorsCoverItsRegion) {
 }
 
 TEST(ClosedLoopFaults, APartitionHealsAndTheFilterReconverges) {
-  const TrialResult r = Faulty("partition=0+1@2-3", 1);
+  const TrialResult r = FaultyTrial("partition=0+1@2-3", 1);
   ExpectNoFinding(r, "partition");
   EXPECT_GT(r.max_divergence, 0.0) << "the cut loses prior particles";
   // Epochs 2 and 3 are one episode: it either reconverged (and says after how many epochs) or

@@ -16,16 +16,8 @@
 namespace cuvtrack::sim {
 namespace {
 
+using test::FaultyTrial;
 using test::SmallTracking;
-
-TrialResult Faulty(const std::string& spec, std::uint64_t seed, const std::string& extra = "{}") {
-  TrialOptions options;
-  options.check_oracle = true;
-  options.strategy = network::Strategy::kRandom;
-  options.schedule_seed = seed;
-  options.faults = network::ParseFaultSpec(spec);
-  return RunTrial(SmallTracking(extra), options);
-}
 
 TEST(NetworkFaults, BurstyAsymmetricAndLateLinksKeepEveryClaim) {
   const std::string spec = "burst=0.02:0.3,link=0>1:0.5+1>0:0,late=0.05@1";
@@ -33,8 +25,8 @@ TEST(NetworkFaults, BurstyAsymmetricAndLateLinksKeepEveryClaim) {
   std::int64_t resent = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     // Without retransmission the losses reach the degraded path; with it they are pulled again.
-    const TrialResult without = Faulty(spec, seed, R"({"retransmit": 0})");
-    const TrialResult with = Faulty(spec, seed);
+    const TrialResult without = FaultyTrial(spec, seed, R"({"retransmit": 0})");
+    const TrialResult with = FaultyTrial(spec, seed);
     for (const TrialResult* r : {&without, &with}) {
       for (const network::Finding& f : r->findings) ADD_FAILURE() << "seed " << seed << ": " << f.property << ": " << f.detail;
       EXPECT_GT(r->fault_steps, 0);
@@ -45,8 +37,8 @@ TEST(NetworkFaults, BurstyAsymmetricAndLateLinksKeepEveryClaim) {
   }
   EXPECT_GT(degraded, 0) << "the faults must reach the protocol, or this test checks nothing";
   EXPECT_GT(resent, 0);
-  const TrialResult a = Faulty(spec, 2);
-  const TrialResult b = Faulty(spec, 2);
+  const TrialResult a = FaultyTrial(spec, 2);
+  const TrialResult b = FaultyTrial(spec, 2);
   EXPECT_EQ(a.ospa_series, b.ospa_series);
   EXPECT_EQ(a.fault_steps, b.fault_steps);
   EXPECT_EQ(a.metrics.deliveries, b.metrics.deliveries);

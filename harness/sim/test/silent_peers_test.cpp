@@ -14,18 +14,9 @@
 namespace cuvtrack::sim {
 namespace {
 
-using test::SmallTracking;
-
-TrialResult RunSilent(const std::string& spec, std::uint64_t seed, robot::SeededBug bug = robot::SeededBug::kNone,
-                const std::string& extra = "{}") {
-  TrialOptions options;
-  options.check_oracle = true;
-  options.strategy = network::Strategy::kRandom;
-  options.schedule_seed = seed;
-  options.faults = network::ParseFaultSpec(spec);
-  options.seeded_bug = bug;
-  // Faster robots make a silent robot's motion, and so any bound it breaks, larger.
-  return RunTrial(SmallTracking(R"({"robots": {"max_speed": 2}, "duration": 8})"), options);
+// Faster robots make a silent robot's motion, and so any bound it breaks, larger.
+TrialResult RunSilent(const std::string& spec, std::uint64_t seed, robot::SeededBug bug = robot::SeededBug::kNone) {
+  return test::FaultyTrial(spec, seed, R"({"robots": {"max_speed": 2}, "duration": 8})", bug);
 }
 
 int Count(const TrialResult& r, const char* property) {

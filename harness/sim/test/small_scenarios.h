@@ -2,11 +2,14 @@
 /// @file
 /// Small closed-loop scenarios shared by the closed-loop tests.
 
+#include <cstdint>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "harness/network/faults.h"
 #include "harness/sim/sim_scenario.h"
+#include "harness/sim/trial.h"
 
 namespace cuvtrack::sim::test {
 
@@ -20,6 +23,19 @@ inline SimScenario SmallTracking(const std::string& extra = "{}") {
     "filter": {"sensor_range": 3, "clutter_rate": 0.5}})");
   d.merge_patch(nlohmann::json::parse(extra));
   return ParseSimScenarioJson(d);
+}
+
+/// SmallTracking(extra) under the faults `spec`, in random delivery order `seed`, with every
+/// in-loop property checked; every robot is `bug` (robot::SeededBug, tests of the checks only).
+inline TrialResult FaultyTrial(const std::string& spec, std::uint64_t seed, const std::string& extra = "{}",
+                               robot::SeededBug bug = robot::SeededBug::kNone) {
+  TrialOptions options;
+  options.check_oracle = true;
+  options.strategy = network::Strategy::kRandom;
+  options.schedule_seed = seed;
+  options.faults = network::ParseFaultSpec(spec);
+  options.seeded_bug = bug;
+  return RunTrial(SmallTracking(extra), options);
 }
 
 }  // namespace cuvtrack::sim::test
