@@ -133,6 +133,25 @@ TEST(RobotLoopIntegration, TimerRoundsAreTracedShrunkAndReplayed) {
   fs::remove_all(dir);
 }
 
+// Open findings 36 and 37 (README), kept as regression cases: the silent-peer rules are not
+// safe under every partition, and the in-loop checks say so. A robot cut off for longer than
+// kSilentEpochs is declared gone and frozen at its last beacon, but it is alive and moves out
+// of that obstacle (silent_bounds); robots cut off from the first epoch never heard each other,
+// so their CARs ignore each other (car_separation). When a fix lands, these flip.
+TEST(RobotLoopIntegration, OpenFindingsLongAndEarlyPartitionsBreakTheSilentPeerBounds) {
+  const fs::path dir = FreshDirectory("robot_loop_open_findings");
+  for (const auto& [spec, property] : std::vector<std::pair<std::string, std::string>>{{"partition=1+2@1-4", "silent_bounds"},
+                                                                                        {"partition=1+2@0-3", "car_separation"}}) {
+    const ProcessResult r = Cuv({"run", Scenario("robot_loop_faults.json"), "--faults", spec, "--check-oracle", "--quiet", "--out", dir.string()});
+    EXPECT_EQ(r.exit_code, 1) << spec << r.err;
+    const nlohmann::json metrics = nlohmann::json::parse(ReadFile(dir / "metrics.json"));
+    bool found = false;
+    for (const nlohmann::json& v : metrics["checks"]["violations"]) found = found || v["property"] == property;
+    EXPECT_TRUE(found) << spec << ": " << metrics["checks"]["violations"].dump();
+  }
+  fs::remove_all(dir);
+}
+
 // A crash and a partition each degrade some epochs; the robots then re-gather and the team is
 // bitwise the centralized filter again (every claim checked, every episode closed).
 TEST(RobotLoopIntegration, AfterACrashOrAPartitionTheFilterReconverges) {
