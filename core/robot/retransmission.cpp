@@ -67,9 +67,7 @@ void RobotAgent::Resend(Outbox* out, const Message& logged, std::int32_t to) {
   Message copy = logged;
   copy.to = to;  // a broadcast goes again as the copy `to` would have got
   ++resent_messages_;
-  ++traffic_.messages;
-  traffic_.bytes += static_cast<std::int64_t>(messages::EncodedSize(copy));
-  out->push_back(std::move(copy));
+  Transmit(out, std::move(copy));
 }
 
 Outbox RobotAgent::OnTimer(int epoch, double round) {

@@ -35,9 +35,13 @@ RobotAgent::RobotAgent(RobotConfig config) : config_(std::move(config)), walk_(c
 }
 
 void RobotAgent::Send(Outbox* out, Message message) {
+  LogSent(message);
+  Transmit(out, std::move(message));
+}
+
+void RobotAgent::Transmit(Outbox* out, Message message) {
   ++traffic_.messages;
   traffic_.bytes += static_cast<std::int64_t>(messages::EncodedSize(message));
-  LogSent(message);
   out->push_back(std::move(message));
 }
 
@@ -52,8 +56,11 @@ const EpochOutput& RobotAgent::last_output() const {
 
 Outbox RobotAgent::OnTick(const Message& tick) {
   agent::CheckAddressedTo(tick, config_.id);
-  if (tick.kind == Kind::kStart && StartKindOf(tick) == StartKind::kDeadline) return OnDeadline(tick.session);
-  if (tick.kind == Kind::kStart && StartKindOf(tick) == StartKind::kTimer) return OnTimer(tick.session, tick.values[0]);
+  if (tick.kind == Kind::kStart) {
+    const StartKind kind = StartKindOf(tick);
+    if (kind == StartKind::kDeadline) return OnDeadline(tick.session);
+    if (kind == StartKind::kTimer) return OnTimer(tick.session, tick.values[0]);
+  }
   std::string error;
   const std::optional<TickInput> input = DecodeTick(tick, &error);
   if (!input) throw std::invalid_argument("robot " + std::to_string(config_.id) + ": " + error);

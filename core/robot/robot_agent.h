@@ -146,7 +146,10 @@ class RobotAgent final : public agent::Agent {
 
   [[nodiscard]] bool tracking() const { return config_.phd != nullptr; }
   [[nodiscard]] std::int64_t WalkKey(int epoch, std::int32_t origin, int graph) const;
+  // Counts a message in traffic_, logs it (LogSent) and puts it in the outbox.
   void Send(agent::Outbox* out, messages::Message message);
+  // Counts and sends without logging: what Send and Resend share.
+  void Transmit(agent::Outbox* out, messages::Message message);
   void SendAll(agent::Outbox* out, agent::Outbox messages);
   // Handles one message; returns false when it must wait for a later stage (then deferred).
   bool Handle(const messages::Message& message, agent::Outbox* out);

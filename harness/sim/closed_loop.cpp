@@ -222,27 +222,21 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
     robots.push_back(r);
   }
   // Under faults an epoch may stall: its unfinished robots get up to retransmit_rounds timer
-  // rounds, each when the network has fallen quiet, to ask again for what they wait for.
-  if (options_.faults.any() && !deadline_passed_ && timer_rounds_ < scenario_->retransmit_rounds) {
-    std::vector<messages::Message> timers;
-    for (const robot::RobotAgent* r : robots) {
-      if (Alive(r->id()) && r->epoch() == epoch_ && !r->finished()) timers.push_back(robot::EncodeTimer(r->id(), epoch_, timer_rounds_ + 1));
-    }
-    if (!timers.empty()) {
-      ++timer_rounds_;
-      return timers;
-    }
-  }
-  // Then an epoch that still did not complete gets its deadline (the first half of the next
-  // tick) and ends degraded, so that what is measured is what the robots decided.
+  // rounds, each when the network has fallen quiet, to ask again for what they wait for; then
+  // an epoch that still did not complete gets its deadline (the first half of the next tick)
+  // and ends degraded, so that what is measured is what the robots decided.
   if (options_.faults.any() && !deadline_passed_) {
-    std::vector<messages::Message> deadlines;
+    std::vector<int> stalled;
     for (const robot::RobotAgent* r : robots) {
-      if (Alive(r->id()) && r->epoch() == epoch_ && !r->finished()) deadlines.push_back(robot::EncodeDeadline(r->id(), epoch_));
+      if (Alive(r->id()) && r->epoch() == epoch_ && !r->finished()) stalled.push_back(r->id());
     }
-    if (!deadlines.empty()) {
-      deadline_passed_ = true;
-      return deadlines;
+    if (!stalled.empty()) {
+      const bool timer = timer_rounds_ < scenario_->retransmit_rounds;
+      std::vector<messages::Message> starts;
+      for (const int id : stalled) starts.push_back(timer ? robot::EncodeTimer(id, epoch_, timer_rounds_ + 1) : robot::EncodeDeadline(id, epoch_));
+      if (timer) ++timer_rounds_;
+      deadline_passed_ = !timer;
+      return starts;
     }
   }
   deadline_passed_ = false;

@@ -24,62 +24,8 @@ using test::Robot;
 using test::SmallFilter;
 using test::Team;
 
-// Static robots for `epochs` epochs, everyone in range. When the network falls quiet with an
-// epoch unfinished, up to `rounds` timer rounds go to the unfinished robots, then deadlines.
-class TimedDriver final : public network::Driver {
- public:
-  TimedDriver(std::vector<geometry::RobotEstimate> team, int epochs, int rounds) : team_(std::move(team)), epochs_(epochs), rounds_(rounds) {}
-  [[nodiscard]] std::unique_ptr<network::Driver> Clone() const override { return std::make_unique<TimedDriver>(*this); }
-  [[nodiscard]] std::vector<int> Reach(int sender) const override {
-    std::vector<int> out;
-    for (const auto& r : team_) {
-      if (r.id != sender) out.push_back(r.id);
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-  [[nodiscard]] std::vector<Message> OnQuiet(const network::World& world) override {
-    std::vector<Message> out;
-    if (epoch_ >= 0) {
-      for (const auto& r : team_) {
-        const auto& a = static_cast<const RobotAgent&>(world.agent(r.id));
-        if (a.finished()) continue;
-        out.push_back(round_ < rounds_ ? EncodeTimer(r.id, epoch_, round_ + 1) : EncodeDeadline(r.id, epoch_));
-      }
-      if (!out.empty() && round_ <= rounds_) {
-        ++round_;
-        return out;
-      }
-    }
-    out.clear();
-    round_ = 0;
-    if (++epoch_ >= epochs_) return {};
-    for (const auto& r : team_) out.push_back(EncodeTick(r.id, TickInput{.epoch = epoch_, .estimate = r.position, .rho = r.rho}));
-    return out;
-  }
-  void AppendState(std::string* out) const override {
-    out->push_back(static_cast<char>(epoch_));
-    out->push_back(static_cast<char>(round_));
-  }
-
- private:
-  std::vector<geometry::RobotEstimate> team_;
-  int epochs_;
-  int rounds_;
-  int epoch_ = -1;
-  int round_ = 0;
-};
-
-network::World MakeWorld(int epochs, int rounds) {
-  std::vector<std::unique_ptr<agent::Agent>> agents;
-  const auto phd = SmallFilter();
-  for (const auto& r : Team()) {
-    RobotConfig c = Config(r.id);
-    c.phd = phd;
-    agents.push_back(std::make_unique<RobotAgent>(std::move(c)));
-  }
-  return network::World(std::move(agents), std::make_unique<TimedDriver>(Team(), epochs, rounds));
-}
+// Everyone in range; `rounds` timer rounds before the deadlines.
+network::World MakeWorld(int epochs, int rounds) { return test::MakeTeamWorld(Team(), epochs, 1e300, SmallFilter(), rounds); }
 
 bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(),

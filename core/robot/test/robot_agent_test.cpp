@@ -26,47 +26,9 @@ using test::Robot;
 using test::SmallFilter;
 using test::Team;
 
-// Robots that stand still (truth = estimate) for `epochs` epochs; radio range `range`.
-class StaticDriver final : public network::Driver {
- public:
-  StaticDriver(std::vector<geometry::RobotEstimate> team, int epochs, double range)
-      : team_(std::move(team)), epochs_(epochs), range_(range) {}
-  [[nodiscard]] std::unique_ptr<network::Driver> Clone() const override { return std::make_unique<StaticDriver>(*this); }
-  [[nodiscard]] std::vector<int> Reach(int sender) const override {
-    std::vector<int> out;
-    const Vec2 p = Find(sender).position;
-    for (const auto& r : team_) {
-      if (r.id != sender && (r.position - p).norm() <= range_) out.push_back(r.id);
-    }
-    return out;
-  }
-  [[nodiscard]] std::vector<Message> OnQuiet(const network::World&) override {
-    if (++epoch_ >= epochs_) return {};
-    std::vector<Message> ticks;
-    for (const auto& r : team_) ticks.push_back(EncodeTick(r.id, TickInput{.epoch = epoch_, .estimate = r.position, .rho = r.rho}));
-    return ticks;
-  }
-  void AppendState(std::string* out) const override { out->push_back(static_cast<char>(epoch_)); }
-
- private:
-  [[nodiscard]] const geometry::RobotEstimate& Find(int id) const {
-    return *std::find_if(team_.begin(), team_.end(), [id](const auto& r) { return r.id == id; });
-  }
-  std::vector<geometry::RobotEstimate> team_;
-  int epochs_;
-  double range_;
-  int epoch_ = -1;
-};
-
 network::World MakeWorld(const std::vector<geometry::RobotEstimate>& team, int epochs, double range,
                          std::shared_ptr<const agent::PhdContext> phd = nullptr) {
-  std::vector<std::unique_ptr<agent::Agent>> agents;
-  for (const auto& r : team) {
-    RobotConfig c = Config(r.id, range);
-    c.phd = phd;
-    agents.push_back(std::make_unique<RobotAgent>(std::move(c)));
-  }
-  return network::World(std::move(agents), std::make_unique<StaticDriver>(team, epochs, range));
+  return test::MakeTeamWorld(team, epochs, range, std::move(phd), std::nullopt);
 }
 
 bool SamePolygon(const Polygon& a, const Polygon& b) {

@@ -2,7 +2,9 @@
 /// @file
 /// The small team and models the robot tests share.
 
+#include <algorithm>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/agent/phd_agent.h"
@@ -39,6 +41,67 @@ inline std::shared_ptr<const agent::PhdContext> SmallFilter() {
   p.sensor.range = 4;
   p.target = phd::DynamicTargetParams();
   return std::make_shared<const agent::PhdContext>(p);
+}
+
+/// Robots that stand still (truth = estimate) for `epochs` epochs, radio range `range`. When the
+/// network falls quiet with an epoch unfinished and `timer_rounds` is set, up to that many
+/// timer rounds go to the unfinished robots, then their deadlines; without it the next tick
+/// comes at once (and is the timeout).
+class TeamDriver final : public network::Driver {
+ public:
+  TeamDriver(std::vector<geometry::RobotEstimate> team, int epochs, double range, std::optional<int> timer_rounds)
+      : team_(std::move(team)), epochs_(epochs), range_(range), rounds_(timer_rounds) {}
+  [[nodiscard]] std::unique_ptr<network::Driver> Clone() const override { return std::make_unique<TeamDriver>(*this); }
+  [[nodiscard]] std::vector<int> Reach(int sender) const override {
+    const auto self = std::find_if(team_.begin(), team_.end(), [sender](const auto& r) { return r.id == sender; });
+    std::vector<int> out;
+    for (const auto& r : team_) {
+      if (r.id != sender && (r.position - self->position).norm() <= range_) out.push_back(r.id);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  [[nodiscard]] std::vector<messages::Message> OnQuiet(const network::World& world) override {
+    std::vector<messages::Message> out;
+    if (rounds_ && epoch_ >= 0 && round_ <= *rounds_) {
+      for (const auto& r : team_) {
+        if (static_cast<const RobotAgent&>(world.agent(r.id)).finished()) continue;
+        out.push_back(round_ < *rounds_ ? EncodeTimer(r.id, epoch_, round_ + 1) : EncodeDeadline(r.id, epoch_));
+      }
+      if (!out.empty()) {
+        ++round_;
+        return out;
+      }
+    }
+    round_ = 0;
+    if (++epoch_ >= epochs_) return {};
+    for (const auto& r : team_) out.push_back(EncodeTick(r.id, TickInput{.epoch = epoch_, .estimate = r.position, .rho = r.rho}));
+    return out;
+  }
+  void AppendState(std::string* out) const override {
+    out->push_back(static_cast<char>(epoch_));
+    out->push_back(static_cast<char>(round_));
+  }
+
+ private:
+  std::vector<geometry::RobotEstimate> team_;
+  int epochs_;
+  double range_;
+  std::optional<int> rounds_;
+  int epoch_ = -1;
+  int round_ = 0;
+};
+
+/// A world of robot agents (Config(id, range), tracking with `phd` when given) on a TeamDriver.
+inline network::World MakeTeamWorld(const std::vector<geometry::RobotEstimate>& team, int epochs, double range,
+                                    std::shared_ptr<const agent::PhdContext> phd, std::optional<int> timer_rounds) {
+  std::vector<std::unique_ptr<agent::Agent>> agents;
+  for (const auto& r : team) {
+    RobotConfig c = Config(r.id, range);
+    c.phd = phd;
+    agents.push_back(std::make_unique<RobotAgent>(std::move(c)));
+  }
+  return network::World(std::move(agents), std::make_unique<TeamDriver>(team, epochs, range, timer_rounds));
 }
 
 /// The robot agent `id` of a world of robot agents.
