@@ -7,14 +7,6 @@
 
 namespace cuvtrack::tb3 {
 
-messages::Message RosterReach(int robot, int team_size, int epoch) {
-  std::vector<std::int32_t> others;
-  for (int k = 0; k < team_size; ++k) {
-    if (k != robot) others.push_back(k);
-  }
-  return agent::MakeMessage(messages::Kind::kReach, messages::kHarnessId, robot, epoch, std::move(others));
-}
-
 AgentPort::AgentPort(robot::RobotAgent agent, int team_size)
     : AgentPort(std::make_unique<robot::RobotAgent>(std::move(agent)), team_size) {}
 
@@ -48,7 +40,7 @@ AgentPort::Result AgentPort::Tick(const robot::TickInput& tick) {
 }
 
 AgentPort::Result AgentPort::Timer(int epoch, int round) {
-  if (epoch < 0 || round < 1) return {};
+  if (epoch < 0 || round < 0) return {};
   return Run(robot::EncodeTimer(agent_->id(), epoch, round), true);
 }
 
@@ -97,9 +89,6 @@ AgentPort::Result AgentPort::Run(const messages::Message& input, bool tick) {
         result.radio.push_back(messages::Encode(o));
       } catch (const std::invalid_argument&) {
         ++encode_errors_;
-      }
-      if (o.kind == messages::Kind::kBeacon && o.to == messages::kBroadcastId) {
-        local.push_back(RosterReach(agent_->id(), team_size_, o.session));
       }
     }
     const bool finished = TakeEpochFinished();

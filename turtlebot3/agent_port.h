@@ -7,11 +7,9 @@
 /// The radio is one broadcast channel every robot hears (the /cuvtrack/radio topic). A message
 /// is its messages::Encode bytes. A receiver keeps a broadcast (to = kBroadcastId, addressed to
 /// itself on arrival) and a unicast to itself, and drops its own messages and unicasts to
-/// others. The link layer's delivery report of a beacon (kReach, harness/network/world.h) is the
-/// team roster without the sender: in the hardware setting (docs/design.md, Sec. 6 of the
-/// paper: 4 robots in 4 m × 4 m, one Wi-Fi network) every robot hears every other one, and
-/// ROS delivers a published message to every connected subscriber over TCP in order. The port
-/// hands that report to its own agent at once.
+/// others. Like a broadcast radio, it tells its agent nothing of who heard a beacon: the agent
+/// learns its neighbours from what it hears, and its beacon timer (Timer round 0, which the
+/// node fires some time after the tick) ends beacon collection.
 ///
 /// Bad input never escapes: undecodable bytes are counted (decode_errors), a tick the agent
 /// rejects (an estimate outside E) is counted (bad_ticks), and so is a message the agent
@@ -34,9 +32,6 @@ namespace cuvtrack::tb3 {
 
 /// Wire bytes for the radio.
 using Bytes = std::vector<std::uint8_t>;
-
-/// The kReach report of `robot`'s beacon of `epoch` in a team 0 … team_size − 1.
-[[nodiscard]] messages::Message RosterReach(int robot, int team_size, int epoch);
 
 class AgentPort;
 
@@ -69,8 +64,9 @@ class AgentPort {
 
   /// Hands the agent its tick (robot::EncodeTick).
   [[nodiscard]] Result Tick(const robot::TickInput& tick);
-  /// Hands the agent retransmission timer `round` (≥ 1) of `epoch` (robot::EncodeTimer): a
-  /// stalled robot pulls what it waits for. Nothing for a bad epoch or round.
+  /// Hands the agent timer `round` of `epoch` (robot::EncodeTimer): round 0 ends beacon
+  /// collection, later rounds make a stalled robot pull what it waits for. Nothing for a bad
+  /// epoch or round.
   [[nodiscard]] Result Timer(int epoch, int round);
   /// Hands the agent the harness's start event (agent::MakeMessage(kStart, kHarnessId, id, id),
   /// as network::World queues it) once; later calls do nothing.

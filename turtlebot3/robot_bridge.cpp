@@ -137,7 +137,7 @@ struct RobotBridge::Impl {
   EpochRecord record;
   std::int64_t skipped_ticks = 0;
   std::int64_t bad_poses = 0;
-  int timer_round = 0;  // retransmission timer rounds of the current epoch
+  int timer_round = -1;  // the last timer round of the current epoch (0: the beacon timer)
   std::ofstream log;
   std::unique_ptr<FlightRecorder> recorder;  // destroyed before the port it observes
 };
@@ -201,20 +201,21 @@ BridgeOutput RobotBridge::OnTimer(double now) {
 }
 
 BridgeOutput RobotBridge::RetransmitIfStalled(double now) {
-  // As the harness's timer rounds: a stalled epoch pulls again what it waits for, round k at
-  // k Δt / kTimerRoundsPerEpoch after its tick, while the epoch lasts (rounds 1 … n − 1).
+  // As the harness's timers: round k at (k + 1) Δt / kTimerRoundsPerEpoch after the tick,
+  // while the epoch lasts. Round 0 ends beacon collection; later rounds make a stalled epoch
+  // pull again what it waits for.
   Impl& m = *impl_;
   const robot::RobotAgent& a = m.port.agent();
   const int next = m.timer_round + 1;
-  if (a.epoch() < 0 || a.finished() || next >= kTimerRoundsPerEpoch) return {};
-  if (now < m.record.tick_time + next * m.time_step / kTimerRoundsPerEpoch) return {};
+  if (a.epoch() < 0 || a.finished() || next + 1 >= kTimerRoundsPerEpoch) return {};
+  if (now < m.record.tick_time + (next + 1) * m.time_step / kTimerRoundsPerEpoch) return {};
   m.timer_round = next;
   return m.Take(m.port.Timer(a.epoch(), next));
 }
 
 BridgeOutput RobotBridge::TickAt(double now) {
   Impl& m = *impl_;
-  m.timer_round = 0;
+  m.timer_round = -1;
   const int epoch = m.port.agent().epoch() + 1;
   m.record = EpochRecord{.robot = id(), .epoch = epoch, .tick_time = now, .pose_stamp = m.pose->stamp, .scan_stamp = -1.0,
                          .estimate = m.pose->position, .rho = m.pose->rho};

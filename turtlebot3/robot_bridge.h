@@ -81,8 +81,9 @@ class RobotBridge {
               const std::vector<float>& intensities);
   [[nodiscard]] BridgeOutput OnRadio(const std::vector<std::uint8_t>& bytes);
   /// Called with the ROS time by a timer faster than Δt: ticks the agent on the clock, and
-  /// in between fires its retransmission timer (robot::EncodeTimer) while its epoch is stalled,
-  /// round k at k Δt / kTimerRoundsPerEpoch after the tick.
+  /// in between fires its timers (robot::EncodeTimer) while its epoch is unfinished, round k
+  /// at (k + 1) Δt / kTimerRoundsPerEpoch after the tick: round 0 ends beacon collection,
+  /// later rounds pull again what a stalled epoch waits for.
   [[nodiscard]] BridgeOutput OnTimer(double now);
 
   /// One line of counters ("counters robot <i> epochs <n> decode_errors <n> …").

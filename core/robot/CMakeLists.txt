@@ -11,6 +11,7 @@ add_library(cuvtrack_robot
   degraded.cpp
   motion.cpp
   state.cpp
+  neighbours.cpp
   retransmission.cpp
   internal/bounds.cpp)
 target_include_directories(cuvtrack_robot PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

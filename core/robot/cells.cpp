@@ -74,8 +74,16 @@ std::optional<Polygon> RobotAgent::ClearOfObstacles(const Polygon& car, const st
   return out;
 }
 
+std::vector<std::int32_t> RobotAgent::HeardBeacons() const {
+  std::vector<std::int32_t> heard;
+  for (const auto& entry : knowledge_.at(epoch_).beacons) heard.push_back(entry.first);
+  return heard;  // a std::map: ascending
+}
+
 void RobotAgent::ComputeCells(Outbox* out) {
-  BuildOutput(*knowledge_.at(epoch_).reach);
+  BuildOutput(HeardBeacons());
+  Knowledge& k = knowledge_.at(epoch_);
+  for (const std::int32_t j : k.output->heard) k.heard_cells += k.cells.contains(j) ? 1 : 0;
   // One broadcast: it reaches the same robots as the beacon (nobody moves within an epoch).
   Send(out, agent::MakeMessage(Kind::kCell, config_.id, messages::kBroadcastId, epoch_, {}, knowledge_.at(epoch_).output->owned_cell));
   if (tracking() && epoch_ >= 1) StartWalks(kPreviousCells, out);
@@ -119,9 +127,13 @@ void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
   // tracking, every robot whose field of view can meet C_i (its scan updates i's particles).
   double needed = baseline ? 2.0 * FarthestVertex(o.cells.voronoi, tick_.estimate) : o.cells.discovery_radius;
   if (tracking()) needed = std::max(needed, FarthestVertex(o.owned_cell, tick_.estimate) + agent::FieldOfViewReach(*config_.phd));
-  // Estimates lie within ρ of the truth, and nobody is farther away than E is wide.
+  // Estimates lie within ρ of the truth, and nobody is farther away than E is wide. From epoch
+  // 1 on, a robot that may shape the cells and was heard at t − 1 must also be one it waited
+  // for (ExpectedPeers): its estimate of t − 1 lies within needed + 2ρ̄ + v_max Δt of q̂_i^t,
+  // so the expected set's bound adds 2ρ̄ + 2 v_max Δt to the reach (docs/design.md).
   const double diameter = config_.environment->diameter();
-  o.certified = std::min(needed + tick_.rho + config_.max_rho, diameter) <= config_.comm_range && o.stale.empty();
+  const double guard = epoch_ == 0 ? 0.0 : 2.0 * (config_.max_rho + config_.motion.max_speed * config_.motion.time_step);
+  o.certified = std::min(needed + tick_.rho + config_.max_rho + guard, diameter) <= config_.comm_range && o.stale.empty();
   k.output = std::move(o);
 }
 

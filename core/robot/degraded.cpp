@@ -34,11 +34,8 @@ void RobotAgent::Degrade(Outbox* out) {
   for (const agent::Wait& w : waiting_for()) agent::ids::Insert(&why.silent_peers, w.peer);
   if (!k.output) {
     // Cells from the beacons that did arrive; nobody learns them (no kCell goes out now).
-    std::vector<std::int32_t> heard;
-    for (const auto& entry : k.beacons) {
-      if (!k.reach || agent::ids::Contains(*k.reach, entry.first)) heard.push_back(entry.first);
-    }
-    BuildOutput(std::move(heard));
+    k.collected = true;
+    BuildOutput(HeardBeacons());
   }
   k.output->certified = false;
   if (!k.graph_ready) LearnGraph();

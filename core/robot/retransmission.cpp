@@ -71,12 +71,18 @@ void RobotAgent::Resend(Outbox* out, const Message& logged, std::int32_t to) {
 }
 
 Outbox RobotAgent::OnTimer(int epoch, double round) {
+  if (round == 0.0) return OnBeaconTimer(epoch);
   Outbox out;
   if (!config_.retransmit || epoch != epoch_ || finished()) {
     ++ignored_ticks_;
     return out;
   }
   ++timer_rounds_;
+  // A beacon timer that found expected beacons missing left collection open: it closes now if
+  // they came in the meantime (Advance), else the round pulls them.
+  if (stage_ == Stage::kBeacons) knowledge_.at(epoch_).beacon_timer = true;
+  Advance(&out);
+  if (finished()) return out;
   const std::vector<agent::Wait> waits = waiting_for();  // by peer, then kind
   for (auto first = waits.begin(); first != waits.end();) {
     const std::int32_t peer = first->peer;

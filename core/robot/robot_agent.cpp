@@ -88,6 +88,7 @@ Outbox RobotAgent::OnTick(const Message& tick) {
   sent_.clear();
   Knowledge& k = knowledge_[epoch_];
   k.self = geometry::RobotEstimate{config_.id, tick_.estimate, tick_.rho};
+  k.expected = ExpectedPeers();
   Message beacon = agent::MakeMessage(Kind::kBeacon, config_.id, messages::kBroadcastId, epoch_);
   beacon.values = {tick_.estimate.x(), tick_.estimate.y(), tick_.rho};
   // Under faults a beacon says when the sender's last epoch was unclean, so that its
@@ -122,31 +123,29 @@ bool RobotAgent::Handle(const Message& message, Outbox* out) {
   const int epoch = message.session;
   const auto known = knowledge_.find(epoch);
   switch (message.kind) {
-    case Kind::kReach:
     case Kind::kBeacon:
     case Kind::kCell: {
       if (epoch > epoch_) return false;
       if (known == knowledge_.end() || epoch < epoch_) return true;  // stale
       Knowledge& k = known->second;
-      const auto in_reach = [&k](std::int32_t j) { return k.reach && agent::ids::Contains(*k.reach, j); };
-      if (message.kind == Kind::kReach) {
-        if (message.from == messages::kHarnessId && !k.reach) {
-          k.reach = agent::ids::Canonical(message.ids);
-          for (const std::int32_t j : *k.reach) {
-            k.reach_beacons += k.beacons.contains(j) ? 1 : 0;
-            k.reach_cells += k.cells.contains(j) ? 1 : 0;
-          }
-        }
-      } else if (message.kind == Kind::kBeacon) {
+      if (message.kind == Kind::kBeacon) {
         if (message.values.size() != 3 && !(message.values.size() == 4 && message.values[3] == 1.0)) {
           ++rejected_messages_;
+        } else if (k.collected) {
+          ++late_beacons_;  // collection closed: the cells are made, and a late one changes nothing
         } else {
           if (message.values.size() == 4) agent::ids::Insert(&k.unclean_peers, message.from);
           const geometry::RobotEstimate beacon{message.from, Vec2(message.values[0], message.values[1]), message.values[2]};
-          if (k.beacons.insert_or_assign(message.from, beacon).second && in_reach(message.from)) ++k.reach_beacons;
+          if (k.beacons.insert_or_assign(message.from, beacon).second && agent::ids::Contains(k.expected, message.from)) {
+            ++k.expected_beacons;
+          }
         }
-      } else if (k.cells.insert_or_assign(message.from, message.region).second && in_reach(message.from)) {
-        ++k.reach_cells;
+      } else if (k.cells.insert_or_assign(message.from, message.region).second && k.output) {
+        if (agent::ids::Contains(k.output->heard, message.from)) {
+          ++k.heard_cells;
+        } else {
+          MissedBeaconOf(k);
+        }
       }
       return true;
     }
@@ -211,13 +210,14 @@ void RobotAgent::Advance(Outbox* out) {
       case Stage::kDone:
         return;
       case Stage::kBeacons:
-        if (k->reach && k->reach_beacons == k->reach->size()) {
+        if (k->beacon_timer && k->expected_beacons == k->expected.size()) {
+          k->collected = true;
           ComputeCells(out);
           stage_ = Stage::kCells;
         }
         break;
       case Stage::kCells:
-        if (k->reach_cells == k->reach->size()) {
+        if (k->heard_cells == k->output->heard.size()) {
           LearnGraph();
           if (!tracking()) {
             FinishEpoch();
@@ -249,12 +249,12 @@ std::vector<agent::Wait> RobotAgent::waiting_for() const {
   std::vector<agent::Wait> waits;
   if (epoch_ >= 0) {
     const Knowledge& k = knowledge_.at(epoch_);
-    if (stage_ == Stage::kBeacons && k.reach) {
-      for (const std::int32_t j : *k.reach) {
+    if (stage_ == Stage::kBeacons) {
+      for (const std::int32_t j : k.expected) {
         if (!k.beacons.contains(j)) waits.push_back(agent::Wait{j, Kind::kBeacon});
       }
     } else if (stage_ == Stage::kCells) {
-      for (const std::int32_t j : *k.reach) {
+      for (const std::int32_t j : k.output->heard) {
         if (!k.cells.contains(j)) waits.push_back(agent::Wait{j, Kind::kCell});
       }
     }

@@ -123,21 +123,28 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] std::int64_t pulls_sent() const { return pulls_sent_; }
   /// Messages it sent again: prompts on its timers and answers to pulls (counted in traffic()).
   [[nodiscard]] std::int64_t resent_messages() const { return resent_messages_; }
+  /// Beacons of the current epoch that arrived after its collection closed: not used.
+  [[nodiscard]] std::int64_t late_beacons() const { return late_beacons_; }
 
  private:
   enum class Stage : std::uint8_t { kWaitTick = 0, kBeacons = 1, kCells = 2, kWalks = 3, kPhd = 4, kDone = 5 };
 
   // What the robot learnt about one epoch.
   struct Knowledge {
-    std::optional<std::vector<std::int32_t>> reach;        // from kReach
+    // Beacon collection (ExpectedPeers): the robots certain to be in radio range, which it
+    // waits for; whether its beacon timer fired; whether collection closed.
+    std::vector<std::int32_t> expected;
+    bool beacon_timer = false;
+    bool collected = false;
     std::map<std::int32_t, geometry::RobotEstimate> beacons;  // heard, by id
     std::map<std::int32_t, geometry::Polygon> cells;       // announced owned cells, by id
     geometry::RobotEstimate self;
     std::optional<EpochOutput> output;                     // filled as the epoch goes
     bool graph_ready = false;                              // overlap neighbours known
-    // Robots of `reach` whose beacon / cell arrived (kept so that a stage check is O(1)).
-    std::size_t reach_beacons = 0;
-    std::size_t reach_cells = 0;
+    // Robots of `expected` whose beacon arrived, and of output->heard whose cell arrived
+    // (kept so that a stage check is O(1)).
+    std::size_t expected_beacons = 0;
+    std::size_t heard_cells = 0;
     // Under faults: robots whose beacon said their last epoch was unclean, and whether this
     // epoch is (degraded, booked losses, or a robot heard again after a silence).
     std::vector<std::int32_t> unclean_peers;
@@ -162,6 +169,13 @@ class RobotAgent final : public agent::Agent {
   // and the customer test both need it.
   const geometry::Polygon& ExpandedCellOf(int epoch, std::int32_t origin, const geometry::Polygon& cell) const;
   void Advance(agent::Outbox* out);
+  // X_i^t: the robots heard at t − 1 that are in radio range at t whatever they did (file
+  // comment, step 1), ascending.
+  [[nodiscard]] std::vector<std::int32_t> ExpectedPeers() const;
+  // Books the discovery that a robot in range went unheard this epoch (neighbours.cpp).
+  void MissedBeaconOf(Knowledge& k);
+  // The beacon timer of `epoch` (EncodeTimer round 0, neighbours.cpp).
+  [[nodiscard]] agent::Outbox OnBeaconTimer(int epoch);
   void Redispatch(agent::Outbox* out);
   [[nodiscard]] agent::Outbox OnDeadline(int epoch);
   // Retransmission timer round `round` of `epoch` (retransmission.cpp).
@@ -195,6 +209,8 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] geometry::RobotCells CellsOf(const std::map<std::int32_t, geometry::RobotEstimate>& beacons,
                                              std::vector<std::int32_t>* rejected) const;
   void ComputeCells(agent::Outbox* out);
+  // The robots whose beacon of this epoch arrived, ascending.
+  [[nodiscard]] std::vector<std::int32_t> HeardBeacons() const;
   // The epoch's cells from the beacons of `heard` (which all arrived).
   void BuildOutput(std::vector<std::int32_t> heard);
   void LearnGraph();
@@ -250,6 +266,7 @@ class RobotAgent final : public agent::Agent {
   std::int64_t timer_rounds_ = 0;
   std::int64_t pulls_sent_ = 0;
   std::int64_t resent_messages_ = 0;
+  std::int64_t late_beacons_ = 0;
 };
 
 }  // namespace cuvtrack::robot

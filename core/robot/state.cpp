@@ -30,8 +30,8 @@ void RobotAgent::AppendState(std::string* out) const {
   w.U32(static_cast<std::uint32_t>(knowledge_.size()));
   for (const auto& [epoch, k] : knowledge_) {
     w.I32(epoch);
-    w.U8(k.reach ? 1 : 0);
-    if (k.reach) w.I32List(*k.reach);
+    w.I32List(k.expected);
+    w.U8(static_cast<std::uint8_t>((k.beacon_timer ? 1 : 0) | (k.collected ? 2 : 0)));
     w.U32(static_cast<std::uint32_t>(k.beacons.size()));
     for (const auto& [id, b] : k.beacons) {
       w.I32(id);

@@ -44,7 +44,7 @@ Message EncodeDeadline(int robot, int epoch) {
 
 Message EncodeTimer(int robot, int epoch, int round) {
   if (epoch < 0) throw std::invalid_argument("EncodeTimer: epoch must be >= 0");
-  if (round < 1) throw std::invalid_argument("EncodeTimer: round must be >= 1");
+  if (round < 0) throw std::invalid_argument("EncodeTimer: round must be >= 0");
   Message m = agent::MakeMessage(Kind::kStart, messages::kHarnessId, robot, epoch);
   m.values = {static_cast<double>(round)};
   return m;

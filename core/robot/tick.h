@@ -34,15 +34,17 @@ struct TickInput {
 /// (the next tick's first half: the tick is the only timeout, there is no clock).
 [[nodiscard]] messages::Message EncodeDeadline(int robot, int epoch);
 
-/// Retransmission timer `round` (≥ 1) of epoch `epoch` for `robot`: a kStart with session =
-/// epoch and one value, the round. The harness fires it when the network falls quiet with the
-/// robot's epoch unfinished, up to its number of rounds, before the deadline; a robot then asks
-/// again for what it waits for (RobotAgent::OnTimer). Throws std::invalid_argument for a
-/// negative epoch or a round < 1.
+/// Timer `round` of epoch `epoch` for `robot`: a kStart with session = epoch and one value,
+/// the round. Round 0 is the beacon timer, which ends beacon collection (neighbours.cpp): the
+/// harness fires it for every robot when the network first falls quiet after the ticks, a
+/// robot's node some time after its tick. Rounds ≥ 1 are retransmission timers: the harness
+/// fires them when the network falls quiet with the robot's epoch unfinished, up to its number
+/// of rounds, before the deadline; a robot then asks again for what it waits for
+/// (RobotAgent::OnTimer). Throws std::invalid_argument for a negative epoch or round.
 [[nodiscard]] messages::Message EncodeTimer(int robot, int epoch, int round);
 
 /// What a kStart message from the harness is: a tick (a payload of at least (x, y, ρ, |Z|)),
-/// a retransmission timer (one value) or a deadline (no payload).
+/// a timer (one value: the beacon timer or a retransmission round) or a deadline (no payload).
 enum class StartKind : std::uint8_t { kTick, kTimer, kDeadline };
 
 /// The kind of a kStart message by its payload's size (see StartKind).

@@ -138,6 +138,8 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
     checks["properties"] = sim::LoopPropertyNames();
     checks["epochs_checked"] = result.epochs_checked;
     checks["uncertified_cells"] = result.uncertified_cells;
+    checks["certified_cells_checked"] = result.certified_cells_checked;
+    checks["certified_beyond_assumption"] = result.certified_beyond_assumption;
     checks["silent_balls_checked"] = result.silent_balls_checked;
     checks["gone_obstacles_checked"] = result.gone_obstacles_checked;
     checks["regathers_checked"] = result.regathers_checked;

@@ -191,12 +191,6 @@ void World::Post(int sender, agent::Outbox outbox) {
         previous = OpenChannel(ChannelKey{m.from, to}, previous);
         previous->second.push_back(std::move(copy));
       }
-      // Neighbour discovery: a beacon's sender learns whom it reached (other broadcasts reach
-      // the same robots within an epoch, so they need no report).
-      if (m.kind == messages::Kind::kBeacon) {
-        QueueFromHarness(
-            agent::MakeMessage(messages::Kind::kReach, messages::kHarnessId, sender, m.session, {receivers.begin(), receivers.end()}));
-      }
       continue;
     }
     try {
@@ -204,6 +198,7 @@ void World::Post(int sender, agent::Outbox outbox) {
     } catch (const std::invalid_argument&) {
       throw std::runtime_error("robot " + std::to_string(sender) + " sent a message to unknown robot " + std::to_string(m.to));
     }
+    if (driver_ && !driver_->Carries(m.from, m.to)) continue;
     QueueOf(ChannelKey{m.from, m.to}).push_back(std::move(m));
   }
 }

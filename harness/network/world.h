@@ -70,6 +70,14 @@ class Driver {
   [[nodiscard]] virtual std::unique_ptr<Driver> Clone() const = 0;
   /// The robots a broadcast from `sender` reaches now, ascending, never `sender`.
   [[nodiscard]] virtual std::vector<int> Reach(int sender) const = 0;
+  /// True when a unicast from `from` to `to` sent now can arrive; false when their link is
+  /// down (a partition): then it never enters the network, as a broadcast never reaches a
+  /// robot outside Reach, so no schedule (nor shrinking one) can carry it across.
+  [[nodiscard]] virtual bool Carries(int from, int to) const {
+    static_cast<void>(from);
+    static_cast<void>(to);
+    return true;
+  }
   /// Called when nothing is in flight (and once at the start): the next ticks, kStart
   /// messages from messages::kHarnessId, or none when the run is over.
   [[nodiscard]] virtual std::vector<messages::Message> OnQuiet(const World& world) = 0;
@@ -89,8 +97,8 @@ class Driver {
 /// is never delivered. The World knows no epochs, only sessions: in a closed loop a
 /// message's session is its epoch and the ticks of epoch e have session e.
 /// A message addressed to messages::kBroadcastId reaches every robot of Driver::Reach (all
-/// other robots without a driver) as one copy each; the sender of a kBeacon broadcast gets a
-/// kReach message from the harness listing them (the link layer's delivery report).
+/// other robots without a driver) as one copy each. As on a broadcast radio, the sender is
+/// told nothing of who got it: the robots learn their neighbours from what they hear.
 class World {
  public:
   /// Takes the team; every robot gets its start event in flight. Throws std::invalid_argument

@@ -221,6 +221,16 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
     if (r == nullptr) throw std::logic_error("ClosedLoop: robot " + std::to_string(k) + " is not a RobotAgent");
     robots.push_back(r);
   }
+  // Beacon collection ends on each robot's beacon timer, when the network first falls quiet
+  // after the ticks: every beacon that was going to arrive has, and no robot was told who.
+  if (!beacon_timers_) {
+    beacon_timers_ = true;
+    std::vector<messages::Message> starts;
+    for (const robot::RobotAgent* r : robots) {
+      if (Alive(r->id()) && r->epoch() == epoch_ && !r->finished()) starts.push_back(robot::EncodeTimer(r->id(), epoch_, 0));
+    }
+    if (!starts.empty()) return starts;
+  }
   // Under faults an epoch may stall: its unfinished robots get up to retransmit_rounds timer
   // rounds, each when the network has fallen quiet, to ask again for what they wait for; then
   // an epoch that still did not complete gets its deadline (the first half of the next tick)
@@ -241,7 +251,8 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
   }
   deadline_passed_ = false;
   timer_rounds_ = 0;
-  complete_now_ = !CutAt(epoch_);
+  const bool all_heard = NoBeaconUnheard(robots);
+  complete_now_ = !CutAt(epoch_) && all_heard;
   for (const robot::RobotAgent* r : robots) {
     if (!Alive(r->id())) continue;
     if (!r->finished() || r->epoch() != epoch_) {
@@ -281,8 +292,32 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
   }
   SimulateStep(robots);
   ++epoch_;
+  beacon_timers_ = false;
   return Ticks();
 }
+
+bool ClosedLoop::NoBeaconUnheard(const std::vector<const robot::RobotAgent*>& robots) {
+  // The delivery report, as an oracle. The certification holds on links that never lose the
+  // beacon of a robot in range that the receiver did not hear the epoch before (docs/design.md,
+  // "Certified knowledge without a delivery report"), and an epoch in which a beacon went
+  // unheard is not one whose messages all arrived.
+  heard_before_.resize(static_cast<std::size_t>(n_));
+  assumption_held_.assign(static_cast<std::size_t>(n_), true);
+  bool none = true;
+  for (int k = 0; k < n_; ++k) {
+    if (!Alive(k) || robots[k]->epoch() != epoch_ || !robots[k]->epoch_done()) continue;
+    const std::vector<std::int32_t>& heard = robots[k]->last_output().heard;
+    for (const int j : Reach(k)) {
+      if (!Alive(j) || agent::ids::Contains(heard, j)) continue;
+      none = false;
+      if (epoch_ == 0 || !agent::ids::Contains(heard_before_[k], j)) assumption_held_[k] = false;
+    }
+    heard_before_[k] = heard;
+  }
+  return none;
+}
+
+bool ClosedLoop::Carries(int from, int to) const { return !options_.faults.Cut(from, to, epoch_); }
 
 void ClosedLoop::Measure(const std::vector<const robot::RobotAgent*>& robots) {
   const SimScenario& s = *scenario_;
@@ -574,6 +609,11 @@ void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots)
     if (!Alive(k)) continue;
     const robot::EpochOutput& o = robots[k]->last_output();
     if (!checking || !o.certified) continue;
+    if (!assumption_held_[k]) {
+      ++check_stats_.certified_beyond_assumption;
+      continue;
+    }
+    ++check_stats_.certified_cells_checked;
     // Cut off from some robots, a robot can only know the diagram of those it can hear.
     std::vector<geometry::RobotCells> side;
     if (cut) side = CentralCells(k, baseline);
@@ -726,6 +766,7 @@ void ClosedLoop::AppendState(std::string* out) const {
   messages::ByteWriter w(out);
   w.I32(epoch_);
   w.U8(done_ ? 1 : 0);
+  w.U8(beacon_timers_ ? 1 : 0);
   w.U8(deadline_passed_ ? 1 : 0);
   w.I32(timer_rounds_);
   w.I32(complete_epochs_since_incomplete_);

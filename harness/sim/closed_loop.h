@@ -127,6 +127,11 @@ struct LoopCheckStats {
   /// world (kSilentBounds), survivor CARs checked against gone obstacles (kGoneObstacleClear),
   /// and epochs whose copies were checked after an incomplete one (kRegatherConverges).
   std::int64_t silent_balls_checked = 0;
+  /// Certified robot-epochs compared with the centralized diagram, and those not compared
+  /// because the links broke the certification's assumption (a robot in radio range unheard
+  /// in epoch 0, or in two epochs running: docs/design.md, "Certified knowledge").
+  std::int64_t certified_cells_checked = 0;
+  std::int64_t certified_beyond_assumption = 0;
   std::int64_t gone_obstacles_checked = 0;
   std::int64_t regathers_checked = 0;
   /// Tracking, with phd_matches_centralized checked: for each episode of incomplete epochs
@@ -150,6 +155,8 @@ class ClosedLoop final : public network::Driver {
 
   [[nodiscard]] std::unique_ptr<network::Driver> Clone() const override { return std::make_unique<ClosedLoop>(*this); }
   [[nodiscard]] std::vector<int> Reach(int sender) const override;
+  /// False across a partition (FaultSpec::Cut) at the current epoch.
+  [[nodiscard]] bool Carries(int from, int to) const override;
   [[nodiscard]] std::vector<messages::Message> OnQuiet(const network::World& world) override;
   void AppendState(std::string* out) const override;
 
@@ -171,6 +178,9 @@ class ClosedLoop final : public network::Driver {
   void AddFinding(const char* property, std::string detail);
   [[nodiscard]] std::vector<messages::Message> Ticks();
   void Measure(const std::vector<const robot::RobotAgent*>& robots);
+  // Updates assumption_held_ and heard_before_ from the delivery report; true when every
+  // robot heard every robot in its radio range.
+  [[nodiscard]] bool NoBeaconUnheard(const std::vector<const robot::RobotAgent*>& robots);
   void Check(const std::vector<const robot::RobotAgent*>& robots);
   void CheckCells(const std::vector<const robot::RobotAgent*>& robots);
   void CheckFilter(const std::vector<const robot::RobotAgent*>& robots);
@@ -220,6 +230,10 @@ class ClosedLoop final : public network::Driver {
   std::optional<phd::PhdFilter> oracle_filter_;
   std::vector<geometry::Polygon> oracle_owned_;  // the centralized owned cells of the last epoch
   bool all_cars_before_ = false;
+  bool beacon_timers_ = false;    // the beacon timers of epoch_ went out
+  // The delivery report, kept as an oracle (NoBeaconUnheard).
+  std::vector<char> assumption_held_;  // per robot, this epoch (NoBeaconUnheard)
+  std::vector<std::vector<std::int32_t>> heard_before_;  // per robot, whom it heard last epoch
   bool deadline_passed_ = false;  // the deadlines of epoch_ went out
   int timer_rounds_ = 0;          // retransmission timer rounds of epoch_ that went out
   bool complete_now_ = true;      // epoch_: no robot degraded, nothing cut

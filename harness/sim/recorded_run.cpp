@@ -11,6 +11,7 @@
 #include "harness/network/protocol_model.h"
 #include "harness/network/scenario.h"
 #include "harness/network/world.h"
+#include "core/robot/tick.h"
 #include "harness/sim/closed_loop.h"
 #include "harness/sim/sim_scenario.h"
 
@@ -28,8 +29,8 @@ int IntAt(const nlohmann::json& object, const char* key, const std::string& wher
 }
 
 // The robots a broadcast reaches on the robots' one network, and, for a model to explore, the
-// recorded ticks still to come: robot r's next one is handed out when the network is quiet
-// and r finished its epoch (cuvtrack_node ticks only then).
+// recorded starts still to come: robot r's next one is handed out when the network is quiet,
+// a tick only once r finished its epoch (cuvtrack_node ticks only then), a timer at once.
 class RecordedTicks final : public net::Driver {
  public:
   RecordedTicks(int team, std::vector<std::vector<messages::Message>> ticks) : team_(team), ticks_(std::move(ticks)), next_(ticks_.size(), 0) {}
@@ -48,8 +49,12 @@ class RecordedTicks final : public net::Driver {
     for (std::size_t r = 0; r < ticks_.size(); ++r) {
       if (next_[r] >= ticks_[r].size()) continue;
       const auto* robot = dynamic_cast<const robot::RobotAgent*>(&world.agent(static_cast<int>(r)));
-      if (robot != nullptr && robot->epoch() >= 0 && !robot->epoch_done()) continue;
-      due.push_back(ticks_[r][next_[r]++]);
+      const messages::Message& next = ticks_[r][next_[r]];
+      // A timer or deadline belongs to the epoch under way; a tick waits for its end.
+      const bool tick = robot::StartKindOf(next) == robot::StartKind::kTick;
+      if (tick && robot != nullptr && robot->epoch() >= 0 && !robot->epoch_done()) continue;
+      due.push_back(next);
+      ++next_[r];
     }
     return due;
   }

@@ -82,6 +82,8 @@ TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
   result.degraded_epochs = done.check_stats().degraded_epochs;
   result.fault_steps = fault_steps;
   result.silent_balls_checked = done.check_stats().silent_balls_checked;
+  result.certified_cells_checked = done.check_stats().certified_cells_checked;
+  result.certified_beyond_assumption = done.check_stats().certified_beyond_assumption;
   result.gone_obstacles_checked = done.check_stats().gone_obstacles_checked;
   result.regathers_checked = done.check_stats().regathers_checked;
   result.reconvergence_epochs = done.check_stats().reconvergence_epochs;

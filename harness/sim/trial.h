@@ -141,6 +141,8 @@ struct TrialResult {
   /// and messages they sent again (robot::RobotAgent::timer_rounds and the like).
   /// What the silent-peer properties examined (LoopCheckStats).
   std::int64_t silent_balls_checked = 0;
+  std::int64_t certified_cells_checked = 0;     ///< LoopCheckStats::certified_cells_checked.
+  std::int64_t certified_beyond_assumption = 0; ///< LoopCheckStats::certified_beyond_assumption.
   std::int64_t gone_obstacles_checked = 0;
   std::int64_t regathers_checked = 0;
   std::int64_t timer_rounds = 0;

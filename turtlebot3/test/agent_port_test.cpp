@@ -30,6 +30,13 @@ struct Team {
     finished += r.epoch_finished ? 1 : 0;
     for (Bytes& b : r.radio) air.emplace_back(from, std::move(b));
   }
+  // Drains the air, fires every port's beacon timer of `epoch` (all beacons are in by then)
+  // and drains again.
+  void DrainWithBeaconTimers(int epoch) {
+    Drain();
+    for (std::size_t k = 0; k < ports.size(); ++k) Take(static_cast<int>(k), ports[k].Timer(epoch, 0));
+    Drain();
+  }
   void Drain() {
     while (!air.empty()) {
       const auto [from, bytes] = std::move(air.front());
@@ -42,7 +49,7 @@ struct Team {
 };
 
 // Ports wired by the radio finish every epoch, and the team's PHD is bitwise the centralized
-// filter on the same scans: the roster reach report and the receiver filter are the network.
+// filter on the same scans: the beacon timers and the receiver filter are the network.
 TEST(AgentPort, TeamOnOneRadioMatchesTheCentralizedFilter) {
   const sim::SimScenario s = Hardware();
   sim::InitialWorld w = sim::MakeInitialWorld(s);
@@ -61,7 +68,7 @@ TEST(AgentPort, TeamOnOneRadioMatchesTheCentralizedFilter) {
       ASSERT_TRUE(team.ports[k].ready_for_tick());
       team.Take(k, team.ports[k].Tick(tick));
     }
-    team.Drain();
+    team.DrainWithBeaconTimers(epoch);
     ASSERT_EQ(team.finished, s.robots.count) << "epoch " << epoch;
     if (epoch == 0) continue;
     central.Step(scans);
@@ -97,11 +104,14 @@ TEST(AgentPort, TimersRepairALossyRadio) {
   }
   std::int64_t published = 0;
   std::int64_t lost = 0;
+  // Epoch 0 is lossless: before it a robot knows nobody, so a lost beacon of epoch 0 goes
+  // unnoticed (docs/design.md, "Certified knowledge without a delivery report").
+  int epoch = 0;
   const auto drain_losing = [&](Team& team) {
     while (!team.air.empty()) {
       const auto [from, bytes] = std::move(team.air.front());
       team.air.pop_front();
-      if (++published % 5 == 0) {
+      if (epoch > 0 && ++published % 5 == 0) {
         ++lost;
         continue;
       }
@@ -110,7 +120,7 @@ TEST(AgentPort, TimersRepairALossyRadio) {
       }
     }
   };
-  for (int epoch = 0; epoch < 3; ++epoch) {
+  for (; epoch < 4; ++epoch) {
     lossless.finished = 0;
     lossy.finished = 0;
     for (int k = 0; k < s.robots.count; ++k) {
@@ -118,7 +128,9 @@ TEST(AgentPort, TimersRepairALossyRadio) {
       lossless.Take(k, lossless.ports[k].Tick(tick));
       lossy.Take(k, lossy.ports[k].Tick(tick));
     }
-    lossless.Drain();
+    lossless.DrainWithBeaconTimers(epoch);
+    drain_losing(lossy);
+    for (int k = 0; k < s.robots.count; ++k) lossy.Take(k, lossy.ports[k].Timer(epoch, 0));
     drain_losing(lossy);
     for (int round = 1; round <= 20 && lossy.finished < s.robots.count; ++round) {
       for (int k = 0; k < s.robots.count; ++k) {
@@ -199,7 +211,6 @@ TEST(AgentPort, BadInputIsCountedNotThrown) {
   EXPECT_EQ(beacon.message->kind, messages::Kind::kBeacon);
   EXPECT_EQ(beacon.message->to, messages::kBroadcastId);
   EXPECT_FALSE(port.ready_for_tick());
-  EXPECT_EQ(RosterReach(1, 4, 7).ids, (std::vector<std::int32_t>{0, 2, 3}));
   EXPECT_THROW(AgentPort(MakeRobotAgent(s, 3), 3), std::invalid_argument);
 }
 

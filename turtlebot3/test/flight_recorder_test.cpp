@@ -85,13 +85,19 @@ RecordedTeam Record(const std::string& name, int epochs, RecorderLimits limits) 
         }
       }
     }
-    while (!air.empty()) {
-      const auto [from, bytes] = std::move(air.front());
-      air.pop_front();
-      for (int j = 0; j < s.robots.count; ++j) {
-        if (j != from) take(j, team.ports[j].Receive(bytes));
+    const auto drain = [&] {
+      while (!air.empty()) {
+        const auto [from, bytes] = std::move(air.front());
+        air.pop_front();
+        for (int j = 0; j < s.robots.count; ++j) {
+          if (j != from) take(j, team.ports[j].Receive(bytes));
+        }
       }
-    }
+    };
+    drain();
+    // Every beacon is in: the beacon timers end collection.
+    for (int k = 0; k < s.robots.count; ++k) take(k, team.ports[k].Timer(epoch, 0));
+    drain();
     for (int k = 0; k < s.robots.count; ++k) {
       w.truth[k] = sim::ClampToEnvironment(s, w.truth[k] + team.ports[k].agent().last_output().command.velocity * s.time_step);
       w.errors[k].Step(w.localization_rng);

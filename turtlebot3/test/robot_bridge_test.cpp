@@ -35,22 +35,17 @@ TEST(RobotBridge, TicksOnTheClockOnlyWithAPoseAndAFinishedEpoch) {
   EXPECT_EQ(beacon.message->values[0], 1.0);
   EXPECT_EQ(beacon.message->values[1], 1.0);
   EXPECT_DOUBLE_EQ(beacon.message->values[2], 3.0 * std::sqrt(0.001));  // ρ = c σ, c = 3
-  // Epoch 0 is unfinished (no peer answered): the next due tick is skipped, and the stalled
-  // epoch pulls the beacons it waits for, one pull per peer, once per timer round.
-  const BridgeOutput stalled = bridge.OnTimer(3.0);
-  EXPECT_NE(bridge.Counters().find("skipped_ticks 2"), std::string::npos);
-  ASSERT_EQ(stalled.radio.size(), 3u);
-  for (const auto& bytes : stalled.radio) {
-    const messages::DecodeResult pull = messages::Decode(bytes);
-    ASSERT_TRUE(pull);
-    EXPECT_EQ(pull.message->kind, messages::Kind::kPull);
-    EXPECT_EQ(pull.message->session, 0);
-  }
-  // Round k is due k Δt / kTimerRoundsPerEpoch after the tick (2.0 s), one round per call: the
-  // overdue rounds 2 … 9 follow, and then the epoch has no round left.
-  for (int round = 2; round < kTimerRoundsPerEpoch; ++round) EXPECT_EQ(bridge.OnTimer(3.0 + 0.01 * round).radio.size(), 3u) << round;
-  EXPECT_TRUE(bridge.OnTimer(3.5).radio.empty());
-  EXPECT_NE(bridge.Counters().find("timer_rounds 9 pulls 27"), std::string::npos) << bridge.Counters();
+  // Nobody answered: Δt / kTimerRoundsPerEpoch after the tick the beacon timer ends beacon
+  // collection, and the robot, which expects nobody in epoch 0, sends its cell to nobody.
+  EXPECT_TRUE(bridge.OnTimer(2.05).radio.empty()) << "the beacon timer is not due yet";
+  const BridgeOutput collected = bridge.OnTimer(2.1);
+  ASSERT_EQ(collected.radio.size(), 1u);
+  EXPECT_EQ(messages::Decode(collected.radio[0]).message->kind, messages::Kind::kCell);
+  EXPECT_NE(bridge.Counters().find("timer_rounds 0"), std::string::npos) << "the beacon timer is no retransmission round";
+  const BridgeOutput next = bridge.OnTimer(3.0);
+  EXPECT_NE(bridge.Counters().find("skipped_ticks 1"), std::string::npos) << bridge.Counters();
+  ASSERT_FALSE(next.radio.empty());
+  EXPECT_EQ(messages::Decode(next.radio[0]).message->session, 1) << "epoch 0 finished: epoch 1 ticks on the clock";
   const BridgeOutput bad = bridge.OnRadio({0x43, 0x55});
   EXPECT_TRUE(bad.decode_error);
   EXPECT_EQ(bridge.decode_errors(), 1);

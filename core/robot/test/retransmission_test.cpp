@@ -80,7 +80,8 @@ TEST(RobotTimer, EncodesItsRoundAndIsToldApartFromTicksAndDeadlines) {
   EXPECT_EQ(StartKindOf(EncodeDeadline(3, 5)), StartKind::kDeadline);
   EXPECT_EQ(StartKindOf(EncodeTick(3, TickInput{.epoch = 5})), StartKind::kTick);
   EXPECT_THROW((void)EncodeTimer(3, -1, 1), std::invalid_argument);
-  EXPECT_THROW((void)EncodeTimer(3, 0, 0), std::invalid_argument);
+  EXPECT_THROW((void)EncodeTimer(3, 0, -1), std::invalid_argument);
+  EXPECT_EQ(StartKindOf(EncodeTimer(3, 0, 0)), StartKind::kTimer) << "round 0: the beacon timer";
 }
 
 // Every kind a robot waits for is lost once per epoch, some twice (the first resend too): the
@@ -148,9 +149,10 @@ TEST(DegradedEpoch, AHeldStepAppliesTheOwnScan) {
 
 TEST(Retransmission, ATimerPullsEachPeerItWaitsForOnce) {
   RobotAgent robot(Config(0));
-  (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 0, .estimate = Vec2(2, 2), .rho = 0.2}));
-  (void)robot.OnMessage(agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1, 3}));
-  const agent::Outbox first = robot.OnTick(EncodeTimer(0, 0, 1));
+  test::HearEpoch(robot, 0, Vec2(2, 2), {{1, Vec2(3, 9), 0.2}, {3, Vec2(9, 9), 0.2}});
+  (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 1, .estimate = Vec2(2, 2), .rho = 0.2}));
+  EXPECT_TRUE(robot.OnTick(EncodeTimer(0, 1, 0)).empty()) << "the beacon timer pulls nothing";
+  const agent::Outbox first = robot.OnTick(EncodeTimer(0, 1, 1));
   ASSERT_EQ(first.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(first[k].kind, Kind::kPull);
@@ -159,23 +161,23 @@ TEST(Retransmission, ATimerPullsEachPeerItWaitsForOnce) {
     EXPECT_EQ(first[k].values, (std::vector<double>{1.0}));
   }
   // Each round's pull differs, so the receiver's duplicate filter keeps it.
-  const agent::Outbox second = robot.OnTick(EncodeTimer(0, 0, 2));
+  const agent::Outbox second = robot.OnTick(EncodeTimer(0, 1, 2));
   ASSERT_EQ(second.size(), 2u);
   EXPECT_NE(messages::ContentHash(first[0]), messages::ContentHash(second[0]));
   EXPECT_EQ(robot.pulls_sent(), 4);
   EXPECT_EQ(robot.timer_rounds(), 2);
   // Another epoch's timer is ignored and counted.
-  EXPECT_TRUE(robot.OnTick(EncodeTimer(0, 1, 1)).empty());
+  EXPECT_TRUE(robot.OnTick(EncodeTimer(0, 2, 1)).empty());
   EXPECT_EQ(robot.ignored_ticks(), 1);
 }
 
 TEST(Retransmission, APullIsAnsweredFromTheLogOfThisEpoch) {
   RobotAgent robot(Config(0));
   (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 0, .estimate = Vec2(2, 2), .rho = 0.2}));
-  (void)robot.OnMessage(agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1}));
   Message beacon = agent::MakeMessage(Kind::kBeacon, 1, 0, 0);
   beacon.values = {8.0, 8.0, 0.2};
-  const agent::Outbox cell = robot.OnMessage(beacon);
+  (void)robot.OnMessage(beacon);
+  const agent::Outbox cell = robot.OnTick(EncodeTimer(0, 0, 0));
   ASSERT_EQ(cell.size(), 1u);
   Message pull = agent::MakeMessage(Kind::kPull, 1, 0, 0, {static_cast<std::int32_t>(Kind::kBeacon), static_cast<std::int32_t>(Kind::kCell)});
   pull.values = {1.0};
@@ -203,10 +205,12 @@ TEST(Retransmission, SwitchedOffTimersAndPullsAreIgnored) {
   RobotConfig c = Config(0);
   c.retransmit = false;
   RobotAgent robot(c);
-  (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 0, .estimate = Vec2(2, 2), .rho = 0.2}));
-  (void)robot.OnMessage(agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1}));
-  EXPECT_TRUE(robot.OnTick(EncodeTimer(0, 0, 1)).empty());
-  Message pull = agent::MakeMessage(Kind::kPull, 1, 0, 0, {static_cast<std::int32_t>(Kind::kBeacon)});
+  test::HearEpoch(robot, 0, Vec2(2, 2), {{1, Vec2(3, 9), 0.2}});
+  (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 1, .estimate = Vec2(2, 2), .rho = 0.2}));
+  (void)robot.OnTick(EncodeTimer(0, 1, 0));
+  EXPECT_EQ(robot.waiting_for(), (std::vector<agent::Wait>{{1, messages::Kind::kBeacon}}));
+  EXPECT_TRUE(robot.OnTick(EncodeTimer(0, 1, 1)).empty());
+  Message pull = agent::MakeMessage(Kind::kPull, 1, 0, 1, {static_cast<std::int32_t>(Kind::kBeacon)});
   pull.values = {1.0};
   EXPECT_TRUE(robot.OnMessage(pull).empty()) << "nothing logged, nothing to resend";
   EXPECT_EQ(robot.timer_rounds(), 0);

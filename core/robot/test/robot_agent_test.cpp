@@ -111,13 +111,13 @@ TEST(RobotAgent, AMessageOfALaterEpochWaitsForItsTick) {
     m.values = {p.x(), p.y(), 0.2};
     return m;
   };
-  const auto reach = [](int epoch) { return agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, epoch, {1}); };
   agent::Outbox out = robot.OnTick(tick(0, Vec2(2, 2)));
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].kind, Kind::kBeacon);
   EXPECT_EQ(out[0].to, messages::kBroadcastId);
-  (void)robot.OnMessage(reach(0));
-  out = robot.OnMessage(beacon(0, Vec2(8, 8)));
+  EXPECT_TRUE(robot.OnMessage(beacon(0, Vec2(8, 8))).empty()) << "collection stays open until the beacon timer";
+  EXPECT_TRUE(robot.waiting_for().empty()) << "in epoch 0 it expects nobody";
+  out = robot.OnTick(EncodeTimer(0, 0, 0));
   ASSERT_EQ(out.size(), 1u);  // its cell, to the one robot it heard
   EXPECT_EQ(out[0].kind, Kind::kCell);
   EXPECT_EQ(robot.waiting_for(), (std::vector<agent::Wait>{{1, Kind::kCell}}));
@@ -126,7 +126,8 @@ TEST(RobotAgent, AMessageOfALaterEpochWaitsForItsTick) {
   // Robot 1 is already in epoch 1: its beacon waits for robot 0's tick 1.
   (void)robot.OnMessage(beacon(1, Vec2(3, 9)));
   (void)robot.OnTick(tick(1, Vec2(2, 2)));
-  (void)robot.OnMessage(reach(1));
+  EXPECT_TRUE(robot.waiting_for().empty()) << "robot 1 is expected, and its beacon is here";
+  (void)robot.OnTick(EncodeTimer(0, 1, 0));
   EXPECT_EQ(robot.waiting_for(), (std::vector<agent::Wait>{{1, Kind::kCell}}));
   const std::vector<geometry::RobotEstimate> now = {{0, Vec2(2, 2), 0.2}, {1, Vec2(3, 9), 0.2}};
   (void)robot.OnMessage(agent::MakeMessage(Kind::kCell, 1, 0, 1, {}, kSquare));
@@ -193,18 +194,20 @@ TEST(RobotAgent, TrackingIsTheSameUnderEveryDeliveryOrder) {
 
 TEST(RobotAgent, ALostBeaconEndsTheEpochDegradedAtItsDeadline) {
   const auto tick = [](int epoch) { return EncodeTick(0, TickInput{.epoch = epoch, .estimate = Vec2(2, 2), .rho = 0.2}); };
-  const Message reach = agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1, 3});
-  Message beacon = agent::MakeMessage(Kind::kBeacon, 3, 0, 0);
+  Message beacon = agent::MakeMessage(Kind::kBeacon, 3, 0, 1);
   beacon.values = {9.0, 9.0, 0.2};
   RobotAgent robot(Config(0, 100.0));
-  (void)robot.OnTick(tick(0));
-  (void)robot.OnMessage(reach);
+  test::HearEpoch(robot, 0, Vec2(2, 2), {{1, Vec2(3, 9), 0.2}, {3, Vec2(9, 9), 0.2}});
+  ASSERT_TRUE(robot.finished());
+  (void)robot.OnTick(tick(1));
   (void)robot.OnMessage(beacon);  // robot 1's beacon is lost
-  ASSERT_FALSE(robot.finished());
-  (void)robot.OnTick(EncodeDeadline(0, 1));  // not its epoch: ignored
+  (void)robot.OnTick(EncodeTimer(0, 1, 0));
+  ASSERT_FALSE(robot.finished()) << "robot 1, heard in epoch 0, is certain to be in range";
+  EXPECT_EQ(robot.waiting_for(), (std::vector<agent::Wait>{{1, Kind::kBeacon}}));
+  (void)robot.OnTick(EncodeDeadline(0, 2));  // not its epoch: ignored
   EXPECT_EQ(robot.ignored_ticks(), 1);
   ASSERT_FALSE(robot.finished());
-  const agent::Outbox out = robot.OnTick(EncodeDeadline(0, 0));
+  const agent::Outbox out = robot.OnTick(EncodeDeadline(0, 1));
   EXPECT_TRUE(out.empty()) << "nobody learns the cells of a degraded epoch";
   ASSERT_TRUE(robot.finished());
   const EpochOutput& o = robot.last_output();
@@ -218,12 +221,13 @@ TEST(RobotAgent, ALostBeaconEndsTheEpochDegradedAtItsDeadline) {
   // The cells it kept are those of the beacons that came.
   const std::vector<geometry::RobotEstimate> heard = {{0, Vec2(2, 2), 0.2}, {3, Vec2(9, 9), 0.2}};
   EXPECT_TRUE(SamePolygon(o.cells.cuv, geometry::ComputeDiagram(geometry::Environment(kSquare), heard, 0.1)[0].cuv));
-  // A late copy of the lost beacon changes nothing; the next tick starts epoch 1.
+  // A late copy of the lost beacon changes nothing; the next tick starts epoch 2.
   Message late = beacon;
   late.from = 1;
   (void)robot.OnMessage(late);
-  (void)robot.OnTick(tick(1));
-  EXPECT_EQ(robot.epoch(), 1);
+  EXPECT_EQ(robot.late_beacons(), 1);
+  (void)robot.OnTick(tick(2));
+  EXPECT_EQ(robot.epoch(), 2);
 }
 
 TEST(RobotAgent, TheNextTickIsTheTimeoutButNotForThePaperProtocol) {
@@ -232,22 +236,23 @@ TEST(RobotAgent, TheNextTickIsTheTimeoutButNotForThePaperProtocol) {
     RobotConfig c = Config(0, 100.0);
     c.degrade_on_deadline = degrade;
     RobotAgent robot(c);
-    (void)robot.OnTick(tick(0));
-    (void)robot.OnMessage(agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1}));
-    (void)robot.OnTick(EncodeDeadline(0, 0));
-    EXPECT_EQ(robot.finished(), degrade);
+    test::HearEpoch(robot, 0, Vec2(2, 2), {{1, Vec2(3, 9), 0.2}});
     (void)robot.OnTick(tick(1));
-    EXPECT_EQ(robot.epoch(), degrade ? 1 : 0) << "as printed, the robot waits for robot 1 forever";
+    (void)robot.OnTick(EncodeTimer(0, 1, 0));
+    (void)robot.OnTick(EncodeDeadline(0, 1));
+    EXPECT_EQ(robot.finished(), degrade);
+    (void)robot.OnTick(tick(2));
+    EXPECT_EQ(robot.epoch(), degrade ? 2 : 1) << "as printed, the robot waits for robot 1 forever";
     EXPECT_EQ(robot.ignored_ticks(), degrade ? 0 : 2);
   }
   // Without a deadline, the tick itself ends the epoch degraded.
   RobotAgent robot(Config(0, 100.0));
-  (void)robot.OnTick(tick(0));
-  (void)robot.OnMessage(agent::MakeMessage(Kind::kReach, messages::kHarnessId, 0, 0, {1}));
+  test::HearEpoch(robot, 0, Vec2(2, 2), {{1, Vec2(3, 9), 0.2}});
   (void)robot.OnTick(tick(1));
-  EXPECT_EQ(robot.epoch(), 1);
-  ASSERT_EQ(robot.outputs().size(), 1u);
-  EXPECT_TRUE(robot.outputs()[0].degraded.has_value());
+  (void)robot.OnTick(tick(2));
+  EXPECT_EQ(robot.epoch(), 2);
+  ASSERT_EQ(robot.outputs().size(), 2u);
+  EXPECT_TRUE(robot.outputs()[1].degraded.has_value());
 }
 
 // One lost prior request in the middle of a tracking run: the requester ends that epoch

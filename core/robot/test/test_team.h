@@ -63,6 +63,11 @@ class TeamDriver final : public network::Driver {
   }
   [[nodiscard]] std::vector<messages::Message> OnQuiet(const network::World& world) override {
     std::vector<messages::Message> out;
+    if (epoch_ >= 0 && !beacon_timers_) {
+      beacon_timers_ = true;  // beacon collection ends when the network first falls quiet
+      for (const auto& r : team_) out.push_back(EncodeTimer(r.id, epoch_, 0));
+      return out;
+    }
     if (rounds_ && epoch_ >= 0 && round_ <= *rounds_) {
       for (const auto& r : team_) {
         if (static_cast<const RobotAgent&>(world.agent(r.id)).finished()) continue;
@@ -74,6 +79,7 @@ class TeamDriver final : public network::Driver {
       }
     }
     round_ = 0;
+    beacon_timers_ = false;
     if (++epoch_ >= epochs_) return {};
     for (const auto& r : team_) out.push_back(EncodeTick(r.id, TickInput{.epoch = epoch_, .estimate = r.position, .rho = r.rho}));
     return out;
@@ -81,6 +87,7 @@ class TeamDriver final : public network::Driver {
   void AppendState(std::string* out) const override {
     out->push_back(static_cast<char>(epoch_));
     out->push_back(static_cast<char>(round_));
+    out->push_back(static_cast<char>(beacon_timers_ ? 1 : 0));
   }
 
  private:
@@ -90,6 +97,7 @@ class TeamDriver final : public network::Driver {
   std::optional<int> rounds_;
   int epoch_ = -1;
   int round_ = 0;
+  bool beacon_timers_ = false;
 };
 
 /// A world of robot agents (Config(id, range), tracking with `phd` when given) on a TeamDriver.
@@ -102,6 +110,19 @@ inline network::World MakeTeamWorld(const std::vector<geometry::RobotEstimate>& 
     agents.push_back(std::make_unique<RobotAgent>(std::move(c)));
   }
   return network::World(std::move(agents), std::make_unique<TeamDriver>(team, epochs, range, timer_rounds));
+}
+
+/// Hands `robot` (id 0, not tracking) a whole epoch `epoch` at `self` in which it hears the
+/// beacons and cells (kSquare) of `peers`, and its beacon timer: afterwards it expects them.
+inline void HearEpoch(RobotAgent& robot, int epoch, geometry::Vec2 self, const std::vector<geometry::RobotEstimate>& peers) {
+  (void)robot.OnTick(EncodeTick(robot.id(), TickInput{.epoch = epoch, .estimate = self, .rho = 0.2}));
+  for (const auto& p : peers) {
+    messages::Message beacon = agent::MakeMessage(messages::Kind::kBeacon, p.id, robot.id(), epoch);
+    beacon.values = {p.position.x(), p.position.y(), p.rho};
+    (void)robot.OnMessage(beacon);
+  }
+  (void)robot.OnTick(EncodeTimer(robot.id(), epoch, 0));
+  for (const auto& p : peers) (void)robot.OnMessage(agent::MakeMessage(messages::Kind::kCell, p.id, robot.id(), epoch, {}, kSquare));
 }
 
 /// The robot agent `id` of a world of robot agents.
