@@ -87,6 +87,18 @@ struct RobotBridge::Impl {
     return out;
   }
 
+  // The beacon timer comes early once every other robot of the team was heard: there is
+  // nobody left to wait for (on a team's one network, the common case).
+  void CloseCollectionIfTeamHeard(BridgeOutput* out) {
+    const robot::RobotAgent* a = port.robot_agent();
+    if (a == nullptr || timer_round >= 0 || !a->collecting_beacons()) return;
+    if (a->beacons_heard() + 1 < static_cast<std::size_t>(port.team_size())) return;
+    timer_round = 0;
+    BridgeOutput more = Take(port.Timer(a->epoch(), 0));
+    out->radio.insert(out->radio.end(), more.radio.begin(), more.radio.end());
+    if (more.finished) out->finished = more.finished;
+  }
+
   EpochPublication Finish() {
     const robot::RobotAgent& agent = port.agent();
     const robot::EpochOutput& o = agent.last_output();
@@ -187,6 +199,7 @@ BridgeOutput RobotBridge::OnRadio(const std::vector<std::uint8_t>& bytes) {
   const std::int64_t errors = impl_->port.decode_errors();
   BridgeOutput out = impl_->Take(impl_->port.Receive(bytes));
   out.decode_error = impl_->port.decode_errors() > errors;
+  impl_->CloseCollectionIfTeamHeard(&out);
   return out;
 }
 
@@ -229,6 +242,7 @@ BridgeOutput RobotBridge::TickAt(double now) {
   const std::int64_t bad = m.port.bad_ticks();
   BridgeOutput out = m.Take(m.port.Tick({.epoch = epoch, .estimate = m.record.estimate, .rho = m.record.rho, .scan = m.record.scan}));
   out.rejected_tick = m.port.bad_ticks() > bad;
+  m.CloseCollectionIfTeamHeard(&out);  // the peers' beacons may have come before the tick
   return out;
 }
 

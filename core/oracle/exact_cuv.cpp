@@ -435,7 +435,7 @@ CellCertificate CertifyCuvCell(const geometry::Environment& environment, std::sp
 
   // A pair within the resolution of touching is below what the float cell can decide: whether
   // the constraint exists at all (overlap or not), so whether its needle-thin bite is reported
-  // (README finding 26). Not a disagreement either way.
+  // (finding 26, docs/findings.md). Not a disagreement either way.
   const auto touching = [&](int id) {
     for (const RobotEstimate& r : robots)
       if (r.id == id)

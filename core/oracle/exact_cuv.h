@@ -57,7 +57,7 @@ struct CertifyOptions {
   /// (a corner kept within the tolerance, then the square dilation).
   double hausdorff_fraction = geometry::CuvOptions{}.hausdorff_fraction();
   /// A neighbour whose exact arc bound exceeds this must be reported, and a robot may be
-  /// reported or not only below it: 20 × the cell's resolution (README, "Status and known limits").
+  /// reported or not only below it: 20 × the cell's resolution (docs/status.md).
   double arc_fraction = 20.0 * geometry::CuvOptions{}.tolerance_fraction;
   /// Ball-overlap lists may differ only for pairs within this of touching, | ‖q̂_i − q̂_j‖ − ρ_i − ρ_j |.
   double touching_fraction = geometry::CuvOptions{}.tolerance_fraction;

@@ -77,7 +77,7 @@ class SensorModel {
   /// σ_b′² = σ_b² + min(h²/(12 r̂²), π²/3): the measurement density of a target uniform in a
   /// cell of side h, matched in its first two moments (h²/12 is the variance of the uniform
   /// cell along any direction, seen under the angle h/r̂); as the sensor comes into the cell the
-  /// bearing tends to uniform on the circle, whose variance π²/3 caps the term (README finding
+  /// bearing tends to uniform on the circle, whose variance π²/3 caps the term (docs/findings.md, finding
   /// 33); without the spread σ′ = σ.
   [[nodiscard]] double Likelihood(const Measurement& z, const Vec2& x, const Vec2& q) const;
 

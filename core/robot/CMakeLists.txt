@@ -21,6 +21,8 @@ target_link_libraries(cuvtrack_robot PUBLIC cuvtrack_phd_agent cuvtrack_control 
 if(NOT CUVTRACK_CORE_ONLY)
   cuvtrack_add_test(robot_agent_test unit test/robot_agent_test.cpp)
   target_link_libraries(robot_agent_test PRIVATE cuvtrack_robot cuvtrack_network)
+  cuvtrack_add_test(neighbours_test unit test/neighbours_test.cpp)
+  target_link_libraries(neighbours_test PRIVATE cuvtrack_robot cuvtrack_network)
   cuvtrack_add_test(retransmission_test unit test/retransmission_test.cpp)
   target_link_libraries(retransmission_test PRIVATE cuvtrack_robot cuvtrack_network)
 endif()

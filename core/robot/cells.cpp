@@ -129,10 +129,11 @@ void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
   if (tracking()) needed = std::max(needed, FarthestVertex(o.owned_cell, tick_.estimate) + agent::FieldOfViewReach(*config_.phd));
   // Estimates lie within ρ of the truth, and nobody is farther away than E is wide. From epoch
   // 1 on, a robot that may shape the cells and was heard at t − 1 must also be one it waited
-  // for (ExpectedPeers): its estimate of t − 1 lies within needed + 2ρ̄ + v_max Δt of q̂_i^t,
-  // so the expected set's bound adds 2ρ̄ + 2 v_max Δt to the reach (docs/design.md).
+  // for (ExpectedPeers): its estimate of t − 1 lies within needed + 2ρ̄ + v_max Δt of q̂_i^t
+  // (docs/design.md §5, "Certified knowledge without a delivery report").
   const double diameter = config_.environment->diameter();
-  const double guard = epoch_ == 0 ? 0.0 : 2.0 * (config_.max_rho + config_.motion.max_speed * config_.motion.time_step);
+  const double step = config_.motion.max_speed * config_.motion.time_step;
+  const double guard = epoch_ == 0 ? 0.0 : 2.0 * (config_.max_rho + step);
   o.certified = std::min(needed + tick_.rho + config_.max_rho + guard, diameter) <= config_.comm_range && o.stale.empty();
   k.output = std::move(o);
 }

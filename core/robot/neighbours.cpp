@@ -6,7 +6,7 @@
 // rounds) at which every expected beacon has arrived. The expected set X_i^t holds the robots
 // i heard at t − 1 that are in radio range at t whatever they did since: with estimates within
 // ρ of the truth and motion of at most v_max Δt per epoch,
-//   ‖q_j^t − q_i^t‖ ≤ ‖q̂_j^{t−1} − q̂_i^t‖ + ρ_j^{t−1} + v_max Δt + ρ_i^t,
+//   ‖q_j^t − q_i^t‖ ≤ min(‖q̂_j^{t−1} − q̂_i^t‖ + ρ_j^{t−1} + v_max Δt + ρ_i^t, diam E),
 // so when that bound is at most r_comm a missing beacon of j is a loss (or a crash), never a
 // robot gone out of range, and it is worth waiting and pulling for. Beacons of other robots
 // are used when they arrive before collection closes, and dropped (late_beacons) after.
@@ -17,6 +17,8 @@
 // degraded and uncertified), or it was not heard at t − 1 either.
 #include "core/robot/robot_agent.h"
 
+#include <algorithm>
+
 namespace cuvtrack::robot {
 
 using agent::Outbox;
@@ -26,9 +28,10 @@ std::vector<std::int32_t> RobotAgent::ExpectedPeers() const {
   const auto before = knowledge_.find(epoch_ - 1);
   if (before == knowledge_.end() || !before->second.output) return expected;
   const double step = config_.motion.max_speed * config_.motion.time_step;
+  const double diameter = config_.environment->diameter();  // nobody is farther away than E is wide
   for (const std::int32_t j : before->second.output->heard) {
     const geometry::RobotEstimate& b = before->second.beacons.at(j);
-    if ((b.position - tick_.estimate).norm() + b.rho + step + tick_.rho <= config_.comm_range) expected.push_back(j);
+    if (std::min((b.position - tick_.estimate).norm() + b.rho + step + tick_.rho, diameter) <= config_.comm_range) expected.push_back(j);
   }
   return expected;  // heard is ascending
 }

@@ -53,7 +53,7 @@ bool RobotAgent::RunHeldStep(Outbox* out) {
   // has no exchanges, but it still has its own scan: it applies it to its own particles,
   // normalized over them alone. The normalizer η_z then lacks the other holders' terms, so a
   // target another robot's particles also see weighs more in this robot's copy for this epoch;
-  // the next epoch re-gathers from the designated holders (README, "Faults and degraded epochs").
+  // the next epoch re-gathers from the designated holders (docs/faults.md).
   agent::PhdStepPlan plan = LocalStepPlan();
   const bool local_scan = agent::RegionMeetsCell(agent::FieldOfViewPolygon(*config_.phd, tick_.estimate), plan.cell);
   if (local_scan) {

@@ -9,16 +9,24 @@
 /// target point and motion command); its particles are the tracking output.
 ///
 /// Epoch t, robot i (every message carries session = t; later epochs' messages are buffered):
-///  1. Beacon. i broadcasts kBeacon(q̂_i, ρ_i). The network delivers it to the robots within
-///     r_comm of i's true position and reports to i which robots it reached (kReach, the link
-///     layer's delivery report). Reach is symmetric, so i waits for exactly their beacons.
+///  1. Beacon. i broadcasts kBeacon(q̂_i, ρ_i). The radio carries it to the robots within
+///     r_comm of i's true position and tells i nothing of who heard it. i collects the beacons
+///     it hears until its beacon timer (EncodeTimer round 0) has fired and every robot of its
+///     expected set X_i^t has been heard: the robots heard at t − 1 that are in range now
+///     whatever they did, min(‖q̂_j^{t−1} − q̂_i^t‖ + ρ_j^{t−1} + v_max Δt + ρ_i^t, diam E) ≤ r_comm
+///     (neighbours.cpp). A missing one is a loss or a crash: i pulls it on its retransmission
+///     timers, and ends the epoch degraded at the deadline.
 ///  2. Cells. From the beacons it heard, i computes V_i, C_i and M_i by the local discovery rule
-///     (geometry::ComputeRobotCells). Knowledge is certified when every robot that can shape the
-///     cells was heard: a robot whose estimate lies within the discovery radius 2R of q̂_i lies
-///     within 2R + ρ_i + ρ̄ of i in truth (errors are truncated at ρ), so the cells are exact when
-///     2R + ρ_i + ρ̄ ≤ r_comm, ρ̄ the team's bound on ρ. Otherwise the epoch is reported as
-///     "cell not certified" (EpochOutput::certified): the cell may then be too large, and its
-///     CAR unsafe. i sends its owned cell (C_i, or V_i for the baseline) to every robot reached.
+///     (geometry::ComputeRobotCells). Knowledge is certified (EpochOutput::certified) when every
+///     robot that can shape the cells must have been heard: a robot whose estimate lies within
+///     the discovery radius 2R of q̂_i lies within 2R + ρ_i + ρ̄ of i in truth (errors are
+///     truncated at ρ), ρ̄ the team's bound on ρ, so it is in range when 2R + ρ_i + ρ̄ ≤ r_comm;
+///     from epoch 1 on the bound grows by 2(ρ̄ + v_max Δt), so that such a robot, if heard at
+///     t − 1, was expected (both capped by diam E, which bounds every distance). The proof, and the link assumption it needs (no beacon lost in the
+///     first epoch its sender is in range and unheard before), are in docs/design.md §5.
+///     Otherwise the cell may be too large, and its CAR unsafe. A cell that arrives from a
+///     robot it did not hear withdraws the certificate. i broadcasts its owned cell (C_i, or
+///     V_i for the baseline) and waits for the cells of the robots it heard.
 ///  3. Exchange sets (tracking only, t ≥ 1), by the exact FindExgSet walk over the overlap graph
 ///     of the owned cells (agent::CellsOverlap), as a sub-protocol: the suppliers
 ///     E_i(C̃_i^t) over the cells of epoch t−1 (graph 0), and the scan holders E_i(F_i) over
@@ -28,7 +36,7 @@
 ///  5. Control: the target (control::ChooseTarget: goal, the PHD centroid of its particles or
 ///     the density centroid of its cell) and control::DecideMotion.
 ///
-/// Faults (README, "Faults and degraded epochs"). There is no clock. A stalled epoch first gets
+/// Faults (docs/faults.md). There is no clock. A stalled epoch first gets
 /// retransmission timers (EncodeTimer, retransmission.cpp): on each the robot pulls what it
 /// waits for from each peer (kPull) and resends what prompts it; pulls are answered from the
 /// log of the epoch's sent messages. An epoch still unfinished at its deadline
@@ -93,6 +101,10 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] int epoch() const { return epoch_; }
   /// True when the current epoch produced its output.
   [[nodiscard]] bool epoch_done() const { return stage_ == Stage::kDone; }
+  /// True while the current epoch still collects beacons (its beacon timer may end it).
+  [[nodiscard]] bool collecting_beacons() const { return stage_ == Stage::kBeacons; }
+  /// How many robots' beacons of the current epoch it heard (0 before the first tick).
+  [[nodiscard]] std::size_t beacons_heard() const { return epoch_ >= 0 ? knowledge_.at(epoch_).beacons.size() : 0; }
   /// Outputs of completed epochs (all of them with record_history, else the last).
   [[nodiscard]] const std::vector<EpochOutput>& outputs() const { return outputs_; }
   /// The last completed epoch's output. Throws std::logic_error before the first.

@@ -259,7 +259,7 @@ int RunExplore(const ExploreCommandOptions& options, std::ostream& out, std::ost
 void AddExploreCommand(CLI::App& app, CommandResult& result) {
   CLI::App* explore = app.add_subcommand("explore", kDescription);
   auto options = std::make_shared<ExploreCommandOptions>();
-  explore->add_option("SCENARIO", options->scenario_path, "Scenario JSON file (see the README); or --from-trace");
+  explore->add_option("SCENARIO", options->scenario_path, "Scenario JSON file (see scenarios/README.md); or --from-trace");
   explore->add_option("--from-trace", options->from_trace, "Explore a run recorded on the robots: its files or merged team trace")
       ->type_name("FILE...");
   explore->add_option("--from-step", options->from_step, "Recorded steps replayed before exploring (default 0)")

@@ -12,7 +12,7 @@
 ///      "rows": {"axis": "robots.sigma", "values": [0.1, 0.2]},
 ///      "columns": {"axis": "robots.count", "values": [10, 20]},
 ///      "paper": [[3, 115], [7, 87]], "relative_tolerance": 0.5,
-///      "reason": {"text": "overlap entries of jittering pairs", "link": "../README.md#deviations"}},
+///      "reason": {"text": "overlap entries of jittering pairs", "link": "../docs/findings.md#deviations-from-the-paper-and-what-the-property-suites-found"}},
 ///     {"claim": "at_most", "metric": "ospa_mean", "threshold": 0.5,
 ///      "where": {"robots.count": [20], "targets.count": [10, 15]},
 ///      "source": "Sec. 5.2.1", "statement": "OSPA close to 0 when robots outnumber targets"},

@@ -148,7 +148,7 @@ struct SimScenario {
   Task task = Task::kTracking;
   RobotsConfig robots;
   LocalizationConfig localization;
-  /// nullopt: what Prop. 2 needs under the error model, max_i δ_i (see README).
+  /// nullopt: what Prop. 2 needs under the error model, max_i δ_i (finding 11, docs/findings.md).
   std::optional<double> b_buffer;
   /// Alg. 8 move length; nullopt: control::MotionParams' default rule.
   std::optional<double> deadlock_step;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The teams of README findings 23, 24, 25 and 34, shared by the unit tests (the float cells),
+/// The teams of findings 23, 24, 25 and 34 (docs/findings.md), shared by the unit tests (the float cells),
 /// properties (the sampling oracles) and properties/exact (the exact certificate of every cell).
 
 #include <vector>

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The reliability suite of `cuv` (ctest label "reliability"): hostile but fair inputs for every
-# subcommand, driven against the built binary. What it holds the tool to (README, "What cuv
+# subcommand, driven against the built binary. What it holds the tool to (docs/cli.md, "What cuv
 # promises"): bad input is exit 2 with exactly one "error:" line and nothing on stdout; an
 # output that cannot be written is exit 1 with one line; nothing is an internal error, a crash
 # or a hang; a run that fails leaves nothing that looks finished; an interrupted sweep

@@ -133,7 +133,7 @@ TEST(RobotLoopIntegration, TimerRoundsAreTracedShrunkAndReplayed) {
   fs::remove_all(dir);
 }
 
-// Open findings 36 and 37 (README), kept as regression cases: the silent-peer rules are not
+// Open findings 36 and 37 (docs/findings.md), kept as regression cases: the silent-peer rules are not
 // safe under every partition, and the in-loop checks say so. A robot cut off for longer than
 // kSilentEpochs is declared gone and frozen at its last beacon, but it is alive and moves out
 // of that obstacle (silent_bounds); robots cut off from the first epoch never heard each other,
@@ -170,7 +170,7 @@ TEST(RobotLoopIntegration, AfterACrashOrAPartitionTheFilterReconverges) {
   fs::remove_all(dir);
 }
 
-// Regression (README finding 22): with seed 10905525725756348110 robot 4 drove into crashed
+// Regression (finding 22, docs/findings.md): with seed 10905525725756348110 robot 4 drove into crashed
 // robot 3 once robot 3 was declared gone (car_separation at epochs 25-27, 4 collisions). A robot
 // declared gone now stays a frozen obstacle for the CAR.
 TEST(RobotLoopIntegration, SurvivorsKeepClearOfACrashedRobot) {

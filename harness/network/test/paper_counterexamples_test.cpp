@@ -1,6 +1,6 @@
 /// @file
 /// Counterexamples to the paper's communication algorithms, kept as regression tests with
-/// explicit numbers (README, "Deviations from the paper"). Environment: the 10 m square.
+/// explicit numbers (docs/findings.md). Environment: the 10 m square.
 
 #include <gtest/gtest.h>
 

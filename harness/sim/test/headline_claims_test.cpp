@@ -69,7 +69,7 @@ TEST(HeadlineClaims, CarSafetyNeedsTheBuffer) {
   const TrialMetrics enough =
       RunTrial(Reduced(document, {{"b_buffer", "auto"}, {"duration", 60}}), NoFrames()).metrics;
   // Without the buffer the CAR guarantee is void and balls overlap often; with it, what is left
-  // are the rare squeezes of the README's finding (a robot whose CAR vanished between
+  // are the rare squeezes of finding 12 (docs/findings.md) (a robot whose CAR vanished between
   // neighbours), two orders of magnitude fewer.
   EXPECT_GT(none.collisions.ball_overlap_events, 100);
   EXPECT_LE(100 * enough.collisions.ball_overlap_events, none.collisions.ball_overlap_events);
