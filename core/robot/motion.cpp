@@ -32,9 +32,8 @@ void RobotAgent::FinishEpoch() {
   const auto before = knowledge_.find(epoch_ - 1);
   o.recovering = before != knowledge_.end() && before->second.output && before->second.output->degraded.has_value();
   o.target = control::ChooseTarget(o.owned_cell, config_.goal, WeightedCentroid(o.owned_cell));
-  if (o.degraded) {
-    // Holding is safe whatever it missed: it stays where its last certified cell put it.
-    o.command = control::MotionCommand{.goal = tick_.estimate, .velocity = Vec2::Zero(), .mode = control::MotionMode::kNoSafeRegion};
+  if (o.degraded || knowledge_.at(epoch_).missed_peer) {
+    o.command = HoldCommand();
   } else {
     const geometry::RobotCells& safe = o.safety_cells ? *o.safety_cells : o.cells;
     o.command = control::DecideMotion(config_.method, tick_.estimate, safe.voronoi, safe.car, o.target, config_.motion);
@@ -43,6 +42,12 @@ void RobotAgent::FinishEpoch() {
   if (!config_.record_history) outputs_.clear();
   outputs_.push_back(std::move(o));
   stage_ = Stage::kDone;
+}
+
+control::MotionCommand RobotAgent::HoldCommand() const {
+  // Holding is safe whatever it missed: it stays where its last certified cell put it, and a
+  // robot that heard it keeps clear of its ball (Prop. 2).
+  return control::MotionCommand{.goal = tick_.estimate, .velocity = Vec2::Zero(), .mode = control::MotionMode::kNoSafeRegion};
 }
 
 std::vector<Vec2> RobotAgent::EstimatedTargets() const {

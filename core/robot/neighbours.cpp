@@ -38,10 +38,17 @@ std::vector<std::int32_t> RobotAgent::ExpectedPeers() const {
 
 void RobotAgent::MissedBeaconOf(Knowledge& k) {
   // A cell from a robot it did not hear: it was in range and its beacon was lost, so this
-  // epoch's knowledge was not complete after all, and its neighbours re-gather with it.
+  // epoch's knowledge was not complete after all. Its cells may reach into the other robot's,
+  // so it holds this epoch (the command is revised if it went out already; the world moves a
+  // robot when the epoch is over), and its neighbours re-gather with it.
   k.unclean = true;
+  k.missed_peer = true;
   k.output->certified = false;
-  if (stage_ == Stage::kDone && outputs_.back().epoch == epoch_) outputs_.back().certified = false;
+  if (stage_ == Stage::kDone && outputs_.back().epoch == epoch_) {
+    outputs_.back().certified = false;
+    outputs_.back().command = HoldCommand();
+    k.output->command = outputs_.back().command;
+  }
 }
 
 Outbox RobotAgent::OnBeaconTimer(int epoch) {

@@ -161,6 +161,8 @@ class RobotAgent final : public agent::Agent {
     // epoch is (degraded, booked losses, or a robot heard again after a silence).
     std::vector<std::int32_t> unclean_peers;
     bool unclean = false;
+    // A message came from a robot in range that it did not hear (MissedBeaconOf): it holds.
+    bool missed_peer = false;
   };
 
   [[nodiscard]] bool tracking() const { return config_.phd != nullptr; }
@@ -237,6 +239,8 @@ class RobotAgent final : public agent::Agent {
   void StartWalks(int graph, agent::Outbox* out);
   void StartPhdStep(agent::Outbox* out);
   void FinishEpoch();
+  // The command of an epoch it must not move in: stay where it is.
+  [[nodiscard]] control::MotionCommand HoldCommand() const;
   [[nodiscard]] std::optional<geometry::Vec2> WeightedCentroid(const geometry::Polygon& cell) const;
 
   RobotConfig config_;
@@ -266,14 +270,15 @@ class RobotAgent final : public agent::Agent {
   std::int64_t stale_messages_ = 0;
   std::int64_t duplicate_messages_ = 0;
   // (session, sender, kind, payload hash) of the messages of the last two epochs, sorted.
-  // Without faults no message repeats, so this never changes what a robot does and stays out
-  // of AppendState (exhaustive search, which merges states, runs without faults). A sorted
+  // Without faults and timers no message repeats, so this changes what a robot does only with
+  // retransmission on, and is part of AppendState only then (exhaustive search merges states;
+  // with timer choices its robots retransmit). A sorted
   // vector rather than a std::set: new keys land in the current session's block at the end,
   // and a node per message was a tenth of a crowded closed-loop step.
   std::vector<std::tuple<int, int, int, std::uint64_t>> received_;
   // What it sent in this epoch (but pulls), in order: what pulls and timers resend. Like
-  // received_ it changes what a robot does only once a timer has fired, which happens only
-  // under faults, so it stays out of AppendState.
+  // received_ it changes what a robot does only once a timer has fired, so it is part of
+  // AppendState only with retransmission on.
   std::vector<messages::Message> sent_;
   std::int64_t timer_rounds_ = 0;
   std::int64_t pulls_sent_ = 0;

@@ -82,6 +82,19 @@ void RobotAgent::AppendState(std::string* out) const {
     w.U8(static_cast<std::uint8_t>(o.command.mode));
     w.U8(o.degraded ? 1 : 0);
   }
+  // Once a timer can fire ahead of quiescence (retransmission on), what it resends and which
+  // repeats it drops change what it does: the log and the duplicate filter join the state.
+  if (config_.retransmit) {
+    w.U32(static_cast<std::uint32_t>(sent_.size()));
+    for (const Message& m : sent_) w.U64(messages::ContentHash(m) ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(m.to)));
+    w.U32(static_cast<std::uint32_t>(received_.size()));
+    for (const auto& [session, from, kind, hash] : received_) {
+      w.I32(session);
+      w.I32(from);
+      w.I32(kind);
+      w.U64(hash);
+    }
+  }
 }
 
 }  // namespace cuvtrack::robot

@@ -186,10 +186,16 @@ class ExhaustiveSearch {
         continue;
       }
       const ChannelKey t = top.enabled[top.next++];
-      Frame child{.world = top.world, .enabled = {}, .sleep = {}, .next = 0, .via = Step{t, Action::kDeliver}, .trace_hash = 0};
+      // A timer step (Driver::TimerChoices) is dependent on every step: it can fire only while
+      // the epoch is unfinished, and it spends the run's budget of timers. So it never sleeps,
+      // and after it nothing does.
+      const bool timer = t.from == kTimerSource;
+      Frame child{.world = top.world, .enabled = {}, .sleep = {}, .next = 0, .via = Step{t, timer ? Action::kTimer : Action::kDeliver},
+                  .trace_hash = 0};
       child.trace_hash = ExtendHash(top.trace_hash, child.world.Apply(child.via));
       ++transitions_;
-      if (sleep_sets) {
+      timer_steps_ += timer ? 1 : 0;
+      if (sleep_sets && !timer) {
         for (const ChannelKey& u : top.sleep) {
           if (u.to != t.to) child.sleep.push_back(u);  // deliveries to different robots commute
         }
@@ -205,6 +211,7 @@ class ExhaustiveSearch {
     result_->transitions = transitions_;
     result_->deliveries = transitions_;
     result_->merged = merged_;
+    result_->timer_steps = timer_steps_;
     result_->distinct_traces = hashes_.size();
     result_->states = visited_.size();
     result_->complete = !budget_hit;
@@ -243,6 +250,8 @@ class ExhaustiveSearch {
       return;
     }
     frame.world.Enabled(&frame.enabled);
+    const std::vector<ChannelKey> timers = frame.world.TimerChoices();  // kTimerSource sorts first
+    frame.enabled.insert(frame.enabled.begin(), timers.begin(), timers.end());
     stack_.push_back(std::move(frame));
   }
 
@@ -256,6 +265,7 @@ class ExhaustiveSearch {
   std::uint64_t executions_ = 0;
   std::uint64_t merged_ = 0;
   std::uint64_t transitions_ = 0;
+  std::uint64_t timer_steps_ = 0;
   std::string scratch_;
 };
 

@@ -72,6 +72,7 @@ struct ExploreResult {
   std::uint64_t states = 0;       ///< Exhaustive: distinct states stored (state cache only).
   std::uint64_t transitions = 0;  ///< Exhaustive: deliveries executed by the search.
   std::uint64_t merged = 0;       ///< Exhaustive: paths cut because their state was explored.
+  std::uint64_t timer_steps = 0;  ///< Exhaustive: timer steps executed (the model's timer choices).
   std::uint64_t deliveries = 0;   ///< Deliveries executed (what `max_deliveries` bounds).
   bool budget_exceeded = false;   ///< Stopped because `max_deliveries` was spent.
   std::vector<Report> violations;

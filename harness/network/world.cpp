@@ -8,7 +8,7 @@
 
 namespace cuvtrack::network {
 namespace {
-constexpr std::array<std::string_view, 5> kActionNames = {"deliver", "drop", "dup", "delay", "late"};
+constexpr std::array<std::string_view, 6> kActionNames = {"deliver", "drop", "dup", "delay", "late", "timer"};
 }  // namespace
 
 std::string_view ActionName(Action action) { return kActionNames.at(static_cast<std::size_t>(action)); }
@@ -136,7 +136,24 @@ ChannelKey World::FirstEnabled() const {
   return channels_.begin()->first;
 }
 
-bool World::IsEnabled(const ChannelKey& channel) const { return channels_.contains(channel); }
+bool World::IsEnabled(const ChannelKey& channel) const {
+  if (channel.from != kTimerSource) return channels_.contains(channel);
+  const std::vector<ChannelKey> timers = TimerChoices();
+  return std::binary_search(timers.begin(), timers.end(), channel);
+}
+
+std::vector<ChannelKey> World::TimerChoices() const {
+  std::vector<ChannelKey> out;
+  if (driver_) {
+    for (const int robot : driver_->TimerChoices(*this)) out.push_back(ChannelKey{kTimerSource, robot});
+  }
+  return out;
+}
+
+messages::Message Driver::FireTimer(const World& world, int robot) {
+  static_cast<void>(world);
+  throw std::logic_error("robot " + std::to_string(robot) + ": this driver fires no timer");
+}
 
 std::size_t World::Pending(const ChannelKey& channel) const {
   const auto it = channels_.find(channel);
@@ -229,6 +246,7 @@ void World::Dispatch(const messages::Message& message) {
 }
 
 TraceEntry World::Apply(const Step& step) {
+  if (step.action == Action::kTimer) return ApplyTimer(step);
   const auto it = channels_.find(step.channel);
   if (it == channels_.end()) ThrowEmptyChannel(step.channel);
   std::vector<messages::Message>& queue = it->second;
@@ -263,6 +281,24 @@ TraceEntry World::Apply(const Step& step) {
   }
   if (queue.empty()) Retire(it);
   if (step.action == Action::kDeliver || step.action == Action::kDuplicate) Dispatch(message);
+  Refill();
+  return entry;
+}
+
+TraceEntry World::ApplyTimer(const Step& step) {
+  if (step.channel.from != kTimerSource || !IsEnabled(step.channel)) {
+    throw std::invalid_argument("no timer of robot " + std::to_string(step.channel.to) + " can fire now");
+  }
+  const messages::Message timer = driver_->FireTimer(*this, step.channel.to);
+  TraceEntry entry;
+  entry.index = steps_++;
+  entry.action = Action::kTimer;
+  entry.from = kTimerSource;
+  entry.to = step.channel.to;
+  entry.kind = timer.kind;
+  entry.session = timer.session;
+  entry.hash = messages::PayloadHash(timer);
+  Dispatch(timer);
   Refill();
   return entry;
 }

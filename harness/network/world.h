@@ -31,9 +31,13 @@ enum class Action : std::uint8_t {
   kDuplicate = 2,  ///< Hand a copy of the head to its receiver and keep the head (fault).
   kDelay = 3,      ///< Move the head behind the other messages of its channel (fault).
   kLate = 4,       ///< Park the head until the run has moved on by World::late_epochs() (fault).
+  kTimer = 5,      ///< Fire a robot's retransmission timer now (Driver::FireTimer; channel from kTimerSource).
 };
 
-/// "deliver", "drop", "dup", "delay", "late".
+/// The source of a timer step's channel: {kTimerSource, robot} names robot's timer.
+inline constexpr std::int32_t kTimerSource = -3;
+
+/// "deliver", "drop", "dup", "delay", "late", "timer".
 [[nodiscard]] std::string_view ActionName(Action action);
 /// The Action with that name, or nullopt.
 [[nodiscard]] std::optional<Action> ActionFromName(std::string_view name);
@@ -78,6 +82,14 @@ class Driver {
     static_cast<void>(to);
     return true;
   }
+  /// Robots whose retransmission timer may fire now, ahead of quiescence (exhaustive
+  /// exploration's timer choices), ascending; none by default.
+  [[nodiscard]] virtual std::vector<int> TimerChoices(const World& world) const {
+    static_cast<void>(world);
+    return {};
+  }
+  /// The timer message (a kStart from the harness) for `robot`, one of TimerChoices; counts it.
+  [[nodiscard]] virtual messages::Message FireTimer(const World& world, int robot);
   /// Called when nothing is in flight (and once at the start): the next ticks, kStart
   /// messages from messages::kHarnessId, or none when the run is over.
   [[nodiscard]] virtual std::vector<messages::Message> OnQuiet(const World& world) = 0;
@@ -121,8 +133,11 @@ class World {
   /// The smallest channel with a message in flight, in O(1). Throws std::logic_error when
   /// nothing is in flight.
   [[nodiscard]] ChannelKey FirstEnabled() const;
-  /// True when `channel` has a message in flight.
+  /// True when `channel` has a message in flight, or is {kTimerSource, r} for a robot r of
+  /// TimerChoices (a kTimer step may be applied).
   [[nodiscard]] bool IsEnabled(const ChannelKey& channel) const;
+  /// The timer channels {kTimerSource, r} of the driver's TimerChoices, ascending.
+  [[nodiscard]] std::vector<ChannelKey> TimerChoices() const;
   /// Messages in flight on `channel`.
   [[nodiscard]] std::size_t Pending(const ChannelKey& channel) const;
   /// The next message of `channel`. Throws std::invalid_argument when it has none.
@@ -169,6 +184,8 @@ class World {
 
  private:
   [[nodiscard]] std::size_t IndexOf(int id) const;
+  // Apply for a kTimer step.
+  TraceEntry ApplyTimer(const Step& step);
   void Post(int sender, agent::Outbox outbox);
   void QueueStart(int id);
   // Queues a message from the harness, then takes back what its session releases.

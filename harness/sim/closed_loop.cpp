@@ -170,7 +170,7 @@ std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
     if (options_.faults.any()) c.stale_beacon_epochs = kSilentEpochs;
     // Without faults no timer fires, so nothing would read the log of sent messages: the
     // robots keep none (a copy of every message sent is a few per cent of a lossless step).
-    c.retransmit = (options_.faults.any() || options_.real_radio) && s.retransmit_rounds > 0;
+    c.retransmit = (options_.faults.any() || options_.real_radio || options_.early_timers > 0) && s.retransmit_rounds > 0;
     c.seeded_bug = options_.seeded_bug;
     agents.push_back(std::make_unique<robot::RobotAgent>(std::move(c)));
   }
@@ -318,6 +318,23 @@ bool ClosedLoop::NoBeaconUnheard(const std::vector<const robot::RobotAgent*>& ro
 }
 
 bool ClosedLoop::Carries(int from, int to) const { return !options_.faults.Cut(from, to, epoch_); }
+
+std::vector<int> ClosedLoop::TimerChoices(const network::World& world) const {
+  std::vector<int> robots;
+  if (done_ || epoch_ < 0 || early_timers_ >= options_.early_timers) return robots;
+  for (int k = 0; k < n_; ++k) {
+    const auto* r = dynamic_cast<const robot::RobotAgent*>(&world.agent(k));
+    if (Alive(k) && r != nullptr && r->epoch() == epoch_ && !r->finished()) robots.push_back(k);
+  }
+  return robots;
+}
+
+messages::Message ClosedLoop::FireTimer(const network::World& world, int robot) {
+  static_cast<void>(world);
+  ++early_timers_;
+  // Rounds above any the quiescent timers use, so that no pull repeats one of theirs.
+  return robot::EncodeTimer(robot, epoch_, 1000 + early_timers_);
+}
 
 void ClosedLoop::Measure(const std::vector<const robot::RobotAgent*>& robots) {
   const SimScenario& s = *scenario_;
@@ -767,6 +784,7 @@ void ClosedLoop::AppendState(std::string* out) const {
   w.I32(epoch_);
   w.U8(done_ ? 1 : 0);
   w.U8(beacon_timers_ ? 1 : 0);
+  w.I32(early_timers_);
   w.U8(deadline_passed_ ? 1 : 0);
   w.I32(timer_rounds_);
   w.I32(complete_epochs_since_incomplete_);
@@ -793,6 +811,7 @@ void ClosedLoop::AppendState(std::string* out) const {
 
 network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps, const network::FaultSpec& faults) {
   LoopOptions options{.record_frames = false, .on_frame = {}, .checks = LoopPropertyNames(), .steps = steps, .progress = {}, .faults = faults};
+  options.early_timers = scenario.timer_choices;
   auto loop = std::make_unique<ClosedLoop>(std::make_shared<const SimScenario>(scenario), std::move(options));
   std::vector<std::unique_ptr<agent::Agent>> agents = loop->MakeAgents();
   network::Model model{.initial = network::World(std::move(agents), std::move(loop)), .properties = LoopPropertyNames(), .check = {}};

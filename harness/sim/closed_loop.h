@@ -114,6 +114,10 @@ struct LoopOptions {
   /// the log of sent messages that pulls are answered from, faults or not. In the harness
   /// they keep it only under faults, since without them no timer fires.
   bool real_radio = false;
+  /// Timers the explorer may fire at any point of a run, ahead of quiescence (exhaustive
+  /// exploration's timer choices, network::Driver::TimerChoices), at most this many per run;
+  /// > 0 also gives the robots their log of sent messages, as real_radio does.
+  int early_timers = 0;
 };
 
 /// Counters of the in-loop checks.
@@ -157,6 +161,10 @@ class ClosedLoop final : public network::Driver {
   [[nodiscard]] std::vector<int> Reach(int sender) const override;
   /// False across a partition (FaultSpec::Cut) at the current epoch.
   [[nodiscard]] bool Carries(int from, int to) const override;
+  /// While fewer than LoopOptions::early_timers were fired in this run: the live robots whose
+  /// epoch is unfinished.
+  [[nodiscard]] std::vector<int> TimerChoices(const network::World& world) const override;
+  [[nodiscard]] messages::Message FireTimer(const network::World& world, int robot) override;
   [[nodiscard]] std::vector<messages::Message> OnQuiet(const network::World& world) override;
   void AppendState(std::string* out) const override;
 
@@ -231,6 +239,7 @@ class ClosedLoop final : public network::Driver {
   std::vector<geometry::Polygon> oracle_owned_;  // the centralized owned cells of the last epoch
   bool all_cars_before_ = false;
   bool beacon_timers_ = false;    // the beacon timers of epoch_ went out
+  int early_timers_ = 0;          // timers the explorer fired ahead of quiescence (TimerChoices)
   // The delivery report, kept as an oracle (NoBeaconUnheard).
   std::vector<char> assumption_held_;  // per robot, this epoch (NoBeaconUnheard)
   std::vector<std::vector<std::int32_t>> heard_before_;  // per robot, whom it heard last epoch

@@ -21,12 +21,14 @@ constexpr std::array<std::string_view, 2> kMethodNames = {"cuv", "baseline"};
 constexpr std::array<std::string_view, 3> kTaskNames = {"tracking", "density", "goals"};
 constexpr std::array<std::string_view, 3> kPlacementNames = {"boundary", "random", "explicit"};
 constexpr std::array<std::string_view, 2> kMotionNames = {"static", "random_walk"};
-constexpr std::array<std::string_view, 20> kTopKeys = {
+constexpr std::array<std::string_view, 21> kTopKeys = {
     "name",    "notes",  "environment", "duration",      "time_step", "seed",    "method",  "task",
     "robots",  "localization", "b_buffer", "deadlock_step", "density", "targets", "filter", "metrics",
-    "comm_range", "faults", "timeout", "retransmit"};
+    "comm_range", "faults", "timeout", "retransmit", "timer_choices"};
 // More rounds than this never help: each costs a pull per waiting pair.
 constexpr int kMaxRetransmitRounds = 256;
+// Each timer choice multiplies the interleavings an exhaustive search explores.
+constexpr int kMaxTimerChoices = 8;
 constexpr std::array<std::string_view, 2> kTimeoutNames = {"degrade", "wait"};
 constexpr std::array<std::string_view, 11> kRobotKeys = {"count",      "placement",   "positions", "goals",
                                                          "sigma",      "confidence_c", "max_speed", "gain",
@@ -263,6 +265,7 @@ SimScenario ParseSimScenarioJson(const json& document) {
   }
   if (const json* x = Find(body, "timeout")) s.degrade_on_timeout = Choice(*x, kTimeoutNames, "timeout") == 0;
   if (const json* x = Find(body, "retransmit")) s.retransmit_rounds = CountAtLeast(*x, "retransmit", 0, kMaxRetransmitRounds);
+  if (const json* x = Find(body, "timer_choices")) s.timer_choices = CountAtLeast(*x, "timer_choices", 0, kMaxTimerChoices);
   if (const json* x = Find(body, "density")) {
     if (s.task != Task::kDensity) throw ScenarioError("density", "given, but task is not \"density\"");
     Object(*x, "density");

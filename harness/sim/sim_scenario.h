@@ -165,6 +165,10 @@ struct SimScenario {
   /// before its deadline (robot::EncodeTimer; each fires when the network has fallen quiet);
   /// 0 is the protocol without retransmission.
   int retransmit_rounds = kDefaultRetransmitRounds;
+  /// "timer_choices": for `cuv explore`, how many retransmission timers the exploration may
+  /// fire at any point of a run, ahead of quiescence (0 to 8; LoopOptions::early_timers). The
+  /// exhaustive search tries every robot and every point for each; `cuv run` ignores it.
+  int timer_choices = 0;
   DensityConfig density;
   TargetsConfig targets;
   /// The filter (grid, target and sensor models). The grid is always E.
