@@ -78,11 +78,13 @@ Outbox RobotAgent::OnTimer(int epoch, double round) {
     return out;
   }
   ++timer_rounds_;
-  // A beacon timer that found expected beacons missing left collection open: it closes now if
-  // they came in the meantime (Advance), else the round pulls them.
-  if (stage_ == Stage::kBeacons) knowledge_.at(epoch_).beacon_timer = true;
-  Advance(&out);
-  if (finished()) return out;
+  // Only the beacon timer ends collection: a round that comes first (a node's clock, an
+  // explorer's timer choice) must not cut it short.
+  if (stage_ == Stage::kBeacons && config_.seeded_bug == SeededBug::kTimerClosesCollection) {
+    knowledge_.at(epoch_).beacon_timer = true;
+    Advance(&out);
+    if (finished()) return out;
+  }
   const std::vector<agent::Wait> waits = waiting_for();  // by peer, then kind
   for (auto first = waits.begin(); first != waits.end();) {
     const std::int32_t peer = first->peer;

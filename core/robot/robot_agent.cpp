@@ -210,7 +210,7 @@ void RobotAgent::Advance(Outbox* out) {
       case Stage::kDone:
         return;
       case Stage::kBeacons:
-        if (k->beacon_timer && k->expected_beacons == k->expected.size()) {
+        if (k->beacon_timer && (k->expected_beacons == k->expected.size() || config_.seeded_bug == SeededBug::kTimerClosesCollection)) {
           k->collected = true;
           ComputeCells(out);
           stage_ = Stage::kCells;

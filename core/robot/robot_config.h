@@ -21,6 +21,7 @@ enum class SeededBug : std::uint8_t {
   kObstacleUnderBound,  ///< A gone robot's obstacle keeps its last ρ, below the crash bound.
   kRegatherSkipped,     ///< No re-gather after an unclean epoch: copies stay apart.
   kCarIgnoresObstacles, ///< The CAR is not cut clear of gone robots' obstacles (finding 35).
+  kTimerClosesCollection, ///< Any timer ends beacon collection, expected beacons missing or not.
 };
 
 /// A robot's fixed knowledge: its id, the environment, its method and parameters.

@@ -224,6 +224,7 @@ int Run(const ExploreCommandOptions& options, std::ostream& out) {
     if (result.strategy == net::Strategy::kExhaustive) {
       doc["states"] = result.states;
       doc["transitions"] = result.transitions;
+      if (result.timer_steps > 0) doc["timer_steps"] = result.timer_steps;
     }
     out << doc.dump() << '\n';
   } else {

@@ -24,6 +24,7 @@ cuvtrack_add_test(sim_test unit
   test/closed_loop_test.cpp
   test/closed_loop_faults_test.cpp
   test/silent_peers_test.cpp
+  test/timer_choices_test.cpp
   test/network_faults_test.cpp
   test/sweep_test.cpp
   test/sweep_merge_test.cpp

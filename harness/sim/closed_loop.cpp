@@ -311,6 +311,8 @@ bool ClosedLoop::NoBeaconUnheard(const std::vector<const robot::RobotAgent*>& ro
       if (!Alive(j) || agent::ids::Contains(heard, j)) continue;
       none = false;
       if (epoch_ == 0 || !agent::ids::Contains(heard_before_[k], j)) assumption_held_[k] = false;
+      // Without faults every beacon arrives before the beacon timers fire.
+      if (!options_.faults.any()) AddFinding(kEpochsProgress, At(epoch_, k) + ": robot " + std::to_string(j) + " in radio range went unheard in a run without faults");
     }
     heard_before_[k] = heard;
   }
@@ -809,9 +811,11 @@ void ClosedLoop::AppendState(std::string* out) const {
   }
 }
 
-network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps, const network::FaultSpec& faults) {
+network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps, const network::FaultSpec& faults,
+                                    robot::SeededBug seeded_bug) {
   LoopOptions options{.record_frames = false, .on_frame = {}, .checks = LoopPropertyNames(), .steps = steps, .progress = {}, .faults = faults};
   options.early_timers = scenario.timer_choices;
+  options.seeded_bug = seeded_bug;
   auto loop = std::make_unique<ClosedLoop>(std::make_shared<const SimScenario>(scenario), std::move(options));
   std::vector<std::unique_ptr<agent::Agent>> agents = loop->MakeAgents();
   network::Model model{.initial = network::World(std::move(agents), std::move(loop)), .properties = LoopPropertyNames(), .check = {}};

@@ -267,6 +267,7 @@ class ClosedLoop final : public network::Driver {
 /// finish ends the run, which the explorer reports as a deadlock with its wait-for graph).
 /// Throws network::ScenarioError when the team cannot be placed.
 [[nodiscard]] network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<int> steps = std::nullopt,
-                                                  const network::FaultSpec& faults = {});
+                                                  const network::FaultSpec& faults = {},
+                                                  robot::SeededBug seeded_bug = robot::SeededBug::kNone);
 
 }  // namespace cuvtrack::sim
