@@ -1,5 +1,7 @@
 #include "harness/cli/json_input.h"
 
+
+#include "harness/io/input_file.h"
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -21,10 +23,6 @@ std::string AllowedKeys(std::span<const std::string_view> allowed) {
   std::string list;
   for (const std::string_view key : allowed) list += (list.empty() ? "" : ", ") + std::string(key);
   return list;
-}
-
-std::string ReadAll(std::istream& in) {
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace
@@ -89,18 +87,8 @@ geometry::Vec2 RequirePoint(const json& value, const std::string& path) {
 std::string InputName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 std::string ReadInputText(const std::string& path) {
-  if (path == "-") {
-    std::string text = ReadAll(std::cin);
-    if (std::cin.bad()) throw InputError(InputName(path), "cannot read");
-    return text;
-  }
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "cannot read: is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
-  std::string text = ReadAll(in);
-  if (in.bad()) throw InputError(path, std::string("cannot read: ") + std::strerror(errno));
-  return text;
+  if (path == "-") return io::ReadInputStream(std::cin, InputName(path));
+  return io::ReadInputFile(path);
 }
 
 }  // namespace cuvtrack::cli

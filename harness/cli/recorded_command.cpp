@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "harness/cli/command.h"
+#include "harness/io/input_file.h"
 #include "harness/network/deadlock.h"
 #include "harness/network/scenario.h"
 #include "harness/sim/recorded_run.h"
@@ -18,13 +19,7 @@ namespace {
 using nlohmann::ordered_json;
 namespace net = cuvtrack::network;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw BadInput(path + ": cannot be read");
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+std::string ReadFile(const std::string& path) { return io::ReadInputFile(path); }
 
 // The deadlock in the words of `cuv explore`, or "no deadlock".
 std::string Outcome(const sim::RecordedReplay& replay) {
@@ -37,6 +32,7 @@ std::string Outcome(const sim::RecordedReplay& replay) {
 }  // namespace
 
 bool IsRecordedRun(const std::string& path) {
+  if (!io::IsRegularFile(path)) return false;  // a FIFO would block; ReadInputFile says why later
   std::ifstream file(path, std::ios::binary);
   std::string line;
   if (!file || !std::getline(file, line)) return false;

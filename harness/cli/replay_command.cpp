@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "harness/io/input_file.h"
 #include "harness/network/explorer.h"
 #include "harness/network/protocol_model.h"
 #include "harness/cli/explore_model.h"
@@ -41,13 +42,10 @@ struct Divergence {
 };
 
 net::TraceFile ReadTrace(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw BadInput(path + ": cannot be read");
-  std::stringstream text;
-  text << file.rdbuf();
+  const std::string text = io::ReadInputFile(path);
   net::TraceFile trace;
   try {
-    trace = net::ParseTrace(text.str());
+    trace = net::ParseTrace(text);
   } catch (const std::invalid_argument& e) {
     throw BadInput(path + ": " + e.what());
   }

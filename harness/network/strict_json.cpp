@@ -91,16 +91,7 @@ json ParseStrictJson(std::string_view text) {
   }
 }
 
-std::string ReadTextFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ScenarioError(path, "cannot be read: is a directory");
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw ScenarioError(path, std::string("cannot be read: ") + std::strerror(errno));
-  std::stringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw ScenarioError(path, "cannot be read");
-  return text.str();
-}
+std::string ReadTextFile(const std::string& path) { return io::ReadInputFile(path); }
 
 namespace json_fields {
 

@@ -15,6 +15,7 @@
 
 #include "core/geometry/types.h"
 #include "harness/io/input_error.h"
+#include "harness/io/input_file.h"
 
 namespace cuvtrack::network {
 
@@ -29,7 +30,8 @@ using ScenarioError = io::InputError;
 /// other parsers the first, so such a file means different things to different tools.
 [[nodiscard]] nlohmann::json ParseStrictJson(std::string_view text);
 
-/// The whole file at `path`. Throws ScenarioError(path, "cannot be read: <reason>").
+/// The whole file at `path`, which must be a regular file within io::kMaxInputBytes
+/// (io::ReadInputFile). Throws ScenarioError(path, why).
 [[nodiscard]] std::string ReadTextFile(const std::string& path);
 
 /// Readers of one field each: `field` is the dotted path used in the error message.

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "harness/io/input_file.h"
 #include "harness/io/output_file.h"
 #include "harness/network/scheduler.h"
 #include "harness/network/strict_json.h"
@@ -253,6 +254,7 @@ std::filesystem::path TrialFile(const std::filesystem::path& out_dir, const Swee
 }
 
 std::optional<json> ReadTrialMetrics(const std::filesystem::path& path) {
+  if (!io::IsRegularFile(path.string())) return std::nullopt;
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
   std::stringstream text;

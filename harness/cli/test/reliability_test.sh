@@ -112,8 +112,26 @@ for bad in "--c 0" "--c -1" "--c nan" "--c inf" "--c 1e400" "--p 0.5" "--p nan" 
   # shellcheck disable=SC2086
   expect 2 "" -- ospa "$ex" $bad
 done
-expect 2 "cannot open" -- ospa "$WORK/missing.json"
+expect 2 "cannot be read" -- ospa "$WORK/missing.json"
 expect 2 "is a directory" -- ospa "$WORK"
+# Special files and size: a FIFO never blocks (no writer is waited for), a device is never read
+# without end, and a file over the 512 MiB bound is refused before a byte is read (sparse here).
+mkfifo "$WORK/fifo"
+truncate -s 513M "$WORK/huge.json"
+for input in "$WORK/fifo" /dev/zero "$WORK/huge.json"; do
+  case "$input" in
+    *fifo) why="is a FIFO" ;;
+    /dev/*) why="is a device" ;;
+    *) why="is larger than the 512 MiB" ;;
+  esac
+  expect 2 "$why" -- ospa "$input"
+  expect 2 "$why" -- cells "$input"
+  expect 2 "$why" -- run "$input" --out "$WORK/special_out"
+  expect 2 "$why" -- sweep "$input" --out "$WORK/special_out"
+  expect 2 "$why" -- explore "$input" --strategy lockstep
+  expect 2 "$why" -- replay "$input"
+done
+rm -f "$WORK/fifo" "$WORK/huge.json"
 expect 2 "invalid JSON" -- ospa "$(w empty.json '')"
 expect 2 "X: missing" -- ospa "$(w noX.json '{"Y": []}')"
 expect 2 "duplicate key" -- ospa "$(w dupX.json '{"X": [], "X": [], "Y": []}')"
