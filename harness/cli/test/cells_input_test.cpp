@@ -227,7 +227,7 @@ TEST(CellsInputTest, ReadReportsMissingFilesAndSyntaxByPath) {
     (void)ReadCellsInput("/nonexistent/cells.json");
     FAIL() << "accepted a missing file";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/cells.json: cannot open: No such file or directory");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/cells.json: cannot be read: No such file or directory");
   }
   const std::string syntax = std::string(CUV_CLI_TEST_DATA_DIR) + "/bad_syntax.json";
   try {
@@ -241,7 +241,7 @@ TEST(CellsInputTest, ReadReportsMissingFilesAndSyntaxByPath) {
     (void)ReadCellsInput(CUV_CLI_TEST_DATA_DIR);
     FAIL() << "accepted a directory";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.problem(), "cannot read: is a directory");
+    EXPECT_EQ(e.problem(), "is a directory");
   }
 }
 

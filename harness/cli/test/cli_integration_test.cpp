@@ -94,7 +94,7 @@ TEST_F(CuvCliTest, UsageErrorsExitTwoWithOneLine) {
 TEST_F(CuvCliTest, UnreadableFilesExitTwo) {
   const ProcessResult missing = Cuv({"cells", Path("missing.json")});
   ExpectBadInput(missing);
-  EXPECT_EQ(missing.err, "error: " + Path("missing.json") + ": cannot open: No such file or directory\n");
+  EXPECT_EQ(missing.err, "error: " + Path("missing.json") + ": cannot be read: No such file or directory\n");
   ExpectBadInput(Cuv({"cells", kData}));
 }
 
@@ -289,7 +289,7 @@ TEST_F(CuvOspaTest, BadInputExitsTwoNamingTheProblem) {
     ExpectBadInput(result);
     EXPECT_EQ(result.err, "error: " + message + "\n");
   };
-  expect_error(Cuv({"ospa", Path("missing.json")}), Path("missing.json") + ": cannot open: No such file or directory");
+  expect_error(Cuv({"ospa", Path("missing.json")}), Path("missing.json") + ": cannot be read: No such file or directory");
   expect_error(Cuv({"ospa", WriteInput("a.json", R"({"X": [], "Y": [[0,0],[1,1],[2,2],[3]]})")}),
                "Y[3]: expected a point [x, y], got an array of 1");
   expect_error(Cuv({"ospa", WriteInput("b.json", R"({"X": [], "Y": [], "c": 10})")}),

@@ -59,7 +59,7 @@ TEST(OspaInput, ParsesBothSetsInOrder) {
 
 TEST(OspaInput, ReadLocatesDocumentErrorsByPath) {
   EXPECT_EQ(test::InputErrorOf(ReadOspaInput, "/nonexistent/ospa.json"),
-            "/nonexistent/ospa.json: cannot open: No such file or directory");
+            "/nonexistent/ospa.json: cannot be read: No such file or directory");
   const std::string syntax = std::string(CUV_CLI_TEST_DATA_DIR) + "/bad_syntax.json";
   const std::string message = test::InputErrorOf(ReadOspaInput, syntax);
   EXPECT_EQ(message.rfind(syntax + ": invalid JSON: ", 0), 0u) << message;
