@@ -90,10 +90,22 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
     } catch (const std::invalid_argument& e) {
       throw BadInput(e.what());
     }
+    try {
+      network::CheckFaultsNameTeam(scenario.faults, sim::TeamIds(scenario.robots.count));
+    } catch (const network::ScenarioError& e) {
+      throw BadInput(std::string("--") + e.what());  // "--faults: crash=…"
+    }
   }
   if (o.retransmit) scenario.retransmit_rounds = *o.retransmit;
   if (scenario.name.empty()) scenario.name = std::filesystem::path(o.scenario_path).stem().string();
   const std::filesystem::path dir = o.out_dir.empty() ? DefaultOutDir(scenario.name) : o.out_dir;
+  // Everything that can refuse the run does so before --out is touched: a refused run leaves
+  // the previous run's outputs as they were.
+  try {
+    (void)sim::MakeInitialWorld(scenario);
+  } catch (const network::ScenarioError& e) {
+    throw BadInput(o.scenario_path + ": " + e.what());
+  }
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error) throw io::OutputError(dir.string() + ": cannot be created (" + error.message() + ")");

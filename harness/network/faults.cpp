@@ -143,6 +143,23 @@ double BurstLoss::MeanLoss() const {
   return (1.0 - bad) * loss_good + bad * loss_bad;
 }
 
+void CheckFaultsNameTeam(const FaultSpec& spec, std::span<const int> team) {
+  const auto check = [&team](int robot, const std::string& item) {
+    if (!std::binary_search(team.begin(), team.end(), robot)) {
+      throw io::InputError("faults", item + ": robot " + std::to_string(robot) + " does not exist (" + std::to_string(team.size()) + " robots)");
+    }
+  };
+  if (spec.crash) check(spec.crash->robot, "crash=" + std::to_string(spec.crash->robot) + "@" + std::to_string(spec.crash->epoch));
+  if (spec.partition) {
+    for (const int r : spec.partition->robots) check(r, "partition");
+  }
+  for (const auto& [link, rate] : spec.links) {
+    const std::string item = "link " + std::to_string(link.from) + ">" + std::to_string(link.to);
+    check(link.from, item);
+    check(link.to, item);
+  }
+}
+
 bool FaultSpec::Cut(int from, int to, int epoch) const {
   if (Crashed(from, epoch) || Crashed(to, epoch)) return true;
   if (!partition || epoch < partition->first || epoch > partition->last) return false;
@@ -225,16 +242,9 @@ std::string FormatFaultSpec(const FaultSpec& spec) {
 }
 
 void ConfigureWorld(const FaultSpec& spec, World* world) {
-  const auto& agents = world->agents();
-  const auto has = [&agents](int id) { return std::any_of(agents.begin(), agents.end(), [id](const auto& a) { return a->id() == id; }); };
-  for (const auto& [link, p] : spec.links) {
-    for (const int robot : {link.from, link.to}) {
-      if (!has(robot)) {
-        throw io::InputError("faults", "link " + std::to_string(link.from) + ">" + std::to_string(link.to) + ": robot " +
-                                           std::to_string(robot) + " does not exist (" + std::to_string(agents.size()) + " robots)");
-      }
-    }
-  }
+  std::vector<int> team;
+  for (const auto& a : world->agents()) team.push_back(a->id());  // ascending
+  CheckFaultsNameTeam(spec, team);
   world->set_late_epochs(spec.late ? spec.late->epochs : 1);
 }
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,10 @@ struct FaultSpec {
   /// Same configuration, key for key (rates compared exactly).
   [[nodiscard]] bool operator==(const FaultSpec&) const = default;
 };
+
+/// Throws io::InputError("faults", "crash=7@2: robot 7 does not exist (6 robots)") when a robot
+/// that `spec` names (crash, partition, link) is not one of `team` (ascending ids).
+void CheckFaultsNameTeam(const FaultSpec& spec, std::span<const int> team);
 
 /// Parses the `--faults` grammar. Throws std::invalid_argument with a one-line message
 /// naming the offending item (unknown or repeated key, bad number, rate outside [0, 1], bad

@@ -103,11 +103,7 @@ ClosedLoop::ClosedLoop(std::shared_ptr<const SimScenario> scenario, LoopOptions 
   environment_ = std::make_shared<const geometry::Environment>(EnvironmentPolygon(s));
   n_ = s.robots.count;
   const network::FaultSpec& f = options_.faults;
-  const auto check_robot = [this](int robot) {
-    if (robot >= n_) throw network::ScenarioError("faults", "robot " + std::to_string(robot) + " does not exist (" + std::to_string(n_) + " robots)");
-  };
-  if (f.crash) check_robot(f.crash->robot);
-  if (f.partition) check_robot(f.partition->robots.back());
+  network::CheckFaultsNameTeam(f, TeamIds(n_));
   steps_ = options_.steps ? std::min(*options_.steps, StepCount(s)) : StepCount(s);
   comm_range_ = s.comm_range.value_or(environment_->diameter() * (1.0 + 1e-9));
   InitialWorld start = MakeInitialWorld(s);

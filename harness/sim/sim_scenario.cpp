@@ -206,6 +206,12 @@ void CheckModels(const SimScenario& s) {
 std::string_view MethodName(Method method) { return kMethodNames.at(static_cast<std::size_t>(method)); }
 std::string_view TaskName(Task task) { return kTaskNames.at(static_cast<std::size_t>(task)); }
 
+std::vector<int> TeamIds(int count) {
+  std::vector<int> ids(static_cast<std::size_t>(std::max(count, 0)));
+  for (int k = 0; k < count; ++k) ids[static_cast<std::size_t>(k)] = k;
+  return ids;
+}
+
 SimScenario ParseSimScenarioJson(const json& document) {
   if (!document.is_object()) throw ScenarioError("", "the scenario is not a JSON object");
   json body = document;
@@ -262,6 +268,7 @@ SimScenario ParseSimScenarioJson(const json& document) {
     } catch (const std::invalid_argument& e) {
       throw ScenarioError("faults", e.what());
     }
+    network::CheckFaultsNameTeam(s.faults, TeamIds(s.robots.count));
   }
   if (const json* x = Find(body, "timeout")) s.degrade_on_timeout = Choice(*x, kTimeoutNames, "timeout") == 0;
   if (const json* x = Find(body, "retransmit")) s.retransmit_rounds = CountAtLeast(*x, "retransmit", 0, kMaxRetransmitRounds);

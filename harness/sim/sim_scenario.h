@@ -178,6 +178,9 @@ struct SimScenario {
   nlohmann::json sweep;
 };
 
+/// The robot ids of a team of `count`: 0 … count − 1.
+[[nodiscard]] std::vector<int> TeamIds(int count);
+
 /// Validates an already parsed document. Throws network::ScenarioError naming the field.
 [[nodiscard]] SimScenario ParseSimScenarioJson(const nlohmann::json& document);
 

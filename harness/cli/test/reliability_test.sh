@@ -247,6 +247,16 @@ expect 2 "duplicate key" -- run "$(w rdup.json '{"duration": 3, "duration": 4}')
 expect 2 "seed" -- run "$(w rseed.json '{"environment": {"width": 14, "height": 14}, "duration": 3, "seed": -1,
   "task": "tracking", "robots": {"count": 3}}')" --quiet
 expect 1 "cannot be created" -- run "$loop" --out "$WORK/afile/sub" --quiet
+# Faults name robots of the team, on every subcommand and in scenario files.
+expect 2 "robot 99 does not exist" -- run "$loop" --out "$WORK/run_bad" --quiet --faults crash=99@1
+expect 2 "robot 9 does not exist" -- explore "$SCENARIOS/deadlock_naive.json" --strategy random --schedules 1 --faults crash=9@1
+expect 2 "robot 9 does not exist" -- explore "$SCENARIOS/deadlock_naive.json" --strategy random --schedules 1 --faults partition=0+9@0-1
+expect 2 "robot 99 does not exist" -- explore "$loop" --strategy lockstep --faults partition=1+99@0-1
+# A run refused as bad input leaves the previous run's outputs as they were.
+cp -r "$WORK/run_ok" "$WORK/run_kept"
+expect 2 "" -- run "$WORK/crowded.json" --out "$WORK/run_kept" --quiet
+[ -f "$WORK/run_kept/metrics.json" ] && cmp -s "$WORK/run_ok/metrics.json" "$WORK/run_kept/metrics.json" && passed=$((passed + 1)) ||
+  fail "a refused run removed or changed the previous run's metrics.json"
 # A scenario name never takes the default output directory out of out/.
 mkdir -p "$WORK/cwd/deep"
 (cd "$WORK/cwd/deep" && timeout "$LIMIT" "$CUV" run "$(w escape.json '{"name": "../../escaped", "environment": {"width": 14,
