@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/messages/message.h"
+#include "core/phd/random.h"
 #include "harness/io/input_error.h"
 #include "harness/network/scheduler.h"
 
@@ -248,7 +249,7 @@ void ConfigureWorld(const FaultSpec& spec, World* world) {
   world->set_late_epochs(spec.late ? spec.late->epochs : 1);
 }
 
-bool FaultInjector::Chance(double p) { return p > 0.0 && UnitDraw(rng_) < p; }
+bool FaultInjector::Chance(double p) { return p > 0.0 && phd::UniformUnit(rng_) < p; }
 
 bool FaultInjector::BurstLoses(const ChannelKey& channel) {
   const BurstLoss& chain = *spec_.burst;

@@ -18,7 +18,6 @@ std::uint64_t BoundedDraw(std::mt19937_64& rng, std::uint64_t bound) {
   return x % bound;
 }
 
-double UnitDraw(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 bool LockstepPolicy::ReadsEnabled(const World& world) {
   while (!round_.empty() && !world.IsEnabled(round_.back())) round_.pop_back();  // faults may remove some

@@ -22,9 +22,6 @@ namespace cuvtrack::network {
 /// the remainder; the same numbers on every platform. Precondition: bound > 0.
 [[nodiscard]] std::uint64_t BoundedDraw(std::mt19937_64& rng, std::uint64_t bound);
 
-/// Uniform double in [0, 1) from the top 53 bits of one draw.
-[[nodiscard]] double UnitDraw(std::mt19937_64& rng);
-
 /// Chooses the channel to deliver from next. Policies are deterministic given their seed.
 class Policy {
  public:

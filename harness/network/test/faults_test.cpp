@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/agent/agent.h"
+#include "core/phd/random.h"
 #include "core/messages/wire.h"
 #include "harness/io/input_error.h"
 #include "harness/network/run.h"
@@ -77,9 +78,9 @@ double BurstStandardError(const BurstLoss& b, int n) {
 Action DecideAsBefore(const FaultSpec& spec, std::mt19937_64& rng, const World& world, const ChannelKey& channel) {
   if (!spec.any() || channel.from == messages::kHarnessId) return Action::kDeliver;
   if (spec.Cut(channel.from, channel.to, world.Head(channel).session)) return Action::kDrop;
-  if (spec.drop > 0.0 && UnitDraw(rng) < spec.drop) return Action::kDrop;
-  if (spec.duplicate > 0.0 && UnitDraw(rng) < spec.duplicate) return Action::kDuplicate;
-  if (spec.delay > 0.0 && world.Pending(channel) > 1 && UnitDraw(rng) < spec.delay) return Action::kDelay;
+  if (spec.drop > 0.0 && phd::UniformUnit(rng) < spec.drop) return Action::kDrop;
+  if (spec.duplicate > 0.0 && phd::UniformUnit(rng) < spec.duplicate) return Action::kDuplicate;
+  if (spec.delay > 0.0 && world.Pending(channel) > 1 && phd::UniformUnit(rng) < spec.delay) return Action::kDelay;
   return Action::kDeliver;
 }
 

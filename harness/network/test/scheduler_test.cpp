@@ -15,10 +15,6 @@ TEST(SchedulerTest, BoundedDrawIsInRangeAndPinned) {
   for (const int c : counts) EXPECT_GT(c, 800);
   std::mt19937_64 a;  // default seed 5489: the standard fixes every output
   EXPECT_EQ(BoundedDraw(a, 1000), 14514284786278117030ULL % 1000);
-  std::mt19937_64 b(3);
-  const double u = UnitDraw(b);
-  EXPECT_GE(u, 0.0);
-  EXPECT_LT(u, 1.0);
   EXPECT_EQ(Mix64(0), 0xe220a8397b1dcdafULL);
 }
 
