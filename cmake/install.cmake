@@ -32,6 +32,8 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/cuvtrackConfigVersion.cma
 install(FILES ${PROJECT_BINARY_DIR}/cuvtrackConfig.cmake ${PROJECT_BINARY_DIR}/cuvtrackConfigVersion.cmake
         DESTINATION ${CUVTRACK_INSTALL_CMAKEDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The README's reference pages, so that its links into docs/ resolve beside it.
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs FILES_MATCHING PATTERN "*.md")
 
 # A Debian package of the same files: `cpack -G DEB` in the build tree.
 set(CPACK_PACKAGE_NAME cuvtrack)
