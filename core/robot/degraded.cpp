@@ -34,7 +34,6 @@ void RobotAgent::Degrade(Outbox* out) {
   for (const agent::Wait& w : waiting_for()) agent::ids::Insert(&why.silent_peers, w.peer);
   if (!k.output) {
     // Cells from the beacons that did arrive; nobody learns them (no kCell goes out now).
-    k.collected = true;
     BuildOutput(HeardBeacons());
   }
   k.output->certified = false;

@@ -131,7 +131,7 @@ bool RobotAgent::Handle(const Message& message, Outbox* out) {
       if (message.kind == Kind::kBeacon) {
         if (message.values.size() != 3 && !(message.values.size() == 4 && message.values[3] == 1.0)) {
           ++rejected_messages_;
-        } else if (k.collected) {
+        } else if (stage_ != Stage::kBeacons) {
           ++late_beacons_;  // collection closed: the cells are made, and a late one changes nothing
         } else {
           if (message.values.size() == 4) agent::ids::Insert(&k.unclean_peers, message.from);
@@ -211,7 +211,6 @@ void RobotAgent::Advance(Outbox* out) {
         return;
       case Stage::kBeacons:
         if (k->beacon_timer && (k->expected_beacons == k->expected.size() || config_.seeded_bug == SeededBug::kTimerClosesCollection)) {
-          k->collected = true;
           ComputeCells(out);
           stage_ = Stage::kCells;
         }

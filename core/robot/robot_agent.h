@@ -144,10 +144,10 @@ class RobotAgent final : public agent::Agent {
   // What the robot learnt about one epoch.
   struct Knowledge {
     // Beacon collection (ExpectedPeers): the robots certain to be in radio range, which it
-    // waits for; whether its beacon timer fired; whether collection closed.
+    // waits for, and whether its beacon timer fired. Collection is closed once the stage is
+    // past kBeacons.
     std::vector<std::int32_t> expected;
     bool beacon_timer = false;
-    bool collected = false;
     std::map<std::int32_t, geometry::RobotEstimate> beacons;  // heard, by id
     std::map<std::int32_t, geometry::Polygon> cells;       // announced owned cells, by id
     geometry::RobotEstimate self;

@@ -31,7 +31,7 @@ void RobotAgent::AppendState(std::string* out) const {
   for (const auto& [epoch, k] : knowledge_) {
     w.I32(epoch);
     w.I32List(k.expected);
-    w.U8(static_cast<std::uint8_t>((k.beacon_timer ? 1 : 0) | (k.collected ? 2 : 0)));
+    w.U8(k.beacon_timer ? 1 : 0);
     w.U32(static_cast<std::uint32_t>(k.beacons.size()));
     for (const auto& [id, b] : k.beacons) {
       w.I32(id);

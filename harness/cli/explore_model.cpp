@@ -10,18 +10,12 @@
 #include "harness/sim/sim_scenario.h"
 
 namespace cuvtrack::cli {
-namespace {
-
-// The faults name only robots of the team (network::CheckFaultsNameTeam).
-void NameTeam(const network::FaultSpec& spec, const std::vector<int>& team) { network::CheckFaultsNameTeam(spec, team); }
-
-}  // namespace
 
 ExploreTarget BuildExploreTarget(const nlohmann::json& document, const network::FaultSpec* faults) {
   if (document.is_object() && document.contains("task")) {
     const sim::SimScenario scenario = sim::ParseSimScenarioJson(document);
     const network::FaultSpec spec = faults != nullptr ? *faults : scenario.faults;
-    NameTeam(spec, sim::TeamIds(scenario.robots.count));
+    network::CheckFaultsNameTeam(spec, sim::TeamIds(scenario.robots.count));
     network::Model model = sim::BuildClosedLoopModel(scenario, std::nullopt, spec);
     network::ConfigureWorld(spec, &model.initial);
     std::vector<std::string> properties = model.properties;
@@ -34,7 +28,7 @@ ExploreTarget BuildExploreTarget(const nlohmann::json& document, const network::
   std::vector<int> ids;
   for (const network::ScenarioRobot& r : scenario.robots) ids.push_back(r.id);
   std::sort(ids.begin(), ids.end());
-  NameTeam(spec, ids);
+  network::CheckFaultsNameTeam(spec, ids);
   network::ConfigureWorld(spec, &model.initial);
   return ExploreTarget{.model = std::move(model),
                        .source = scenario.source,
