@@ -44,6 +44,11 @@ AgentPort::Result AgentPort::Timer(int epoch, int round) {
   return Run(robot::EncodeTimer(agent_->id(), epoch, round), true);
 }
 
+AgentPort::Result AgentPort::Deadline(int epoch) {
+  if (epoch < 0) return {};
+  return Run(robot::EncodeDeadline(agent_->id(), epoch), true);
+}
+
 AgentPort::Result AgentPort::Receive(std::span<const std::uint8_t> bytes) {
   messages::DecodeResult decoded = messages::Decode(bytes);
   if (!decoded) {
@@ -54,6 +59,9 @@ AgentPort::Result AgentPort::Receive(std::span<const std::uint8_t> bytes) {
   if (m.from == agent_->id() || (m.to != messages::kBroadcastId && m.to != agent_->id())) return {};
   m.to = agent_->id();
   ++received_;
+  // The agent ignores what belongs to an epoch it has left (a robot back from a pause hears
+  // the end of its old epoch): counted here, so that a run shows how much came too late.
+  if (robot_ != nullptr && m.session < robot_->epoch()) ++past_epoch_messages_;
   try {
     return Run(m, false);
   } catch (const std::exception&) {

@@ -68,6 +68,9 @@ class AgentPort {
   /// collection, later rounds make a stalled robot pull what it waits for. Nothing for a bad
   /// epoch or round.
   [[nodiscard]] Result Timer(int epoch, int round);
+  /// Hands the agent the deadline of `epoch` (robot::EncodeDeadline): an unfinished epoch ends
+  /// degraded with what arrived. Nothing for a negative epoch.
+  [[nodiscard]] Result Deadline(int epoch);
   /// Hands the agent the harness's start event (agent::MakeMessage(kStart, kHarnessId, id, id),
   /// as network::World queues it) once; later calls do nothing.
   [[nodiscard]] Result Start();
@@ -90,6 +93,8 @@ class AgentPort {
   /// Messages on which the agent threw (counted, never propagated).
   [[nodiscard]] std::int64_t agent_errors() const { return agent_errors_; }
   [[nodiscard]] std::int64_t received() const { return received_; }
+  /// Received messages of an epoch the robot had already left (handed over; it ignores them).
+  [[nodiscard]] std::int64_t past_epoch_messages() const { return past_epoch_messages_; }
   [[nodiscard]] int team_size() const { return team_size_; }
 
  private:
@@ -107,6 +112,7 @@ class AgentPort {
   std::int64_t encode_errors_ = 0;
   std::int64_t agent_errors_ = 0;
   std::int64_t received_ = 0;
+  std::int64_t past_epoch_messages_ = 0;
   int reported_epoch_ = -1;
 };
 

@@ -3,8 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "harness/network/trace.h"
-#include "harness/sim/recorded_run.h"
+#include "onboard/recording_line.h"
 
 namespace cuvtrack::tb3 {
 
@@ -35,7 +34,7 @@ std::string FlightRecorder::Header(int part) const {
   nlohmann::json header;
   header["recorded_run"] = {{"robot", robot_}, {"team", team_}, {"part", part}, {"first_index", next_index_}};
   header["scenario"] = scenario_;
-  return network::FormatRecordedHeader(std::move(header));
+  return onboard::FormatRecordedHeader(std::move(header));
 }
 
 void FlightRecorder::OpenPart(const std::string& header) {
@@ -62,20 +61,20 @@ void FlightRecorder::Write(const std::string& line) {
 
 void FlightRecorder::OnEvent(const messages::Message& input, std::span<const Bytes> sent, const AgentPort& port, bool epoch_finished) {
   if (truncated_ || failed_) return;
-  network::RecordedEvent event;
+  onboard::RecordedEvent event;
   event.bytes = messages::Encode(input);
   event.sent.assign(sent.begin(), sent.end());
-  if (epoch_finished && port.robot_agent() != nullptr) event.epoch_end = sim::EpochEndOf(*port.robot_agent());
-  network::TraceEntry entry{.index = part_index_, .action = network::Action::kDeliver, .from = input.from, .to = input.to,
+  if (epoch_finished && port.robot_agent() != nullptr) event.epoch_end = onboard::EpochEndOf(*port.robot_agent());
+  onboard::TraceEntry entry{.index = part_index_, .action = onboard::Action::kDeliver, .from = input.from, .to = input.to,
                             .kind = input.kind, .session = input.session, .hash = messages::PayloadHash(input)};
-  std::string line = network::FormatTraceEntry(entry, event);
+  std::string line = onboard::FormatTraceEntry(entry, event);
   auto size = static_cast<std::int64_t>(line.size() + 1);
   const bool rotate = part_index_ > 0 && part_bytes_ + size > limits_.part_bytes;
   std::string header;
   if (rotate) {
     header = Header(part_ + 1);
     entry.index = 0;
-    line = network::FormatTraceEntry(entry, event);
+    line = onboard::FormatTraceEntry(entry, event);
     size = static_cast<std::int64_t>(line.size() + header.size() + 2);
   }
   if (total_bytes_ + size > limits_.max_bytes) {

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The flight recorder of cuvtrack_node: every event the AgentPort hands to the agent, in
-/// order, with what the agent did in response, as a recorded trace (harness/network/trace.h,
+/// order, with what the agent did in response, as a recorded trace (onboard/recording_line.h,
 /// version 2) that `cuv replay` re-runs in the virtual network bit for bit.
 ///
 /// A tick is recorded as the kStart message that carries it (robot::EncodeTick: epoch,
@@ -41,7 +41,8 @@ struct RecorderLimits {
 class FlightRecorder final : public EventObserver {
  public:
   /// Opens part 0 for robot `robot` of a team of `team` in `directory` (created if missing);
-  /// `scenario` (the scenario document the agent was built from) goes into every header.
+  /// `scenario` (the document the agent was built from: the team file, or a protocol
+  /// scenario) goes into every header.
   /// Throws std::invalid_argument on bad limits, std::runtime_error when it cannot write.
   FlightRecorder(std::string directory, int robot, int team, nlohmann::json scenario, RecorderLimits limits);
   ~FlightRecorder() override;

@@ -5,10 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "harness/network/strict_json.h"
-#include "harness/sim/recorded_run.h"
-#include "harness/sim/sim_scenario.h"
 #include "turtlebot3/agent_port.h"
+#include "turtlebot3/bridge_agent.h"
 #include "turtlebot3/epoch_log.h"
 #include "turtlebot3/flight_recorder.h"
 #include "turtlebot3/marker_detection.h"
@@ -35,27 +33,6 @@ LidarParams LidarByName(const std::string& name) {
   throw std::invalid_argument("lidar must be lds01 or lds02, not \"" + name + "\"");
 }
 
-// The agent and its team size from a scenario document: a closed loop (with "task") or a
-// protocol scenario.
-struct TeamMember {
-  std::unique_ptr<agent::Agent> agent;
-  int team_size = 0;
-  double time_step = 0.1;  // protocol scenarios have no epochs; the timer only starts them
-  double confidence = 0.0;
-};
-
-TeamMember MakeMember(const nlohmann::json& document, int id) {
-  std::vector<std::unique_ptr<agent::Agent>> team = sim::MakeTeamAgents(document);
-  if (id < 0 || id >= static_cast<int>(team.size())) throw std::invalid_argument("robot id outside the team");
-  TeamMember member{std::move(team[static_cast<std::size_t>(id)]), static_cast<int>(team.size())};
-  if (document.contains("task")) {
-    const sim::SimScenario s = sim::ParseSimScenarioJson(document);
-    member.time_step = s.time_step;
-    member.confidence = s.robots.confidence_c;
-  }
-  return member;
-}
-
 std::vector<BridgePoint> Points(const std::vector<geometry::Vec2>& points) {
   std::vector<BridgePoint> out;
   for (const geometry::Vec2& p : points) out.push_back({p.x(), p.y()});
@@ -65,16 +42,19 @@ std::vector<BridgePoint> Points(const std::vector<geometry::Vec2>& points) {
 }  // namespace
 
 struct RobotBridge::Impl {
-  Impl(const nlohmann::json& document, TeamMember member, const std::string& lidar_name, const std::string& log_path,
-       const RecordSettings& record)
-      : time_step(member.time_step), confidence(member.confidence), lidar(LidarByName(lidar_name)),
-        port(std::move(member.agent), member.team_size), clock(member.time_step) {
-    if (!log_path.empty()) {
-      log.open(log_path, std::ios::trunc);
-      if (!log) throw std::runtime_error("cannot write " + log_path);
+  Impl(BridgeAgent member, const BridgeSettings& settings)
+      : time_step(member.time_step), confidence(member.confidence), max_speed(member.max_speed),
+        deadline_fraction(settings.deadline_fraction), max_pose_age(settings.max_pose_age.value_or(member.time_step / 2.0)), lidar(LidarByName(settings.lidar)),
+        port(std::move(member.agent), member.team_size), clock(member.time_step, settings.epoch_origin.value_or(member.time_step)) {
+    if (!(deadline_fraction > 0.0 && deadline_fraction <= 1.0)) throw std::invalid_argument("deadline_fraction must lie in (0, 1]");
+    if (!(max_pose_age >= 0.0)) throw std::invalid_argument("max_pose_age must be >= 0");
+    if (!settings.log.empty()) {
+      log.open(settings.log, std::ios::trunc);
+      if (!log) throw std::runtime_error("cannot write " + settings.log);
     }
+    const RecordSettings& record = settings.record;
     if (!record.directory.empty()) {
-      recorder = std::make_unique<FlightRecorder>(record.directory, port.base_agent().id(), port.team_size(), document,
+      recorder = std::make_unique<FlightRecorder>(record.directory, port.base_agent().id(), port.team_size(), member.document,
                                                   RecorderLimits{.part_bytes = record.part_bytes, .max_bytes = record.max_bytes});
       port.set_observer(recorder.get());
     }
@@ -133,43 +113,40 @@ struct RobotBridge::Impl {
       << port.agent_errors() << " skipped_ticks " << skipped_ticks << " bad_poses " << bad_poses << " rejected_messages "
       << (agent != nullptr ? agent->rejected_messages() : 0) << " received " << port.received() << " timer_rounds "
       << (agent != nullptr ? agent->timer_rounds() : 0) << " pulls " << (agent != nullptr ? agent->pulls_sent() : 0) << " resent "
-      << (agent != nullptr ? agent->resent_messages() : 0);
+      << (agent != nullptr ? agent->resent_messages() : 0) << " deadlines " << deadlines << " degraded "
+      << (agent != nullptr ? agent->degraded_epochs() : 0) << " rejoins " << (agent != nullptr ? agent->rejoins() : 0)
+      << " past_epoch_messages " << port.past_epoch_messages() << " stale_poses " << stale_poses;
     return s.str();
   }
 
   double time_step;
   double confidence;
+  double max_speed;
+  double deadline_fraction;
+  double max_pose_age;
   LidarParams lidar;
   AgentPort port;
-  TickClock clock;
+  EpochClock clock;
   std::optional<PoseReading> pose;
   ScanReading scan;
   double used_scan_stamp = -1.0;
   double heading = 0.0;  // of the pose of the current epoch
   EpochRecord record;
+  int ticked_epoch = -1;   // the last epoch the clock ticked
+  int skipped_epoch = -1;  // the last epoch counted in skipped_ticks
   std::int64_t skipped_ticks = 0;
   std::int64_t bad_poses = 0;
+  std::int64_t stale_poses = 0;
+  std::int64_t deadlines = 0;
   int timer_round = -1;  // the last timer round of the current epoch (0: the beacon timer)
+  bool deadline_fired = false;
   std::ofstream log;
   std::unique_ptr<FlightRecorder> recorder;  // destroyed before the port it observes
 };
 
-namespace {
-
-nlohmann::json ReadScenarioDocument(const std::string& path) {
-  try {
-    return network::ParseStrictJson(network::ReadTextFile(path));
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(path + ": " + e.what());
-  }
-}
-
-}  // namespace
-
-RobotBridge::RobotBridge(const std::string& scenario_path, int id, const std::string& lidar, const std::string& log_path,
-                         const RecordSettings& record) {
-  const nlohmann::json document = ReadScenarioDocument(scenario_path);
-  impl_ = std::make_unique<Impl>(document, MakeMember(document, id), lidar, log_path, record);
+RobotBridge::RobotBridge(std::unique_ptr<BridgeAgent> agent, const BridgeSettings& settings) {
+  if (!agent || !agent->agent) throw std::invalid_argument("RobotBridge: no agent");
+  impl_ = std::make_unique<Impl>(std::move(*agent), settings);
 }
 
 RobotBridge::~RobotBridge() = default;
@@ -206,32 +183,54 @@ BridgeOutput RobotBridge::OnRadio(const std::vector<std::uint8_t>& bytes) {
 BridgeOutput RobotBridge::OnTimer(double now) {
   Impl& m = *impl_;
   if (m.port.robot_agent() == nullptr) return m.Take(m.port.Start());
-  if (m.clock.Due(now)) {
-    if (m.port.ready_for_tick() && m.pose) return TickAt(now);
-    ++m.skipped_ticks;
+  const int due = m.clock.EpochAt(now);
+  if (due > m.ticked_epoch) {
+    // The agent ends an unfinished epoch degraded before it takes the next one.
+    if (m.pose) return TickAt(now, due);
+    if (due != m.skipped_epoch) ++m.skipped_ticks;
+    m.skipped_epoch = due;
   }
-  return RetransmitIfStalled(now);
+  return DeadlineOrRetransmit(now);
 }
 
-BridgeOutput RobotBridge::RetransmitIfStalled(double now) {
+BridgeOutput RobotBridge::DeadlineOrRetransmit(double now) {
   // As the harness's timers: round k at (k + 1) Δt / kTimerRoundsPerEpoch after the tick,
-  // while the epoch lasts. Round 0 ends beacon collection; later rounds make a stalled epoch
-  // pull again what it waits for.
+  // while the epoch lasts and before its deadline. Round 0 ends beacon collection; later
+  // rounds make a stalled epoch pull again what it waits for. At the deadline the epoch ends
+  // degraded with what arrived.
   Impl& m = *impl_;
   const robot::RobotAgent& a = m.port.agent();
+  if (a.epoch() < 0 || a.finished()) return {};
+  const double deadline = m.clock.StartOf(a.epoch()) + m.deadline_fraction * m.time_step;
+  if (now >= deadline) {
+    if (m.deadline_fired) return {};
+    m.deadline_fired = true;
+    ++m.deadlines;
+    return m.Take(m.port.Deadline(a.epoch()));
+  }
   const int next = m.timer_round + 1;
-  if (a.epoch() < 0 || a.finished() || next + 1 >= kTimerRoundsPerEpoch) return {};
+  if (next + 1 >= kTimerRoundsPerEpoch) return {};
   if (now < m.record.tick_time + (next + 1) * m.time_step / kTimerRoundsPerEpoch) return {};
   m.timer_round = next;
   return m.Take(m.port.Timer(a.epoch(), next));
 }
 
-BridgeOutput RobotBridge::TickAt(double now) {
+BridgeOutput RobotBridge::TickAt(double now, int epoch) {
   Impl& m = *impl_;
+  // The robot moved at most v_max per second since its pose, so ρ grows by that; a pose older
+  // than the bound is not used (no tick: the robot holds, and its cmd_vel runs out).
+  const double age = std::max(0.0, now - m.pose->stamp);
+  if (age > m.max_pose_age) {
+    if (epoch != m.skipped_epoch) ++m.stale_poses;
+    m.skipped_epoch = epoch;
+    return DeadlineOrRetransmit(now);
+  }
+  const double rho = m.pose->rho + m.max_speed * age;
+  m.ticked_epoch = epoch;
   m.timer_round = -1;
-  const int epoch = m.port.agent().epoch() + 1;
+  m.deadline_fired = false;
   m.record = EpochRecord{.robot = id(), .epoch = epoch, .tick_time = now, .pose_stamp = m.pose->stamp, .scan_stamp = -1.0,
-                         .estimate = m.pose->position, .rho = m.pose->rho};
+                         .estimate = m.pose->position, .rho = rho};
   // A scan is used once, from epoch 1 on (the filter's first step).
   if (epoch >= 1 && m.scan.stamp > m.used_scan_stamp) {
     m.record.scan = ToWorldBearings(m.scan.markers, m.pose->heading);

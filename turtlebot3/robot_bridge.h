@@ -6,13 +6,18 @@
 /// The node (robot_node.cpp) copies message fields in and out; the bridge maps them with
 /// AgentPort, DetectMarkers and ros_mapping (no algorithm of its own either).
 ///
-/// Epoch protocol on ROS time: OnTimer ticks the agent when TickClock says a multiple of Δt
-/// was reached, the agent finished its last epoch, and a pose arrived; the tick carries the
-/// last pose (q̂, ρ = c √λ_max(Σ), heading ψ) and, from epoch 1 on, the markers of the last
-/// scan not used yet (bearings rotated by ψ into the world frame). When the agent finishes the
-/// epoch, the output holds its publications: the cmd_vel (TrackDisplacement of u Δt from ψ),
-/// the owned cell, the estimated targets, the status line.
-
+/// Epochs come from the clock (EpochClock): epoch k starts at t₀ + k Δt on ROS time, for
+/// every robot of the team alike. OnTimer ticks the agent once per epoch as soon as a pose
+/// arrived; the tick carries the last pose (q̂, and ρ = c √λ_max(Σ) grown by v_max times the
+/// pose's age, so that the ball still holds the robot; a pose older than max_pose_age is not
+/// used) and, from epoch 1 on, the markers of the
+/// last scan not used yet (bearings rotated by ψ into the world frame). A robot that was paused
+/// or restarted ticks at the team's epoch and rejoins there (robot::RobotAgent::rejoins).
+/// Within an epoch: retransmission timer rounds every Δt / kTimerRoundsPerEpoch, then at
+/// t₀ + (k + f) Δt (f = BridgeSettings::deadline_fraction) the deadline, which ends an
+/// unfinished epoch degraded with what arrived, as the harness's deadline does. When the agent
+/// finishes the epoch, the output holds its publications: the cmd_vel (TrackDisplacement of
+/// u Δt from ψ), the owned cell, the estimated targets, the status line.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -54,17 +59,29 @@ struct BridgeOutput {
 /// Retransmission timer rounds per epoch on ROS time: rounds 1 … n − 1 at k Δt / n after the tick.
 inline constexpr int kTimerRoundsPerEpoch = 10;
 
+/// What the node's parameters say (robot_node.cpp lists them).
+struct BridgeSettings {
+  std::string config;          ///< The team file (cuvtrack_node) or protocol scenario (cuvtrack_protocol_node).
+  int id = 0;                  ///< This robot's id in the team.
+  std::string lidar = "lds01"; ///< "lds01" or "lds02".
+  std::string log;             ///< epoch_log.h records for the checker (empty: none).
+  RecordSettings record;       ///< The flight recorder.
+  /// The deadline of epoch k at t₀ + (k + f) Δt, 0 < f ≤ 1.
+  double deadline_fraction = 0.8;
+  /// t₀ of the epochs, ROS time in s; unset: Δt (the simulator's first tick).
+  std::optional<double> epoch_origin;
+  /// A pose older than this at the tick is not used (s); unset: Δt / 2.
+  std::optional<double> max_pose_age;
+};
+
+/// The agent a bridge runs and what it needs to know of its team (bridge_agent.h).
+struct BridgeAgent;
+
 class RobotBridge {
  public:
-  /// Reads the scenario and builds robot `id`'s agent: for a closed-loop scenario (one with a
-  /// "task", scenarios/README.md) the robot agent (MakeRobotAgent); for a protocol scenario
-  /// (harness/network/README.md) that protocol's agent, which starts once the radio reaches the
-  /// team and then only exchanges messages (poses and scans are ignored). lidar is "lds01" or
-  /// "lds02"; log_path (may be empty) receives epoch_log.h records; `record` the flight
-  /// recorder. Throws std::exception subclasses for a bad scenario, id, lidar name or record
-  /// directory.
-  RobotBridge(const std::string& scenario_path, int id, const std::string& lidar, const std::string& log_path,
-              const RecordSettings& record = {});
+  /// Wraps `agent` (not null). Throws std::invalid_argument for a bad lidar name or deadline
+  /// fraction, std::runtime_error for a log or record directory that cannot be written.
+  RobotBridge(std::unique_ptr<BridgeAgent> agent, const BridgeSettings& settings);
   ~RobotBridge();
   RobotBridge(const RobotBridge&) = delete;
   RobotBridge& operator=(const RobotBridge&) = delete;
@@ -82,8 +99,8 @@ class RobotBridge {
   [[nodiscard]] BridgeOutput OnRadio(const std::vector<std::uint8_t>& bytes);
   /// Called with the ROS time by a timer faster than Δt: ticks the agent on the clock, and
   /// in between fires its timers (robot::EncodeTimer) while its epoch is unfinished, round k
-  /// at (k + 1) Δt / kTimerRoundsPerEpoch after the tick: round 0 ends beacon collection,
-  /// later rounds pull again what a stalled epoch waits for.
+  /// at (k + 1) Δt / kTimerRoundsPerEpoch after the tick (round 0 ends beacon collection,
+  /// later rounds pull again what a stalled epoch waits for), then its deadline.
   [[nodiscard]] BridgeOutput OnTimer(double now);
 
   /// One line of counters ("counters robot <i> epochs <n> decode_errors <n> …").
@@ -99,11 +116,16 @@ class RobotBridge {
   [[nodiscard]] std::string RecordStatus() const;
 
  private:
-  [[nodiscard]] BridgeOutput TickAt(double now);
-  [[nodiscard]] BridgeOutput RetransmitIfStalled(double now);
+  [[nodiscard]] BridgeOutput TickAt(double now, int epoch);
+  [[nodiscard]] BridgeOutput DeadlineOrRetransmit(double now);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The bridge of a robot of a team file (onboard/team_file.h): robot settings.id's
+/// robot::RobotAgent. Throws std::invalid_argument (naming the file) for a file that cannot be
+/// read or is not a team file, an id outside the team, or bad settings.
+[[nodiscard]] std::unique_ptr<RobotBridge> MakeRobotBridge(const BridgeSettings& settings);
 
 }  // namespace cuvtrack::tb3

@@ -1,18 +1,25 @@
 /// @file
 /// cuvtrack_node: one TurtleBot3's robot::RobotAgent on ROS 1 (C++17: see robot_bridge.h). It
-/// copies message fields into RobotBridge and its outputs into messages; nothing else.
+/// copies message fields into RobotBridge and its outputs into messages; nothing else. Built a
+/// second time as cuvtrack_protocol_node (CUVTRACK_PROTOCOL_NODE), which runs a protocol
+/// scenario's agent instead (protocol_bridge.h) and is the only one of the two that links the
+/// harness.
 ///
 /// In namespace <ns> (/tb3_<id>): subscribes amcl_pose (PoseWithCovarianceStamped) and scan
 /// (LaserScan with intensities); publishes cmd_vel (Twist), cuvtrack/cell (PolygonStamped, map),
 /// cuvtrack/targets (PoseArray, map), cuvtrack/status (String) and cuvtrack/epoch (Int32,
 /// latched: −1 once its radio reaches the whole team, then the last finished epoch). The radio is
-/// /cuvtrack/radio (UInt8MultiArray of wire bytes). Private parameters: ~scenario (the scenario
-/// JSON the harness runs), ~robot_id, ~lidar (lds01 | lds02), ~log (file for the checker), and
-/// the flight recorder (flight_recorder.h): ~record (true), ~record_dir (the directory of the
+/// /cuvtrack/radio (UInt8MultiArray of wire bytes). Private parameters (a YAML per robot, see
+/// turtlebot3/config/): ~team (the team file, `cuv team`; cuvtrack_protocol_node: ~scenario),
+/// ~robot_id, ~lidar (lds01 | lds02), ~log (file for the checker), ~deadline_fraction (0.8 of
+/// Δt), ~epoch_origin (t₀ in s, default Δt), ~max_pose_age (s, default Δt / 2), and the
+/// flight recorder (flight_recorder.h): ~record (true), ~record_dir (the directory of the
 /// parts; default $ROS_HOME/cuvtrack_records, ROS_HOME defaulting to ~/.ros),
 /// ~record_part_bytes (8 MiB), ~record_max_bytes (64 MiB).
 
 #include <cstdlib>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include <geometry_msgs/PolygonStamped.h>
@@ -26,6 +33,9 @@
 #include <std_msgs/UInt8MultiArray.h>
 
 #include "turtlebot3/robot_bridge.h"
+#ifdef CUVTRACK_PROTOCOL_NODE
+#include "turtlebot3/protocol_bridge.h"
+#endif
 
 namespace cuvtrack::tb3 {
 namespace {
@@ -161,6 +171,29 @@ RecordSettings ReadRecordSettings(ros::NodeHandle& pnh) {
   return settings;
 }
 
+std::optional<double> OptionalDouble(ros::NodeHandle& pnh, const char* name) {
+  double value = 0.0;
+  if (pnh.getParam(name, value)) return value;
+  return std::nullopt;
+}
+
+BridgeSettings ReadSettings(ros::NodeHandle& pnh) {
+  BridgeSettings s;
+#ifdef CUVTRACK_PROTOCOL_NODE
+  pnh.param<std::string>("scenario", s.config, "");
+#else
+  pnh.param<std::string>("team", s.config, "");
+#endif
+  pnh.param<int>("robot_id", s.id, 0);
+  pnh.param<std::string>("lidar", s.lidar, "lds01");
+  pnh.param<std::string>("log", s.log, "");
+  pnh.param<double>("deadline_fraction", s.deadline_fraction, s.deadline_fraction);
+  s.epoch_origin = OptionalDouble(pnh, "epoch_origin");
+  s.max_pose_age = OptionalDouble(pnh, "max_pose_age");
+  s.record = ReadRecordSettings(pnh);
+  return s;
+}
+
 }  // namespace
 }  // namespace cuvtrack::tb3
 
@@ -168,21 +201,20 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "cuvtrack_node");
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
-  std::string scenario, lidar, log;
-  int id = 0;
-  pnh.param<std::string>("scenario", scenario, "");
-  pnh.param<int>("robot_id", id, 0);
-  pnh.param<std::string>("lidar", lidar, "lds01");
-  pnh.param<std::string>("log", log, "");
   try {
-    cuvtrack::tb3::RobotBridge bridge(scenario, id, lidar, log, cuvtrack::tb3::ReadRecordSettings(pnh));
+    const cuvtrack::tb3::BridgeSettings settings = cuvtrack::tb3::ReadSettings(pnh);
+#ifdef CUVTRACK_PROTOCOL_NODE
+    const std::unique_ptr<cuvtrack::tb3::RobotBridge> bridge = cuvtrack::tb3::MakeProtocolBridge(settings);
+#else
+    const std::unique_ptr<cuvtrack::tb3::RobotBridge> bridge = cuvtrack::tb3::MakeRobotBridge(settings);
+#endif
     {
-      cuvtrack::tb3::RobotNode node(nh, bridge);
+      cuvtrack::tb3::RobotNode node(nh, *bridge);
       ros::spin();
     }
-    bridge.WriteCounters();
-    ROS_INFO("%s", bridge.Counters().c_str());
-    ROS_INFO("%s", bridge.RecordStatus().c_str());
+    bridge->WriteCounters();
+    ROS_INFO("%s", bridge->Counters().c_str());
+    ROS_INFO("%s", bridge->RecordStatus().c_str());
   } catch (const std::exception& e) {
     ROS_FATAL("cuvtrack_node: %s", e.what());
     return 2;

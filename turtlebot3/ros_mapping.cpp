@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -25,19 +26,16 @@ std::optional<double> RhoFromCovariance(double xx, double xy, double yx, double 
   return c * std::sqrt(std::max(0.0, mean + root));
 }
 
-TickClock::TickClock(double time_step) : dt_(time_step) {
-  if (!(time_step > 0.0) || !std::isfinite(time_step)) throw std::invalid_argument("TickClock: time_step must be positive");
+EpochClock::EpochClock(double time_step, double origin) : dt_(time_step), origin_(origin) {
+  if (!(time_step > 0.0) || !std::isfinite(time_step)) throw std::invalid_argument("EpochClock: time_step must be positive");
+  if (!std::isfinite(origin)) throw std::invalid_argument("EpochClock: origin must be finite");
 }
 
-bool TickClock::Due(double now) {
-  const double following = (std::floor(now / dt_) + 1.0) * dt_;
-  if (next_ < 0.0 || now < next_ - dt_) {
-    next_ = following;
-    return false;
-  }
-  if (now < next_) return false;
-  next_ = following;
-  return true;
+int EpochClock::EpochAt(double now) const {
+  // A tick stamped a nanosecond early (a float clock) still starts its epoch.
+  const double k = std::floor((now - origin_) / dt_ + 1e-9 / dt_);
+  if (!(k >= 0.0)) return -1;
+  return k >= static_cast<double>(std::numeric_limits<int>::max()) ? std::numeric_limits<int>::max() : static_cast<int>(k);
 }
 
 Twist2 ClampTwist(const Twist2& twist, const UnicycleLimits& limits) {

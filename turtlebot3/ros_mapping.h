@@ -18,20 +18,22 @@ namespace cuvtrack::tb3 {
 /// nullopt when an entry is not finite or Σ is not positive semidefinite.
 [[nodiscard]] std::optional<double> RhoFromCovariance(double xx, double xy, double yx, double yy, double c);
 
-/// Turns ROS time into epoch ticks: due at every multiple of Δt after the first reading.
-class TickClock {
+/// Epochs on ROS time (simulated or wall), the same for every robot of a team: epoch k starts
+/// at t₀ + k Δt. A robot that was paused or restarted is at the team's epoch when it comes back.
+class EpochClock {
  public:
-  /// Throws std::invalid_argument unless Δt > 0 and finite.
-  explicit TickClock(double time_step);
-  /// True when `now` reached the next multiple of Δt; the following one is then the first
-  /// multiple after `now` (ticks missed while the node was busy are skipped, not queued).
-  /// The first call only sets the phase. Time going backwards (a restarted simulator) resets.
-  [[nodiscard]] bool Due(double now);
-  [[nodiscard]] double next() const { return next_; }
+  /// Throws std::invalid_argument unless Δt > 0 and both are finite.
+  EpochClock(double time_step, double origin);
+  /// The epoch under way at `now`: ⌊(now − t₀) / Δt⌋ (up to a nanosecond of rounding), −1
+  /// before t₀.
+  [[nodiscard]] int EpochAt(double now) const;
+  /// t₀ + k Δt.
+  [[nodiscard]] double StartOf(int epoch) const { return origin_ + epoch * dt_; }
+  [[nodiscard]] double time_step() const { return dt_; }
 
  private:
   double dt_;
-  double next_ = -1.0;
+  double origin_;
 };
 
 /// Burger limits.

@@ -86,7 +86,8 @@ void RobotAgent::ComputeCells(Outbox* out) {
   for (const std::int32_t j : k.output->heard) k.heard_cells += k.cells.contains(j) ? 1 : 0;
   // One broadcast: it reaches the same robots as the beacon (nobody moves within an epoch).
   Send(out, agent::MakeMessage(Kind::kCell, config_.id, messages::kBroadcastId, epoch_, {}, knowledge_.at(epoch_).output->owned_cell));
-  if (tracking() && epoch_ >= 1) StartWalks(kPreviousCells, out);
+  // The previous cells' walk finds the suppliers of a filter step: none before the filter runs.
+  if (tracking() && phd_) StartWalks(kPreviousCells, out);
 }
 
 void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {

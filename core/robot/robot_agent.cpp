@@ -68,13 +68,19 @@ Outbox RobotAgent::OnTick(const Message& tick) {
     throw std::invalid_argument("robot " + std::to_string(config_.id) + ": estimate outside the environment");
   }
   Outbox out;
-  // The PHD filter needs every epoch, so a tracking robot takes only the next one.
-  const bool out_of_turn = input->epoch <= epoch_ || (tracking() && epoch_ >= 0 && input->epoch != epoch_ + 1);
+  const bool out_of_turn = input->epoch <= epoch_;
   // The next tick is the epoch's timeout when no deadline came first.
   if (!out_of_turn && epoch_ >= 0 && config_.degrade_on_deadline && !finished()) Degrade(&out);
   if (out_of_turn || (epoch_ >= 0 && stage_ != Stage::kDone)) {
     ++ignored_ticks_;
     return out;
+  }
+  // A robot that missed epochs (paused, restarted, cut off) rejoins at the team's epoch. Its
+  // filter needs every epoch, so a tracking robot starts it again on its new cell; its
+  // neighbours hear it again after a silence and re-gather with it.
+  if (tracking() && phd_ && input->epoch != epoch_ + 1) {
+    phd_.reset();
+    ++rejoins_;
   }
   epoch_ = input->epoch;
   tick_ = *input;

@@ -85,8 +85,9 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] agent::Outbox OnStart() override { return {}; }
   /// Starts epoch tick.session. Throws std::invalid_argument for a malformed payload or an
   /// estimate outside E (the caller's localization is broken). A tick for an epoch not after
-  /// the current one (for a tracking robot: not the next one), or while the current one is
-  /// unfinished, is ignored and counted. With RobotConfig::degrade_on_deadline the next tick
+  /// the current one, or while the current one is unfinished, is ignored and counted. A tick
+  /// that skips epochs (the robot was paused or restarted: epochs come from the clock) rejoins
+  /// the team there; a tracking robot then starts its filter again on its new cell (rejoins()). With RobotConfig::degrade_on_deadline the next tick
   /// first ends an unfinished epoch degraded (the tick is the only timeout). A deadline (EncodeDeadline) of the current, unfinished
   /// epoch ends it degraded (RobotConfig::degrade_on_deadline); any other deadline is ignored
   /// and counted.
@@ -97,6 +98,8 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] std::unique_ptr<agent::Agent> Clone() const override { return std::make_unique<RobotAgent>(*this); }
   void AppendState(std::string* out) const override;
 
+  /// What it was configured with.
+  [[nodiscard]] const RobotConfig& config() const { return config_; }
   /// The epoch being worked on (−1 before the first tick).
   [[nodiscard]] int epoch() const { return epoch_; }
   /// True when the current epoch produced its output.
@@ -118,6 +121,8 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] const RobotTraffic& traffic() const { return traffic_; }
   /// Ticks ignored (stale, or arriving while the epoch was unfinished).
   [[nodiscard]] std::int64_t ignored_ticks() const { return ignored_ticks_; }
+  /// Ticks that skipped epochs and restarted the filter.
+  [[nodiscard]] std::int64_t rejoins() const { return rejoins_; }
   /// Messages dropped as malformed or out of place (a robot never trusts its peers' bytes).
   [[nodiscard]] std::int64_t rejected_messages() const { return rejected_messages_; }
   /// Epochs that ended degraded.
@@ -259,6 +264,7 @@ class RobotAgent final : public agent::Agent {
   std::vector<EpochOutput> outputs_;
   RobotTraffic traffic_;
   std::int64_t ignored_ticks_ = 0;
+  std::int64_t rejoins_ = 0;
   std::int64_t rejected_messages_ = 0;
   std::int64_t unexpected_scans_ = 0;
   // The last beacon heard from each robot, with its epoch (stale_beacon_epochs > 0).

@@ -14,6 +14,7 @@ add_library(cuvtrack_cli STATIC
   replay_command.cpp
   run_command.cpp
   sweep_command.cpp
+  team_command.cpp
   svg_diagram.cpp
   trajectory_recorder.cpp
 )

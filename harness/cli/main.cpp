@@ -13,6 +13,7 @@
 #include "harness/cli/replay_command.h"
 #include "harness/cli/run_command.h"
 #include "harness/cli/sweep_command.h"
+#include "harness/cli/team_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"cuvtrack: the convex uncertain Voronoi diagram and its distributed algorithms, verified.", "cuv"};
@@ -27,5 +28,6 @@ int main(int argc, char** argv) {
   cuvtrack::cli::AddReplayCommand(app, result);
   cuvtrack::cli::AddRunCommand(app, result);
   cuvtrack::cli::AddSweepCommand(app, result);
+  cuvtrack::cli::AddTeamCommand(app, result);
   return cuvtrack::cli::RunApp(app, argc, argv, result);
 }

@@ -13,7 +13,7 @@ add_library(cuvtrack_network
 )
 target_include_directories(cuvtrack_network PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_network
-  PUBLIC cuvtrack_io cuvtrack_agent cuvtrack_phd_agent cuvtrack_oracle nlohmann_json::nlohmann_json
+  PUBLIC cuvtrack_io cuvtrack_onboard cuvtrack_agent cuvtrack_phd_agent cuvtrack_oracle nlohmann_json::nlohmann_json
   PRIVATE Boost::headers cuvtrack_warnings)
 
 cuvtrack_add_test(network_test unit

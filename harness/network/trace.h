@@ -28,47 +28,20 @@
 #include <nlohmann/json.hpp>
 
 #include "harness/network/world.h"
+#include "onboard/recording_line.h"
 
 namespace cuvtrack::network {
 
-/// Version written into the header's "cuv_trace" field of a harness trace.
-inline constexpr int kTraceVersion = 1;
-/// Version of a recorded run (every entry carries a RecordedEvent). Readers accept both.
-inline constexpr int kRecordedTraceVersion = 2;
-
-/// What a robot reported at the end of an epoch, bit for bit: velocity components and the
-/// particle weights as their IEEE-754 bit patterns (the weights as one hash,
-/// HashParticles).
-struct EpochEnd {
-  int epoch = 0;
-  std::uint64_t velocity_x = 0;  ///< std::bit_cast<std::uint64_t>(u_x).
-  std::uint64_t velocity_y = 0;  ///< std::bit_cast<std::uint64_t>(u_y).
-  int mode = 0;                  ///< control::MotionMode as an integer.
-  std::int64_t particles = 0;    ///< Number of particles held.
-  std::uint64_t weights = 0;     ///< HashParticles of ids and weights.
-  [[nodiscard]] bool operator==(const EpochEnd&) const = default;
-};
-
-/// FNV-1a over the particle ids and the bit patterns of their weights, in order.
-[[nodiscard]] std::uint64_t HashParticles(std::span<const int> ids, std::span<const double> weights);
-
-/// What a recording adds to a trace line: the event's message and the robot's response.
-struct RecordedEvent {
-  std::vector<std::uint8_t> bytes;              ///< messages::Encode of the message handed over.
-  std::vector<std::vector<std::uint8_t>> sent;  ///< What the robot sent in response, encoded, in order.
-  std::optional<EpochEnd> epoch_end;            ///< Set when the event finished an epoch.
-  [[nodiscard]] bool operator==(const RecordedEvent&) const = default;
-};
-
-/// One trace line without the newline.
-[[nodiscard]] std::string FormatTraceEntry(const TraceEntry& entry);
-/// One line of a recorded trace (version 2) without the newline.
-[[nodiscard]] std::string FormatTraceEntry(const TraceEntry& entry, const RecordedEvent& recorded);
-/// The header line of a recorded trace (its "cuv_trace" field set to kRecordedTraceVersion).
-[[nodiscard]] std::string FormatRecordedHeader(nlohmann::json header);
-/// Lower-case hex of bytes, and back (nullopt unless an even number of hex digits).
-[[nodiscard]] std::string HexBytes(std::span<const std::uint8_t> bytes);
-[[nodiscard]] std::optional<std::vector<std::uint8_t>> ParseHexBytes(std::string_view hex);
+// The line format is the robots' (onboard/recording_line.h); the harness adds whole files.
+using onboard::EpochEnd;
+using onboard::FormatRecordedHeader;
+using onboard::FormatTraceEntry;
+using onboard::HashParticles;
+using onboard::HexBytes;
+using onboard::kRecordedTraceVersion;
+using onboard::kTraceVersion;
+using onboard::ParseHexBytes;
+using onboard::RecordedEvent;
 
 /// A whole trace file: the header (its "cuv_trace" field is set here) and the entries.
 [[nodiscard]] std::string FormatTrace(nlohmann::json header, std::span<const TraceEntry> entries);

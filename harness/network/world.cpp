@@ -7,18 +7,6 @@
 #include "core/messages/wire.h"
 
 namespace cuvtrack::network {
-namespace {
-constexpr std::array<std::string_view, 6> kActionNames = {"deliver", "drop", "dup", "delay", "late", "timer"};
-}  // namespace
-
-std::string_view ActionName(Action action) { return kActionNames.at(static_cast<std::size_t>(action)); }
-
-std::optional<Action> ActionFromName(std::string_view name) {
-  for (std::size_t k = 0; k < kActionNames.size(); ++k) {
-    if (kActionNames[k] == name) return static_cast<Action>(k);
-  }
-  return std::nullopt;
-}
 
 World::World(std::vector<std::unique_ptr<agent::Agent>> agents) : agents_(std::move(agents)) {
   for (const auto& a : agents_) {

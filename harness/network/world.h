@@ -14,6 +14,7 @@
 
 #include "core/agent/agent.h"
 #include "core/messages/message.h"
+#include "onboard/recording_line.h"
 
 namespace cuvtrack::network {
 
@@ -24,23 +25,13 @@ struct ChannelKey {
   auto operator<=>(const ChannelKey&) const = default;
 };
 
-/// What a step does to the head message of its channel. Only kDeliver happens without faults.
-enum class Action : std::uint8_t {
-  kDeliver = 0,    ///< Hand the head to its receiver.
-  kDrop = 1,       ///< Discard the head (fault).
-  kDuplicate = 2,  ///< Hand a copy of the head to its receiver and keep the head (fault).
-  kDelay = 3,      ///< Move the head behind the other messages of its channel (fault).
-  kLate = 4,       ///< Park the head until the run has moved on by World::late_epochs() (fault).
-  kTimer = 5,      ///< Fire a robot's retransmission timer now (Driver::FireTimer; channel from kTimerSource).
-};
+/// What a step does to the head message of its channel (onboard::Action).
+using onboard::Action;
+using onboard::ActionFromName;
+using onboard::ActionName;
 
 /// The source of a timer step's channel: {kTimerSource, robot} names robot's timer.
 inline constexpr std::int32_t kTimerSource = -3;
-
-/// "deliver", "drop", "dup", "delay", "late", "timer".
-[[nodiscard]] std::string_view ActionName(Action action);
-/// The Action with that name, or nullopt.
-[[nodiscard]] std::optional<Action> ActionFromName(std::string_view name);
 
 /// One scheduling decision.
 struct Step {
@@ -49,17 +40,8 @@ struct Step {
   [[nodiscard]] bool operator==(const Step&) const = default;
 };
 
-/// What a step did: the record that goes into a trace.
-struct TraceEntry {
-  std::int64_t index = 0;                        ///< Position in the run, from 0.
-  Action action = Action::kDeliver;              ///< What the step did.
-  int from = 0;                                  ///< Channel sender.
-  int to = 0;                                    ///< Channel receiver.
-  messages::Kind kind = messages::Kind::kStart;  ///< Kind of the message acted on.
-  int session = 0;                               ///< Its session.
-  std::uint64_t hash = 0;  ///< messages::PayloadHash of the message acted on.
-  [[nodiscard]] bool operator==(const TraceEntry&) const = default;
-};
+/// What a step did: the record that goes into a trace (onboard::TraceEntry).
+using onboard::TraceEntry;
 
 class World;
 

@@ -3,6 +3,7 @@
 add_library(cuvtrack_sim STATIC
   closed_loop.cpp
   recorded_run.cpp
+  scenario_team.cpp
   sim_scenario.cpp
   sweep.cpp
   sweep_merge.cpp

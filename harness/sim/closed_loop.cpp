@@ -1,4 +1,5 @@
 #include "harness/sim/closed_loop.h"
+#include "harness/sim/scenario_team.h"
 
 #include <algorithm>
 #include <bit>
@@ -107,6 +108,7 @@ ClosedLoop::ClosedLoop(std::shared_ptr<const SimScenario> scenario, LoopOptions 
   steps_ = options_.steps ? std::min(*options_.steps, StepCount(s)) : StepCount(s);
   comm_range_ = s.comm_range.value_or(environment_->diameter() * (1.0 + 1e-9));
   InitialWorld start = MakeInitialWorld(s);
+  team_ = TeamFileOf(s, start);
   rho_ = std::move(start.rho);
   errors_ = std::move(start.errors);
   truth_ = std::move(start.truth);
@@ -118,17 +120,6 @@ ClosedLoop::ClosedLoop(std::shared_ptr<const SimScenario> scenario, LoopOptions 
   m.steps = steps_;
   m.b_buffer = start.b_buffer;
   for (int k = 0; k < n_; ++k) estimates_.push_back(ClampToEnvironment(s, truth_[k] + errors_[k].error()));
-  for (int k = 0; k < n_; ++k) {
-    control::MotionParams p;
-    p.gain = s.robots.gain.value_or(1.0 / s.time_step);
-    p.max_speed = s.robots.max_speed;
-    p.time_step = s.time_step;
-    p.b_buffer = m.b_buffer;
-    p.deadlock_step = s.deadlock_step.value_or(0.0);
-    // "At q*" up to what localization moves the estimate in a step.
-    p.arrival_tolerance = std::max(1e-6, errors_[k].max_step());
-    motion_.push_back(p);
-  }
   if (s.task == Task::kTracking) {
     targets_.emplace(s, target_rng_);
     phd_ = std::make_shared<const agent::PhdContext>(s.filter);
@@ -143,30 +134,15 @@ ClosedLoop::ClosedLoop(std::shared_ptr<const SimScenario> scenario, LoopOptions 
 }
 
 std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
-  const SimScenario& s = *scenario_;
-  const double max_rho = rho_.empty() ? 0.0 : *std::max_element(rho_.begin(), rho_.end());
+  const onboard::TeamModels models{.environment = environment_, .phd = phd_};
   std::vector<std::unique_ptr<agent::Agent>> agents;
   for (int k = 0; k < n_; ++k) {
-    robot::RobotConfig c;
-    c.id = k;
-    c.environment = environment_;
-    c.method = s.method == Method::kCuv ? control::CellMethod::kCuv : control::CellMethod::kBaseline;
-    c.b_buffer = result_.metrics.b_buffer;
-    c.comm_range = comm_range_;
-    c.max_rho = max_rho;
-    c.motion = motion_[k];
-    if (s.task == Task::kGoals) c.goal = s.robots.goals[k];
-    c.phd = phd_;
-    if (s.task == Task::kDensity) {
-      c.density_sigma = s.density.sigma;
-      c.density_cutoff_sigmas = s.density.cutoff_sigmas;
-    }
+    robot::RobotConfig c = onboard::MakeRobotConfig(team_, models, k);
     c.record_history = Checking(network::kNoDoubleCounting) || Checking(network::kParticlesConserved);
-    c.degrade_on_deadline = s.degrade_on_timeout;
-    if (options_.faults.any()) c.stale_beacon_epochs = kSilentEpochs;
     // Without faults no timer fires, so nothing would read the log of sent messages: the
     // robots keep none (a copy of every message sent is a few per cent of a lossless step).
-    c.retransmit = (options_.faults.any() || options_.real_radio || options_.early_timers > 0) && s.retransmit_rounds > 0;
+    // That is memory, not behaviour: what a robot decides is the same either way.
+    c.retransmit = c.retransmit && (options_.faults.any() || options_.real_radio || options_.early_timers > 0);
     c.seeded_bug = options_.seeded_bug;
     agents.push_back(std::make_unique<robot::RobotAgent>(std::move(c)));
   }

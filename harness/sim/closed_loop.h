@@ -33,6 +33,7 @@
 #include "harness/sim/sim_scenario.h"
 #include "harness/sim/trial.h"
 #include "harness/sim/world_models.h"
+#include "onboard/team_file.h"
 
 namespace cuvtrack::sim {
 
@@ -67,9 +68,10 @@ inline constexpr const char* kGoneObstacleClear = "gone_obstacle_clear";
 inline constexpr const char* kRegatherConverges = "regather_converges";
 /// Complete epochs within which the copies must agree again (kRegatherConverges).
 inline constexpr int kRegatherEpochs = 2;
-/// Under faults, the epochs a silent robot still shapes its neighbours' cells (its last beacon
-/// grown, robot::RobotConfig::stale_beacon_epochs) before it is declared gone.
-inline constexpr int kSilentEpochs = 2;
+/// The epochs a silent robot still shapes its neighbours' cells (its last beacon grown,
+/// robot::RobotConfig::stale_beacon_epochs) before it is declared gone: the robots' default,
+/// with faults or without.
+inline constexpr int kSilentEpochs = onboard::kDefaultStaleBeaconEpochs;
 
 
 /// Every in-loop property, sorted.
@@ -217,7 +219,7 @@ class ClosedLoop final : public network::Driver {
   std::mt19937_64 localization_rng_, target_rng_, measurement_rng_, density_rng_;
   std::vector<double> rho_;
   std::vector<LocalizationError> errors_;
-  std::vector<control::MotionParams> motion_;
+  onboard::TeamFile team_;  // what its robots are configured with (TeamFileOf)
   std::vector<Vec2> truth_, estimates_;
   std::vector<std::vector<phd::Measurement>> scans_;
   std::optional<TargetTruth> targets_;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/messages/wire.h"
+#include "onboard/team_file.h"
 #include "harness/network/deadlock.h"
 #include "harness/network/protocol_model.h"
 #include "harness/network/scenario.h"
@@ -201,6 +202,17 @@ net::RecordedEvent Observe(const net::World& world, int to, std::vector<std::uin
 }  // namespace
 
 std::vector<std::unique_ptr<agent::Agent>> MakeTeamAgents(const nlohmann::json& document) {
+  if (document.is_object() && document.contains("cuv_team")) {
+    std::vector<std::unique_ptr<agent::Agent>> agents;
+    try {
+      for (robot::RobotAgent& a : onboard::MakeTeamRobots(onboard::ParseTeamFile(document.dump()))) {
+        agents.push_back(std::make_unique<robot::RobotAgent>(std::move(a)));
+      }
+    } catch (const onboard::TeamFileError& e) {
+      throw net::ScenarioError("team file", e.what());  // bad input, as a bad scenario is
+    }
+    return agents;
+  }
   if (document.is_object() && document.contains("task")) {
     return MakeTeamAgents(ParseSimScenarioJson(document));
   }
@@ -215,22 +227,6 @@ std::vector<std::unique_ptr<agent::Agent>> MakeTeamAgents(const SimScenario& sce
   options.record_frames = false;
   options.real_radio = true;
   return ClosedLoop(std::make_shared<const SimScenario>(scenario), options).MakeAgents();
-}
-
-net::EpochEnd EpochEndOf(const robot::RobotAgent& agent) {
-  const robot::EpochOutput& o = agent.last_output();
-  net::EpochEnd e;
-  e.epoch = o.epoch;
-  e.velocity_x = std::bit_cast<std::uint64_t>(o.command.velocity.x());
-  e.velocity_y = std::bit_cast<std::uint64_t>(o.command.velocity.y());
-  e.mode = static_cast<int>(o.command.mode);
-  if (const agent::PhdAgent* phd = agent.phd()) {
-    e.particles = static_cast<std::int64_t>(phd->particle_weights().size());
-    e.weights = net::HashParticles(phd->particle_ids(), phd->particle_weights());
-  } else {
-    e.weights = net::HashParticles({}, {});
-  }
-  return e;
 }
 
 TeamRecording GroupRecordings(const std::vector<std::pair<std::string, net::TraceFile>>& files) {
@@ -401,7 +397,7 @@ net::RecordedEvent Observe(const net::World& world, int to, std::vector<std::uin
     int& last = (*reported)[static_cast<std::size_t>(to)];
     if (robot->epoch() > last && robot->epoch_done()) {
       last = robot->epoch();
-      observed.epoch_end = EpochEndOf(*robot);
+      observed.epoch_end = onboard::EpochEndOf(*robot);
     }
   }
   return observed;

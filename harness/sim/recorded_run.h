@@ -35,16 +35,14 @@
 
 namespace cuvtrack::sim {
 
-/// The team of a scenario document as the robots run it: one robot::RobotAgent per robot for
+/// The team of a document as the robots run it: for a team file (onboard/team_file.h, what
+/// the robot node runs) its robots; one robot::RobotAgent per robot for
 /// a closed-loop scenario (with "task", configured as sim::ClosedLoop does for a real radio:
 /// LoopOptions::real_radio), else the agents of
 /// the protocol scenario's network::BuildModel. Throws network::ScenarioError naming the field.
 [[nodiscard]] std::vector<std::unique_ptr<agent::Agent>> MakeTeamAgents(const nlohmann::json& document);
 /// The robot agents of a closed-loop scenario. Throws network::ScenarioError.
 [[nodiscard]] std::vector<std::unique_ptr<agent::Agent>> MakeTeamAgents(const SimScenario& scenario);
-
-/// What the recorder writes at the end of an epoch: command and particles of `agent`.
-[[nodiscard]] network::EpochEnd EpochEndOf(const robot::RobotAgent& agent);
 
 /// One robot's recording, its parts joined.
 struct RobotRecording {

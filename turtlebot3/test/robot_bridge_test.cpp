@@ -1,11 +1,18 @@
 #include "turtlebot3/robot_bridge.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "core/agent/agent.h"
 #include "core/messages/message.h"
+#include "core/messages/wire.h"
+#include "harness/sim/scenario_team.h"
+#include "onboard/team_file.h"
+#include "turtlebot3/protocol_bridge.h"
 
 namespace cuvtrack::tb3 {
 namespace {
@@ -14,47 +21,128 @@ const std::string kScenario = std::string(CUVTRACK_SOURCE_DIR) + "/scenarios/har
 constexpr std::array<double, 4> kFacingX = {0.0, 0.0, 0.0, 1.0};
 constexpr std::array<double, 4> kCovariance = {0.001, 0.0, 0.0, 0.001};
 
-// The tick waits for a multiple of Δt, a valid pose and the end of the last epoch; then it
-// broadcasts the beacon with q̂ and ρ from the pose. Bad poses and bytes are counted.
-TEST(RobotBridge, TicksOnTheClockOnlyWithAPoseAndAFinishedEpoch) {
-  RobotBridge bridge(kScenario, 0, "lds01", "");
-  EXPECT_EQ(bridge.team_size(), 4);
-  EXPECT_TRUE(bridge.OnTimer(0.5).radio.empty());  // sets the phase
-  EXPECT_TRUE(bridge.OnTimer(1.0).radio.empty());  // due, but no pose yet: skipped
-  EXPECT_FALSE(bridge.OnPose(1.0, NAN, 1.0, kFacingX, kCovariance));
-  EXPECT_FALSE(bridge.OnPose(1.0, 1.0, 1.0, kFacingX, {0.001, 0.0, 0.0, -1.0}));
-  EXPECT_NE(bridge.Counters().find("bad_poses 2"), std::string::npos) << bridge.Counters();
-  EXPECT_NE(bridge.Counters().find("skipped_ticks 1"), std::string::npos) << bridge.Counters();
-  ASSERT_TRUE(bridge.OnPose(2.0, 1.0, 1.0, kFacingX, kCovariance));
-  const BridgeOutput out = bridge.OnTimer(2.0);
+// hardware_4x4's team file, as `cuv team` writes it.
+std::string TeamFilePath() {
+  const std::string path = (std::filesystem::temp_directory_path() / "cuvtrack_bridge_test_team.json").string();
+  std::ofstream(path) << onboard::FormatTeamFile(sim::TeamFileOf(sim::ReadSimScenario(kScenario)));
+  return path;
+}
+
+BridgeSettings Settings(int id = 0) {
+  BridgeSettings s;
+  s.config = TeamFilePath();
+  s.id = id;
+  return s;
+}
+
+bool Has(const RobotBridge& bridge, const std::string& counter) { return bridge.Counters().find(counter) != std::string::npos; }
+
+std::vector<std::uint8_t> BeaconOf(int robot, int epoch, double x, double y) {
+  messages::Message m = agent::MakeMessage(messages::Kind::kBeacon, robot, messages::kBroadcastId, epoch);
+  m.values = {x, y, 0.1};
+  return messages::Encode(m);
+}
+
+// Epoch k starts at t₀ + k Δt (t₀ = Δt = 1 s by default); the tick needs a valid, fresh pose
+// and broadcasts the beacon with q̂ and ρ from it. Bad and stale poses are counted.
+TEST(RobotBridge, TicksOnTheClockWithAFreshPose) {
+  const std::unique_ptr<RobotBridge> bridge = MakeRobotBridge(Settings());
+  EXPECT_EQ(bridge->team_size(), 4);
+  EXPECT_TRUE(bridge->OnTimer(0.5).radio.empty());  // before t₀
+  EXPECT_TRUE(bridge->OnTimer(1.0).radio.empty());  // epoch 0, but no pose yet: skipped
+  EXPECT_FALSE(bridge->OnPose(1.0, NAN, 1.0, kFacingX, kCovariance));
+  EXPECT_FALSE(bridge->OnPose(1.0, 1.0, 1.0, kFacingX, {0.001, 0.0, 0.0, -1.0}));
+  EXPECT_TRUE(Has(*bridge, "bad_poses 2")) << bridge->Counters();
+  EXPECT_TRUE(Has(*bridge, "skipped_ticks 1")) << bridge->Counters();
+  ASSERT_TRUE(bridge->OnPose(1.2, 1.0, 1.0, kFacingX, kCovariance));
+  const BridgeOutput out = bridge->OnTimer(1.2);
   ASSERT_EQ(out.radio.size(), 1u);
   const messages::DecodeResult beacon = messages::Decode(out.radio[0]);
   ASSERT_TRUE(beacon);
   EXPECT_EQ(beacon.message->kind, messages::Kind::kBeacon);
   EXPECT_EQ(beacon.message->session, 0);
   EXPECT_EQ(beacon.message->values[0], 1.0);
-  EXPECT_EQ(beacon.message->values[1], 1.0);
-  EXPECT_DOUBLE_EQ(beacon.message->values[2], 3.0 * std::sqrt(0.001));  // ρ = c σ, c = 3
+  EXPECT_DOUBLE_EQ(beacon.message->values[2], 3.0 * std::sqrt(0.001));  // ρ = c σ, c = 3, age 0
   // Nobody answered: Δt / kTimerRoundsPerEpoch after the tick the beacon timer ends beacon
   // collection, and the robot, which expects nobody in epoch 0, sends its cell to nobody.
-  EXPECT_TRUE(bridge.OnTimer(2.05).radio.empty()) << "the beacon timer is not due yet";
-  const BridgeOutput collected = bridge.OnTimer(2.1);
+  EXPECT_TRUE(bridge->OnTimer(1.25).radio.empty()) << "the beacon timer is not due yet";
+  const BridgeOutput collected = bridge->OnTimer(1.3);
   ASSERT_EQ(collected.radio.size(), 1u);
   EXPECT_EQ(messages::Decode(collected.radio[0]).message->kind, messages::Kind::kCell);
-  EXPECT_NE(bridge.Counters().find("timer_rounds 0"), std::string::npos) << "the beacon timer is no retransmission round";
-  const BridgeOutput next = bridge.OnTimer(3.0);
-  EXPECT_NE(bridge.Counters().find("skipped_ticks 1"), std::string::npos) << bridge.Counters();
+  EXPECT_TRUE(collected.finished.has_value());
+  // Epoch 1 is due at 2 s, but the pose of 1.2 s is older than Δt / 2: no tick.
+  EXPECT_TRUE(bridge->OnTimer(2.0).radio.empty());
+  EXPECT_TRUE(Has(*bridge, "stale_poses 1")) << bridge->Counters();
+  ASSERT_TRUE(bridge->OnPose(2.1, 1.0, 1.0, kFacingX, kCovariance));
+  const BridgeOutput next = bridge->OnTimer(2.3);
   ASSERT_FALSE(next.radio.empty());
-  EXPECT_EQ(messages::Decode(next.radio[0]).message->session, 1) << "epoch 0 finished: epoch 1 ticks on the clock";
-  const BridgeOutput bad = bridge.OnRadio({0x43, 0x55});
+  const messages::DecodeResult second = messages::Decode(next.radio[0]);
+  EXPECT_EQ(second.message->session, 1);
+  EXPECT_DOUBLE_EQ(second.message->values[2], 3.0 * std::sqrt(0.001) + 0.1 * 0.2) << "ρ grows by v_max · age";
+  const BridgeOutput bad = bridge->OnRadio({0x43, 0x55});
   EXPECT_TRUE(bad.decode_error);
-  EXPECT_EQ(bridge.decode_errors(), 1);
+  EXPECT_EQ(bridge->decode_errors(), 1);
+}
+
+// A peer heard in epoch 0 that falls silent: epoch 1 waits for its beacon, pulls it on the
+// retransmission rounds, and ends degraded at its deadline t₀ + (1 + f) Δt.
+TEST(RobotBridge, EndsAStalledEpochDegradedAtItsDeadline) {
+  const std::unique_ptr<RobotBridge> bridge = MakeRobotBridge(Settings());
+  ASSERT_TRUE(bridge->OnPose(1.0, 1.0, 1.0, kFacingX, kCovariance));
+  static_cast<void>(bridge->OnTimer(1.0));
+  static_cast<void>(bridge->OnRadio(BeaconOf(1, 0, 1.5, 1.0)));
+  static_cast<void>(bridge->OnTimer(1.1));  // the beacon timer: cells from robots 0 and 1
+  // Robot 1's cell never comes: the deadline of epoch 0 ends it.
+  EXPECT_FALSE(bridge->OnTimer(1.79).finished.has_value());
+  EXPECT_TRUE(bridge->OnTimer(1.8).finished.has_value()) << bridge->Counters();
+  EXPECT_TRUE(Has(*bridge, "deadlines 1")) << bridge->Counters();
+  EXPECT_TRUE(Has(*bridge, "degraded 1")) << bridge->Counters();
+  EXPECT_TRUE(bridge->OnTimer(1.9).radio.empty()) << "one deadline an epoch";
+}
+
+// Paused for 5 epochs: the robot ticks at the team's epoch, not the next one, and restarts its
+// filter there; what arrives for its old epoch is counted.
+TEST(RobotBridge, RejoinsAtTheTeamsEpochAfterAPause) {
+  const std::unique_ptr<RobotBridge> bridge = MakeRobotBridge(Settings());
+  ASSERT_TRUE(bridge->OnPose(1.0, 1.0, 1.0, kFacingX, kCovariance));
+  static_cast<void>(bridge->OnTimer(1.0));
+  ASSERT_TRUE(bridge->OnTimer(1.1).finished.has_value());
+  ASSERT_TRUE(bridge->OnPose(2.0, 1.0, 1.0, kFacingX, kCovariance));
+  static_cast<void>(bridge->OnTimer(2.0));
+  ASSERT_TRUE(bridge->OnTimer(2.1).finished.has_value());
+  ASSERT_TRUE(bridge->OnPose(7.0, 1.0, 1.0, kFacingX, kCovariance));
+  const BridgeOutput back = bridge->OnTimer(7.0);
+  ASSERT_FALSE(back.radio.empty());
+  EXPECT_EQ(messages::Decode(back.radio[0]).message->session, 6);
+  EXPECT_TRUE(Has(*bridge, "rejoins 1")) << bridge->Counters();
+  static_cast<void>(bridge->OnRadio(BeaconOf(2, 1, 3.0, 3.0)));
+  EXPECT_TRUE(Has(*bridge, "past_epoch_messages 1")) << bridge->Counters();
+  EXPECT_TRUE(bridge->OnTimer(7.1).finished.has_value()) << "epoch 6 runs as a first epoch";
 }
 
 TEST(RobotBridge, RejectsBadConfiguration) {
-  EXPECT_THROW(RobotBridge(kScenario, 4, "lds01", ""), std::invalid_argument);
-  EXPECT_THROW(RobotBridge(kScenario, 0, "lds03", ""), std::invalid_argument);
-  EXPECT_ANY_THROW(RobotBridge("/nonexistent.json", 0, "lds01", ""));
+  EXPECT_THROW(static_cast<void>(MakeRobotBridge(Settings(4))), std::invalid_argument);
+  BridgeSettings lidar = Settings();
+  lidar.lidar = "lds03";
+  EXPECT_THROW(static_cast<void>(MakeRobotBridge(lidar)), std::invalid_argument);
+  BridgeSettings deadline = Settings();
+  deadline.deadline_fraction = 1.5;
+  EXPECT_THROW(static_cast<void>(MakeRobotBridge(deadline)), std::invalid_argument);
+  BridgeSettings missing = Settings();
+  missing.config = "/nonexistent.json";
+  try {
+    static_cast<void>(MakeRobotBridge(missing));
+    ADD_FAILURE() << "a missing team file was accepted";
+  } catch (const onboard::TeamFileError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent.json: cannot be read: no such file");
+  }
+  BridgeSettings scenario = Settings();
+  scenario.config = kScenario;  // a simulation scenario is no team file
+  EXPECT_THROW(static_cast<void>(MakeRobotBridge(scenario)), onboard::TeamFileError);
+  EXPECT_THROW(static_cast<void>(MakeProtocolBridge(Settings())), std::invalid_argument) << "a team file is no protocol scenario";
+  BridgeSettings directory = Settings();
+  directory.config = "/tmp";
+  EXPECT_THROW(static_cast<void>(MakeRobotBridge(directory)), onboard::TeamFileError);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "turtlebot3/ros_mapping.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -28,18 +29,18 @@ TEST(RosMapping, RhoFromCovariance) {
   EXPECT_FALSE(RhoFromCovariance(0.01, 0.0, 0.0, 0.01, INFINITY));
 }
 
-TEST(RosMapping, TickClockTicksAtMultiplesAndSkipsMissedOnes) {
-  TickClock clock(1.0);
-  EXPECT_FALSE(clock.Due(0.0));  // phase
-  EXPECT_FALSE(clock.Due(0.5));
-  EXPECT_TRUE(clock.Due(1.0));
-  EXPECT_FALSE(clock.Due(1.0));
-  EXPECT_FALSE(clock.Due(1.9));
-  EXPECT_TRUE(clock.Due(3.4));  // 2 and 3 were missed: one tick
-  EXPECT_DOUBLE_EQ(clock.next(), 4.0);
-  EXPECT_FALSE(clock.Due(0.2));  // time went back: new phase
-  EXPECT_TRUE(clock.Due(1.0));
-  EXPECT_THROW(TickClock(0.0), std::invalid_argument);
+TEST(RosMapping, EpochClockCountsEpochsFromTheTeamsOrigin) {
+  const EpochClock clock(0.5, 1.0);
+  EXPECT_EQ(clock.EpochAt(0.0), -1);
+  EXPECT_EQ(clock.EpochAt(0.999), -1);
+  EXPECT_EQ(clock.EpochAt(1.0), 0);
+  EXPECT_EQ(clock.EpochAt(1.4999999999), 1);  // a nanosecond early still starts epoch 1
+  EXPECT_EQ(clock.EpochAt(1.49), 0);
+  EXPECT_EQ(clock.EpochAt(7.2), 12);  // after a pause: the team's epoch, not the next one
+  EXPECT_DOUBLE_EQ(clock.StartOf(12), 7.0);
+  EXPECT_EQ(clock.EpochAt(1e300), std::numeric_limits<int>::max());
+  EXPECT_THROW(EpochClock(0.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(EpochClock(1.0, std::nan("")), std::invalid_argument);
 }
 
 // The arc ends on the displacement the agent commanded, within the Burger's limits.

@@ -123,7 +123,7 @@ def run_deadlock(args, work, api, launch, failures):
     nodes = []
     for k in range(team):
         nodes.append(launch(f"alg7_{k}", [
-            os.path.join(args.bin, "cuvtrack_node"), f"__ns:=/alg7_{k}", "__name:=cuvtrack",
+            os.path.join(args.bin, "cuvtrack_protocol_node"), f"__ns:=/alg7_{k}", "__name:=cuvtrack",
             f"_scenario:={args.deadlock_scenario}", f"_robot_id:={k}", f"_log:={os.path.join(work, f'alg7_{k}.log')}",
             f"_record_dir:={directory}"]))
     sizes, still, end = None, 0, time.monotonic() + 30.0
@@ -245,10 +245,13 @@ def main():
     try:
         api = wait_for_master(uri, 20.0)
         api.setParam("/rosmaster_test", "/use_sim_time", True)
+        # The robots run on the team file of the scenario (the simulator alone reads the scenario).
+        team_file = os.path.join(work, "team.json")
+        subprocess.run([args.cuv, "team", args.scenario, "--out", team_file], check=True)
         for k in range(args.robots):
             nodes.append(launch(f"robot_{k}", [
                 os.path.join(args.bin, "cuvtrack_node"), f"__ns:=/tb3_{k}", "__name:=cuvtrack",
-                f"_scenario:={args.scenario}", f"_robot_id:={k}", f"_log:={os.path.join(work, f'robot_{k}.log')}",
+                f"_team:={team_file}", f"_robot_id:={k}", f"_log:={os.path.join(work, f'robot_{k}.log')}",
                 f"_record_dir:={os.path.join(work, 'records')}", "_record_part_bytes:=262144"]))
         sim = launch("sim", [
             os.path.join(args.bin, "cuvtrack_sim_node"), "__name:=cuvtrack_sim", f"_scenario:={args.scenario}",
@@ -283,7 +286,9 @@ def main():
             failures.append(f"robot {k} logged no counters (no clean shutdown)")
             continue
         print(f"robot {k}: {c}")
-        for key in ("decode_errors", "encode_errors", "agent_errors", "bad_ticks", "bad_poses"):
+        # Lossless and in lockstep: no input is stale, no epoch degrades, nobody rejoins.
+        for key in ("decode_errors", "encode_errors", "agent_errors", "bad_ticks", "bad_poses", "stale_poses", "deadlines",
+                    "degraded", "rejoins", "past_epoch_messages", "skipped_ticks"):
             if c.get(key, -1) != 0:
                 failures.append(f"robot {k}: {key} = {c.get(key)}")
         if c.get("epochs", 0) != steps + 1:

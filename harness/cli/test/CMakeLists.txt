@@ -8,6 +8,7 @@ cuvtrack_add_test(cli_unit_test unit
   cells_output_test.cpp
   ospa_command_test.cpp
   svg_diagram_test.cpp
+  team_command_test.cpp
   trajectory_recorder_test.cpp
 )
 target_link_libraries(cli_unit_test PRIVATE cuvtrack_cli)
