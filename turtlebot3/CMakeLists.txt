@@ -73,4 +73,4 @@ add_test(NAME ros_rosmaster_test
           --cuv $<TARGET_FILE:cuv>
           --deadlock-scenario ${PROJECT_SOURCE_DIR}/scenarios/deadlock_sequential_paper.json
           --duration 60)
-set_tests_properties(ros_rosmaster_test PROPERTIES LABELS ros TIMEOUT 170 RUN_SERIAL ON)
+set_tests_properties(ros_rosmaster_test PROPERTIES LABELS ros TIMEOUT 400 RUN_SERIAL ON)

@@ -12,7 +12,9 @@
 /// robots and the world is connected. Private parameters:
 /// ~scenario, ~duration (s, default the scenario's), ~substeps (10), ~lidar (lds01 | lds02),
 /// ~log (world records for the checker), ~epoch_timeout (wall s, 20), ~lockstep (true),
-/// ~real_time_factor (0: as fast as the team goes; r > 0: at most r simulated s per wall s).
+/// ~real_time_factor (0: as fast as the team goes; r > 0: at most r simulated s per wall s),
+/// ~command_timeout (simulated s, default Δt: a robot base stops on a command older than this,
+/// as the Burger's firmware stops 0.5 s after its last one; the robot node sends one a epoch).
 /// Exit status 0 when every epoch finished in time.
 
 #include <algorithm>
@@ -49,6 +51,7 @@ struct Options {
   double epoch_timeout = 20.0;
   bool lockstep = true;
   double real_time_factor = 0.0;  // > 0: at most this many simulated seconds per wall second
+  double command_timeout = 0.0;   // <= 0: Δt
 };
 
 class SimNode {
@@ -57,6 +60,7 @@ class SimNode {
     const int n = world_.robots();
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
     commands_.assign(n, 0);
+    command_time_.assign(n, 0.0);
     reported_.assign(n, -2);
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     for (int k = 0; k < n; ++k) {
@@ -67,6 +71,7 @@ class SimNode {
       const boost::function<void(const geometry_msgs::Twist::ConstPtr&)> on_cmd = [this, k](const geometry_msgs::Twist::ConstPtr& m) {
         world_.SetCommand(k, m->linear.x, m->angular.z);
         ++commands_[k];
+        command_time_[k] = clock_;
       };
       const boost::function<void(const std_msgs::Int32::ConstPtr&)> on_epoch = [this, k](const std_msgs::Int32::ConstPtr& m) {
         reported_[k] = std::max(reported_[k], m->data);
@@ -96,7 +101,10 @@ class SimNode {
     for (int epoch = 0; epoch <= world_.steps() && ros::ok(); ++epoch) {
       const double start = epoch * dt;
       for (int sub = 1; sub <= options_.substeps; ++sub) {
-        if (epoch > 0) world_.Move(h);
+        if (epoch > 0) {
+          StopStaleCommands(start + (sub - 1) * h);
+          world_.Move(h);
+        }
         if (sub < options_.substeps) PublishClock(start + sub * h);
       }
       if (epoch > 0) world_.StepWorld();
@@ -115,6 +123,15 @@ class SimNode {
   }
 
  private:
+  // A base whose last command is older than the timeout stops (a crashed or paused robot
+  // node sends none).
+  void StopStaleCommands(double now) {
+    const double timeout = options_.command_timeout > 0.0 ? options_.command_timeout : world_.time_step();
+    for (int k = 0; k < world_.robots(); ++k) {
+      if (now - command_time_[k] > timeout + 1e-9) world_.SetCommand(k, 0.0, 0.0);
+    }
+  }
+
   template <class Done>
   bool WaitUntil(Done done, double seconds) {
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
@@ -170,12 +187,15 @@ class SimNode {
     rosgraph_msgs::Clock c;
     c.clock = ros::Time(time);
     clock_pub_.publish(c);
+    clock_ = time;
   }
 
   SimBridge& world_;
   Options options_;
   ros::WallTime wall_start_;
   std::vector<int> commands_;
+  std::vector<double> command_time_;  // the simulated time each robot's last command arrived
+  double clock_ = 0.0;
   std::vector<int> reported_;
   ros::Publisher clock_pub_;
   std::vector<ros::Publisher> amcl_pub_, scan_pub_, gt_pub_;
@@ -200,6 +220,7 @@ int main(int argc, char** argv) {
   pnh.param<double>("epoch_timeout", options.epoch_timeout, 20.0);
   pnh.param<bool>("lockstep", options.lockstep, true);
   pnh.param<double>("real_time_factor", options.real_time_factor, 0.0);
+  pnh.param<double>("command_timeout", options.command_timeout, 0.0);
   try {
     if (options.substeps < 1) throw std::invalid_argument("~substeps must be at least 1");
     cuvtrack::tb3::SimBridge world(scenario, duration, lidar, log);

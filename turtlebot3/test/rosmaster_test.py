@@ -146,6 +146,152 @@ def run_deadlock(args, work, api, launch, failures):
     return waits
 
 
+def epoch_records(path):
+    """A robot log's epoch records: {epoch: (tick time, x, y, rho)} (reals in C's %a)."""
+    records = {}
+    if not os.path.exists(path):
+        return records
+    with open(path) as f:
+        for line in f:
+            w = line.split()
+            if len(w) > 12 and w[0] == "robot" and w[2] == "epoch":
+                records[int(w[3])] = (float.fromhex(w[5]), float.fromhex(w[11]), float.fromhex(w[12]), float.fromhex(w[14]))
+    return records
+
+
+def world_truth(path):
+    """The world log's true robot positions: {epoch: [(x, y), ...]}."""
+    truth = {}
+    with open(path) as f:
+        for line in f:
+            w = line.split()
+            if len(w) > 5 and w[0] == "world":
+                n = int(w[5])
+                truth[int(w[1])] = [(float.fromhex(w[6 + 2 * k]), float.fromhex(w[7 + 2 * k])) for k in range(n)]
+    return truth
+
+
+def ball_overlaps(records, robots):
+    """Epoch-robot pairs whose balls B(q̂, ρ) overlap, over the epochs both robots logged."""
+    overlaps, pairs = 0, 0
+    for i in robots:
+        for j in robots:
+            if j <= i:
+                continue
+            for t in set(records[i]) & set(records[j]):
+                _, xi, yi, ri = records[i][t]
+                _, xj, yj, rj = records[j][t]
+                pairs += 1
+                overlaps += ((xi - xj) ** 2 + (yi - yj) ** 2) ** 0.5 < ri + rj
+    return overlaps, pairs
+
+
+def run_faulted(args, work, launch, name, fault, failures):
+    """hardware_4x4 for 40 epochs with the simulator on its clock (2 simulated s per wall s, no
+    lockstep), and `fault(nodes, logs)` applied to the running robots. Returns the robots' epoch
+    records, their counters and the world's truth."""
+    directory = os.path.join(work, name)
+    os.makedirs(directory)
+    team_file = os.path.join(work, "team.json")
+    logs = [os.path.join(directory, f"robot_{k}.log") for k in range(args.robots)]
+    nodes = []
+    for k in range(args.robots):
+        nodes.append(launch(f"{name}_robot_{k}", [
+            os.path.join(args.bin, "cuvtrack_node"), f"__ns:=/tb3_{k}", "__name:=cuvtrack", f"_team:={team_file}",
+            f"_robot_id:={k}", f"_log:={logs[k]}", "_record:=false"]))
+    sim = launch(f"{name}_sim", [
+        os.path.join(args.bin, "cuvtrack_sim_node"), "__name:=cuvtrack_sim", f"_scenario:={args.scenario}", "_duration:=40",
+        f"_log:={os.path.join(directory, 'world.log')}", "_lockstep:=false", "_real_time_factor:=2"])
+    fault(nodes, logs)
+    try:
+        if sim.wait(timeout=90.0) != 0:
+            failures.append(f"{name}: cuvtrack_sim_node failed")
+    except subprocess.TimeoutExpired:
+        failures.append(f"{name}: cuvtrack_sim_node did not finish within 90 s")
+    stop(sim, f"{name} sim", failures)
+    alive = [(f"{name} cuvtrack_node {k}", node) for k, node in enumerate(nodes) if node.poll() is None]
+    stop_all(alive, failures)
+    records = {k: epoch_records(logs[k]) for k in range(args.robots)}
+    return records, {k: counters(logs[k]) or {} for k in range(args.robots)}, world_truth(os.path.join(directory, "world.log"))
+
+
+def wait_for_epoch(log, epoch, timeout=60.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if max(epoch_records(log), default=-1) >= epoch:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def check_crash(args, work, launch, failures):
+    """Robot 3's node is killed at epoch 10 of 40: the survivors end its epochs at their
+    deadlines, declare it gone, and complete at least 35 epochs with no ball overlap; none of
+    their balls holds the crashed robot."""
+    crashed = args.robots - 1
+
+    def kill(nodes, logs):
+        if not wait_for_epoch(logs[crashed], 10):
+            failures.append("crash: robot 3 never reached epoch 10")
+        os.killpg(nodes[crashed].pid, signal.SIGKILL)
+        nodes[crashed].wait()
+
+    records, c, truth = run_faulted(args, work, launch, "crash", kill, failures)
+    survivors = [k for k in range(args.robots) if k != crashed]
+    overlaps, pairs = ball_overlaps(records, survivors)
+    crash_epoch = max(records[crashed], default=0)
+    inside = 0
+    for k in survivors:
+        for t, (_, x, y, rho) in records[k].items():
+            if t > crash_epoch and t in truth:
+                cx, cy = truth[t][crashed]
+                inside += ((x - cx) ** 2 + (y - cy) ** 2) ** 0.5 <= rho
+    print(f"crash: robot {crashed} killed after epoch {crash_epoch}; survivors' epochs",
+          [c[k].get("epochs") for k in survivors], "deadlines", [c[k].get("deadlines") for k in survivors],
+          f"ball overlaps {overlaps} of {pairs} pair-epochs, crashed robot inside a ball {inside}")
+    for k in survivors:
+        if c[k].get("epochs", 0) < 36:
+            failures.append(f"crash: survivor {k} completed {c[k].get('epochs')} epochs, fewer than 35 after epoch 0")
+    if not any(c[k].get("deadlines", 0) > 0 for k in survivors):
+        failures.append("crash: no survivor ended an epoch at its deadline (the crash went unnoticed)")
+    if pairs == 0 or overlaps != 0 or inside != 0:
+        failures.append(f"crash: {overlaps} ball overlaps of {pairs} pair-epochs, crashed robot inside a survivor's ball {inside} times")
+
+
+def check_pause(args, work, launch, failures):
+    """Robot 2 is stopped (SIGSTOP) for 6 s of wall time (12 epochs) and continued: it rejoins at
+    the team's epoch (its first tick after the pause is in the epoch of the clock) and the team
+    completes the run with no ball overlap."""
+    paused = 2
+
+    def pause(nodes, logs):
+        if not wait_for_epoch(logs[paused], 8):
+            failures.append("pause: robot 2 never reached epoch 8")
+        os.killpg(nodes[paused].pid, signal.SIGSTOP)
+        time.sleep(6.0)
+        os.killpg(nodes[paused].pid, signal.SIGCONT)
+
+    records, c, _ = run_faulted(args, work, launch, "pause", pause, failures)
+    epochs = sorted(records[paused])
+    gaps = [(a, b) for a, b in zip(epochs, epochs[1:]) if b > a + 1]
+    overlaps, pairs = ball_overlaps(records, range(args.robots))
+    print(f"pause: robot {paused} epochs {epochs[:1]}..{epochs[-1:]} gaps {gaps} rejoins {c[paused].get('rejoins')}"
+          f" past_epoch_messages {c[paused].get('past_epoch_messages')}; ball overlaps {overlaps} of {pairs}")
+    if not gaps or c[paused].get("rejoins", 0) < 1:
+        failures.append(f"pause: robot {paused} did not rejoin (gaps {gaps}, counters {c[paused]})")
+    for a, b in gaps:
+        tick = records[paused][b][0]
+        if int((tick - 1.0) // 1.0) != b:  # t0 = Δt = 1 s: epoch k starts at 1 + k
+            failures.append(f"pause: robot {paused} rejoined as epoch {b} at time {tick}, not the clock's epoch")
+    if max(epochs, default=0) < 38:
+        failures.append(f"pause: robot {paused} stopped at epoch {max(epochs, default=0)}")
+    for k in range(args.robots):
+        if c[k].get("epochs", 0) < 36:
+            failures.append(f"pause: robot {k} completed {c[k].get('epochs')} epochs")
+    if pairs == 0 or overlaps != 0:
+        failures.append(f"pause: {overlaps} ball overlaps of {pairs} pair-epochs")
+
+
 def size_lines(path):
     with open(path) as f:
         return sum(1 for _ in f)
@@ -267,6 +413,8 @@ def main():
             stop(sim, "cuvtrack_sim_node", failures)
         stop_all([(f"cuvtrack_node {k}", node) for k, node in enumerate(nodes)], failures)
         nodes = []
+        check_crash(args, work, launch, failures)
+        check_pause(args, work, launch, failures)
         deadlock_waits = run_deadlock(args, work, api, launch, failures)
     finally:
         if sim is not None:
