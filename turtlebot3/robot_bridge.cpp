@@ -87,6 +87,9 @@ struct RobotBridge::Impl {
     const Twist2 twist = TrackDisplacement(o.command.velocity * time_step, heading, time_step, UnicycleLimits{});
     p.linear = twist.linear;
     p.angular = twist.angular;
+    p.tick_time = record.tick_time;
+    command = twist;
+    command_time = record.tick_time;
     p.cell = Points(o.owned_cell);
     p.targets = Points(agent.EstimatedTargets());
     p.status = "epoch " + std::to_string(o.epoch) + (o.certified ? " certified" : " NOT-certified") + " targets " +
@@ -140,6 +143,8 @@ struct RobotBridge::Impl {
   std::int64_t deadlines = 0;
   int timer_round = -1;  // the last timer round of the current epoch (0: the beacon timer)
   bool deadline_fired = false;
+  Twist2 command;             // the last finished epoch's arc
+  double command_time = -1.0; // the tick time of its epoch (−1: none yet)
   std::ofstream log;
   std::unique_ptr<FlightRecorder> recorder;  // destroyed before the port it observes
 };
@@ -243,6 +248,16 @@ BridgeOutput RobotBridge::TickAt(double now, int epoch) {
   out.rejected_tick = m.port.bad_ticks() > bad;
   m.CloseCollectionIfTeamHeard(&out);  // the peers' beacons may have come before the tick
   return out;
+}
+
+BridgeTwist RobotBridge::CommandAt(double now) const {
+  const Impl& m = *impl_;
+  // The arc is planned for one epoch from one pose: past its epoch, or once localization has
+  // stopped (the newest pose older than an epoch plus the tick's bound), the robot stops.
+  const bool current = m.command_time >= 0.0 && now >= m.command_time && now - m.command_time < m.time_step;
+  const bool localized = m.pose && now - m.pose->stamp <= m.time_step + m.max_pose_age;
+  if (!current || !localized) return {};
+  return {m.command.linear, m.command.angular};
 }
 
 std::string RobotBridge::Counters() const { return impl_->Counters(); }

@@ -32,11 +32,18 @@ struct BridgePoint {
   double y = 0.0;
 };
 
+/// A cmd_vel.
+struct BridgeTwist {
+  double linear = 0.0;   ///< linear.x, m/s.
+  double angular = 0.0;  ///< angular.z, rad/s.
+};
+
 /// What the node publishes when an epoch finished.
 struct EpochPublication {
   int epoch = 0;
-  double linear = 0.0;   ///< cmd_vel linear.x, m/s.
-  double angular = 0.0;  ///< cmd_vel angular.z, rad/s.
+  double linear = 0.0;     ///< cmd_vel linear.x, m/s.
+  double angular = 0.0;    ///< cmd_vel angular.z, rad/s.
+  double tick_time = 0.0;  ///< The ROS time the epoch's tick came at (the command's stamp).
   std::vector<BridgePoint> cell;
   std::vector<BridgePoint> targets;
   std::string status;
@@ -103,6 +110,12 @@ class RobotBridge {
   /// later rounds pull again what a stalled epoch waits for), then its deadline.
   [[nodiscard]] BridgeOutput OnTimer(double now);
 
+  /// The cmd_vel to send at `now` (the node sends it at ~cmd_rate): the last finished epoch's
+  /// arc while it is not older than one epoch (from its tick) and the newest pose not older than
+  /// Δt + max_pose_age; otherwise zero. The arc's twist is constant, so sending it again and
+  /// again drives the one arc the epoch planned, and a base that stops on a silent command
+  /// (the Burger's 0.5 s) keeps driving.
+  [[nodiscard]] BridgeTwist CommandAt(double now) const;
   /// One line of counters ("counters robot <i> epochs <n> decode_errors <n> …").
   [[nodiscard]] std::string Counters() const;
   [[nodiscard]] std::int64_t decode_errors() const;

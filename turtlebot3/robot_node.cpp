@@ -6,26 +6,31 @@
 /// harness.
 ///
 /// In namespace <ns> (/tb3_<id>): subscribes amcl_pose (PoseWithCovarianceStamped) and scan
-/// (LaserScan with intensities); publishes cmd_vel (Twist), cuvtrack/cell (PolygonStamped, map),
+/// (LaserScan with intensities); publishes cmd_vel (Twist, at ~cmd_rate: RobotBridge::CommandAt,
+/// zero on shutdown), cuvtrack/command (TwistStamped: each epoch's arc once, stamped with its
+/// tick, for a simulator in lockstep), cuvtrack/cell (PolygonStamped, map),
 /// cuvtrack/targets (PoseArray, map), cuvtrack/status (String) and cuvtrack/epoch (Int32,
 /// latched: −1 once its radio reaches the whole team, then the last finished epoch). The radio is
 /// /cuvtrack/radio (UInt8MultiArray of wire bytes). Private parameters (a YAML per robot, see
 /// turtlebot3/config/): ~team (the team file, `cuv team`; cuvtrack_protocol_node: ~scenario),
-/// ~robot_id, ~lidar (lds01 | lds02), ~log (file for the checker), ~deadline_fraction (0.8 of
+/// ~robot_id, ~lidar (lds01 | lds02), ~log (file for the checker), ~cmd_rate (20 Hz), ~deadline_fraction (0.8 of
 /// Δt), ~epoch_origin (t₀ in s, default Δt), ~max_pose_age (s, default Δt / 2), and the
 /// flight recorder (flight_recorder.h): ~record (true), ~record_dir (the directory of the
 /// parts; default $ROS_HOME/cuvtrack_records, ROS_HOME defaulting to ~/.ros),
 /// ~record_part_bytes (8 MiB), ~record_max_bytes (64 MiB).
 
+#include <csignal>
 #include <cstdlib>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Int32.h>
@@ -44,19 +49,31 @@ constexpr int kRadioQueue = 100000;  // a dropped protocol message would stall t
 
 class RobotNode {
  public:
-  RobotNode(ros::NodeHandle& nh, RobotBridge& bridge) : bridge_(bridge) {
+  RobotNode(ros::NodeHandle& nh, RobotBridge& bridge, double cmd_rate) : bridge_(bridge) {
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     radio_pub_ = nh.advertise<std_msgs::UInt8MultiArray>("/cuvtrack/radio", kRadioQueue);
     radio_sub_ = nh.subscribe("/cuvtrack/radio", kRadioQueue, &RobotNode::OnRadio, this, hints);
     pose_sub_ = nh.subscribe("amcl_pose", 10, &RobotNode::OnPose, this, hints);
     scan_sub_ = nh.subscribe("scan", 10, &RobotNode::OnScan, this, hints);
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+    command_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cuvtrack/command", 10);
     cell_pub_ = nh.advertise<geometry_msgs::PolygonStamped>("cuvtrack/cell", 10);
     targets_pub_ = nh.advertise<geometry_msgs::PoseArray>("cuvtrack/targets", 10);
     status_pub_ = nh.advertise<std_msgs::String>("cuvtrack/status", 10);
     epoch_pub_ = nh.advertise<std_msgs::Int32>("cuvtrack/epoch", 1, /*latch=*/true);
     ready_timer_ = nh.createWallTimer(ros::WallDuration(0.02), &RobotNode::OnReadyCheck, this);
     tick_timer_ = nh.createTimer(ros::Duration(bridge_.time_step() / 10.0), &RobotNode::OnTimer, this);
+    cmd_timer_ = nh.createTimer(ros::Duration(1.0 / cmd_rate), &RobotNode::OnCommandTimer, this);
+  }
+
+  RobotNode(const RobotNode&) = delete;
+  RobotNode& operator=(const RobotNode&) = delete;
+
+  // A base must not drive on after its node is gone: the last command is a stop.
+  void Stop() {
+    cmd_timer_.stop();
+    tick_timer_.stop();
+    cmd_pub_.publish(geometry_msgs::Twist());
   }
 
  private:
@@ -97,6 +114,15 @@ class RobotNode {
     Publish(out);
   }
 
+  void OnCommandTimer(const ros::TimerEvent&) {
+    if (!ready_) return;
+    const BridgeTwist t = bridge_.CommandAt(ros::Time::now().toSec());
+    geometry_msgs::Twist cmd;
+    cmd.linear.x = t.linear;
+    cmd.angular.z = t.angular;
+    cmd_pub_.publish(cmd);
+  }
+
   void Publish(const BridgeOutput& out) {
     for (const std::vector<std::uint8_t>& b : out.radio) {
       std_msgs::UInt8MultiArray msg;
@@ -109,6 +135,10 @@ class RobotNode {
     cmd.linear.x = e.linear;
     cmd.angular.z = e.angular;
     cmd_pub_.publish(cmd);
+    geometry_msgs::TwistStamped command;
+    command.header.stamp = ros::Time(e.tick_time);
+    command.twist = cmd;
+    command_pub_.publish(command);
     geometry_msgs::PolygonStamped cell;
     cell.header.stamp = ros::Time::now();
     cell.header.frame_id = "map";
@@ -143,10 +173,10 @@ class RobotNode {
 
   RobotBridge& bridge_;
   bool ready_ = false;
-  ros::Publisher radio_pub_, cmd_pub_, cell_pub_, targets_pub_, status_pub_, epoch_pub_;
+  ros::Publisher radio_pub_, cmd_pub_, command_pub_, cell_pub_, targets_pub_, status_pub_, epoch_pub_;
   ros::Subscriber radio_sub_, pose_sub_, scan_sub_;
   ros::WallTimer ready_timer_;
-  ros::Timer tick_timer_;
+  ros::Timer tick_timer_, cmd_timer_;
 };
 
 // $ROS_HOME/cuvtrack_records, ROS_HOME defaulting to ~/.ros as for ROS's own logs.
@@ -194,23 +224,42 @@ BridgeSettings ReadSettings(ros::NodeHandle& pnh) {
   return s;
 }
 
+double ReadCommandRate(ros::NodeHandle& pnh) {
+  double rate = 20.0;
+  pnh.param<double>("cmd_rate", rate, rate);
+  if (!(rate > 0.0 && rate <= 1000.0)) throw std::invalid_argument("~cmd_rate must lie in (0, 1000] Hz");
+  return rate;
+}
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+
 }  // namespace
 }  // namespace cuvtrack::tb3
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "cuvtrack_node");
+  // SIGINT and SIGTERM end the spin here, not in ROS, so that the stop command still goes out.
+  ros::init(argc, argv, "cuvtrack_node", ros::init_options::NoSigintHandler);
+  std::signal(SIGINT, cuvtrack::tb3::OnSignal);
+  std::signal(SIGTERM, cuvtrack::tb3::OnSignal);
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   try {
     const cuvtrack::tb3::BridgeSettings settings = cuvtrack::tb3::ReadSettings(pnh);
+    const double cmd_rate = cuvtrack::tb3::ReadCommandRate(pnh);
 #ifdef CUVTRACK_PROTOCOL_NODE
     const std::unique_ptr<cuvtrack::tb3::RobotBridge> bridge = cuvtrack::tb3::MakeProtocolBridge(settings);
 #else
     const std::unique_ptr<cuvtrack::tb3::RobotBridge> bridge = cuvtrack::tb3::MakeRobotBridge(settings);
 #endif
     {
-      cuvtrack::tb3::RobotNode node(nh, *bridge);
-      ros::spin();
+      cuvtrack::tb3::RobotNode node(nh, *bridge, cmd_rate);
+      ros::AsyncSpinner spinner(1);  // one thread: callbacks stay serial, as with ros::spin
+      spinner.start();
+      while (cuvtrack::tb3::g_stop == 0 && ros::ok()) ros::WallDuration(0.01).sleep();
+      spinner.stop();
+      node.Stop();
+      ros::WallDuration(0.1).sleep();  // let the stop reach the base
     }
     bridge->WriteCounters();
     ROS_INFO("%s", bridge->Counters().c_str());

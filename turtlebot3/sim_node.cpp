@@ -13,8 +13,10 @@
 /// ~scenario, ~duration (s, default the scenario's), ~substeps (10), ~lidar (lds01 | lds02),
 /// ~log (world records for the checker), ~epoch_timeout (wall s, 20), ~lockstep (true),
 /// ~real_time_factor (0: as fast as the team goes; r > 0: at most r simulated s per wall s),
-/// ~command_timeout (simulated s, default Δt: a robot base stops on a command older than this,
-/// as the Burger's firmware stops 0.5 s after its last one; the robot node sends one a epoch).
+/// ~command_timeout (simulated s, 0.5: a base stops on a cmd_vel older than this, as the
+/// Burger's firmware does). In lockstep the world moves each epoch by the arc the robot sent
+/// once on cuvtrack/command (stamped with its tick), which the robot's 20 Hz cmd_vel repeats;
+/// on the clock (no lockstep) it moves by cmd_vel as it arrives, with the timeout.
 /// Exit status 0 when every epoch finished in time.
 
 #include <algorithm>
@@ -27,6 +29,7 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
@@ -51,7 +54,7 @@ struct Options {
   double epoch_timeout = 20.0;
   bool lockstep = true;
   double real_time_factor = 0.0;  // > 0: at most this many simulated seconds per wall second
-  double command_timeout = 0.0;   // <= 0: Δt
+  double command_timeout = 0.5;   // s of simulated time
 };
 
 class SimNode {
@@ -59,7 +62,7 @@ class SimNode {
   SimNode(ros::NodeHandle& nh, SimBridge& world, Options options) : world_(world), options_(options) {
     const int n = world_.robots();
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    commands_.assign(n, 0);
+    command_stamp_.assign(n, -1.0);
     command_time_.assign(n, 0.0);
     reported_.assign(n, -2);
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
@@ -69,14 +72,21 @@ class SimNode {
       scan_pub_.push_back(nh.advertise<sensor_msgs::LaserScan>(ns + "scan", 10));
       gt_pub_.push_back(nh.advertise<geometry_msgs::PoseStamped>(ns + "gt_pose", 10));
       const boost::function<void(const geometry_msgs::Twist::ConstPtr&)> on_cmd = [this, k](const geometry_msgs::Twist::ConstPtr& m) {
+        if (options_.lockstep) return;
         world_.SetCommand(k, m->linear.x, m->angular.z);
-        ++commands_[k];
         command_time_[k] = clock_;
       };
+      const boost::function<void(const geometry_msgs::TwistStamped::ConstPtr&)> on_command =
+          [this, k](const geometry_msgs::TwistStamped::ConstPtr& m) {
+            if (!options_.lockstep) return;
+            world_.SetCommand(k, m->twist.linear.x, m->twist.angular.z);
+            command_stamp_[k] = std::max(command_stamp_[k], m->header.stamp.toSec());
+          };
       const boost::function<void(const std_msgs::Int32::ConstPtr&)> on_epoch = [this, k](const std_msgs::Int32::ConstPtr& m) {
         reported_[k] = std::max(reported_[k], m->data);
       };
       cmd_sub_.push_back(nh.subscribe<geometry_msgs::Twist>(ns + "cmd_vel", 100, on_cmd, ros::VoidConstPtr(), hints));
+      command_sub_.push_back(nh.subscribe<geometry_msgs::TwistStamped>(ns + "cuvtrack/command", 100, on_command, ros::VoidConstPtr(), hints));
       epoch_sub_.push_back(nh.subscribe<std_msgs::Int32>(ns + "cuvtrack/epoch", 10, on_epoch, ros::VoidConstPtr(), hints));
     }
   }
@@ -86,7 +96,8 @@ class SimNode {
     // Every robot is up (its radio reaches the team) and every topic between it and the world
     // is connected: a message published before its subscriber connects is lost.
     const auto connected = [this](int k) {
-      return reported_[k] >= -1 && cmd_sub_[k].getNumPublishers() >= 1 && epoch_sub_[k].getNumPublishers() >= 1 &&
+      return reported_[k] >= -1 && cmd_sub_[k].getNumPublishers() >= 1 && command_sub_[k].getNumPublishers() >= 1 &&
+             epoch_sub_[k].getNumPublishers() >= 1 &&
              amcl_pub_[k].getNumSubscribers() >= 1 && scan_pub_[k].getNumSubscribers() >= 1 &&
              clock_pub_.getNumSubscribers() >= static_cast<std::uint32_t>(world_.robots());
     };
@@ -102,7 +113,7 @@ class SimNode {
       const double start = epoch * dt;
       for (int sub = 1; sub <= options_.substeps; ++sub) {
         if (epoch > 0) {
-          StopStaleCommands(start + (sub - 1) * h);
+          if (!options_.lockstep) StopStaleCommands(start + (sub - 1) * h);
           world_.Move(h);
         }
         if (sub < options_.substeps) PublishClock(start + sub * h);
@@ -113,7 +124,8 @@ class SimNode {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
       PublishClock(start + dt);
       if (options_.lockstep &&
-          !WaitUntil([this, epoch](int k) { return reported_[k] >= epoch && commands_[k] >= epoch + 1; }, options_.epoch_timeout)) {
+          !WaitUntil([this, start, dt, epoch](int k) { return reported_[k] >= epoch && command_stamp_[k] >= start + dt - 1e-9; },
+                     options_.epoch_timeout)) {
         ++timeouts;
         ROS_WARN("cuvtrack_sim_node: epoch %d did not finish within %.1f s wall", epoch, options_.epoch_timeout);
       }
@@ -123,12 +135,11 @@ class SimNode {
   }
 
  private:
-  // A base whose last command is older than the timeout stops (a crashed or paused robot
-  // node sends none).
+  // A base whose last cmd_vel is older than the timeout stops (a crashed or paused robot node
+  // sends none).
   void StopStaleCommands(double now) {
-    const double timeout = options_.command_timeout > 0.0 ? options_.command_timeout : world_.time_step();
     for (int k = 0; k < world_.robots(); ++k) {
-      if (now - command_time_[k] > timeout + 1e-9) world_.SetCommand(k, 0.0, 0.0);
+      if (now - command_time_[k] > options_.command_timeout + 1e-9) world_.SetCommand(k, 0.0, 0.0);
     }
   }
 
@@ -193,13 +204,13 @@ class SimNode {
   SimBridge& world_;
   Options options_;
   ros::WallTime wall_start_;
-  std::vector<int> commands_;
+  std::vector<double> command_stamp_;  // lockstep: the stamp of each robot's last epoch command
   std::vector<double> command_time_;  // the simulated time each robot's last command arrived
   double clock_ = 0.0;
   std::vector<int> reported_;
   ros::Publisher clock_pub_;
   std::vector<ros::Publisher> amcl_pub_, scan_pub_, gt_pub_;
-  std::vector<ros::Subscriber> cmd_sub_, epoch_sub_;
+  std::vector<ros::Subscriber> cmd_sub_, command_sub_, epoch_sub_;
 };
 
 }  // namespace
@@ -220,7 +231,7 @@ int main(int argc, char** argv) {
   pnh.param<double>("epoch_timeout", options.epoch_timeout, 20.0);
   pnh.param<bool>("lockstep", options.lockstep, true);
   pnh.param<double>("real_time_factor", options.real_time_factor, 0.0);
-  pnh.param<double>("command_timeout", options.command_timeout, 0.0);
+  pnh.param<double>("command_timeout", options.command_timeout, 0.5);
   try {
     if (options.substeps < 1) throw std::invalid_argument("~substeps must be at least 1");
     cuvtrack::tb3::SimBridge world(scenario, duration, lidar, log);

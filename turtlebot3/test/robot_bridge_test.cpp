@@ -120,6 +120,25 @@ TEST(RobotBridge, RejoinsAtTheTeamsEpochAfterAPause) {
   EXPECT_TRUE(bridge->OnTimer(7.1).finished.has_value()) << "epoch 6 runs as a first epoch";
 }
 
+// cmd_vel repeats the epoch's arc until the epoch is over or localization stops; then zero.
+TEST(RobotBridge, CommandsTheArcForOneEpochThenStops) {
+  const std::unique_ptr<RobotBridge> bridge = MakeRobotBridge(Settings(3));
+  EXPECT_EQ(bridge->CommandAt(1.0).linear, 0.0) << "no epoch finished yet";
+  ASSERT_TRUE(bridge->OnPose(1.0, 3.0, 3.0, kFacingX, kCovariance));
+  static_cast<void>(bridge->OnTimer(1.0));
+  const BridgeOutput done = bridge->OnTimer(1.1);
+  ASSERT_TRUE(done.finished.has_value());
+  const BridgeTwist at = bridge->CommandAt(1.5);
+  EXPECT_EQ(at.linear, done.finished->linear);
+  EXPECT_EQ(at.angular, done.finished->angular);
+  EXPECT_EQ(done.finished->tick_time, 1.0);
+  EXPECT_TRUE(at.linear != 0.0 || at.angular != 0.0) << "robot 3 of hardware_4x4 moves in epoch 0";
+  EXPECT_EQ(bridge->CommandAt(1.999).linear, at.linear);
+  const BridgeTwist late = bridge->CommandAt(2.0);
+  EXPECT_EQ(late.linear, 0.0) << "older than one epoch";
+  EXPECT_EQ(late.angular, 0.0);
+}
+
 TEST(RobotBridge, RejectsBadConfiguration) {
   EXPECT_THROW(static_cast<void>(MakeRobotBridge(Settings(4))), std::invalid_argument);
   BridgeSettings lidar = Settings();

@@ -246,6 +246,11 @@ def check_crash(args, work, launch, failures):
             if t > crash_epoch and t in truth:
                 cx, cy = truth[t][crashed]
                 inside += ((x - cx) ** 2 + (y - cy) ** 2) ** 0.5 <= rho
+    # Its base stops half a second after its last cmd_vel: it never moves again.
+    later = [truth[t][crashed] for t in sorted(truth) if t >= crash_epoch + 2]
+    drift = max((((x - later[0][0]) ** 2 + (y - later[0][1]) ** 2) ** 0.5 for x, y in later), default=0.0)
+    if not later or drift > 0.0:
+        failures.append(f"crash: the crashed robot's base moved {drift} m after its node died")
     print(f"crash: robot {crashed} killed after epoch {crash_epoch}; survivors' epochs",
           [c[k].get("epochs") for k in survivors], "deadlines", [c[k].get("deadlines") for k in survivors],
           f"ball overlaps {overlaps} of {pairs} pair-epochs, crashed robot inside a ball {inside}")
