@@ -11,7 +11,8 @@
 /// tick, for a simulator in lockstep), cuvtrack/cell (PolygonStamped, map),
 /// cuvtrack/targets (PoseArray, map), cuvtrack/status (String) and cuvtrack/epoch (Int32,
 /// latched: −1 once its radio reaches the whole team, then the last finished epoch). The radio is
-/// /cuvtrack/radio (UInt8MultiArray of wire bytes). Private parameters (a YAML per robot, see
+/// ~radio_out and ~radio_in (UInt8MultiArray of wire bytes; both /cuvtrack/radio by default, one
+/// topic the team shares; a relay, e.g. the simulator's, splits them). Private parameters (a YAML per robot, see
 /// turtlebot3/config/): ~team (the team file, `cuv team`; cuvtrack_protocol_node: ~scenario),
 /// ~robot_id, ~lidar (lds01 | lds02), ~log (file for the checker), ~cmd_rate (20 Hz), ~deadline_fraction (0.8 of
 /// Δt), ~epoch_origin (t₀ in s, default Δt), ~max_pose_age (s, default Δt / 2), and the
@@ -47,12 +48,19 @@ namespace {
 
 constexpr int kRadioQueue = 100000;  // a dropped protocol message would stall the team
 
+// Where the radio's bytes go and come from: one shared topic, or a relay's two.
+struct RadioTopics {
+  std::string out = "/cuvtrack/radio";
+  std::string in = "/cuvtrack/radio";
+};
+
 class RobotNode {
  public:
-  RobotNode(ros::NodeHandle& nh, RobotBridge& bridge, double cmd_rate) : bridge_(bridge) {
+  RobotNode(ros::NodeHandle& nh, RobotBridge& bridge, const RadioTopics& radio, double cmd_rate)
+      : bridge_(bridge), shared_radio_(radio.out == radio.in) {
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-    radio_pub_ = nh.advertise<std_msgs::UInt8MultiArray>("/cuvtrack/radio", kRadioQueue);
-    radio_sub_ = nh.subscribe("/cuvtrack/radio", kRadioQueue, &RobotNode::OnRadio, this, hints);
+    radio_pub_ = nh.advertise<std_msgs::UInt8MultiArray>(radio.out, kRadioQueue);
+    radio_sub_ = nh.subscribe(radio.in, kRadioQueue, &RobotNode::OnRadio, this, hints);
     pose_sub_ = nh.subscribe("amcl_pose", 10, &RobotNode::OnPose, this, hints);
     scan_sub_ = nh.subscribe("scan", 10, &RobotNode::OnScan, this, hints);
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
@@ -78,7 +86,11 @@ class RobotNode {
 
  private:
   void OnReadyCheck(const ros::WallTimerEvent&) {
-    if (ready_ || radio_pub_.getNumSubscribers() < static_cast<std::uint32_t>(bridge_.team_size())) return;
+    // One shared topic reaches the team when every robot subscribed; a relay when it listens
+    // and talks to this robot.
+    const bool reaches = shared_radio_ ? radio_pub_.getNumSubscribers() >= static_cast<std::uint32_t>(bridge_.team_size())
+                                       : radio_pub_.getNumSubscribers() >= 1 && radio_sub_.getNumPublishers() >= 1;
+    if (ready_ || !reaches) return;
     ready_ = true;
     ready_timer_.stop();
     PublishEpoch(-1);
@@ -172,6 +184,7 @@ class RobotNode {
   }
 
   RobotBridge& bridge_;
+  bool shared_radio_;
   bool ready_ = false;
   ros::Publisher radio_pub_, cmd_pub_, command_pub_, cell_pub_, targets_pub_, status_pub_, epoch_pub_;
   ros::Subscriber radio_sub_, pose_sub_, scan_sub_;
@@ -224,6 +237,13 @@ BridgeSettings ReadSettings(ros::NodeHandle& pnh) {
   return s;
 }
 
+RadioTopics ReadRadioTopics(ros::NodeHandle& pnh) {
+  RadioTopics radio;
+  pnh.param<std::string>("radio_out", radio.out, radio.out);
+  pnh.param<std::string>("radio_in", radio.in, radio.in);
+  return radio;
+}
+
 double ReadCommandRate(ros::NodeHandle& pnh) {
   double rate = 20.0;
   pnh.param<double>("cmd_rate", rate, rate);
@@ -253,7 +273,7 @@ int main(int argc, char** argv) {
     const std::unique_ptr<cuvtrack::tb3::RobotBridge> bridge = cuvtrack::tb3::MakeRobotBridge(settings);
 #endif
     {
-      cuvtrack::tb3::RobotNode node(nh, *bridge, cmd_rate);
+      cuvtrack::tb3::RobotNode node(nh, *bridge, cuvtrack::tb3::ReadRadioTopics(pnh), cmd_rate);
       ros::AsyncSpinner spinner(1);  // one thread: callbacks stay serial, as with ros::spin
       spinner.start();
       while (cuvtrack::tb3::g_stop == 0 && ros::ok()) ros::WallDuration(0.01).sleep();

@@ -1,9 +1,12 @@
 #include "turtlebot3/sim_bridge.h"
 
 #include <cmath>
+#include <limits>
+#include <map>
 #include <fstream>
 #include <stdexcept>
 
+#include "core/messages/wire.h"
 #include "harness/sim/closed_loop.h"
 #include "harness/sim/sim_scenario.h"
 #include "harness/sim/world_models.h"
@@ -44,6 +47,9 @@ struct SimBridge::Impl {
   std::vector<Pose2> poses;
   std::vector<Twist2> commands;
   std::ofstream log;
+  std::map<std::pair<std::uint64_t, int>, std::int64_t> copies;  // (message, receiver) -> copies so far
+  std::int64_t relayed = 0;
+  std::int64_t lost = 0;
 };
 
 SimBridge::SimBridge(const std::string& scenario_path, double duration, const std::string& lidar, const std::string& log_path)
@@ -57,6 +63,37 @@ double SimBridge::time_step() const { return impl_->s.time_step; }
 double SimBridge::range_min() const { return impl_->lidar.range_min; }
 double SimBridge::range_max() const { return impl_->lidar.range_max; }
 double SimBridge::angle_increment() const { return 2.0 * std::numbers::pi / beams(); }
+std::int64_t SimBridge::relayed() const { return impl_->relayed; }
+std::int64_t SimBridge::lost() const { return impl_->lost; }
+
+std::vector<int> SimBridge::RadioReceivers(const std::vector<std::uint8_t>& bytes, double loss, std::uint64_t seed) {
+  Impl& m = *impl_;
+  const messages::DecodeResult decoded = messages::Decode(bytes);
+  std::vector<int> receivers;
+  if (!decoded || decoded.message->from < 0 || decoded.message->from >= robots()) return receivers;
+  const messages::Message& message = *decoded.message;
+  std::uint64_t key = seed;
+  for (const std::uint64_t word : {static_cast<std::uint64_t>(message.from), static_cast<std::uint64_t>(message.to),
+                                   static_cast<std::uint64_t>(message.kind), static_cast<std::uint64_t>(message.session),
+                                   messages::ContentHash(message)}) {
+    key = messages::SplitMix64Finalize(key ^ word);
+  }
+  const double range = m.s.comm_range.value_or(std::numeric_limits<double>::infinity());
+  const Vec2 sender = m.poses[static_cast<std::size_t>(message.from)].position;
+  for (int k = 0; k < robots(); ++k) {
+    if (k == message.from || (message.to != messages::kBroadcastId && message.to != k)) continue;
+    if ((m.poses[static_cast<std::size_t>(k)].position - sender).norm() > range) continue;
+    const std::int64_t copy = m.copies[{key, k}]++;
+    const std::uint64_t draw = messages::SplitMix64Finalize(key ^ messages::SplitMix64Finalize(static_cast<std::uint64_t>(k) * 1000003ULL + copy));
+    if (static_cast<double>(draw >> 11) * 0x1.0p-53 < loss) {
+      ++m.lost;
+      continue;
+    }
+    ++m.relayed;
+    receivers.push_back(k);
+  }
+  return receivers;
+}
 
 void SimBridge::SetCommand(int k, double linear, double angular) {
   const bool finite = std::isfinite(linear) && std::isfinite(angular);

@@ -11,6 +11,7 @@
 /// a 360-beam scan (RenderScan) of the walls and one reflective disc at q + r (cos b, sin b)
 /// per measurement z = (r, b) the sensor model simulated (clutter included; none at t = 0).
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,6 +47,15 @@ class SimBridge {
   void Move(double h);
   /// The targets and the localization errors take one step (t − 1 → t).
   void StepWorld();
+  /// The radio relay: which robots hear `bytes` (wire bytes one robot sent), by range over the
+  /// true positions (the scenario's r_comm; unlimited without one) and by loss: each copy to a
+  /// receiver is lost with probability `loss`, drawn from the seed, the message, the receiver
+  /// and how often the same message went to it before (so a resend is a fresh draw, and the same
+  /// run loses the same copies whatever order ROS delivers them in). A unicast goes to its
+  /// addressee only. Undecodable bytes reach nobody. Counts what it relayed and lost.
+  [[nodiscard]] std::vector<int> RadioReceivers(const std::vector<std::uint8_t>& bytes, double loss, std::uint64_t seed);
+  [[nodiscard]] std::int64_t relayed() const;
+  [[nodiscard]] std::int64_t lost() const;
   /// What the robots sense at epoch t (time = its stamp); appends the world record to the log.
   [[nodiscard]] std::vector<SimRobotSensing> Sense(int epoch, double time);
 

@@ -13,7 +13,10 @@
 /// ~scenario, ~duration (s, default the scenario's), ~substeps (10), ~lidar (lds01 | lds02),
 /// ~log (world records for the checker), ~epoch_timeout (wall s, 20), ~lockstep (true),
 /// ~real_time_factor (0: as fast as the team goes; r > 0: at most r simulated s per wall s),
-/// ~command_timeout (simulated s, 0.5: a base stops on a cmd_vel older than this, as the
+/// ~relay (false: the robots share /cuvtrack/radio; true: they send on /cuvtrack/radio_tx and
+/// the simulator delivers each message to /tb3_<i>/cuvtrack/radio_rx of the robots in radio
+/// range, losing each copy with probability ~loss, drawn from ~relay_seed: SimBridge::
+/// RadioReceivers), ~command_timeout (simulated s, 0.5: a base stops on a cmd_vel older than this, as the
 /// Burger's firmware does). In lockstep the world moves each epoch by the arc the robot sent
 /// once on cuvtrack/command (stamped with its tick), which the robot's 20 Hz cmd_vel repeats;
 /// on the clock (no lockstep) it moves by cmd_vel as it arrives, with the timeout.
@@ -34,6 +37,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Int32.h>
+#include <std_msgs/UInt8MultiArray.h>
 
 #include "turtlebot3/sim_bridge.h"
 
@@ -55,6 +59,9 @@ struct Options {
   bool lockstep = true;
   double real_time_factor = 0.0;  // > 0: at most this many simulated seconds per wall second
   double command_timeout = 0.5;   // s of simulated time
+  bool relay = false;
+  double loss = 0.0;
+  int relay_seed = 1;
 };
 
 class SimNode {
@@ -88,7 +95,9 @@ class SimNode {
       cmd_sub_.push_back(nh.subscribe<geometry_msgs::Twist>(ns + "cmd_vel", 100, on_cmd, ros::VoidConstPtr(), hints));
       command_sub_.push_back(nh.subscribe<geometry_msgs::TwistStamped>(ns + "cuvtrack/command", 100, on_command, ros::VoidConstPtr(), hints));
       epoch_sub_.push_back(nh.subscribe<std_msgs::Int32>(ns + "cuvtrack/epoch", 10, on_epoch, ros::VoidConstPtr(), hints));
+      if (options_.relay) radio_pub_.push_back(nh.advertise<std_msgs::UInt8MultiArray>(ns + "cuvtrack/radio_rx", 100000));
     }
+    if (options_.relay) radio_sub_ = nh.subscribe("/cuvtrack/radio_tx", 100000, &SimNode::OnRadio, this, hints);
   }
 
   bool Run() {
@@ -131,10 +140,20 @@ class SimNode {
       }
     }
     ROS_INFO("cuvtrack_sim_node: %d epochs simulated, %d lockstep timeouts", world_.steps() + 1, timeouts);
+    if (options_.relay) {
+      ROS_INFO("cuvtrack_sim_node: relay copies delivered %lld lost %lld", static_cast<long long>(world_.relayed()),
+               static_cast<long long>(world_.lost()));
+    }
     return timeouts == 0 && ros::ok();
   }
 
  private:
+  void OnRadio(const std_msgs::UInt8MultiArray& msg) {
+    for (const int k : world_.RadioReceivers(msg.data, options_.loss, static_cast<std::uint64_t>(options_.relay_seed))) {
+      radio_pub_[static_cast<std::size_t>(k)].publish(msg);
+    }
+  }
+
   // A base whose last cmd_vel is older than the timeout stops (a crashed or paused robot node
   // sends none).
   void StopStaleCommands(double now) {
@@ -191,10 +210,14 @@ class SimNode {
 
   void PublishClock(double time) {
     if (options_.real_time_factor > 0.0) {
+      // Commands and radio messages are handled while the clock waits for the wall.
       const ros::WallTime due = wall_start_ + ros::WallDuration(time / options_.real_time_factor);
-      const ros::WallTime now = ros::WallTime::now();
-      if (due > now) (due - now).sleep();
+      while (ros::ok() && ros::WallTime::now() < due) {
+        ros::spinOnce();
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
     }
+    ros::spinOnce();
     rosgraph_msgs::Clock c;
     c.clock = ros::Time(time);
     clock_pub_.publish(c);
@@ -211,6 +234,8 @@ class SimNode {
   ros::Publisher clock_pub_;
   std::vector<ros::Publisher> amcl_pub_, scan_pub_, gt_pub_;
   std::vector<ros::Subscriber> cmd_sub_, command_sub_, epoch_sub_;
+  std::vector<ros::Publisher> radio_pub_;  // the relay's, one per robot
+  ros::Subscriber radio_sub_;
 };
 
 }  // namespace
@@ -232,8 +257,12 @@ int main(int argc, char** argv) {
   pnh.param<bool>("lockstep", options.lockstep, true);
   pnh.param<double>("real_time_factor", options.real_time_factor, 0.0);
   pnh.param<double>("command_timeout", options.command_timeout, 0.5);
+  pnh.param<bool>("relay", options.relay, false);
+  pnh.param<double>("loss", options.loss, 0.0);
+  pnh.param<int>("relay_seed", options.relay_seed, 1);
   try {
     if (options.substeps < 1) throw std::invalid_argument("~substeps must be at least 1");
+    if (!(options.loss >= 0.0 && options.loss <= 1.0)) throw std::invalid_argument("~loss must lie in [0, 1]");
     cuvtrack::tb3::SimBridge world(scenario, duration, lidar, log);
     cuvtrack::tb3::SimNode node(nh, world, options);
     return node.Run() ? 0 : 1;

@@ -186,10 +186,11 @@ def ball_overlaps(records, robots):
     return overlaps, pairs
 
 
-def run_faulted(args, work, launch, name, fault, failures):
+def run_faulted(args, work, launch, name, fault, failures, loss=None):
     """hardware_4x4 for 40 epochs with the simulator on its clock (2 simulated s per wall s, no
-    lockstep), and `fault(nodes, logs)` applied to the running robots. Returns the robots' epoch
-    records, their counters and the world's truth."""
+    lockstep), and `fault(nodes, logs)` applied to the running robots; with `loss`, the radio
+    goes through the simulator's relay, which loses that share of the copies. Returns the robots'
+    epoch records, their counters and the world's truth."""
     directory = os.path.join(work, name)
     os.makedirs(directory)
     team_file = os.path.join(work, "team.json")
@@ -198,10 +199,12 @@ def run_faulted(args, work, launch, name, fault, failures):
     for k in range(args.robots):
         nodes.append(launch(f"{name}_robot_{k}", [
             os.path.join(args.bin, "cuvtrack_node"), f"__ns:=/tb3_{k}", "__name:=cuvtrack", f"_team:={team_file}",
-            f"_robot_id:={k}", f"_log:={logs[k]}", "_record:=false"]))
+            f"_robot_id:={k}", f"_log:={logs[k]}", "_record:=false"]
+            + (["_radio_out:=/cuvtrack/radio_tx", "_radio_in:=cuvtrack/radio_rx"] if loss is not None else [])))
     sim = launch(f"{name}_sim", [
         os.path.join(args.bin, "cuvtrack_sim_node"), "__name:=cuvtrack_sim", f"_scenario:={args.scenario}", "_duration:=40",
-        f"_log:={os.path.join(directory, 'world.log')}", "_lockstep:=false", "_real_time_factor:=2"])
+        f"_log:={os.path.join(directory, 'world.log')}", "_lockstep:=false", "_real_time_factor:=2"]
+        + ([ "_relay:=true", f"_loss:={loss}"] if loss is not None else []))
     fault(nodes, logs)
     try:
         if sim.wait(timeout=90.0) != 0:
@@ -212,7 +215,13 @@ def run_faulted(args, work, launch, name, fault, failures):
     alive = [(f"{name} cuvtrack_node {k}", node) for k, node in enumerate(nodes) if node.poll() is None]
     stop_all(alive, failures)
     records = {k: epoch_records(logs[k]) for k in range(args.robots)}
-    return records, {k: counters(logs[k]) or {} for k in range(args.robots)}, world_truth(os.path.join(directory, "world.log"))
+    truth = world_truth(os.path.join(directory, "world.log"))
+    # A team that never drove would pass every check below.
+    moved = [max((((x - truth[0][k][0]) ** 2 + (y - truth[0][k][1]) ** 2) ** 0.5 for t, robots in truth.items()
+                  for x, y in [robots[k]]), default=0.0) for k in range(args.robots)] if 0 in truth else []
+    if not moved or min(moved) < 0.05:
+        failures.append(f"{name}: some robot never drove 5 cm (largest distances from the start {moved})")
+    return records, {k: counters(logs[k]) or {} for k in range(args.robots)}, truth
 
 
 def wait_for_epoch(log, epoch, timeout=60.0):
@@ -295,6 +304,23 @@ def check_pause(args, work, launch, failures):
             failures.append(f"pause: robot {k} completed {c[k].get('epochs')} epochs")
     if pairs == 0 or overlaps != 0:
         failures.append(f"pause: {overlaps} ball overlaps of {pairs} pair-epochs")
+
+
+def check_loss(args, work, launch, failures):
+    """5 % of the radio's copies lost by the relay: the robots pull what they miss, end what
+    still stalls at its deadline, and keep tracking: every robot completes at least 35 of the
+    40 epochs with no ball overlap."""
+    records, c, _ = run_faulted(args, work, launch, "loss", lambda nodes, logs: None, failures, loss=0.05)
+    overlaps, pairs = ball_overlaps(records, range(args.robots))
+    print("loss: epochs", [c[k].get("epochs") for k in range(args.robots)], "pulls", [c[k].get("pulls") for k in range(args.robots)],
+          "deadlines", [c[k].get("deadlines") for k in range(args.robots)], f"ball overlaps {overlaps} of {pairs}")
+    for k in range(args.robots):
+        if c[k].get("epochs", 0) < 36:
+            failures.append(f"loss: robot {k} completed {c[k].get('epochs')} epochs")
+    if sum(c[k].get("pulls", 0) for k in range(args.robots)) == 0:
+        failures.append("loss: no robot pulled a lost message (did the relay lose any?)")
+    if pairs == 0 or overlaps != 0:
+        failures.append(f"loss: {overlaps} ball overlaps of {pairs} pair-epochs")
 
 
 def size_lines(path):
@@ -420,6 +446,7 @@ def main():
         nodes = []
         check_crash(args, work, launch, failures)
         check_pause(args, work, launch, failures)
+        check_loss(args, work, launch, failures)
         deadlock_waits = run_deadlock(args, work, api, launch, failures)
     finally:
         if sim is not None:
