@@ -12,7 +12,7 @@ option(CUVTRACK_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(CUVTRACK_PCH "Precompile the heavy third-party headers (cmake/precompiled_headers.cmake)" ON)
 # Only core/ and its unit tests: the robot's own code, e.g. cross-built for the TurtleBot3's
 # aarch64 computer (preset aarch64). Needs Eigen only; GoogleTest is built from source.
-option(CUVTRACK_CORE_ONLY "Build only core/ and its unit tests" OFF)
+option(CUVTRACK_CORE_ONLY "Build only the robot side (core/, onboard/, turtlebot3/ without ROS) and its unit tests" OFF)
 # The TurtleBot3 ROS 1 nodes: AUTO builds them when pkg-config finds roscpp (Debian's ROS 1).
 set(CUVTRACK_ROS AUTO CACHE STRING "Build the ROS 1 nodes in turtlebot3/ (AUTO, ON, OFF)")
 set_property(CACHE CUVTRACK_ROS PROPERTY STRINGS AUTO ON OFF)
@@ -24,6 +24,12 @@ if(CUVTRACK_CORE_ONLY)
   set(CUVTRACK_ROS OFF)
   # Defines GTest::gtest and GTest::gtest_main.
   add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  # nlohmann/json is headers only, but its package points at /usr/include, which must not reach
+  # a cross compiler (the host's C library headers): a directory holding only nlohmann/ does.
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/header_only)
+  file(CREATE_LINK /usr/include/nlohmann ${CMAKE_BINARY_DIR}/header_only/nlohmann SYMBOLIC)
+  add_library(nlohmann_json::nlohmann_json INTERFACE IMPORTED)
+  set_target_properties(nlohmann_json::nlohmann_json PROPERTIES INTERFACE_INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/header_only)
 else()
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -105,8 +111,12 @@ endfunction()
 
 add_subdirectory(testing)
 add_subdirectory(core)
-if(NOT CUVTRACK_CORE_ONLY)
-  add_subdirectory(onboard)
+# What the robot runs besides core (its team file, its recording's lines, the ROS-free side of the
+# node): built for the robot's aarch64 computer too.
+add_subdirectory(onboard)
+if(CUVTRACK_CORE_ONLY)
+  add_subdirectory(turtlebot3)
+else()
   add_subdirectory(harness)
   add_subdirectory(properties)
   add_subdirectory(properties/protocol)

@@ -1,6 +1,7 @@
 # Cross build for the TurtleBot3's Raspberry Pi (aarch64) with Debian's g++-aarch64-linux-gnu;
-# tests run under qemu-user. Used by the `aarch64` preset (CUVTRACK_CORE_ONLY: core/ and its
-# unit tests; Eigen is header-only and GoogleTest is built from /usr/src/googletest).
+# tests run under qemu-user. Used by the `aarch64` preset (CUVTRACK_CORE_ONLY: the robot side,
+# core/, onboard/ and turtlebot3/ without ROS, and their unit tests; Eigen and nlohmann/json are
+# header-only and GoogleTest is built from /usr/src/googletest).
 set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR aarch64)
 set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)

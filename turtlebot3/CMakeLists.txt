@@ -11,29 +11,40 @@ add_library(cuvtrack_tb3 STATIC
   robot_bridge.cpp
   robot_setup.cpp
   ros_mapping.cpp
+  scan_render.cpp
 )
 target_include_directories(cuvtrack_tb3 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cuvtrack_tb3 PUBLIC cuvtrack_robot cuvtrack_onboard PRIVATE cuvtrack_warnings)
 
+# What the robot's computer runs (cross-built and run under qemu by the aarch64 preset too).
+cuvtrack_add_test(tb3_robot_test unit
+  test/marker_detection_test.cpp
+  test/ros_mapping_test.cpp
+  test/epoch_log_test.cpp
+  test/robot_bridge_test.cpp
+)
+target_link_libraries(tb3_robot_test PRIVATE cuvtrack_tb3)
+target_compile_definitions(tb3_robot_test PRIVATE CUVTRACK_TB3_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+if(CUVTRACK_CORE_ONLY)
+  return()
+endif()
+
 # The simulator's side and the protocol node's agents: these link the harness.
 add_library(cuvtrack_tb3_sim STATIC
   protocol_bridge.cpp
-  scan_render.cpp
   sim_bridge.cpp
   team_setup.cpp
 )
 target_link_libraries(cuvtrack_tb3_sim PUBLIC cuvtrack_tb3 cuvtrack_sim cuvtrack_network PRIVATE cuvtrack_warnings)
 
 cuvtrack_add_test(tb3_test unit
-  test/marker_detection_test.cpp
-  test/ros_mapping_test.cpp
-  test/epoch_log_test.cpp
   test/agent_port_test.cpp
-  test/robot_bridge_test.cpp
   test/flight_recorder_test.cpp
+  test/setup_test.cpp
 )
 target_link_libraries(tb3_test PRIVATE cuvtrack_tb3 cuvtrack_tb3_sim cuvtrack_cli)
-target_compile_definitions(tb3_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(tb3_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CUVTRACK_TB3_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 
 if(NOT CUVTRACK_ROS_FOUND)
   return()

@@ -1,8 +1,6 @@
 #include "turtlebot3/robot_bridge.h"
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -10,27 +8,19 @@
 #include "core/agent/agent.h"
 #include "core/messages/message.h"
 #include "core/messages/wire.h"
-#include "harness/sim/scenario_team.h"
 #include "onboard/team_file.h"
-#include "turtlebot3/protocol_bridge.h"
 
 namespace cuvtrack::tb3 {
 namespace {
 
-const std::string kScenario = std::string(CUVTRACK_SOURCE_DIR) + "/scenarios/hardware_4x4.json";
+// scenarios/hardware_4x4.json's team file, as `cuv team` writes it (setup_test.cpp keeps it so).
+const std::string kTeamFile = std::string(CUVTRACK_TB3_TEST_DATA) + "/hardware_4x4_team.json";
 constexpr std::array<double, 4> kFacingX = {0.0, 0.0, 0.0, 1.0};
 constexpr std::array<double, 4> kCovariance = {0.001, 0.0, 0.0, 0.001};
 
-// hardware_4x4's team file, as `cuv team` writes it.
-std::string TeamFilePath() {
-  const std::string path = (std::filesystem::temp_directory_path() / "cuvtrack_bridge_test_team.json").string();
-  std::ofstream(path) << onboard::FormatTeamFile(sim::TeamFileOf(sim::ReadSimScenario(kScenario)));
-  return path;
-}
-
 BridgeSettings Settings(int id = 0) {
   BridgeSettings s;
-  s.config = TeamFilePath();
+  s.config = kTeamFile;
   s.id = id;
   return s;
 }
@@ -155,10 +145,6 @@ TEST(RobotBridge, RejectsBadConfiguration) {
   } catch (const onboard::TeamFileError& e) {
     EXPECT_EQ(std::string(e.what()), "/nonexistent.json: cannot be read: no such file");
   }
-  BridgeSettings scenario = Settings();
-  scenario.config = kScenario;  // a simulation scenario is no team file
-  EXPECT_THROW(static_cast<void>(MakeRobotBridge(scenario)), onboard::TeamFileError);
-  EXPECT_THROW(static_cast<void>(MakeProtocolBridge(Settings())), std::invalid_argument) << "a team file is no protocol scenario";
   BridgeSettings directory = Settings();
   directory.config = "/tmp";
   EXPECT_THROW(static_cast<void>(MakeRobotBridge(directory)), onboard::TeamFileError);
