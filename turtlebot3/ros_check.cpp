@@ -5,7 +5,14 @@
 /// every robot used the pose and scan of its own epoch; no two robots' balls overlap and no
 /// bodies touch (metrics::CollisionCounter on the estimates, ρ and true positions); and the
 /// mean OSPA over t = 1 … T lies within ±tolerance of the virtual-network run of the same
-/// scenario for T steps (sim::RunTrial).
+/// scenario for T steps (sim::RunTrial); every robot used fresh inputs and certified its cell.
+///
+/// What must equal the virtual network, and is checked bit for bit: the world at epoch 0 (the
+/// true starts) and every robot's epoch-0 inputs (q̂ and ρ: the simulator publishes the
+/// closed loop's step-0 estimates, and ρ = c √(σ²) = c σ exactly), hence its epoch-0 cell and
+/// command. What may differ after that, and is held to the OSPA tolerance only: the scans (a
+/// rendered 360-beam lidar and marker detection instead of the sensor model's draws) and the
+/// motion (a unicycle arc within the Burger's limits instead of the holonomic step).
 ///
 /// Usage: cuvtrack_ros_check <scenario.json> <steps> <ospa tolerance> <world log> <robot log>…
 /// Prints one line of numbers; exit status 0 when every check holds.
@@ -107,8 +114,18 @@ int Check(int argc, char** argv) {
   }
   scenario.duration = steps * scenario.time_step;
   sim::TrialOptions options;
-  options.record_frames = false;
+  options.record_frames = true;
   const sim::TrialResult virtual_run = sim::RunTrial(scenario, options);
+  int start_mismatches = 0;
+  const auto w0 = logs.world.find(0);
+  for (int k = 0; k < n; ++k) {
+    const auto r = logs.robots.find({0, k});
+    const sim::RobotFrame& v = virtual_run.frames.at(0).robots.at(static_cast<std::size_t>(k));
+    const bool same = r != logs.robots.end() && w0 != logs.world.end() && SameBits(r->second.estimate.x(), v.estimate.x()) &&
+                      SameBits(r->second.estimate.y(), v.estimate.y()) && SameBits(r->second.rho, v.rho) &&
+                      SameBits(w0->second.robots[k].x(), v.truth.x()) && SameBits(w0->second.robots[k].y(), v.truth.y());
+    start_mismatches += same ? 0 : 1;
+  }
   double virtual_sum = 0.0;
   for (const double x : virtual_run.ospa_series) virtual_sum += x;
   const double ospa_virtual = virtual_run.ospa_series.empty() ? 0.0 : virtual_sum / static_cast<double>(virtual_run.ospa_series.size());
@@ -116,10 +133,11 @@ int Check(int argc, char** argv) {
   const metrics::CollisionStats& c = collisions.stats();
   std::printf(
       "ros_check: epochs %d missing %d malformed %d filter_mismatch_epochs %d stale_inputs %d uncertified %d "
-      "ball_overlap_pair_steps %lld contact_pair_steps %lld min_ball_gap %.4f ospa_ros %.4f ospa_virtual %.4f\n",
+      "ball_overlap_pair_steps %lld contact_pair_steps %lld min_ball_gap %.4f start_mismatches %d ospa_ros %.4f ospa_virtual %.4f\n",
       ospa_count, missing, logs.malformed, mismatched_epochs, stale, uncertified, static_cast<long long>(c.ball_overlap_pair_steps),
-      static_cast<long long>(c.contact_pair_steps), c.min_ball_gap, ospa_ros, ospa_virtual);
-  const bool ok = missing == 0 && logs.malformed == 0 && mismatched_epochs == 0 && c.ball_overlap_pair_steps == 0 &&
+      static_cast<long long>(c.contact_pair_steps), c.min_ball_gap, start_mismatches, ospa_ros, ospa_virtual);
+  const bool ok = missing == 0 && logs.malformed == 0 && mismatched_epochs == 0 && stale == 0 && uncertified == 0 &&
+                  start_mismatches == 0 && c.ball_overlap_pair_steps == 0 &&
                   c.contact_pair_steps == 0 && ospa_count == steps && std::abs(ospa_ros - ospa_virtual) <= tolerance;
   return ok ? 0 : 1;
 }
