@@ -69,4 +69,13 @@ std::vector<phd::Measurement> ToWorldBearings(std::vector<phd::Measurement> scan
   return scan;
 }
 
+std::vector<phd::Measurement> FromSensorToBase(std::vector<phd::Measurement> scan, const geometry::Vec2& offset) {
+  if (offset.isZero(0.0)) return scan;
+  for (phd::Measurement& z : scan) {
+    const geometry::Vec2 p = offset + z.range * geometry::Vec2(std::cos(z.bearing), std::sin(z.bearing));
+    z = {p.norm(), std::atan2(p.y(), p.x())};
+  }
+  return scan;
+}
+
 }  // namespace cuvtrack::tb3

@@ -12,6 +12,7 @@
 #include <span>
 #include <vector>
 
+#include "core/geometry/types.h"
 #include "core/phd/sensor_model.h"
 
 namespace cuvtrack::tb3 {
@@ -45,5 +46,13 @@ struct ScanView {
 
 /// Bearings rotated by the heading ψ (sensor frame → world frame), wrapped to (−π, π].
 [[nodiscard]] std::vector<phd::Measurement> ToWorldBearings(std::vector<phd::Measurement> scan, double heading);
+
+/// The TurtleBot3 Burger's LiDAR (base_scan) sits 3.2 cm behind base_footprint, facing forward.
+inline constexpr double kBurgerScanOffsetX = -0.032;
+
+/// Measurements of a sensor mounted at `offset` (base frame, axes aligned) as seen from the
+/// base: p = offset + r (cos b, sin b), r' = ‖p‖, b' = atan2(p). A zero offset returns them
+/// as they are (bit for bit).
+[[nodiscard]] std::vector<phd::Measurement> FromSensorToBase(std::vector<phd::Measurement> scan, const geometry::Vec2& offset);
 
 }  // namespace cuvtrack::tb3

@@ -15,6 +15,8 @@
 namespace cuvtrack::tb3 {
 namespace {
 
+static_assert(BridgeSettings{}.scan_offset_x == kBurgerScanOffsetX, "the node's default is the Burger's LiDAR");
+
 struct PoseReading {
   double stamp = 0.0;
   geometry::Vec2 position = geometry::Vec2::Zero();
@@ -44,10 +46,12 @@ std::vector<BridgePoint> Points(const std::vector<geometry::Vec2>& points) {
 struct RobotBridge::Impl {
   Impl(BridgeAgent member, const BridgeSettings& settings)
       : time_step(member.time_step), confidence(member.confidence), max_speed(member.max_speed),
-        deadline_fraction(settings.deadline_fraction), max_pose_age(settings.max_pose_age.value_or(member.time_step / 2.0)), lidar(LidarByName(settings.lidar)),
+        deadline_fraction(settings.deadline_fraction), max_pose_age(settings.max_pose_age.value_or(member.time_step / 2.0)),
+        scan_offset(settings.scan_offset_x, settings.scan_offset_y), lidar(LidarByName(settings.lidar)),
         port(std::move(member.agent), member.team_size), clock(member.time_step, settings.epoch_origin.value_or(member.time_step)) {
     if (!(deadline_fraction > 0.0 && deadline_fraction <= 1.0)) throw std::invalid_argument("deadline_fraction must lie in (0, 1]");
     if (!(max_pose_age >= 0.0)) throw std::invalid_argument("max_pose_age must be >= 0");
+    if (!scan_offset.allFinite() || scan_offset.norm() > 1.0) throw std::invalid_argument("scan_offset must be finite and within 1 m");
     if (!settings.log.empty()) {
       log.open(settings.log, std::ios::trunc);
       if (!log) throw std::runtime_error("cannot write " + settings.log);
@@ -127,6 +131,7 @@ struct RobotBridge::Impl {
   double max_speed;
   double deadline_fraction;
   double max_pose_age;
+  geometry::Vec2 scan_offset;
   LidarParams lidar;
   AgentPort port;
   EpochClock clock;
@@ -238,7 +243,7 @@ BridgeOutput RobotBridge::TickAt(double now, int epoch) {
                          .estimate = m.pose->position, .rho = rho};
   // A scan is used once, from epoch 1 on (the filter's first step).
   if (epoch >= 1 && m.scan.stamp > m.used_scan_stamp) {
-    m.record.scan = ToWorldBearings(m.scan.markers, m.pose->heading);
+    m.record.scan = ToWorldBearings(FromSensorToBase(m.scan.markers, m.scan_offset), m.pose->heading);
     m.record.scan_stamp = m.scan.stamp;
     m.used_scan_stamp = m.scan.stamp;
   }

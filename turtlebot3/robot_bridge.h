@@ -79,6 +79,10 @@ struct BridgeSettings {
   std::optional<double> epoch_origin;
   /// A pose older than this at the tick is not used (s); unset: Δt / 2.
   std::optional<double> max_pose_age;
+  /// Where the LiDAR sits in base_footprint (m; the Burger's base_scan by default): its
+  /// markers are measured from the base (FromSensorToBase) before the filter sees them.
+  double scan_offset_x = -0.032;
+  double scan_offset_y = 0.0;
 };
 
 /// The agent a bridge runs and what it needs to know of its team (bridge_agent.h).

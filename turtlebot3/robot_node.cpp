@@ -15,7 +15,8 @@
 /// topic the team shares; a relay, e.g. the simulator's, splits them). Private parameters (a YAML per robot, see
 /// turtlebot3/config/): ~team (the team file, `cuv team`; cuvtrack_protocol_node: ~scenario),
 /// ~robot_id, ~lidar (lds01 | lds02), ~log (file for the checker), ~cmd_rate (20 Hz), ~deadline_fraction (0.8 of
-/// Δt), ~epoch_origin (t₀ in s, default Δt), ~max_pose_age (s, default Δt / 2), and the
+/// Δt), ~epoch_origin (t₀ in s, default Δt), ~max_pose_age (s, default Δt / 2),
+/// ~scan_offset_x, ~scan_offset_y (the LiDAR in base_footprint: −0.032, 0 m, the Burger's), and the
 /// flight recorder (flight_recorder.h): ~record (true), ~record_dir (the directory of the
 /// parts; default $ROS_HOME/cuvtrack_records, ROS_HOME defaulting to ~/.ros),
 /// ~record_part_bytes (8 MiB), ~record_max_bytes (64 MiB).
@@ -232,6 +233,8 @@ BridgeSettings ReadSettings(ros::NodeHandle& pnh) {
   pnh.param<std::string>("log", s.log, "");
   pnh.param<double>("deadline_fraction", s.deadline_fraction, s.deadline_fraction);
   s.epoch_origin = OptionalDouble(pnh, "epoch_origin");
+  pnh.param<double>("scan_offset_x", s.scan_offset_x, s.scan_offset_x);
+  pnh.param<double>("scan_offset_y", s.scan_offset_y, s.scan_offset_y);
   s.max_pose_age = OptionalDouble(pnh, "max_pose_age");
   s.record = ReadRecordSettings(pnh);
   return s;

@@ -20,8 +20,8 @@ namespace cuvtrack::tb3 {
 using geometry::Vec2;
 
 struct SimBridge::Impl {
-  Impl(sim::SimScenario scenario, double duration, const std::string& lidar_name, const std::string& log_path)
-      : s(std::move(scenario)), world(sim::MakeInitialWorld(s)), targets(s, world.target_rng),
+  Impl(sim::SimScenario scenario, double duration, const std::string& lidar_name, const std::string& log_path, Vec2 offset)
+      : s(std::move(scenario)), scan_offset(offset), world(sim::MakeInitialWorld(s)), targets(s, world.target_rng),
         sensor(s.filter.sensor, s.filter.grid.resolution) {
     if (lidar_name != "lds01" && lidar_name != "lds02") throw std::invalid_argument("lidar must be lds01 or lds02");
     lidar = lidar_name == "lds02" ? Lds02() : Lds01();
@@ -39,6 +39,7 @@ struct SimBridge::Impl {
   }
 
   sim::SimScenario s;
+  Vec2 scan_offset;
   sim::InitialWorld world;
   sim::TargetTruth targets;
   phd::SensorModel sensor;
@@ -52,8 +53,9 @@ struct SimBridge::Impl {
   std::int64_t lost = 0;
 };
 
-SimBridge::SimBridge(const std::string& scenario_path, double duration, const std::string& lidar, const std::string& log_path)
-    : impl_(std::make_unique<Impl>(sim::ReadSimScenario(scenario_path), duration, lidar, log_path)) {}
+SimBridge::SimBridge(const std::string& scenario_path, double duration, const std::string& lidar, const std::string& log_path,
+                     double scan_offset_x, double scan_offset_y)
+    : impl_(std::make_unique<Impl>(sim::ReadSimScenario(scenario_path), duration, lidar, log_path, Vec2(scan_offset_x, scan_offset_y))) {}
 
 SimBridge::~SimBridge() = default;
 
@@ -135,7 +137,8 @@ std::vector<SimRobotSensing> SimBridge::Sense(int epoch, double time) {
         blobs.push_back(q + z.range * Vec2(std::cos(z.bearing), std::sin(z.bearing)));
       }
     }
-    RenderedScan scan = RenderScan(q, r.heading, m.s.width, m.s.height, blobs, m.lidar, beams());
+    const Vec2 sensor = q + Eigen::Rotation2Dd(r.heading) * m.scan_offset;
+    RenderedScan scan = RenderScan(sensor, r.heading, m.s.width, m.s.height, blobs, m.lidar, beams());
     r.ranges = std::move(scan.ranges);
     r.intensities = std::move(scan.intensities);
     out.push_back(std::move(r));

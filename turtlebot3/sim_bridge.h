@@ -27,8 +27,10 @@ struct SimRobotSensing {
 
 class SimBridge {
  public:
-  /// duration ≤ 0: the scenario's. lidar: "lds01" or "lds02". log_path may be empty.
-  SimBridge(const std::string& scenario_path, double duration, const std::string& lidar, const std::string& log_path);
+  /// duration ≤ 0: the scenario's. lidar: "lds01" or "lds02". log_path may be empty. The
+  /// LiDAR renders its scan from scan_offset (base frame, m; the Burger's by default).
+  SimBridge(const std::string& scenario_path, double duration, const std::string& lidar, const std::string& log_path,
+            double scan_offset_x = -0.032, double scan_offset_y = 0.0);
   ~SimBridge();
   SimBridge(const SimBridge&) = delete;
   SimBridge& operator=(const SimBridge&) = delete;

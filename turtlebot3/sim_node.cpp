@@ -13,6 +13,7 @@
 /// ~scenario, ~duration (s, default the scenario's), ~substeps (10), ~lidar (lds01 | lds02),
 /// ~log (world records for the checker), ~epoch_timeout (wall s, 20), ~lockstep (true),
 /// ~real_time_factor (0: as fast as the team goes; r > 0: at most r simulated s per wall s),
+/// ~scan_offset_x, ~scan_offset_y (the LiDAR in base_footprint, m: −0.032, 0, the Burger's),
 /// ~relay (false: the robots share /cuvtrack/radio; true: they send on /cuvtrack/radio_tx and
 /// the simulator delivers each message to /tb3_<i>/cuvtrack/radio_rx of the robots in radio
 /// range, losing each copy with probability ~loss, drawn from ~relay_seed: SimBridge::
@@ -246,7 +247,7 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   std::string scenario, lidar, log;
-  double duration = 0.0;
+  double duration = 0.0, scan_offset_x = -0.032, scan_offset_y = 0.0;
   cuvtrack::tb3::Options options;
   pnh.param<std::string>("scenario", scenario, "");
   pnh.param<double>("duration", duration, 0.0);
@@ -258,12 +259,14 @@ int main(int argc, char** argv) {
   pnh.param<double>("real_time_factor", options.real_time_factor, 0.0);
   pnh.param<double>("command_timeout", options.command_timeout, 0.5);
   pnh.param<bool>("relay", options.relay, false);
+  pnh.param<double>("scan_offset_x", scan_offset_x, scan_offset_x);
+  pnh.param<double>("scan_offset_y", scan_offset_y, scan_offset_y);
   pnh.param<double>("loss", options.loss, 0.0);
   pnh.param<int>("relay_seed", options.relay_seed, 1);
   try {
     if (options.substeps < 1) throw std::invalid_argument("~substeps must be at least 1");
     if (!(options.loss >= 0.0 && options.loss <= 1.0)) throw std::invalid_argument("~loss must lie in [0, 1]");
-    cuvtrack::tb3::SimBridge world(scenario, duration, lidar, log);
+    cuvtrack::tb3::SimBridge world(scenario, duration, lidar, log, scan_offset_x, scan_offset_y);
     cuvtrack::tb3::SimNode node(nh, world, options);
     return node.Run() ? 0 : 1;
   } catch (const std::exception& e) {

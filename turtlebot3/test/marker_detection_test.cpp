@@ -102,5 +102,19 @@ TEST(ScanRender, NarrowMarkerLightsOneBeam) {
   EXPECT_NEAR(z[0].range, 6.0, 1e-5);
 }
 
+// A marker 1 m ahead of a LiDAR mounted 3.2 cm behind the base is 0.968 m ahead of the base;
+// one 1 m to the LiDAR's left is at atan2(1, −0.032) from the base. No offset: the same bits.
+TEST(MarkerDetection, MeasuresFromTheBaseNotTheLidar) {
+  const std::vector<phd::Measurement> scan = {{1.0, 0.0}, {1.0, std::numbers::pi / 2.0}};
+  const std::vector<phd::Measurement> base = FromSensorToBase(scan, Vec2(kBurgerScanOffsetX, 0.0));
+  EXPECT_DOUBLE_EQ(base[0].range, 0.968);
+  EXPECT_DOUBLE_EQ(base[0].bearing, 0.0);
+  EXPECT_DOUBLE_EQ(base[1].range, std::hypot(1.0, 0.032));
+  EXPECT_DOUBLE_EQ(base[1].bearing, std::atan2(1.0, -0.032));
+  const std::vector<phd::Measurement> same = FromSensorToBase(scan, Vec2::Zero());
+  EXPECT_EQ(same[1].range, 1.0);
+  EXPECT_EQ(same[1].bearing, std::numbers::pi / 2.0);
+}
+
 }  // namespace
 }  // namespace cuvtrack::tb3
