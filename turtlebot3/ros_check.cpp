@@ -14,8 +14,11 @@
 /// rendered 360-beam lidar and marker detection instead of the sensor model's draws) and the
 /// motion (a unicycle arc within the Burger's limits instead of the holonomic step).
 ///
-/// Usage: cuvtrack_ros_check <scenario.json> <steps> <ospa tolerance> <world log> <robot log>…
-/// Prints one line of numbers; exit status 0 when every check holds.
+/// Usage: cuvtrack_ros_check [--lossy] <scenario.json> <steps> <ospa tolerance> <world log> <robot log>…
+/// Prints one line of numbers; exit status 0 when every check holds. --lossy (a run over a relay
+/// that loses messages, with degraded epochs) keeps the logs', the collision and the OSPA checks
+/// and drops those that only a lossless lockstep run meets: the bitwise filter, fresh inputs,
+/// certified cells and the epoch-0 equality.
 
 #include <bit>
 #include <cstdio>
@@ -61,8 +64,13 @@ void ReadLog(const std::string& path, Logs* logs) {
 bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 int Check(int argc, char** argv) {
+  const bool lossy = argc > 1 && std::string(argv[1]) == "--lossy";
+  if (lossy) {
+    --argc;
+    ++argv;
+  }
   if (argc < 6) {
-    std::cerr << "usage: cuvtrack_ros_check <scenario.json> <steps> <ospa tolerance> <world log> <robot log>...\n";
+    std::cerr << "usage: cuvtrack_ros_check [--lossy] <scenario.json> <steps> <ospa tolerance> <world log> <robot log>...\n";
     return 2;
   }
   sim::SimScenario scenario = sim::ReadSimScenario(argv[1]);
@@ -136,8 +144,8 @@ int Check(int argc, char** argv) {
       "ball_overlap_pair_steps %lld contact_pair_steps %lld min_ball_gap %.4f start_mismatches %d ospa_ros %.4f ospa_virtual %.4f\n",
       ospa_count, missing, logs.malformed, mismatched_epochs, stale, uncertified, static_cast<long long>(c.ball_overlap_pair_steps),
       static_cast<long long>(c.contact_pair_steps), c.min_ball_gap, start_mismatches, ospa_ros, ospa_virtual);
-  const bool ok = missing == 0 && logs.malformed == 0 && mismatched_epochs == 0 && stale == 0 && uncertified == 0 &&
-                  start_mismatches == 0 && c.ball_overlap_pair_steps == 0 &&
+  const bool exact = mismatched_epochs == 0 && stale == 0 && uncertified == 0 && start_mismatches == 0;
+  const bool ok = missing == 0 && logs.malformed == 0 && (lossy || exact) && c.ball_overlap_pair_steps == 0 &&
                   c.contact_pair_steps == 0 && ospa_count == steps && std::abs(ospa_ros - ospa_virtual) <= tolerance;
   return ok ? 0 : 1;
 }

@@ -309,8 +309,18 @@ def check_pause(args, work, launch, failures):
 def check_loss(args, work, launch, failures):
     """5 % of the radio's copies lost by the relay: the robots pull what they miss, end what
     still stalls at its deadline, and keep tracking: every robot completes at least 35 of the
-    40 epochs with no ball overlap."""
+    40 epochs with no ball overlap or contact, and the mean OSPA lies within the lossless run's
+    tolerance of the virtual network's (cuvtrack_ros_check --lossy)."""
     records, c, _ = run_faulted(args, work, launch, "loss", lambda nodes, logs: None, failures, loss=0.05)
+    directory = os.path.join(work, "loss")
+    check = subprocess.run(
+        # Epochs 1-39: the run ends while epoch 40 may still be under way.
+        [os.path.join(args.bin, "cuvtrack_ros_check"), "--lossy", args.scenario, "39", str(args.ospa_tolerance),
+         os.path.join(directory, "world.log")] + [os.path.join(directory, f"robot_{k}.log") for k in range(args.robots)],
+        capture_output=True, text=True)
+    print("loss", check.stdout.strip())
+    if check.returncode != 0:
+        failures.append("loss: cuvtrack_ros_check --lossy failed: " + (check.stdout + check.stderr).strip())
     overlaps, pairs = ball_overlaps(records, range(args.robots))
     print("loss: epochs", [c[k].get("epochs") for k in range(args.robots)], "pulls", [c[k].get("pulls") for k in range(args.robots)],
           "deadlines", [c[k].get("deadlines") for k in range(args.robots)], f"ball overlaps {overlaps} of {pairs}")
