@@ -151,7 +151,7 @@ geometry::RobotCells RobotAgent::CellsOf(const std::map<std::int32_t, geometry::
   geometry::Polygon start;
   if (before != knowledge_.end() && before->second.output) start = before->second.output->cells.cuv;
   geometry::RobotCells cells = geometry::ComputeRobotCellsFrom(*config_.environment, robots, static_cast<std::size_t>(self - robots.begin()),
-                                                               start, config_.b_buffer);
+                                                               start, config_.seeded_bug == SeededBug::kBufferTooSmall ? 0.0 : config_.b_buffer);
   if (baseline) cells.car.reset();
   return cells;
 }

@@ -23,7 +23,7 @@ std::vector<Polygon> RobotAgent::LowerOverlapCells() const {
   const Knowledge& k = knowledge_.at(epoch_);
   std::vector<Polygon> lower;
   for (const std::int32_t j : k.output->overlap_neighbors) {
-    if (j < config_.id) lower.push_back(k.cells.at(j));
+    if (j < config_.id && config_.seeded_bug != SeededBug::kDesignatesOverlaps) lower.push_back(k.cells.at(j));
   }
   return lower;
 }
@@ -100,6 +100,7 @@ void RobotAgent::StartPhdStep(Outbox* out) {
   EpochOutput& o = *now.output;
   o.suppliers = *walk_.result(WalkKey(epoch_, config_.id, kPreviousCells));
   agent::ids::Erase(&o.suppliers, config_.id);
+  if (config_.seeded_bug == SeededBug::kSupplierDropped && !o.suppliers.empty()) o.suppliers.pop_back();
   o.scan_holders = *walk_.result(WalkKey(epoch_, config_.id, kCurrentCells));
   o.customers = CustomersOfOldCell();
   o.holder_scans = ScansOnOwnCell();
@@ -112,7 +113,9 @@ void RobotAgent::StartPhdStep(Outbox* out) {
     // A robot heard again after a silence held its copies apart from ours: it counts as
     // unclean this epoch, and the next epoch's neighbours re-gather too.
     const std::vector<std::int32_t>& heard_before = knowledge_.at(epoch_ - 1).output->heard;
-    for (const std::int32_t j : o.heard) now.unclean = now.unclean || !agent::ids::Contains(heard_before, j);
+    for (const std::int32_t j : o.heard) {
+      if (config_.seeded_bug != SeededBug::kRegatherLastHeardOnly || j == o.heard.back()) now.unclean = now.unclean || !agent::ids::Contains(heard_before, j);
+    }
     plan.regather = (LastEpochUnclean() || !now.unclean_peers.empty() || now.unclean) && config_.seeded_bug != SeededBug::kRegatherSkipped;
     o.regathered = plan.regather;
   }

@@ -22,6 +22,13 @@ enum class SeededBug : std::uint8_t {
   kRegatherSkipped,     ///< No re-gather after an unclean epoch: copies stay apart.
   kCarIgnoresObstacles, ///< The CAR is not cut clear of gone robots' obstacles (finding 35).
   kTimerClosesCollection, ///< Any timer ends beacon collection, expected beacons missing or not.
+  kStaleBallOneEpochGrowth, ///< A silent robot's ball grows by one epoch's growth, whatever its age.
+  kObstacleSmallerBound,    ///< A gone robot's obstacle takes the smaller of its two bounds.
+  kRegatherLastHeardOnly,   ///< "Heard again after a silence" looks at the last robot heard only.
+  kGoneForgotten,           ///< A robot declared gone leaves no obstacle behind.
+  kBufferTooSmall,          ///< The cells and CAR are built without the buffer b (Def. 4).
+  kSupplierDropped,         ///< The highest-id supplier of the prior is left out of the gather.
+  kDesignatesOverlaps,      ///< It defers to no lower id: particles in overlaps get two designated holders.
 };
 
 /// A robot's fixed knowledge: its id, the environment, its method and parameters.

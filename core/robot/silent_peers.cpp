@@ -27,15 +27,16 @@ void RobotAgent::AddStaleBeacons(const std::map<std::int32_t, geometry::RobotEst
       // the obstacle is at least that, and never smaller than the stale ball it replaces.
       geometry::RobotEstimate obstacle = it->second.second;
       if (config_.seeded_bug != SeededBug::kObstacleUnderBound) {
-        obstacle.rho = std::max(obstacle.rho + config_.stale_beacon_epochs * growth, 3.0 * obstacle.rho + growth);
+        const double stale = obstacle.rho + config_.stale_beacon_epochs * growth, crash = 3.0 * obstacle.rho + growth;
+        obstacle.rho = config_.seeded_bug == SeededBug::kObstacleSmallerBound ? std::min(stale, crash) : std::max(stale, crash);
       }
-      if (it->first != config_.id) gone_[it->first] = obstacle;
+      if (it->first != config_.id && config_.seeded_bug != SeededBug::kGoneForgotten) gone_[it->first] = obstacle;
       it = last_beacons_.erase(it);
       continue;
     }
     if (age > 0 && it->first != config_.id && !used.contains(it->first)) {
       geometry::RobotEstimate grown = it->second.second;
-      if (config_.seeded_bug != SeededBug::kStaleBallNotGrown) grown.rho += age * growth;
+      if (config_.seeded_bug != SeededBug::kStaleBallNotGrown) grown.rho += (config_.seeded_bug == SeededBug::kStaleBallOneEpochGrowth ? 1 : age) * growth;
       silent->emplace(it->first, grown);
       stale->push_back(it->first);
     }

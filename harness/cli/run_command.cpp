@@ -156,6 +156,7 @@ int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
     checks["gone_obstacles_checked"] = result.gone_obstacles_checked;
     checks["regathers_checked"] = result.regathers_checked;
     checks["empty_cars"] = result.empty_cars;
+    for (const auto& [property, count] : result.examined) checks["examined"][property] = {{sim::ExaminedUnit(property), count}};
     checks["violations"] = nlohmann::json::array();
     for (const network::Finding& f : result.findings) checks["violations"].push_back({{"property", f.property}, {"detail", f.detail}});
     metrics["checks"] = std::move(checks);

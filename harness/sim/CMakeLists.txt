@@ -2,6 +2,8 @@
 # around the agents, the scenario format of `cuv run` and `cuv sweep`.
 add_library(cuvtrack_sim STATIC
   closed_loop.cpp
+  loop_examined.cpp
+  silence_oracle.cpp
   recorded_run.cpp
   sim_scenario.cpp
   sweep.cpp
@@ -24,6 +26,7 @@ cuvtrack_add_test(sim_test unit
   test/closed_loop_test.cpp
   test/closed_loop_faults_test.cpp
   test/silent_peers_test.cpp
+  test/loop_checks_test.cpp
   test/timer_choices_test.cpp
   test/network_faults_test.cpp
   test/sweep_test.cpp

@@ -18,6 +18,8 @@
 #include "harness/network/phd_model.h"
 #include "harness/network/scheduler.h"
 #include "harness/network/strict_json.h"
+#include "harness/sim/loop_examined.h"
+#include "harness/sim/silence_oracle.h"
 
 namespace cuvtrack::sim {
 namespace {
@@ -90,7 +92,8 @@ std::vector<std::string> LoopPropertyNames() {
   std::vector<std::string> names = {kCarSeparation,         kCellsMatchCentralized,        kCuvCoverage,
                                     network::kDeadlockFree, kExchangeSetsComplete,         network::kNoDoubleCounting,
                                     network::kParticlesConserved, network::kPhdMatchesCentralized, kEpochsProgress,
-                                    kMassAccounted,         kCrashCoverage, kSilentBounds, kGoneObstacleClear, kRegatherConverges};
+                                    kMassAccounted,         kCrashCoverage, kSilentBounds, kGoneObstacleClear, kRegatherConverges,
+                                    kSilenceBound};
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -140,6 +143,10 @@ ClosedLoop::ClosedLoop(std::shared_ptr<const SimScenario> scenario, LoopOptions 
   reached_.assign(static_cast<std::size_t>(n_), false);
   if (Checking(network::kPhdMatchesCentralized) && phd_) oracle_filter_.emplace(s.filter);
   if (Checking(network::kPhdMatchesCentralized) && phd_ && options_.faults.any()) reference_filter_.emplace(s.filter);
+  // Zero counts are reported too: a check that examined nothing shows as such.
+  for (const std::string& p : options_.checks) check_stats_.examined.emplace(p, 0);
+  planned_before_.assign(static_cast<std::size_t>(n_), 0);
+  last_heard_.resize(static_cast<std::size_t>(n_));
 }
 
 std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
@@ -175,6 +182,11 @@ std::vector<std::unique_ptr<agent::Agent>> ClosedLoop::MakeAgents() const {
 
 bool ClosedLoop::Checking(const char* property) const {
   return std::find(options_.checks.begin(), options_.checks.end(), property) != options_.checks.end();
+}
+
+void ClosedLoop::Examine(const char* property, std::int64_t count) {
+  const auto it = check_stats_.examined.find(property);
+  if (it != check_stats_.examined.end()) it->second += count;
 }
 
 void ClosedLoop::AddFinding(const char* property, std::string detail) {
@@ -251,6 +263,8 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
   complete_now_ = !CutAt(epoch_) && all_heard;
   for (const robot::RobotAgent* r : robots) {
     if (!Alive(r->id())) continue;
+    Examine(network::kDeadlockFree);
+    Examine(kEpochsProgress);
     if (!r->finished() || r->epoch() != epoch_) {
       // Nothing is in flight and the robot still waits, past its deadline if it had one: the
       // run cannot go on.
@@ -434,6 +448,11 @@ void ClosedLoop::SimulateStep(const std::vector<const robot::RobotAgent*>& robot
 void ClosedLoop::Finish(const std::vector<const robot::RobotAgent*>& robots) {
   const SimScenario& s = *scenario_;
   TrialMetrics& m = result_.metrics;
+  std::vector<std::string> must;
+  for (const std::string& p : PropertiesThatMustExamine(s, options_.faults, steps_)) {
+    if (Checking(p.c_str())) must.push_back(p);
+  }
+  for (network::Finding& f : UnexaminedFindings(must, check_stats_.examined)) AddFinding(f.property.c_str(), std::move(f.detail));
   m.collisions = collisions_.stats();
   m.uncertified_cells = check_stats_.uncertified_cells;
   if (phd_) {
@@ -482,6 +501,7 @@ void ClosedLoop::Check(const std::vector<const robot::RobotAgent*>& robots) {
   CheckSafety(robots);
   if (Checking(kCrashCoverage)) CheckCrashCoverage(robots);
   CheckSilentPeers(robots);
+  if (options_.faults.any() && Checking(kSilenceBound)) CheckSilenceBound(robots);
   if (phd_ && Checking(kRegatherConverges)) CheckRegather();
 }
 
@@ -498,6 +518,7 @@ void ClosedLoop::CheckSilentPeers(const std::vector<const robot::RobotAgent*>& r
       if (j < 0 || j >= n_) continue;
       if (bounds) {
         ++check_stats_.silent_balls_checked;
+        Examine(kSilentBounds);
         // A live robot's estimate ball must lie inside; a crashed one has no estimate, but
         // stands at its true position.
         const double reach = Alive(j) ? (estimates_[j] - ball.position).norm() + rho_[j] : (truth_[j] - ball.position).norm();
@@ -508,6 +529,7 @@ void ClosedLoop::CheckSilentPeers(const std::vector<const robot::RobotAgent*>& r
       }
       if (clear && car && agent::ids::Contains(o.gone, j)) {
         ++check_stats_.gone_obstacles_checked;
+        Examine(kGoneObstacleClear);
         const double gap = (geometry::ClosestPoint(*car, ball.position) - ball.position).norm();
         // The CAR touches B(e, R + ρ_i) at most (it is cut by a tangent half-plane): allow rounding.
         if (gap < (ball.rho + rho_[k]) * (1.0 - 1e-9)) {
@@ -529,6 +551,7 @@ void ClosedLoop::CheckRegather() {
   ++complete_epochs_since_incomplete_;
   if (!any_incomplete_ || complete_epochs_since_incomplete_ < kRegatherEpochs) return;
   ++check_stats_.regathers_checked;
+  Examine(kRegatherConverges);
   if (!copies_agree_) {
     AddFinding(kRegatherConverges, "epoch " + std::to_string(epoch_) + ": the copies of some particle still differ " +
                                        std::to_string(complete_epochs_since_incomplete_) + " complete epochs after the last incomplete one");
@@ -557,6 +580,7 @@ void ClosedLoop::CheckLedger(const std::vector<const robot::RobotAgent*>& robots
     const agent::PhdAgent& p = *robots[k]->phd();
     for (const std::int32_t id : p.particle_ids()) held[static_cast<std::size_t>(id)] = 1;
     if (p.completed_epochs() != epoch_) continue;  // no filter step yet (it joined late)
+    Examine(kMassAccounted);
     const agent::PhdStepRecord& r = p.last_record();
     const std::optional<robot::DegradedEpoch>& d = robots[k]->last_output().degraded;
     // After an epoch in which someone degraded, an unannounced cell or a designation nobody
@@ -582,6 +606,7 @@ void ClosedLoop::CheckLedger(const std::vector<const robot::RobotAgent*>& robots
 void ClosedLoop::CheckCrashCoverage(const std::vector<const robot::RobotAgent*>& robots) {
   const network::FaultSpec& f = options_.faults;
   if (!f.crash || epoch_ < f.crash->epoch + kSilentEpochs || !complete_now_ || f.crash->robot >= n_) return;
+  Examine(kCrashCoverage);
   double area = 0.0;
   bool holds_crashed = false;
   for (int k = 0; k < n_; ++k) {
@@ -629,6 +654,7 @@ void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots)
       continue;
     }
     ++check_stats_.certified_cells_checked;
+    Examine(kCellsMatchCentralized);
     // Cut off from some robots, a robot can only know the diagram of those it can hear.
     std::vector<geometry::RobotCells> side;
     if (cut) side = CentralCells(k, baseline);
@@ -658,6 +684,7 @@ void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots)
     for (int k = 0; k < n_; ++k) {
       const robot::EpochOutput& o = robots[k]->last_output();
       const agent::PhdStepPlan& p = plans[k];
+      Examine(kExchangeSetsComplete);
       const auto compare = [&](const char* what, const std::vector<std::int32_t>& got, const std::vector<std::int32_t>& want) {
         if (got != want) {
           AddFinding(kExchangeSetsComplete, At(epoch_, k) + ": " + what + " " + IdList(got) + ", brute force " + IdList(want));
@@ -688,6 +715,7 @@ void ClosedLoop::CheckFilter(const std::vector<const robot::RobotAgent*>& robots
     oracle_filter_->Step(scans);
     const std::span<const double> expected = oracle_filter_->weights();
     const bool comparable = complete_now_ && copies_agree_before_;
+    if (comparable) Examine(network::kPhdMatchesCentralized);
     const bool equal = std::equal(expected.begin(), expected.end(), weights_.begin(), weights_.end(), SameBits);
     if (comparable && !equal) {
       AddFinding(network::kPhdMatchesCentralized, "epoch " + std::to_string(epoch_) + ": the team's PHD differs from the centralized filter");
@@ -716,6 +744,8 @@ void ClosedLoop::CheckFilter(const std::vector<const robot::RobotAgent*>& robots
     const agent::PhdAgent& p = *robots[k]->phd();
     if (p.history().empty()) continue;
     const agent::PhdStepRecord& r = p.history().back();
+    if (double_counting) Examine(network::kNoDoubleCounting, static_cast<std::int64_t>(r.ids.size()));
+    if (conserved) Examine(network::kParticlesConserved);
     for (std::size_t j = 0; j < r.ids.size(); ++j) {
       const auto id = static_cast<std::size_t>(r.ids[j]);
       ++holders[id];
@@ -748,33 +778,66 @@ void ClosedLoop::CheckFilter(const std::vector<const robot::RobotAgent*>& robots
 
 void ClosedLoop::CheckSafety(const std::vector<const robot::RobotAgent*>& robots) {
   if (scenario_->method != Method::kCuv) return;
-  bool all_cars = true;
+  std::vector<char> planned(static_cast<std::size_t>(n_), 0);
   for (int k = 0; k < n_; ++k) {
     if (!Alive(k)) continue;
     const robot::EpochOutput& o = robots[k]->last_output();
-    if (Checking(kCuvCoverage) && !geometry::Contains(o.cells.cuv, truth_[k])) {
-      AddFinding(kCuvCoverage, At(epoch_, k) + ": the true position lies outside C_i");
+    if (Checking(kCuvCoverage)) {
+      Examine(kCuvCoverage);
+      if (!geometry::Contains(o.cells.cuv, truth_[k])) AddFinding(kCuvCoverage, At(epoch_, k) + ": the true position lies outside C_i");
     }
     // A robot that held at its deadline planned no motion in a CAR: Prop. 2 does not cover it.
     const bool held = o.degraded && o.command.velocity == Vec2::Zero() && o.degraded->stage != "done";
-    if (held) all_cars = false;
-    if (!(o.safety_cells ? o.safety_cells->car : o.cells.car)) {
-      all_cars = false;
-      ++check_stats_.empty_cars;
-    }
+    const bool car = (o.safety_cells ? o.safety_cells->car : o.cells.car).has_value();
+    if (!car) ++check_stats_.empty_cars;
+    planned[k] = !held && car ? 1 : 0;
   }
-  if (Checking(kCarSeparation) && epoch_ >= 1 && all_cars_before_) {
-    // Prop. 2: every robot planned inside a non-empty CAR at t − 1, so the balls are disjoint now.
+  if (Checking(kCarSeparation) && epoch_ >= 1) {
+    // Prop. 2, pair by pair: two robots that both planned inside non-empty CARs at t − 1 have
+    // disjoint balls now, whatever the others did (a robot that held elsewhere does not excuse
+    // the pair, so a held robot no longer switches the check off for the whole team).
     for (int a = 0; a < n_; ++a) {
       for (int b = a + 1; b < n_; ++b) {
+        if (!Alive(a) || !Alive(b) || planned_before_[a] == 0 || planned_before_[b] == 0) continue;
+        Examine(kCarSeparation);
         if ((estimates_[a] - estimates_[b]).norm() <= rho_[a] + rho_[b]) {
           AddFinding(kCarSeparation, "epoch " + std::to_string(epoch_) + ": the balls of robots " + std::to_string(a) + " and " +
-                                         std::to_string(b) + " overlap although every CAR was non-empty");
+                                         std::to_string(b) + " overlap although both planned in non-empty CARs");
         }
       }
     }
   }
-  all_cars_before_ = all_cars;
+  planned_before_ = std::move(planned);
+}
+
+void ClosedLoop::CheckSilenceBound(const std::vector<const robot::RobotAgent*>& robots) {
+  const SilenceModel model{.step = scenario_->robots.max_speed * scenario_->time_step,
+                           .buffer = std::max(result_.metrics.b_buffer, DefaultBuffer(errors_)),
+                           .silent_epochs = kSilentEpochs};
+  for (int k = 0; k < n_; ++k) {
+    if (!Alive(k) || !robots[k]->epoch_done() || robots[k]->last_output().epoch != epoch_) continue;
+    const robot::EpochOutput& o = robots[k]->last_output();
+    for (const auto& [j, last] : last_heard_[k]) {
+      if (agent::ids::Contains(o.heard, j)) continue;
+      const int age = epoch_ - last.first;
+      const geometry::RobotEstimate bound = SilenceBound(last.second, age, model);
+      Examine(kSilenceBound);
+      const auto used = std::find_if(o.silent_balls.begin(), o.silent_balls.end(), [j](const auto& b) { return b.id == j; });
+      const std::string who = At(epoch_, k) + ": robot " + std::to_string(j) + ", silent " + std::to_string(age) + " epochs";
+      if (used == o.silent_balls.end()) {
+        AddFinding(kSilenceBound, who + ", has no ball; it can be within " + std::to_string(bound.rho) + " of its last beacon");
+      } else if (!BallHolds(*used, bound)) {
+        AddFinding(kSilenceBound, who + ", has a ball of radius " + std::to_string(used->rho) + " at " +
+                                      std::to_string((used->position - bound.position).norm()) + " from its last beacon; it can be within " +
+                                      std::to_string(bound.rho) + " of it");
+      }
+    }
+    // The world's estimate and ρ of each robot heard, not the beacon's (a robot misreporting
+    // them is what the bound must catch).
+    for (const std::int32_t j : o.heard) {
+      if (j >= 0 && j < n_) last_heard_[k].insert_or_assign(j, std::make_pair(epoch_, geometry::RobotEstimate{j, estimates_[j], rho_[j]}));
+    }
+  }
 }
 
 void ClosedLoop::AppendState(std::string* out) const {
@@ -789,6 +852,16 @@ void ClosedLoop::AppendState(std::string* out) const {
   w.U8(any_incomplete_ ? 1 : 0);
   w.U8(complete_before_ ? 1 : 0);
   w.U8(copies_agree_ ? 1 : 0);
+  if (options_.faults.any()) {
+    // What the silence bound will demand next (kSilenceBound): absent without faults.
+    for (const auto& heard : last_heard_) {
+      w.U32(static_cast<std::uint32_t>(heard.size()));
+      for (const auto& [j, last] : heard) {
+        w.I32(j);
+        w.I32(last.first);
+      }
+    }
+  }
   WritePoints(w, truth_);
   WritePoints(w, estimates_);
   for (const LocalizationError& e : errors_) {

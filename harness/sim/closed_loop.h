@@ -17,6 +17,7 @@
 
 #include <array>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <random>
@@ -65,6 +66,12 @@ inline constexpr const char* kGoneObstacleClear = "gone_obstacle_clear";
 /// an incomplete one (the first: a robot heard again is unclean; the second: its neighbours
 /// re-gather with it), every live copy of every particle has the same weight, bit for bit.
 inline constexpr const char* kRegatherConverges = "regather_converges";
+/// Under faults, computed from the world and not from the robot code (silence_oracle.h): for
+/// every robot j a live robot k heard before but not now, k keeps a ball for j (among
+/// robot::EpochOutput::silent_balls) that holds where j can be: B(e₀, ρ_j + a (v_max Δt + b))
+/// a epochs after the beacon e₀ it last heard, and once j is declared gone the crash bound
+/// B(e₀, 3ρ_j + v_max Δt) and the last of those balls. No ball at all is a finding too.
+inline constexpr const char* kSilenceBound = "silence_bound";
 /// Complete epochs within which the copies must agree again (kRegatherConverges).
 inline constexpr int kRegatherEpochs = 2;
 /// Under faults, the epochs a silent robot still shapes its neighbours' cells (its last beacon
@@ -138,6 +145,10 @@ struct LoopCheckStats {
   std::int64_t certified_beyond_assumption = 0;
   std::int64_t gone_obstacles_checked = 0;
   std::int64_t regathers_checked = 0;
+  /// What each checked property examined (its unit: ExaminedUnit), zero included; a property
+  /// that examined nothing where the run's world gave it something is a finding
+  /// (PropertiesThatMustExamine).
+  std::map<std::string, std::int64_t> examined;
   /// Tracking, with phd_matches_centralized checked: for each episode of incomplete epochs
   /// (someone degraded, or a cut), the epochs from its last incomplete epoch until the team's
   /// PHD was again bitwise the centralized filter's step from the team's prior, every copy of
@@ -197,6 +208,9 @@ class ClosedLoop final : public network::Driver {
   void CheckCrashCoverage(const std::vector<const robot::RobotAgent*>& robots);
   void CheckSilentPeers(const std::vector<const robot::RobotAgent*>& robots);
   void CheckRegather();
+  void CheckSilenceBound(const std::vector<const robot::RobotAgent*>& robots);
+  // Counts what `property` examined, when it is checked.
+  void Examine(const char* property, std::int64_t count = 1);
   void MeasureReconvergence(const std::vector<phd::SensorScan>& scans);
   // True when a partition holds at `epoch`, or a robot crashes then.
   [[nodiscard]] bool CutAt(int epoch) const;
@@ -237,7 +251,11 @@ class ClosedLoop final : public network::Driver {
   // Oracles.
   std::optional<phd::PhdFilter> oracle_filter_;
   std::vector<geometry::Polygon> oracle_owned_;  // the centralized owned cells of the last epoch
-  bool all_cars_before_ = false;
+  // Per robot: it planned its motion of the last epoch inside a non-empty CAR (car_separation).
+  std::vector<char> planned_before_;
+  // kSilenceBound, under faults: per robot k, the beacon (estimate, ρ) of each robot it heard,
+  // as the world gave it, with the epoch of the last time k heard it.
+  std::vector<std::map<int, std::pair<int, geometry::RobotEstimate>>> last_heard_;
   bool beacon_timers_ = false;    // the beacon timers of epoch_ went out
   int early_timers_ = 0;          // timers the explorer fired ahead of quiescence (TimerChoices)
   // The delivery report, kept as an oracle (NoBeaconUnheard).

@@ -86,6 +86,7 @@ TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
   result.certified_beyond_assumption = done.check_stats().certified_beyond_assumption;
   result.gone_obstacles_checked = done.check_stats().gone_obstacles_checked;
   result.regathers_checked = done.check_stats().regathers_checked;
+  result.examined = done.check_stats().examined;
   result.reconvergence_epochs = done.check_stats().reconvergence_epochs;
   result.unconverged = done.check_stats().unconverged;
   result.max_divergence = done.check_stats().max_divergence;

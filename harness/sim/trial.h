@@ -16,7 +16,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -145,6 +147,7 @@ struct TrialResult {
   std::int64_t certified_beyond_assumption = 0; ///< LoopCheckStats::certified_beyond_assumption.
   std::int64_t gone_obstacles_checked = 0;
   std::int64_t regathers_checked = 0;
+  std::map<std::string, std::int64_t> examined;  ///< LoopCheckStats::examined.
   std::int64_t timer_rounds = 0;
   std::int64_t pulls = 0;
   std::int64_t resent_messages = 0;

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kLoopProperties = {
     "car_separation", "cells_match_centralized", "crash_coverage",      "cuv_coverage",        "deadlock_free",          "epochs_progress",
     "exchange_sets_complete", "gone_obstacle_clear", "mass_accounted", "no_double_counting", "particles_conserved", "phd_matches_centralized",
-    "regather_converges", "silent_bounds"};
+    "regather_converges", "silence_bound", "silent_bounds"};
 
 TEST(RobotLoopIntegration, QuickstartIsByteIdenticalUnderRandomAndPctDelivery) {
   const fs::path dir = FreshDirectory("robot_loop_run");
@@ -39,6 +39,8 @@ TEST(RobotLoopIntegration, QuickstartIsByteIdenticalUnderRandomAndPctDelivery) {
     EXPECT_EQ(metrics["strategy"], order[1]);
     EXPECT_EQ(metrics["checks"]["properties"], nlohmann::json(kLoopProperties));
     EXPECT_EQ(metrics["checks"]["epochs_checked"], 121);
+    // What the checks examined is reported, and the CAR check looked at pairs of robots.
+    EXPECT_GT(metrics["checks"]["examined"]["car_separation"]["robot_pairs"].get<std::int64_t>(), 0) << metrics["checks"].dump();
     EXPECT_TRUE(metrics["checks"]["violations"].empty());
   }
   fs::remove_all(dir);
