@@ -16,6 +16,7 @@
 #include "harness/cli/trajectory_recorder.h"
 #include "harness/plot/plots.h"
 #include "harness/sim/closed_loop.h"
+#include "harness/sim/loop_examined.h"
 #include "harness/sim/trial.h"
 #include "harness/sim/world_models.h"
 
