@@ -140,23 +140,21 @@ TEST(LoopChecks, TheSilenceBoundHoldsAndExaminesUnderPartitionsAndCrashes) {
   EXPECT_GT(examined, 0);
 }
 
+// How often `property` fired in the runs of `spec` with seeds 1 … `seeds`, every robot `bug`.
+int Fired(const char* spec, int seeds, SeededBug bug, const char* property) {
+  int fired = 0;
+  for (int seed = 1; seed <= seeds; ++seed) fired += Count(Silent(spec, static_cast<std::uint64_t>(seed), bug), property);
+  return fired;
+}
+
+// The same runs without the bug hold the bound (TheSilenceBoundHoldsAndExamines…).
 TEST(LoopChecks, ABallGrownByOneEpochInsteadOfItsAgeIsCaught) {
-  int fired = 0;
-  for (std::uint64_t seed = 1; seed <= 2; ++seed) fired += Count(Silent("partition=0+1@2-3", seed, SeededBug::kStaleBallOneEpochGrowth), kSilenceBound);
-  EXPECT_GT(fired, 0);
+  EXPECT_GT(Fired("partition=0+1@2-3", 2, SeededBug::kStaleBallOneEpochGrowth, kSilenceBound), 0);
 }
 
-TEST(LoopChecks, AnObstacleOfTheSmallerBoundIsCaught) {
-  int fired = 0;
-  for (std::uint64_t seed = 1; seed <= 2; ++seed) fired += Count(Silent("crash=2@2", seed, SeededBug::kObstacleSmallerBound), kSilenceBound);
-  EXPECT_GT(fired, 0);
-}
+TEST(LoopChecks, AnObstacleOfTheSmallerBoundIsCaught) { EXPECT_GT(Fired("crash=2@2", 2, SeededBug::kObstacleSmallerBound, kSilenceBound), 0); }
 
-TEST(LoopChecks, AForgottenGoneRobotIsCaught) {
-  int fired = 0;
-  for (std::uint64_t seed = 1; seed <= 2; ++seed) fired += Count(Silent("crash=2@2", seed, SeededBug::kGoneForgotten), kSilenceBound);
-  EXPECT_GT(fired, 0);
-}
+TEST(LoopChecks, AForgottenGoneRobotIsCaught) { EXPECT_GT(Fired("crash=2@2", 2, SeededBug::kGoneForgotten, kSilenceBound), 0); }
 
 // Copies of particles apart after a silence must agree again within kRegatherEpochs complete
 // epochs. A robot that asks only whether the last robot it heard was silent before misses the
@@ -164,15 +162,10 @@ TEST(LoopChecks, AForgottenGoneRobotIsCaught) {
 // robots know they were cut), so it shows under loss, where a beacon lost one way leaves a robot
 // that knows nothing of it. The same runs with the correct flag converge.
 TEST(LoopChecks, ARegatherFlagFromTheLastRobotHeardIsCaught) {
-  int fired = 0, clean = 0;
   for (const char* spec : {"drop=0.2", "drop=0.3"}) {
-    for (std::uint64_t seed = 1; seed <= 30; ++seed) {
-      fired += Count(Silent(spec, seed, SeededBug::kRegatherLastHeardOnly), kRegatherConverges);
-      clean += Count(Silent(spec, seed), kRegatherConverges);
-    }
+    EXPECT_GT(Fired(spec, 30, SeededBug::kRegatherLastHeardOnly, kRegatherConverges), 0) << spec;
+    EXPECT_EQ(Fired(spec, 30, SeededBug::kNone, kRegatherConverges), 0) << spec;
   }
-  EXPECT_GT(fired, 0);
-  EXPECT_EQ(clean, 0);
 }
 
 }  // namespace
