@@ -8,6 +8,7 @@
 // out of it.
 #include <algorithm>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -51,6 +52,39 @@ TEST(LoopChecks, EveryPropertyReportsWhatItExamined) {
   EXPECT_GT(2 * r.examined.at(kCarSeparation), pairs);
   // One cuv_coverage look per robot and epoch, steps 0 … T.
   EXPECT_EQ(r.examined.at(kCuvCoverage), n * (StepCount(s) + 1));
+}
+
+// Pairs of robots whose commands of the last epoch both came from a CAR (the frame of step t
+// carries the mode of the command decided at t − 1; a held or CAR-less robot is in
+// kNoSafeRegion), and the steps in which some robot was not.
+std::pair<std::int64_t, int> PairsThatPlanned(const TrialResult& r) {
+  std::int64_t pairs = 0;
+  int held_steps = 0;
+  for (std::size_t t = 1; t < r.frames.size(); ++t) {
+    const std::vector<RobotFrame>& robots = r.frames[t].robots;
+    const auto planned = [&](std::size_t k) { return robots[k].mode != control::MotionMode::kNoSafeRegion; };
+    bool held = false;
+    for (std::size_t a = 0; a < robots.size(); ++a) {
+      held = held || !planned(a);
+      for (std::size_t b = a + 1; b < robots.size(); ++b) pairs += planned(a) && planned(b) ? 1 : 0;
+    }
+    held_steps += held ? 1 : 0;
+  }
+  return {pairs, held_steps};
+}
+
+// Under loss without retransmission some robot holds in many epochs; the other pairs are still examined (a gate on the
+// whole team's plans skipped those epochs, finding 20's check examined almost nothing here).
+TEST(LoopChecks, CarSeparationExaminesEveryPairThatPlannedWhileOthersHold) {
+  int held_steps = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const TrialResult r = test::FaultyTrial("drop=0.02", seed, R"({"retransmit": 0})");
+    const auto [pairs, held] = PairsThatPlanned(r);
+    held_steps += held;
+    EXPECT_GT(pairs, 0) << "seed " << seed;
+    EXPECT_GE(r.examined.at(kCarSeparation), pairs) << "seed " << seed;
+  }
+  EXPECT_GT(held_steps, 0) << "no robot held: this test would not tell a per-pair gate from a team-wide one";
 }
 
 TEST(LoopChecks, APropertyThatExaminedNothingIsAFinding) {
