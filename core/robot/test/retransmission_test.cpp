@@ -171,6 +171,17 @@ TEST(Retransmission, ATimerPullsEachPeerItWaitsForOnce) {
   EXPECT_EQ(robot.ignored_ticks(), 1);
 }
 
+// A node's clock may fire a round after the epoch finished: nothing is waited for, so the
+// round is ignored and counted as such, never as a round acted on.
+TEST(Retransmission, ATimerAfterTheEpochFinishedIsIgnored) {
+  RobotAgent robot(Config(0));
+  test::HearEpoch(robot, 0, Vec2(2, 2), {{1, Vec2(3, 9), 0.2}});
+  ASSERT_TRUE(robot.finished());
+  EXPECT_TRUE(robot.OnTick(EncodeTimer(0, 0, 1)).empty());
+  EXPECT_EQ(robot.timer_rounds(), 0);
+  EXPECT_EQ(robot.ignored_ticks(), 1);
+}
+
 TEST(Retransmission, APullIsAnsweredFromTheLogOfThisEpoch) {
   RobotAgent robot(Config(0));
   (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 0, .estimate = Vec2(2, 2), .rho = 0.2}));
