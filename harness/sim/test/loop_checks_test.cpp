@@ -188,7 +188,17 @@ TEST(LoopChecks, ABallGrownByOneEpochInsteadOfItsAgeIsCaught) {
 
 TEST(LoopChecks, AnObstacleOfTheSmallerBoundIsCaught) { EXPECT_GT(Fired("crash=2@2", 2, SeededBug::kObstacleSmallerBound, kSilenceBound), 0); }
 
-TEST(LoopChecks, AForgottenGoneRobotIsCaught) { EXPECT_GT(Fired("crash=2@2", 2, SeededBug::kGoneForgotten, kSilenceBound), 0); }
+// A survivor that forgets the crashed robot keeps no ball for it: the silence bound names the
+// missing ball, and gone_obstacle_clear, which looks only at the obstacles a robot reports,
+// examines none where the crash promised some, and says so.
+TEST(LoopChecks, AForgottenGoneRobotIsCaught) {
+  EXPECT_GT(Fired("crash=2@2", 2, SeededBug::kGoneForgotten, kSilenceBound), 0);
+  const TrialResult r = Silent("crash=2@2", 1, SeededBug::kGoneForgotten);
+  EXPECT_EQ(r.examined.at(kGoneObstacleClear), 0);
+  ASSERT_EQ(Count(r, kGoneObstacleClear), 1);
+  const auto vacuous = std::find_if(r.findings.begin(), r.findings.end(), [](const network::Finding& f) { return f.property == kGoneObstacleClear; });
+  EXPECT_NE(vacuous->detail.find("examined no gone_obstacles"), std::string::npos) << vacuous->detail;
+}
 
 // Copies of particles apart after a silence must agree again within kRegatherEpochs complete
 // epochs. A robot that asks only whether the last robot it heard was silent before misses the
