@@ -114,6 +114,7 @@ void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
     std::vector<std::int32_t> ignored;
     o.safety_cells = CellsOf(with_silent, &ignored);
     if (o.safety_cells->car && config_.seeded_bug != SeededBug::kCarIgnoresObstacles) o.safety_cells->car = ClearOfObstacles(*o.safety_cells->car, o.silent_balls, o.gone);
+    if (config_.seeded_bug == SeededBug::kSilentOwnsRegion) o.cells = *o.safety_cells;
   }
   if (config_.stale_beacon_epochs > 0) {
     for (const std::int32_t j : o.heard) {
@@ -150,7 +151,8 @@ geometry::RobotCells RobotAgent::CellsOf(const std::map<std::int32_t, geometry::
   const auto before = knowledge_.find(epoch_ - 1);
   geometry::Polygon start;
   if (before != knowledge_.end() && before->second.output) start = before->second.output->cells.cuv;
-  geometry::RobotCells cells = geometry::ComputeRobotCellsFrom(*config_.environment, robots, static_cast<std::size_t>(self - robots.begin()),
+  const std::size_t index = config_.seeded_bug == SeededBug::kCellOfLowestId ? 0 : static_cast<std::size_t>(self - robots.begin());
+  geometry::RobotCells cells = geometry::ComputeRobotCellsFrom(*config_.environment, robots, index,
                                                                start, config_.seeded_bug == SeededBug::kBufferTooSmall ? 0.0 : config_.b_buffer);
   if (baseline) cells.car.reset();
   return cells;

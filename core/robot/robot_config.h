@@ -29,6 +29,8 @@ enum class SeededBug : std::uint8_t {
   kBufferTooSmall,          ///< The cells and CAR are built without the buffer b (Def. 4).
   kSupplierDropped,         ///< The highest-id supplier of the prior is left out of the gather.
   kDesignatesOverlaps,      ///< It defers to no lower id: particles in overlaps get two designated holders.
+  kSilentOwnsRegion,        ///< Silent robots' balls shape what it owns, not only its motion.
+  kCellOfLowestId,          ///< Its cell is computed for the lowest id it knows (an index taken for an id).
 };
 
 /// A robot's fixed knowledge: its id, the environment, its method and parameters.

@@ -3,9 +3,7 @@
 // robot that is unsafe on purpose (robot::SeededBug). Properties with their negative test
 // elsewhere: deadlock_free (ClosedLoopFaults.ThePaperProtocolDeadlocksUnderOneDrop),
 // epochs_progress (TimerChoices.FindARobotThatEndsCollectionOnAnyTimer), silent_bounds,
-// gone_obstacle_clear and regather_converges (silent_peers_test.cpp). cuv_coverage has none
-// yet: C_i grows with the robot's own ρ, and no one-line robot bug we tried moved the truth
-// out of it.
+// gone_obstacle_clear and regather_converges (silent_peers_test.cpp).
 #include <algorithm>
 #include <string>
 #include <utility>
@@ -145,6 +143,11 @@ TEST(LoopChecks, ABufferTooSmallBreaksCarSeparation) {
   EXPECT_GT(Count(r, kCellsMatchCentralized), 0);
 }
 
+// Robot k > 0 gets the cell of the lowest id it knows, which its true position is not in.
+TEST(LoopChecks, ACellOfAnotherRobotLeavesTheTruthOutside) {
+  EXPECT_GT(Count(Checked(test::SmallTracking(), SeededBug::kCellOfLowestId), kCuvCoverage), 0);
+}
+
 TEST(LoopChecks, ADroppedSupplierBreaksTheExchangeAndTheLedger) {
   const TrialResult r = Checked(test::SmallTracking(), SeededBug::kSupplierDropped);
   for (const char* p : {kExchangeSetsComplete, network::kParticlesConserved, network::kPhdMatchesCentralized, kMassAccounted}) {
@@ -198,6 +201,12 @@ TEST(LoopChecks, AForgottenGoneRobotIsCaught) {
   ASSERT_EQ(Count(r, kGoneObstacleClear), 1);
   const auto vacuous = std::find_if(r.findings.begin(), r.findings.end(), [](const network::Finding& f) { return f.property == kGoneObstacleClear; });
   EXPECT_NE(vacuous->detail.find("examined no gone_obstacles"), std::string::npos) << vacuous->detail;
+}
+
+// The crashed robot's obstacle carved out of what the survivors own: their cells no longer
+// tile E, and none holds where the crashed robot stands.
+TEST(LoopChecks, ASilentRobotShapingWhatTheSurvivorsOwnIsCaught) {
+  EXPECT_GT(Fired("crash=2@2", 2, SeededBug::kSilentOwnsRegion, kCrashCoverage), 0);
 }
 
 // Copies of particles apart after a silence must agree again within kRegatherEpochs complete
