@@ -7,4 +7,4 @@ target_link_libraries(cuvtrack_property_support PUBLIC cuvtrack_geometry rapidch
 
 cuvtrack_add_test(geometry_properties property geometry_properties_test.cpp)
 cuvtrack_rapidcheck_defaults(geometry_properties 300 100)
-target_link_libraries(geometry_properties PRIVATE cuvtrack_property_support rapidcheck_gtest)
+target_link_libraries(geometry_properties PRIVATE cuvtrack_property_support cuvtrack_oracle rapidcheck_gtest)

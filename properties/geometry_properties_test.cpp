@@ -28,6 +28,7 @@
 #include "core/geometry/uv_cell.h"
 #include "core/geometry/voronoi.h"
 #include "core/geometry/test/cuv_regression_teams.h"
+#include "core/oracle/scan_diagram.h"
 #include "properties/generators.h"
 #include "properties/oracles.h"
 
@@ -654,7 +655,7 @@ RC_GTEST_PROP(GeometryProperties, IndexedDiagramEqualsScan, ()) {
   const Environment environment(s.environment);
   const double b_buffer = *rc::gen::element(0.0, 0.01) * environment.diameter();
   const std::vector<geometry::RobotCells> indexed = geometry::ComputeDiagram(environment, s.robots, b_buffer);
-  const std::vector<geometry::RobotCells> scan = geometry::ComputeDiagramByScan(environment, s.robots, b_buffer);
+  const std::vector<geometry::RobotCells> scan = oracle::ComputeDiagramByScan(environment, s.robots, b_buffer);
   RC_ASSERT(indexed.size() == scan.size());
   for (std::size_t k = 0; k < scan.size(); ++k) {
     RC_ASSERT(indexed[k].voronoi == scan[k].voronoi);

@@ -23,9 +23,9 @@ cuvtrack_add_test(geometry_test unit
   test/uncertainty_test.cpp
   test/voronoi_test.cpp
 )
-target_link_libraries(geometry_test PRIVATE cuvtrack_geometry)
+target_link_libraries(geometry_test PRIVATE cuvtrack_geometry cuvtrack_oracle)  # oracle: the scan diagram
 
 if(CUVTRACK_BENCHMARKS)
   add_executable(cuv_cell_bench bench/cuv_cell_bench.cpp)
-  target_link_libraries(cuv_cell_bench PRIVATE cuvtrack_geometry benchmark::benchmark cuvtrack_warnings)
+  target_link_libraries(cuv_cell_bench PRIVATE cuvtrack_geometry cuvtrack_oracle benchmark::benchmark cuvtrack_warnings)
 endif()

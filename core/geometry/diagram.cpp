@@ -52,32 +52,18 @@ class IndexedTeam {
   double max_rho_ = 0.0;
 };
 
-/// The reference's range query: scans the team for the robots within `radius` of
-/// robots[index], plus every robot whose ball overlaps its ball (those are reported as
-/// overlaps however far their centres are).
-NeighborhoodQuery ScanQuery(std::span<const RobotEstimate> robots, std::size_t index) {
-  return [robots, index](double radius) {
-    const RobotEstimate& self = robots[index];
-    std::vector<RobotEstimate> near;
-    for (std::size_t j = 0; j < robots.size(); ++j) {
-      if (j == index) continue;
-      const double distance = (robots[j].position - self.position).norm();
-      if (distance <= radius || distance <= self.rho + robots[j].rho) near.push_back(robots[j]);
-    }
-    return near;
-  };
+/// `start` seeds the local rule's first query; empty means V_i.
+RobotCells CellsFromIndex(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
+                          const IndexedTeam& team, double b_buffer, const CuvOptions& options, const Polygon& start = {}) {
+  VoronoiCell voronoi = internal::ComputeVoronoiCellNear(environment, robots, index, team.positions());
+  LocalCuvCell local = ComputeLocalCuvCellInRegion(environment, robots[index], team.Query(index),
+                                                   start.empty() ? voronoi.polygon : start, options);
+  return AssembleRobotCells(robots[index], std::move(voronoi), std::move(local), b_buffer);
 }
 
-/// The reference's first query radius: the farthest Voronoi neighbour, found by a scan.
-double ScanReach(std::span<const RobotEstimate> robots, std::size_t index, const std::vector<int>& neighbor_ids) {
-  double reach = 0.0;
-  for (const RobotEstimate& r : robots)
-    if (std::binary_search(neighbor_ids.begin(), neighbor_ids.end(), r.id))
-      reach = std::max(reach, (r.position - robots[index].position).norm());
-  return reach;
-}
+}  // namespace
 
-RobotCells Assemble(const RobotEstimate& self, VoronoiCell voronoi, LocalCuvCell local, double b_buffer) {
+RobotCells AssembleRobotCells(const RobotEstimate& self, VoronoiCell voronoi, LocalCuvCell local, double b_buffer) {
   CuvCell& cuv = local.cell;
   RobotCells out;
   out.id = self.id;
@@ -93,29 +79,10 @@ RobotCells Assemble(const RobotEstimate& self, VoronoiCell voronoi, LocalCuvCell
   return out;
 }
 
-/// `start` seeds the local rule's first query; empty means V_i.
-RobotCells CellsFromIndex(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
-                          const IndexedTeam& team, double b_buffer, const CuvOptions& options, const Polygon& start = {}) {
-  VoronoiCell voronoi = internal::ComputeVoronoiCellNear(environment, robots, index, team.positions());
-  LocalCuvCell local = ComputeLocalCuvCellInRegion(environment, robots[index], team.Query(index),
-                                                   start.empty() ? voronoi.polygon : start, options);
-  return Assemble(robots[index], std::move(voronoi), std::move(local), b_buffer);
-}
-
-RobotCells CellsByScan(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
-                       double b_buffer, const CuvOptions& options) {
-  VoronoiCell voronoi = ComputeVoronoiCell(environment, robots, index);
-  LocalCuvCell local = ComputeLocalCuvCell(environment, robots[index], ScanQuery(robots, index),
-                                           ScanReach(robots, index, voronoi.neighbors), options);
-  return Assemble(robots[index], std::move(voronoi), std::move(local), b_buffer);
-}
-
-void CheckBuffer(double b_buffer) {
+void ValidateBBuffer(double b_buffer) {
   if (!std::isfinite(b_buffer) || b_buffer < 0.0)
     throw std::invalid_argument("b_buffer: must be finite and non-negative");
 }
-
-}  // namespace
 
 RobotCells ComputeRobotCells(const Environment& environment, std::span<const RobotEstimate> robots, std::size_t index,
                              double b_buffer, const CuvOptions& options) {
@@ -129,23 +96,13 @@ RobotCells ComputeRobotCellsFrom(const Environment& environment, std::span<const
 
 std::vector<RobotCells> ComputeDiagram(const Environment& environment, std::span<const RobotEstimate> robots,
                                        double b_buffer, const CuvOptions& options) {
-  CheckBuffer(b_buffer);
+  ValidateBBuffer(b_buffer);
   ValidateRobots(environment, robots);
   const IndexedTeam team(robots);
   std::vector<RobotCells> cells;
   cells.reserve(robots.size());
   for (std::size_t i = 0; i < robots.size(); ++i)
     cells.push_back(CellsFromIndex(environment, robots, i, team, b_buffer, options));
-  return cells;
-}
-
-std::vector<RobotCells> ComputeDiagramByScan(const Environment& environment, std::span<const RobotEstimate> robots,
-                                             double b_buffer, const CuvOptions& options) {
-  CheckBuffer(b_buffer);
-  ValidateRobots(environment, robots);
-  std::vector<RobotCells> cells;
-  cells.reserve(robots.size());
-  for (std::size_t i = 0; i < robots.size(); ++i) cells.push_back(CellsByScan(environment, robots, i, b_buffer, options));
   return cells;
 }
 

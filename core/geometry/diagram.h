@@ -9,6 +9,7 @@
 #include "core/geometry/cuv_cell.h"
 #include "core/geometry/environment.h"
 #include "core/geometry/types.h"
+#include "core/geometry/voronoi.h"
 
 namespace cuvtrack::geometry {
 
@@ -56,12 +57,12 @@ struct RobotCells {
                                                      std::span<const RobotEstimate> robots, double b_buffer,
                                                      const CuvOptions& options = {});
 
-/// The reference ComputeDiagram is checked and benchmarked against: every robot's candidates
-/// found by scanning the team (V_i clipped by every other robot, the 2R rule's range queries by
-/// scans), O(n²) and more next to empty regions, where 2R covers most of the team. Same
-/// result, same errors.
-[[nodiscard]] std::vector<RobotCells> ComputeDiagramByScan(const Environment& environment,
-                                                           std::span<const RobotEstimate> robots, double b_buffer,
-                                                           const CuvOptions& options = {});
+/// The record of one robot from its V_i and its local C_i, with M_i (the CAR, when its ball
+/// overlaps no other): the last step of every way the cells are computed, ComputeDiagram's and
+/// the scan oracle's (oracle::ComputeDiagramByScan), so that the same cells give the same record.
+[[nodiscard]] RobotCells AssembleRobotCells(const RobotEstimate& self, VoronoiCell voronoi, LocalCuvCell local, double b_buffer);
+
+/// Throws std::invalid_argument("b_buffer: must be finite and non-negative") unless it is.
+void ValidateBBuffer(double b_buffer);
 
 }  // namespace cuvtrack::geometry

@@ -1,7 +1,8 @@
-# Centralized oracles (team geometry, brute-force exchange sets, the PHD plans): for the
+# Centralized oracles (team geometry, brute-force exchange sets, the scan diagram, the PHD plans): for the
 # property suites, `--check-oracle`, tests and benchmarks only; no production path may call them.
 add_library(cuvtrack_oracle
   phd_plans.cpp
+  scan_diagram.cpp
   team_geometry.cpp
 )
 target_include_directories(cuvtrack_oracle PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

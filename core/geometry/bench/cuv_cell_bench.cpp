@@ -21,6 +21,7 @@
 #include "core/geometry/convex_polygon.h"
 #include "core/geometry/cuv_cell.h"
 #include "core/geometry/diagram.h"
+#include "core/oracle/scan_diagram.h"
 #include "core/geometry/environment.h"
 #include "core/geometry/test/scale_teams.h"
 #include "core/geometry/uv_cell.h"
@@ -158,7 +159,7 @@ template <bool kHalfEmpty, bool kByScan>
 void BM_ScaleDiagram(benchmark::State& state) {
   const test::ScaleTeam team = test::LatticeTeam(static_cast<int>(state.range(0)), kHalfEmpty);
   for (auto _ : state) {
-    std::vector<RobotCells> cells = kByScan ? ComputeDiagramByScan(team.environment, team.robots, 0.05)
+    std::vector<RobotCells> cells = kByScan ? oracle::ComputeDiagramByScan(team.environment, team.robots, 0.05)
                                             : ComputeDiagram(team.environment, team.robots, 0.05);
     benchmark::DoNotOptimize(cells.data());
   }

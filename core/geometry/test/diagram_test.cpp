@@ -1,4 +1,5 @@
 #include "core/geometry/diagram.h"
+#include "core/oracle/scan_diagram.h"
 
 #include <algorithm>
 #include <random>
@@ -33,13 +34,13 @@ void ExpectSameDiagram(const std::vector<RobotCells>& got, const std::vector<Rob
 TEST(Diagram, IndexedEqualsScanOnASpreadTeam) {
   const test::ScaleTeam team = test::LatticeTeam(196, false);
   ExpectSameDiagram(ComputeDiagram(team.environment, team.robots, 0.05),
-                    ComputeDiagramByScan(team.environment, team.robots, 0.05));
+                    oracle::ComputeDiagramByScan(team.environment, team.robots, 0.05));
 }
 
 TEST(Diagram, IndexedEqualsScanNextToAnEmptyHalf) {
   const test::ScaleTeam team = test::LatticeTeam(72, true);
   const std::vector<RobotCells> indexed = ComputeDiagram(team.environment, team.robots, 0.05);
-  ExpectSameDiagram(indexed, ComputeDiagramByScan(team.environment, team.robots, 0.05));
+  ExpectSameDiagram(indexed, oracle::ComputeDiagramByScan(team.environment, team.robots, 0.05));
   // The top row's cells do reach across the empty half (what made the 2R rule ask everyone).
   const double side = team.environment.polygon()[1].x();
   double reach = 0.0;
@@ -59,12 +60,12 @@ TEST(Diagram, IndexedEqualsScanOnClustersWithOverlaps) {
   }
   robots.push_back({3, {50, 95}, 0.0});
   const Environment environment({{0, 0}, {100, 0}, {100, 100}, {0, 100}});
-  ExpectSameDiagram(ComputeDiagram(environment, robots, 0.0), ComputeDiagramByScan(environment, robots, 0.0));
+  ExpectSameDiagram(ComputeDiagram(environment, robots, 0.0), oracle::ComputeDiagramByScan(environment, robots, 0.0));
 }
 
 TEST(Diagram, RobotCellsFromHeardBeaconsUseTheIndexToo) {
   const test::ScaleTeam team = test::LatticeTeam(100, true);
-  const std::vector<RobotCells> scan = ComputeDiagramByScan(team.environment, team.robots, 0.0);
+  const std::vector<RobotCells> scan = oracle::ComputeDiagramByScan(team.environment, team.robots, 0.0);
   for (std::size_t i = 0; i < team.robots.size(); i += 7)
     ExpectSameDiagram({ComputeRobotCells(team.environment, team.robots, i, 0.0)}, {scan[i]});
 }
