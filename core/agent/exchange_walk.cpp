@@ -54,7 +54,7 @@ std::optional<WalkMessage> ExchangeWalk::OnReturn(std::int64_t key, std::int32_t
   if (it == frames_.end() || it->second.waiting_on != from) return std::nullopt;  // stale or duplicated
   it->second.found = ids::Canonical(std::move(found));
   if (it->second.skip_checked) it->second.checked = ids::Canonical(std::move(checked));
-  it->second.waiting_on = messages::kHarnessId;
+  it->second.waiting_on = messages::kNoRobot;
   return Advance(key);
 }
 
@@ -68,7 +68,7 @@ std::optional<WalkMessage> ExchangeWalk::Advance(std::int64_t key) {
     return WalkMessage{.visit = true, .to = k, .found = frame.found, .region = frame.walk_region, .checked = frame.checked};
   }
   std::optional<WalkMessage> out;
-  if (frame.parent == messages::kHarnessId) {
+  if (frame.parent == messages::kNoRobot) {
     results_[key] = std::move(frame.found);
   } else {
     out = WalkMessage{.visit = false, .to = frame.parent, .found = std::move(frame.found), .region = {}, .checked = std::move(frame.checked)};
@@ -95,7 +95,7 @@ std::size_t ExchangeWalk::AbandonBefore(std::int64_t key) {
 std::vector<std::int32_t> ExchangeWalk::waiting_on() const {
   std::vector<std::int32_t> peers;
   for (const auto& [key, frame] : frames_) {
-    if (frame.waiting_on != messages::kHarnessId) peers.push_back(frame.waiting_on);
+    if (frame.waiting_on != messages::kNoRobot) peers.push_back(frame.waiting_on);
   }
   return ids::Canonical(std::move(peers));
 }

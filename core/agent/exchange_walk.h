@@ -81,14 +81,14 @@ class ExchangeWalk {
 
  private:
   struct Frame {
-    std::int32_t parent = messages::kHarnessId;  // who visited us (kHarnessId for the origin)
+    std::int32_t parent = messages::kNoRobot;  // who visited us (kNoRobot for the origin)
     geometry::Polygon walk_region;
     std::vector<std::int32_t> found;
     std::vector<std::int32_t> checked;  // visited, did not join (skip_checked)
     std::vector<std::int32_t> order;  // whom to visit, in order
     bool skip_checked = false;
     std::size_t next = 0;
-    std::int32_t waiting_on = messages::kHarnessId;
+    std::int32_t waiting_on = messages::kNoRobot;
   };
   std::optional<WalkMessage> Advance(std::int64_t key);
 

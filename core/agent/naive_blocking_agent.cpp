@@ -25,7 +25,7 @@ Outbox NaiveBlockingAgent::CallNext() {
     out.push_back(MakeMessage(Kind::kRequest, id_, blocked_on_, id_));
     return out;
   }
-  blocked_on_ = messages::kHarnessId;
+  blocked_on_ = messages::kNoRobot;
   for (const std::int32_t j : queued_) out.push_back(MakeMessage(Kind::kReply, id_, j, id_, {id_}));
   queued_.clear();
   return out;
@@ -34,7 +34,7 @@ Outbox NaiveBlockingAgent::CallNext() {
 Outbox NaiveBlockingAgent::OnMessage(const Message& message) {
   CheckAddressedTo(message, id_);
   if (message.kind == Kind::kRequest) {
-    if (blocked_on_ != messages::kHarnessId) {
+    if (blocked_on_ != messages::kNoRobot) {
       queued_.push_back(message.from);
       return {};
     }
@@ -48,12 +48,12 @@ Outbox NaiveBlockingAgent::OnMessage(const Message& message) {
 }
 
 std::vector<Wait> NaiveBlockingAgent::waiting_for() const {
-  if (blocked_on_ == messages::kHarnessId) return {};
+  if (blocked_on_ == messages::kNoRobot) return {};
   return {Wait{blocked_on_, Kind::kReply}};
 }
 
 bool NaiveBlockingAgent::finished() const {
-  return started_ && blocked_on_ == messages::kHarnessId && next_ == targets_.size();
+  return started_ && blocked_on_ == messages::kNoRobot && next_ == targets_.size();
 }
 
 void NaiveBlockingAgent::AppendState(std::string* out) const {

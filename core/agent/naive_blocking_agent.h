@@ -47,7 +47,7 @@ class NaiveBlockingAgent final : public Agent {
   std::vector<std::int32_t> targets_;
   bool started_ = false;
   std::size_t next_ = 0;
-  std::int32_t blocked_on_ = messages::kHarnessId;
+  std::int32_t blocked_on_ = messages::kNoRobot;
   std::vector<std::int32_t> queued_;  // in arrival order
   std::vector<std::int32_t> received_;
 };

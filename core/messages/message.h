@@ -37,12 +37,18 @@ inline constexpr std::uint32_t kMaxSums = 1u << 12;
 inline constexpr std::uint32_t kExactSumLimbs = 67;
 /// Tag byte that opens the PHD payload extension.
 inline constexpr std::uint8_t kPayloadTag = 'P';
-/// Sender id of events that the harness (not a robot) injects, such as kStart.
-inline constexpr std::int32_t kHarnessId = -1;
+/// Sender id of the events no robot sends, such as the tick (kStart): they come from whoever
+/// drives the robot, the simulated world of the harness or the ROS node's timer.
+inline constexpr std::int32_t kDriverId = -1;
+/// "No robot" where a robot id is expected (the origin of a walk has no parent; a robot
+/// blocked on nobody): no robot has id -1.
+inline constexpr std::int32_t kNoRobot = -1;
+/// kDriverId's former name, kept only for turtlebot3/agent_port.cpp until it is renamed there.
+inline constexpr std::int32_t kHarnessId = kDriverId;
 
 /// What a message means; the protocols in core/agent give each its role.
 enum class Kind : std::uint8_t {
-  kStart = 1,      ///< Injected by the harness: begin the protocol (the "tick").
+  kStart = 1,      ///< From the driver (kDriverId): begin the protocol (the "tick").
   kExgVisit = 2,   ///< FindExgSet: "check your cell against `region`; ids = set so far".
   kExgReturn = 3,  ///< FindExgSet: the recursion returns; ids = the set so far.
   kRequest = 4,    ///< Information exchange: ask the receiver for its data.
@@ -88,7 +94,7 @@ struct ExactSumPayload {
 /// One message. `session` names the protocol instance (for FindExgSet, the initiating robot).
 struct Message {
   Kind kind = Kind::kStart;        ///< What it means.
-  std::int32_t from = kHarnessId;  ///< Sender robot id (kHarnessId for harness events).
+  std::int32_t from = kDriverId;  ///< Sender robot id (kDriverId for the driver's events).
   std::int32_t to = 0;             ///< Receiver robot id.
   std::int32_t session = 0;        ///< Protocol instance (e.g. the initiating robot).
   std::vector<std::int32_t> ids;  ///< Sorted id sets or payload, depending on kind.

@@ -23,7 +23,7 @@ bool AllFinite(std::span<const double> values) {
 
 Message EncodeTick(int robot, const TickInput& tick) {
   if (tick.epoch < 0) throw std::invalid_argument("EncodeTick: epoch must be >= 0");
-  Message m = agent::MakeMessage(Kind::kStart, messages::kHarnessId, robot, tick.epoch);
+  Message m = agent::MakeMessage(Kind::kStart, messages::kDriverId, robot, tick.epoch);
   m.values = {tick.estimate.x(), tick.estimate.y(), tick.rho, static_cast<double>(tick.scan.size())};
   for (const phd::Measurement& z : tick.scan) {
     m.values.push_back(z.range);
@@ -39,13 +39,13 @@ Message EncodeTick(int robot, const TickInput& tick) {
 
 Message EncodeDeadline(int robot, int epoch) {
   if (epoch < 0) throw std::invalid_argument("EncodeDeadline: epoch must be >= 0");
-  return agent::MakeMessage(Kind::kStart, messages::kHarnessId, robot, epoch);
+  return agent::MakeMessage(Kind::kStart, messages::kDriverId, robot, epoch);
 }
 
 Message EncodeTimer(int robot, int epoch, int round) {
   if (epoch < 0) throw std::invalid_argument("EncodeTimer: epoch must be >= 0");
   if (round < 0) throw std::invalid_argument("EncodeTimer: round must be >= 0");
-  Message m = agent::MakeMessage(Kind::kStart, messages::kHarnessId, robot, epoch);
+  Message m = agent::MakeMessage(Kind::kStart, messages::kDriverId, robot, epoch);
   m.values = {static_cast<double>(round)};
   return m;
 }

@@ -215,7 +215,7 @@ std::string FormatSchedule(std::span<const Step> schedule) {
   std::string text;
   for (const Step& s : schedule) {
     if (!text.empty()) text += ' ';
-    const std::string link = s.channel.from == messages::kHarnessId ? "start>" + std::to_string(s.channel.to)
+    const std::string link = s.channel.from == messages::kDriverId ? "start>" + std::to_string(s.channel.to)
                                                                      : std::to_string(s.channel.from) + ">" + std::to_string(s.channel.to);
     text += s.action == Action::kDeliver ? link : std::string(ActionName(s.action)) + "(" + link + ")";
   }

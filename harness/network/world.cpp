@@ -28,7 +28,7 @@ World::World(std::vector<std::unique_ptr<agent::Agent>> agents) : agents_(std::m
   for (std::size_t k = 0; k < agents_.size(); ++k) {
     const int id = agents_[k]->id();
     if (k > 0 && agents_[k - 1]->id() == id) throw std::invalid_argument("World: repeated robot id " + std::to_string(id));
-    if (id == messages::kHarnessId) throw std::invalid_argument("World: robot id -1 is reserved for the harness");
+    if (id == messages::kDriverId) throw std::invalid_argument("World: robot id -1 is reserved for the harness");
     ids_.push_back(id);
     QueueStart(id);
   }
@@ -74,18 +74,18 @@ void World::Refill() {
 }
 
 void World::Tick(messages::Message tick) {
-  if (tick.kind != messages::Kind::kStart || tick.from != messages::kHarnessId) {
+  if (tick.kind != messages::Kind::kStart || tick.from != messages::kDriverId) {
     throw std::invalid_argument("World::Tick: a tick is a start message from the harness");
   }
   static_cast<void>(IndexOf(tick.to));
   QueueFromHarness(std::move(tick));
 }
 
-void World::QueueStart(int id) { QueueFromHarness(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, id, id)); }
+void World::QueueStart(int id) { QueueFromHarness(agent::MakeMessage(messages::Kind::kStart, messages::kDriverId, id, id)); }
 
 void World::QueueFromHarness(messages::Message message) {
   const int session = message.session;
-  QueueOf(ChannelKey{messages::kHarnessId, message.to}).push_back(std::move(message));
+  QueueOf(ChannelKey{messages::kDriverId, message.to}).push_back(std::move(message));
   Unpark(session);
 }
 

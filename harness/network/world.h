@@ -17,9 +17,9 @@
 
 namespace cuvtrack::network {
 
-/// A directed link; `from` is messages::kHarnessId for the start events the harness injects.
+/// A directed link; `from` is messages::kDriverId for the start events the harness injects.
 struct ChannelKey {
-  int from = 0;  ///< Sender id, or messages::kHarnessId.
+  int from = 0;  ///< Sender id, or messages::kDriverId.
   int to = 0;    ///< Receiver id.
   auto operator<=>(const ChannelKey&) const = default;
 };
@@ -91,7 +91,7 @@ class Driver {
   /// The timer message (a kStart from the harness) for `robot`, one of TimerChoices; counts it.
   [[nodiscard]] virtual messages::Message FireTimer(const World& world, int robot);
   /// Called when nothing is in flight (and once at the start): the next ticks, kStart
-  /// messages from messages::kHarnessId, or none when the run is over.
+  /// messages from messages::kDriverId, or none when the run is over.
   [[nodiscard]] virtual std::vector<messages::Message> OnQuiet(const World& world) = 0;
   /// Canonical encoding of the driver's state (part of World::AppendState).
   virtual void AppendState(std::string* out) const = 0;

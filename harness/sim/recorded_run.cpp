@@ -105,7 +105,7 @@ std::vector<std::vector<messages::Message>> TicksOf(const net::TraceFile& trace,
   for (std::size_t k = 0; k < trace.entries.size(); ++k) {
     const net::TraceEntry& e = trace.entries[k];
     if (e.to < 0 || e.to >= team) Bad("step " + std::to_string(k) + ": to: robot outside the team");
-    if (e.from == messages::kHarnessId && e.kind == messages::Kind::kStart) {
+    if (e.from == messages::kDriverId && e.kind == messages::Kind::kStart) {
       ticks[static_cast<std::size_t>(e.to)].push_back(DecodeRecorded(trace.recorded[k], static_cast<std::int64_t>(k)));
     }
   }
@@ -143,7 +143,7 @@ ReplayWorld MakeReplayWorld(const net::TraceFile& trace, agent::Outbox* sink) {
 // Puts a recorded tick in flight when it is the step's event; the step's channel.
 net::ChannelKey Prepare(ReplayWorld& w, const net::TraceEntry& e, const net::RecordedEvent& event, std::int64_t step) {
   const net::ChannelKey channel{e.from, e.to};
-  if (e.from == messages::kHarnessId && e.kind == messages::Kind::kStart) {
+  if (e.from == messages::kDriverId && e.kind == messages::Kind::kStart) {
     w.ticks->Skip(e.to);
     if (!w.world->IsEnabled(channel)) w.world->Tick(DecodeRecorded(event, step));
   }

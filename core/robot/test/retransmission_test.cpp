@@ -43,7 +43,7 @@ std::int64_t RunDroppingOneOfEachKind(network::World& world, bool prompts_too) {
     const network::ChannelKey c = enabled.front();
     const Message& head = world.Head(c);
     bool drop = false;
-    if (c.from != messages::kHarnessId && head.session >= 1 && head.kind != Kind::kPull) {
+    if (c.from != messages::kDriverId && head.session >= 1 && head.kind != Kind::kPull) {
       drop = dropped.insert({head.session, static_cast<int>(head.kind), 0}).second ||
              (prompts_too && dropped.insert({head.session, static_cast<int>(head.kind), 1}).second);
     }

@@ -304,7 +304,7 @@ TEST(RobotAgent, DuplicatedMessagesChangeNothing) {
   while (!doubled.Quiescent()) {
     doubled.Enabled(&enabled);
     const network::ChannelKey c = enabled.back();  // another order than lockstep's, too
-    const bool twice = c.from != messages::kHarnessId && copied.insert({c.from, c.to, messages::PayloadHash(doubled.Head(c))}).second;
+    const bool twice = c.from != messages::kDriverId && copied.insert({c.from, c.to, messages::PayloadHash(doubled.Head(c))}).second;
     (void)doubled.Apply(network::Step{c, twice ? network::Action::kDuplicate : network::Action::kDeliver});
   }
   std::int64_t repeats = 0;

@@ -23,7 +23,7 @@
 namespace cuvtrack::network {
 namespace {
 
-using messages::kHarnessId;
+using messages::kDriverId;
 
 constexpr ChannelKey kLink01{0, 1};
 constexpr ChannelKey kLink10{1, 0};
@@ -33,8 +33,8 @@ constexpr ChannelKey kLink10{1, 0};
 World TwoWayWorld() {
   const Model model = BuildModel(testing::LineScenario("naive_blocking", {{0, 1}, {0, 1}}));
   World world = model.initial;
-  (void)world.Apply(Step{{kHarnessId, 0}, Action::kDeliver});
-  (void)world.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  (void)world.Apply(Step{{kDriverId, 0}, Action::kDeliver});
+  (void)world.Apply(Step{{kDriverId, 1}, Action::kDeliver});
   return world;
 }
 
@@ -76,7 +76,7 @@ double BurstStandardError(const BurstLoss& b, int n) {
 
 // The injector before burst and link existed, verbatim: the reference for specs without them.
 Action DecideAsBefore(const FaultSpec& spec, std::mt19937_64& rng, const World& world, const ChannelKey& channel) {
-  if (!spec.any() || channel.from == messages::kHarnessId) return Action::kDeliver;
+  if (!spec.any() || channel.from == messages::kDriverId) return Action::kDeliver;
   if (spec.Cut(channel.from, channel.to, world.Head(channel).session)) return Action::kDrop;
   if (spec.drop > 0.0 && phd::UniformUnit(rng) < spec.drop) return Action::kDrop;
   if (spec.duplicate > 0.0 && phd::UniformUnit(rng) < spec.duplicate) return Action::kDuplicate;
@@ -163,7 +163,7 @@ TEST(FaultsTest, InjectorDropsWhatCrossesTheCut) {
   int drops = 0;
   for (const TraceEntry& e : run.trace) {
     const bool crashed = e.from == 1 || e.to == 1;
-    if (e.from == messages::kHarnessId) {
+    if (e.from == messages::kDriverId) {
       EXPECT_EQ(e.action, Action::kDeliver) << "harness messages are never faulted";
     } else {
       EXPECT_EQ(e.action, crashed ? Action::kDrop : Action::kDeliver) << e.from << ">" << e.to;
@@ -214,7 +214,7 @@ TEST(FaultsTest, EachLinkChainStartsGoodAndStepsPerDelivery) {
   EXPECT_EQ(faults.Decide(world, kLink01), Action::kDrop);
   EXPECT_EQ(faults.Decide(world, kLink10), Action::kDeliver) << "1→0 has a chain of its own";
   EXPECT_EQ(faults.Decide(world, kLink10), Action::kDrop);
-  EXPECT_EQ(faults.Decide(world, {kHarnessId, 0}), Action::kDeliver) << "harness messages are never faulted";
+  EXPECT_EQ(faults.Decide(world, {kDriverId, 0}), Action::kDeliver) << "harness messages are never faulted";
 }
 
 TEST(FaultsTest, BurstLossMatchesTheStationaryMeanAndComesInBursts) {
@@ -405,7 +405,7 @@ class EpochDriver final : public Driver {
   [[nodiscard]] std::vector<messages::Message> OnQuiet(const World& /*world*/) override {
     std::vector<messages::Message> ticks;
     if (next_ == epochs_) return ticks;
-    for (int k = 0; k < team_; ++k) ticks.push_back(agent::MakeMessage(messages::Kind::kStart, kHarnessId, k, next_));
+    for (int k = 0; k < team_; ++k) ticks.push_back(agent::MakeMessage(messages::Kind::kStart, kDriverId, k, next_));
     ++next_;
     return ticks;
   }
@@ -464,8 +464,8 @@ TEST(FaultsTest, ParsesAndFormatsLate) {
 // behind whatever its channel holds, when the ticks of epoch 2 are queued.
 TEST(FaultsTest, AParkedMessageComesBackKEpochsLater) {
   World world = EpochWorld(2, 4, 2);
-  Deliver(&world, {kHarnessId, 0});
-  Deliver(&world, {kHarnessId, 1});
+  Deliver(&world, {kDriverId, 0});
+  Deliver(&world, {kDriverId, 1});
   const TraceEntry late = world.Apply(Step{kLink01, Action::kLate});
   EXPECT_EQ(late.action, Action::kLate);
   EXPECT_EQ(late.session, 0);
@@ -473,16 +473,16 @@ TEST(FaultsTest, AParkedMessageComesBackKEpochsLater) {
   EXPECT_FALSE(world.IsEnabled(kLink01));
   Deliver(&world, kLink10);  // quiet: the ticks of epoch 1 (session 1 < 0 + 2)
   EXPECT_EQ(world.Parked(), 1u);
-  Deliver(&world, {kHarnessId, 0});
-  Deliver(&world, {kHarnessId, 1});
+  Deliver(&world, {kDriverId, 0});
+  Deliver(&world, {kDriverId, 1});
   Deliver(&world, kLink01);
   Deliver(&world, kLink10);  // quiet again: the ticks of epoch 2 release it
   EXPECT_EQ(world.Parked(), 0u);
   ASSERT_TRUE(world.IsEnabled(kLink01));
   EXPECT_EQ(world.Head(kLink01).session, 0);
   EXPECT_EQ(messages::PayloadHash(world.Head(kLink01)), late.hash);
-  Deliver(&world, {kHarnessId, 0});  // robot 0's request of epoch 2 queues behind it
-  Deliver(&world, {kHarnessId, 1});
+  Deliver(&world, {kDriverId, 0});  // robot 0's request of epoch 2 queues behind it
+  Deliver(&world, {kDriverId, 1});
   EXPECT_EQ(world.Pending(kLink01), 2u);
   Deliver(&world, kLink01);
   EXPECT_EQ(AgentOf(world, 1).received.back(), (std::pair<int, int>{0, 2})) << "session 0, received in epoch 2";
@@ -492,8 +492,8 @@ TEST(FaultsTest, AParkedMessageComesBackKEpochsLater) {
 
 TEST(FaultsTest, AParkedMessageIsPartOfTheStateAndOfCopies) {
   World world = EpochWorld(2, 3);
-  Deliver(&world, {kHarnessId, 0});
-  Deliver(&world, {kHarnessId, 1});
+  Deliver(&world, {kDriverId, 0});
+  Deliver(&world, {kDriverId, 1});
   World dropped = world;
   (void)world.Apply(Step{kLink01, Action::kLate});
   (void)dropped.Apply(Step{kLink01, Action::kDrop});
@@ -513,8 +513,8 @@ TEST(FaultsTest, AParkedMessageIsPartOfTheStateAndOfCopies) {
 // The ticks of a later epoch never come: the run ends and the parked message is never delivered.
 TEST(FaultsTest, AMessageParkedInTheLastEpochIsNeverDelivered) {
   World world = EpochWorld(2, 1);
-  Deliver(&world, {kHarnessId, 0});
-  Deliver(&world, {kHarnessId, 1});
+  Deliver(&world, {kDriverId, 0});
+  Deliver(&world, {kDriverId, 1});
   (void)world.Apply(Step{kLink01, Action::kLate});
   Deliver(&world, kLink10);
   EXPECT_TRUE(world.Quiescent());
@@ -526,7 +526,7 @@ TEST(FaultsTest, InjectorParksWhatIsNotLost) {
   const World world = TwoWayWorld();
   FaultInjector always(ParseFaultSpec("late=1"), 1);
   EXPECT_EQ(always.Decide(world, kLink01), Action::kLate);
-  EXPECT_EQ(always.Decide(world, {kHarnessId, 0}), Action::kDeliver) << "harness messages are never faulted";
+  EXPECT_EQ(always.Decide(world, {kDriverId, 0}), Action::kDeliver) << "harness messages are never faulted";
   FaultInjector lost_first(ParseFaultSpec("drop=1,late=1"), 1);
   EXPECT_EQ(lost_first.Decide(world, kLink01), Action::kDrop);
   FaultInjector parked_first(ParseFaultSpec("late=1,dup=0.5"), 1);

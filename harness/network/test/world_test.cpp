@@ -8,7 +8,7 @@ namespace cuvtrack::network {
 namespace {
 
 using messages::Kind;
-using messages::kHarnessId;
+using messages::kDriverId;
 
 World Pair() {
   std::vector<std::unique_ptr<agent::Agent>> agents;
@@ -19,9 +19,9 @@ World Pair() {
 
 TEST(WorldTest, StartsAreInFlightAndAgentsSorted) {
   const World world = Pair();
-  EXPECT_EQ(world.Enabled(), (std::vector<ChannelKey>{{kHarnessId, 1}, {kHarnessId, 4}}));
+  EXPECT_EQ(world.Enabled(), (std::vector<ChannelKey>{{kDriverId, 1}, {kDriverId, 4}}));
   EXPECT_EQ(world.agents().front()->id(), 1);
-  EXPECT_EQ(world.Head({kHarnessId, 4}).kind, Kind::kStart);
+  EXPECT_EQ(world.Head({kDriverId, 4}).kind, Kind::kStart);
   EXPECT_THROW((void)world.Head({1, 4}), std::invalid_argument);
   EXPECT_THROW((void)world.agent(2), std::invalid_argument);
 }
@@ -37,7 +37,7 @@ TEST(WorldTest, FirstEnabledIsTheSmallestChannelInFlight) {
 
 TEST(WorldTest, DeliveringRecordsTheEntryAndPostsReplies) {
   World world = Pair();
-  const TraceEntry start = world.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  const TraceEntry start = world.Apply(Step{{kDriverId, 1}, Action::kDeliver});
   EXPECT_EQ(start.index, 0);
   EXPECT_EQ(start.kind, Kind::kStart);
   EXPECT_EQ(world.Pending({1, 4}), 1u);
@@ -50,13 +50,13 @@ TEST(WorldTest, DeliveringRecordsTheEntryAndPostsReplies) {
 
 TEST(WorldTest, FaultActions) {
   World dropped = Pair();
-  (void)dropped.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  (void)dropped.Apply(Step{{kDriverId, 1}, Action::kDeliver});
   (void)dropped.Apply(Step{{1, 4}, Action::kDrop});
-  EXPECT_TRUE(dropped.IsEnabled({kHarnessId, 4}));
+  EXPECT_TRUE(dropped.IsEnabled({kDriverId, 4}));
   EXPECT_FALSE(dropped.IsEnabled({1, 4}));
 
   World duplicated = Pair();
-  (void)duplicated.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  (void)duplicated.Apply(Step{{kDriverId, 1}, Action::kDeliver});
   (void)duplicated.Apply(Step{{1, 4}, Action::kDuplicate});
   EXPECT_EQ(duplicated.Pending({1, 4}), 1u);  // the original stays
   EXPECT_EQ(duplicated.Pending({4, 1}), 1u);  // the copy was served
@@ -70,7 +70,7 @@ TEST(WorldTest, CopiesAreIndependentAndStatesCanonical) {
   a.AppendState(&sa);
   b.AppendState(&sb);
   EXPECT_EQ(sa, sb);
-  (void)b.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  (void)b.Apply(Step{{kDriverId, 1}, Action::kDeliver});
   EXPECT_FALSE(a.agent(1).finished());
   std::string sb2;
   b.AppendState(&sb2);
@@ -78,10 +78,10 @@ TEST(WorldTest, CopiesAreIndependentAndStatesCanonical) {
   // Different orders of independent deliveries reach the same state.
   World x = Pair();
   World y = Pair();
-  (void)x.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
-  (void)x.Apply(Step{{kHarnessId, 4}, Action::kDeliver});
-  (void)y.Apply(Step{{kHarnessId, 4}, Action::kDeliver});
-  (void)y.Apply(Step{{kHarnessId, 1}, Action::kDeliver});
+  (void)x.Apply(Step{{kDriverId, 1}, Action::kDeliver});
+  (void)x.Apply(Step{{kDriverId, 4}, Action::kDeliver});
+  (void)y.Apply(Step{{kDriverId, 4}, Action::kDeliver});
+  (void)y.Apply(Step{{kDriverId, 1}, Action::kDeliver});
   std::string sx;
   std::string sy;
   x.AppendState(&sx);
