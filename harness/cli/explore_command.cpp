@@ -83,11 +83,7 @@ net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
   o.depth = options.depth;
   o.max_deliveries = options.max_deliveries;
   o.max_steps = options.max_steps;
-  try {
-    o.faults = net::ParseFaultSpec(options.faults);
-  } catch (const std::invalid_argument& e) {
-    throw BadInput(e.what());
-  }
+  o.faults = net::ParseFaultSpec(options.faults);  // the team is checked once the target is built
   return o;
 }
 
@@ -154,6 +150,112 @@ void PrintReport(std::ostream& out, const char* label, const net::Report& report
   if (!path.empty()) out << "  trace: " << path << '\n';
 }
 
+// What is explored: the recorded run of --from-trace, or the scenario with --faults replacing
+// a closed loop's own "faults"; `explore_options` takes the faults the target runs under.
+ExploreTarget LoadTarget(const ExploreCommandOptions& options, const std::optional<RecordedStart>& recorded,
+                         net::ExploreOptions& explore_options) {
+  ExploreTarget target = [&] {
+    if (recorded) return RecordedExploreTarget(recorded->team, recorded->prefix);
+    try {
+      return ReadExploreTarget(options.scenario_path, options.faults.empty() ? nullptr : &explore_options.faults);
+    } catch (const net::ScenarioError& e) {
+      throw BadInput(e.what());
+    }
+  }();
+  explore_options.faults = target.faults;
+  if (explore_options.strategy == net::Strategy::kExhaustive && explore_options.faults.any()) {
+    throw BadInput("--faults: cannot be combined with --strategy exhaustive");
+  }
+  return target;
+}
+
+// The reports as JSON, and the paths of their traces under --trace-out (written here).
+struct WrittenReports {
+  ordered_json violations = ordered_json::array();
+  ordered_json deadlocks = ordered_json::array();
+  std::vector<std::string> violation_paths;
+  std::vector<std::string> deadlock_paths;
+};
+
+WrittenReports WriteReports(const ExploreCommandOptions& options, const ExploreTarget& scenario,
+                            const net::ExploreOptions& explore_options, const net::ExploreResult& result,
+                            const std::optional<RecordedStart>& recorded) {
+  WrittenReports w;
+  for (std::size_t k = 0; k < result.violations.size(); ++k) {
+    const net::Report& r = result.violations[k];
+    w.violation_paths.push_back(WriteTrace(options.trace_out, "violation-" + std::to_string(k), scenario, explore_options, r, recorded));
+    w.violations.push_back({{"property", r.property}, {"schedule", net::FormatSchedule(r.choices)},
+                            {"trace", PathOrNull(w.violation_paths.back())}, {"detail", r.detail},
+                            {"schedule_index", r.schedule_index}, {"faults", FaultsJson(r)}});
+  }
+  for (std::size_t k = 0; k < result.deadlocks.size(); ++k) {
+    const net::Report& r = result.deadlocks[k];
+    w.deadlock_paths.push_back(WriteTrace(options.trace_out, "deadlock-" + std::to_string(k), scenario, explore_options, r, recorded));
+    w.deadlocks.push_back({{"cycle", r.run.deadlock->cycle}, {"trace", PathOrNull(w.deadlock_paths.back())},
+                           {"waits", WaitsJson(*r.run.deadlock)}, {"unfinished", r.run.deadlock->unfinished},
+                           {"schedule", net::FormatSchedule(r.choices)}, {"schedule_index", r.schedule_index},
+                           {"detail", r.detail}, {"faults", FaultsJson(r)}});
+  }
+  return w;
+}
+
+// What an exploration found and how it ended, for the output.
+struct ExploreSummary {
+  const ExploreTarget& scenario;
+  const net::ExploreOptions& options;
+  const net::ExploreResult& result;
+  const WrittenReports& reports;
+  std::string stop;  // net::DescribeStop
+  double elapsed = 0.0;
+  bool failed = false;
+};
+
+void PrintJson(std::ostream& out, const ExploreSummary& s) {
+  const net::ExploreResult& result = s.result;
+  ordered_json doc;
+  doc["strategy"] = std::string(net::StrategyName(result.strategy));
+  doc["schedules_run"] = result.schedules_run;
+  doc["distinct_traces"] = result.distinct_traces;
+  doc["complete"] = result.complete;
+  doc["deliveries"] = result.deliveries;
+  doc["budget_exceeded"] = result.budget_exceeded;
+  if (!s.stop.empty()) doc["stopped"] = s.stop;
+  doc["properties"] = s.scenario.properties;
+  doc["violations"] = s.reports.violations;
+  doc["deadlocks"] = s.reports.deadlocks;
+  doc["elapsed_s"] = s.elapsed;
+  doc["protocol"] = s.scenario.protocol;
+  doc["seed"] = s.options.seed;
+  if (result.strategy == net::Strategy::kExhaustive) {
+    doc["states"] = result.states;
+    doc["transitions"] = result.transitions;
+    if (result.timer_steps > 0) doc["timer_steps"] = result.timer_steps;
+  }
+  out << doc.dump() << '\n';
+}
+
+void PrintSummary(std::ostream& out, const ExploreSummary& s) {
+  const net::ExploreResult& result = s.result;
+  out << "explore: " << s.scenario.protocol << ", strategy " << net::StrategyName(result.strategy) << ", "
+      << result.schedules_run << " schedules, " << result.distinct_traces << " distinct traces, complete: "
+      << (result.complete ? "yes" : "no") << ", " << s.elapsed << " s\n";
+  std::string names;
+  for (const std::string& p : s.scenario.properties) {
+    if (!names.empty()) names += ", ";
+    names += p;
+  }
+  out << "properties: " << names << '\n';
+  if (!s.stop.empty()) out << (result.budget_exceeded ? "INCOMPLETE: " : "note: ") << s.stop << '\n';
+  if (std::any_of(result.violations.begin(), result.violations.end(), [](const net::Report& r) { return r.run.step_limit_hit; })) {
+    out << "note: a run was still busy after " << s.options.max_steps << " deliveries (--max-steps); a large team may need more\n";
+  }
+  for (std::size_t k = 0; k < result.deadlocks.size(); ++k) PrintReport(out, "DEADLOCK", result.deadlocks[k], s.reports.deadlock_paths[k]);
+  for (std::size_t k = 0; k < result.violations.size(); ++k) {
+    PrintReport(out, "VIOLATION", result.violations[k], s.reports.violation_paths[k]);
+  }
+  out << (s.failed ? "FAILED" : "OK: no violation, no deadlock") << '\n';
+}
+
 int Run(const ExploreCommandOptions& options, std::ostream& out) {
   const auto start = std::chrono::steady_clock::now();
   net::ExploreOptions explore_options = ToExploreOptions(options);
@@ -163,92 +265,28 @@ int Run(const ExploreCommandOptions& options, std::ostream& out) {
     if (!options.faults.empty()) throw BadInput("--faults: cannot be combined with --from-trace");
     recorded = RecordedStart{ReadRecordedRun(options.from_trace), options.from_step};
   }
-  const ExploreTarget scenario = [&] {
-    if (recorded) return RecordedExploreTarget(recorded->team, recorded->prefix);
-    try {
-      // --faults replaces a closed loop's own "faults".
-      return ReadExploreTarget(options.scenario_path, options.faults.empty() ? nullptr : &explore_options.faults);
-    } catch (const net::ScenarioError& e) {
-      throw BadInput(e.what());
-    }
-  }();
-  explore_options.faults = scenario.faults;
-  if (explore_options.strategy == net::Strategy::kExhaustive && explore_options.faults.any()) {
-    throw BadInput("--faults: cannot be combined with --strategy exhaustive");
-  }
-  const net::Model& model = scenario.model;
+  const ExploreTarget scenario = LoadTarget(options, recorded, explore_options);
   if (!options.trace_out.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(options.trace_out, ec);
     if (ec) throw BadInput("--trace-out: cannot create directory " + options.trace_out + " (" + ec.message() + ")");
   }
-  const net::ExploreResult result = net::Explore(model, explore_options);
-
-  ordered_json violations = ordered_json::array();
-  ordered_json deadlocks = ordered_json::array();
-  std::vector<std::string> violation_paths;
-  std::vector<std::string> deadlock_paths;
-  for (std::size_t k = 0; k < result.violations.size(); ++k) {
-    const net::Report& r = result.violations[k];
-    violation_paths.push_back(WriteTrace(options.trace_out, "violation-" + std::to_string(k), scenario, explore_options, r, recorded));
-    violations.push_back({{"property", r.property}, {"schedule", net::FormatSchedule(r.choices)},
-                          {"trace", PathOrNull(violation_paths.back())}, {"detail", r.detail},
-                          {"schedule_index", r.schedule_index}, {"faults", FaultsJson(r)}});
-  }
-  for (std::size_t k = 0; k < result.deadlocks.size(); ++k) {
-    const net::Report& r = result.deadlocks[k];
-    deadlock_paths.push_back(WriteTrace(options.trace_out, "deadlock-" + std::to_string(k), scenario, explore_options, r, recorded));
-    deadlocks.push_back({{"cycle", r.run.deadlock->cycle}, {"trace", PathOrNull(deadlock_paths.back())},
-                         {"waits", WaitsJson(*r.run.deadlock)}, {"unfinished", r.run.deadlock->unfinished},
-                         {"schedule", net::FormatSchedule(r.choices)}, {"schedule_index", r.schedule_index},
-                         {"detail", r.detail}, {"faults", FaultsJson(r)}});
-  }
-  const bool failed = !result.violations.empty() || !result.deadlocks.empty() || result.budget_exceeded;
-  const std::string stop = net::DescribeStop(explore_options, result);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const net::ExploreResult result = net::Explore(scenario.model, explore_options);
+  const WrittenReports reports = WriteReports(options, scenario, explore_options, result, recorded);
+  const ExploreSummary summary{.scenario = scenario,
+                               .options = explore_options,
+                               .result = result,
+                               .reports = reports,
+                               .stop = net::DescribeStop(explore_options, result),
+                               .elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                               .failed = !result.violations.empty() || !result.deadlocks.empty() || result.budget_exceeded};
   if (options.json) {
-    ordered_json doc;
-    doc["strategy"] = std::string(net::StrategyName(result.strategy));
-    doc["schedules_run"] = result.schedules_run;
-    doc["distinct_traces"] = result.distinct_traces;
-    doc["complete"] = result.complete;
-    doc["deliveries"] = result.deliveries;
-    doc["budget_exceeded"] = result.budget_exceeded;
-    if (!stop.empty()) doc["stopped"] = stop;
-    doc["properties"] = scenario.properties;
-    doc["violations"] = violations;
-    doc["deadlocks"] = deadlocks;
-    doc["elapsed_s"] = elapsed;
-    doc["protocol"] = scenario.protocol;
-    doc["seed"] = explore_options.seed;
-    if (result.strategy == net::Strategy::kExhaustive) {
-      doc["states"] = result.states;
-      doc["transitions"] = result.transitions;
-      if (result.timer_steps > 0) doc["timer_steps"] = result.timer_steps;
-    }
-    out << doc.dump() << '\n';
+    PrintJson(out, summary);
   } else {
-    out << "explore: " << scenario.protocol << ", strategy " << net::StrategyName(result.strategy) << ", "
-        << result.schedules_run << " schedules, " << result.distinct_traces << " distinct traces, complete: "
-        << (result.complete ? "yes" : "no") << ", " << elapsed << " s\n";
-    std::string names;
-    for (const std::string& p : scenario.properties) {
-      if (!names.empty()) names += ", ";
-      names += p;
-    }
-    out << "properties: " << names << '\n';
-    if (!stop.empty()) out << (result.budget_exceeded ? "INCOMPLETE: " : "note: ") << stop << '\n';
-    if (std::any_of(result.violations.begin(), result.violations.end(),
-                    [](const net::Report& r) { return r.run.step_limit_hit; })) {
-      out << "note: a run was still busy after " << explore_options.max_steps
-          << " deliveries (--max-steps); a large team may need more\n";
-    }
-    for (std::size_t k = 0; k < result.deadlocks.size(); ++k) PrintReport(out, "DEADLOCK", result.deadlocks[k], deadlock_paths[k]);
-    for (std::size_t k = 0; k < result.violations.size(); ++k) PrintReport(out, "VIOLATION", result.violations[k], violation_paths[k]);
-    out << (failed ? "FAILED" : "OK: no violation, no deadlock") << '\n';
+    PrintSummary(out, summary);
   }
   out << std::flush;
-  return failed ? kExitFailure : kExitOk;
+  return summary.failed ? kExitFailure : kExitOk;
 }
 
 }  // namespace

@@ -95,12 +95,14 @@ int Run(const ReplayCommandOptions& options, std::ostream& out) {
     throw BadInput(options.trace_path + ": line 1: faults: not a string");
   }
   const ExploreTarget target = [&] {
+    const bool has_faults = trace.header.contains("faults");
     try {
-      if (!trace.header.contains("faults")) return BuildExploreTarget(trace.header["scenario"]);
-      const net::FaultSpec faults = net::ParseFaultSpec(trace.header["faults"].get<std::string>());
+      if (!has_faults) return BuildExploreTarget(trace.header["scenario"]);
+      const net::FaultSpec faults = net::ParseFaultSpec(trace.header["faults"].get<std::string>(), "faults");
       return BuildExploreTarget(trace.header["scenario"], &faults);
-    } catch (const net::ScenarioError& e) {  // the one input-error type: the scenario's or the fault spec's
-      throw BadInput(options.trace_path + ": line 1: " + (e.field() == "--faults" ? "" : "scenario.") + e.what());
+    } catch (const net::ScenarioError& e) {  // the one input-error type: the scenario's or the header's faults
+      const bool header_faults = has_faults && e.field() == "faults";
+      throw BadInput(options.trace_path + ": line 1: " + (header_faults ? "" : "scenario.") + e.what());
     } catch (const std::invalid_argument& e) {
       throw BadInput(options.trace_path + ": line 1: " + e.what());
     }

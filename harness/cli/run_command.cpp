@@ -71,110 +71,136 @@ std::string OspaCsv(const sim::SimScenario& s, const sim::TrialResult& r) {
   return csv.str();
 }
 
-int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
-  if (o.format != "svg" && o.format != "png") throw BadInput("--format: expected svg or png, got \"" + o.format + "\"");
-  sim::SimScenario scenario;
-  try {
-    scenario = sim::ReadSimScenario(o.scenario_path);
-  } catch (const network::ScenarioError& e) {
-    throw BadInput(o.scenario_path + ": " + e.what());
-  }
-  if (o.seed) scenario.seed = *o.seed;
+// The delivery order --strategy names (a single run: not exhaustive).
+network::Strategy RunStrategy(const RunCommandOptions& o) {
   const std::optional<network::Strategy> strategy = network::StrategyFromName(o.strategy);
   if (!strategy || *strategy == network::Strategy::kExhaustive) {
     throw BadInput("--strategy: expected lockstep, random or pct, got \"" + o.strategy + "\"");
   }
-  if (!o.faults.empty()) {
-    try {
-      scenario.faults = network::ParseFaultSpec(o.faults);
-    } catch (const std::invalid_argument& e) {
-      throw BadInput(e.what());
-    }
-    try {
-      network::CheckFaultsNameTeam(scenario.faults, sim::TeamIds(scenario.robots.count));
-    } catch (const network::ScenarioError& e) {
-      throw BadInput(std::string("--") + e.what());  // "--faults: crash=…"
-    }
+  return *strategy;
+}
+
+sim::SimScenario ReadRunScenario(const RunCommandOptions& o) {
+  try {
+    return sim::ReadSimScenario(o.scenario_path);
+  } catch (const network::ScenarioError& e) {
+    throw BadInput(o.scenario_path + ": " + e.what());
   }
+}
+
+// The options that replace fields of the scenario, then the scenario validated as far as a
+// run can be refused before it starts (the initial world included).
+void ApplyRunOptions(const RunCommandOptions& o, sim::SimScenario& scenario) {
+  if (o.seed) scenario.seed = *o.seed;
+  if (!o.faults.empty()) scenario.faults = network::ParseFaultSpec(o.faults, sim::TeamIds(scenario.robots.count), "--faults");
   if (o.retransmit) scenario.retransmit_rounds = *o.retransmit;
   if (scenario.name.empty()) scenario.name = std::filesystem::path(o.scenario_path).stem().string();
-  const std::filesystem::path dir = o.out_dir.empty() ? DefaultOutDir(scenario.name) : o.out_dir;
-  // Everything that can refuse the run does so before --out is touched: a refused run leaves
-  // the previous run's outputs as they were.
   try {
     (void)sim::MakeInitialWorld(scenario);
   } catch (const network::ScenarioError& e) {
     throw BadInput(o.scenario_path + ": " + e.what());
   }
+}
+
+// Creates `dir` and removes its old metrics.json: that file marks a finished run, so it goes
+// first and the new one is written last, and a run that fails half-way never leaves a folder
+// that looks finished.
+void PrepareOutDir(const std::filesystem::path& dir) {
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error) throw io::OutputError(dir.string() + ": cannot be created (" + error.message() + ")");
-  // metrics.json marks a finished run: an old one goes first and the new one is written
-  // last, so a run that fails half-way never leaves a folder that looks finished.
   std::filesystem::remove(dir / "metrics.json", error);
   if (error) throw io::OutputError((dir / "metrics.json").string() + ": cannot be removed (" + error.message() + ")");
+}
 
-  ProgressBar bar(err, "run " + scenario.name, !o.quiet);
-  TrajectoryRecorder trajectory(scenario, dir / "trajectory.csv", kMaxPlottedRobotSteps);
-  sim::TrialResult result;
+// metrics.json's "faults": what the faults did and what the robots did about them.
+nlohmann::json FaultsJson(const RunCommandOptions& o, const sim::SimScenario& scenario, const sim::TrialResult& result) {
+  nlohmann::json faults = {{"spec", network::FormatFaultSpec(scenario.faults)},
+                           {"fault_steps", result.fault_steps},
+                           {"degraded_epochs", result.degraded_epochs},
+                           {"retransmit_rounds", scenario.retransmit_rounds},
+                           {"timer_rounds", result.timer_rounds},
+                           {"pulls", result.pulls},
+                           {"resent_messages", result.resent_messages}};
+  if (o.check_oracle && scenario.task == sim::Task::kTracking) {
+    faults["reconvergence_epochs"] = result.reconvergence_epochs;
+    faults["unconverged_episodes"] = result.unconverged;
+    faults["max_phd_divergence"] = result.max_divergence;
+  }
+  return faults;
+}
+
+// metrics.json's "checks" (--check-oracle): what the in-loop properties examined and found.
+nlohmann::json ChecksJson(const sim::TrialResult& result) {
+  nlohmann::json checks;
+  checks["properties"] = sim::LoopPropertyNames();
+  checks["epochs_checked"] = result.epochs_checked;
+  checks["uncertified_cells"] = result.uncertified_cells;
+  checks["certified_cells_checked"] = result.certified_cells_checked;
+  checks["certified_beyond_assumption"] = result.certified_beyond_assumption;
+  checks["silent_balls_checked"] = result.silent_balls_checked;
+  checks["gone_obstacles_checked"] = result.gone_obstacles_checked;
+  checks["regathers_checked"] = result.regathers_checked;
+  checks["empty_cars"] = result.empty_cars;
+  checks["violations"] = nlohmann::json::array();
+  for (const network::Finding& f : result.findings) checks["violations"].push_back({{"property", f.property}, {"detail", f.detail}});
+  return checks;
+}
+
+nlohmann::json RunMetricsJson(const RunCommandOptions& o, network::Strategy strategy, const sim::SimScenario& scenario,
+                              const sim::TrialResult& result) {
+  nlohmann::json metrics = sim::MetricsJson(scenario, result.metrics);
+  metrics["strategy"] = o.strategy;
+  if (strategy != network::Strategy::kLockstep) metrics["schedule_seed"] = o.schedule_seed;
+  if (scenario.faults.any()) metrics["faults"] = FaultsJson(o, scenario, result);
+  if (o.check_oracle) metrics["checks"] = ChecksJson(result);
+  return metrics;
+}
+
+sim::TrialResult RunTheTrial(const RunCommandOptions& o, network::Strategy strategy, const sim::SimScenario& scenario,
+                             TrajectoryRecorder& trajectory, ProgressBar& bar) {
   try {
-    result = sim::RunTrial(scenario, sim::TrialOptions{.record_frames = false,
-                                                       .on_frame = [&trajectory](const sim::Frame& f) { trajectory.Add(f); },
-                                                       .check_oracle = o.check_oracle,
-                                                       .strategy = *strategy,
-                                                       .schedule_seed = o.schedule_seed,
-                                                       .faults = scenario.faults,
-                                                       .progress = [&bar](int done, int total) { bar.Update(done, total); }});
+    return sim::RunTrial(scenario, sim::TrialOptions{.record_frames = false,
+                                                     .on_frame = [&trajectory](const sim::Frame& f) { trajectory.Add(f); },
+                                                     .check_oracle = o.check_oracle,
+                                                     .strategy = strategy,
+                                                     .schedule_seed = o.schedule_seed,
+                                                     .progress = [&bar](int done, int total) { bar.Update(done, total); }});
   } catch (const network::ScenarioError& e) {
     throw BadInput(o.scenario_path + ": " + e.what());
   }
-  nlohmann::json metrics = sim::MetricsJson(scenario, result.metrics);
-  metrics["strategy"] = o.strategy;
-  if (*strategy != network::Strategy::kLockstep) metrics["schedule_seed"] = o.schedule_seed;
-  if (scenario.faults.any()) {
-    metrics["faults"] = {{"spec", network::FormatFaultSpec(scenario.faults)},
-                         {"fault_steps", result.fault_steps},
-                         {"degraded_epochs", result.degraded_epochs},
-                         {"retransmit_rounds", scenario.retransmit_rounds},
-                         {"timer_rounds", result.timer_rounds},
-                         {"pulls", result.pulls},
-                         {"resent_messages", result.resent_messages}};
-    if (o.check_oracle && scenario.task == sim::Task::kTracking) {
-      metrics["faults"]["reconvergence_epochs"] = result.reconvergence_epochs;
-      metrics["faults"]["unconverged_episodes"] = result.unconverged;
-      metrics["faults"]["max_phd_divergence"] = result.max_divergence;
-    }
-  }
-  if (o.check_oracle) {
-    nlohmann::json checks;
-    checks["properties"] = sim::LoopPropertyNames();
-    checks["epochs_checked"] = result.epochs_checked;
-    checks["uncertified_cells"] = result.uncertified_cells;
-    checks["certified_cells_checked"] = result.certified_cells_checked;
-    checks["certified_beyond_assumption"] = result.certified_beyond_assumption;
-    checks["silent_balls_checked"] = result.silent_balls_checked;
-    checks["gone_obstacles_checked"] = result.gone_obstacles_checked;
-    checks["regathers_checked"] = result.regathers_checked;
-    checks["empty_cars"] = result.empty_cars;
-    checks["violations"] = nlohmann::json::array();
-    for (const network::Finding& f : result.findings) checks["violations"].push_back({{"property", f.property}, {"detail", f.detail}});
-    metrics["checks"] = std::move(checks);
-  }
+}
+
+// The plots and tables, then standard output, then metrics.json last: output lost on the way
+// (a full disk, a closed pipe) leaves no finished-looking folder.
+void WriteRunOutputs(const RunCommandOptions& o, const std::filesystem::path& dir, const sim::SimScenario& scenario,
+                     const sim::TrialResult& result, TrajectoryRecorder& trajectory, const nlohmann::json& metrics,
+                     std::ostream& out) {
   trajectory.Commit();
   if (scenario.task == sim::Task::kTracking) WriteFile(dir / "ospa.csv", OspaCsv(scenario, result));
   plot::WriteTrajectoryPlot((dir / ("trajectories." + o.format)).string(), trajectory.Plot());
   plot::WriteSnapshotPlot((dir / ("snapshot." + o.format)).string(), SnapshotOf(scenario, result));
-  // Standard output before metrics.json, so that output lost there (a full disk, a closed
-  // pipe) also leaves no finished-looking folder.
   out << metrics.dump(2) << "\n" << std::flush;
   if (!out) throw io::OutputError("cannot write standard output");
   if (&out == &std::cout) io::FlushStandardOutput();
   WriteFile(dir / "metrics.json", metrics.dump(2) + "\n");
-  if (!result.findings.empty()) {
-    for (const network::Finding& f : result.findings) PrintError(err, f.property + ": " + f.detail);
-    return kExitFailure;
-  }
-  return kExitOk;
+}
+
+int Run(const RunCommandOptions& o, std::ostream& out, std::ostream& err) {
+  if (o.format != "svg" && o.format != "png") throw BadInput("--format: expected svg or png, got \"" + o.format + "\"");
+  // Everything that can refuse the run does so before --out is touched: a refused run leaves
+  // the previous run's outputs as they were.
+  sim::SimScenario scenario = ReadRunScenario(o);
+  const network::Strategy strategy = RunStrategy(o);
+  ApplyRunOptions(o, scenario);
+  const std::filesystem::path dir = o.out_dir.empty() ? DefaultOutDir(scenario.name) : o.out_dir;
+  PrepareOutDir(dir);
+  ProgressBar bar(err, "run " + scenario.name, !o.quiet);
+  TrajectoryRecorder trajectory(scenario, dir / "trajectory.csv", kMaxPlottedRobotSteps);
+  const sim::TrialResult result = RunTheTrial(o, strategy, scenario, trajectory, bar);
+  WriteRunOutputs(o, dir, scenario, result, trajectory, RunMetricsJson(o, strategy, scenario, result), out);
+  for (const network::Finding& f : result.findings) PrintError(err, f.property + ": " + f.detail);
+  return result.findings.empty() ? kExitOk : kExitFailure;
 }
 
 }  // namespace

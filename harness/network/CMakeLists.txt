@@ -1,5 +1,6 @@
 add_library(cuvtrack_network
   deadlock.cpp
+  draws.cpp
   explorer.cpp
   faults.cpp
   phd_model.cpp
@@ -18,6 +19,7 @@ target_link_libraries(cuvtrack_network
 
 cuvtrack_add_test(network_test unit
   test/deadlock_test.cpp
+  test/draws_test.cpp
   test/explorer_test.cpp
   test/faults_test.cpp
   test/paper_counterexamples_test.cpp

@@ -1,7 +1,7 @@
 #include "harness/network/explorer.h"
 
 #include <algorithm>
-#include <array>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
@@ -11,7 +11,6 @@
 namespace cuvtrack::network {
 namespace {
 
-constexpr std::array<std::string_view, 4> kStrategyNames = {"lockstep", "random", "pct", "exhaustive"};
 constexpr const char* kStepLimit = "step_limit";
 
 // The property a failing run is filed under.
@@ -90,20 +89,14 @@ void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResul
     expected_steps = std::max<std::int64_t>(1, RunWithPolicy(model, lockstep, nullptr, options.max_steps).trace.size());
   }
   const std::uint64_t runs = options.strategy == Strategy::kLockstep ? 1 : options.schedules;
-  const std::uint64_t fault_seed = options.faults.seed.value_or(options.seed);
+  const std::uint64_t fault_seed = FaultStreamSeed(options.faults, options.seed);
   for (std::uint64_t k = 0; k < runs; ++k) {
     if (options.max_deliveries != 0 && result->deliveries >= options.max_deliveries) {
       result->budget_exceeded = true;
       break;
     }
-    const std::uint64_t seed = Mix64(options.seed + k);
-    LockstepPolicy lockstep;
-    RandomPolicy random(seed);
-    PctPolicy pct(seed, options.depth, expected_steps);
-    Policy* policy = options.strategy == Strategy::kLockstep ? static_cast<Policy*>(&lockstep)
-                     : options.strategy == Strategy::kRandom ? static_cast<Policy*>(&random)
-                                                             : static_cast<Policy*>(&pct);
-    FaultInjector faults(options.faults, Mix64(fault_seed ^ 0xfa17fa17fa17fa17ULL) + k);
+    const std::unique_ptr<Policy> policy = MakePolicy(options.strategy, Mix64(options.seed + k), options.depth, expected_steps);
+    FaultInjector faults(options.faults, fault_seed + k);
     const RunOutcome run = RunWithPolicy(model, *policy, options.faults.any() ? &faults : nullptr, options.max_steps);
     hashes.insert(TraceHash(run.trace));
     ++result->schedules_run;
@@ -290,15 +283,6 @@ std::string DescribeWait(const WaitEdge& w) {
 }
 
 }  // namespace
-
-std::string_view StrategyName(Strategy strategy) { return kStrategyNames.at(static_cast<std::size_t>(strategy)); }
-
-std::optional<Strategy> StrategyFromName(std::string_view name) {
-  for (std::size_t k = 0; k < kStrategyNames.size(); ++k) {
-    if (kStrategyNames[k] == name) return static_cast<Strategy>(k);
-  }
-  return std::nullopt;
-}
 
 ExploreResult Explore(const Model& model, const ExploreOptions& options) {
   if (options.schedules == 0) throw std::invalid_argument("--schedules must be positive");

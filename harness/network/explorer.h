@@ -14,14 +14,6 @@
 
 namespace cuvtrack::network {
 
-/// How schedules are chosen.
-enum class Strategy : std::uint8_t { kLockstep, kRandom, kPct, kExhaustive };
-
-/// "lockstep", "random", "pct", "exhaustive".
-[[nodiscard]] std::string_view StrategyName(Strategy strategy);
-/// The strategy with that name, or nullopt.
-[[nodiscard]] std::optional<Strategy> StrategyFromName(std::string_view name);
-
 /// Which redundancy the exhaustive search removes.
 enum class Reduction : std::uint8_t {
   kNone,                 ///< Every delivery order (a baseline for counting).

@@ -11,12 +11,13 @@
 #include "core/messages/message.h"
 #include "core/phd/random.h"
 #include "harness/io/input_error.h"
-#include "harness/network/scheduler.h"
+#include "harness/network/draws.h"
 
 namespace cuvtrack::network {
 namespace {
 
-[[noreturn]] void BadFaults(const std::string& what) { throw io::InputError("--faults", what); }
+// The problem alone: ParseFaultSpec names the field, whichever it is ("--faults", "faults").
+[[noreturn]] void BadFaults(const std::string& what) { throw io::InputError(what); }
 
 // A whole-string non-negative integer of at most 9 digits (robot ids, epochs).
 int SmallInt(const std::string& text, const std::string& what) {
@@ -136,39 +137,8 @@ std::string LinksText(const std::map<ChannelKey, double>& links) {
 
 std::string RatePairText(double x, double y) { return RateText(x) + ":" + RateText(y); }
 
-}  // namespace
-
-double BurstLoss::MeanLoss() const {
-  if (good_to_bad == 0.0) return loss_good;
-  const double bad = good_to_bad / (good_to_bad + bad_to_good);
-  return (1.0 - bad) * loss_good + bad * loss_bad;
-}
-
-void CheckFaultsNameTeam(const FaultSpec& spec, std::span<const int> team) {
-  const auto check = [&team](int robot, const std::string& item) {
-    if (!std::binary_search(team.begin(), team.end(), robot)) {
-      throw io::InputError("faults", item + ": robot " + std::to_string(robot) + " does not exist (" + std::to_string(team.size()) + " robots)");
-    }
-  };
-  if (spec.crash) check(spec.crash->robot, "crash=" + std::to_string(spec.crash->robot) + "@" + std::to_string(spec.crash->epoch));
-  if (spec.partition) {
-    for (const int r : spec.partition->robots) check(r, "partition");
-  }
-  for (const auto& [link, rate] : spec.links) {
-    const std::string item = "link " + std::to_string(link.from) + ">" + std::to_string(link.to);
-    check(link.from, item);
-    check(link.to, item);
-  }
-}
-
-bool FaultSpec::Cut(int from, int to, int epoch) const {
-  if (Crashed(from, epoch) || Crashed(to, epoch)) return true;
-  if (!partition || epoch < partition->first || epoch > partition->last) return false;
-  const auto inside = [this](int robot) { return std::binary_search(partition->robots.begin(), partition->robots.end(), robot); };
-  return inside(from) != inside(to);
-}
-
-FaultSpec ParseFaultSpec(const std::string& text) {
+// The `--faults` grammar, item by item (ParseFaultSpec names the field of its errors).
+FaultSpec ParseFaultItems(const std::string& text) {
   FaultSpec spec;
   std::optional<std::pair<double, double>> burst_loss;
   std::vector<std::string> seen;
@@ -217,6 +187,52 @@ FaultSpec ParseFaultSpec(const std::string& text) {
   return spec;
 }
 
+}  // namespace
+
+double BurstLoss::MeanLoss() const {
+  if (good_to_bad == 0.0) return loss_good;
+  const double bad = good_to_bad / (good_to_bad + bad_to_good);
+  return (1.0 - bad) * loss_good + bad * loss_bad;
+}
+
+void CheckFaultsNameTeam(const FaultSpec& spec, std::span<const int> team, const std::string& field) {
+  const auto check = [&team, &field](int robot, const std::string& item) {
+    if (!std::binary_search(team.begin(), team.end(), robot)) {
+      throw io::InputError(field, item + ": robot " + std::to_string(robot) + " does not exist (" + std::to_string(team.size()) + " robots)");
+    }
+  };
+  if (spec.crash) check(spec.crash->robot, "crash=" + std::to_string(spec.crash->robot) + "@" + std::to_string(spec.crash->epoch));
+  if (spec.partition) {
+    for (const int r : spec.partition->robots) check(r, "partition");
+  }
+  for (const auto& [link, rate] : spec.links) {
+    const std::string item = "link " + std::to_string(link.from) + ">" + std::to_string(link.to);
+    check(link.from, item);
+    check(link.to, item);
+  }
+}
+
+bool FaultSpec::Cut(int from, int to, int epoch) const {
+  if (Crashed(from, epoch) || Crashed(to, epoch)) return true;
+  if (!partition || epoch < partition->first || epoch > partition->last) return false;
+  const auto inside = [this](int robot) { return std::binary_search(partition->robots.begin(), partition->robots.end(), robot); };
+  return inside(from) != inside(to);
+}
+
+FaultSpec ParseFaultSpec(const std::string& text, const std::string& field) {
+  try {
+    return ParseFaultItems(text);
+  } catch (const io::InputError& e) {
+    throw io::InputError(field, e.problem());
+  }
+}
+
+FaultSpec ParseFaultSpec(const std::string& text, std::span<const int> team, const std::string& field) {
+  FaultSpec spec = ParseFaultSpec(text, field);
+  CheckFaultsNameTeam(spec, team, field);
+  return spec;
+}
+
 std::string FormatFaultSpec(const FaultSpec& spec) {
   std::vector<std::string> items;
   if (spec.drop > 0.0) items.push_back("drop=" + RateText(spec.drop));
@@ -242,6 +258,10 @@ std::string FormatFaultSpec(const FaultSpec& spec) {
   return text;
 }
 
+std::uint64_t FaultStreamSeed(const FaultSpec& spec, std::uint64_t run_seed) {
+  return Mix64(spec.seed.value_or(run_seed) ^ 0xfa17fa17fa17fa17ULL);
+}
+
 void ConfigureWorld(const FaultSpec& spec, World* world) {
   std::vector<int> team;
   for (const auto& a : world->agents()) team.push_back(a->id());  // ascending
@@ -260,7 +280,7 @@ bool FaultInjector::BurstLoses(const ChannelKey& channel) {
 }
 
 Action FaultInjector::Decide(const World& world, const ChannelKey& channel) {
-  if (!spec_.any() || channel.from == messages::kHarnessId) return Action::kDeliver;  // starts are not network traffic
+  if (!spec_.any() || channel.from == messages::kDriverId) return Action::kDeliver;  // starts are not network traffic
   if (spec_.Cut(channel.from, channel.to, world.Head(channel).session)) return Action::kDrop;
   // Both losses are drawn, in this order, so that the chain steps once per attempt.
   const bool dropped = Chance(spec_.DropRate(channel));

@@ -106,19 +106,28 @@ struct FaultSpec {
   [[nodiscard]] bool operator==(const FaultSpec&) const = default;
 };
 
-/// Throws io::InputError("faults", "crash=7@2: robot 7 does not exist (6 robots)") when a robot
+/// Throws io::InputError(field, "crash=7@2: robot 7 does not exist (6 robots)") when a robot
 /// that `spec` names (crash, partition, link) is not one of `team` (ascending ids).
-void CheckFaultsNameTeam(const FaultSpec& spec, std::span<const int> team);
+void CheckFaultsNameTeam(const FaultSpec& spec, std::span<const int> team, const std::string& field = "faults");
 
-/// Parses the `--faults` grammar. Throws std::invalid_argument with a one-line message
-/// naming the offending item (unknown or repeated key, bad number, rate outside [0, 1], bad
-/// robot set or epoch span, burst_loss without burst, a malformed, looping or repeated link,
-/// a late delay below one epoch). An io::InputError on field "--faults".
-[[nodiscard]] FaultSpec ParseFaultSpec(const std::string& text);
+/// The one parser of the `--faults` grammar, for the option and for the "faults" fields of
+/// scenario files and trace headers alike. Throws io::InputError on `field` with a one-line
+/// message naming the offending item (unknown or repeated key, bad number, rate outside
+/// [0, 1], bad robot set or epoch span, burst_loss without burst, a malformed, looping or
+/// repeated link, a late delay below one epoch).
+[[nodiscard]] FaultSpec ParseFaultSpec(const std::string& text, const std::string& field = "--faults");
+
+/// ParseFaultSpec, then CheckFaultsNameTeam: the faults of a team whose ids are known.
+[[nodiscard]] FaultSpec ParseFaultSpec(const std::string& text, std::span<const int> team, const std::string& field);
 
 /// The spec in its grammar (ParseFaultSpec(FormatFaultSpec(s)) == s: rates are written with 17
 /// significant digits, which read back to the same double).
 [[nodiscard]] std::string FormatFaultSpec(const FaultSpec& spec);
+
+/// The seed of the fault stream of a run seeded `run_seed`: Mix64 of the spec's `seed` (else
+/// `run_seed`) mixed with a constant of its own, so that the fault draws are independent of a
+/// schedule drawn from the same seed. `cuv explore` gives its run k the seed + k; a trial runs once.
+[[nodiscard]] std::uint64_t FaultStreamSeed(const FaultSpec& spec, std::uint64_t run_seed);
 
 /// Tells `world` what it must know itself of `spec`: how long a parked message waits
 /// (World::set_late_epochs). Whoever builds a world that runs under `spec` calls it. Throws

@@ -9,7 +9,7 @@
 
 #include "core/oracle/phd_plans.h"
 #include "core/phd/random.h"
-#include "harness/network/scheduler.h"
+#include "harness/network/draws.h"
 
 namespace cuvtrack::network {
 namespace {

@@ -28,9 +28,7 @@ void Finish(const Model& model, const World& world, RunOutcome* outcome) {
 
 }  // namespace
 
-RunOutcome RunWithPolicy(const Model& model, Policy& policy, FaultInjector* faults, std::int64_t max_steps) {
-  World world = model.initial;
-  RunOutcome outcome;
+void DriveWithPolicy(World& world, Policy& policy, FaultInjector* faults, std::int64_t max_steps, const ApplyStep& apply) {
   std::vector<ChannelKey> enabled;
   while (!world.Quiescent() && world.steps() < max_steps) {
     if (policy.ReadsEnabled(world)) {
@@ -40,8 +38,14 @@ RunOutcome RunWithPolicy(const Model& model, Policy& policy, FaultInjector* faul
     }
     const ChannelKey channel = policy.Choose(world, enabled);
     const Action action = faults != nullptr ? faults->Decide(world, channel) : Action::kDeliver;
-    Record(world, Step{channel, action}, &outcome);
+    apply(world, Step{channel, action});
   }
+}
+
+RunOutcome RunWithPolicy(const Model& model, Policy& policy, FaultInjector* faults, std::int64_t max_steps) {
+  World world = model.initial;
+  RunOutcome outcome;
+  DriveWithPolicy(world, policy, faults, max_steps, [&outcome](World& w, const Step& step) { Record(w, step, &outcome); });
   Finish(model, world, &outcome);
   return outcome;
 }

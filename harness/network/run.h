@@ -49,8 +49,16 @@ struct RunOutcome {
 /// properties. Fills `outcome->deadlock` / `outcome->violations`.
 void CheckEnd(const Model& model, const World& world, RunOutcome* outcome);
 
-/// Runs `model` to quiescence (or `max_steps`), asking `policy` for every step and, when
-/// given, `faults` whether that step is a fault.
+/// Applies one chosen step to the world: RunWithPolicy records it (trace and schedule), a
+/// closed-loop trial applies it without a record (sim::RunTrial).
+using ApplyStep = std::function<void(World&, const Step&)>;
+
+/// The one policy loop: steps `world` until it is quiescent or has made `max_steps` steps,
+/// asking `policy` for every channel and, when given, `faults` whether that step is a fault;
+/// `apply` applies the step.
+void DriveWithPolicy(World& world, Policy& policy, FaultInjector* faults, std::int64_t max_steps, const ApplyStep& apply);
+
+/// Runs `model` to quiescence (or `max_steps`) with DriveWithPolicy, recording every step.
 [[nodiscard]] RunOutcome RunWithPolicy(const Model& model, Policy& policy, FaultInjector* faults, std::int64_t max_steps);
 
 /// Replays `schedule`. Strict: every step must be applicable (throws std::invalid_argument

@@ -10,7 +10,7 @@
 
 #include "core/geometry/voronoi.h"
 #include "core/phd/random.h"
-#include "harness/network/scheduler.h"
+#include "harness/network/draws.h"
 #include "harness/network/strict_json.h"
 
 namespace cuvtrack::network {

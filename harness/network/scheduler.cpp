@@ -1,23 +1,25 @@
 #include "harness/network/scheduler.h"
 
 #include <algorithm>
-#include <limits>
+#include <array>
 #include <stdexcept>
-
-#include "core/messages/wire.h"
+#include <string>
 
 namespace cuvtrack::network {
+namespace {
 
-std::uint64_t Mix64(std::uint64_t x) { return messages::SplitMix64Finalize(x + 0x9e3779b97f4a7c15ULL); }
+constexpr std::array<std::string_view, 4> kStrategyNames = {"lockstep", "random", "pct", "exhaustive"};
 
-std::uint64_t BoundedDraw(std::mt19937_64& rng, std::uint64_t bound) {
-  // Reject the top partial block so every residue is equally likely.
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % bound;
-  std::uint64_t x = rng();
-  while (x >= limit) x = rng();
-  return x % bound;
+}  // namespace
+
+std::string_view StrategyName(Strategy strategy) { return kStrategyNames.at(static_cast<std::size_t>(strategy)); }
+
+std::optional<Strategy> StrategyFromName(std::string_view name) {
+  for (std::size_t k = 0; k < kStrategyNames.size(); ++k) {
+    if (kStrategyNames[k] == name) return static_cast<Strategy>(k);
+  }
+  return std::nullopt;
 }
-
 
 bool LockstepPolicy::ReadsEnabled(const World& world) {
   while (!round_.empty() && !world.IsEnabled(round_.back())) round_.pop_back();  // faults may remove some
@@ -88,6 +90,20 @@ ChannelKey PctPolicy::Choose(const World&, std::span<const ChannelKey> enabled) 
   }
   ++step_;
   return *best;
+}
+
+std::unique_ptr<Policy> MakePolicy(Strategy strategy, std::uint64_t seed, int depth, std::int64_t expected_steps) {
+  switch (strategy) {
+    case Strategy::kLockstep:
+      return std::make_unique<LockstepPolicy>();
+    case Strategy::kRandom:
+      return std::make_unique<RandomPolicy>(seed);
+    case Strategy::kPct:
+      return std::make_unique<PctPolicy>(seed, depth, expected_steps);
+    case Strategy::kExhaustive:
+      break;
+  }
+  throw std::invalid_argument("a single run is lockstep, random or pct, not " + std::string(StrategyName(strategy)));
 }
 
 }  // namespace cuvtrack::network

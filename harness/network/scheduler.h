@@ -1,26 +1,31 @@
 #pragma once
 /// @file
-/// Who goes next: scheduling policies for single runs and the portable random draws they and
-/// the fault injector (faults.h) use (std::uniform_int_distribution is implementation-defined, so output
-/// that must be byte-identical everywhere never goes through it).
+/// Who goes next: the scheduling strategies, the policies of single runs and the one place
+/// that builds a policy for a strategy (MakePolicy, shared by `cuv explore` and the
+/// closed-loop trial). Their random choices use the portable draws of draws.h.
 
 #include <cstdint>
 #include <map>
+#include <memory>
+#include <optional>
 #include <random>
 #include <span>
+#include <string_view>
 #include <vector>
 
+#include "harness/network/draws.h"
 #include "harness/network/faults.h"
 #include "harness/network/world.h"
 
 namespace cuvtrack::network {
 
-/// SplitMix64 finaliser: derives independent seeds (seed of schedule k = Mix(seed + k)).
-[[nodiscard]] std::uint64_t Mix64(std::uint64_t x);
+/// How schedules are chosen.
+enum class Strategy : std::uint8_t { kLockstep, kRandom, kPct, kExhaustive };
 
-/// Uniform integer in [0, bound) by rejecting the top partial block of 2^64, then taking
-/// the remainder; the same numbers on every platform. Precondition: bound > 0.
-[[nodiscard]] std::uint64_t BoundedDraw(std::mt19937_64& rng, std::uint64_t bound);
+/// "lockstep", "random", "pct", "exhaustive".
+[[nodiscard]] std::string_view StrategyName(Strategy strategy);
+/// The strategy with that name, or nullopt.
+[[nodiscard]] std::optional<Strategy> StrategyFromName(std::string_view name);
 
 /// Chooses the channel to deliver from next. Policies are deterministic given their seed.
 class Policy {
@@ -92,5 +97,10 @@ class FirstEnabledPolicy final : public Policy {
   }
   [[nodiscard]] bool ReadsEnabled(const World& /*world*/) override { return false; }
 };
+
+/// The policy of one run under `strategy`: LockstepPolicy, RandomPolicy(seed) or
+/// PctPolicy(seed, depth, expected_steps). Throws std::invalid_argument for kExhaustive (a
+/// search, not a policy) and as PctPolicy does.
+[[nodiscard]] std::unique_ptr<Policy> MakePolicy(Strategy strategy, std::uint64_t seed, int depth, std::int64_t expected_steps);
 
 }  // namespace cuvtrack::network

@@ -87,13 +87,11 @@ std::vector<std::vector<double>> ParseTable(const json& v, std::size_t rows, std
   return table;
 }
 
-PaperClaim ParseClaim(const json& c, const SweepSpec& spec, const std::string& where) {
-  if (!c.is_object()) throw ScenarioError(where, "not an object");
-  PaperClaim claim;
-  claim.kind = static_cast<ClaimKind>(Choice(Require(c, "claim", where), kKindNames, Join(where, "claim")));
+// The keys a claim of `kind` may have: the common ones and its own.
+std::vector<std::string_view> AllowedClaimKeys(ClaimKind kind) {
   std::vector<std::string_view> allowed(kCommonKeys.begin(), kCommonKeys.end());
   const auto allow = [&](auto keys) { allowed.insert(allowed.end(), keys.begin(), keys.end()); };
-  switch (claim.kind) {
+  switch (kind) {
     case ClaimKind::kValue: allow(kValueKeys); break;
     case ClaimKind::kTable: allow(kTableKeys); break;
     case ClaimKind::kAtMost:
@@ -101,7 +99,65 @@ PaperClaim ParseClaim(const json& c, const SweepSpec& spec, const std::string& w
     case ClaimKind::kRatioAtLeast: allow(kRatioKeys); break;
     case ClaimKind::kTrend: allow(kTrendKeys); break;
   }
-  CheckKeys(c, allowed, where);
+  return allowed;
+}
+
+// "reason": {"text", "link"}, why the reproduction differs from the paper.
+ClaimReason ParseReason(const json& r, const std::string& field) {
+  if (!r.is_object()) throw ScenarioError(field, "not an object {\"text\", \"link\"}");
+  CheckKeys(r, kReasonKeys, field);
+  ClaimReason reason{NonEmptyString(Require(r, "text", field), Join(field, "text")), NonEmptyString(Require(r, "link", field), Join(field, "link"))};
+  if (reason.link.find_first_of(" ()\n") != std::string::npos) throw ScenarioError(Join(field, "link"), "not a link (no spaces or parentheses)");
+  return reason;
+}
+
+void ParseTableClaim(const json& c, const SweepSpec& spec, const std::string& where, PaperClaim& claim) {
+  std::tie(claim.row_axis, claim.row_values) = ParseAxisValues(Require(c, "rows", where), spec, Join(where, "rows"));
+  std::tie(claim.column_axis, claim.column_values) = ParseAxisValues(Require(c, "columns", where), spec, Join(where, "columns"));
+  if (claim.row_axis == claim.column_axis) throw ScenarioError(Join(where, "columns.axis"), "the same axis as the rows");
+  for (const auto& [axis, values] : claim.where) {
+    if (axis == claim.row_axis || axis == claim.column_axis) throw ScenarioError(Join(where, "where"), "restricts a row or column axis");
+  }
+  claim.table = ParseTable(Require(c, "paper", where), claim.row_values.size(), claim.column_values.size(), Join(where, "paper"));
+  ParseTolerance(c, claim, where);
+}
+
+void ParseTrendClaim(const json& c, const SweepSpec& spec, const std::string& where, PaperClaim& claim) {
+  claim.trend_axis = AxisOf(spec, Require(c, "axis", where), Join(where, "axis"));
+  if (spec.axes[claim.trend_axis].values.size() < 2) throw ScenarioError(Join(where, "axis"), "has one value: no trend");
+  claim.direction = static_cast<TrendDirection>(Choice(Require(c, "direction", where), kDirectionNames, Join(where, "direction")));
+  if (const auto m = c.find("max_change"); m != c.end()) claim.max_change = NonNegative(*m, Join(where, "max_change"));
+  if (claim.direction == TrendDirection::kFlat) {
+    if (!claim.max_change) throw ScenarioError(Join(where, "max_change"), "missing (a flat trend needs it)");
+    if (c.contains("min_change")) throw ScenarioError(Join(where, "min_change"), "does not apply to a flat trend");
+  } else {
+    claim.min_change = NonNegative(Require(c, "min_change", where), Join(where, "min_change"));
+  }
+}
+
+// The fields that only a claim of claim.kind has.
+void ParseKindFields(const json& c, const SweepSpec& spec, const std::string& where, PaperClaim& claim) {
+  switch (claim.kind) {
+    case ClaimKind::kValue:
+      claim.paper = Number(Require(c, "paper", where), Join(where, "paper"));
+      ParseTolerance(c, claim, where);
+      break;
+    case ClaimKind::kTable: ParseTableClaim(c, spec, where, claim); break;
+    case ClaimKind::kAtMost:
+    case ClaimKind::kAtLeast: claim.threshold = Number(Require(c, "threshold", where), Join(where, "threshold")); break;
+    case ClaimKind::kRatioAtLeast:
+      claim.other = NonEmptyString(Require(c, "other", where), Join(where, "other"));
+      claim.factor = Positive(Require(c, "factor", where), Join(where, "factor"));
+      break;
+    case ClaimKind::kTrend: ParseTrendClaim(c, spec, where, claim); break;
+  }
+}
+
+PaperClaim ParseClaim(const json& c, const SweepSpec& spec, const std::string& where) {
+  if (!c.is_object()) throw ScenarioError(where, "not an object");
+  PaperClaim claim;
+  claim.kind = static_cast<ClaimKind>(Choice(Require(c, "claim", where), kKindNames, Join(where, "claim")));
+  CheckKeys(c, AllowedClaimKeys(claim.kind), where);
   claim.metric = NonEmptyString(Require(c, "metric", where), Join(where, "metric"));
   claim.source = NonEmptyString(Require(c, "source", where), Join(where, "source"));
   if (const auto w = c.find("where"); w != c.end()) claim.where = ParseWhere(*w, spec, Join(where, "where"));
@@ -111,50 +167,8 @@ PaperClaim ParseClaim(const json& c, const SweepSpec& spec, const std::string& w
   } else if (!numeric) {
     throw ScenarioError(Join(where, "statement"), "missing (what the paper says, in our words)");
   }
-  if (const auto r = c.find("reason"); r != c.end()) {
-    const std::string field = Join(where, "reason");
-    if (!r->is_object()) throw ScenarioError(field, "not an object {\"text\", \"link\"}");
-    CheckKeys(*r, kReasonKeys, field);
-    ClaimReason reason{NonEmptyString(Require(*r, "text", field), Join(field, "text")), NonEmptyString(Require(*r, "link", field), Join(field, "link"))};
-    if (reason.link.find_first_of(" ()\n") != std::string::npos) throw ScenarioError(Join(field, "link"), "not a link (no spaces or parentheses)");
-    claim.reason = std::move(reason);
-  }
-  switch (claim.kind) {
-    case ClaimKind::kValue:
-      claim.paper = Number(Require(c, "paper", where), Join(where, "paper"));
-      ParseTolerance(c, claim, where);
-      break;
-    case ClaimKind::kTable: {
-      std::tie(claim.row_axis, claim.row_values) = ParseAxisValues(Require(c, "rows", where), spec, Join(where, "rows"));
-      std::tie(claim.column_axis, claim.column_values) = ParseAxisValues(Require(c, "columns", where), spec, Join(where, "columns"));
-      if (claim.row_axis == claim.column_axis) throw ScenarioError(Join(where, "columns.axis"), "the same axis as the rows");
-      for (const auto& [axis, values] : claim.where) {
-        if (axis == claim.row_axis || axis == claim.column_axis) throw ScenarioError(Join(where, "where"), "restricts a row or column axis");
-      }
-      claim.table = ParseTable(Require(c, "paper", where), claim.row_values.size(), claim.column_values.size(), Join(where, "paper"));
-      ParseTolerance(c, claim, where);
-      break;
-    }
-    case ClaimKind::kAtMost:
-    case ClaimKind::kAtLeast: claim.threshold = Number(Require(c, "threshold", where), Join(where, "threshold")); break;
-    case ClaimKind::kRatioAtLeast:
-      claim.other = NonEmptyString(Require(c, "other", where), Join(where, "other"));
-      claim.factor = Positive(Require(c, "factor", where), Join(where, "factor"));
-      break;
-    case ClaimKind::kTrend: {
-      claim.trend_axis = AxisOf(spec, Require(c, "axis", where), Join(where, "axis"));
-      if (spec.axes[claim.trend_axis].values.size() < 2) throw ScenarioError(Join(where, "axis"), "has one value: no trend");
-      claim.direction = static_cast<TrendDirection>(Choice(Require(c, "direction", where), kDirectionNames, Join(where, "direction")));
-      if (const auto m = c.find("max_change"); m != c.end()) claim.max_change = NonNegative(*m, Join(where, "max_change"));
-      if (claim.direction == TrendDirection::kFlat) {
-        if (!claim.max_change) throw ScenarioError(Join(where, "max_change"), "missing (a flat trend needs it)");
-        if (c.contains("min_change")) throw ScenarioError(Join(where, "min_change"), "does not apply to a flat trend");
-      } else {
-        claim.min_change = NonNegative(Require(c, "min_change", where), Join(where, "min_change"));
-      }
-      break;
-    }
-  }
+  if (const auto r = c.find("reason"); r != c.end()) claim.reason = ParseReason(*r, Join(where, "reason"));
+  ParseKindFields(c, spec, where, claim);
   return claim;
 }
 

@@ -212,6 +212,133 @@ std::vector<int> TeamIds(int count) {
   return ids;
 }
 
+namespace {
+
+// The sections of a scenario file, each parsed by one function below, in the order
+// ParseSimScenarioJson reads them (so that of two bad fields the same one is reported first).
+
+void ParseEnvironment(const json& body, SimScenario* s) {
+  const json& env = Object(Require(body, "environment", ""), "environment");
+  CheckKeys(env, std::array<std::string_view, 2>{"width", "height"}, "environment");
+  s->width = Positive(Require(env, "width", "environment"), "environment.width");
+  s->height = Positive(Require(env, "height", "environment"), "environment.height");
+  if (s->width > kMaxSide || s->height > kMaxSide || s->width < kMinSide || s->height < kMinSide) {
+    throw ScenarioError("environment", "sides must be in [1e-3, 1e5] m");
+  }
+}
+
+// duration and time_step, then seed, method and task.
+void ParseRunShape(const json& body, SimScenario* s) {
+  s->duration = Positive(Require(body, "duration", ""), "duration");
+  if (const json* x = Find(body, "time_step")) s->time_step = Positive(*x, "time_step");
+  if (s->duration / s->time_step > kMaxSteps) throw ScenarioError("duration", "more than 1e7 steps of time_step");
+  if (StepCount(*s) < 1) throw ScenarioError("duration", "shorter than one time_step");
+  if (const json* x = Find(body, "seed")) {
+    if (!x->is_number_unsigned()) throw ScenarioError("seed", "not a non-negative integer");
+    s->seed = x->get<std::uint64_t>();
+  }
+  if (const json* x = Find(body, "method")) s->method = static_cast<Method>(Choice(*x, kMethodNames, "method"));
+  s->task = static_cast<Task>(Choice(Require(body, "task", ""), kTaskNames, "task"));
+}
+
+void ParseLocalization(const json& body, SimScenario* s) {
+  const json* x = Find(body, "localization");
+  if (x == nullptr) return;
+  Object(*x, "localization");
+  CheckKeys(*x, kLocalizationKeys, "localization");
+  if (const json* y = Find(*x, "correlation")) {
+    s->localization.correlation = Number(*y, "localization.correlation");
+    if (s->localization.correlation < 0.0 || s->localization.correlation >= 1.0) {
+      throw ScenarioError("localization.correlation", "must be in [0, 1)");
+    }
+  }
+  if (const json* y = Find(*x, "step_sigmas")) s->localization.step_sigmas = Positive(*y, "localization.step_sigmas");
+}
+
+// b_buffer and deadlock_step (the motion), then the network: comm_range, faults, timeout,
+// retransmit and timer_choices.
+void ParseMotionAndNetwork(const json& body, SimScenario* s) {
+  if (const json* x = Find(body, "b_buffer")) {
+    if (!(x->is_string() && x->get<std::string>() == "auto")) s->b_buffer = NonNegative(*x, "b_buffer");
+  }
+  if (const json* x = Find(body, "deadlock_step")) s->deadlock_step = Positive(*x, "deadlock_step");
+  if (const json* x = Find(body, "comm_range")) s->comm_range = Positive(*x, "comm_range");
+  if (const json* x = Find(body, "faults")) {
+    if (!x->is_string()) throw ScenarioError("faults", "not a string (the --faults grammar)");
+    s->faults = network::ParseFaultSpec(x->get<std::string>(), TeamIds(s->robots.count), "faults");
+  }
+  if (const json* x = Find(body, "timeout")) s->degrade_on_timeout = Choice(*x, kTimeoutNames, "timeout") == 0;
+  if (const json* x = Find(body, "retransmit")) s->retransmit_rounds = CountAtLeast(*x, "retransmit", 0, kMaxRetransmitRounds);
+  if (const json* x = Find(body, "timer_choices")) s->timer_choices = CountAtLeast(*x, "timer_choices", 0, kMaxTimerChoices);
+}
+
+void ParseDensity(const json& body, SimScenario* s) {
+  const json* x = Find(body, "density");
+  if (x == nullptr) return;
+  if (s->task != Task::kDensity) throw ScenarioError("density", "given, but task is not \"density\"");
+  Object(*x, "density");
+  CheckKeys(*x, kDensityKeys, "density");
+  if (const json* y = Find(*x, "components")) s->density.components = CountAtLeast(*y, "density.components", 1, 1000);
+  if (const json* y = Find(*x, "sigma")) s->density.sigma = Positive(*y, "density.sigma");
+  if (const json* y = Find(*x, "max_speed")) s->density.max_speed = NonNegative(*y, "density.max_speed");
+  if (const json* y = Find(*x, "dense_sigmas")) s->density.dense_sigmas = Positive(*y, "density.dense_sigmas");
+  if (const json* y = Find(*x, "cutoff_sigmas")) s->density.cutoff_sigmas = Positive(*y, "density.cutoff_sigmas");
+  CheckDensityScale(*s);
+}
+
+void ParseTargets(const json& body, SimScenario* s) {
+  const json* x = Find(body, "targets");
+  if (x == nullptr) return;
+  if (s->task != Task::kTracking) throw ScenarioError("targets", "given, but task is not \"tracking\"");
+  Object(*x, "targets");
+  CheckKeys(*x, kTargetKeys, "targets");
+  if (const json* y = Find(*x, "count")) s->targets.count = CountAtLeast(*y, "targets.count", 0, 100000);
+  if (const json* y = Find(*x, "motion")) s->targets.dynamic = Choice(*y, kMotionNames, "targets.motion") == 1;
+  if (const json* y = Find(*x, "max_speed")) s->targets.max_speed = NonNegative(*y, "targets.max_speed");
+  if (const json* y = Find(*x, "birth_rate")) s->targets.birth_rate = NonNegative(*y, "targets.birth_rate");
+}
+
+// "filter" (tracking only), and the particle count it gives on the environment.
+void ParseFilterSection(const json& body, SimScenario* s) {
+  if (Find(body, "filter") != nullptr && s->task != Task::kTracking) {
+    throw ScenarioError("filter", "given, but task is not \"tracking\"");
+  }
+  ParseFilter(Find(body, "filter"), s);
+  if (s->task == Task::kTracking) {
+    const double cells = std::ceil(s->width / s->filter.grid.resolution) * std::ceil(s->height / s->filter.grid.resolution);
+    if (cells > kMaxParticles) throw ScenarioError("filter.resolution", "more than 1e6 particles on the environment");
+  }
+}
+
+void ParseMetrics(const json& body, SimScenario* s) {
+  if (const json* x = Find(body, "metrics")) {
+    Object(*x, "metrics");
+    CheckKeys(*x, kMetricKeys, "metrics");
+    if (const json* y = Find(*x, "from")) s->metrics.from = NonNegative(*y, "metrics.from");
+    if (const json* y = Find(*x, "ospa_cutoff")) s->metrics.ospa_cutoff = Positive(*y, "metrics.ospa_cutoff");
+    if (const json* y = Find(*x, "ospa_order")) {
+      s->metrics.ospa_order = Number(*y, "metrics.ospa_order");
+      if (s->metrics.ospa_order < 1.0) throw ScenarioError("metrics.ospa_order", "must be >= 1");
+    }
+    if (const json* y = Find(*x, "extraction")) {
+      s->metrics.extraction = static_cast<phd::ExtractionMethod>(Choice(*y, kExtractionNames, "metrics.extraction"));
+    }
+  }
+  if (s->metrics.from >= s->duration) throw ScenarioError("metrics.from", "not before the end of the trial");
+}
+
+void CheckGoals(const SimScenario& s) {
+  if (s.task == Task::kGoals) {
+    if (s.robots.goals.size() != static_cast<std::size_t>(s.robots.count)) {
+      throw ScenarioError("robots.goals", "task \"goals\" needs one goal per robot");
+    }
+  } else if (!s.robots.goals.empty()) {
+    throw ScenarioError("robots.goals", "given, but task is not \"goals\"");
+  }
+}
+
+}  // namespace
+
 SimScenario ParseSimScenarioJson(const json& document) {
   if (!document.is_object()) throw ScenarioError("", "the scenario is not a JSON object");
   json body = document;
@@ -227,101 +354,16 @@ SimScenario ParseSimScenarioJson(const json& document) {
     s.name = x->get<std::string>();
   }
   if (const json* x = Find(body, "notes")) s.notes = Notes(*x);
-  const json& env = Object(Require(body, "environment", ""), "environment");
-  CheckKeys(env, std::array<std::string_view, 2>{"width", "height"}, "environment");
-  s.width = Positive(Require(env, "width", "environment"), "environment.width");
-  s.height = Positive(Require(env, "height", "environment"), "environment.height");
-  if (s.width > kMaxSide || s.height > kMaxSide || s.width < kMinSide || s.height < kMinSide) {
-    throw ScenarioError("environment", "sides must be in [1e-3, 1e5] m");
-  }
-  s.duration = Positive(Require(body, "duration", ""), "duration");
-  if (const json* x = Find(body, "time_step")) s.time_step = Positive(*x, "time_step");
-  if (s.duration / s.time_step > kMaxSteps) throw ScenarioError("duration", "more than 1e7 steps of time_step");
-  if (StepCount(s) < 1) throw ScenarioError("duration", "shorter than one time_step");
-  if (const json* x = Find(body, "seed")) {
-    if (!x->is_number_unsigned()) throw ScenarioError("seed", "not a non-negative integer");
-    s.seed = x->get<std::uint64_t>();
-  }
-  if (const json* x = Find(body, "method")) s.method = static_cast<Method>(Choice(*x, kMethodNames, "method"));
-  s.task = static_cast<Task>(Choice(Require(body, "task", ""), kTaskNames, "task"));
+  ParseEnvironment(body, &s);
+  ParseRunShape(body, &s);
   ParseRobots(Require(body, "robots", ""), &s);
-  if (const json* x = Find(body, "localization")) {
-    Object(*x, "localization");
-    CheckKeys(*x, kLocalizationKeys, "localization");
-    if (const json* y = Find(*x, "correlation")) {
-      s.localization.correlation = Number(*y, "localization.correlation");
-      if (s.localization.correlation < 0.0 || s.localization.correlation >= 1.0) {
-        throw ScenarioError("localization.correlation", "must be in [0, 1)");
-      }
-    }
-    if (const json* y = Find(*x, "step_sigmas")) s.localization.step_sigmas = Positive(*y, "localization.step_sigmas");
-  }
-  if (const json* x = Find(body, "b_buffer")) {
-    if (!(x->is_string() && x->get<std::string>() == "auto")) s.b_buffer = NonNegative(*x, "b_buffer");
-  }
-  if (const json* x = Find(body, "deadlock_step")) s.deadlock_step = Positive(*x, "deadlock_step");
-  if (const json* x = Find(body, "comm_range")) s.comm_range = Positive(*x, "comm_range");
-  if (const json* x = Find(body, "faults")) {
-    if (!x->is_string()) throw ScenarioError("faults", "not a string (the --faults grammar)");
-    try {
-      s.faults = network::ParseFaultSpec(x->get<std::string>());
-    } catch (const std::invalid_argument& e) {
-      throw ScenarioError("faults", e.what());
-    }
-    network::CheckFaultsNameTeam(s.faults, TeamIds(s.robots.count));
-  }
-  if (const json* x = Find(body, "timeout")) s.degrade_on_timeout = Choice(*x, kTimeoutNames, "timeout") == 0;
-  if (const json* x = Find(body, "retransmit")) s.retransmit_rounds = CountAtLeast(*x, "retransmit", 0, kMaxRetransmitRounds);
-  if (const json* x = Find(body, "timer_choices")) s.timer_choices = CountAtLeast(*x, "timer_choices", 0, kMaxTimerChoices);
-  if (const json* x = Find(body, "density")) {
-    if (s.task != Task::kDensity) throw ScenarioError("density", "given, but task is not \"density\"");
-    Object(*x, "density");
-    CheckKeys(*x, kDensityKeys, "density");
-    if (const json* y = Find(*x, "components")) s.density.components = CountAtLeast(*y, "density.components", 1, 1000);
-    if (const json* y = Find(*x, "sigma")) s.density.sigma = Positive(*y, "density.sigma");
-    if (const json* y = Find(*x, "max_speed")) s.density.max_speed = NonNegative(*y, "density.max_speed");
-    if (const json* y = Find(*x, "dense_sigmas")) s.density.dense_sigmas = Positive(*y, "density.dense_sigmas");
-    if (const json* y = Find(*x, "cutoff_sigmas")) s.density.cutoff_sigmas = Positive(*y, "density.cutoff_sigmas");
-    CheckDensityScale(s);
-  }
-  if (const json* x = Find(body, "targets")) {
-    if (s.task != Task::kTracking) throw ScenarioError("targets", "given, but task is not \"tracking\"");
-    Object(*x, "targets");
-    CheckKeys(*x, kTargetKeys, "targets");
-    if (const json* y = Find(*x, "count")) s.targets.count = CountAtLeast(*y, "targets.count", 0, 100000);
-    if (const json* y = Find(*x, "motion")) s.targets.dynamic = Choice(*y, kMotionNames, "targets.motion") == 1;
-    if (const json* y = Find(*x, "max_speed")) s.targets.max_speed = NonNegative(*y, "targets.max_speed");
-    if (const json* y = Find(*x, "birth_rate")) s.targets.birth_rate = NonNegative(*y, "targets.birth_rate");
-  }
-  if (Find(body, "filter") != nullptr && s.task != Task::kTracking) {
-    throw ScenarioError("filter", "given, but task is not \"tracking\"");
-  }
-  ParseFilter(Find(body, "filter"), &s);
-  if (s.task == Task::kTracking) {
-    const double cells = std::ceil(s.width / s.filter.grid.resolution) * std::ceil(s.height / s.filter.grid.resolution);
-    if (cells > kMaxParticles) throw ScenarioError("filter.resolution", "more than 1e6 particles on the environment");
-  }
-  if (const json* x = Find(body, "metrics")) {
-    Object(*x, "metrics");
-    CheckKeys(*x, kMetricKeys, "metrics");
-    if (const json* y = Find(*x, "from")) s.metrics.from = NonNegative(*y, "metrics.from");
-    if (const json* y = Find(*x, "ospa_cutoff")) s.metrics.ospa_cutoff = Positive(*y, "metrics.ospa_cutoff");
-    if (const json* y = Find(*x, "ospa_order")) {
-      s.metrics.ospa_order = Number(*y, "metrics.ospa_order");
-      if (s.metrics.ospa_order < 1.0) throw ScenarioError("metrics.ospa_order", "must be >= 1");
-    }
-    if (const json* y = Find(*x, "extraction")) {
-      s.metrics.extraction = static_cast<phd::ExtractionMethod>(Choice(*y, kExtractionNames, "metrics.extraction"));
-    }
-  }
-  if (s.metrics.from >= s.duration) throw ScenarioError("metrics.from", "not before the end of the trial");
-  if (s.task == Task::kGoals) {
-    if (s.robots.goals.size() != static_cast<std::size_t>(s.robots.count)) {
-      throw ScenarioError("robots.goals", "task \"goals\" needs one goal per robot");
-    }
-  } else if (!s.robots.goals.empty()) {
-    throw ScenarioError("robots.goals", "given, but task is not \"goals\"");
-  }
+  ParseLocalization(body, &s);
+  ParseMotionAndNetwork(body, &s);
+  ParseDensity(body, &s);
+  ParseTargets(body, &s);
+  ParseFilterSection(body, &s);
+  ParseMetrics(body, &s);
+  CheckGoals(s);
   CheckPositions(s);
   CheckModels(s);
   return s;

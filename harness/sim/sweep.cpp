@@ -16,7 +16,7 @@
 
 #include "harness/io/input_file.h"
 #include "harness/io/output_file.h"
-#include "harness/network/scheduler.h"
+#include "harness/network/draws.h"
 #include "harness/network/strict_json.h"
 #include "harness/sim/trial.h"
 
@@ -288,91 +288,124 @@ bool ReportsFaults(const json& document, const SweepSpec& spec) {
   return std::any_of(spec.axes.begin(), spec.axes.end(), [](const SweepAxis& a) { return a.key == "faults" || a.key == "retransmit"; });
 }
 
+// The trials of the sweep that the shard holds, in sweep order.
+std::vector<SweepTrial> ShardTrials(const json& document, const SweepOptions& options) {
+  std::vector<SweepTrial> all = ExpandSweep(document, options.trials);
+  std::vector<SweepTrial> held;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (options.shard.Holds(k)) held.push_back(std::move(all[k]));
+  }
+  return held;
+}
+
+// Runs one trial and writes its metrics to `file` (atomically: a trial file is whole or absent).
+json RunAndWriteTrial(const SweepTrial& trial, bool reports_faults, const std::filesystem::path& file) {
+  TrialOptions trial_options;
+  trial_options.record_frames = false;
+  const TrialResult result = RunTrial(trial.scenario, trial_options);
+  json metrics = MetricsJson(trial.scenario, result.metrics);
+  if (reports_faults) {
+    metrics["degraded_epochs"] = result.degraded_epochs;
+    metrics["resent_messages"] = result.resent_messages;
+  }
+  metrics["sweep_trial"] = trial.name;
+  metrics["trial_key"] = trial.key;
+  const std::filesystem::path dir = file.parent_path();
+  std::error_code dir_error;
+  std::filesystem::create_directories(dir, dir_error);
+  if (dir_error) throw io::OutputError(dir.string() + ": cannot be created (" + dir_error.message() + ")");
+  io::WriteFileAtomically(file, metrics.dump(2) + "\n");
+  return metrics;
+}
+
+// The exception being handled, with the trial named and its kind kept: bad input stays bad
+// input (exit 2), an unwritable file an output error, whichever thread found it.
+std::exception_ptr NamedFailure(const SweepTrial& trial) {
+  try {
+    throw;
+  } catch (const ScenarioError& e) {
+    return std::make_exception_ptr(ScenarioError("trial " + trial.name, e.what()));
+  } catch (const io::OutputError& e) {
+    return std::make_exception_ptr(io::OutputError("trial " + trial.name + ": " + e.what()));
+  } catch (const std::exception& e) {
+    return std::make_exception_ptr(std::runtime_error("trial " + trial.name + ": " + e.what()));
+  }
+}
+
+// The trials of one sweep shared among worker threads: each takes the next trial, reuses its
+// file when it is current or runs it, and the first failure stops every worker.
+class SweepWorkers {
+ public:
+  SweepWorkers(SweepOutcome* outcome, const SweepOptions& options, bool reports_faults)
+      : outcome_(outcome), options_(options), reports_faults_(reports_faults) {
+    outcome_->metrics.assign(outcome_->trials.size(), json());
+  }
+
+  // Runs every trial on `jobs` threads; rethrows the first failure.
+  void Run(int jobs) {
+    std::vector<std::thread> workers;
+    for (int j = 1; j < jobs; ++j) workers.emplace_back([this] { Work(); });
+    Work();
+    for (std::thread& w : workers) w.join();
+    if (failure_) std::rethrow_exception(failure_);
+    outcome_->reused = reused_;
+  }
+
+ private:
+  void Work() {
+    const std::size_t total = outcome_->trials.size();
+    while (true) {
+      const std::size_t k = next_.fetch_add(1);
+      if (k >= total) return;
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (failure_) return;
+      }
+      const SweepTrial& trial = outcome_->trials[k];
+      try {
+        Finish(k, trial);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (!failure_) failure_ = NamedFailure(trial);
+      }
+    }
+  }
+
+  void Finish(std::size_t k, const SweepTrial& trial) {
+    const std::filesystem::path file = TrialFile(options_.out_dir, trial);
+    std::optional<json> metrics = Reusable(file, trial);
+    const bool was_reused = metrics.has_value();
+    if (!metrics) metrics = RunAndWriteTrial(trial, reports_faults_, file);
+    outcome_->metrics[k] = std::move(*metrics);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (was_reused) ++reused_;
+    ++done_;
+    if (options_.progress) options_.progress(done_, static_cast<int>(outcome_->trials.size()), trial, was_reused);
+  }
+
+  SweepOutcome* outcome_;
+  const SweepOptions& options_;
+  const bool reports_faults_;
+  std::atomic<std::size_t> next_{0};
+  std::mutex mutex_;
+  int done_ = 0;    // guarded by mutex_
+  int reused_ = 0;  // guarded by mutex_
+  std::exception_ptr failure_;
+};
+
 }  // namespace
 
 SweepOutcome RunSweep(const json& document, const SweepOptions& options) {
   if (options.shard.count < 1 || options.shard.index < 0 || options.shard.index >= options.shard.count) {
     throw std::invalid_argument("RunSweep: shard " + options.shard.Text() + " is not I/N with 0 <= I < N");
   }
-  SweepOutcome outcome{ParseSweepSpec(document), {}, {}, 0};
-  {
-    std::vector<SweepTrial> all = ExpandSweep(document, options.trials);
-    for (std::size_t k = 0; k < all.size(); ++k) {
-      if (options.shard.Holds(k)) outcome.trials.push_back(std::move(all[k]));
-    }
-  }
+  SweepOutcome outcome{ParseSweepSpec(document), ShardTrials(document, options), {}, 0};
   const std::filesystem::path root = std::filesystem::path(options.out_dir) / "trials";
   std::error_code error;
   std::filesystem::create_directories(root, error);
   if (error) throw io::OutputError(root.string() + ": cannot be created (" + error.message() + ")");
-  const std::size_t total = outcome.trials.size();
-  const bool reports_faults = ReportsFaults(document, outcome.spec);
-  outcome.metrics.assign(total, json());
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> done{0};
-  std::atomic<int> reused{0};
-  std::mutex mutex;
-  std::exception_ptr failure;
-  const auto work = [&]() {
-    while (true) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= total) return;
-      {
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (failure) return;
-      }
-      const SweepTrial& trial = outcome.trials[k];
-      const std::filesystem::path file = TrialFile(options.out_dir, trial);
-      const std::filesystem::path dir = file.parent_path();
-      try {
-        std::optional<json> metrics = Reusable(file, trial);
-        const bool was_reused = metrics.has_value();
-        if (!metrics) {
-          TrialOptions trial_options;
-          trial_options.record_frames = false;
-          const TrialResult result = RunTrial(trial.scenario, trial_options);
-          metrics = MetricsJson(trial.scenario, result.metrics);
-          if (reports_faults) {
-            (*metrics)["degraded_epochs"] = result.degraded_epochs;
-            (*metrics)["resent_messages"] = result.resent_messages;
-          }
-          (*metrics)["sweep_trial"] = trial.name;
-          (*metrics)["trial_key"] = trial.key;
-          std::error_code dir_error;
-          std::filesystem::create_directories(dir, dir_error);
-          if (dir_error) throw io::OutputError(dir.string() + ": cannot be created (" + dir_error.message() + ")");
-          io::WriteFileAtomically(file, metrics->dump(2) + "\n");
-        }
-        outcome.metrics[k] = std::move(*metrics);
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (was_reused) ++reused;
-        ++done;
-        if (options.progress) options.progress(done, static_cast<int>(total), trial, was_reused);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        // The trial is named, and the kind of failure kept: bad input stays bad input (exit 2),
-        // an unwritable file an output error, whichever thread found it.
-        if (!failure) {
-          try {
-            throw;
-          } catch (const ScenarioError& e) {
-            failure = std::make_exception_ptr(ScenarioError("trial " + trial.name, e.what()));
-          } catch (const io::OutputError& e) {
-            failure = std::make_exception_ptr(io::OutputError("trial " + trial.name + ": " + e.what()));
-          } catch (const std::exception& e) {
-            failure = std::make_exception_ptr(std::runtime_error("trial " + trial.name + ": " + e.what()));
-          }
-        }
-      }
-    }
-  };
-  const int jobs = std::max(1, options.jobs);
-  std::vector<std::thread> workers;
-  for (int j = 1; j < jobs; ++j) workers.emplace_back(work);
-  work();
-  for (std::thread& w : workers) w.join();
-  if (failure) std::rethrow_exception(failure);
-  outcome.reused = reused;
+  SweepWorkers workers(&outcome, options, ReportsFaults(document, outcome.spec));
+  workers.Run(std::max(1, options.jobs));
   return outcome;
 }
 

@@ -1,16 +1,21 @@
 #include "harness/sim/trial.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "harness/network/faults.h"
+#include "harness/network/run.h"
 #include "harness/network/scheduler.h"
 #include "harness/sim/closed_loop.h"
 
 namespace cuvtrack::sim {
 namespace {
+
+// PCT's bug depth d in a trial (`cuv explore --depth` chooses it for a search).
+constexpr int kPctDepth = 3;
 
 // Generous: an epoch sends a few dozen messages per robot.
 std::int64_t DeliveryBudget(int robots, int steps) {
@@ -18,43 +23,31 @@ std::int64_t DeliveryBudget(int robots, int steps) {
 }
 
 // Delivers until the loop is over, in the chosen order (with faults when configured);
-// returns the deliveries made and counts the fault steps in `fault_steps`.
+// returns the deliveries made and counts the fault steps in `fault_steps`. PCT's change
+// points fall among the first thousandth of the budget (a trial's real length).
 std::int64_t Deliver(network::World& world, const TrialOptions& options, const network::FaultSpec& faults,
                      std::int64_t budget, std::int64_t* fault_steps) {
   const bool faulty = faults.any();
   if (options.strategy == network::Strategy::kLockstep && !faulty) return network::DeliverInLockstep(world, budget);
-  std::unique_ptr<network::Policy> policy;
-  if (options.strategy == network::Strategy::kLockstep) {
-    policy = std::make_unique<network::LockstepPolicy>();
-  } else if (options.strategy == network::Strategy::kRandom) {
-    policy = std::make_unique<network::RandomPolicy>(options.schedule_seed);
-  } else if (options.strategy == network::Strategy::kPct) {
-    policy = std::make_unique<network::PctPolicy>(options.schedule_seed, 3, std::max<std::int64_t>(1, budget / 1000));
-  } else {
-    throw std::invalid_argument("a closed-loop trial runs lockstep, random or pct delivery");
-  }
-  network::FaultInjector injector(faults, network::Mix64(faults.seed.value_or(options.schedule_seed) ^ 0xfa17fa17fa17fa17ULL));
-  std::int64_t steps = 0;
-  std::vector<network::ChannelKey> enabled;
-  while (!world.Quiescent()) {
-    if (steps++ == budget) throw std::runtime_error("delivery did not settle within " + std::to_string(budget) + " steps");
-    world.Enabled(&enabled);
-    const network::ChannelKey channel = policy->Choose(world, enabled);
-    const network::Action action = faulty ? injector.Decide(world, channel) : network::Action::kDeliver;
-    if (action == network::Action::kDeliver) {
-      world.Deliver(channel);
+  const std::unique_ptr<network::Policy> policy =
+      network::MakePolicy(options.strategy, options.schedule_seed, kPctDepth, std::max<std::int64_t>(1, budget / 1000));
+  network::FaultInjector injector(faults, network::FaultStreamSeed(faults, options.schedule_seed));
+  network::DriveWithPolicy(world, *policy, faulty ? &injector : nullptr, budget, [fault_steps](network::World& w, const network::Step& step) {
+    if (step.action == network::Action::kDeliver) {
+      w.Deliver(step.channel);
     } else {
       ++*fault_steps;
-      (void)world.Apply(network::Step{channel, action});
+      (void)w.Apply(step);
     }
-  }
-  return steps;
+  });
+  if (!world.Quiescent()) throw std::runtime_error("delivery did not settle within " + std::to_string(budget) + " steps");
+  return world.steps();
 }
 
 }  // namespace
 
 TrialResult RunTrial(const SimScenario& s, const TrialOptions& options) {
-  const network::FaultSpec faults = options.faults.value_or(s.faults);
+  const network::FaultSpec& faults = s.faults;
   LoopOptions loop_options{.record_frames = options.record_frames,
                            .on_frame = options.on_frame,
                            .checks = options.check_oracle ? LoopPropertyNames() : std::vector<std::string>{},

@@ -109,11 +109,6 @@ struct TrialOptions {
   network::Strategy strategy = network::Strategy::kLockstep;
   /// Seed of the random and PCT orders.
   std::uint64_t schedule_seed = 1;
-  /// Faults (network::FaultSpec), replacing the scenario's "faults" when set; so a sweep axis
-  /// over "faults" and `cuv run --faults` reach the trial the same way. Drops, duplicates and
-  /// delays are drawn per delivery from the spec's seed (default: schedule_seed); robots whose
-  /// epoch cannot complete get their deadline and end it degraded (the scenario's "timeout").
-  std::optional<network::FaultSpec> faults;
   /// Called after every step with (steps done, total).
   std::function<void(int, int)> progress;
   /// Tests only: every robot is this deliberately unsafe variant (robot::SeededBug).
@@ -153,7 +148,11 @@ struct TrialResult {
   double max_divergence = 0.0;
 };
 
-/// Runs the trial. Throws network::ScenarioError when the team cannot be placed, and
+/// Runs the trial under the scenario's faults (SimScenario::faults, the one place a trial's
+/// FaultSpec is held; `cuv run --faults` and a sweep axis over "faults" set it there). Drops,
+/// duplicates and delays are drawn per delivery from network::FaultStreamSeed(faults,
+/// schedule_seed); robots whose epoch cannot complete get their deadline and end it degraded
+/// (the scenario's "timeout"). Throws network::ScenarioError when the team cannot be placed, and
 /// std::runtime_error naming the epoch and robot if a robot's epoch does not finish (an
 /// internal error: the protocol is deadlock-free under every delivery order).
 [[nodiscard]] TrialResult RunTrial(const SimScenario& scenario, const TrialOptions& options = {});

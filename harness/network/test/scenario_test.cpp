@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/phd/random.h"
-#include "harness/network/scheduler.h"
+#include "harness/network/draws.h"
 
 namespace cuvtrack::network {
 namespace {

@@ -8,16 +8,6 @@
 namespace cuvtrack::network {
 namespace {
 
-TEST(SchedulerTest, BoundedDrawIsInRangeAndPinned) {
-  std::mt19937_64 rng(7);
-  std::vector<int> counts(5, 0);
-  for (int k = 0; k < 5000; ++k) ++counts[BoundedDraw(rng, 5)];
-  for (const int c : counts) EXPECT_GT(c, 800);
-  std::mt19937_64 a;  // default seed 5489: the standard fixes every output
-  EXPECT_EQ(BoundedDraw(a, 1000), 14514284786278117030ULL % 1000);
-  EXPECT_EQ(Mix64(0), 0xe220a8397b1dcdafULL);
-}
-
 TEST(SchedulerTest, LockstepDeliversRoundsInCanonicalOrder) {
   const Model model = BuildModel(testing::LineScenario("sequential", {{0, 1, 2}, {0, 1, 2}, {0, 1, 2}}));
   LockstepPolicy policy;

@@ -78,11 +78,13 @@ TEST(ClosedLoopFaults, APartitionHealsAndTheFilterReconverges) {
 }
 
 TEST(ClosedLoopFaults, FaultsNamingAbsentRobotsAreBadInput) {
-  TrialOptions options;
-  options.faults = network::ParseFaultSpec("crash=9@1");
-  EXPECT_THROW((void)RunTrial(SmallTracking(), options), network::ScenarioError);
-  options.faults = network::ParseFaultSpec("partition=1+5@1-2");
-  EXPECT_THROW((void)RunTrial(SmallTracking(), options), network::ScenarioError);
+  // Set in the scenario past its parser (as a caller holding a FaultSpec could): the trial
+  // still refuses them.
+  SimScenario scenario = SmallTracking();
+  scenario.faults = network::ParseFaultSpec("crash=9@1");
+  EXPECT_THROW((void)RunTrial(scenario), network::ScenarioError);
+  scenario.faults = network::ParseFaultSpec("partition=1+5@1-2");
+  EXPECT_THROW((void)RunTrial(scenario), network::ScenarioError);
 }
 
 // The price of the paper's reliable-link assumption: as printed (timeout "wait"), one lost

@@ -33,9 +33,10 @@ inline TrialResult FaultyTrial(const std::string& spec, std::uint64_t seed, cons
   options.check_oracle = true;
   options.strategy = network::Strategy::kRandom;
   options.schedule_seed = seed;
-  options.faults = network::ParseFaultSpec(spec);
   options.seeded_bug = bug;
-  return RunTrial(SmallTracking(extra), options);
+  SimScenario scenario = SmallTracking(extra);
+  scenario.faults = network::ParseFaultSpec(spec);
+  return RunTrial(scenario, options);
 }
 
 }  // namespace cuvtrack::sim::test

@@ -28,16 +28,16 @@ TEST(RunTrial, DistributedFilterInTheLoopMatchesTheCentralizedOracleBitwise) {
   EXPECT_GT(*r.metrics.messages_per_robot_step, 0.0);
 }
 
-// A scenario's "faults" reach the trial (as a sweep axis over "faults" needs); options replace them.
-TEST(RunTrial, TheScenariosFaultsApplyUnlessTheOptionsReplaceThem) {
+// A scenario's "faults" reach the trial (as a sweep axis over "faults" needs); the scenario is
+// the one place they are held, so replacing them there (as `cuv run --faults` does) removes them.
+TEST(RunTrial, TheScenariosFaultsApplyUnlessReplacedInTheScenario) {
   // Without retransmission, so that the drops reach the degraded path.
-  const SimScenario s = SmallTracking(R"({"faults": "drop=0.3", "retransmit": 0})");
+  SimScenario s = SmallTracking(R"({"faults": "drop=0.3", "retransmit": 0})");
   const TrialResult from_file = RunTrial(s);
   EXPECT_GT(from_file.degraded_epochs, 0);
   EXPECT_GT(from_file.fault_steps, 0);
-  TrialOptions without;
-  without.faults = network::FaultSpec{};
-  const TrialResult replaced = RunTrial(s, without);
+  s.faults = network::FaultSpec{};
+  const TrialResult replaced = RunTrial(s);
   EXPECT_EQ(replaced.degraded_epochs, 0);
   EXPECT_EQ(replaced.fault_steps, 0);
 }
