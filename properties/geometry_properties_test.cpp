@@ -756,5 +756,48 @@ RC_GTEST_PROP(GeometryProperties, NearWallCellIsExact, ()) {
   CheckCellExact(s, *GenIndex(s.robots.size()), 2000);
 }
 
+// ---- Size: the cells are right at every accepted scale (issue 29) ----
+
+/// The team scaled by 10^k has the cells scaled by 10^k, for every k that keeps the diameter
+/// within the accepted range [kMinEnvironmentDiameter, kMaxEnvironmentDiameter]: Voronoi and
+/// CUV cells within twice the documented bound (each computation is within it of the truth).
+/// Beyond the range they were not (CUV cells smaller than their Voronoi cells from about 4e38
+/// up), which is why the range ends where it does.
+RC_GTEST_PROP(GeometryProperties, CellsScaleWithTheTeam, ()) {
+  const Scenario s = *GenScenario(Placement::kAny, RhoMode::kAny, 12);
+  const Environment unit(s.environment);
+  const int lo = static_cast<int>(std::ceil(std::log10(geometry::kMinEnvironmentDiameter / unit.diameter())));
+  const int hi = static_cast<int>(std::floor(std::log10(geometry::kMaxEnvironmentDiameter / unit.diameter())));
+  const int k = *rc::gen::inRange(lo, hi + 1);
+  RC_TAG(k);
+  const double factor = std::pow(10.0, k);
+  Polygon scaled_environment;
+  for (const Vec2& v : s.environment) scaled_environment.push_back(v * factor);
+  std::vector<RobotEstimate> scaled_robots = s.robots;
+  for (RobotEstimate& r : scaled_robots) {
+    r.position *= factor;
+    r.rho *= factor;
+  }
+  const Environment scaled(scaled_environment);
+  const std::vector<geometry::RobotCells> expected = geometry::ComputeDiagram(unit, s.robots, 0.0);
+  const std::vector<geometry::RobotCells> got = geometry::ComputeDiagram(scaled, scaled_robots, 0.0);
+  const double bound = 2.0 * geometry::CuvOptions{}.hausdorff_fraction() * unit.diameter();
+  const auto unscaled = [factor](const Polygon& p) {
+    Polygon out;
+    for (const Vec2& v : p) out.push_back(v / factor);
+    return out;
+  };
+  RC_ASSERT(got.size() == expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const double voronoi_gap = HausdorffConvex(unscaled(got[i].voronoi), expected[i].voronoi);
+    const double cuv_gap = HausdorffConvex(unscaled(got[i].cuv), expected[i].cuv);
+    Require(voronoi_gap <= bound && cuv_gap <= bound, [&] {
+      return "robot " + std::to_string(got[i].id) + " at 10^" + std::to_string(k) + ": Voronoi cell off by " +
+             std::to_string(voronoi_gap / unit.diameter()) + ", CUV cell by " + std::to_string(cuv_gap / unit.diameter()) +
+             " x diam(E)";
+    });
+  }
+}
+
 }  // namespace
 }  // namespace cuvtrack::properties

@@ -33,15 +33,23 @@ Polygon DropCollinear(const Polygon& polygon, double scale) {
   return out;
 }
 
+// The cells are right, to the bound `cuv cells --certify` states, only within this range of
+// sizes: their constructions take high powers of lengths, which overflow or underflow a
+// double far before the area does. Measured for issue 29: with diameters from about 4e38 up,
+// or 1e-39 down, CUV cells came out smaller than their own Voronoi cells. 10^±30 keeps eight
+// orders of margin; the scale property (CellsScaleWithTheTeam in
+// properties/geometry_properties_test.cpp) checks the cells across the whole range.
+void CheckDiameterInRange(double diameter) {
+  if (!(diameter <= kMaxEnvironmentDiameter)) throw std::invalid_argument("is too large: its diameter must be at most 1e30");
+  if (!(diameter >= kMinEnvironmentDiameter)) throw std::invalid_argument("is too small: its diameter must be at least 1e-30");
+}
+
 }  // namespace
 
 Environment::Environment(std::vector<Vec2> vertices) {
   CheckVerticesUsable(vertices);
   const double scale = Diameter(vertices);
-  // Beyond this, squared lengths (areas, the tolerances below) overflow a double and every
-  // polygon would look degenerate ("zero area" for a 1e300-wide square).
-  constexpr double kMaxDiameter = 1e150;
-  if (!(scale <= kMaxDiameter)) throw std::invalid_argument("is too large: its diameter must be at most 1e150");
+  CheckDiameterInRange(scale);
   const double area = SignedArea(vertices);
   if (std::abs(area) <= 1e-12 * scale * scale) throw std::invalid_argument("has zero area");
   if (area < 0.0) std::reverse(vertices.begin(), vertices.end());

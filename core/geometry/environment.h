@@ -8,9 +8,15 @@
 
 namespace cuvtrack::geometry {
 
+/// Largest and smallest diameter of an environment: the range in which the cells are computed
+/// to their stated bound (environment.cpp says how it was found).
+inline constexpr double kMaxEnvironmentDiameter = 1e30;
+inline constexpr double kMinEnvironmentDiameter = 1e-30;
+
 /// A validated convex environment polygon E. Construction throws std::invalid_argument when
 /// the vertices are not finite, fewer than three, repeated, of zero area, not convex, or of a
-/// diameter above 1e150 (its square would overflow a double).
+/// diameter outside [kMinEnvironmentDiameter, kMaxEnvironmentDiameter] ("is too large", "is
+/// too small").
 /// Either orientation is accepted; collinear vertices are dropped; the stored polygon is CCW.
 class Environment {
  public:

@@ -34,16 +34,33 @@ TEST(Environment, RejectsDegenerateOrNonConvex) {
   EXPECT_THROW(Environment({{0, 0}, {std::numeric_limits<double>::infinity(), 0}, {0, 1}}), std::invalid_argument);
 }
 
-// A 1e300-wide square has an area beyond double range; it used to be called "zero area".
+// A 1e300-wide square has an area beyond double range; it used to be called "zero area". At
+// 1e40 the area is fine but the cells were wrong (issue 29): refused as well.
 TEST(Environment, TooLargeIsNamedAsSuch) {
-  try {
-    const Environment e({{0, 0}, {1e300, 0}, {1e300, 1e300}, {0, 1e300}});
-    FAIL() << "accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "is too large: its diameter must be at most 1e150");
+  for (const double side : {1e300, 1e40, 1e30}) {
+    try {
+      const Environment e({{0, 0}, {side, 0}, {side, side}, {0, side}});
+      FAIL() << "accepted " << side;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_STREQ(e.what(), "is too large: its diameter must be at most 1e30");
+    }
   }
-  const Environment big({{0, 0}, {1e149, 0}, {1e149, 1e149}, {0, 1e149}});
+  const Environment big({{0, 0}, {7e29, 0}, {7e29, 7e29}, {0, 7e29}});
   EXPECT_EQ(big.polygon().size(), 4u);
+}
+
+// Below 1e-30 the cells were wrong long before the area underflowed ("zero area" near 1e-150).
+TEST(Environment, TooSmallIsNamedAsSuch) {
+  for (const double side : {1e-200, 1e-50, 7e-31}) {
+    try {
+      const Environment e({{0, 0}, {side, 0}, {side, side}, {0, side}});
+      FAIL() << "accepted " << side;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_STREQ(e.what(), "is too small: its diameter must be at least 1e-30");
+    }
+  }
+  const Environment tiny({{0, 0}, {1e-30, 0}, {1e-30, 1e-30}, {0, 1e-30}});
+  EXPECT_EQ(tiny.polygon().size(), 4u);
 }
 
 }  // namespace
