@@ -80,6 +80,15 @@ class Collector {
   std::size_t attempts_ = 0;
 };
 
+// The steps run k may take: its own bound (max_steps), and no more than what is left of the
+// delivery budget, so that the budget holds inside a run too. Precondition: the budget is
+// not spent.
+std::int64_t RunStepBound(const ExploreOptions& options, std::uint64_t spent) {
+  if (options.max_deliveries == 0) return options.max_steps;
+  const std::uint64_t left = options.max_deliveries - spent;
+  return left < static_cast<std::uint64_t>(options.max_steps) ? static_cast<std::int64_t>(left) : options.max_steps;
+}
+
 void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResult* result) {
   Collector collector(model, options, result);
   std::set<std::uint64_t> hashes;
@@ -97,10 +106,15 @@ void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResul
     }
     const std::unique_ptr<Policy> policy = MakePolicy(options.strategy, Mix64(options.seed + k), options.depth, expected_steps);
     FaultInjector faults(options.faults, fault_seed + k);
-    const RunOutcome run = RunWithPolicy(model, *policy, options.faults.any() ? &faults : nullptr, options.max_steps);
+    const std::int64_t bound = RunStepBound(options, result->deliveries);
+    const RunOutcome run = RunWithPolicy(model, *policy, options.faults.any() ? &faults : nullptr, bound);
+    result->deliveries += run.trace.size();
+    if (run.step_limit_hit && bound < options.max_steps) {  // the budget ran out inside the run: not a finding
+      result->budget_exceeded = true;
+      break;
+    }
     hashes.insert(TraceHash(run.trace));
     ++result->schedules_run;
-    result->deliveries += run.trace.size();
     collector.Consider(run, k);
   }
   result->distinct_traces = hashes.size();

@@ -33,8 +33,9 @@ struct ExploreOptions {
   Reduction reduction = Reduction::kSleepSetsStateCache;
   std::int64_t max_steps = 1'000'000;  ///< Per run.
   /// Budget of message deliveries over the whole exploration (every run, every step of the
-  /// exhaustive search; shrinking not counted); 0 = none. When it is spent the exploration
-  /// stops early, `complete` is false and `budget_exceeded` says so, so that a search that
+  /// exhaustive search; shrinking not counted); 0 = none. It holds inside a run as well: the
+  /// run that would overspend it is cut where it runs out (and is not a finding). When it is
+  /// spent the exploration stops early, `complete` is false and `budget_exceeded` says so, so that a search that
   /// blows up (a pruning bug, a livelocked protocol) fails fast with a reason instead of
   /// running into a test timeout. Deterministic (no clock): 20 million deliveries of the exchange
   /// protocols take about a minute; a whole-robot delivery costs up to a thousand times more.
