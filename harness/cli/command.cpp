@@ -4,8 +4,10 @@
 #include <cctype>
 #include <charconv>
 #include <iostream>
+#include <optional>
 #include <string>
 
+#include "harness/io/decimal.h"
 #include "harness/io/output_file.h"
 
 namespace cuvtrack::cli {
@@ -21,14 +23,11 @@ void PrintError(std::ostream& err, std::string_view message) {
 }
 
 CLI::Validator DecimalInteger(std::uint64_t min, std::uint64_t max) {
-  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  const std::string range = "[" + io::DecimalBound(min) + ", " + io::DecimalBound(max) + "]";
   return CLI::Validator(
       [min, max, range](const std::string& text) -> std::string {
-        std::uint64_t value = 0;
-        const char* end = text.data() + text.size();
-        const bool digits = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-        if (!digits || ec != std::errc() || ptr != end || value < min || value > max) {
+        const std::optional<std::uint64_t> value = io::ParseDecimal(text, max);
+        if (!value || *value < min) {
           return "must be a decimal integer in " + range + ", got \"" + text + "\"";
         }
         return {};

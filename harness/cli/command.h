@@ -47,10 +47,11 @@ using BadInput = io::InputError;
 /// or a closed pipe is a failure, never exit 0.
 [[nodiscard]] int RunReportingErrors(const std::function<int()>& body, std::ostream& err);
 
-/// A CLI11 check for an integer option: the text must be a plain decimal integer (digits
-/// only: no sign, no hex or octal prefix, no exponent, no fraction) in [min, max], otherwise
-/// a usage error "must be a decimal integer in [min, max], got TEXT". CLI11 alone would wrap
-/// -1 to 2^64 − 1, saturate 18446744073709551616 and accept 0x10 or 1e15.
+/// A CLI11 check for an integer option: the text must be a plain decimal integer
+/// (io::ParseDecimal: digits only, no sign, no hex prefix, no leading zero, no exponent, no
+/// fraction) in [min, max], otherwise a usage error "must be a decimal integer in [min, max],
+/// got TEXT" (bounds as io::DecimalBound writes them). CLI11 alone would wrap -1 to 2^64 − 1,
+/// saturate 18446744073709551616, accept 0x10 or 1e15, and read 010 as octal 8.
 [[nodiscard]] CLI::Validator DecimalInteger(std::uint64_t min, std::uint64_t max);
 
 /// out/<name>, the default output directory of `cuv run` and `cuv sweep`, with the scenario's

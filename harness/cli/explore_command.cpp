@@ -303,7 +303,7 @@ void AddExploreCommand(CLI::App& app, CommandResult& result) {
       ->type_name("FILE...");
   explore->add_option("--from-step", options->from_step, "Recorded steps replayed before exploring (default 0)")
       ->type_name("K")
-      ->check(CLI::NonNegativeNumber);
+      ->check(DecimalInteger(0, INT64_MAX));
   explore->add_option("--strategy", options->strategy, "lockstep, random, pct or exhaustive")
       ->required()
       ->type_name("NAME");

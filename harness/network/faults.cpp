@@ -1,7 +1,6 @@
 #include "harness/network/faults.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -10,6 +9,7 @@
 
 #include "core/messages/message.h"
 #include "core/phd/random.h"
+#include "harness/io/decimal.h"
 #include "harness/io/input_error.h"
 #include "harness/network/draws.h"
 
@@ -19,14 +19,13 @@ namespace {
 // The problem alone: ParseFaultSpec names the field, whichever it is ("--faults", "faults").
 [[noreturn]] void BadFaults(const std::string& what) { throw io::InputError(what); }
 
-// A whole-string non-negative integer of at most 9 digits (robot ids, epochs).
+// Robot ids and epochs: plain decimal integers of at most 9 digits.
+constexpr std::uint64_t kMaxSmallInt = 999'999'999;
+
 int SmallInt(const std::string& text, const std::string& what) {
-  int v = 0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || text.size() > 9 || ec != std::errc() || ptr != text.data() + text.size() || v < 0) {
-    BadFaults(what + " '" + text + "' is not a non-negative integer");
-  }
-  return v;
+  const std::optional<std::uint64_t> v = io::ParseDecimal(text, kMaxSmallInt);
+  if (!v) BadFaults(what + " '" + text + "' is not a decimal integer in [0, 999999999]");
+  return static_cast<int>(*v);
 }
 
 std::string RateText(double p) {
@@ -43,8 +42,10 @@ constexpr double kMaxRepeatRate = 0.99;
 double Rate(const std::string& key, const std::string& value, double max = 1.0) {
   std::size_t used = 0;
   double p = 0.0;
-  // stod accepts leading blanks, hex and "inf"; the grammar takes plain decimals only.
-  const bool plain = !value.empty() && value.find_first_not_of("0123456789.eE+-") == std::string::npos;
+  // stod accepts leading blanks, hex and "inf"; the grammar takes plain decimals only, and
+  // no leading zero before a digit ("00.5", "01"), which other readers take as octal.
+  const bool leading_zero = value.size() > 1 && value[0] == '0' && value[1] >= '0' && value[1] <= '9';
+  const bool plain = !value.empty() && !leading_zero && value.find_first_not_of("0123456789.eE+-") == std::string::npos;
   try {
     if (plain) p = std::stod(value, &used);
   } catch (const std::exception&) {
@@ -55,16 +56,29 @@ double Rate(const std::string& key, const std::string& value, double max = 1.0) 
   return p;
 }
 
+// Every piece of `text` between separators, empty ones included ("a::b" has three).
+std::vector<std::string> Split(const std::string& text, char separator) {
+  std::vector<std::string> pieces(1);
+  for (const char c : text) {
+    if (c == separator) {
+      pieces.emplace_back();
+    } else {
+      pieces.back() += c;
+    }
+  }
+  return pieces;
+}
+
 // "R+R+…@A-B".
 Partition ParsePartition(const std::string& value) {
   const std::size_t at = value.find('@');
   const std::size_t dash = value.find('-', at == std::string::npos ? 0 : at);
   if (at == std::string::npos || dash == std::string::npos) BadFaults("partition '" + value + "' is not ROBOT+ROBOT...@FIRST-LAST");
   Partition p;
-  std::stringstream robots(value.substr(0, at));
-  std::string robot;
-  while (std::getline(robots, robot, '+')) p.robots.push_back(SmallInt(robot, "partition robot"));
-  if (p.robots.empty()) BadFaults("partition '" + value + "' names no robot");
+  const std::string robots = value.substr(0, at);
+  if (robots.empty()) BadFaults("partition '" + value + "' names no robot");
+  // Every piece between '+' is a robot: "1++2" and "1+2+" are malformed, not "1+2".
+  for (const std::string& robot : Split(robots, '+')) p.robots.push_back(SmallInt(robot, "partition robot"));
   std::sort(p.robots.begin(), p.robots.end());
   if (std::adjacent_find(p.robots.begin(), p.robots.end()) != p.robots.end()) BadFaults("partition '" + value + "' repeats a robot");
   p.first = SmallInt(value.substr(at + 1, dash - at - 1), "partition first epoch");
@@ -87,19 +101,6 @@ LateDelivery ParseLate(const std::string& value) {
   if (at != std::string::npos) late.epochs = SmallInt(value.substr(at + 1), "late epochs");
   if (late.epochs < 1) BadFaults("late '" + value + "' must wait at least 1 epoch");
   return late;
-}
-
-// Every piece of `text` between separators, empty ones included ("a::b" has three).
-std::vector<std::string> Split(const std::string& text, char separator) {
-  std::vector<std::string> pieces(1);
-  for (const char c : text) {
-    if (c == separator) {
-      pieces.emplace_back();
-    } else {
-      pieces.back() += c;
-    }
-  }
-  return pieces;
 }
 
 // "X:Y", two rates in [0, 1]; errors call them `key first` and `key second`.
@@ -152,10 +153,9 @@ FaultSpec ParseFaultItems(const std::string& text) {
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) BadFaults("key '" + key + "' given twice");
     seen.push_back(key);
     if (key == "seed") {
-      std::uint64_t seed = 0;
-      const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), seed);
-      if (value.empty() || ec != std::errc() || ptr != value.data() + value.size()) BadFaults("seed '" + value + "' is not an unsigned integer");
-      spec.seed = seed;
+      const std::optional<std::uint64_t> seed = io::ParseDecimal(value);
+      if (!seed) BadFaults("seed '" + value + "' is not a decimal integer in [0, 2^64 - 1]");
+      spec.seed = *seed;
     } else if (key == "drop") {
       spec.drop = Rate(key, value);
     } else if (key == "dup") {

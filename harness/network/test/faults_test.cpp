@@ -147,10 +147,20 @@ TEST(FaultsTest, RejectsBadFaultSpecsNamingTheProblem) {
   EXPECT_EQ(message("partition=1+2@5-3"), "--faults: partition '1+2@5-3' ends before it starts");
   EXPECT_EQ(message("partition=1+1@1-3"), "--faults: partition '1+1@1-3' repeats a robot");
   EXPECT_EQ(message("partition=1+2"), "--faults: partition '1+2' is not ROBOT+ROBOT...@FIRST-LAST");
-  EXPECT_EQ(message("partition=1+x@1-2"), "--faults: partition robot 'x' is not a non-negative integer");
+  EXPECT_EQ(message("partition=1+x@1-2"), "--faults: partition robot 'x' is not a decimal integer in [0, 999999999]");
   EXPECT_EQ(message("crash=3"), "--faults: crash '3' is not ROBOT@EPOCH");
-  EXPECT_EQ(message("crash=3@-1"), "--faults: crash epoch '-1' is not a non-negative integer");
-  EXPECT_EQ(message("seed="), "--faults: seed '' is not an unsigned integer");
+  EXPECT_EQ(message("crash=3@-1"), "--faults: crash epoch '-1' is not a decimal integer in [0, 999999999]");
+  EXPECT_EQ(message("seed="), "--faults: seed '' is not a decimal integer in [0, 2^64 - 1]");
+  // Strict lists and strict decimals (issue 29): no empty robot, no leading zero, no prefix.
+  EXPECT_EQ(message("partition=1+2+@1-2"), "--faults: partition robot '' is not a decimal integer in [0, 999999999]");
+  EXPECT_EQ(message("partition=1++2@1-2"), "--faults: partition robot '' is not a decimal integer in [0, 999999999]");
+  EXPECT_EQ(message("partition=+1@1-2"), "--faults: partition robot '' is not a decimal integer in [0, 999999999]");
+  EXPECT_EQ(message("partition=@1-2"), "--faults: partition '@1-2' names no robot");
+  EXPECT_EQ(message("partition=1+2@01-2"), "--faults: partition first epoch '01' is not a decimal integer in [0, 999999999]");
+  EXPECT_EQ(message("crash=010@1"), "--faults: crash robot '010' is not a decimal integer in [0, 999999999]");
+  EXPECT_EQ(message("seed=010"), "--faults: seed '010' is not a decimal integer in [0, 2^64 - 1]");
+  EXPECT_EQ(message("seed=0x10"), "--faults: seed '0x10' is not a decimal integer in [0, 2^64 - 1]");
+  EXPECT_EQ(message("seed=18446744073709551616"), "--faults: seed '18446744073709551616' is not a decimal integer in [0, 2^64 - 1]");
   EXPECT_EQ(message("loss=0.1"),
             "--faults: unknown key 'loss' (expected drop, dup, delay, link, burst, burst_loss, late, partition, crash, seed)");
 }
@@ -307,8 +317,8 @@ TEST(FaultsTest, RejectsBadLinksNamingTheItem) {
   EXPECT_EQ(ErrorOf("link=0>1:0.2+2>0:0.1+0>1:0.3"), "--faults: link '0>1' given twice");
   EXPECT_EQ(ErrorOf("link=0>1:1.5"), "--faults: link 0>1 must be in [0, 1], got 1.5");
   EXPECT_EQ(ErrorOf("link=0>1:"), "--faults: link 0>1 '' is not a number");
-  EXPECT_EQ(ErrorOf("link=0>x:0.1"), "--faults: link robot 'x' is not a non-negative integer");
-  EXPECT_EQ(ErrorOf("link=-1>0:0.1"), "--faults: link robot '-1' is not a non-negative integer");
+  EXPECT_EQ(ErrorOf("link=0>x:0.1"), "--faults: link robot 'x' is not a decimal integer in [0, 999999999]");
+  EXPECT_EQ(ErrorOf("link=-1>0:0.1"), "--faults: link robot '-1' is not a decimal integer in [0, 999999999]");
   EXPECT_EQ(ErrorOf("link=0>1:0.1,link=1>0:0.1"), "--faults: key 'link' given twice");
 }
 
@@ -444,8 +454,8 @@ TEST(FaultsTest, ParsesAndFormatsLate) {
   EXPECT_EQ(ErrorOf("late=1.5"), "--faults: late must be in [0, 1], got 1.5");
   EXPECT_EQ(ErrorOf("late=@2"), "--faults: late '' is not a number");
   EXPECT_EQ(ErrorOf("late=0.1@0"), "--faults: late '0.1@0' must wait at least 1 epoch");
-  EXPECT_EQ(ErrorOf("late=0.1@x"), "--faults: late epochs 'x' is not a non-negative integer");
-  EXPECT_EQ(ErrorOf("late=0.1@"), "--faults: late epochs '' is not a non-negative integer");
+  EXPECT_EQ(ErrorOf("late=0.1@x"), "--faults: late epochs 'x' is not a decimal integer in [0, 999999999]");
+  EXPECT_EQ(ErrorOf("late=0.1@"), "--faults: late epochs '' is not a decimal integer in [0, 999999999]");
   World world = EpochWorld(2, 1);
   ConfigureWorld(later, &world);
   EXPECT_EQ(world.late_epochs(), 3);
