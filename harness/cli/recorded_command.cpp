@@ -1,5 +1,6 @@
 #include "harness/cli/recorded_command.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -9,6 +10,7 @@
 
 #include "harness/cli/command.h"
 #include "harness/io/input_file.h"
+#include "harness/io/output_file.h"
 #include "harness/network/deadlock.h"
 #include "harness/network/scenario.h"
 #include "harness/sim/recorded_run.h"
@@ -43,8 +45,9 @@ bool IsRecordedRun(const std::string& path) {
 net::TraceFile ReadRecordedRun(std::span<const std::string> paths) {
   std::vector<std::pair<std::string, net::TraceFile>> files;
   for (const std::string& path : paths) {
+    const std::string text = ReadFile(path);  // its errors name the path already
     try {
-      files.emplace_back(path, net::ParseTrace(ReadFile(path)));
+      files.emplace_back(path, net::ParseTrace(text));
     } catch (const std::invalid_argument& e) {
       throw BadInput(path + ": " + e.what());
     }
@@ -56,13 +59,30 @@ net::TraceFile ReadRecordedRun(std::span<const std::string> paths) {
   }
 }
 
-int ReplayRecordedRun(std::span<const std::string> paths, bool json, const std::string& merge_out, std::ostream& out) {
-  const net::TraceFile team = ReadRecordedRun(paths);
-  if (!merge_out.empty()) {
-    std::ofstream file(merge_out, std::ios::binary | std::ios::trunc);
-    file << sim::FormatRecordedTrace(team);
-    if (!file) throw BadInput("--merge-out: cannot write " + merge_out);
+// --merge-out may not name one of the recordings it merges: writing it would destroy an input.
+void CheckMergeOutIsNoInput(const std::string& merge_out, std::span<const std::string> paths) {
+  for (const std::string& path : paths) {
+    std::error_code error;  // a --merge-out that does not exist yet is no input
+    if (merge_out == path || std::filesystem::equivalent(merge_out, path, error)) {
+      throw BadInput("--merge-out: " + merge_out + " is one of the recordings it merges");
+    }
   }
+}
+
+// The team trace written through the one output writer: complete or not at all, and a write
+// failure is an output error (exit 1).
+void WriteMergedTrace(const std::string& merge_out, const net::TraceFile& team) {
+  try {
+    io::WriteFileAtomically(merge_out, sim::FormatRecordedTrace(team));
+  } catch (const io::OutputError& e) {
+    throw io::OutputError(std::string("--merge-out: ") + e.what());
+  }
+}
+
+int ReplayRecordedRun(std::span<const std::string> paths, bool json, const std::string& merge_out, std::ostream& out) {
+  if (!merge_out.empty()) CheckMergeOutIsNoInput(merge_out, paths);
+  const net::TraceFile team = ReadRecordedRun(paths);
+  if (!merge_out.empty()) WriteMergedTrace(merge_out, team);
   const sim::RecordedReplay replay = [&] {
     try {
       return sim::ReplayRecording(team);
@@ -131,9 +151,7 @@ void WriteRecordedReport(const std::string& path, const net::TraceFile& team_tra
   header["finding"] = report.detail;
   header["from_step"] = prefix;
   const net::TraceFile run = sim::RecordSchedule(team_trace, prefix, report.run.schedule, header);
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  file << sim::FormatRecordedTrace(run);
-  if (!file) throw std::runtime_error("cannot write " + path);
+  io::WriteFileAtomically(path, sim::FormatRecordedTrace(run));
 }
 
 }  // namespace cuvtrack::cli

@@ -24,9 +24,10 @@ namespace cuvtrack::cli {
 [[nodiscard]] network::TraceFile ReadRecordedRun(std::span<const std::string> paths);
 
 /// `cuv replay FILE...` of a recording: merges (writing the team trace to `merge_out` unless
-/// empty), replays, prints the summary or one JSON object. Returns kExitOk (identical) or
-/// kExitFailure (diverged: step, robot, its own event index and what differed, or the
-/// outcome differs from the header's "finding"). Throws BadInput.
+/// empty: atomically, with io::WriteFileAtomically, and never onto one of `paths`), replays,
+/// prints the summary or one JSON object. Returns kExitOk (identical) or kExitFailure
+/// (diverged: step, robot, its own event index and what differed, or the outcome differs from
+/// the header's "finding"). Throws BadInput, or io::OutputError when `merge_out` cannot be written.
 [[nodiscard]] int ReplayRecordedRun(std::span<const std::string> paths, bool json, const std::string& merge_out, std::ostream& out);
 
 /// The exploration target after the first `prefix` steps of the recorded run

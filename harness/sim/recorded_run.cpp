@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -22,10 +23,23 @@ namespace net = cuvtrack::network;
 
 [[noreturn]] void Bad(const std::string& what) { throw std::invalid_argument(what); }
 
+// recorded_run.KEY, an integer that fits an int: a larger one is refused, never wrapped (a team
+// of 2^32 + 1 read as 1 replayed as "identical").
 int IntAt(const nlohmann::json& object, const char* key, const std::string& where) {
   const auto it = object.find(key);
   if (it == object.end() || !it->is_number_integer()) Bad(where + ": recorded_run." + key + ": missing or not an integer");
-  return it->get<int>();
+  const bool fits = it->is_number_unsigned() ? it->get<std::uint64_t>() <= std::uint64_t{INT32_MAX}
+                                             : it->get<std::int64_t>() >= INT32_MIN && it->get<std::int64_t>() <= INT32_MAX;
+  if (!fits) Bad(where + ": recorded_run." + key + ": " + it->dump() + " is outside [-2^31, 2^31 - 1]");
+  return static_cast<int>(it->get<std::int64_t>());
+}
+
+// recorded_run.KEY, a boolean when present (a string there is bad input, not an internal error).
+bool BoolAt(const nlohmann::json& object, const char* key, const std::string& where) {
+  const auto it = object.find(key);
+  if (it == object.end()) return false;
+  if (!it->is_boolean()) Bad(where + ": recorded_run." + key + ": not a boolean");
+  return it->get<bool>();
 }
 
 // The robots a broadcast reaches on the robots' one network, and, for a model to explore, the
@@ -253,7 +267,7 @@ TeamRecording GroupRecordings(const std::vector<std::pair<std::string, net::Trac
     } else if (size != team.team || trace.header["scenario"] != team.scenario) {
       Bad(name + ": a recording of another run (team or scenario differs from " + files.front().first + ")");
     }
-    if (run->value("merged", false)) {
+    if (BoolAt(*run, "merged", name)) {
       if (files.size() != 1) Bad(name + ": a merged team trace is replayed alone");
       team.merged = trace;
       return team;

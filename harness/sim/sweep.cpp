@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "harness/io/decimal.h"
 #include "harness/io/input_file.h"
 #include "harness/io/output_file.h"
 #include "harness/network/draws.h"
@@ -70,21 +71,17 @@ std::uint64_t BaseSeed(const json& document) {
 // metrics.json of an earlier run of the same trial (same key), if complete.
 std::optional<json> Reusable(const std::filesystem::path& path, const SweepTrial& trial) {
   std::optional<json> metrics = ReadTrialMetrics(path);
-  if (metrics && metrics->value("sweep_trial", std::string()) == trial.name && metrics->value("trial_key", std::string()) == trial.key) {
+  if (metrics && TrialField(*metrics, "sweep_trial") == trial.name && TrialField(*metrics, "trial_key") == trial.key) {
     return metrics;
   }
   return std::nullopt;
 }
 
-// A plain decimal integer: digits only, no leading zero but "0" itself, at most 9 digits.
+// A plain decimal integer of at most 9 digits (io::ParseDecimal).
 std::optional<int> PlainDecimal(std::string_view text) {
-  if (text.empty() || text.size() > 9 || (text.size() > 1 && text.front() == '0')) return std::nullopt;
-  int value = 0;
-  for (const char c : text) {
-    if (c < '0' || c > '9') return std::nullopt;
-    value = value * 10 + (c - '0');
-  }
-  return value;
+  const std::optional<std::uint64_t> value = io::ParseDecimal(text, 999'999'999);
+  if (!value) return std::nullopt;
+  return static_cast<int>(*value);
 }
 
 }  // namespace
@@ -265,6 +262,12 @@ std::optional<json> ReadTrialMetrics(const std::filesystem::path& path) {
   } catch (const json::exception&) {
   }
   return std::nullopt;
+}
+
+std::optional<std::string> TrialField(const json& metrics, const char* key) {
+  const auto it = metrics.find(key);
+  if (it == metrics.end() || !it->is_string()) return std::nullopt;
+  return it->get<std::string>();
 }
 
 SweepShard ParseSweepShard(const std::string& text) {

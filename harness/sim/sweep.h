@@ -152,6 +152,10 @@ struct SweepOutcome {
 /// not a complete JSON object.
 [[nodiscard]] std::optional<nlohmann::json> ReadTrialMetrics(const std::filesystem::path& path);
 
+/// A trial file's string field ("sweep_trial", "trial_key"); nullopt when it is absent or not a
+/// string (a file edited into another type is a mismatch, not an internal error).
+[[nodiscard]] std::optional<std::string> TrialField(const nlohmann::json& metrics, const char* key);
+
 /// summary.csv: one row per trial (name, configuration, trial, seed, the axis values, then
 /// every metric that any trial reported, columns sorted by name).
 [[nodiscard]] std::string SummaryCsv(const SweepOutcome& outcome);

@@ -48,8 +48,8 @@ std::optional<Found> FindTrial(const std::vector<std::filesystem::path>& dirs, c
     if (!std::filesystem::exists(file, error)) continue;
     std::optional<json> metrics = ReadTrialMetrics(file);
     if (!metrics) throw ScenarioError(file.string(), "not a complete metrics.json");
-    if (metrics->value("sweep_trial", std::string()) != trial.name || metrics->value("trial_key", std::string()) != trial.key) {
-      throw ScenarioError(file.string(), "trial key " + metrics->value("trial_key", std::string("(none)")) + " is not " + trial.key +
+    if (TrialField(*metrics, "sweep_trial") != trial.name || TrialField(*metrics, "trial_key") != trial.key) {
+      throw ScenarioError(file.string(), "trial key " + TrialField(*metrics, "trial_key").value_or("(none)") + " is not " + trial.key +
                                              ": computed from another scenario or tool version than the manifest's");
     }
     if (!found) {
@@ -80,7 +80,14 @@ SweepManifest ReadManifest(const std::filesystem::path& dir) {
     throw ScenarioError(dir.string(), "not a sweep output directory (no sweep.json, which cuv sweep writes first)");
   }
   const std::string where = path.string();
-  const json j = network::ParseStrictJson(network::ReadTextFile(where));
+  const std::string text = network::ReadTextFile(where);  // its errors name the file
+  const json j = [&] {
+    try {
+      return network::ParseStrictJson(text);
+    } catch (const ScenarioError& e) {  // a parse error names no file
+      throw ScenarioError(where, e.what());
+    }
+  }();
   if (!j.is_object()) throw ScenarioError(where, "not an object");
   CheckKeys(j, kManifestKeys, where);
   SweepManifest manifest;
