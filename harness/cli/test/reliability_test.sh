@@ -150,6 +150,17 @@ cells=$SCENARIOS/examples/cells_default.json
 expect 0 "" -- cells "$cells"
 expect 2 "" -- cells "$(w cells_big.json '{"environment": [[0,0],[1e300,0],[1e300,1e300],[0,1e300]], "robots": [{"id": 0, "position": [1,1], "rho": 0.1}]}')"
 expect 2 "invalid JSON" -- cells "$(w cells_syntax.json '{"environment": ')"
+# Geometry in its certified range (issue 29): at a diameter of 1e40 the cells used to come out
+# smaller than their own Voronoi cells with exit 0, and --certify rejected them; outside the
+# range where they are right, plain output and --certify both refuse the environment.
+for exp in 39 -46; do
+  [ "$exp" = 39 ] && why="is too large: its diameter must be at most 1e30" || why="is too small: its diameter must be at least 1e-30"
+  far=$(w "cells_$exp.json" "{\"environment\": [[0,0],[10e$exp,0],[10e$exp,10e$exp],[0,10e$exp]],
+    \"robots\": [{\"id\": 0, \"position\": [2e$exp,3e$exp], \"rho\": 0.3e$exp},
+                {\"id\": 1, \"position\": [7e$exp,3e$exp], \"rho\": 0.4e$exp}]}")
+  expect 2 "environment: $why" -- cells "$far"
+  expect 2 "environment: $why" -- cells "$far" --certify
+done
 expect_full 1 "standard output" -- cells "$cells"
 expect 1 "cannot write" -- cells "$cells" --svg "$WORK/no/such/dir/x.svg"
 
@@ -169,8 +180,29 @@ for bad in "drop=0x1" "drop=1.5" "drop=-0.1" "drop=nan" "drop=inf" "drop=0.1,dro
   expect 2 "--faults" -- explore "$small" --strategy random --schedules 1 --faults "$bad"
 done
 expect 2 "" -- explore "$small" --strategy exhaustive --faults drop=0.1
+# Budgets hold inside a run (issue 29): one closed-loop run delivers thousands of messages; a
+# budget of 500 cuts it there, says so and exits 1 (it used to finish the run, 3000 deliveries
+# under a budget of 1000, and report budget_exceeded false).
+for strategy in random pct lockstep; do
+  out=$(timeout "$LIMIT" "$CUV" explore "$SCENARIOS/robot_loop.json" --strategy "$strategy" --schedules 3 --max-deliveries 500 \
+    --json 2>/dev/null </dev/null)
+  got=$?
+  spent=$(echo "$out" | sed -n 's/.*"deliveries":\([0-9]*\).*/\1/p')
+  if [ "$got" = 1 ] && [[ "$out" == *'"budget_exceeded":true'* ]] && [ "${spent:-500000}" -le 500 ] && [ "${spent:-0}" -gt 0 ]; then
+    passed=$((passed + 1))
+  else
+    fail "explore --strategy $strategy --max-deliveries 500: exit $got, ${spent:-no} deliveries :: ${out:0:300}"
+  fi
+done
 touch "$WORK/afile"
 expect 2 "--trace-out" -- explore "$SCENARIOS/deadlock_naive.json" --strategy lockstep --trace-out "$WORK/afile/sub"
+# Strict decimal everywhere (issue 29): 010 is eight to CLI11 and ten to from_chars, so neither.
+expect 2 "must be a decimal integer in [1, 10000000], got \"010\"" -- explore "$small" --strategy random --schedules 010
+expect 2 "must be a decimal integer in [0, 2^64 - 1]" -- explore "$small" --strategy random --seed 010
+expect 2 "must be a decimal integer in [0, 2^63 - 1]" -- explore "$small" --strategy random --from-step 0x10
+for bad in "partition=1+2+@0-1" "partition=1++2@0-1" "partition=+1@0-1" "crash=01@1" "seed=010" "drop=00.5"; do
+  expect 2 "--faults" -- explore "$small" --strategy random --schedules 1 --faults "$bad"
+done
 expect 2 "invalid JSON" -- explore "$(w ex_big.json '{"protocol": "exchange_set", "x": 1e400}')" --strategy lockstep
 expect 2 "duplicate key" -- explore "$(w ex_dup.json '{"protocol": "a", "protocol": "b"}')" --strategy lockstep
 expect 2 "generator.count: must be in [1, 1000]" -- explore \
@@ -207,6 +239,26 @@ expect 2 "line 1" -- replay "$(w t_garbage.jsonl 'garbage')"
 expect 2 "line 1" -- replay "$(w t_array.jsonl '[1,2]')"
 expect 2 "unsupported trace version" -- replay "$(w t_v3.jsonl '{"cuv_trace":3}')"
 expect 2 "scenario" -- replay "$(w t_noscen.jsonl '{"cuv_trace":1,"finding":"x"}')"
+expect 2 "is a directory" -- replay "$WORK/traces"
+expect 2 "is a directory" -- explore --from-trace "$WORK/traces" --strategy lockstep
+# Recordings (issue 29): integer fields are range-checked, never wrapped modulo 2^32 (a team of
+# 2^32 + 1 read as 1), type errors are bad input, and --merge-out never overwrites an input.
+rec_line='{"index":0,"action":"deliver","from":-1,"to":0,"kind":"start","session":0,"hash":"0000000000000000","bytes":"ab","sent":[]}'
+rec() {  # rec NAME RECORDED_RUN: a one-line recording of robot 0 with that recorded_run header
+  w "$1" "{\"cuv_trace\":2,\"recorded_run\":$2,\"scenario\":{\"protocol\":\"exchange_set\"}}
+$rec_line
+"
+}
+expect 2 "recorded_run.team: 4294967297 is outside [-2^31, 2^31 - 1]" -- \
+  replay "$(rec r_wrap.jsonl '{"team":4294967297,"robot":0,"part":0,"first_index":0}')"
+expect 2 "recorded_run.part: 18446744073709551615 is outside" -- \
+  replay "$(rec r_part.jsonl '{"team":1,"robot":0,"part":18446744073709551615,"first_index":0}')"
+expect 2 "recorded_run.merged: not a boolean" -- replay "$(rec r_merged.jsonl '{"team":1,"merged":"yes"}')"
+own=$(rec r_own.jsonl '{"team":1,"robot":0,"part":0,"first_index":0}')
+cp "$own" "$WORK/r_own.copy"
+expect 2 "--merge-out: $own is one of the recordings it merges" -- replay "$own" --merge-out "$own"
+expect 2 "is one of the recordings it merges" -- replay "$own" --merge-out "$WORK/../$(basename "$WORK")/r_own.jsonl"
+cmp -s "$own" "$WORK/r_own.copy" && passed=$((passed + 1)) || fail "--merge-out overwrote one of its own inputs"
 
 # ---------------------------------------------------------------- run
 loop=$(w loop.json '{"name": "loop", "environment": {"width": 14, "height": 14}, "duration": 3, "time_step": 1, "seed": 3,
@@ -316,6 +368,15 @@ expect 2 "reported by no trial" -- sweep "$(w sw_nometric.json "{$base, \"sweep\
 expect 2 "robots: not an object" -- sweep "$(w sw_obj.json "{$base, \"sweep\": {\"axes\": [{\"key\": \"robots\",
   \"values\": [1]}]}}")" --out "$WORK/sw_bad" --quiet
 expect_full 1 "standard output" -- sweep "$g" --out "$WORK/sw" --quiet
+# A shard directory whose sweep.json is garbage, or whose trial file has a field of another
+# type, is bad input naming the file (issue 29).
+cp -r "$WORK/sw" "$WORK/sw_garbage"
+printf 'garbage' >"$WORK/sw_garbage/sweep.json"
+expect 2 "$WORK/sw_garbage/sweep.json: invalid JSON" -- sweep --merge "$WORK/sw_garbage" --out "$WORK/sw_merged" --quiet
+cp -r "$WORK/sw" "$WORK/sw_typed"
+typed=$(find "$WORK/sw_typed/trials" -name metrics.json | sort | head -1)
+sed -i 's/"trial_key": "[^"]*"/"trial_key": 7/' "$typed"
+expect 2 "$typed: trial key (none)" -- sweep --merge "$WORK/sw_typed" --out "$WORK/sw_merged" --quiet
 expect 1 "cannot" -- sweep "$g" --out "$WORK/afile/sub" --quiet
 
 # Interrupted by SIGINT, then resumed: finished trials are complete files and are reused; the
