@@ -12,6 +12,7 @@ namespace cuvtrack::network {
 namespace {
 
 constexpr const char* kStepLimit = "step_limit";
+constexpr int kShrinkTests = 4000;  // Shrink's default: replays per report
 
 // The property a failing run is filed under.
 std::string FailureProperty(const RunOutcome& run) {
@@ -54,7 +55,7 @@ class Collector {
     Report report;
     report.property = FailureProperty(run);
     report.schedule_index = schedule_index;
-    report.choices = options_.shrink ? Shrink(model_, run, options_.max_steps) : run.schedule;
+    report.choices = options_.shrink ? Shrink(model_, run, options_.max_steps, kShrinkTests, ShrinkBudget()) : run.schedule;
     report.run = Replay(model_, report.choices, /*strict=*/false, options_.max_steps);
     if (!SameFailure(run, report.run)) {  // cannot happen for a deterministic model; stay safe
       report.choices = run.schedule;
@@ -76,8 +77,12 @@ class Collector {
   const Model& model_;
   const ExploreOptions& options_;
   ExploreResult* result_;
+  // The deliveries left for shrinking: as many as the exploration's budget, none when it has none.
+  std::uint64_t* ShrinkBudget() { return options_.max_deliveries == 0 ? nullptr : &shrink_budget_; }
+
   std::set<std::string> keys_;
   std::size_t attempts_ = 0;
+  std::uint64_t shrink_budget_ = options_.max_deliveries;
 };
 
 // The steps run k may take: its own bound (max_steps), and no more than what is left of the
@@ -331,11 +336,18 @@ std::string DescribeStop(const ExploreOptions& options, const ExploreResult& res
   return "";
 }
 
-std::vector<Step> Shrink(const Model& model, const RunOutcome& failing, std::int64_t max_steps, int max_tests) {
+std::vector<Step> Shrink(const Model& model, const RunOutcome& failing, std::int64_t max_steps, int max_tests,
+                         std::uint64_t* step_budget) {
   int tests = 0;
   auto fails = [&](const std::vector<Step>& candidate) {
+    if (step_budget != nullptr && *step_budget == 0) {
+      tests = max_tests;  // no replay left: keep what was found
+      return false;
+    }
     ++tests;
-    return SameFailure(failing, Replay(model, candidate, /*strict=*/false, max_steps));
+    const RunOutcome replay = Replay(model, candidate, /*strict=*/false, max_steps);
+    if (step_budget != nullptr) *step_budget -= std::min<std::uint64_t>(*step_budget, replay.trace.size());
+    return SameFailure(failing, replay);
   };
   std::vector<Step> current = failing.schedule;
   if (fails({})) return {};

@@ -33,7 +33,7 @@ struct ExploreOptions {
   Reduction reduction = Reduction::kSleepSetsStateCache;
   std::int64_t max_steps = 1'000'000;  ///< Per run.
   /// Budget of message deliveries over the whole exploration (every run, every step of the
-  /// exhaustive search; shrinking not counted); 0 = none. It holds inside a run as well: the
+  /// exhaustive search; shrinking is bounded apart, by as many deliveries again); 0 = none. It holds inside a run as well: the
   /// run that would overspend it is cut where it runs out (and is not a finding). When it is
   /// spent the exploration stops early, `complete` is false and `budget_exceeded` says so, so that a search that
   /// blows up (a pruning bug, a livelocked protocol) fails fast with a reason instead of
@@ -87,9 +87,12 @@ struct ExploreResult {
 
 /// Delta debugging (Zeller's ddmin) over the steps of `failing`: the smallest sub-schedule
 /// found whose lenient replay fails in the same way (same property, or any deadlock).
-/// Runs at most `max_tests` replays.
+/// Runs at most `max_tests` replays and, when `step_budget` is given, no replay once it is
+/// spent: each replay's steps are taken from it (the last may overdraw it by one run, which
+/// then leaves it at 0). A runaway run (a step-limit failure of max_steps steps) would
+/// otherwise cost max_tests · max_steps deliveries to shrink.
 [[nodiscard]] std::vector<Step> Shrink(const Model& model, const RunOutcome& failing, std::int64_t max_steps,
-                                       int max_tests = 4000);
+                                       int max_tests = 4000, std::uint64_t* step_budget = nullptr);
 
 /// One line describing how a run failed, e.g. "deadlock: cycle 0 -> 1 -> 0 (0 waits for reply
 /// from 1, 1 waits for reply from 0)".
