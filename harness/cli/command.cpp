@@ -9,6 +9,7 @@
 
 #include "harness/io/decimal.h"
 #include "harness/io/output_file.h"
+#include "harness/io/run_failure.h"
 
 namespace cuvtrack::cli {
 
@@ -81,6 +82,9 @@ int RunReportingErrors(const std::function<int()>& body, std::ostream& err) {
     PrintError(err, e.what());
     return kExitBadInput;
   } catch (const io::OutputError& e) {
+    PrintError(err, e.what());
+    return kExitFailure;
+  } catch (const io::RunFailure& e) {
     PrintError(err, e.what());
     return kExitFailure;
   } catch (const std::exception& e) {

@@ -41,8 +41,9 @@ using BadInput = io::InputError;
 
 /// Runs `body` and turns what escapes it into an exit code, the one place where errors
 /// become exit codes: an input error (BadInput, whichever reader threw it) gives one error
-/// line and kExitBadInput; an output that could not be written (io::OutputError) one line and
-/// kExitFailure; any other exception an "internal error" line and kExitFailure. Standard
+/// line and kExitBadInput; an output that could not be written (io::OutputError) or a run that
+/// could not finish for a stated reason (io::RunFailure) one line and kExitFailure; any other
+/// exception an "internal error" line and kExitFailure. Standard
 /// output is flushed and checked before a success is reported, so output lost to a full disk
 /// or a closed pipe is a failure, never exit 0.
 [[nodiscard]] int RunReportingErrors(const std::function<int()>& body, std::ostream& err);

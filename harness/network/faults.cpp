@@ -36,7 +36,8 @@ std::string RateText(double p) {
 }
 
 // dup and delay at rate 1 never end a run (every copy is copied again, every message waits
-// behind another forever), and near 1 the run grows as 1/(1 − p); 0.99 is still seconds.
+// behind another forever). At 0.99 runs end but can run away: harness/network/README.md
+// ("What the maxima cost") has the measured worst cases and the budgets that bound them.
 constexpr double kMaxRepeatRate = 0.99;
 
 double Rate(const std::string& key, const std::string& value, double max = 1.0) {

@@ -17,6 +17,7 @@
 #include "harness/io/decimal.h"
 #include "harness/io/input_file.h"
 #include "harness/io/output_file.h"
+#include "harness/io/run_failure.h"
 #include "harness/network/draws.h"
 #include "harness/network/strict_json.h"
 #include "harness/sim/trial.h"
@@ -330,6 +331,8 @@ std::exception_ptr NamedFailure(const SweepTrial& trial) {
     return std::make_exception_ptr(ScenarioError("trial " + trial.name, e.what()));
   } catch (const io::OutputError& e) {
     return std::make_exception_ptr(io::OutputError("trial " + trial.name + ": " + e.what()));
+  } catch (const io::RunFailure& e) {
+    return std::make_exception_ptr(io::RunFailure("trial " + trial.name + ": " + e.what()));
   } catch (const std::exception& e) {
     return std::make_exception_ptr(std::runtime_error("trial " + trial.name + ": " + e.what()));
   }

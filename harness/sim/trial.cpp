@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "harness/io/run_failure.h"
 #include "harness/network/faults.h"
 #include "harness/network/run.h"
 #include "harness/network/scheduler.h"
@@ -40,7 +41,14 @@ std::int64_t Deliver(network::World& world, const TrialOptions& options, const n
       (void)w.Apply(step);
     }
   });
-  if (!world.Quiescent()) throw std::runtime_error("delivery did not settle within " + std::to_string(budget) + " steps");
+  if (!world.Quiescent()) {
+    const std::string what = "delivery did not settle within " + std::to_string(budget) + " steps";
+    // Without faults the protocol settles under every order: not settling is a bug. Under
+    // faults it is their cost: dup and delay near 1 together multiply the traffic past any budget.
+    if (!faulty) throw std::runtime_error(what);
+    throw io::RunFailure(what + " (the trial's delivery budget) under faults " + network::FormatFaultSpec(faults) +
+                         ": duplicates and delays this likely multiply the traffic past it; lower dup or delay");
+  }
   return world.steps();
 }
 

@@ -154,7 +154,10 @@ struct TrialResult {
 /// schedule_seed); robots whose epoch cannot complete get their deadline and end it degraded
 /// (the scenario's "timeout"). Throws network::ScenarioError when the team cannot be placed, and
 /// std::runtime_error naming the epoch and robot if a robot's epoch does not finish (an
-/// internal error: the protocol is deadlock-free under every delivery order).
+/// internal error: the protocol is deadlock-free under every delivery order). Under faults,
+/// a network that does not settle within the trial's delivery budget ((T + 1) · (10⁴ + 10⁵ n)
+/// deliveries for T steps and n robots) throws io::RunFailure naming the faults: dup and delay
+/// near 0.99 together can multiply the traffic that far.
 [[nodiscard]] TrialResult RunTrial(const SimScenario& scenario, const TrialOptions& options = {});
 
 /// metrics.json: the scenario's name, method, task, seed and every metric (absent ones

@@ -299,6 +299,14 @@ expect 2 "duplicate key" -- run "$(w rdup.json '{"duration": 3, "duration": 4}')
 expect 2 "seed" -- run "$(w rseed.json '{"environment": {"width": 14, "height": 14}, "duration": 3, "seed": -1,
   "task": "tracking", "robots": {"count": 3}}')" --quiet
 expect 1 "cannot be created" -- run "$loop" --out "$WORK/afile/sub" --quiet
+# Faults at their documented maxima (issue 29): dup and delay of 0.99 together keep six robots'
+# network from settling within the trial's delivery budget. That is the faults' cost, stated in
+# one line with exit 1, not an "internal error".
+expect 1 "did not settle within 2440000 steps (the trial's delivery budget) under faults" -- \
+  run "$(w loop6.json '{"name": "loop6", "environment": {"width": 14, "height": 14}, "duration": 3, "time_step": 1, "seed": 3,
+  "task": "tracking", "robots": {"count": 6, "placement": "random", "sigma": 0.1, "max_speed": 2},
+  "targets": {"count": 2}, "filter": {"sensor_range": 4}}')" --out "$WORK/run_heavy" --quiet --faults dup=0.99,delay=0.99
+[ ! -e "$WORK/run_heavy/metrics.json" ] || fail "a run that did not settle left metrics.json behind"
 # Faults name robots of the team, on every subcommand and in scenario files.
 expect 2 "robot 99 does not exist" -- run "$loop" --out "$WORK/run_bad" --quiet --faults crash=99@1
 expect 2 "robot 9 does not exist" -- explore "$SCENARIOS/deadlock_naive.json" --strategy random --schedules 1 --faults crash=9@1
