@@ -84,6 +84,7 @@ sim::SimScenario ReadRunScenario(const RunCommandOptions& o) {
   try {
     return sim::ReadSimScenario(o.scenario_path);
   } catch (const network::ScenarioError& e) {
+    if (e.field() == o.scenario_path) throw;  // the reader's own error names the file already
     throw BadInput(o.scenario_path + ": " + e.what());
   }
 }

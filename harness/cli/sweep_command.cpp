@@ -147,7 +147,9 @@ int RunGrid(const SweepCommandOptions& o, std::ostream& out, std::ostream& err) 
     trials = o.trials.value_or(spec.trials);
     static_cast<void>(sim::ParsePaperBlock(document, spec));  // a bad claim is found before the trials run
   } catch (const network::ScenarioError& e) {
-    throw BadInput((e.field() == "--shard" ? std::string() : o.scenario_path + ": ") + e.what());
+    // The reader's own errors name the file already (their field is its path): once is enough.
+    const bool named = e.field() == "--shard" || e.field() == o.scenario_path;
+    throw BadInput((named ? std::string() : o.scenario_path + ": ") + e.what());
   }
   const std::string name = document.contains("name") && document["name"].is_string()
                                ? document["name"].get<std::string>()

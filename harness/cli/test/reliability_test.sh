@@ -240,6 +240,13 @@ expect 2 "line 1" -- replay "$(w t_array.jsonl '[1,2]')"
 expect 2 "unsupported trace version" -- replay "$(w t_v3.jsonl '{"cuv_trace":3}')"
 expect 2 "scenario" -- replay "$(w t_noscen.jsonl '{"cuv_trace":1,"finding":"x"}')"
 expect 2 "is a directory" -- replay "$WORK/traces"
+# A path is named once (issue 29): "error: F: F: cannot be read" was run's and sweep's.
+for sub in run sweep explore; do
+  extra=()
+  [ "$sub" = explore ] && extra=(--strategy lockstep)
+  expect 2 "error: $WORK/missing.json: cannot be read" -- "$sub" "$WORK/missing.json" ${extra[@]+"${extra[@]}"}
+  expect 2 "error: $WORK/traces: is a directory" -- "$sub" "$WORK/traces" ${extra[@]+"${extra[@]}"}
+done
 expect 2 "is a directory" -- explore --from-trace "$WORK/traces" --strategy lockstep
 # Recordings (issue 29): integer fields are range-checked, never wrapped modulo 2^32 (a team of
 # 2^32 + 1 read as 1), type errors are bad input, and --merge-out never overwrites an input.
