@@ -20,6 +20,8 @@ std::int64_t IntField(const nlohmann::json& object, const char* name, std::size_
   const auto it = object.find(name);
   if (it == object.end()) Fail(line, name, "missing");
   if (!it->is_number_integer()) Fail(line, name, "not an integer");
+  // Above 2^63 - 1 an unsigned value would wrap to a negative one: refused, not read.
+  if (it->is_number_unsigned() && it->get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) Fail(line, name, "out of range");
   return it->get<std::int64_t>();
 }
 

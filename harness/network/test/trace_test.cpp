@@ -46,6 +46,10 @@ TEST(TraceTest, RejectsBadLinesWithTheirNumber) {
             "line 2: hash: not 16 hex digits");
   EXPECT_EQ(ParseError(header + "\n" + R"({"index":0,"from":-1,"to":0,"kind":"start","session":0,"hash":"0000000000000000"})"),
             "line 2: action: missing");
+  // Unsigned values above 2^63 - 1 are refused, not wrapped to negative ones (issue 29).
+  EXPECT_EQ(ParseError(header + "\n" + R"({"index":18446744073709551615,"action":"deliver","from":-1,"to":0,"kind":"start","session":0,"hash":"0000000000000000"})"),
+            "line 2: index: out of range");
+  EXPECT_EQ(ParseError(R"({"cuv_trace":18446744073709551614})"), "line 1: cuv_trace: out of range");
 }
 
 // Version 2 (a recorded run): every line carries the event's bytes, what was sent and the
