@@ -768,7 +768,10 @@ RC_GTEST_PROP(GeometryProperties, CellsScaleWithTheTeam, ()) {
   const Environment unit(s.environment);
   const int lo = static_cast<int>(std::ceil(std::log10(geometry::kMinEnvironmentDiameter / unit.diameter())));
   const int hi = static_cast<int>(std::floor(std::log10(geometry::kMaxEnvironmentDiameter / unit.diameter())));
-  const int k = *rc::gen::inRange(lo, hi + 1);
+  // Half the cases at an end of the range (where overflow and underflow struck), half uniform
+  // over it (GenUniform: rc::gen::inRange would favour the low end at small sizes).
+  const int k = *rc::gen::element(false, true) ? *rc::gen::element(lo, hi)
+                                               : std::min(hi, static_cast<int>(std::floor(*GenUniform(lo, hi + 1.0))));
   RC_TAG(k);
   const double factor = std::pow(10.0, k);
   Polygon scaled_environment;
