@@ -26,7 +26,7 @@ bool AgentPort::ready_for_tick() const { return robot_ == nullptr ? !started_ : 
 AgentPort::Result AgentPort::Start() {
   if (started_) return {};
   started_ = true;
-  return Run(agent::MakeMessage(messages::Kind::kStart, messages::kHarnessId, agent_->id(), agent_->id()), true);
+  return Run(agent::MakeMessage(messages::Kind::kStart, messages::kDriverId, agent_->id(), agent_->id()), true);
 }
 
 AgentPort::Result AgentPort::Tick(const robot::TickInput& tick) {

@@ -71,7 +71,7 @@ class AgentPort {
   /// Hands the agent the deadline of `epoch` (robot::EncodeDeadline): an unfinished epoch ends
   /// degraded with what arrived. Nothing for a negative epoch.
   [[nodiscard]] Result Deadline(int epoch);
-  /// Hands the agent the harness's start event (agent::MakeMessage(kStart, kHarnessId, id, id),
+  /// Hands the agent the driver's start event (agent::MakeMessage(kStart, kDriverId, id, id),
   /// as network::World queues it) once; later calls do nothing.
   [[nodiscard]] Result Start();
   /// Hands the agent what the radio carried, if it is for it.

@@ -1,7 +1,7 @@
 #include "harness/network/explorer.h"
 
 #include <algorithm>
-#include <array>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
@@ -11,8 +11,8 @@
 namespace cuvtrack::network {
 namespace {
 
-constexpr std::array<std::string_view, 4> kStrategyNames = {"lockstep", "random", "pct", "exhaustive"};
 constexpr const char* kStepLimit = "step_limit";
+constexpr int kShrinkTests = 4000;  // Shrink's default: replays per report
 
 // The property a failing run is filed under.
 std::string FailureProperty(const RunOutcome& run) {
@@ -55,7 +55,7 @@ class Collector {
     Report report;
     report.property = FailureProperty(run);
     report.schedule_index = schedule_index;
-    report.choices = options_.shrink ? Shrink(model_, run, options_.max_steps) : run.schedule;
+    report.choices = options_.shrink ? Shrink(model_, run, options_.max_steps, kShrinkTests, ShrinkBudget()) : run.schedule;
     report.run = Replay(model_, report.choices, /*strict=*/false, options_.max_steps);
     if (!SameFailure(run, report.run)) {  // cannot happen for a deterministic model; stay safe
       report.choices = run.schedule;
@@ -77,9 +77,22 @@ class Collector {
   const Model& model_;
   const ExploreOptions& options_;
   ExploreResult* result_;
+  // The deliveries left for shrinking: as many as the exploration's budget, none when it has none.
+  std::uint64_t* ShrinkBudget() { return options_.max_deliveries == 0 ? nullptr : &shrink_budget_; }
+
   std::set<std::string> keys_;
   std::size_t attempts_ = 0;
+  std::uint64_t shrink_budget_ = options_.max_deliveries;
 };
+
+// The steps run k may take: its own bound (max_steps), and no more than what is left of the
+// delivery budget, so that the budget holds inside a run too. Precondition: the budget is
+// not spent.
+std::int64_t RunStepBound(const ExploreOptions& options, std::uint64_t spent) {
+  if (options.max_deliveries == 0) return options.max_steps;
+  const std::uint64_t left = options.max_deliveries - spent;
+  return left < static_cast<std::uint64_t>(options.max_steps) ? static_cast<std::int64_t>(left) : options.max_steps;
+}
 
 void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResult* result) {
   Collector collector(model, options, result);
@@ -90,24 +103,23 @@ void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResul
     expected_steps = std::max<std::int64_t>(1, RunWithPolicy(model, lockstep, nullptr, options.max_steps).trace.size());
   }
   const std::uint64_t runs = options.strategy == Strategy::kLockstep ? 1 : options.schedules;
-  const std::uint64_t fault_seed = options.faults.seed.value_or(options.seed);
+  const std::uint64_t fault_seed = FaultStreamSeed(options.faults, options.seed);
   for (std::uint64_t k = 0; k < runs; ++k) {
     if (options.max_deliveries != 0 && result->deliveries >= options.max_deliveries) {
       result->budget_exceeded = true;
       break;
     }
-    const std::uint64_t seed = Mix64(options.seed + k);
-    LockstepPolicy lockstep;
-    RandomPolicy random(seed);
-    PctPolicy pct(seed, options.depth, expected_steps);
-    Policy* policy = options.strategy == Strategy::kLockstep ? static_cast<Policy*>(&lockstep)
-                     : options.strategy == Strategy::kRandom ? static_cast<Policy*>(&random)
-                                                             : static_cast<Policy*>(&pct);
-    FaultInjector faults(options.faults, Mix64(fault_seed ^ 0xfa17fa17fa17fa17ULL) + k);
-    const RunOutcome run = RunWithPolicy(model, *policy, options.faults.any() ? &faults : nullptr, options.max_steps);
+    const std::unique_ptr<Policy> policy = MakePolicy(options.strategy, Mix64(options.seed + k), options.depth, expected_steps);
+    FaultInjector faults(options.faults, fault_seed + k);
+    const std::int64_t bound = RunStepBound(options, result->deliveries);
+    const RunOutcome run = RunWithPolicy(model, *policy, options.faults.any() ? &faults : nullptr, bound);
+    result->deliveries += run.trace.size();
+    if (run.step_limit_hit && bound < options.max_steps) {  // the budget ran out inside the run: not a finding
+      result->budget_exceeded = true;
+      break;
+    }
     hashes.insert(TraceHash(run.trace));
     ++result->schedules_run;
-    result->deliveries += run.trace.size();
     collector.Consider(run, k);
   }
   result->distinct_traces = hashes.size();
@@ -291,15 +303,6 @@ std::string DescribeWait(const WaitEdge& w) {
 
 }  // namespace
 
-std::string_view StrategyName(Strategy strategy) { return kStrategyNames.at(static_cast<std::size_t>(strategy)); }
-
-std::optional<Strategy> StrategyFromName(std::string_view name) {
-  for (std::size_t k = 0; k < kStrategyNames.size(); ++k) {
-    if (kStrategyNames[k] == name) return static_cast<Strategy>(k);
-  }
-  return std::nullopt;
-}
-
 ExploreResult Explore(const Model& model, const ExploreOptions& options) {
   if (options.schedules == 0) throw std::invalid_argument("--schedules must be positive");
   if (options.depth < 1) throw std::invalid_argument("--depth must be >= 1");
@@ -333,11 +336,18 @@ std::string DescribeStop(const ExploreOptions& options, const ExploreResult& res
   return "";
 }
 
-std::vector<Step> Shrink(const Model& model, const RunOutcome& failing, std::int64_t max_steps, int max_tests) {
+std::vector<Step> Shrink(const Model& model, const RunOutcome& failing, std::int64_t max_steps, int max_tests,
+                         std::uint64_t* step_budget) {
   int tests = 0;
   auto fails = [&](const std::vector<Step>& candidate) {
+    if (step_budget != nullptr && *step_budget == 0) {
+      tests = max_tests;  // no replay left: keep what was found
+      return false;
+    }
     ++tests;
-    return SameFailure(failing, Replay(model, candidate, /*strict=*/false, max_steps));
+    const RunOutcome replay = Replay(model, candidate, /*strict=*/false, max_steps);
+    if (step_budget != nullptr) *step_budget -= std::min<std::uint64_t>(*step_budget, replay.trace.size());
+    return SameFailure(failing, replay);
   };
   std::vector<Step> current = failing.schedule;
   if (fails({})) return {};

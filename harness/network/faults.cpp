@@ -1,7 +1,6 @@
 #include "harness/network/faults.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -10,22 +9,23 @@
 
 #include "core/messages/message.h"
 #include "core/phd/random.h"
+#include "harness/io/decimal.h"
 #include "harness/io/input_error.h"
-#include "harness/network/scheduler.h"
+#include "harness/network/draws.h"
 
 namespace cuvtrack::network {
 namespace {
 
-[[noreturn]] void BadFaults(const std::string& what) { throw io::InputError("--faults", what); }
+// The problem alone: ParseFaultSpec names the field, whichever it is ("--faults", "faults").
+[[noreturn]] void BadFaults(const std::string& what) { throw io::InputError(what); }
 
-// A whole-string non-negative integer of at most 9 digits (robot ids, epochs).
+// Robot ids and epochs: plain decimal integers of at most 9 digits.
+constexpr std::uint64_t kMaxSmallInt = 999'999'999;
+
 int SmallInt(const std::string& text, const std::string& what) {
-  int v = 0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || text.size() > 9 || ec != std::errc() || ptr != text.data() + text.size() || v < 0) {
-    BadFaults(what + " '" + text + "' is not a non-negative integer");
-  }
-  return v;
+  const std::optional<std::uint64_t> v = io::ParseDecimal(text, kMaxSmallInt);
+  if (!v) BadFaults(what + " '" + text + "' is not a decimal integer in [0, 999999999]");
+  return static_cast<int>(*v);
 }
 
 std::string RateText(double p) {
@@ -36,14 +36,17 @@ std::string RateText(double p) {
 }
 
 // dup and delay at rate 1 never end a run (every copy is copied again, every message waits
-// behind another forever), and near 1 the run grows as 1/(1 − p); 0.99 is still seconds.
+// behind another forever). At 0.99 runs end but can run away: harness/network/README.md
+// ("What the maxima cost") has the measured worst cases and the budgets that bound them.
 constexpr double kMaxRepeatRate = 0.99;
 
 double Rate(const std::string& key, const std::string& value, double max = 1.0) {
   std::size_t used = 0;
   double p = 0.0;
-  // stod accepts leading blanks, hex and "inf"; the grammar takes plain decimals only.
-  const bool plain = !value.empty() && value.find_first_not_of("0123456789.eE+-") == std::string::npos;
+  // stod accepts leading blanks, hex and "inf"; the grammar takes plain decimals only, and
+  // no leading zero before a digit ("00.5", "01"), which other readers take as octal.
+  const bool leading_zero = value.size() > 1 && value[0] == '0' && value[1] >= '0' && value[1] <= '9';
+  const bool plain = !value.empty() && !leading_zero && value.find_first_not_of("0123456789.eE+-") == std::string::npos;
   try {
     if (plain) p = std::stod(value, &used);
   } catch (const std::exception&) {
@@ -54,16 +57,29 @@ double Rate(const std::string& key, const std::string& value, double max = 1.0) 
   return p;
 }
 
+// Every piece of `text` between separators, empty ones included ("a::b" has three).
+std::vector<std::string> Split(const std::string& text, char separator) {
+  std::vector<std::string> pieces(1);
+  for (const char c : text) {
+    if (c == separator) {
+      pieces.emplace_back();
+    } else {
+      pieces.back() += c;
+    }
+  }
+  return pieces;
+}
+
 // "R+R+…@A-B".
 Partition ParsePartition(const std::string& value) {
   const std::size_t at = value.find('@');
   const std::size_t dash = value.find('-', at == std::string::npos ? 0 : at);
   if (at == std::string::npos || dash == std::string::npos) BadFaults("partition '" + value + "' is not ROBOT+ROBOT...@FIRST-LAST");
   Partition p;
-  std::stringstream robots(value.substr(0, at));
-  std::string robot;
-  while (std::getline(robots, robot, '+')) p.robots.push_back(SmallInt(robot, "partition robot"));
-  if (p.robots.empty()) BadFaults("partition '" + value + "' names no robot");
+  const std::string robots = value.substr(0, at);
+  if (robots.empty()) BadFaults("partition '" + value + "' names no robot");
+  // Every piece between '+' is a robot: "1++2" and "1+2+" are malformed, not "1+2".
+  for (const std::string& robot : Split(robots, '+')) p.robots.push_back(SmallInt(robot, "partition robot"));
   std::sort(p.robots.begin(), p.robots.end());
   if (std::adjacent_find(p.robots.begin(), p.robots.end()) != p.robots.end()) BadFaults("partition '" + value + "' repeats a robot");
   p.first = SmallInt(value.substr(at + 1, dash - at - 1), "partition first epoch");
@@ -86,19 +102,6 @@ LateDelivery ParseLate(const std::string& value) {
   if (at != std::string::npos) late.epochs = SmallInt(value.substr(at + 1), "late epochs");
   if (late.epochs < 1) BadFaults("late '" + value + "' must wait at least 1 epoch");
   return late;
-}
-
-// Every piece of `text` between separators, empty ones included ("a::b" has three).
-std::vector<std::string> Split(const std::string& text, char separator) {
-  std::vector<std::string> pieces(1);
-  for (const char c : text) {
-    if (c == separator) {
-      pieces.emplace_back();
-    } else {
-      pieces.back() += c;
-    }
-  }
-  return pieces;
 }
 
 // "X:Y", two rates in [0, 1]; errors call them `key first` and `key second`.
@@ -136,39 +139,8 @@ std::string LinksText(const std::map<ChannelKey, double>& links) {
 
 std::string RatePairText(double x, double y) { return RateText(x) + ":" + RateText(y); }
 
-}  // namespace
-
-double BurstLoss::MeanLoss() const {
-  if (good_to_bad == 0.0) return loss_good;
-  const double bad = good_to_bad / (good_to_bad + bad_to_good);
-  return (1.0 - bad) * loss_good + bad * loss_bad;
-}
-
-void CheckFaultsNameTeam(const FaultSpec& spec, std::span<const int> team) {
-  const auto check = [&team](int robot, const std::string& item) {
-    if (!std::binary_search(team.begin(), team.end(), robot)) {
-      throw io::InputError("faults", item + ": robot " + std::to_string(robot) + " does not exist (" + std::to_string(team.size()) + " robots)");
-    }
-  };
-  if (spec.crash) check(spec.crash->robot, "crash=" + std::to_string(spec.crash->robot) + "@" + std::to_string(spec.crash->epoch));
-  if (spec.partition) {
-    for (const int r : spec.partition->robots) check(r, "partition");
-  }
-  for (const auto& [link, rate] : spec.links) {
-    const std::string item = "link " + std::to_string(link.from) + ">" + std::to_string(link.to);
-    check(link.from, item);
-    check(link.to, item);
-  }
-}
-
-bool FaultSpec::Cut(int from, int to, int epoch) const {
-  if (Crashed(from, epoch) || Crashed(to, epoch)) return true;
-  if (!partition || epoch < partition->first || epoch > partition->last) return false;
-  const auto inside = [this](int robot) { return std::binary_search(partition->robots.begin(), partition->robots.end(), robot); };
-  return inside(from) != inside(to);
-}
-
-FaultSpec ParseFaultSpec(const std::string& text) {
+// The `--faults` grammar, item by item (ParseFaultSpec names the field of its errors).
+FaultSpec ParseFaultItems(const std::string& text) {
   FaultSpec spec;
   std::optional<std::pair<double, double>> burst_loss;
   std::vector<std::string> seen;
@@ -182,10 +154,9 @@ FaultSpec ParseFaultSpec(const std::string& text) {
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) BadFaults("key '" + key + "' given twice");
     seen.push_back(key);
     if (key == "seed") {
-      std::uint64_t seed = 0;
-      const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), seed);
-      if (value.empty() || ec != std::errc() || ptr != value.data() + value.size()) BadFaults("seed '" + value + "' is not an unsigned integer");
-      spec.seed = seed;
+      const std::optional<std::uint64_t> seed = io::ParseDecimal(value);
+      if (!seed) BadFaults("seed '" + value + "' is not a decimal integer in [0, 2^64 - 1]");
+      spec.seed = *seed;
     } else if (key == "drop") {
       spec.drop = Rate(key, value);
     } else if (key == "dup") {
@@ -217,6 +188,52 @@ FaultSpec ParseFaultSpec(const std::string& text) {
   return spec;
 }
 
+}  // namespace
+
+double BurstLoss::MeanLoss() const {
+  if (good_to_bad == 0.0) return loss_good;
+  const double bad = good_to_bad / (good_to_bad + bad_to_good);
+  return (1.0 - bad) * loss_good + bad * loss_bad;
+}
+
+void CheckFaultsNameTeam(const FaultSpec& spec, std::span<const int> team, const std::string& field) {
+  const auto check = [&team, &field](int robot, const std::string& item) {
+    if (!std::binary_search(team.begin(), team.end(), robot)) {
+      throw io::InputError(field, item + ": robot " + std::to_string(robot) + " does not exist (" + std::to_string(team.size()) + " robots)");
+    }
+  };
+  if (spec.crash) check(spec.crash->robot, "crash=" + std::to_string(spec.crash->robot) + "@" + std::to_string(spec.crash->epoch));
+  if (spec.partition) {
+    for (const int r : spec.partition->robots) check(r, "partition");
+  }
+  for (const auto& [link, rate] : spec.links) {
+    const std::string item = "link " + std::to_string(link.from) + ">" + std::to_string(link.to);
+    check(link.from, item);
+    check(link.to, item);
+  }
+}
+
+bool FaultSpec::Cut(int from, int to, int epoch) const {
+  if (Crashed(from, epoch) || Crashed(to, epoch)) return true;
+  if (!partition || epoch < partition->first || epoch > partition->last) return false;
+  const auto inside = [this](int robot) { return std::binary_search(partition->robots.begin(), partition->robots.end(), robot); };
+  return inside(from) != inside(to);
+}
+
+FaultSpec ParseFaultSpec(const std::string& text, const std::string& field) {
+  try {
+    return ParseFaultItems(text);
+  } catch (const io::InputError& e) {
+    throw io::InputError(field, e.problem());
+  }
+}
+
+FaultSpec ParseFaultSpec(const std::string& text, std::span<const int> team, const std::string& field) {
+  FaultSpec spec = ParseFaultSpec(text, field);
+  CheckFaultsNameTeam(spec, team, field);
+  return spec;
+}
+
 std::string FormatFaultSpec(const FaultSpec& spec) {
   std::vector<std::string> items;
   if (spec.drop > 0.0) items.push_back("drop=" + RateText(spec.drop));
@@ -242,6 +259,10 @@ std::string FormatFaultSpec(const FaultSpec& spec) {
   return text;
 }
 
+std::uint64_t FaultStreamSeed(const FaultSpec& spec, std::uint64_t run_seed) {
+  return Mix64(spec.seed.value_or(run_seed) ^ 0xfa17fa17fa17fa17ULL);
+}
+
 void ConfigureWorld(const FaultSpec& spec, World* world) {
   std::vector<int> team;
   for (const auto& a : world->agents()) team.push_back(a->id());  // ascending
@@ -260,7 +281,7 @@ bool FaultInjector::BurstLoses(const ChannelKey& channel) {
 }
 
 Action FaultInjector::Decide(const World& world, const ChannelKey& channel) {
-  if (!spec_.any() || channel.from == messages::kHarnessId) return Action::kDeliver;  // starts are not network traffic
+  if (!spec_.any() || channel.from == messages::kDriverId) return Action::kDeliver;  // starts are not network traffic
   if (spec_.Cut(channel.from, channel.to, world.Head(channel).session)) return Action::kDrop;
   // Both losses are drawn, in this order, so that the chain steps once per attempt.
   const bool dropped = Chance(spec_.DropRate(channel));

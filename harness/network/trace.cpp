@@ -20,6 +20,8 @@ std::int64_t IntField(const nlohmann::json& object, const char* name, std::size_
   const auto it = object.find(name);
   if (it == object.end()) Fail(line, name, "missing");
   if (!it->is_number_integer()) Fail(line, name, "not an integer");
+  // Above 2^63 - 1 an unsigned value would wrap to a negative one: refused, not read.
+  if (it->is_number_unsigned() && it->get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) Fail(line, name, "out of range");
   return it->get<std::int64_t>();
 }
 
@@ -147,7 +149,7 @@ std::string FormatSchedule(std::span<const Step> schedule) {
   std::string text;
   for (const Step& s : schedule) {
     if (!text.empty()) text += ' ';
-    const std::string link = s.channel.from == messages::kHarnessId ? "start>" + std::to_string(s.channel.to)
+    const std::string link = s.channel.from == messages::kDriverId ? "start>" + std::to_string(s.channel.to)
                                                                      : std::to_string(s.channel.from) + ">" + std::to_string(s.channel.to);
     text += s.action == Action::kDeliver ? link : std::string(ActionName(s.action)) + "(" + link + ")";
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -23,10 +24,23 @@ namespace net = cuvtrack::network;
 
 [[noreturn]] void Bad(const std::string& what) { throw std::invalid_argument(what); }
 
+// recorded_run.KEY, an integer that fits an int: a larger one is refused, never wrapped (a team
+// of 2^32 + 1 read as 1 replayed as "identical").
 int IntAt(const nlohmann::json& object, const char* key, const std::string& where) {
   const auto it = object.find(key);
   if (it == object.end() || !it->is_number_integer()) Bad(where + ": recorded_run." + key + ": missing or not an integer");
-  return it->get<int>();
+  const bool fits = it->is_number_unsigned() ? it->get<std::uint64_t>() <= std::uint64_t{INT32_MAX}
+                                             : it->get<std::int64_t>() >= INT32_MIN && it->get<std::int64_t>() <= INT32_MAX;
+  if (!fits) Bad(where + ": recorded_run." + key + ": " + it->dump() + " is outside [-2^31, 2^31 - 1]");
+  return static_cast<int>(it->get<std::int64_t>());
+}
+
+// recorded_run.KEY, a boolean when present (a string there is bad input, not an internal error).
+bool BoolAt(const nlohmann::json& object, const char* key, const std::string& where) {
+  const auto it = object.find(key);
+  if (it == object.end()) return false;
+  if (!it->is_boolean()) Bad(where + ": recorded_run." + key + ": not a boolean");
+  return it->get<bool>();
 }
 
 // The robots a broadcast reaches on the robots' one network, and, for a model to explore, the
@@ -106,7 +120,7 @@ std::vector<std::vector<messages::Message>> TicksOf(const net::TraceFile& trace,
   for (std::size_t k = 0; k < trace.entries.size(); ++k) {
     const net::TraceEntry& e = trace.entries[k];
     if (e.to < 0 || e.to >= team) Bad("step " + std::to_string(k) + ": to: robot outside the team");
-    if (e.from == messages::kHarnessId && e.kind == messages::Kind::kStart) {
+    if (e.from == messages::kDriverId && e.kind == messages::Kind::kStart) {
       ticks[static_cast<std::size_t>(e.to)].push_back(DecodeRecorded(trace.recorded[k], static_cast<std::int64_t>(k)));
     }
   }
@@ -144,7 +158,7 @@ ReplayWorld MakeReplayWorld(const net::TraceFile& trace, agent::Outbox* sink) {
 // Puts a recorded tick in flight when it is the step's event; the step's channel.
 net::ChannelKey Prepare(ReplayWorld& w, const net::TraceEntry& e, const net::RecordedEvent& event, std::int64_t step) {
   const net::ChannelKey channel{e.from, e.to};
-  if (e.from == messages::kHarnessId && e.kind == messages::Kind::kStart) {
+  if (e.from == messages::kDriverId && e.kind == messages::Kind::kStart) {
     w.ticks->Skip(e.to);
     if (!w.world->IsEnabled(channel)) w.world->Tick(DecodeRecorded(event, step));
   }
@@ -249,7 +263,7 @@ TeamRecording GroupRecordings(const std::vector<std::pair<std::string, net::Trac
     } else if (size != team.team || trace.header["scenario"] != team.scenario) {
       Bad(name + ": a recording of another run (team or scenario differs from " + files.front().first + ")");
     }
-    if (run->value("merged", false)) {
+    if (BoolAt(*run, "merged", name)) {
       if (files.size() != 1) Bad(name + ": a merged team trace is replayed alone");
       team.merged = trace;
       return team;
