@@ -24,12 +24,16 @@ if(CUVTRACK_CORE_ONLY)
   set(CUVTRACK_ROS OFF)
   # Defines GTest::gtest and GTest::gtest_main.
   add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
-  # nlohmann/json is headers only, but its package points at /usr/include, which must not reach
-  # a cross compiler (the host's C library headers): a directory holding only nlohmann/ does.
+  # nlohmann/json and Boost's graph are headers only, but their packages point at /usr/include,
+  # which must not reach a cross compiler (the host's C library headers): a directory holding
+  # only nlohmann/ and boost/ does.
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/header_only)
   file(CREATE_LINK /usr/include/nlohmann ${CMAKE_BINARY_DIR}/header_only/nlohmann SYMBOLIC)
+  file(CREATE_LINK /usr/include/boost ${CMAKE_BINARY_DIR}/header_only/boost SYMBOLIC)
   add_library(nlohmann_json::nlohmann_json INTERFACE IMPORTED)
   set_target_properties(nlohmann_json::nlohmann_json PROPERTIES INTERFACE_INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/header_only)
+  add_library(Boost::headers INTERFACE IMPORTED)
+  set_target_properties(Boost::headers PROPERTIES INTERFACE_INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/header_only)
 else()
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -110,6 +114,12 @@ function(cuvtrack_add_test name label)
 endfunction()
 
 add_subdirectory(testing)
+# The robot's unit tests drive it through the harness's virtual network, so the robot-side build
+# has the network's library too (not its tests).
+if(CUVTRACK_CORE_ONLY)
+  add_subdirectory(harness/io)
+  add_subdirectory(harness/network)
+endif()
 add_subdirectory(core)
 # What the robot runs besides core (its team file, its recording's lines, the ROS-free side of the
 # node): built for the robot's aarch64 computer too.

@@ -22,6 +22,7 @@ cuvtrack_add_test(tb3_robot_test unit
   test/ros_mapping_test.cpp
   test/epoch_log_test.cpp
   test/robot_bridge_test.cpp
+  test/flight_recorder_robot_test.cpp
 )
 target_link_libraries(tb3_robot_test PRIVATE cuvtrack_tb3)
 target_compile_definitions(tb3_robot_test PRIVATE CUVTRACK_TB3_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")

@@ -6,5 +6,9 @@ add_library(cuvtrack_io STATIC decimal.cpp output_file.cpp input_file.cpp)
 target_include_directories(cuvtrack_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(cuvtrack_io PRIVATE cuvtrack_warnings)
 
+if(CUVTRACK_CORE_ONLY)
+  return()  # the robot-side build needs the library only
+endif()
+
 cuvtrack_add_test(io_test unit test/decimal_test.cpp test/output_file_test.cpp test/input_file_test.cpp)
 target_link_libraries(io_test PRIVATE cuvtrack_io)

@@ -17,6 +17,10 @@ target_link_libraries(cuvtrack_network
   PUBLIC cuvtrack_io cuvtrack_onboard cuvtrack_agent cuvtrack_phd_agent cuvtrack_oracle nlohmann_json::nlohmann_json
   PRIVATE Boost::headers cuvtrack_warnings)
 
+if(CUVTRACK_CORE_ONLY)
+  return()  # the robot-side build needs the library only
+endif()
+
 cuvtrack_add_test(network_test unit
   test/deadlock_test.cpp
   test/draws_test.cpp

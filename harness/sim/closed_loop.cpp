@@ -193,78 +193,78 @@ std::vector<messages::Message> ClosedLoop::Ticks() {
   return ticks;
 }
 
-std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) {
-  if (done_) return {};
-  if (epoch_ < 0) {
-    epoch_ = 0;
-    return Ticks();
-  }
+std::vector<const robot::RobotAgent*> ClosedLoop::RobotsOf(const network::World& world) const {
   std::vector<const robot::RobotAgent*> robots;
   for (int k = 0; k < n_; ++k) {
     const auto* r = dynamic_cast<const robot::RobotAgent*>(&world.agent(k));
     if (r == nullptr) throw std::logic_error("ClosedLoop: robot " + std::to_string(k) + " is not a RobotAgent");
     robots.push_back(r);
   }
+  return robots;
+}
+
+std::vector<int> ClosedLoop::Unfinished(const std::vector<const robot::RobotAgent*>& robots) const {
+  std::vector<int> ids;
+  for (const robot::RobotAgent* r : robots) {
+    if (Alive(r->id()) && r->epoch() == epoch_ && !r->finished()) ids.push_back(r->id());
+  }
+  return ids;
+}
+
+std::vector<messages::Message> ClosedLoop::BeaconTimers(const std::vector<const robot::RobotAgent*>& robots) {
   // Beacon collection ends on each robot's beacon timer, when the network first falls quiet
   // after the ticks: every beacon that was going to arrive has, and no robot was told who.
-  if (!beacon_timers_) {
-    beacon_timers_ = true;
-    std::vector<messages::Message> starts;
-    for (const robot::RobotAgent* r : robots) {
-      if (Alive(r->id()) && r->epoch() == epoch_ && !r->finished()) starts.push_back(robot::EncodeTimer(r->id(), epoch_, 0));
-    }
-    if (!starts.empty()) return starts;
-  }
+  std::vector<messages::Message> starts;
+  if (beacon_timers_) return starts;
+  beacon_timers_ = true;
+  for (const int id : Unfinished(robots)) starts.push_back(robot::EncodeTimer(id, epoch_, 0));
+  return starts;
+}
+
+std::vector<messages::Message> ClosedLoop::RetransmitOrDeadline(const std::vector<const robot::RobotAgent*>& robots) {
   // Under faults an epoch may stall: its unfinished robots get up to retransmit_rounds timer
   // rounds, each when the network has fallen quiet, to ask again for what they wait for; then
   // an epoch that still did not complete gets its deadline (the first half of the next tick)
   // and ends degraded, so that what is measured is what the robots decided.
-  if (options_.faults.any() && !deadline_passed_) {
-    std::vector<int> stalled;
-    for (const robot::RobotAgent* r : robots) {
-      if (Alive(r->id()) && r->epoch() == epoch_ && !r->finished()) stalled.push_back(r->id());
+  std::vector<messages::Message> starts;
+  if (!options_.faults.any() || deadline_passed_) return starts;
+  const std::vector<int> stalled = Unfinished(robots);
+  if (stalled.empty()) return starts;
+  const bool timer = timer_rounds_ < scenario_->retransmit_rounds;
+  for (const int id : stalled) starts.push_back(timer ? robot::EncodeTimer(id, epoch_, timer_rounds_ + 1) : robot::EncodeDeadline(id, epoch_));
+  if (timer) ++timer_rounds_;
+  deadline_passed_ = !timer;
+  return starts;
+}
+
+void ClosedLoop::AuditEpochEnd(const robot::RobotAgent& r) {
+  Examine(network::kDeadlockFree);
+  Examine(kEpochsProgress);
+  if (!r.finished() || r.epoch() != epoch_) {
+    // Nothing is in flight and the robot still waits, past its deadline if it had one: the
+    // run cannot go on.
+    std::string detail = At(epoch_, r.id()) + (options_.faults.any() ? ": the epoch neither finished nor degraded by its deadline"
+                                                                     : ": the epoch did not finish");
+    if (check_stats_.uncertified_cells > 0) {
+      detail += " (" + std::to_string(check_stats_.uncertified_cells) +
+                " robot-epochs so far had knowledge not certified by the radio range: comm_range is too short)";
     }
-    if (!stalled.empty()) {
-      const bool timer = timer_rounds_ < scenario_->retransmit_rounds;
-      std::vector<messages::Message> starts;
-      for (const int id : stalled) starts.push_back(timer ? robot::EncodeTimer(id, epoch_, timer_rounds_ + 1) : robot::EncodeDeadline(id, epoch_));
-      if (timer) ++timer_rounds_;
-      deadline_passed_ = !timer;
-      return starts;
-    }
+    AddFinding(network::kDeadlockFree, std::move(detail));
+    done_ = true;
+  } else if (r.last_output().degraded) {
+    ++check_stats_.degraded_epochs;
+    if (!options_.faults.any()) AddFinding(kEpochsProgress, At(epoch_, r.id()) + ": degraded in a run without faults");
+    complete_now_ = false;
+  } else if (phd_ && epoch_ >= 1 && (r.phd() == nullptr || r.phd()->completed_epochs() != epoch_)) {
+    complete_now_ = false;  // its filter started late (its first epochs degraded): no step yet
+  } else if (phd_ && epoch_ >= 1 && (r.phd()->last_record().missing != 0 || r.phd()->last_record().duplicates != 0)) {
+    complete_now_ = false;  // it booked a loss inherited from a degraded epoch
+  } else if (r.epoch_done() && !r.last_output().certified && r.last_output().epoch == epoch_) {
+    ++check_stats_.uncertified_cells;
   }
-  deadline_passed_ = false;
-  timer_rounds_ = 0;
-  const bool all_heard = NoBeaconUnheard(robots);
-  complete_now_ = !CutAt(epoch_) && all_heard;
-  for (const robot::RobotAgent* r : robots) {
-    if (!Alive(r->id())) continue;
-    Examine(network::kDeadlockFree);
-    Examine(kEpochsProgress);
-    if (!r->finished() || r->epoch() != epoch_) {
-      // Nothing is in flight and the robot still waits, past its deadline if it had one: the
-      // run cannot go on.
-      std::string detail = At(epoch_, r->id()) + (options_.faults.any() ? ": the epoch neither finished nor degraded by its deadline"
-                                                                       : ": the epoch did not finish");
-      if (check_stats_.uncertified_cells > 0) {
-        detail += " (" + std::to_string(check_stats_.uncertified_cells) +
-                  " robot-epochs so far had knowledge not certified by the radio range: comm_range is too short)";
-      }
-      AddFinding(network::kDeadlockFree, std::move(detail));
-      done_ = true;
-    } else if (r->last_output().degraded) {
-      ++check_stats_.degraded_epochs;
-      if (!options_.faults.any()) AddFinding(kEpochsProgress, At(epoch_, r->id()) + ": degraded in a run without faults");
-      complete_now_ = false;
-    } else if (phd_ && epoch_ >= 1 && (r->phd() == nullptr || r->phd()->completed_epochs() != epoch_)) {
-      complete_now_ = false;  // its filter started late (its first epochs degraded): no step yet
-    } else if (phd_ && epoch_ >= 1 && (r->phd()->last_record().missing != 0 || r->phd()->last_record().duplicates != 0)) {
-      complete_now_ = false;  // it booked a loss inherited from a degraded epoch
-    } else if (r->epoch_done() && !r->last_output().certified && r->last_output().epoch == epoch_) {
-      ++check_stats_.uncertified_cells;
-    }
-  }
-  if (done_) return {};
+}
+
+std::vector<messages::Message> ClosedLoop::EndEpoch(const std::vector<const robot::RobotAgent*>& robots) {
   if (!complete_now_ && epoch_ >= 0) check_stats_.degraded_team_epochs += CutAt(epoch_) ? 0 : 1;
   previous_weights_ = weights_;
   Measure(robots);
@@ -280,6 +280,26 @@ std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) 
   ++epoch_;
   beacon_timers_ = false;
   return Ticks();
+}
+
+std::vector<messages::Message> ClosedLoop::OnQuiet(const network::World& world) {
+  if (done_) return {};
+  if (epoch_ < 0) {
+    epoch_ = 0;
+    return Ticks();
+  }
+  const std::vector<const robot::RobotAgent*> robots = RobotsOf(world);
+  if (std::vector<messages::Message> starts = BeaconTimers(robots); !starts.empty()) return starts;
+  if (std::vector<messages::Message> starts = RetransmitOrDeadline(robots); !starts.empty()) return starts;
+  deadline_passed_ = false;
+  timer_rounds_ = 0;
+  const bool all_heard = NoBeaconUnheard(robots);
+  complete_now_ = !CutAt(epoch_) && all_heard;
+  for (const robot::RobotAgent* r : robots) {
+    if (Alive(r->id())) AuditEpochEnd(*r);
+  }
+  if (done_) return {};
+  return EndEpoch(robots);
 }
 
 bool ClosedLoop::NoBeaconUnheard(const std::vector<const robot::RobotAgent*>& robots) {
@@ -324,6 +344,40 @@ messages::Message ClosedLoop::FireTimer(const network::World& world, int robot) 
   return robot::EncodeTimer(robot, epoch_, 1000 + early_timers_);
 }
 
+// The team's PHD from the live robots' particles (are the copies alike?), and the OSPA of
+// both extractions against the true targets.
+void ClosedLoop::MeasureTracking(const std::vector<const robot::RobotAgent*>& robots, bool counted) {
+  const SimScenario& s = *scenario_;
+  weights_.assign(static_cast<std::size_t>(phd_->grid.size()), 0.0);
+  std::vector<char> held(weights_.size(), 0);
+  copies_agree_before_ = copies_agree_;
+  copies_agree_ = true;
+  for (const robot::RobotAgent* r : robots) {
+    if (!Alive(r->id()) || r->phd() == nullptr) continue;  // a crashed robot's particles are gone
+    const agent::PhdAgent& p = *r->phd();
+    for (std::size_t k = 0; k < p.particle_ids().size(); ++k) {
+      const auto id = static_cast<std::size_t>(p.particle_ids()[k]);
+      copies_agree_ = copies_agree_ && (held[id] == 0 || SameBits(weights_[id], p.particle_weights()[k]));
+      held[id] = 1;
+      weights_[id] = p.particle_weights()[k];
+    }
+  }
+  // Both extractions every step, so one run compares them; the scenario's drives the rest.
+  for (const phd::ExtractionMethod method : {phd::ExtractionMethod::kLocalMaxima, phd::ExtractionMethod::kRoundedMass}) {
+    std::vector<Vec2> estimated = phd::ExtractTargetPositions(phd_->grid, weights_, phd::ExtractionParams{.method = method});
+    const double ospa = metrics::Ospa(targets_->positions(), estimated, s.metrics.ospa_cutoff, s.metrics.ospa_order);
+    if (counted) ospa_sum_by_extraction_[static_cast<std::size_t>(method)] += ospa;
+    if (method != s.metrics.extraction) continue;
+    estimated_targets_ = std::move(estimated);
+    result_.ospa_series.push_back(ospa);
+    if (counted) {
+      ospa_sum_ += ospa;
+      count_error_sum_ += static_cast<double>(estimated_targets_.size()) - static_cast<double>(targets_->positions().size());
+      ++ospa_count_;
+    }
+  }
+}
+
 void ClosedLoop::Measure(const std::vector<const robot::RobotAgent*>& robots) {
   const SimScenario& s = *scenario_;
   TrialMetrics& m = result_.metrics;
@@ -332,36 +386,7 @@ void ClosedLoop::Measure(const std::vector<const robot::RobotAgent*>& robots) {
   for (int k = 0; k < n_; ++k) team.push_back({k, estimates_[k], rho_[k], truth_[k]});
   collisions_.Observe(team);
   const bool counted = time >= s.metrics.from - 1e-9 * s.time_step;
-  if (phd_ && epoch_ >= 1) {
-    weights_.assign(static_cast<std::size_t>(phd_->grid.size()), 0.0);
-    std::vector<char> held(weights_.size(), 0);
-    copies_agree_before_ = copies_agree_;
-    copies_agree_ = true;
-    for (const robot::RobotAgent* r : robots) {
-      if (!Alive(r->id()) || r->phd() == nullptr) continue;  // a crashed robot's particles are gone
-      const agent::PhdAgent& p = *r->phd();
-      for (std::size_t k = 0; k < p.particle_ids().size(); ++k) {
-        const auto id = static_cast<std::size_t>(p.particle_ids()[k]);
-        copies_agree_ = copies_agree_ && (held[id] == 0 || SameBits(weights_[id], p.particle_weights()[k]));
-        held[id] = 1;
-        weights_[id] = p.particle_weights()[k];
-      }
-    }
-    // Both extractions every step, so one run compares them; the scenario's drives the rest.
-    for (const phd::ExtractionMethod method : {phd::ExtractionMethod::kLocalMaxima, phd::ExtractionMethod::kRoundedMass}) {
-      std::vector<Vec2> estimated = phd::ExtractTargetPositions(phd_->grid, weights_, phd::ExtractionParams{.method = method});
-      const double ospa = metrics::Ospa(targets_->positions(), estimated, s.metrics.ospa_cutoff, s.metrics.ospa_order);
-      if (counted) ospa_sum_by_extraction_[static_cast<std::size_t>(method)] += ospa;
-      if (method != s.metrics.extraction) continue;
-      estimated_targets_ = std::move(estimated);
-      result_.ospa_series.push_back(ospa);
-      if (counted) {
-        ospa_sum_ += ospa;
-        count_error_sum_ += static_cast<double>(estimated_targets_.size()) - static_cast<double>(targets_->positions().size());
-        ++ospa_count_;
-      }
-    }
-  }
+  if (phd_ && epoch_ >= 1) MeasureTracking(robots, counted);
   const int sample_every = std::max(1, static_cast<int>(std::llround(1.0 / s.time_step)));
   if (density_ && epoch_ >= 1 && epoch_ % sample_every == 0 && counted) {
     const double radius = s.density.dense_sigmas * s.density.sigma;
@@ -611,6 +636,39 @@ void ClosedLoop::MeasureReconvergence(const std::vector<phd::SensorScan>& scans)
   check_stats_.max_divergence = std::max(check_stats_.max_divergence, relative);
 }
 
+// exchange_sets_complete: every robot's exchange sets against the brute force over the
+// centralized cells of t − 1 and t.
+void ClosedLoop::CheckExchangeSets(const std::vector<const robot::RobotAgent*>& robots, const std::vector<geometry::RobotEstimate>& team,
+                                   const std::vector<geometry::RobotCells>& central, const std::vector<Polygon>& owned) {
+  std::vector<int> ids;
+  std::vector<std::vector<std::int32_t>> voronoi;
+  for (int k = 0; k < n_; ++k) {
+    ids.push_back(k);
+    voronoi.emplace_back(central[k].voronoi_neighbors.begin(), central[k].voronoi_neighbors.end());
+  }
+  const oracle::TeamGeometry before = oracle::MakeTeamGeometry(ids, oracle_owned_, voronoi, environment_->diameter());
+  const oracle::TeamGeometry now = oracle::MakeTeamGeometry(ids, owned, voronoi, environment_->diameter());
+  std::vector<oracle::PhdRobotStep> step;
+  for (int k = 0; k < n_; ++k) step.push_back({team[k], scans_[k]});
+  for (int k = 0; k < n_; ++k) step[k].estimate.rho = rho_[k];
+  const std::vector<agent::PhdStepPlan> plans = oracle::ComputePhdStepPlans(*phd_, before, now, step, agent::PhdVariant::kFixed);
+  for (int k = 0; k < n_; ++k) {
+    const robot::EpochOutput& o = robots[k]->last_output();
+    const agent::PhdStepPlan& p = plans[k];
+    Examine(kExchangeSetsComplete);
+    const auto compare = [&](const char* what, const std::vector<std::int32_t>& got, const std::vector<std::int32_t>& want) {
+      if (got != want) {
+        AddFinding(kExchangeSetsComplete, At(epoch_, k) + ": " + what + " " + IdList(got) + ", brute force " + IdList(want));
+      }
+    };
+    compare("suppliers", o.suppliers, p.suppliers);
+    compare("customers", o.customers, p.customers);
+    compare("scan holders", o.scan_holders, p.scan_holders);
+    compare("scans applied", o.holder_scans, p.holder_scans);
+    if (o.certified) compare("overlap neighbours", o.overlap_neighbors, now.overlap_neighbors[k]);
+  }
+}
+
 void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots) {
   const SimScenario& s = *scenario_;
   const bool baseline = s.method == Method::kBaseline;
@@ -645,33 +703,7 @@ void ClosedLoop::CheckCells(const std::vector<const robot::RobotAgent*>& robots)
   }
   // The brute force knows every robot's cells of both epochs: only complete epochs compare.
   if (Checking(kExchangeSetsComplete) && phd_ && epoch_ >= 1 && !oracle_owned_.empty() && complete_now_ && complete_before_ && !cut) {
-    std::vector<int> ids;
-    std::vector<std::vector<std::int32_t>> voronoi;
-    for (int k = 0; k < n_; ++k) {
-      ids.push_back(k);
-      voronoi.emplace_back(central[k].voronoi_neighbors.begin(), central[k].voronoi_neighbors.end());
-    }
-    const oracle::TeamGeometry before = oracle::MakeTeamGeometry(ids, oracle_owned_, voronoi, environment_->diameter());
-    const oracle::TeamGeometry now = oracle::MakeTeamGeometry(ids, owned, voronoi, environment_->diameter());
-    std::vector<oracle::PhdRobotStep> step;
-    for (int k = 0; k < n_; ++k) step.push_back({team[k], scans_[k]});
-    for (int k = 0; k < n_; ++k) step[k].estimate.rho = rho_[k];
-    const std::vector<agent::PhdStepPlan> plans = oracle::ComputePhdStepPlans(*phd_, before, now, step, agent::PhdVariant::kFixed);
-    for (int k = 0; k < n_; ++k) {
-      const robot::EpochOutput& o = robots[k]->last_output();
-      const agent::PhdStepPlan& p = plans[k];
-      Examine(kExchangeSetsComplete);
-      const auto compare = [&](const char* what, const std::vector<std::int32_t>& got, const std::vector<std::int32_t>& want) {
-        if (got != want) {
-          AddFinding(kExchangeSetsComplete, At(epoch_, k) + ": " + what + " " + IdList(got) + ", brute force " + IdList(want));
-        }
-      };
-      compare("suppliers", o.suppliers, p.suppliers);
-      compare("customers", o.customers, p.customers);
-      compare("scan holders", o.scan_holders, p.scan_holders);
-      compare("scans applied", o.holder_scans, p.holder_scans);
-      if (o.certified) compare("overlap neighbours", o.overlap_neighbors, now.overlap_neighbors[k]);
-    }
+    CheckExchangeSets(robots, team, central, owned);
   }
   oracle_owned_ = std::move(owned);
 }
@@ -682,30 +714,38 @@ void ClosedLoop::CheckFilter(const std::vector<const robot::RobotAgent*>& robots
   for (int k = 0; k < n_; ++k) {
     if (Alive(k)) scans.push_back({k, estimates_[k], scans_[k]});
   }
-  if (oracle_filter_) {
-    // One centralized step from the team's own prior: bitwise equal in every epoch that lost
-    // nothing after one whose copies of each particle all agreed (the prior is then the
-    // team's, whoever holds it). Without faults the resync is a no-op, since the team
-    // equalled the filter the epoch before.
-    if (!previous_weights_.empty()) oracle_filter_->set_weights(previous_weights_);
-    oracle_filter_->Step(scans);
-    const std::span<const double> expected = oracle_filter_->weights();
-    const bool comparable = complete_now_ && copies_agree_before_;
-    if (comparable) Examine(network::kPhdMatchesCentralized);
-    const bool equal = std::equal(expected.begin(), expected.end(), weights_.begin(), weights_.end(), SameBits);
-    if (comparable && !equal) {
-      AddFinding(network::kPhdMatchesCentralized, "epoch " + std::to_string(epoch_) + ": the team's PHD differs from the centralized filter");
-    }
-    // A degraded episode has reconverged once the team is again exactly the centralized filter.
-    if (!complete_now_) {
-      open_episode_ = epoch_;
-    } else if (open_episode_ && comparable && equal && copies_agree_) {
-      check_stats_.reconvergence_epochs.push_back(epoch_ - *open_episode_);
-      open_episode_.reset();
-    }
-    if (epoch_ == steps_ && open_episode_) ++check_stats_.unconverged;
-  }
+  if (oracle_filter_) CompareWithCentralized(scans);
   if (reference_filter_) MeasureReconvergence(scans);
+  CheckParticleCopies(robots);
+}
+
+// phd_matches_centralized, and when a degraded episode reconverged.
+void ClosedLoop::CompareWithCentralized(const std::vector<phd::SensorScan>& scans) {
+  // One centralized step from the team's own prior: bitwise equal in every epoch that lost
+  // nothing after one whose copies of each particle all agreed (the prior is then the
+  // team's, whoever holds it). Without faults the resync is a no-op, since the team
+  // equalled the filter the epoch before.
+  if (!previous_weights_.empty()) oracle_filter_->set_weights(previous_weights_);
+  oracle_filter_->Step(scans);
+  const std::span<const double> expected = oracle_filter_->weights();
+  const bool comparable = complete_now_ && copies_agree_before_;
+  if (comparable) Examine(network::kPhdMatchesCentralized);
+  const bool equal = std::equal(expected.begin(), expected.end(), weights_.begin(), weights_.end(), SameBits);
+  if (comparable && !equal) {
+    AddFinding(network::kPhdMatchesCentralized, "epoch " + std::to_string(epoch_) + ": the team's PHD differs from the centralized filter");
+  }
+  // A degraded episode has reconverged once the team is again exactly the centralized filter.
+  if (!complete_now_) {
+    open_episode_ = epoch_;
+  } else if (open_episode_ && comparable && equal && copies_agree_) {
+    check_stats_.reconvergence_epochs.push_back(epoch_ - *open_episode_);
+    open_episode_.reset();
+  }
+  if (epoch_ == steps_ && open_episode_) ++check_stats_.unconverged;
+}
+
+// no_double_counting and particles_conserved, over the robots' last step records.
+void ClosedLoop::CheckParticleCopies(const std::vector<const robot::RobotAgent*>& robots) {
   // The copies agree, each particle has one designated holder and the gathers are exact in
   // epochs that lost nothing after one that lost nothing; kMassAccounted covers the others.
   if (!complete_now_ || !copies_agree_before_) return;
@@ -798,7 +838,7 @@ void ClosedLoop::CheckSilenceBound(const std::vector<const robot::RobotAgent*>& 
       const int age = epoch_ - last.first;
       const geometry::RobotEstimate bound = SilenceBound(last.second, age, model);
       Examine(kSilenceBound);
-      const auto used = std::find_if(o.silent_balls.begin(), o.silent_balls.end(), [j](const auto& b) { return b.id == j; });
+      const auto used = std::find_if(o.silent_balls.begin(), o.silent_balls.end(), [id = j](const auto& b) { return b.id == id; });
       const std::string who = At(epoch_, k) + ": robot " + std::to_string(j) + ", silent " + std::to_string(age) + " epochs";
       if (used == o.silent_balls.end()) {
         AddFinding(kSilenceBound, who + ", has no ball; it can be within " + std::to_string(bound.rho) + " of its last beacon");

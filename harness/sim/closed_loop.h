@@ -198,13 +198,27 @@ class ClosedLoop final : public network::Driver {
   [[nodiscard]] bool Alive(int k) const { return !options_.faults.Crashed(k, epoch_); }
   void AddFinding(const char* property, std::string detail);
   [[nodiscard]] std::vector<messages::Message> Ticks();
+  // OnQuiet's steps: the robots of the world; the unfinished ones of this epoch; the beacon
+  // timers once an epoch; the retransmission rounds and the deadline of a stalled epoch; what
+  // an epoch's end says of one robot; and the epoch's measurements, checks and next ticks.
+  [[nodiscard]] std::vector<const robot::RobotAgent*> RobotsOf(const network::World& world) const;
+  [[nodiscard]] std::vector<int> Unfinished(const std::vector<const robot::RobotAgent*>& robots) const;
+  [[nodiscard]] std::vector<messages::Message> BeaconTimers(const std::vector<const robot::RobotAgent*>& robots);
+  [[nodiscard]] std::vector<messages::Message> RetransmitOrDeadline(const std::vector<const robot::RobotAgent*>& robots);
+  void AuditEpochEnd(const robot::RobotAgent& robot);
+  [[nodiscard]] std::vector<messages::Message> EndEpoch(const std::vector<const robot::RobotAgent*>& robots);
   void Measure(const std::vector<const robot::RobotAgent*>& robots);
+  void MeasureTracking(const std::vector<const robot::RobotAgent*>& robots, bool counted);
   // Updates assumption_held_ and heard_before_ from the delivery report; true when every
   // robot heard every robot in its radio range.
   [[nodiscard]] bool NoBeaconUnheard(const std::vector<const robot::RobotAgent*>& robots);
   void Check(const std::vector<const robot::RobotAgent*>& robots);
   void CheckCells(const std::vector<const robot::RobotAgent*>& robots);
+  void CheckExchangeSets(const std::vector<const robot::RobotAgent*>& robots, const std::vector<geometry::RobotEstimate>& team,
+                         const std::vector<geometry::RobotCells>& central, const std::vector<Polygon>& owned);
   void CheckFilter(const std::vector<const robot::RobotAgent*>& robots);
+  void CompareWithCentralized(const std::vector<phd::SensorScan>& scans);
+  void CheckParticleCopies(const std::vector<const robot::RobotAgent*>& robots);
   void CheckSafety(const std::vector<const robot::RobotAgent*>& robots);
   void CheckLedger(const std::vector<const robot::RobotAgent*>& robots);
   void CheckCrashCoverage(const std::vector<const robot::RobotAgent*>& robots);
