@@ -14,6 +14,7 @@
 
 #include "core/geometry/types.h"
 #include "core/phd/sensor_model.h"
+#include "turtlebot3/burger.h"
 
 namespace cuvtrack::tb3 {
 
@@ -46,9 +47,6 @@ struct ScanView {
 
 /// Bearings rotated by the heading ψ (sensor frame → world frame), wrapped to (−π, π].
 [[nodiscard]] std::vector<phd::Measurement> ToWorldBearings(std::vector<phd::Measurement> scan, double heading);
-
-/// The TurtleBot3 Burger's LiDAR (base_scan) sits 3.2 cm behind base_footprint, facing forward.
-inline constexpr double kBurgerScanOffsetX = -0.032;
 
 /// Measurements of a sensor mounted at `offset` (base frame, axes aligned) as seen from the
 /// base: p = offset + r (cos b, sin b), r' = ‖p‖, b' = atan2(p). A zero offset returns them

@@ -15,8 +15,6 @@
 namespace cuvtrack::tb3 {
 namespace {
 
-static_assert(BridgeSettings{}.scan_offset_x == kBurgerScanOffsetX, "the node's default is the Burger's LiDAR");
-
 struct PoseReading {
   double stamp = 0.0;
   geometry::Vec2 position = geometry::Vec2::Zero();

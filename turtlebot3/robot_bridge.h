@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "turtlebot3/burger.h"
+
 namespace cuvtrack::tb3 {
 
 struct BridgePoint {
@@ -81,7 +83,7 @@ struct BridgeSettings {
   std::optional<double> max_pose_age;
   /// Where the LiDAR sits in base_footprint (m; the Burger's base_scan by default): its
   /// markers are measured from the base (FromSensorToBase) before the filter sees them.
-  double scan_offset_x = -0.032;
+  double scan_offset_x = kBurgerScanOffsetX;
   double scan_offset_y = 0.0;
 };
 

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "turtlebot3/burger.h"
+
 namespace cuvtrack::tb3 {
 
 struct SimRobotSensing {
@@ -30,7 +32,7 @@ class SimBridge {
   /// duration ≤ 0: the scenario's. lidar: "lds01" or "lds02". log_path may be empty. The
   /// LiDAR renders its scan from scan_offset (base frame, m; the Burger's by default).
   SimBridge(const std::string& scenario_path, double duration, const std::string& lidar, const std::string& log_path,
-            double scan_offset_x = -0.032, double scan_offset_y = 0.0);
+            double scan_offset_x = kBurgerScanOffsetX, double scan_offset_y = 0.0);
   ~SimBridge();
   SimBridge(const SimBridge&) = delete;
   SimBridge& operator=(const SimBridge&) = delete;

@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   std::string scenario, lidar, log;
-  double duration = 0.0, scan_offset_x = -0.032, scan_offset_y = 0.0;
+  double duration = 0.0, scan_offset_x = cuvtrack::tb3::kBurgerScanOffsetX, scan_offset_y = 0.0;
   cuvtrack::tb3::Options options;
   pnh.param<std::string>("scenario", scenario, "");
   pnh.param<double>("duration", duration, 0.0);
