@@ -141,6 +141,13 @@ else()
   # Every file the code and the docs name exists in the repository (ci/check-references).
   add_test(NAME DocumentReferencesResolve COMMAND ${PROJECT_SOURCE_DIR}/ci/check-references)
   set_tests_properties(DocumentReferencesResolve PROPERTIES LABELS unit)
+  # Every documented figure from a cheap run is what that run gives now (ci/doc-figures); the
+  # benchmark counters need the Release benchmarks, so the sanitizer build does not run it.
+  if(CUVTRACK_BENCHMARKS AND NOT CUVTRACK_SANITIZE)
+    add_test(NAME DocumentedFiguresMatch COMMAND ${PROJECT_SOURCE_DIR}/ci/doc-figures --check --cuv $<TARGET_FILE:cuv>
+                                                 --build ${PROJECT_BINARY_DIR})
+    set_tests_properties(DocumentedFiguresMatch PROPERTIES LABELS integration TIMEOUT 600)
+  endif()
 endif()
 
 if(CUVTRACK_PCH)

@@ -140,6 +140,10 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] std::int64_t pulls_sent() const { return pulls_sent_; }
   /// Messages it sent again: prompts on its timers and answers to pulls (counted in traffic()).
   [[nodiscard]] std::int64_t resent_messages() const { return resent_messages_; }
+  /// Messages in this epoch's retransmission log: what a pull may ask for. Bounded by the
+  /// epoch's protocol traffic, never by its timer rounds (pulls are not logged: no pull
+  /// names a pull, so a logged pull would only be memory that grows with every round).
+  [[nodiscard]] std::size_t logged_messages() const { return sent_.size(); }
   /// Beacons of the current epoch that arrived after its collection closed: not used.
   [[nodiscard]] std::int64_t late_beacons() const { return late_beacons_; }
 

@@ -210,6 +210,24 @@ struct ExploreSummary {
   bool failed = false;
 };
 
+// {"property": {"unit": count}}, as `cuv run`'s checks.examined.
+ordered_json ExaminedJson(const net::ExaminedCounts& examined) {
+  ordered_json doc = ordered_json::object();
+  for (const auto& [property, e] : examined) doc[property] = {{e.unit, e.count}};
+  return doc;
+}
+
+// "examined: deadlock_free 30 robots, …": what the checked runs looked at, summed.
+std::string DescribeExamined(const net::ExaminedCounts& examined) {
+  std::string line = "examined (summed over the runs checked):";
+  const char* separator = " ";
+  for (const auto& [property, e] : examined) {
+    line += separator + property + ' ' + std::to_string(e.count) + ' ' + e.unit + (e.count == 0 ? " (nothing)" : "");
+    separator = ", ";
+  }
+  return line;
+}
+
 void PrintJson(std::ostream& out, const ExploreSummary& s) {
   const net::ExploreResult& result = s.result;
   ordered_json doc;
@@ -221,6 +239,7 @@ void PrintJson(std::ostream& out, const ExploreSummary& s) {
   doc["budget_exceeded"] = result.budget_exceeded;
   if (!s.stop.empty()) doc["stopped"] = s.stop;
   doc["properties"] = s.scenario.properties;
+  doc["examined"] = ExaminedJson(result.examined);
   doc["violations"] = s.reports.violations;
   doc["deadlocks"] = s.reports.deadlocks;
   doc["elapsed_s"] = s.elapsed;
@@ -245,6 +264,7 @@ void PrintSummary(std::ostream& out, const ExploreSummary& s) {
     names += p;
   }
   out << "properties: " << names << '\n';
+  if (!result.examined.empty()) out << DescribeExamined(result.examined) << '\n';
   if (!s.stop.empty()) out << (result.budget_exceeded ? "INCOMPLETE: " : "note: ") << s.stop << '\n';
   if (std::any_of(result.violations.begin(), result.violations.end(), [](const net::Report& r) { return r.run.step_limit_hit; })) {
     out << "note: a run was still busy after " << s.options.max_steps << " deliveries (--max-steps); a large team may need more\n";

@@ -120,6 +120,7 @@ void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResul
     }
     hashes.insert(TraceHash(run.trace));
     ++result->schedules_run;
+    AddExamined(run.examined, &result->examined);
     collector.Consider(run, k);
   }
   result->distinct_traces = hashes.size();
@@ -252,6 +253,7 @@ class ExhaustiveSearch {
         outcome.step_limit_hit = true;
       } else {
         CheckEnd(model_, frame.world, &outcome);
+        AddExamined(outcome.examined, &result_->examined);
       }
       if (outcome.failed()) {
         std::vector<Step> schedule;

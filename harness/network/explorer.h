@@ -68,6 +68,9 @@ struct ExploreResult {
   std::uint64_t timer_steps = 0;  ///< Exhaustive: timer steps executed (the model's timer choices).
   std::uint64_t deliveries = 0;   ///< Deliveries executed (what `max_deliveries` bounds).
   bool budget_exceeded = false;   ///< Stopped because `max_deliveries` was spent.
+  /// What each property examined, summed over the runs checked (every complete run; an
+  /// exhaustive path merged into an explored state is not checked again).
+  ExaminedCounts examined;
   std::vector<Report> violations;
   std::vector<Report> deadlocks;
 };

@@ -161,6 +161,20 @@ std::vector<Finding> CheckPhd(const World& world, const PhdSetup& setup, const s
   return findings.Take();
 }
 
+ExaminedCounts ExaminedPhd(const World& world, const PhdSetup& setup, const std::vector<std::string>& properties) {
+  std::int64_t copies = 0;  // particle copies held at the end of each epoch, over every robot
+  for (const agent::PhdAgentConfig& config : setup.configs) {
+    const auto& history = dynamic_cast<const agent::PhdAgent&>(world.agent(config.id)).history();
+    for (std::size_t e = 0; e < std::min(history.size(), setup.oracle.size()); ++e) copies += static_cast<std::int64_t>(history[e].ids.size());
+  }
+  const auto particle_epochs = static_cast<std::int64_t>(setup.oracle.size()) * setup.context->grid.size();
+  ExaminedCounts counts;
+  if (Wants(properties, kParticlesConserved)) counts[kParticlesConserved] = Examined{"particle_copies", copies};
+  if (Wants(properties, kNoDoubleCounting)) counts[kNoDoubleCounting] = Examined{"particle_copies", copies};
+  if (Wants(properties, kPhdMatchesCentralized)) counts[kPhdMatchesCentralized] = Examined{"particle_epochs", particle_epochs};
+  return counts;
+}
+
 Model BuildPhdModel(const PhdScenario& scenario, std::vector<std::string> properties) {
   if (properties.empty()) properties = {kNoDoubleCounting, kParticlesConserved, kPhdMatchesCentralized};
   auto setup = std::make_shared<const PhdSetup>(ComputePhdSetup(scenario));
@@ -171,6 +185,7 @@ Model BuildPhdModel(const PhdScenario& scenario, std::vector<std::string> proper
   std::sort(names.begin(), names.end());
   Model model{.initial = World(std::move(agents)), .properties = names, .check = {}};
   model.check = [setup, properties](const World& world) { return CheckPhd(world, *setup, properties); };
+  model.examined = [setup, properties](const World& world) { return ExaminedPhd(world, *setup, properties); };
   return model;
 }
 

@@ -60,7 +60,13 @@ struct PhdSetup {
 [[nodiscard]] std::vector<Finding> CheckPhd(const World& world, const PhdSetup& setup,
                                             const std::vector<std::string>& properties);
 
-/// The model: agents from ComputePhdSetup, check = CheckPhd. `properties` defaults to all three.
+/// What CheckPhd examined in `world`: for no_double_counting and particles_conserved the
+/// particle copies held at the end of each epoch (Σ over epochs and robots), for
+/// phd_matches_centralized the particle-epochs compared with the oracle (N·T).
+[[nodiscard]] ExaminedCounts ExaminedPhd(const World& world, const PhdSetup& setup, const std::vector<std::string>& properties);
+
+/// The model: agents from ComputePhdSetup, check = CheckPhd, examined = ExaminedPhd.
+/// `properties` defaults to all three.
 [[nodiscard]] Model BuildPhdModel(const PhdScenario& scenario, std::vector<std::string> properties = {});
 
 /// Knobs of a generated PHD scenario (all lengths in metres).

@@ -96,6 +96,23 @@ std::vector<Finding> CheckExchangeComplete(const World& world) {
   return findings;
 }
 
+// What the exchange checks examined: the members of the true exchange sets compared, and the
+// data each robot should have received.
+ExaminedCounts ExaminedExchange(const World& world, const std::vector<std::vector<std::int32_t>>& expected, bool exact, bool complete) {
+  ExaminedCounts counts;
+  if (exact) {
+    std::int64_t members = 0;
+    for (const auto& set : expected) members += static_cast<std::int64_t>(set.size());
+    counts["exchange_set_exact"] = Examined{"set_members", members};
+  }
+  if (complete) {
+    std::int64_t entries = 0;
+    for (const auto& a : world.agents()) entries += static_cast<std::int64_t>(Received(*a).second.size());
+    counts["exchange_complete"] = Examined{"expected_receipts", entries};
+  }
+  return counts;
+}
+
 }  // namespace
 
 ProtocolSetup ComputeSetup(const Scenario& scenario) {
@@ -164,6 +181,9 @@ Model BuildModel(const Scenario& scenario, const ProtocolSetup& setup) {
       findings.insert(findings.end(), more.begin(), more.end());
     }
     return findings;
+  };
+  model.examined = [exact, complete, expected = setup.exchange_sets](const World& world) {
+    return ExaminedExchange(world, expected, exact, complete);
   };
   return model;
 }

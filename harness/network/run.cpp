@@ -6,9 +6,19 @@
 
 namespace cuvtrack::network {
 
+void AddExamined(const ExaminedCounts& more, ExaminedCounts* total) {
+  for (const auto& [property, e] : more) {
+    auto [it, inserted] = total->try_emplace(property, e);
+    if (!inserted) it->second.count += e.count;
+  }
+}
+
 void CheckEnd(const Model& model, const World& world, RunOutcome* outcome) {
   outcome->deadlock = FindDeadlock(world);
-  if (!outcome->deadlock && model.check) outcome->violations = model.check(world);
+  outcome->examined = {{kDeadlockFree, Examined{"robots", static_cast<std::int64_t>(world.agents().size())}}};
+  if (outcome->deadlock) return;
+  if (model.check) outcome->violations = model.check(world);
+  if (model.examined) AddExamined(model.examined(world), &outcome->examined);
 }
 
 namespace {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -22,12 +23,29 @@ struct Finding {
   [[nodiscard]] bool operator==(const Finding&) const = default;
 };
 
+/// How much a property examined in one run, and of what (e.g. 12 "robots", 4800 "particles"):
+/// a check that examined nothing passes everything, so every run says how much each looked at.
+struct Examined {
+  std::string unit;
+  std::int64_t count = 0;
+  [[nodiscard]] bool operator==(const Examined&) const = default;
+};
+
+/// Examined counts by property name.
+using ExaminedCounts = std::map<std::string, Examined>;
+
+/// Adds `more` into `*total`, property by property (a property's unit is its first one seen).
+void AddExamined(const ExaminedCounts& more, ExaminedCounts* total);
+
 /// What the harness verifies: the initial world and the checks of the final state.
 struct Model {
   World initial;
   std::vector<std::string> properties;  ///< Names of what `check` verifies.
   /// Checks a quiescent world in which every robot finished; returns the failures.
   std::function<std::vector<Finding>(const World&)> check;
+  /// What `check` examined in that world, by property (zero counts included). Optional: without
+  /// it a run reports only what deadlock_free examined.
+  std::function<ExaminedCounts(const World&)> examined;
 };
 
 /// Name under which deadlocks are reported among the properties.
@@ -40,13 +58,16 @@ struct RunOutcome {
   std::optional<Deadlock> deadlock;
   std::vector<Finding> violations;
   bool step_limit_hit = false;     ///< Stopped after max_steps with messages still in flight.
+  /// What each property examined at the end (CheckEnd): deadlock_free the robots whose state
+  /// it judged, the model's properties what Model::examined says (nothing after a deadlock).
+  ExaminedCounts examined;
 
   /// True when the run deadlocked, violated a property or hit the step limit.
   [[nodiscard]] bool failed() const { return deadlock.has_value() || !violations.empty() || step_limit_hit; }
 };
 
 /// Checks a quiescent `world`: a deadlock when some robot is unfinished, else the model's
-/// properties. Fills `outcome->deadlock` / `outcome->violations`.
+/// properties. Fills `outcome->deadlock` / `outcome->violations` / `outcome->examined`.
 void CheckEnd(const Model& model, const World& world, RunOutcome* outcome);
 
 /// Applies one chosen step to the world: RunWithPolicy records it (trace and schedule), a

@@ -911,6 +911,13 @@ network::Model BuildClosedLoopModel(const SimScenario& scenario, std::optional<i
     }
     return findings;
   };
+  model.examined = [](const network::World& world) {
+    network::ExaminedCounts counts;
+    for (const auto& [property, count] : static_cast<const ClosedLoop&>(*world.driver()).check_stats().examined) {
+      if (property != network::kDeadlockFree) counts[property] = network::Examined{ExaminedUnit(property), count};
+    }
+    return counts;
+  };
   return model;
 }
 

@@ -173,6 +173,22 @@ TEST(Retransmission, ATimerPullsEachPeerItWaitsForOnce) {
 
 // A node's clock may fire a round after the epoch finished: nothing is waited for, so the
 // round is ignored and counted as such, never as a round acted on.
+// A robot that stays stalled for many rounds keeps a log of what it sent, not of its pulls:
+// its memory must not grow with the length of an outage.
+TEST(Retransmission, TheLogDoesNotGrowWithTimerRounds) {
+  RobotAgent robot(Config(0));
+  test::HearEpoch(robot, 0, Vec2(2, 2), {{1, Vec2(3, 9), 0.2}, {3, Vec2(9, 9), 0.2}});
+  (void)robot.OnTick(EncodeTick(0, TickInput{.epoch = 1, .estimate = Vec2(2, 2), .rho = 0.2}));
+  (void)robot.OnTick(EncodeTimer(0, 1, 0));
+  const std::size_t logged = robot.logged_messages();
+  EXPECT_GT(logged, 0u) << "the epoch's beacon is logged";
+  for (int round = 1; round <= 50; ++round) {
+    ASSERT_EQ(robot.OnTick(EncodeTimer(0, 1, round)).size(), 2u) << "round " << round;
+  }
+  EXPECT_EQ(robot.pulls_sent(), 100);
+  EXPECT_EQ(robot.logged_messages(), logged);
+}
+
 TEST(Retransmission, ATimerAfterTheEpochFinishedIsIgnored) {
   RobotAgent robot(Config(0));
   test::HearEpoch(robot, 0, Vec2(2, 2), {{1, Vec2(3, 9), 0.2}});

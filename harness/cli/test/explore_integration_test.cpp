@@ -49,6 +49,8 @@ TEST(ExploreIntegration, ShippedSequentialProtocolPassesCompleteExhaustiveSearch
   EXPECT_TRUE(doc["violations"].empty());
   EXPECT_TRUE(doc["deadlocks"].empty());
   EXPECT_EQ(doc["properties"], nlohmann::json({"deadlock_free", "exchange_complete"}));
+  EXPECT_GT(doc["examined"]["exchange_complete"]["expected_receipts"].get<std::int64_t>(), 0) << doc["examined"].dump();
+  EXPECT_EQ(doc["examined"]["deadlock_free"]["robots"].get<std::int64_t>() % 4, 0) << "four robots a run";
 }
 
 TEST(ExploreIntegration, PrintedAlgorithm7DeadlocksOnTheSameRobots) {

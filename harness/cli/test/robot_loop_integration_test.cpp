@@ -69,6 +69,14 @@ TEST(RobotLoopIntegration, RobotLoopPassesRandomAndPctSchedules) {
     EXPECT_EQ(doc["properties"], nlohmann::json(kLoopProperties));
     EXPECT_TRUE(doc["violations"].empty()) << doc.dump();
     EXPECT_TRUE(doc["deadlocks"].empty()) << doc.dump();
+    // What the in-loop checks looked at, summed over the runs: the ones every lossless run
+    // exercises examined something in each.
+    const nlohmann::json& examined = doc["examined"];
+    EXPECT_EQ(examined["deadlock_free"]["robots"], kLoopSchedules * 6) << examined.dump();
+    for (const char* p : {"car_separation", "cells_match_centralized", "phd_matches_centralized", "no_double_counting"}) {
+      ASSERT_TRUE(examined.contains(p)) << p;
+      EXPECT_GE(examined[p].begin().value().get<std::int64_t>(), kLoopSchedules) << p << ": " << examined.dump();
+    }
   }
 }
 

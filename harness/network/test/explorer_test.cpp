@@ -43,6 +43,38 @@ TEST(ExplorerTest, FixedSequentialPassesExhaustiveSearch) {
   EXPECT_GT(result.states, 10u);
 }
 
+// A check that examines nothing passes everything: every checked run says how much each
+// property looked at, and the exploration sums it.
+TEST(ExplorerTest, EveryCheckedRunSaysWhatEachPropertyExamined) {
+  const Model model = BuildModel(testing::LineScenario("sequential", kAsymmetric));
+  LockstepPolicy lockstep;
+  const RunOutcome one = RunWithPolicy(model, lockstep, nullptr, 1'000'000);
+  ASSERT_FALSE(one.failed());
+  EXPECT_EQ(one.examined.at(kDeadlockFree), (Examined{"robots", 4}));
+  const Examined receipts = one.examined.at("exchange_complete");
+  EXPECT_EQ(receipts.unit, "expected_receipts");
+  EXPECT_GT(receipts.count, 0);
+
+  const ExploreResult random = Explore(model, Options(Strategy::kRandom, 7));
+  ASSERT_EQ(random.schedules_run, 7u);
+  EXPECT_EQ(random.examined.at(kDeadlockFree).count, 7 * 4);
+  EXPECT_EQ(random.examined.at("exchange_complete").count, 7 * receipts.count);
+
+  const ExploreResult exhaustive = Explore(model, Options(Strategy::kExhaustive, 1'000'000));
+  ASSERT_GT(exhaustive.schedules_run, 0u);
+  EXPECT_EQ(exhaustive.examined.at(kDeadlockFree).count, static_cast<std::int64_t>(4 * exhaustive.schedules_run));
+}
+
+// A deadlocked run is judged only by deadlock_free: the model's checks examined nothing in it.
+TEST(ExplorerTest, ADeadlockedRunExaminesOnlyDeadlockFreedom) {
+  const Model model = BuildModel(testing::LineScenario("sequential_paper", kAsymmetric));
+  const ExploreResult result = Explore(model, Options(Strategy::kExhaustive, 1'000'000));
+  ASSERT_FALSE(result.deadlocks.empty());
+  const RunOutcome& deadlocked = result.deadlocks.front().run;
+  EXPECT_EQ(deadlocked.examined.size(), 1u);
+  EXPECT_EQ(deadlocked.examined.count(kDeadlockFree), 1u);
+}
+
 TEST(ExplorerTest, PaperSequentialDeadlocksWithAsymmetricSets) {
   const Model model = BuildModel(testing::LineScenario("sequential_paper", kAsymmetric));
   const ExploreResult result = Explore(model, Options(Strategy::kExhaustive, 1'000'000));
