@@ -59,7 +59,7 @@ TEST(DocFigures, BadMarkersAreRefusedWithTheirLine) {
       {"<!-- fig run:hardware_4x4 ospa_mean -->about 1<!-- /fig -->\n", "bad.md:1: 'about 1' is not a number"},
       {"<!-- fig guess ospa_mean -->1<!-- /fig -->\n", "bad.md:1: unknown source 'guess'"},
       {"<!-- fig run:hardware_4x4 no_such_key -->1<!-- /fig -->\n", "the source has no 'no_such_key'"},
-      {"<!-- fig run:no_such_scenario ospa_mean -->1<!-- /fig -->\n", "no scenario scenarios/no_such_scenario.json"},
+      {"<!-- fig run:nonexistent_scenario ospa_mean -->1<!-- /fig -->\n", "no scenario scenarios/nonexistent_scenario.json"},
   };
   for (const auto& c : cases) {
     const ProcessResult r = Figures("--check", WritePage("bad.md", c.text));
