@@ -58,8 +58,9 @@ std::int64_t DeliverInLockstep(World& world, std::int64_t max_steps, std::vector
   return steps;
 }
 
-ChannelKey RandomPolicy::Choose(const World&, std::span<const ChannelKey> enabled) {
-  return enabled[BoundedDraw(rng_, enabled.size())];
+ChannelKey RandomPolicy::Choose(const World& world, std::span<const ChannelKey> /*enabled*/) {
+  // The same draw and the same channel as from the list (pinned traces depend on it).
+  return world.NthEnabled(BoundedDraw(rng_, world.EnabledCount()));
 }
 
 PctPolicy::PctPolicy(std::uint64_t seed, int depth, std::int64_t expected_steps) : rng_(seed), depth_(depth) {
@@ -71,25 +72,55 @@ PctPolicy::PctPolicy(std::uint64_t seed, int depth, std::int64_t expected_steps)
   std::sort(change_points_.begin(), change_points_.end());
 }
 
-ChannelKey PctPolicy::Choose(const World&, std::span<const ChannelKey> enabled) {
-  const ChannelKey* best = nullptr;
-  std::uint64_t best_priority = 0;
-  for (const ChannelKey& c : enabled) {
-    auto [it, inserted] = priority_.try_emplace(c, 0);
+void PctPolicy::CatchUp(const World& world) {
+  fresh_.clear();
+  const std::optional<std::span<const ChannelKey>> opened = world_ == &world ? world.OpenedSince(opened_) : std::nullopt;
+  if (opened) {
+    for (const ChannelKey& c : *opened) {
+      if (world.IsEnabled(c)) fresh_.push_back(c);
+    }
+    std::sort(fresh_.begin(), fresh_.end());
+    fresh_.erase(std::unique(fresh_.begin(), fresh_.end()), fresh_.end());
+  } else {
+    // Another world, or one that forgot: start over from the list, as the listing did.
+    for (const auto& entry : running_) priority_[entry.second].running = false;
+    running_.clear();
+    world.Enabled(&fresh_);
+  }
+  // Ascending, as the listing drew them.
+  for (const ChannelKey& c : fresh_) {
+    auto [it, inserted] = priority_.try_emplace(c);
     // Fresh priorities live above every change-point priority (1 .. d − 1).
-    if (inserted) it->second = static_cast<std::uint64_t>(depth_) + (rng_() >> 1);
-    if (best == nullptr || it->second > best_priority) {
-      best = &c;
-      best_priority = it->second;
+    if (inserted) it->second.priority = static_cast<std::uint64_t>(depth_) + (rng_() >> 1);
+    if (!it->second.running) {
+      running_.emplace(it->second.priority, c);
+      it->second.running = true;
     }
   }
+  world_ = &world;
+  opened_ = world.OpenedCount();
+}
+
+void PctPolicy::Reprioritize(const ChannelKey& channel, std::uint64_t priority) {
+  Seen& seen = priority_.at(channel);
+  running_.erase({seen.priority, channel});
+  seen.priority = priority;
+  running_.emplace(priority, channel);
+}
+
+ChannelKey PctPolicy::Choose(const World& world, std::span<const ChannelKey> /*enabled*/) {
+  CatchUp(world);
+  while (!running_.empty() && !world.IsEnabled(running_.begin()->second)) {
+    priority_.at(running_.begin()->second).running = false;
+    running_.erase(running_.begin());
+  }
+  if (running_.empty()) throw std::logic_error("PctPolicy: nothing is in flight");
+  const ChannelKey best = running_.begin()->second;
   for (std::size_t i = 0; i < change_points_.size(); ++i) {
-    if (change_points_[i] == step_) {
-      priority_[*best] = static_cast<std::uint64_t>(depth_) - 1 - i;  // d − (i + 1)
-    }
+    if (change_points_[i] == step_) Reprioritize(best, static_cast<std::uint64_t>(depth_) - 1 - i);  // d − (i + 1)
   }
   ++step_;
-  return *best;
+  return best;
 }
 
 std::unique_ptr<Policy> MakePolicy(Strategy strategy, std::uint64_t seed, int depth, std::int64_t expected_steps) {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <set>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -60,11 +61,14 @@ class LockstepPolicy final : public Policy {
 /// std::runtime_error after `max_steps` steps (a livelock).
 std::int64_t DeliverInLockstep(World& world, std::int64_t max_steps, std::vector<TraceEntry>* trace = nullptr);
 
-/// Uniformly random among the enabled channels.
+/// Uniformly random among the enabled channels: the k-th of them, ascending, for a draw k in
+/// [0, World::EnabledCount()), picked by World::NthEnabled without listing them.
 class RandomPolicy final : public Policy {
  public:
   explicit RandomPolicy(std::uint64_t seed) : rng_(seed) {}
   [[nodiscard]] ChannelKey Choose(const World& world, std::span<const ChannelKey> enabled) override;
+  /// Never: the world picks the k-th channel in O(log robots).
+  [[nodiscard]] bool ReadsEnabled(const World& /*world*/) override { return false; }
 
  private:
   std::mt19937_64 rng_;
@@ -74,18 +78,44 @@ class RandomPolicy final : public Policy {
 /// role of threads: each channel gets a random priority when first seen (all above d), the
 /// highest-priority enabled channel runs, and at d − 1 random change points among the first
 /// `expected_steps` steps the running channel drops to priority d − i. Finds every bug of
-/// depth d with probability at least 1 / (n k^(d−1)).
+/// depth d with probability at least 1 / (n k^(d−1)). Follows the channels the world opens
+/// (World::OpenedSince) instead of listing them before each step, with the same choices: new
+/// channels get their priorities in ascending order, as when listed.
 class PctPolicy final : public Policy {
  public:
   /// Throws std::invalid_argument when depth < 1 or expected_steps < 1.
   PctPolicy(std::uint64_t seed, int depth, std::int64_t expected_steps);
   [[nodiscard]] ChannelKey Choose(const World& world, std::span<const ChannelKey> enabled) override;
+  /// Never: it lists the channels only when it cannot follow the world's openings.
+  [[nodiscard]] bool ReadsEnabled(const World& /*world*/) override { return false; }
 
  private:
+  struct Seen {
+    std::uint64_t priority = 0;
+    bool running = false;  // in running_
+  };
+  // Highest priority first; among equals the smallest channel, which the listing picked.
+  struct HigherFirst {
+    bool operator()(const std::pair<std::uint64_t, ChannelKey>& a, const std::pair<std::uint64_t, ChannelKey>& b) const {
+      return a.first != b.first ? a.first > b.first : a.second < b.second;
+    }
+  };
+  // Gives the channels opened since the last Choose a priority (when first seen) and a place
+  // in running_.
+  void CatchUp(const World& world);
+  // Sets `channel`'s priority (it is running).
+  void Reprioritize(const ChannelKey& channel, std::uint64_t priority);
+
   std::mt19937_64 rng_;
   int depth_;
   std::vector<std::int64_t> change_points_;  // ascending step indices
-  std::map<ChannelKey, std::uint64_t> priority_;
+  std::map<ChannelKey, Seen> priority_;
+  // The channels that may be in flight, by priority: one found empty at the top leaves, and
+  // comes back when the world opens it again.
+  std::set<std::pair<std::uint64_t, ChannelKey>, HigherFirst> running_;
+  const World* world_ = nullptr;  // the world followed, and its OpenedCount() then
+  std::uint64_t opened_ = 0;
+  std::vector<ChannelKey> fresh_;  // scratch
   std::int64_t step_ = 0;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <stdexcept>
+#include <utility>
 
 #include "core/messages/wire.h"
 
@@ -18,46 +19,114 @@ World::World(std::vector<std::unique_ptr<agent::Agent>> agents) : agents_(std::m
     if (k > 0 && agents_[k - 1]->id() == id) throw std::invalid_argument("World: repeated robot id " + std::to_string(id));
     if (id == messages::kDriverId) throw std::invalid_argument("World: robot id -1 is reserved for the harness");
     ids_.push_back(id);
-    QueueStart(id);
   }
+  dense_ids_ = !ids_.empty() && static_cast<std::int64_t>(ids_.back()) - ids_.front() + 1 == static_cast<std::int64_t>(ids_.size());
+  driver_row_ = static_cast<std::size_t>(std::lower_bound(ids_.begin(), ids_.end(), messages::kDriverId) - ids_.begin());
+  senders_ = ids_;
+  senders_.insert(senders_.begin() + static_cast<std::ptrdiff_t>(driver_row_), messages::kDriverId);
+  ResetChannels();
+  for (const int id : ids_) QueueStart(id);
 }
 
 World::World(std::vector<std::unique_ptr<agent::Agent>> agents, std::unique_ptr<Driver> driver) : World(std::move(agents)) {
   if (!driver) throw std::invalid_argument("World: null driver");
-  channels_.clear();
+  ResetChannels();
   driver_ = std::move(driver);
   Refill();
 }
 
-std::vector<messages::Message>& World::QueueOf(const ChannelKey& channel) { return OpenChannel(channel, channels_.end())->second; }
-
-World::Channels::iterator World::OpenChannel(const ChannelKey& channel, Channels::iterator after) {
-  // `after` is a channel before `channel` (or end): when the next one is not before it either,
-  // that is where `channel` is or goes, without a search from the root.
-  Channels::iterator it;
-  if (after != channels_.end() && after->first < channel) {
-    it = std::next(after);
-    if (it != channels_.end() && it->first < channel) it = channels_.lower_bound(channel);
-  } else {
-    it = channels_.lower_bound(channel);
-  }
-  if (it != channels_.end() && it->first == channel) return it;
-  if (spare_.empty()) return channels_.emplace_hint(it, channel, std::vector<messages::Message>());
-  auto node = std::move(spare_.back());
-  spare_.pop_back();
-  node.key() = channel;
-  return channels_.insert(it, std::move(node));
+void World::ResetChannels() {
+  rows_.assign(senders_.size(), Row());
+  row_counts_.assign(senders_.size() + 1, 0);
+  in_flight_ = 0;
 }
 
-void World::Retire(Channels::iterator channel) {
-  // Bounded: after a burst of open channels the world keeps no more than this many nodes.
+std::size_t World::RowOf(std::int32_t from) const {
+  if (from == messages::kDriverId) return driver_row_;
+  const std::size_t k = FindIndex(from);
+  if (k == std::string::npos) return k;
+  return k < driver_row_ ? k : k + 1;
+}
+
+namespace {
+
+// The first channel of `row` whose receiver is not below `to`.
+template <typename Row>
+auto LowerBound(Row& row, std::int32_t to) {
+  return std::lower_bound(row.begin(), row.end(), to, [](const auto& c, std::int32_t t) { return c.to < t; });
+}
+
+}  // namespace
+
+const World::Channel* World::Find(const ChannelKey& channel) const {
+  const std::size_t row = RowOf(channel.from);
+  if (row == std::string::npos) return nullptr;
+  const auto it = LowerBound(rows_[row], channel.to);
+  return it != rows_[row].end() && it->to == channel.to ? &*it : nullptr;
+}
+
+World::Channel* World::Find(const ChannelKey& channel) { return const_cast<Channel*>(std::as_const(*this).Find(channel)); }
+
+std::vector<messages::Message>& World::QueueOf(const ChannelKey& channel) {
+  const std::size_t row = RowOf(channel.from);
+  if (row == std::string::npos) throw std::logic_error("World: no sender " + std::to_string(channel.from));
+  const auto it = LowerBound(rows_[row], channel.to);
+  if (it != rows_[row].end() && it->to == channel.to) return it->queue;
+  return OpenAt(row, static_cast<std::size_t>(it - rows_[row].begin()), channel.to).queue;
+}
+
+World::Channel& World::OpenAt(std::size_t row, std::size_t at, std::int32_t to) {
+  Channel channel{.to = to, .queue = {}};
+  if (!spare_.empty()) {
+    channel.queue = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  CountRow(row, 1);
+  ++in_flight_;
+  if (opened_.size() == kOpenedLog) opened_.clear();  // who follows falls back to listing
+  opened_.push_back(ChannelKey{senders_[row], to});
+  ++opened_total_;
+  return *rows_[row].insert(rows_[row].begin() + static_cast<std::ptrdiff_t>(at), std::move(channel));
+}
+
+void World::Close(std::size_t row, const Channel* channel) {
+  // Bounded: after a burst of open channels the world keeps no more than this many queues.
   constexpr std::size_t kMaxSpares = 1 << 16;
-  auto node = channels_.extract(channel);
-  if (spare_.size() < kMaxSpares) spare_.push_back(std::move(node));
+  Row& r = rows_[row];
+  const auto it = r.begin() + (channel - r.data());
+  if (spare_.size() < kMaxSpares) spare_.push_back(std::move(it->queue));
+  r.erase(it);
+  CountRow(row, -1);
+  --in_flight_;
+}
+
+void World::CountRow(std::size_t row, int delta) {
+  for (std::size_t i = row + 1; i < row_counts_.size(); i += i & (~i + 1)) row_counts_[i] += static_cast<std::uint32_t>(delta);
+}
+
+std::optional<std::span<const ChannelKey>> World::OpenedSince(std::uint64_t count) const {
+  const std::uint64_t first = opened_total_ - opened_.size();
+  if (count < first || count > opened_total_) return std::nullopt;
+  return std::span<const ChannelKey>(opened_).subspan(static_cast<std::size_t>(count - first));
+}
+
+ChannelKey World::NthEnabled(std::size_t k) const {
+  if (k >= in_flight_) throw std::out_of_range("NthEnabled: only " + std::to_string(in_flight_) + " channels in flight");
+  // Fenwick descent: the last row whose prefix count is ≤ k, then the k-th channel in the next.
+  std::size_t pos = 0;
+  std::size_t step = 1;
+  while (step * 2 < row_counts_.size()) step *= 2;
+  for (; step > 0; step /= 2) {
+    if (pos + step < row_counts_.size() && row_counts_[pos + step] <= k) {
+      pos += step;
+      k -= row_counts_[pos];
+    }
+  }
+  return ChannelKey{senders_[pos], rows_[pos][k].to};
 }
 
 void World::Refill() {
-  if (!driver_ || !channels_.empty()) return;
+  if (!driver_ || in_flight_ != 0) return;
   for (messages::Message& tick : driver_->OnQuiet(*this)) Tick(std::move(tick));
 }
 
@@ -91,7 +160,13 @@ void World::set_late_epochs(int epochs) {
 
 World::World(const World& other)
     : ids_(other.ids_),
-      channels_(other.channels_),
+      dense_ids_(other.dense_ids_),
+      senders_(other.senders_),
+      driver_row_(other.driver_row_),
+      rows_(other.rows_),
+      row_counts_(other.row_counts_),
+      in_flight_(other.in_flight_),
+      opened_total_(other.opened_total_),
       parked_(other.parked_),
       late_epochs_(other.late_epochs_),
       steps_(other.steps_),
@@ -116,16 +191,19 @@ std::vector<ChannelKey> World::Enabled() const {
 
 void World::Enabled(std::vector<ChannelKey>* out) const {
   out->clear();
-  for (const auto& [key, queue] : channels_) out->push_back(key);
+  out->reserve(in_flight_);
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    for (const Channel& c : rows_[r]) out->push_back(ChannelKey{senders_[r], c.to});
+  }
 }
 
 ChannelKey World::FirstEnabled() const {
-  if (channels_.empty()) throw std::logic_error("FirstEnabled: nothing is in flight");
-  return channels_.begin()->first;
+  if (in_flight_ == 0) throw std::logic_error("FirstEnabled: nothing is in flight");
+  return NthEnabled(0);
 }
 
 bool World::IsEnabled(const ChannelKey& channel) const {
-  if (channel.from != kTimerSource) return channels_.contains(channel);
+  if (channel.from != kTimerSource) return Find(channel) != nullptr;
   const std::vector<ChannelKey> timers = TimerChoices();
   return std::binary_search(timers.begin(), timers.end(), channel);
 }
@@ -144,23 +222,33 @@ messages::Message Driver::FireTimer(const World& world, int robot) {
 }
 
 std::size_t World::Pending(const ChannelKey& channel) const {
-  const auto it = channels_.find(channel);
-  return it == channels_.end() ? 0 : it->second.size();
+  const Channel* c = Find(channel);
+  return c == nullptr ? 0 : c->queue.size();
 }
 
 const messages::Message& World::Head(const ChannelKey& channel) const {
-  const auto it = channels_.find(channel);
-  if (it == channels_.end()) {
+  const Channel* c = Find(channel);
+  if (c == nullptr) {
     throw std::invalid_argument("no message in flight from " + std::to_string(channel.from) + " to " +
                                 std::to_string(channel.to));
   }
-  return it->second.front();
+  return c->queue.front();
+}
+
+std::size_t World::FindIndex(int id) const {
+  if (dense_ids_) {
+    const std::int64_t k = static_cast<std::int64_t>(id) - ids_.front();
+    return k >= 0 && k < static_cast<std::int64_t>(ids_.size()) ? static_cast<std::size_t>(k) : std::string::npos;
+  }
+  const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+  if (it == ids_.end() || *it != id) return std::string::npos;
+  return static_cast<std::size_t>(it - ids_.begin());
 }
 
 std::size_t World::IndexOf(int id) const {
-  const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
-  if (it == ids_.end() || *it != id) throw std::invalid_argument("no robot " + std::to_string(id));
-  return static_cast<std::size_t>(it - ids_.begin());
+  const std::size_t k = FindIndex(id);
+  if (k == std::string::npos) throw std::invalid_argument("no robot " + std::to_string(id));
+  return k;
 }
 
 const agent::Agent& World::agent(int id) const { return *agents_[IndexOf(id)]; }
@@ -187,15 +275,7 @@ void World::Post(int sender, agent::Outbox outbox) {
           if (a->id() != sender) receivers.push_back(a->id());
         }
       }
-      // Receivers come in ascending order, so each channel is found next to the previous one.
-      auto previous = channels_.end();
-      for (const int to : receivers) {
-        (void)IndexOf(to);
-        messages::Message copy = m;
-        copy.to = to;
-        previous = OpenChannel(ChannelKey{m.from, to}, previous);
-        previous->second.push_back(std::move(copy));
-      }
+      PostBroadcast(sender, std::move(m), receivers);
       continue;
     }
     try {
@@ -208,6 +288,20 @@ void World::Post(int sender, agent::Outbox outbox) {
   }
 }
 
+void World::PostBroadcast(int sender, messages::Message message, const std::vector<int>& receivers) {
+  const std::size_t row = RowOf(sender);
+  // Receivers come in ascending order, so each channel is found at or after the previous one.
+  std::size_t at = 0;
+  for (const int to : receivers) {
+    (void)IndexOf(to);
+    while (at < rows_[row].size() && rows_[row][at].to < to) ++at;
+    Channel& channel = at < rows_[row].size() && rows_[row][at].to == to ? rows_[row][at] : OpenAt(row, at, to);
+    // The last receiver takes the message itself: one copy fewer per broadcast.
+    messages::Message& copy = &to == &receivers.back() ? channel.queue.emplace_back(std::move(message)) : channel.queue.emplace_back(message);
+    copy.to = to;
+  }
+}
+
 namespace {
 
 [[noreturn]] void ThrowEmptyChannel(const ChannelKey& channel) {
@@ -217,12 +311,12 @@ namespace {
 }  // namespace
 
 void World::Deliver(const ChannelKey& channel) {
-  const auto it = channels_.find(channel);
-  if (it == channels_.end()) ThrowEmptyChannel(channel);
+  Channel* c = Find(channel);
+  if (c == nullptr) ThrowEmptyChannel(channel);
   ++steps_;
-  messages::Message message = std::move(it->second.front());
-  it->second.erase(it->second.begin());
-  if (it->second.empty()) Retire(it);
+  messages::Message message = std::move(c->queue.front());
+  c->queue.erase(c->queue.begin());
+  if (c->queue.empty()) Close(RowOf(channel.from), c);
   Dispatch(message);
   Refill();
 }
@@ -235,9 +329,9 @@ void World::Dispatch(const messages::Message& message) {
 
 TraceEntry World::Apply(const Step& step) {
   if (step.action == Action::kTimer) return ApplyTimer(step);
-  const auto it = channels_.find(step.channel);
-  if (it == channels_.end()) ThrowEmptyChannel(step.channel);
-  std::vector<messages::Message>& queue = it->second;
+  Channel* c = Find(step.channel);
+  if (c == nullptr) ThrowEmptyChannel(step.channel);
+  std::vector<messages::Message>& queue = c->queue;
   TraceEntry entry;
   entry.index = steps_++;
   entry.action = step.action;
@@ -267,7 +361,7 @@ TraceEntry World::Apply(const Step& step) {
       queue.erase(queue.begin());
       break;
   }
-  if (queue.empty()) Retire(it);
+  if (queue.empty()) Close(RowOf(step.channel.from), c);
   if (step.action == Action::kDeliver || step.action == Action::kDuplicate) Dispatch(message);
   Refill();
   return entry;
@@ -294,12 +388,14 @@ TraceEntry World::ApplyTimer(const Step& step) {
 void World::AppendState(std::string* out) const {
   for (const auto& a : agents_) a->AppendState(out);
   messages::ByteWriter w(out);
-  w.U32(static_cast<std::uint32_t>(channels_.size()));
-  for (const auto& [key, queue] : channels_) {
-    w.I32(key.from);
-    w.I32(key.to);
-    w.U32(static_cast<std::uint32_t>(queue.size()));
-    for (const messages::Message& m : queue) messages::AppendEncoded(m, out);
+  w.U32(static_cast<std::uint32_t>(in_flight_));
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    for (const Channel& c : rows_[r]) {
+      w.I32(senders_[r]);
+      w.I32(c.to);
+      w.U32(static_cast<std::uint32_t>(c.queue.size()));
+      for (const messages::Message& m : c.queue) messages::AppendEncoded(m, out);
+    }
   }
   w.U32(static_cast<std::uint32_t>(parked_.size()));
   for (const ParkedMessage& p : parked_) {

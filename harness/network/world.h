@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -109,10 +111,26 @@ class World {
 
   /// Channels with a message in flight, ascending.
   [[nodiscard]] std::vector<ChannelKey> Enabled() const;
+  /// How many channels have a message in flight (the size of Enabled()), in O(1).
+  [[nodiscard]] std::size_t EnabledCount() const { return in_flight_; }
+  /// Enabled()[k] without listing the channels, in O(log robots): a random schedule picks
+  /// the same channel as from the list. Throws std::out_of_range when k ≥ EnabledCount().
+  [[nodiscard]] ChannelKey NthEnabled(std::size_t k) const;
   /// Appends the enabled channels (ascending) to `out` after clearing it; no allocation when
   /// `out` has capacity.
   void Enabled(std::vector<ChannelKey>* out) const;
-  /// The smallest channel with a message in flight, in O(1). Throws std::logic_error when
+  /// Channels opened so far (a channel opens when a message enters it empty): grows by one at
+  /// each opening; a copy of the world starts its log (OpenedSince) empty at the same count.
+  [[nodiscard]] std::uint64_t OpenedCount() const { return opened_total_; }
+  /// The channels opened since OpenedCount() was `count`, in the order opened (some may have
+  /// emptied since), or nullopt when the world no longer holds them all: it keeps the last
+  /// kOpenedLog (and a copy none from before it was made). For a policy that follows the
+  /// channels in flight without listing them (PctPolicy).
+  [[nodiscard]] std::optional<std::span<const ChannelKey>> OpenedSince(std::uint64_t count) const;
+  /// How many openings OpenedSince keeps: a bound on its memory, big enough for every step of
+  /// a 1 000-robot closed loop.
+  static constexpr std::size_t kOpenedLog = 4096;
+  /// The smallest channel with a message in flight, in O(log robots). Throws std::logic_error when
   /// nothing is in flight.
   [[nodiscard]] ChannelKey FirstEnabled() const;
   /// True when `channel` has a message in flight, or is {kTimerSource, r} for a robot r of
@@ -125,7 +143,7 @@ class World {
   /// The next message of `channel`. Throws std::invalid_argument when it has none.
   [[nodiscard]] const messages::Message& Head(const ChannelKey& channel) const;
   /// True when nothing is in flight (parked messages are not).
-  [[nodiscard]] bool Quiescent() const { return channels_.empty(); }
+  [[nodiscard]] bool Quiescent() const { return in_flight_ == 0; }
   /// Messages parked by kLate steps and not yet back in their channels.
   [[nodiscard]] std::size_t Parked() const { return parked_.size(); }
   /// How many sessions a parked message waits (default 1; FaultSpec's late=P@K sets K).
@@ -166,9 +184,13 @@ class World {
 
  private:
   [[nodiscard]] std::size_t IndexOf(int id) const;
+  // IndexOf without the throw: npos when there is no robot `id`.
+  [[nodiscard]] std::size_t FindIndex(int id) const;
   // Apply for a kTimer step.
   TraceEntry ApplyTimer(const Step& step);
   void Post(int sender, agent::Outbox outbox);
+  // Queues a broadcast from `sender` for each of `receivers` (ascending, checked).
+  void PostBroadcast(int sender, messages::Message message, const std::vector<int>& receivers);
   void QueueStart(int id);
   // Queues a message from the harness, then takes back what its session releases.
   void QueueFromHarness(messages::Message message);
@@ -177,23 +199,53 @@ class World {
   void Dispatch(const messages::Message& message);
   // Asks the driver for the next ticks when nothing is in flight.
   void Refill();
-  using Channels = std::map<ChannelKey, std::vector<messages::Message>>;
-  // The queue of `channel`, made when it is not in flight (from a spare node when one is kept).
+
+  // One channel in flight: its receiver and its messages, oldest first. Channels hold a few
+  // messages, so a vector (cheap to copy, which the exhaustive search does at every step)
+  // beats a deque.
+  struct Channel {
+    std::int32_t to = 0;
+    std::vector<messages::Message> queue;
+  };
+  // A sender's channels in flight, ascending by receiver: a flat array, searched by bisection.
+  using Row = std::vector<Channel>;
+  // Empties rows_ and the counts (a closed loop replaces the start events).
+  void ResetChannels();
+  // The row of sender `from` (rows ascend by sender id, the harness's row where −1 sorts), or
+  // npos for a sender that is no robot.
+  [[nodiscard]] std::size_t RowOf(std::int32_t from) const;
+  // The channel, or null when it has nothing in flight.
+  [[nodiscard]] const Channel* Find(const ChannelKey& channel) const;
+  [[nodiscard]] Channel* Find(const ChannelKey& channel);
+  // The queue of `channel`, opened when it is not in flight (with a spare queue's capacity).
   std::vector<messages::Message>& QueueOf(const ChannelKey& channel);
-  // QueueOf's channel, looked for first just after `after` (a channel before it, or end()).
-  Channels::iterator OpenChannel(const ChannelKey& channel, Channels::iterator after);
-  // Takes an emptied channel out of flight and keeps its node, queue capacity included.
-  void Retire(Channels::iterator channel);
+  // Opens channel (row, to) at `at`, its place in the row; returns the new channel.
+  Channel& OpenAt(std::size_t row, std::size_t at, std::int32_t to);
+  // Takes an emptied channel out of flight and keeps its queue's capacity for the next one.
+  void Close(std::size_t row, const Channel* channel);
+  // Adds `delta` to the count of channels in flight of row `row` (a Fenwick tree).
+  void CountRow(std::size_t row, int delta);
 
   std::vector<std::unique_ptr<agent::Agent>> agents_;
   std::vector<int> ids_;  // agents_' ids, ascending (looked up for every message)
-  // Non-empty channels only. Channels hold a few messages, so a vector (cheap to copy, which
-  // the exhaustive search does at every step) beats a deque.
-  Channels channels_;
-  // Nodes of channels that emptied, for the next channels to open: in lockstep nearly every
-  // delivery empties a channel and nearly every send opens one, and allocating the node and
-  // its queue each time was a tenth of a closed-loop step. Never copied; not part of the state.
-  std::vector<Channels::node_type> spare_;
+  // ids_ are first_id_, first_id_ + 1, … (the usual team): IndexOf is a subtraction.
+  bool dense_ids_ = false;
+  // The senders of rows_, ascending: ids_ with messages::kDriverId where it sorts.
+  std::vector<std::int32_t> senders_;
+  std::size_t driver_row_ = 0;  // senders_' index of messages::kDriverId
+  // Channels in flight by sender: a flat array indexed by robot instead of a std::map, whose
+  // node per channel and tree searches were a tenth of a 1 000-robot step.
+  std::vector<Row> rows_;
+  // Fenwick tree over rows_' channel counts (1-based), for NthEnabled in O(log robots).
+  std::vector<std::uint32_t> row_counts_;
+  std::size_t in_flight_ = 0;  // channels in flight
+  // The last openings (at most kOpenedLog; empty after a copy) and how many there were in all.
+  std::vector<ChannelKey> opened_;
+  std::uint64_t opened_total_ = 0;
+  // Queues of channels that emptied, capacity kept, for the next channels to open: in
+  // lockstep nearly every delivery empties a channel and nearly every send opens one. Never
+  // copied; not part of the state.
+  std::vector<std::vector<messages::Message>> spare_;
   // A message out of flight until a harness message of session ≥ `release` is queued.
   struct ParkedMessage {
     std::int64_t release = 0;
