@@ -11,6 +11,14 @@ bool Contains(std::span<const std::int32_t> set, std::int32_t id) { return std::
 bool Insert(std::vector<std::int32_t>* set, std::int32_t id) {
   const auto it = std::lower_bound(set->begin(), set->end(), id);
   if (it != set->end() && *it == id) return false;
+  if (set->capacity() == 0) {
+    // A copied agent's sets come without capacity: one allocation for the usual few ids
+    // instead of a doubling series from one.
+    const std::size_t at = static_cast<std::size_t>(it - set->begin());
+    set->reserve(8);
+    set->insert(set->begin() + static_cast<std::ptrdiff_t>(at), id);
+    return true;
+  }
   set->insert(it, id);
   return true;
 }

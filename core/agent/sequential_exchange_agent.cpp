@@ -44,6 +44,7 @@ Outbox SequentialExchangeAgent::Step() {
     if (m == id_) {
       if (!turn_started_) {
         turn_started_ = true;
+        out.reserve(out.size() + exchange_set_.size());  // one allocation for the requests
         for (const std::int32_t j : exchange_set_) {
           if (j == id_) continue;
           awaiting_.push_back(j);

@@ -3,6 +3,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <span>
 #include <stdexcept>
 
 #include "core/messages/wire.h"
@@ -38,7 +39,34 @@ void CheckSum(const ExactSumPayload& sum) {
   }
 }
 
-void AppendPayload(const Message& message, ByteWriter& w) {
+// FNV-1a 64 of the bytes ByteWriter would write, without writing them: PayloadHash(m) is
+// Fnv1a64 of the encoding, and every delivery and every received message is hashed.
+class FnvWriter {
+ public:
+  void U8(std::uint8_t value) {
+    hash_ ^= value;
+    hash_ *= 0x100000001b3ULL;
+  }
+  void U32(std::uint32_t value) {
+    for (int k = 0; k < 4; ++k) U8(static_cast<std::uint8_t>(value >> (8 * k)));
+  }
+  void I32(std::int32_t value) { U32(static_cast<std::uint32_t>(value)); }
+  void U64(std::uint64_t value) {
+    for (int k = 0; k < 8; ++k) U8(static_cast<std::uint8_t>(value >> (8 * k)));
+  }
+  void F64(double value) { U64(std::bit_cast<std::uint64_t>(value)); }
+  void I32List(std::span<const std::int32_t> values) {
+    U32(static_cast<std::uint32_t>(values.size()));
+    for (const std::int32_t v : values) I32(v);
+  }
+  [[nodiscard]] std::uint64_t hash() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ULL;  // Fnv1a64's default seed
+};
+
+template <typename Writer>
+void AppendPayload(const Message& message, Writer& w) {
   if (message.values.empty() && message.sums.empty()) return;
   w.U8(kPayloadTag);
   w.U32(static_cast<std::uint32_t>(message.values.size()));
@@ -131,7 +159,10 @@ bool Message::operator==(const Message& other) const {
   return true;
 }
 
-void AppendEncoded(const Message& message, std::string* out) {
+namespace {
+
+// What AppendEncoded checks before it writes a byte.
+void CheckEncodable(const Message& message) {
   if (message.ids.size() > kMaxIds) throw std::invalid_argument("message has more than kMaxIds ids");
   if (message.region.size() > kMaxVertices) throw std::invalid_argument("message region has more than kMaxVertices vertices");
   for (const geometry::Vec2& p : message.region) {
@@ -143,7 +174,11 @@ void AppendEncoded(const Message& message, std::string* out) {
     if (!std::isfinite(v)) throw std::invalid_argument("message value is not finite");
   }
   for (const ExactSumPayload& sum : message.sums) CheckSum(sum);
-  ByteWriter w(out);
+}
+
+// The wire format, to a ByteWriter (the bytes) or an FnvWriter (their hash).
+template <typename Writer>
+void WriteMessage(const Message& message, Writer& w) {
   for (const std::uint8_t b : kMagic) w.U8(b);
   w.U8(kWireVersion);
   w.U8(static_cast<std::uint8_t>(message.kind));
@@ -157,6 +192,14 @@ void AppendEncoded(const Message& message, std::string* out) {
     w.F64(p.y());
   }
   AppendPayload(message, w);
+}
+
+}  // namespace
+
+void AppendEncoded(const Message& message, std::string* out) {
+  CheckEncodable(message);
+  ByteWriter w(out);
+  WriteMessage(message, w);
 }
 
 std::size_t EncodedSize(const Message& message) {
@@ -232,13 +275,12 @@ DecodeResult Decode(std::span<const std::uint8_t> bytes) {
 }
 
 std::uint64_t PayloadHash(const Message& message) {
-  // Every message a robot receives is hashed: one buffer per thread, reused, instead of a
-  // fresh string grown byte by byte (a tenth of a closed-loop step went to that).
-  thread_local std::string bytes;
-  bytes.clear();
-  bytes.reserve(EncodedSize(message));
-  AppendEncoded(message, &bytes);
-  return Fnv1a64(bytes);
+  // Every message a robot receives and every traced delivery is hashed: the bytes are hashed
+  // as they are produced, with the checks of AppendEncoded, and never stored.
+  CheckEncodable(message);
+  FnvWriter h;
+  WriteMessage(message, h);
+  return h.hash();
 }
 
 namespace {

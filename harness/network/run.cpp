@@ -45,6 +45,9 @@ void DriveWithPolicy(World& world, Policy& policy, FaultInjector* faults, std::i
 RunOutcome RunWithPolicy(const Model& model, Policy& policy, FaultInjector* faults, std::int64_t max_steps) {
   World world = model.initial;
   RunOutcome outcome;
+  // A protocol round takes a few hundred steps: one allocation each instead of a doubling series.
+  outcome.trace.reserve(256);
+  outcome.schedule.reserve(256);
   DriveWithPolicy(world, policy, faults, max_steps, [&outcome](World& w, const Step& step) { Record(w, step, &outcome); });
   Finish(model, world, &outcome);
   return outcome;

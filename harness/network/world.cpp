@@ -37,7 +37,11 @@ World::World(std::vector<std::unique_ptr<agent::Agent>> agents, std::unique_ptr<
 
 void World::ResetChannels() {
   rows_.assign(senders_.size(), Row());
-  row_counts_.assign(senders_.size() + 1, 0);
+  // A power of two of rows (the rows past senders_ stay empty), so NthEnabled's descent never
+  // leaves the tree and needs no bounds test.
+  fenwick_top_ = 1;
+  while (fenwick_top_ < senders_.size()) fenwick_top_ *= 2;
+  row_counts_.assign(fenwick_top_ + 1, 0);
   in_flight_ = 0;
 }
 
@@ -113,14 +117,13 @@ std::optional<std::span<const ChannelKey>> World::OpenedSince(std::uint64_t coun
 ChannelKey World::NthEnabled(std::size_t k) const {
   if (k >= in_flight_) throw std::out_of_range("NthEnabled: only " + std::to_string(in_flight_) + " channels in flight");
   // Fenwick descent: the last row whose prefix count is ≤ k, then the k-th channel in the next.
+  // Without branches: k is random, so a branch per level would be mispredicted half the time.
   std::size_t pos = 0;
-  std::size_t step = 1;
-  while (step * 2 < row_counts_.size()) step *= 2;
-  for (; step > 0; step /= 2) {
-    if (pos + step < row_counts_.size() && row_counts_[pos + step] <= k) {
-      pos += step;
-      k -= row_counts_[pos];
-    }
+  for (std::size_t step = fenwick_top_ / 2; step > 0; step /= 2) {
+    const std::size_t count = row_counts_[pos + step];
+    const bool right = count <= k;
+    pos += right ? step : 0;
+    k -= right ? count : 0;
   }
   return ChannelKey{senders_[pos], rows_[pos][k].to};
 }
@@ -165,6 +168,7 @@ World::World(const World& other)
       driver_row_(other.driver_row_),
       rows_(other.rows_),
       row_counts_(other.row_counts_),
+      fenwick_top_(other.fenwick_top_),
       in_flight_(other.in_flight_),
       opened_total_(other.opened_total_),
       parked_(other.parked_),

@@ -238,6 +238,7 @@ class World {
   std::vector<Row> rows_;
   // Fenwick tree over rows_' channel counts (1-based), for NthEnabled in O(log robots).
   std::vector<std::uint32_t> row_counts_;
+  std::size_t fenwick_top_ = 1;  // the tree's rows: the least power of two ≥ rows_.size()
   std::size_t in_flight_ = 0;  // channels in flight
   // The last openings (at most kOpenedLog; empty after a copy) and how many there were in all.
   std::vector<ChannelKey> opened_;
