@@ -78,8 +78,13 @@ void ApplyScan(const ParticleGrid& grid, const SensorModel& sensor, const Sensor
     const Vec2 x = grid.Position(ids[k]);
     const double w = weights[static_cast<std::size_t>(ids[k])];
     pd[k] = sensor.DetectionProbability(x, scan.position);
+    // SensorModel::Psi's expression with p_d and the expected reading (atan2, two sqrt)
+    // computed once per particle instead of once per measurement: the same bits, as
+    // agent::PhdAgent computes them.
+    const SensorModel::ExpectedReading expected =
+        pd[k] != 0.0 && measurements > 0 ? sensor.Expect(x, scan.position) : SensorModel::ExpectedReading{};
     for (std::size_t z = 0; z < measurements; ++z) {
-      psi[k * measurements + z] = sensor.Psi(scan.measurements[z], x, scan.position);
+      psi[k * measurements + z] = pd[k] == 0.0 ? 0.0 : sensor.Likelihood(scan.measurements[z], expected) * pd[k];
       sums[z].Add(psi[k * measurements + z] * w);
     }
   }
