@@ -148,11 +148,16 @@ std::vector<int> ParticleGrid::IdsInDisc(const Vec2& centre, double radius) cons
       IndexRange(centre.x() - radius, centre.x() + radius, params_.origin.x(), columns_);
   const auto [row_first, row_last] = IndexRange(centre.y() - radius, centre.y() + radius, params_.origin.y(), rows_);
   const double radius_squared = radius * radius;
+  if (row_first <= row_last && column_first <= column_last) {
+    ids.reserve(static_cast<std::size_t>(row_last - row_first + 1) * static_cast<std::size_t>(column_last - column_first + 1));
+  }
+  // Position(Id(column, row)) without its division: the same expressions, so the same bits.
+  const double h = params_.resolution;
   for (int row = row_first; row <= row_last; ++row) {
+    const double dy = (params_.origin.y() + (row + 0.5) * h) - centre.y();
     for (int column = column_first; column <= column_last; ++column) {
-      const int id = Id(column, row);
-      const Vec2 d = Position(id) - centre;
-      if (d.x() * d.x() + d.y() * d.y() <= radius_squared) ids.push_back(id);
+      const double dx = (params_.origin.x() + (column + 0.5) * h) - centre.x();
+      if (dx * dx + dy * dy <= radius_squared) ids.push_back(Id(column, row));
     }
   }
   return ids;

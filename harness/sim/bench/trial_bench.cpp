@@ -18,7 +18,19 @@
 ///    whose knowledge the radio range did not certify, robot::EpochOutput::certified).
 ///  - BM_CentralizedFilterStep: the oracle's phd::PhdFilter::Step on the same kind of field
 ///    (20 robots, 60 m × 60 m, 1 m grid, 20 targets, dynamic target model), scans simulated
-///    at the robots' positions (no cells, no network).
+///    at the robots' positions (no cells, no network). Its arithmetic floor (counter floor_us,
+///    issue 28): the work it cannot avoid, at the cost of that work alone.
+///      - Prediction: every particle (3,600) sums its kernel taps (travel 1 m on a 1 m grid: the
+///        cell and its 4 neighbours, 5 taps), 18,000 multiply-adds; measured alone (phd_bench's
+///        BM_Predict, interior particles) 0.64 ns a tap: 11.5 µs.
+///      - Update: every particle in a robot's field of view (a 6 m disc, ~113 cells) times every
+///        measurement of its scan is one likelihood term: two Gaussians (exp), the bearing
+///        (atan2) and its wrap (remainder), then an exact-sum add. Counted per step
+///        (counter terms), at 1.3 ns a term (the four transcendentals vectorised, 4 lanes of
+///        ~5 ns scalar libm, plus the multiply-adds); the p_d per particle in view is
+///        counted in at the same rate.
+///    floor_us = (taps · 0.64 ns + (terms + particles in view) · 1.3 ns) per step; the issue's
+///    estimate of about 25 µs is this with ~10k terms.
 ///  - BM_RobotScaling/<robots>: as BM_RobotFilterStep for 20, 100 and 1000 robots at CONSTANT
 ///    density, one robot and one target per 100 m² (side = round(sqrt(100 n)) m: 45, 100, 316;
 ///    tracking task, 1 m grid, i.e. 2k / 10k / 100k particles), comm_range 35 m (see
@@ -307,15 +319,28 @@ void BM_CentralizedFilterStep(benchmark::State& state) {
   cuvtrack::phd::PhdFilter filter(f.scenario.filter);
   const cuvtrack::phd::SensorModel& sensor = filter.sensor_model();
   std::mt19937_64 rng(7);
+  double in_view = 0.0, terms = 0.0;  // particles in a field of view, likelihood terms
   for (auto _ : state) {
     state.PauseTiming();
     Move(&f, rng);
     std::vector<cuvtrack::phd::SensorScan> scans;
     for (const auto& s : Scans(f, sensor, rng)) scans.push_back({s.estimate.id, s.estimate.position, s.measurements});
+    for (const cuvtrack::phd::SensorScan& scan : scans) {
+      const auto ids = cuvtrack::phd::FieldOfViewIds(filter.grid(), sensor, scan);
+      in_view += static_cast<double>(ids.size());
+      terms += static_cast<double>(ids.size() * scan.measurements.size());
+    }
     state.ResumeTiming();
     filter.Step(scans);
     benchmark::DoNotOptimize(filter.weights().data());
   }
+  const double steps = static_cast<double>(state.iterations());
+  const double taps = static_cast<double>(filter.grid().size()) * static_cast<double>(filter.target_model().kernel().size());
+  constexpr double kTapNs = 0.64;   // BM_Predict, per tap
+  constexpr double kTermNs = 1.3;   // per likelihood term or p_d, vectorised
+  state.counters["terms"] = terms / steps;
+  state.counters["in_view"] = in_view / steps;
+  state.counters["floor_us"] = 1e-3 * (taps * kTapNs + (terms + in_view) / steps * kTermNs);
 }
 BENCHMARK(BM_CentralizedFilterStep)->Unit(benchmark::kMillisecond);
 
