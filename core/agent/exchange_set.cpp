@@ -65,8 +65,12 @@ geometry::Polygon ExpandPolygon(const geometry::Polygon& polygon, double distanc
   const double step = 2.0 * std::numbers::pi / sides;
   const RegularDirections& directions = DirectionsFor(sides);
   const double circumradius = distance / directions.half_step_cosine;
-  std::vector<geometry::Vec2> offsets;
-  offsets.reserve(static_cast<std::size_t>(sides));
+  // Scratch kept per thread: every walk visit expands a cell, and these two were a third of
+  // its allocations.
+  thread_local std::vector<geometry::Vec2> offsets;
+  thread_local std::vector<double> normal_angles;
+  offsets.clear();
+  normal_angles.clear();
   for (const geometry::Vec2& u : directions.unit) offsets.emplace_back(circumradius * u.x(), circumradius * u.y());
   // Only the offsets whose direction lies in the vertex's normal cone (between the outward
   // normals of its two edges) can be vertices of the hull; the others lie inside it by a margin
@@ -77,9 +81,7 @@ geometry::Polygon ExpandPolygon(const geometry::Polygon& polygon, double distanc
   std::vector<geometry::Vec2> points;
   points.reserve(convex ? 4 * n + offsets.size() : n * offsets.size());
   // The outward normal's angle of edge (i, i + 1), for the cones: each edge is shared by two.
-  std::vector<double> normal_angles;
   if (convex) {
-    normal_angles.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
       const geometry::Vec2 edge = polygon[(i + 1) % n] - polygon[i];
       normal_angles.push_back(std::atan2(-edge.x(), edge.y()));
