@@ -35,8 +35,17 @@ constexpr const char* kFooter = R"(Strategies:
   lockstep    rounds; messages of round k are delivered in round k+1 in (from, to) order; one run
   random      uniformly random delivery order, seeds derived from --seed; --schedules runs
   pct         probabilistic concurrency testing (Burckhardt et al. 2010), bug depth --depth
-  exhaustive  every delivery order up to commuting deliveries (sleep sets + state caching);
-              --schedules is the budget; "complete": true when nothing was cut off
+  exhaustive  every delivery order up to commuting deliveries (--reduction); --schedules is
+              the budget; "complete": true when nothing was cut off
+
+Reductions (exhaustive; --reduction NAME):
+  none                     every delivery order (a baseline for counting)
+  sleep-sets               sleep sets: deliveries to different robots commute
+  sleep-sets-cache         sleep sets + visited-state matching (the default)
+  source-sets              source-set DPOR + sleep sets (Abdulla et al. 2014): one complete
+                           run per Mazurkiewicz trace, no state matching
+  source-sets-epoch-cache  source sets + state matching at quiescent epoch boundaries only
+--count-traces counts the Mazurkiewicz traces of the complete runs ("trace_classes").
 
 Faults (random, pct, lockstep): --faults KEY=VALUE,... with each key at most once:
   drop=P, dup=P, delay=P   rates per delivery, drop in [0, 1], dup and delay in [0, 0.99]
@@ -84,6 +93,15 @@ net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
   o.max_deliveries = options.max_deliveries;
   o.max_steps = options.max_steps;
   o.faults = net::ParseFaultSpec(options.faults);  // the team is checked once the target is built
+  if (!options.reduction.empty()) {
+    const std::optional<net::Reduction> reduction = net::ReductionFromName(options.reduction);
+    if (!reduction) {
+      throw BadInput("--reduction: unknown reduction '" + options.reduction +
+                     "' (expected none, sleep-sets, sleep-sets-cache, source-sets, source-sets-epoch-cache)");
+    }
+    o.reduction = *reduction;
+  }
+  o.count_traces = options.count_traces;
   return o;
 }
 
@@ -227,8 +245,12 @@ void PrintJson(std::ostream& out, const ExploreSummary& s) {
   doc["protocol"] = s.scenario.protocol;
   doc["seed"] = s.options.seed;
   if (result.strategy == net::Strategy::kExhaustive) {
+    doc["reduction"] = std::string(net::ReductionName(s.options.reduction));
     doc["states"] = result.states;
     doc["transitions"] = result.transitions;
+    doc["merged"] = result.merged;
+    doc["sleep_blocked"] = result.sleep_blocked;
+    if (s.options.count_traces) doc["trace_classes"] = result.trace_classes;
     if (result.timer_steps > 0) doc["timer_steps"] = result.timer_steps;
   }
   out << doc.dump() << '\n';
@@ -324,6 +346,10 @@ void AddExploreCommand(CLI::App& app, CommandResult& result) {
       ->check(DecimalInteger(1, kMaxStepsPerRun));
   explore->add_option("--faults", options->faults, "Faults, e.g. drop=0.05,dup=0.01,delay=0.2,partition=1+2@3-5,crash=4@2[,seed=N]")->type_name("SPEC");
   explore->add_option("--trace-out", options->trace_out, "Write the trace of every failing run into this directory")->type_name("DIR");
+  explore->add_option("--reduction", options->reduction,
+                      "Exhaustive: none, sleep-sets, sleep-sets-cache (default), source-sets or source-sets-epoch-cache")
+      ->type_name("NAME");
+  explore->add_flag("--count-traces", options->count_traces, "Exhaustive: count the Mazurkiewicz traces of the complete runs");
   explore->add_flag("--json", options->json, "Print one JSON object instead of the summary");
   explore->footer(kFooter);
   explore->callback([options, &result] { result.exit_code = RunExplore(*options, std::cout, std::cerr); });

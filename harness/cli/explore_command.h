@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// `cuv explore SCENARIO --strategy lockstep|random|pct|exhaustive [--schedules N] [--seed S]
-/// [--depth D] [--faults SPEC] [--trace-out DIR] [--json]`: runs a scenario's protocol under
+/// [--depth D] [--faults SPEC] [--reduction NAME] [--count-traces] [--trace-out DIR] [--json]`: runs a scenario's protocol under
 /// many schedules and checks every property the scenario names.
 
 #include <cstdint>
@@ -29,6 +29,9 @@ struct ExploreCommandOptions {
   /// A run recorded on the robots (its files or merged team trace) instead of SCENARIO.
   std::vector<std::string> from_trace;
   std::int64_t from_step = 0;  ///< Steps of the recording replayed before exploring.
+  /// Exhaustive: a network::ReductionName; empty: the target's default.
+  std::string reduction;
+  bool count_traces = false;  ///< Exhaustive: count Mazurkiewicz traces (ExploreResult::trace_classes).
   bool json = false;
 };
 

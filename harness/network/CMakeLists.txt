@@ -9,6 +9,8 @@ add_library(cuvtrack_network
   scenario.cpp
   strict_json.cpp
   scheduler.cpp
+  search_support.cpp
+  source_sets.cpp
   trace.cpp
   world.cpp
 )
@@ -29,6 +31,7 @@ cuvtrack_add_test(network_test unit
   test/paper_counterexamples_test.cpp
   test/scenario_test.cpp
   test/scheduler_test.cpp
+  test/source_sets_test.cpp
   test/trace_test.cpp
   test/world_test.cpp
 )

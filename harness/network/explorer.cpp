@@ -1,12 +1,14 @@
 #include "harness/network/explorer.h"
 
 #include <algorithm>
+#include <array>
 #include <memory>
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "core/messages/wire.h"
+#include "harness/network/search_support.h"
 
 namespace cuvtrack::network {
 namespace {
@@ -39,51 +41,44 @@ std::string Join(const std::vector<int>& ids, const char* separator) {
   return out;
 }
 
-// Where reports are filed: one per distinct failure signature, up to max_reports per kind.
-class Collector {
- public:
-  Collector(const Model& model, const ExploreOptions& options, ExploreResult* result)
-      : model_(model), options_(options), result_(result) {}
+}  // namespace
 
-  void Consider(const RunOutcome& run, std::uint64_t schedule_index) {
-    if (!run.failed()) return;
-    std::vector<Report>& reports = run.deadlock ? result_->deadlocks : result_->violations;
-    if (reports.size() >= options_.max_reports) return;
-    // One report per distinct failure, before and after shrinking (shrinking is the costly part).
-    if (attempts_ >= 4 * options_.max_reports || !keys_.insert(DescribeFailure(run)).second) return;
-    ++attempts_;
-    Report report;
-    report.property = FailureProperty(run);
-    report.schedule_index = schedule_index;
-    report.choices = options_.shrink ? Shrink(model_, run, options_.max_steps, kShrinkTests, ShrinkBudget()) : run.schedule;
-    report.run = Replay(model_, report.choices, /*strict=*/false, options_.max_steps);
-    if (!SameFailure(run, report.run)) {  // cannot happen for a deterministic model; stay safe
-      report.choices = run.schedule;
-      report.run = run;
-    }
-    // Filed under what the reported (shrunk) run shows first, so the label and the detail
-    // always agree: the shrunk run may show another violation before the original one
-    // (a report labelled particles_conserved whose detail described double counting).
-    report.property = FailureProperty(report.run);
-    report.detail = DescribeFailure(report.run);
-    if (report.detail != DescribeFailure(run) && !keys_.insert(report.detail).second) return;
-    for (const TraceEntry& e : report.run.trace) {
-      if (e.action != Action::kDeliver) report.faults.push_back(e);
-    }
-    reports.push_back(std::move(report));
+namespace detail {
+
+Collector::Collector(const Model& model, const ExploreOptions& options, ExploreResult* result)
+    : model_(model), options_(options), result_(result) {}
+
+void Collector::Consider(const RunOutcome& run, std::uint64_t schedule_index) {
+  if (!run.failed()) return;
+  std::vector<Report>& reports = run.deadlock ? result_->deadlocks : result_->violations;
+  if (reports.size() >= options_.max_reports) return;
+  // One report per distinct failure, before and after shrinking (shrinking is the costly part).
+  if (attempts_ >= 4 * options_.max_reports || !keys_.insert(DescribeFailure(run)).second) return;
+  ++attempts_;
+  Report report;
+  report.property = FailureProperty(run);
+  report.schedule_index = schedule_index;
+  report.choices = options_.shrink ? Shrink(model_, run, options_.max_steps, kShrinkTests, ShrinkBudget()) : run.schedule;
+  report.run = Replay(model_, report.choices, /*strict=*/false, options_.max_steps);
+  if (!SameFailure(run, report.run)) {  // cannot happen for a deterministic model; stay safe
+    report.choices = run.schedule;
+    report.run = run;
   }
+  // Filed under what the reported (shrunk) run shows first, so the label and the detail
+  // always agree: the shrunk run may show another violation before the original one
+  // (a report labelled particles_conserved whose detail described double counting).
+  report.property = FailureProperty(report.run);
+  report.detail = DescribeFailure(report.run);
+  if (report.detail != DescribeFailure(run) && !keys_.insert(report.detail).second) return;
+  for (const TraceEntry& e : report.run.trace) {
+    if (e.action != Action::kDeliver) report.faults.push_back(e);
+  }
+  reports.push_back(std::move(report));
+}
 
- private:
-  const Model& model_;
-  const ExploreOptions& options_;
-  ExploreResult* result_;
-  // The deliveries left for shrinking: as many as the exploration's budget, none when it has none.
-  std::uint64_t* ShrinkBudget() { return options_.max_deliveries == 0 ? nullptr : &shrink_budget_; }
+}  // namespace detail
 
-  std::set<std::string> keys_;
-  std::size_t attempts_ = 0;
-  std::uint64_t shrink_budget_ = options_.max_deliveries;
-};
+namespace {
 
 // The steps run k may take: its own bound (max_steps), and no more than what is left of the
 // delivery budget, so that the budget holds inside a run too. Precondition: the budget is
@@ -95,7 +90,7 @@ std::int64_t RunStepBound(const ExploreOptions& options, std::uint64_t spent) {
 }
 
 void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResult* result) {
-  Collector collector(model, options, result);
+  detail::Collector collector(model, options, result);
   std::set<std::uint64_t> hashes;
   std::int64_t expected_steps = 1;
   if (options.strategy == Strategy::kPct) {
@@ -128,23 +123,6 @@ void RunPolicies(const Model& model, const ExploreOptions& options, ExploreResul
 
 // ---- exhaustive search ------------------------------------------------------------------
 
-struct StateKey {
-  std::uint64_t a = 0;
-  std::uint64_t b = 0;
-  [[nodiscard]] bool operator==(const StateKey&) const = default;
-};
-
-struct StateKeyHash {
-  std::size_t operator()(const StateKey& k) const { return static_cast<std::size_t>(k.a ^ (k.b * 0x9e3779b97f4a7c15ULL)); }
-};
-
-StateKey KeyOf(const World& world, std::string* scratch) {
-  scratch->clear();
-  world.AppendState(scratch);
-  // Two independent 64-bit hashes: a false match needs a 128-bit collision.
-  return StateKey{messages::Fnv1a64(*scratch), Mix64(messages::Fnv1a64(*scratch, 0x84222325cbf29ce4ULL))};
-}
-
 bool SortedContains(const std::vector<ChannelKey>& set, const ChannelKey& key) {
   return std::binary_search(set.begin(), set.end(), key);
 }
@@ -162,33 +140,19 @@ struct Frame {
   std::uint64_t trace_hash = 0;
 };
 
-std::uint64_t ExtendHash(std::uint64_t hash, const TraceEntry& e) {
-  std::string bytes;
-  messages::ByteWriter w(&bytes);
-  w.I32(e.from);
-  w.I32(e.to);
-  w.U64(e.hash);
-  return messages::Fnv1a64(bytes, hash);
-}
-
+// Depth-first search with sleep sets (Godefroid) and, for kSleepSetsStateCache, visited-state
+// matching that keeps a state's sleep set (a state met again with a smaller one is explored).
 class ExhaustiveSearch {
  public:
   ExhaustiveSearch(const Model& model, const ExploreOptions& options, ExploreResult* result)
-      : model_(model), options_(options), result_(result), collector_(model, options, result) {}
+      : model_(model), options_(options), ledger_(model, options, result) {}
 
   void Run() {
-    const bool sleep_sets = options_.reduction != Reduction::kNone;
-    const bool cache = options_.reduction == Reduction::kSleepSetsStateCache;
-    Push(Frame{.world = model_.initial, .enabled = {}, .sleep = {}, .next = 0, .via = {}, .trace_hash = 0xcbf29ce484222325ULL});
+    Push(Frame{.world = model_.initial, .enabled = {}, .sleep = {}, .next = 0, .via = {}, .trace_hash = detail::kEmptyPathHash});
     bool budget_hit = false;
     while (!stack_.empty()) {
-      if (executions_ + merged_ >= options_.schedules) {
+      if (ledger_.BudgetSpent()) {
         budget_hit = true;
-        break;
-      }
-      if (options_.max_deliveries != 0 && transitions_ >= options_.max_deliveries) {
-        budget_hit = true;
-        result_->budget_exceeded = true;
         break;
       }
       Frame& top = stack_.back();
@@ -197,42 +161,39 @@ class ExhaustiveSearch {
         stack_.pop_back();
         continue;
       }
-      const ChannelKey t = top.enabled[top.next++];
-      // A timer step (Driver::TimerChoices) is dependent on every step: it can fire only while
-      // the epoch is unfinished, and it spends the run's budget of timers. So it never sleeps,
-      // and after it nothing does.
-      const bool timer = t.from == kTimerSource;
-      Frame child{.world = top.world, .enabled = {}, .sleep = {}, .next = 0, .via = Step{t, timer ? Action::kTimer : Action::kDeliver},
-                  .trace_hash = 0};
-      child.trace_hash = ExtendHash(top.trace_hash, child.world.Apply(child.via));
-      ++transitions_;
-      timer_steps_ += timer ? 1 : 0;
-      if (sleep_sets && !timer) {
-        for (const ChannelKey& u : top.sleep) {
-          if (u.to != t.to) child.sleep.push_back(u);  // deliveries to different robots commute
-        }
-        top.sleep.insert(std::upper_bound(top.sleep.begin(), top.sleep.end(), t), t);
-      }
-      if (cache && Merged(child)) {
-        ++merged_;
-        continue;
-      }
-      Push(std::move(child));
+      Take(top.enabled[top.next++]);
     }
-    result_->schedules_run = executions_;
-    result_->transitions = transitions_;
-    result_->deliveries = transitions_;
-    result_->merged = merged_;
-    result_->timer_steps = timer_steps_;
-    result_->distinct_traces = hashes_.size();
-    result_->states = visited_.size();
-    result_->complete = !budget_hit;
+    ledger_.Finish(!budget_hit, visited_.size());
   }
 
  private:
+  void Take(const ChannelKey& t) {
+    const bool sleep_sets = options_.reduction != Reduction::kNone;
+    Frame& top = stack_.back();
+    // A timer step (Driver::TimerChoices) is dependent on every step: it can fire only while
+    // the epoch is unfinished, and it spends the run's budget of timers. So it never sleeps,
+    // and after it nothing does.
+    const bool timer = t.from == kTimerSource;
+    Frame child{.world = top.world, .enabled = {}, .sleep = {}, .next = 0, .via = Step{t, timer ? Action::kTimer : Action::kDeliver},
+                .trace_hash = 0};
+    child.trace_hash = detail::ExtendHash(top.trace_hash, child.world.Apply(child.via));
+    ledger_.CountStep(timer);
+    if (sleep_sets && !timer) {
+      for (const ChannelKey& u : top.sleep) {
+        if (u.to != t.to) child.sleep.push_back(u);  // deliveries to different robots commute
+      }
+      top.sleep.insert(std::upper_bound(top.sleep.begin(), top.sleep.end(), t), t);
+    }
+    if (options_.reduction == Reduction::kSleepSetsStateCache && Merged(child)) {
+      ledger_.CountMerged();
+      return;
+    }
+    Push(std::move(child));
+  }
+
   // True when the child's state was explored before with a sleep set no larger than now.
   bool Merged(const Frame& child) {
-    const StateKey key = KeyOf(child.world, &scratch_);
+    const detail::StateKey key = detail::KeyOf(child.world, &scratch_);
     auto [it, inserted] = visited_.try_emplace(key, child.sleep);
     if (inserted) return false;
     if (IsSubset(it->second, child.sleep)) return true;
@@ -245,46 +206,34 @@ class ExhaustiveSearch {
   void Push(Frame frame) {
     const bool limit = static_cast<std::int64_t>(stack_.size()) >= options_.max_steps;
     if (frame.world.Quiescent() || limit) {
-      ++executions_;
-      hashes_.insert(frame.trace_hash);
-      RunOutcome outcome;
-      if (limit && !frame.world.Quiescent()) {
-        outcome.step_limit_hit = true;
-      } else {
-        CheckEnd(model_, frame.world, &outcome);
-      }
-      if (outcome.failed()) {
-        std::vector<Step> schedule;
-        for (std::size_t k = 1; k < stack_.size(); ++k) schedule.push_back(stack_[k].via);
-        schedule.push_back(frame.via);
-        collector_.Consider(Replay(model_, schedule, /*strict=*/true, options_.max_steps), executions_ - 1);
-      }
+      std::vector<Step> path;
+      for (std::size_t k = 1; k < stack_.size(); ++k) path.push_back(stack_[k].via);
+      if (!stack_.empty()) path.push_back(frame.via);
+      ledger_.CompleteRun(frame.world, limit && !frame.world.Quiescent(), path, frame.trace_hash);
       return;
     }
     frame.world.Enabled(&frame.enabled);
     const std::vector<ChannelKey> timers = frame.world.TimerChoices();  // kTimerSource sorts first
     frame.enabled.insert(frame.enabled.begin(), timers.begin(), timers.end());
+    if (std::all_of(frame.enabled.begin(), frame.enabled.end(), [&frame](const ChannelKey& c) { return SortedContains(frame.sleep, c); })) {
+      ledger_.CountSleepBlocked();
+      return;
+    }
     stack_.push_back(std::move(frame));
   }
 
   const Model& model_;
   const ExploreOptions& options_;
-  ExploreResult* result_;
-  Collector collector_;
+  detail::SearchLedger ledger_;
   std::vector<Frame> stack_;
-  std::unordered_map<StateKey, std::vector<ChannelKey>, StateKeyHash> visited_;
-  std::set<std::uint64_t> hashes_;
-  std::uint64_t executions_ = 0;
-  std::uint64_t merged_ = 0;
-  std::uint64_t transitions_ = 0;
-  std::uint64_t timer_steps_ = 0;
+  std::unordered_map<detail::StateKey, std::vector<ChannelKey>, detail::StateKeyHash> visited_;
   std::string scratch_;
 };
 
 // Paths from `world` to a quiescent state, memoized by state.
-double CountPaths(const World& world, std::unordered_map<StateKey, double, StateKeyHash>* memo, std::string* scratch) {
+double CountPaths(const World& world, std::unordered_map<detail::StateKey, double, detail::StateKeyHash>* memo, std::string* scratch) {
   if (world.Quiescent()) return 1;
-  const StateKey key = KeyOf(world, scratch);
+  const detail::StateKey key = detail::KeyOf(world, scratch);
   if (const auto it = memo->find(key); it != memo->end()) return it->second;
   double total = 0;
   for (const ChannelKey& c : world.Enabled()) {
@@ -301,7 +250,31 @@ std::string DescribeWait(const WaitEdge& w) {
          std::to_string(w.wait.peer);
 }
 
+bool IsSourceSets(Reduction r) { return r == Reduction::kSourceSets || r == Reduction::kSourceSetsEpochCache; }
+
+constexpr std::array<std::pair<Reduction, std::string_view>, 5> kReductionNames{{
+    {Reduction::kNone, "none"},
+    {Reduction::kSleepSets, "sleep-sets"},
+    {Reduction::kSleepSetsStateCache, "sleep-sets-cache"},
+    {Reduction::kSourceSets, "source-sets"},
+    {Reduction::kSourceSetsEpochCache, "source-sets-epoch-cache"},
+}};
+
 }  // namespace
+
+std::string_view ReductionName(Reduction reduction) {
+  for (const auto& [r, name] : kReductionNames) {
+    if (r == reduction) return name;
+  }
+  return "?";
+}
+
+std::optional<Reduction> ReductionFromName(std::string_view name) {
+  for (const auto& [r, n] : kReductionNames) {
+    if (n == name) return r;
+  }
+  return std::nullopt;
+}
 
 ExploreResult Explore(const Model& model, const ExploreOptions& options) {
   if (options.schedules == 0) throw std::invalid_argument("--schedules must be positive");
@@ -311,7 +284,9 @@ ExploreResult Explore(const Model& model, const ExploreOptions& options) {
   }
   ExploreResult result;
   result.strategy = options.strategy;
-  if (options.strategy == Strategy::kExhaustive) {
+  if (options.strategy == Strategy::kExhaustive && IsSourceSets(options.reduction)) {
+    detail::RunSourceSetSearch(model, options, &result);
+  } else if (options.strategy == Strategy::kExhaustive) {
     ExhaustiveSearch(model, options, &result).Run();
   } else {
     RunPolicies(model, options, &result);
@@ -320,7 +295,7 @@ ExploreResult Explore(const Model& model, const ExploreOptions& options) {
 }
 
 double CountInterleavings(const Model& model) {
-  std::unordered_map<StateKey, double, StateKeyHash> memo;
+  std::unordered_map<detail::StateKey, double, detail::StateKeyHash> memo;
   std::string scratch;
   return CountPaths(model.initial, &memo, &scratch);
 }

@@ -19,7 +19,20 @@ enum class Reduction : std::uint8_t {
   kNone,                 ///< Every delivery order (a baseline for counting).
   kSleepSets,            ///< Godefroid's sleep sets: deliveries to different robots commute.
   kSleepSetsStateCache,  ///< Sleep sets plus visited-state matching (the default).
+  /// Source-set DPOR with sleep sets (Abdulla et al. 2014): one complete run per Mazurkiewicz
+  /// trace, plus sleep-set-blocked paths; no state matching.
+  kSourceSets,
+  /// kSourceSets plus state matching at quiescent epoch boundaries only (where no race
+  /// crosses; source_sets.cpp argues why that is sound).
+  kSourceSetsEpochCache,
 };
+
+/// The reduction's name on the command line: none, sleep-sets, sleep-sets-cache,
+/// source-sets, source-sets-epoch-cache.
+[[nodiscard]] std::string_view ReductionName(Reduction reduction);
+
+/// The reduction named `name` (ReductionName), or nullopt.
+[[nodiscard]] std::optional<Reduction> ReductionFromName(std::string_view name);
 
 /// Knobs of Explore.
 struct ExploreOptions {
@@ -42,6 +55,9 @@ struct ExploreOptions {
   std::uint64_t max_deliveries = 20'000'000;
   bool shrink = true;
   std::size_t max_reports = 8;  ///< Distinct findings kept per kind.
+  /// Exhaustive: count the Mazurkiewicz traces of the complete runs (ExploreResult::
+  /// trace_classes); keeps one key per run, so for small cases.
+  bool count_traces = false;
 };
 
 /// A failing run, shrunk.
@@ -62,9 +78,16 @@ struct ExploreResult {
   std::uint64_t schedules_run = 0;
   std::uint64_t distinct_traces = 0;
   bool complete = false;  ///< Exhaustive search covered every interleaving within the budget.
-  std::uint64_t states = 0;       ///< Exhaustive: distinct states stored (state cache only).
+  /// Exhaustive: distinct states stored (state cache; epoch-boundary states for
+  /// kSourceSetsEpochCache).
+  std::uint64_t states = 0;
   std::uint64_t transitions = 0;  ///< Exhaustive: deliveries executed by the search.
   std::uint64_t merged = 0;       ///< Exhaustive: paths cut because their state was explored.
+  /// Exhaustive: paths cut because every enabled step slept (redundant explorations).
+  std::uint64_t sleep_blocked = 0;
+  /// Exhaustive with count_traces: distinct Mazurkiewicz traces among the complete runs
+  /// (detail::TraceClassKey); under kNone, every trace of the model.
+  std::uint64_t trace_classes = 0;
   std::uint64_t timer_steps = 0;  ///< Exhaustive: timer steps executed (the model's timer choices).
   std::uint64_t deliveries = 0;   ///< Deliveries executed (what `max_deliveries` bounds).
   bool budget_exceeded = false;   ///< Stopped because `max_deliveries` was spent.

@@ -1,0 +1,109 @@
+#pragma once
+/// @file
+/// What the exhaustive searches of explorer.cpp (sleep sets) and source_sets.cpp (source-set
+/// DPOR) share: filing failures, keying states, and the ledger of what a search ran. Internal
+/// to the network library.
+
+#include <cstdint>
+#include <set>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "harness/network/explorer.h"
+
+namespace cuvtrack::network::detail {
+
+/// Where reports are filed: one per distinct failure signature, up to max_reports per kind,
+/// each shrunk (within a budget as large as the exploration's) when options ask for it.
+class Collector {
+ public:
+  /// Files into `result`'s violations and deadlocks.
+  Collector(const Model& model, const ExploreOptions& options, ExploreResult* result);
+  /// Files `run` when it failed in a way not filed yet.
+  void Consider(const RunOutcome& run, std::uint64_t schedule_index);
+
+ private:
+  // The deliveries left for shrinking: as many as the exploration's budget, none when it has none.
+  std::uint64_t* ShrinkBudget() { return options_.max_deliveries == 0 ? nullptr : &shrink_budget_; }
+
+  const Model& model_;
+  const ExploreOptions& options_;
+  ExploreResult* result_;
+  std::set<std::string> keys_;
+  std::size_t attempts_ = 0;
+  std::uint64_t shrink_budget_ = options_.max_deliveries;
+};
+
+/// A state's key: two independent 64-bit hashes of World::AppendState (a false match needs a
+/// 128-bit collision).
+struct StateKey {
+  std::uint64_t a = 0;
+  std::uint64_t b = 0;
+  [[nodiscard]] bool operator==(const StateKey&) const = default;
+};
+
+/// Hash of a StateKey for unordered containers (never iterated into output).
+struct StateKeyHash {
+  std::size_t operator()(const StateKey& k) const { return static_cast<std::size_t>(k.a ^ (k.b * 0x9e3779b97f4a7c15ULL)); }
+};
+
+/// The key of `world`'s state; `scratch` is reused between calls.
+[[nodiscard]] StateKey KeyOf(const World& world, std::string* scratch);
+
+/// The FNV-1a hash of a path extended by one trace entry (ExploreResult::distinct_traces).
+[[nodiscard]] std::uint64_t ExtendHash(std::uint64_t hash, const TraceEntry& e);
+
+/// The FNV-1a offset basis: the hash of the empty path.
+inline constexpr std::uint64_t kEmptyPathHash = 0xcbf29ce484222325ULL;
+
+/// A canonical form of the Mazurkiewicz trace of `steps` under the searches' independence
+/// (deliveries to different robots commute; a timer step commutes with nothing): per robot of
+/// `robots`, the channels it received from in order, every timer step marked in every
+/// robot's sequence. Two runs have equal keys iff they differ only by swapping adjacent
+/// independent steps (the projection lemma: equal projections on every dependent pair).
+[[nodiscard]] std::string TraceClassKey(std::span<const Step> steps, std::span<const int> robots);
+
+/// What a search ran: complete runs (checked and filed), merged paths, sleep-blocked paths,
+/// steps; copied into the ExploreResult at the end.
+class SearchLedger {
+ public:
+  /// Files into `result`; counts trace classes when `options.count_traces`.
+  SearchLedger(const Model& model, const ExploreOptions& options, ExploreResult* result);
+  /// A run ended in `world` after `path` (quiescent, or at the step limit when `limit`):
+  /// checks the end and files a failure under its strict replay.
+  void CompleteRun(const World& world, bool limit, std::span<const Step> path, std::uint64_t trace_hash);
+  /// Counts one step the search applied.
+  void CountStep(bool timer) {
+    ++transitions_;
+    timer_steps_ += timer ? 1 : 0;
+  }
+  /// Counts a path cut because its state was explored.
+  void CountMerged() { ++merged_; }
+  /// Counts a path cut because every enabled step sleeps (a redundant, sleep-set-blocked run).
+  void CountSleepBlocked() { ++sleep_blocked_; }
+  /// True when a budget (leaves or deliveries) is spent; sets budget_exceeded for deliveries.
+  [[nodiscard]] bool BudgetSpent();
+  /// Writes the counts into the result; `complete` when nothing was cut off by a budget.
+  void Finish(bool complete, std::uint64_t states);
+
+ private:
+  const Model& model_;
+  const ExploreOptions& options_;
+  ExploreResult* result_;
+  Collector collector_;
+  std::vector<int> robots_;
+  std::set<std::uint64_t> hashes_;
+  std::set<std::string> classes_;
+  std::uint64_t executions_ = 0;
+  std::uint64_t merged_ = 0;
+  std::uint64_t sleep_blocked_ = 0;
+  std::uint64_t transitions_ = 0;
+  std::uint64_t timer_steps_ = 0;
+};
+
+/// Source-set DPOR (Abdulla et al., POPL 2014, Alg. 1) with sleep sets, optionally with
+/// state matching at quiescent epoch boundaries (source_sets.cpp).
+void RunSourceSetSearch(const Model& model, const ExploreOptions& options, ExploreResult* result);
+
+}  // namespace cuvtrack::network::detail

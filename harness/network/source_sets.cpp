@@ -1,0 +1,294 @@
+/// @file
+/// Source-set DPOR (Abdulla, Aronis, Jonsson, Sagonas, POPL 2014 / JACM 2017, Algorithm 1)
+/// with sleep sets over the virtual network, and its sound combination with state matching.
+///
+/// Model. A "process" is a channel: its events are the deliveries of its messages, in FIFO
+/// order; a timer step {kTimerSource, r} is an event of its own. Two events are dependent iff
+/// they act on the same robot, or one is a timer step (a timer's enabledness reads the epoch,
+/// the robot and a budget shared by every timer). Happens-before (hb) is the transitive closure
+/// of: dependent events in path order, send -> receive (a message is sent by the step that
+/// delivered to its sender), and the quiescence sync point: the step that empties the network
+/// makes the driver hand out the next epoch's ticks (Driver::OnQuiet), so every step before it
+/// happens before every step after it. A race is a pair of dependent events e < e' not ordered
+/// by hb except through their own dependency, with e' not caused by e (not sent by e; a timer
+/// e' enabled before e). Each race adds to the node before e one initial of v = notdep(e).e'
+/// unless one is scheduled there already: the node's backtrack set becomes a source set.
+///
+/// State matching at epoch boundaries (Reduction::kSourceSetsEpochCache). DPOR with naive state
+/// matching is unsound: a pruned subtree would have added backtrack points to the path above
+/// it. Here states are matched only right after a sync step, and that is sound: (1) no race
+/// crosses a sync step (every later step happens after every earlier one), so the subtree
+/// below a boundary never adds backtrack points above it; (2) the sleep set at a boundary is
+/// empty (the sync step was the only message in flight, and a timer wakes everything), checked
+/// below; (3) so the subtree below a boundary state is a function of that state alone, and a
+/// second visit would explore exactly what the first did.
+
+#include <algorithm>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <unordered_set>
+#include <vector>
+
+#include "harness/network/search_support.h"
+
+namespace cuvtrack::network::detail {
+namespace {
+
+bool Has(const std::vector<ChannelKey>& sorted, const ChannelKey& key) { return std::binary_search(sorted.begin(), sorted.end(), key); }
+
+void Add(std::vector<ChannelKey>* sorted, const ChannelKey& key) {
+  const auto it = std::lower_bound(sorted->begin(), sorted->end(), key);
+  if (it == sorted->end() || *it != key) sorted->insert(it, key);
+}
+
+bool IsTimer(const ChannelKey& c) { return c.from == kTimerSource; }
+
+// A set of depths of the current path (bit k: the step at depth k).
+class DepthSet {
+ public:
+  void Set(std::size_t k) {
+    if (k / 64 >= words_.size()) words_.resize(k / 64 + 1, 0);
+    words_[k / 64] |= std::uint64_t{1} << (k % 64);
+  }
+  [[nodiscard]] bool Has(std::size_t k) const { return k / 64 < words_.size() && ((words_[k / 64] >> (k % 64)) & 1U) != 0; }
+  void Join(const DepthSet& other) {
+    if (other.words_.size() > words_.size()) words_.resize(other.words_.size(), 0);
+    for (std::size_t w = 0; w < other.words_.size(); ++w) words_[w] |= other.words_[w];
+  }
+
+ private:
+  std::vector<std::uint64_t> words_;
+};
+
+// One step of the current path, with what happens-before needs.
+struct Event {
+  ChannelKey channel;
+  std::optional<std::size_t> sender;  // depth of the step that sent the delivered message
+  DepthSet before;                    // steps of its epoch segment that happen before it
+};
+
+bool Dependent(const ChannelKey& a, const ChannelKey& b) { return IsTimer(a) || IsTimer(b) || a.to == b.to; }
+
+// Per channel in flight, the depths of the steps that sent its messages, in FIFO order
+// (nullopt: in flight before the search's first step).
+using Senders = std::map<ChannelKey, std::vector<std::optional<std::size_t>>>;
+
+// The state before the step at depth `nodes_` index.
+struct Node {
+  World world;
+  std::vector<ChannelKey> enabled;    // sorted: the channels in flight and the timer choices
+  std::vector<ChannelKey> backtrack;  // sorted: every step scheduled here, explored or not
+  std::vector<ChannelKey> sleep;      // sorted
+  Senders senders;
+  std::size_t segment = 0;  // depth of the first step of this node's epoch segment
+  Step via;
+  std::uint64_t trace_hash = kEmptyPathHash;
+};
+
+class SourceSetSearch {
+ public:
+  SourceSetSearch(const Model& model, const ExploreOptions& options, ExploreResult* result)
+      : model_(model), options_(options), ledger_(model, options, result) {}
+
+  void Run() {
+    Node root{.world = model_.initial, .enabled = {}, .backtrack = {}, .sleep = {}, .senders = {}, .segment = 0, .via = {},
+              .trace_hash = kEmptyPathHash};
+    for (const ChannelKey& c : root.world.Enabled()) root.senders[c].assign(root.world.Pending(c), std::nullopt);
+    Push(std::move(root));
+    bool budget_hit = false;
+    while (!nodes_.empty()) {
+      if (ledger_.BudgetSpent()) {
+        budget_hit = true;
+        break;
+      }
+      const std::optional<ChannelKey> next = NextStep(nodes_.back());
+      if (next) {
+        Take(*next);
+      } else {
+        nodes_.pop_back();
+      }
+    }
+    ledger_.Finish(!budget_hit, boundaries_.size());
+  }
+
+ private:
+  static std::optional<ChannelKey> NextStep(const Node& node) {
+    for (const ChannelKey& c : node.backtrack) {
+      if (!Has(node.sleep, c)) return c;
+    }
+    return std::nullopt;
+  }
+
+  // Executes `t` from the top node: races first (they need the path as it is), then the child.
+  void Take(const ChannelKey& t) {
+    const std::size_t depth = nodes_.size() - 1;
+    events_.resize(depth);
+    Event event = MakeEvent(nodes_.back(), t, depth);
+    DetectRaces(event, depth, nodes_.back().segment);
+    Node& top = nodes_.back();
+    const bool timer = IsTimer(t);
+    Node child{.world = top.world, .enabled = {}, .backtrack = {}, .sleep = {}, .senders = {}, .segment = top.segment,
+               .via = Step{t, timer ? Action::kTimer : Action::kDeliver}, .trace_hash = 0};
+    child.trace_hash = ExtendHash(top.trace_hash, child.world.Apply(child.via));
+    ledger_.CountStep(timer);
+    bool sync = false;
+    child.senders = NextSenders(top.senders, child.world, t, depth, &sync);
+    if (!timer) {  // a timer commutes with nothing: nothing sleeps after it
+      for (const ChannelKey& u : top.sleep) {
+        if (!Dependent(u, t)) child.sleep.push_back(u);
+      }
+    }
+    Add(&top.sleep, t);
+    events_.push_back(std::move(event));
+    if (sync) {
+      if (!child.sleep.empty()) throw std::logic_error("source sets: a step slept across an epoch boundary");
+      child.segment = depth + 1;
+      if (options_.reduction == Reduction::kSourceSetsEpochCache && !boundaries_.insert(KeyOf(child.world, &scratch_)).second) {
+        ledger_.CountMerged();
+        return;
+      }
+    }
+    Push(std::move(child));
+  }
+
+  // `t`'s event at `depth`: whom it acts on, who sent its message, and what happens before it.
+  Event MakeEvent(const Node& node, const ChannelKey& t, std::size_t depth) const {
+    Event event{.channel = t, .sender = std::nullopt, .before = {}};
+    const std::size_t first = node.segment;
+    if (IsTimer(t)) {
+      for (std::size_t j = first; j < depth; ++j) event.before.Set(j);
+      return event;
+    }
+    if (const auto it = node.senders.find(t); it != node.senders.end() && !it->second.empty()) event.sender = it->second.front();
+    // The direct predecessors: the segment's last step at the same robot and its last timer
+    // (each happens after every earlier step dependent on it), and the sender.
+    std::optional<std::size_t> same;
+    std::optional<std::size_t> timer;
+    for (std::size_t j = depth; j-- > first && !(same && timer);) {
+      if (!same && events_[j].channel.to == t.to) same = j;
+      if (!timer && IsTimer(events_[j].channel)) timer = j;
+    }
+    for (const std::optional<std::size_t>& d : {same, timer, event.sender}) {
+      if (!d || *d < first) continue;
+      event.before.Join(events_[*d].before);
+      event.before.Set(*d);
+    }
+    return event;
+  }
+
+  // Every race of `event` (at `depth`) with an earlier step of its segment `first`..depth-1.
+  void DetectRaces(const Event& event, std::size_t depth, std::size_t first) {
+    std::vector<std::size_t> dependent;
+    DepthSet through;  // steps that happen before `event` through another step
+    for (std::size_t j = first; j < depth; ++j) {
+      if (!Dependent(events_[j].channel, event.channel)) continue;
+      dependent.push_back(j);
+      through.Join(events_[j].before);
+    }
+    if (event.sender && *event.sender >= first) {
+      through.Join(events_[*event.sender].before);
+      through.Set(*event.sender);  // sent by it: caused, not a race
+    }
+    for (const std::size_t j : dependent) {
+      if (!through.Has(j)) Reverse(j, event, depth);
+    }
+  }
+
+  // The race of the step at depth `i` with `event`: schedules at node i an initial of
+  // v = notdep(e_i).event unless one is scheduled there already.
+  void Reverse(std::size_t i, const Event& event, std::size_t depth) {
+    std::vector<std::size_t> v;  // depths of v's steps on the path (`event` at `depth`)
+    for (std::size_t j = i + 1; j < depth; ++j) {
+      if (!events_[j].before.Has(i)) v.push_back(j);
+    }
+    v.push_back(depth);
+    Node& node = nodes_[i];
+    std::optional<ChannelKey> pick;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const Event& e = v[k] == depth ? event : events_[v[k]];
+      const bool initial = std::none_of(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), [&e](std::size_t d) { return e.before.Has(d); });
+      if (!initial) continue;
+      if (Has(node.backtrack, e.channel)) return;  // a source for this reversal is scheduled already
+      if (!Has(node.enabled, e.channel)) {
+        // Only a timer that was not yet enabled at node i (e_i enabled it): not reversible.
+        if (IsTimer(e.channel)) continue;
+        throw std::logic_error("source sets: an initial of a reversal is not enabled where it is scheduled");
+      }
+      if (!pick || (Has(node.sleep, *pick) && !Has(node.sleep, e.channel))) pick = e.channel;  // prefer one awake
+    }
+    if (pick) Add(&node.backtrack, *pick);
+  }
+
+  // The senders after `t` at `depth`: its message leaves, what its receiver sent joins; ticks
+  // handed out on quiescence make `sync` true.
+  static Senders NextSenders(const Senders& parent, const World& world, const ChannelKey& t, std::size_t depth, bool* sync) {
+    Senders out = parent;
+    if (!IsTimer(t)) {
+      const auto it = out.find(t);
+      if (it == out.end() || it->second.empty()) throw std::logic_error("source sets: a delivery without a sender record");
+      it->second.erase(it->second.begin());
+      if (it->second.empty()) out.erase(it);
+    }
+    const std::vector<ChannelKey> enabled = world.Enabled();
+    for (const ChannelKey& c : enabled) {
+      std::vector<std::optional<std::size_t>>& queue = out[c];
+      const std::size_t pending = world.Pending(c);
+      if (pending < queue.size()) throw std::logic_error("source sets: a message vanished from a channel");
+      if (pending == queue.size()) continue;
+      if (c.from == messages::kDriverId) {
+        *sync = true;
+      } else if (c.from != t.to) {
+        throw std::logic_error("source sets: a robot other than the receiver sent");
+      }
+      queue.insert(queue.end(), pending - queue.size(), depth);
+    }
+    if (out.size() != enabled.size()) throw std::logic_error("source sets: a channel emptied without a delivery");
+    return out;
+  }
+
+  // A new node: a complete run when it is quiescent (or at the step limit), a sleep-set-blocked
+  // path when every enabled step sleeps, else scheduled with one step awake (deliveries first).
+  void Push(Node node) {
+    const bool limit = static_cast<std::int64_t>(nodes_.size()) >= options_.max_steps;
+    if (node.world.Quiescent() || limit) {
+      std::vector<Step> path;
+      for (std::size_t k = 1; k < nodes_.size(); ++k) path.push_back(nodes_[k].via);
+      if (!nodes_.empty()) path.push_back(node.via);
+      ledger_.CompleteRun(node.world, limit && !node.world.Quiescent(), path, node.trace_hash);
+      return;
+    }
+    node.world.Enabled(&node.enabled);
+    const std::vector<ChannelKey> timers = node.world.TimerChoices();
+    node.enabled.insert(node.enabled.end(), timers.begin(), timers.end());
+    std::sort(node.enabled.begin(), node.enabled.end());
+    std::optional<ChannelKey> first;
+    for (const ChannelKey& c : node.enabled) {
+      if (Has(node.sleep, c)) continue;
+      if (!first || (IsTimer(*first) && !IsTimer(c))) first = c;
+    }
+    if (!first) {
+      ledger_.CountSleepBlocked();
+      return;
+    }
+    node.backtrack.push_back(*first);
+    nodes_.push_back(std::move(node));
+  }
+
+  const Model& model_;
+  const ExploreOptions& options_;
+  SearchLedger ledger_;
+  std::vector<Node> nodes_;    // nodes_[k]: the state before the step at depth k
+  std::vector<Event> events_;  // events_[k]: the step taken at nodes_[k] on the current path
+  std::unordered_set<StateKey, StateKeyHash> boundaries_;  // epoch-boundary states explored
+  std::string scratch_;
+};
+
+}  // namespace
+
+void RunSourceSetSearch(const Model& model, const ExploreOptions& options, ExploreResult* result) {
+  SourceSetSearch(model, options, result).Run();
+}
+
+}  // namespace cuvtrack::network::detail
