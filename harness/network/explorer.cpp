@@ -250,14 +250,17 @@ std::string DescribeWait(const WaitEdge& w) {
          std::to_string(w.wait.peer);
 }
 
-bool IsSourceSets(Reduction r) { return r == Reduction::kSourceSets || r == Reduction::kSourceSetsEpochCache; }
+bool IsSourceSets(Reduction r) {
+  return r == Reduction::kSourceSets || r == Reduction::kSourceSetsEpochCache || r == Reduction::kSourceSetsStateCache;
+}
 
-constexpr std::array<std::pair<Reduction, std::string_view>, 5> kReductionNames{{
+constexpr std::array<std::pair<Reduction, std::string_view>, 6> kReductionNames{{
     {Reduction::kNone, "none"},
     {Reduction::kSleepSets, "sleep-sets"},
     {Reduction::kSleepSetsStateCache, "sleep-sets-cache"},
     {Reduction::kSourceSets, "source-sets"},
     {Reduction::kSourceSetsEpochCache, "source-sets-epoch-cache"},
+    {Reduction::kSourceSetsStateCache, "source-sets-cache"},
 }};
 
 }  // namespace

@@ -25,10 +25,13 @@ enum class Reduction : std::uint8_t {
   /// kSourceSets plus state matching at quiescent epoch boundaries only (where no race
   /// crosses; source_sets.cpp argues why that is sound).
   kSourceSetsEpochCache,
+  /// kSourceSets plus state matching everywhere, each state keeping a summary of its subtree
+  /// whose races with a new path are added on a match (Yang et al., SPIN 2008).
+  kSourceSetsStateCache,
 };
 
 /// The reduction's name on the command line: none, sleep-sets, sleep-sets-cache,
-/// source-sets, source-sets-epoch-cache.
+/// source-sets, source-sets-epoch-cache, source-sets-cache.
 [[nodiscard]] std::string_view ReductionName(Reduction reduction);
 
 /// The reduction named `name` (ReductionName), or nullopt.
@@ -78,7 +81,7 @@ struct ExploreResult {
   std::uint64_t schedules_run = 0;
   std::uint64_t distinct_traces = 0;
   bool complete = false;  ///< Exhaustive search covered every interleaving within the budget.
-  /// Exhaustive: distinct states stored (state cache; epoch-boundary states for
+  /// Exhaustive: distinct states stored (state caches; epoch-boundary states only for
   /// kSourceSetsEpochCache).
   std::uint64_t states = 0;
   std::uint64_t transitions = 0;  ///< Exhaustive: deliveries executed by the search.

@@ -3,7 +3,8 @@
 /// with sleep sets over the virtual network, and its sound combination with state matching.
 ///
 /// Model. A "process" is a channel: its events are the deliveries of its messages, in FIFO
-/// order; a timer step {kTimerSource, r} is an event of its own. Two events are dependent iff
+/// order; a timer step {kTimerSource, r} is an event of its own, scheduled wherever it is
+/// enabled (DPOR assumes an enabled event stays enabled until it runs; a timer does not). Two events are dependent iff
 /// they act on the same robot, or one is a timer step (a timer's enabledness reads the epoch,
 /// the robot and a budget shared by every timer). Happens-before (hb) is the transitive closure
 /// of: dependent events in path order, send -> receive (a message is sent by the step that
@@ -22,12 +23,29 @@
 /// empty (the sync step was the only message in flight, and a timer wakes everything), checked
 /// below; (3) so the subtree below a boundary state is a function of that state alone, and a
 /// second visit would explore exactly what the first did.
+///
+/// State matching everywhere (Reduction::kSourceSetsStateCache), after Yang, Chen,
+/// Gopalakrishnan and Kirby, "Efficient stateful dynamic partial order reduction" (SPIN 2008):
+/// every state keeps the summary of its explored subtree (the channels, timers included, of
+/// every step below it up to the next epoch boundary) and the sleep set it was explored with. A
+/// state met again with a sleep set that includes the stored one is not explored again; instead
+/// the races its subtree could have with the path that reached it now are added
+/// conservatively (ReplaySummary). Why that suffices: the subtree's exploration is a function of
+/// the state and its sleep set (races inside it are reversed inside it), so what the second
+/// visit would have added is only the backtrack points for races between a step of the path
+/// and a step below. A step e' below on robot X races at most with the path's last step on X
+/// (or last timer), e_last: every earlier one happens before e_last. Its reversal needs at the
+/// node before e_last an initial of v = notdep(e_last).e'; when notdep is not empty its
+/// initials are initials of v, whatever e' is; when it is empty, e' itself, which is then the
+/// head of its channel there or was caused by e_last (no race). The summary over-approximates
+/// e' (every channel below, not only the first step on X), which only adds exploration.
 
 #include <algorithm>
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <stdexcept>
+#include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
@@ -85,7 +103,26 @@ struct Node {
   std::size_t segment = 0;  // depth of the first step of this node's epoch segment
   Step via;
   std::uint64_t trace_hash = kEmptyPathHash;
+  std::vector<ChannelKey> summary;  // sorted: the channels of the steps explored below, this segment
+  std::optional<StateKey> key;      // its entry in the state cache (kSourceSetsStateCache)
 };
+
+// A state explored (or being explored) by kSourceSetsStateCache.
+struct Visited {
+  std::vector<ChannelKey> sleep;    // the sleep set it was explored with (intersected over visits)
+  std::vector<ChannelKey> summary;  // Node::summary, once complete
+  bool complete = false;            // its subtree is explored (a state on the path is not)
+};
+
+void Unite(std::vector<ChannelKey>* sorted, const std::vector<ChannelKey>& other) {
+  std::vector<ChannelKey> both;
+  std::set_union(sorted->begin(), sorted->end(), other.begin(), other.end(), std::back_inserter(both));
+  *sorted = std::move(both);
+}
+
+bool IsSubset(const std::vector<ChannelKey>& a, const std::vector<ChannelKey>& b) {
+  return std::includes(b.begin(), b.end(), a.begin(), a.end());
+}
 
 class SourceSetSearch {
  public:
@@ -94,7 +131,7 @@ class SourceSetSearch {
 
   void Run() {
     Node root{.world = model_.initial, .enabled = {}, .backtrack = {}, .sleep = {}, .senders = {}, .segment = 0, .via = {},
-              .trace_hash = kEmptyPathHash};
+              .trace_hash = kEmptyPathHash, .summary = {}, .key = std::nullopt};
     for (const ChannelKey& c : root.world.Enabled()) root.senders[c].assign(root.world.Pending(c), std::nullopt);
     Push(std::move(root));
     bool budget_hit = false;
@@ -107,10 +144,10 @@ class SourceSetSearch {
       if (next) {
         Take(*next);
       } else {
-        nodes_.pop_back();
+        Pop();
       }
     }
-    ledger_.Finish(!budget_hit, boundaries_.size());
+    ledger_.Finish(!budget_hit, boundaries_.size() + visited_.size());
   }
 
  private:
@@ -119,6 +156,19 @@ class SourceSetSearch {
       if (!Has(node.sleep, c)) return c;
     }
     return std::nullopt;
+  }
+
+  // The top node's subtree is explored: its summary is stored and joins its parent's, unless a
+  // boundary lies between them (no race crosses one).
+  void Pop() {
+    Node& done = nodes_.back();
+    if (done.key) {
+      Visited& v = visited_.at(*done.key);
+      v.summary = done.summary;
+      v.complete = true;
+    }
+    if (nodes_.size() >= 2 && nodes_[nodes_.size() - 2].segment == done.segment) Unite(&nodes_[nodes_.size() - 2].summary, done.summary);
+    nodes_.pop_back();
   }
 
   // Executes `t` from the top node: races first (they need the path as it is), then the child.
@@ -130,7 +180,7 @@ class SourceSetSearch {
     Node& top = nodes_.back();
     const bool timer = IsTimer(t);
     Node child{.world = top.world, .enabled = {}, .backtrack = {}, .sleep = {}, .senders = {}, .segment = top.segment,
-               .via = Step{t, timer ? Action::kTimer : Action::kDeliver}, .trace_hash = 0};
+               .via = Step{t, timer ? Action::kTimer : Action::kDeliver}, .trace_hash = 0, .summary = {}, .key = std::nullopt};
     child.trace_hash = ExtendHash(top.trace_hash, child.world.Apply(child.via));
     ledger_.CountStep(timer);
     bool sync = false;
@@ -141,16 +191,78 @@ class SourceSetSearch {
       }
     }
     Add(&top.sleep, t);
+    Add(&top.summary, t);
     events_.push_back(std::move(event));
     if (sync) {
       if (!child.sleep.empty()) throw std::logic_error("source sets: a step slept across an epoch boundary");
       child.segment = depth + 1;
-      if (options_.reduction == Reduction::kSourceSetsEpochCache && !boundaries_.insert(KeyOf(child.world, &scratch_)).second) {
+      if (options_.reduction != Reduction::kSourceSets && !boundaries_.insert(KeyOf(child.world, &scratch_)).second) {
         ledger_.CountMerged();
         return;
       }
+    } else if (options_.reduction == Reduction::kSourceSetsStateCache && Matched(&child, depth + 1)) {
+      ledger_.CountMerged();
+      return;
     }
     Push(std::move(child));
+  }
+
+  // kSourceSetsStateCache: true when `child` (at `depth`) was explored with a sleep set it
+  // includes; then its summary's races with the path are added. Else it gets its cache entry.
+  bool Matched(Node* child, std::size_t depth) {
+    const StateKey key = KeyOf(child->world, &scratch_);
+    const auto [it, inserted] = visited_.try_emplace(key, Visited{.sleep = child->sleep, .summary = {}, .complete = false});
+    Visited& v = it->second;
+    if (!inserted && v.complete && IsSubset(v.sleep, child->sleep)) {
+      Unite(&nodes_.back().summary, v.summary);
+      ReplaySummary(v.summary, depth);
+      return true;
+    }
+    if (!inserted) {  // explored again, with less asleep
+      std::vector<ChannelKey> both;
+      std::set_intersection(v.sleep.begin(), v.sleep.end(), child->sleep.begin(), child->sleep.end(), std::back_inserter(both));
+      v.sleep = std::move(both);
+    }
+    if (child->world.Quiescent()) v.complete = true;  // a final state: nothing below it
+    child->key = key;
+    return false;
+  }
+
+  // The races a matched state's subtree (its summary) may have with the path's steps before
+  // `depth`, scheduled conservatively (the file comment argues why).
+  void ReplaySummary(const std::vector<ChannelKey>& summary, std::size_t depth) {
+    const std::size_t first = nodes_.back().segment;
+    for (const ChannelKey& c : summary) {
+      std::optional<std::size_t> last;  // the path's last step dependent on a step of channel c
+      for (std::size_t j = depth; j-- > first && !last;) {
+        if (Dependent(events_[j].channel, c)) last = j;
+      }
+      if (!last) continue;
+      std::vector<std::size_t> notdep;
+      for (std::size_t j = *last + 1; j < depth; ++j) {
+        if (!events_[j].before.Has(*last)) notdep.push_back(j);
+      }
+      Node& node = nodes_[*last];
+      if (!notdep.empty()) {
+        ScheduleInitial(&node, notdep);
+      } else if (Has(node.enabled, c)) {
+        Add(&node.backtrack, c);
+      }
+    }
+  }
+
+  // Schedules at `node` an initial of the path's steps at `depths` unless one is scheduled.
+  void ScheduleInitial(Node* node, const std::vector<std::size_t>& depths) {
+    std::optional<ChannelKey> pick;
+    for (std::size_t k = 0; k < depths.size(); ++k) {
+      const Event& e = events_[depths[k]];
+      const bool initial = std::none_of(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(k), [&e](std::size_t d) { return e.before.Has(d); });
+      if (!initial) continue;
+      if (Has(node->backtrack, e.channel)) return;
+      if (!Has(node->enabled, e.channel)) throw std::logic_error("source sets: an initial of a reversal is not enabled where it is scheduled");
+      if (!pick || (Has(node->sleep, *pick) && !Has(node->sleep, e.channel))) pick = e.channel;
+    }
+    if (pick) Add(&node->backtrack, *pick);
   }
 
   // `t`'s event at `depth`: whom it acts on, who sent its message, and what happens before it.
@@ -273,6 +385,12 @@ class SourceSetSearch {
       return;
     }
     node.backtrack.push_back(*first);
+    // Every awake timer too: a timer is disabled by steps it is dependent on (its robot
+    // finishing, quiescence, another timer spending the budget) without ever meeting them in a
+    // race, so a search that waited for races to schedule it would never fire it at all.
+    for (const ChannelKey& c : node.enabled) {
+      if (IsTimer(c) && !Has(node.sleep, c)) Add(&node.backtrack, c);
+    }
     nodes_.push_back(std::move(node));
   }
 
@@ -282,6 +400,7 @@ class SourceSetSearch {
   std::vector<Node> nodes_;    // nodes_[k]: the state before the step at depth k
   std::vector<Event> events_;  // events_[k]: the step taken at nodes_[k] on the current path
   std::unordered_set<StateKey, StateKeyHash> boundaries_;  // epoch-boundary states explored
+  std::unordered_map<StateKey, Visited, StateKeyHash> visited_;  // kSourceSetsStateCache
   std::string scratch_;
 };
 

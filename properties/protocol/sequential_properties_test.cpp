@@ -58,6 +58,7 @@ struct Reached {
   std::set<std::string> failures;
   std::uint64_t runs = 0;
   std::uint64_t states = 0;  ///< Distinct states the state cache stored.
+  std::uint64_t traces = 0;  ///< Mazurkiewicz traces of the complete runs.
 };
 
 // Every state reachable from the initial one by deliveries, the initial state left out
@@ -100,12 +101,14 @@ std::optional<Reached> ReachExhaustively(const network::Model& base, network::Re
   options.max_deliveries = max_deliveries;
   options.shrink = false;
   options.max_reports = 1000;
+  options.count_traces = reduction == network::Reduction::kNone;
   const network::ExploreResult result = network::Explore(model, options);
   if (!result.complete) return std::nullopt;
   for (const network::Report& r : result.deadlocks) reached.failures.insert(r.detail);
   for (const network::Report& r : result.violations) reached.failures.insert(r.detail);
   reached.runs = result.schedules_run;
   reached.states = result.states;
+  reached.traces = result.trace_classes;
   return reached;
 }
 
@@ -114,7 +117,10 @@ std::optional<Reached> ReachExhaustively(const network::Model& base, network::Re
 // sets alone (teams of up to 4, where a state is met again with a different sleep set), and
 // sleep sets the same as plain enumeration where the team is small enough to
 // enumerate, which must run exactly as many complete interleavings as CountInterleavings
-// counts by memoized path counting. Teams too large for sleep sets alone are discarded.
+// counts by memoized path counting. Source-set DPOR, alone and with state matching (subtree
+// summaries), reaches the same final states and failures as sleep sets; alone it runs one
+// complete run per Mazurkiewicz trace, as sleep sets do, and on enumerable teams exactly as
+// many as plain enumeration has traces. Teams too large for sleep sets alone are discarded.
 RC_GTEST_PROP(SequentialProperties, ReductionsReachEveryFinalState, ()) {
   const ExchangeSets sets = *GenExchangeSets(2, 4);
   const Protocol protocol = *rc::gen::element(Protocol::kSequential, Protocol::kSequentialPaper, Protocol::kNaiveBlocking);
@@ -127,6 +133,15 @@ RC_GTEST_PROP(SequentialProperties, ReductionsReachEveryFinalState, ()) {
   RC_ASSERT(cache->failures == sleep->failures);
   const std::optional<std::set<std::string>> reachable = ReachableStates(base, 100'000);
   if (reachable) RC_ASSERT(cache->states == reachable->size());
+  const std::optional<Reached> source = ReachExhaustively(base, network::Reduction::kSourceSets, 3'000'000);
+  if (!source) RC_FAIL("source sets did not finish where sleep sets alone did");
+  RC_ASSERT(source->finals == sleep->finals);
+  RC_ASSERT(source->failures == sleep->failures);
+  RC_ASSERT(source->runs == sleep->runs);
+  const std::optional<Reached> stateful = ReachExhaustively(base, network::Reduction::kSourceSetsStateCache, 3'000'000);
+  if (!stateful) RC_FAIL("source sets with state matching did not finish where sleep sets alone did");
+  RC_ASSERT(stateful->finals == sleep->finals);
+  RC_ASSERT(stateful->failures == sleep->failures);
   const double interleavings = network::CountInterleavings(base);
   const bool enumerable = interleavings <= 20'000.0;
   if (enumerable) {
@@ -136,6 +151,7 @@ RC_GTEST_PROP(SequentialProperties, ReductionsReachEveryFinalState, ()) {
     RC_ASSERT(sleep->finals == all->finals);
     RC_ASSERT(sleep->failures == all->failures);
     RC_ASSERT(sleep->runs <= all->runs);
+    RC_ASSERT(source->runs == all->traces);
   }
   RC_TAG(std::to_string(sets.sets.size()) + " robots" + (enumerable ? ", enumerated" : ""));
 }

@@ -62,6 +62,11 @@ TEST(SourceSetsTest, OneRunPerTraceAndEveryOutcomeOfPlainEnumeration) {
   EXPECT_EQ(sleep.result.trace_classes, all.result.trace_classes);
   EXPECT_LT(source.result.transitions, sleep.result.transitions);
   EXPECT_LE(source.result.sleep_blocked, sleep.result.sleep_blocked);
+  const Outcome cached = Search(model, Reduction::kSourceSetsStateCache);
+  ASSERT_TRUE(cached.result.complete);
+  EXPECT_EQ(cached.finals, all.finals);
+  EXPECT_EQ(cached.failures, all.failures);
+  EXPECT_LT(cached.result.transitions, source.result.transitions);
 }
 
 // Without a driver there is no epoch boundary: the epoch cache stores nothing and changes nothing.
@@ -79,7 +84,7 @@ TEST(SourceSetsTest, EpochCacheIsSourceSetsWithoutEpochs) {
 
 TEST(SourceSetsTest, ReductionNamesRoundTrip) {
   for (const Reduction r : {Reduction::kNone, Reduction::kSleepSets, Reduction::kSleepSetsStateCache, Reduction::kSourceSets,
-                            Reduction::kSourceSetsEpochCache}) {
+                            Reduction::kSourceSetsEpochCache, Reduction::kSourceSetsStateCache}) {
     EXPECT_EQ(ReductionFromName(ReductionName(r)), r);
   }
   EXPECT_FALSE(ReductionFromName("dpor").has_value());

@@ -17,9 +17,11 @@ SimScenario Timers(int choices) {
   return s;
 }
 
-network::ExploreResult Exhaustive(const SimScenario& s, robot::SeededBug bug = robot::SeededBug::kNone) {
+network::ExploreResult Exhaustive(const SimScenario& s, robot::SeededBug bug = robot::SeededBug::kNone,
+                                  network::Reduction reduction = network::Reduction::kSleepSetsStateCache) {
   network::ExploreOptions options;
   options.strategy = network::Strategy::kExhaustive;
+  options.reduction = reduction;
   options.schedules = 1'000'000;
   return network::Explore(BuildClosedLoopModel(s, std::nullopt, {}, bug), options);
 }
@@ -46,6 +48,21 @@ TEST(TimerChoices, FindARobotThatEndsCollectionOnAnyTimer) {
   ASSERT_FALSE(found.violations.empty());
   EXPECT_EQ(found.violations[0].property, "epochs_progress");
   EXPECT_NE(found.violations[0].detail.find("went unheard"), std::string::npos) << found.violations[0].detail;
+}
+
+// Source-set DPOR must place timers as sleep sets do: a timer is disabled by the steps it
+// depends on without racing with them, so a search that scheduled timers by races alone
+// would never fire one and miss this robot.
+TEST(TimerChoices, SourceSetsFindTheRobotThatEndsCollectionOnAnyTimer) {
+  for (const network::Reduction r : {network::Reduction::kSourceSetsEpochCache, network::Reduction::kSourceSetsStateCache}) {
+    const network::ExploreResult clean = Exhaustive(Timers(1), robot::SeededBug::kNone, r);
+    EXPECT_TRUE(clean.complete);
+    EXPECT_TRUE(clean.violations.empty()) << network::ReductionName(r);
+    EXPECT_GT(clean.timer_steps, 0u) << network::ReductionName(r);
+    const network::ExploreResult found = Exhaustive(Timers(1), robot::SeededBug::kTimerClosesCollection, r);
+    ASSERT_FALSE(found.violations.empty()) << network::ReductionName(r);
+    EXPECT_EQ(found.violations[0].property, "epochs_progress");
+  }
 }
 
 }  // namespace
