@@ -35,7 +35,8 @@ constexpr const char* kFooter = R"(Strategies:
   lockstep    rounds; messages of round k are delivered in round k+1 in (from, to) order; one run
   random      uniformly random delivery order, seeds derived from --seed; --schedules runs
   pct         probabilistic concurrency testing (Burckhardt et al. 2010), bug depth --depth
-  exhaustive  every delivery order up to commuting deliveries (--reduction); --schedules is
+  exhaustive  every delivery order up to commuting deliveries (sleep sets + state caching,
+              or --reduction); --schedules is
               the budget; "complete": true when nothing was cut off
 
 Reductions (exhaustive; --reduction NAME):
@@ -349,7 +350,7 @@ void AddExploreCommand(CLI::App& app, CommandResult& result) {
   explore->add_option("--faults", options->faults, "Faults, e.g. drop=0.05,dup=0.01,delay=0.2,partition=1+2@3-5,crash=4@2[,seed=N]")->type_name("SPEC");
   explore->add_option("--trace-out", options->trace_out, "Write the trace of every failing run into this directory")->type_name("DIR");
   explore->add_option("--reduction", options->reduction,
-                      "Exhaustive: none, sleep-sets, sleep-sets-cache (default), source-sets, source-sets-epoch-cache or source-sets-cache")
+                      "Exhaustive: none, sleep-sets, sleep-sets-cache, source-sets, source-sets-epoch-cache or source-sets-cache; default sleep-sets-cache")
       ->type_name("NAME");
   explore->add_flag("--count-traces", options->count_traces, "Exhaustive: count the Mazurkiewicz traces of the complete runs");
   explore->add_flag("--json", options->json, "Print one JSON object instead of the summary");

@@ -36,9 +36,11 @@
 /// and a step below. A step e' below on robot X races at most with the path's last step on X
 /// (or last timer), e_last: every earlier one happens before e_last. Its reversal needs at the
 /// node before e_last an initial of v = notdep(e_last).e'; when notdep is not empty its
-/// initials are initials of v, whatever e' is; when it is empty, e' itself, which is then the
-/// head of its channel there or was caused by e_last (no race). The summary over-approximates
-/// e' (every channel below, not only the first step on X), which only adds exploration.
+/// initials are initials of v, whatever e' is; when it is empty, v lies below the match and
+/// starts with e' or with steps below that do not depend on e_last, each the head of a channel
+/// of the summary in flight before e_last: all of those are scheduled. The summary
+/// over-approximates e' (every channel below, not only the first step on X), which only adds
+/// exploration.
 
 #include <algorithm>
 #include <cstdint>
@@ -245,8 +247,13 @@ class SourceSetSearch {
       Node& node = nodes_[*last];
       if (!notdep.empty()) {
         ScheduleInitial(&node, notdep);
-      } else if (Has(node.enabled, c)) {
-        Add(&node.backtrack, c);
+        continue;
+      }
+      // v lies below the match: its initials are e' or steps below that do not depend on
+      // e_last, all heads of channels in flight at the node. Which of them v starts with is not
+      // known here, so every such channel of the summary is scheduled.
+      for (const ChannelKey& d : summary) {
+        if ((d == c || !Dependent(d, events_[*last].channel)) && Has(node.enabled, d)) Add(&node.backtrack, d);
       }
     }
   }

@@ -133,12 +133,12 @@ RC_GTEST_PROP(SequentialProperties, ReductionsReachEveryFinalState, ()) {
   RC_ASSERT(cache->failures == sleep->failures);
   const std::optional<std::set<std::string>> reachable = ReachableStates(base, 100'000);
   if (reachable) RC_ASSERT(cache->states == reachable->size());
-  const std::optional<Reached> source = ReachExhaustively(base, network::Reduction::kSourceSets, 3'000'000);
+  const std::optional<Reached> source = ReachExhaustively(base, network::Reduction::kSourceSets, 300'000);
   if (!source) RC_FAIL("source sets did not finish where sleep sets alone did");
   RC_ASSERT(source->finals == sleep->finals);
   RC_ASSERT(source->failures == sleep->failures);
   RC_ASSERT(source->runs == sleep->runs);
-  const std::optional<Reached> stateful = ReachExhaustively(base, network::Reduction::kSourceSetsStateCache, 3'000'000);
+  const std::optional<Reached> stateful = ReachExhaustively(base, network::Reduction::kSourceSetsStateCache, 300'000);
   if (!stateful) RC_FAIL("source sets with state matching did not finish where sleep sets alone did");
   RC_ASSERT(stateful->finals == sleep->finals);
   RC_ASSERT(stateful->failures == sleep->failures);

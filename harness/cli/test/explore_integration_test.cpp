@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <unistd.h>
@@ -49,6 +50,26 @@ TEST(ExploreIntegration, ShippedSequentialProtocolPassesCompleteExhaustiveSearch
   EXPECT_TRUE(doc["violations"].empty());
   EXPECT_TRUE(doc["deadlocks"].empty());
   EXPECT_EQ(doc["properties"], nlohmann::json({"deadlock_free", "exchange_complete"}));
+}
+
+// --reduction selects the exhaustive search's reduction, and the JSON names it; the default is
+// sleep sets with state matching, and source sets with state matching explore fewer steps.
+TEST(ExploreIntegration, ReductionIsSelectableAndNamed) {
+  std::map<std::string, std::uint64_t> transitions;
+  for (const std::string name : {"", "sleep-sets-cache", "source-sets-cache"}) {
+    std::vector<std::string> args{"explore", Scenario("deadlock_sequential.json"), "--strategy", "exhaustive", "--json"};
+    if (!name.empty()) args.insert(args.end(), {"--reduction", name});
+    const ProcessResult r = Cuv(args);
+    ASSERT_EQ(r.exit_code, 0) << name << r.out << r.err;
+    const nlohmann::json doc = nlohmann::json::parse(r.out);
+    EXPECT_EQ(doc["complete"], true) << name;
+    EXPECT_EQ(doc["reduction"], name.empty() ? "sleep-sets-cache" : name);
+    transitions[name] = doc["transitions"].get<std::uint64_t>();
+  }
+  EXPECT_EQ(transitions[""], transitions["sleep-sets-cache"]);
+  EXPECT_LT(transitions["source-sets-cache"], transitions["sleep-sets-cache"]);
+  ExpectOneErrorLine(Cuv({"explore", Scenario("deadlock_sequential.json"), "--strategy", "exhaustive", "--reduction", "dpor"}),
+                     "--reduction");
 }
 
 TEST(ExploreIntegration, PrintedAlgorithm7DeadlocksOnTheSameRobots) {

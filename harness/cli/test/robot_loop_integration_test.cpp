@@ -75,6 +75,7 @@ TEST(RobotLoopIntegration, RobotLoopPassesRandomAndPctSchedules) {
 TEST(RobotLoopIntegration, ThreeRobotsOverTwoEpochsPassCompleteExhaustiveSearch) {
   const nlohmann::json doc = Explore("robot_loop_exhaustive.json", "exhaustive", "1000000");
   EXPECT_EQ(doc["complete"], true);
+  EXPECT_EQ(doc["reduction"], "sleep-sets-cache");
   EXPECT_GT(doc["states"].get<int>(), 1000);
   EXPECT_TRUE(doc["violations"].empty());
   EXPECT_TRUE(doc["deadlocks"].empty());

@@ -71,15 +71,31 @@ TEST(SourceSetsTest, OneRunPerTraceAndEveryOutcomeOfPlainEnumeration) {
 
 // Without a driver there is no epoch boundary: the epoch cache stores nothing and changes nothing.
 TEST(SourceSetsTest, EpochCacheIsSourceSetsWithoutEpochs) {
-  const Model model = BuildModel(testing::LineScenario("sequential", {{0, 2}, {0, 1}, {1, 2, 3}, {0, 3}}));
+  const Model model = BuildModel(testing::LineScenario("sequential", {{0, 1, 2}, {0, 1, 2}, {1, 2}}));
   const Outcome source = Search(model, Reduction::kSourceSets);
   const Outcome cached = Search(model, Reduction::kSourceSetsEpochCache);
   EXPECT_TRUE(cached.result.complete);
+  EXPECT_GT(cached.result.schedules_run, 1u);  // more than one trace, or nothing is compared
   EXPECT_EQ(cached.result.states, 0u);
   EXPECT_EQ(cached.result.schedules_run, source.result.schedules_run);
   EXPECT_EQ(cached.result.transitions, source.result.transitions);
   EXPECT_EQ(cached.finals, source.finals);
   EXPECT_TRUE(cached.failures.empty());
+}
+
+// A team on which state matching with a summary replay that scheduled only the racing
+// channel itself (not the other steps below the match that a reversal may start with) missed
+// two of the naive protocol's deadlocks (found by ReductionsReachEveryFinalState).
+TEST(SourceSetsTest, StateMatchingKeepsEveryDeadlockOfAnAsymmetricTeam) {
+  for (const char* protocol : {"naive_blocking", "sequential_paper"}) {
+    const Model model = BuildModel(testing::LineScenario(protocol, {{0, 3}, {1, 2, 0, 3}, {2, 0, 3}, {1, 2, 0, 3}}));
+    const Outcome sleep = Search(model, Reduction::kSleepSetsStateCache);
+    const Outcome cached = Search(model, Reduction::kSourceSetsStateCache);
+    ASSERT_TRUE(cached.result.complete);
+    EXPECT_FALSE(sleep.failures.empty()) << protocol;
+    EXPECT_EQ(cached.failures, sleep.failures) << protocol;
+    EXPECT_EQ(cached.finals, sleep.finals) << protocol;
+  }
 }
 
 TEST(SourceSetsTest, ReductionNamesRoundTrip) {
