@@ -80,7 +80,17 @@ TEST(RobotLoopIntegration, RobotLoopPassesRandomAndPctSchedules) {
   }
 }
 
+// The two searches below are the slowest tests under the sanitizers (about 30 and 75 s there,
+// from `cuv` under ASan): they run in the Release stage only, and the sanitizer stage covers the
+// same code paths in the explorer and shrinking tests of network_test and sim_test.
+#if defined(CUVTRACK_SANITIZED)
+#define CUVTRACK_RELEASE_ONLY() GTEST_SKIP() << "Release stage only (CI time): the same claim runs there"
+#else
+#define CUVTRACK_RELEASE_ONLY() static_cast<void>(0)
+#endif
+
 TEST(RobotLoopIntegration, ThreeRobotsOverTwoEpochsPassCompleteExhaustiveSearch) {
+  CUVTRACK_RELEASE_ONLY();
   const nlohmann::json doc = Explore("robot_loop_exhaustive.json", "exhaustive", "1000000");
   EXPECT_EQ(doc["complete"], true);
   EXPECT_EQ(doc["reduction"], "sleep-sets-cache");
@@ -110,6 +120,7 @@ TEST(RobotLoopIntegration, RobotLoopFaultsPassesRandomFaultSchedules) {
 // The protocol as printed (timeout "wait") under rare drops: exit 1, and every deadlock's
 // shrunk schedule needs exactly one fault, the dropped message it names.
 TEST(RobotLoopIntegration, ThePaperProtocolAsPrintedDeadlocksUnderOneDrop) {
+  CUVTRACK_RELEASE_ONLY();
   const nlohmann::json doc = Explore("robot_loop_paper_drop.json", "random", "2", 1);
   ASSERT_FALSE(doc["deadlocks"].empty()) << doc.dump();
   for (const nlohmann::json& d : doc["deadlocks"]) {
