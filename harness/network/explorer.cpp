@@ -207,10 +207,7 @@ class ExhaustiveSearch {
   void Push(Frame frame) {
     const bool limit = static_cast<std::int64_t>(stack_.size()) >= options_.max_steps;
     if (frame.world.Quiescent() || limit) {
-      std::vector<Step> path;
-      for (std::size_t k = 1; k < stack_.size(); ++k) path.push_back(stack_[k].via);
-      if (!stack_.empty()) path.push_back(frame.via);
-      ledger_.CompleteRun(frame.world, limit && !frame.world.Quiescent(), path, frame.trace_hash);
+      ledger_.CompleteRun(frame.world, limit && !frame.world.Quiescent(), detail::PathThrough(stack_, frame.via), frame.trace_hash);
       return;
     }
     frame.world.Enabled(&frame.enabled);

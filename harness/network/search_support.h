@@ -106,4 +106,14 @@ class SearchLedger {
 /// state matching at quiescent epoch boundaries (source_sets.cpp).
 void RunSourceSetSearch(const Model& model, const ExploreOptions& options, ExploreResult* result);
 
+/// The steps from the root of a depth-first `stack` (whose entries hold the step that reached
+/// them in `via`; the root's is empty) through `last`, the step to the node being pushed.
+template <typename Node>
+[[nodiscard]] std::vector<Step> PathThrough(const std::vector<Node>& stack, const Step& last) {
+  std::vector<Step> path;
+  for (std::size_t k = 1; k < stack.size(); ++k) path.push_back(stack[k].via);
+  if (!stack.empty()) path.push_back(last);
+  return path;
+}
+
 }  // namespace cuvtrack::network::detail

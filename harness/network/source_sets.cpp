@@ -372,10 +372,7 @@ class SourceSetSearch {
   void Push(Node node) {
     const bool limit = static_cast<std::int64_t>(nodes_.size()) >= options_.max_steps;
     if (node.world.Quiescent() || limit) {
-      std::vector<Step> path;
-      for (std::size_t k = 1; k < nodes_.size(); ++k) path.push_back(nodes_[k].via);
-      if (!nodes_.empty()) path.push_back(node.via);
-      ledger_.CompleteRun(node.world, limit && !node.world.Quiescent(), path, node.trace_hash);
+      ledger_.CompleteRun(node.world, limit && !node.world.Quiescent(), detail::PathThrough(nodes_, node.via), node.trace_hash);
       return;
     }
     node.world.Enabled(&node.enabled);
