@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "core/phd/exact_sum.h"
 
@@ -130,20 +132,88 @@ TargetEstimate WindowEstimate(const ParticleGrid& grid, std::span<const double> 
   return mean.Estimate();
 }
 
-std::vector<TargetEstimate> LocalMaxima(const ParticleGrid& grid, std::span<const double> weights, const ExtractionParams& params) {
+// The vertex offset, in cells, of the parabola through ln w at the cells (column, row) − step,
+// (column, row) and + step; nullopt when a cell is off the grid or empty, or the three do not
+// curve downwards. |offset| ≤ ½ when the middle cell is the heaviest.
+std::optional<double> LogQuadraticOffset(const ParticleGrid& grid, std::span<const double> weights, int column, int row,
+                                         int step_column, int step_row) {
+  const int c_lo = column - step_column, r_lo = row - step_row, c_hi = column + step_column, r_hi = row + step_row;
+  if (!grid.InGrid(c_lo, r_lo) || !grid.InGrid(c_hi, r_hi)) return std::nullopt;
+  const double lo = weights[static_cast<std::size_t>(grid.Id(c_lo, r_lo))];
+  const double mid = weights[static_cast<std::size_t>(grid.Id(column, row))];
+  const double hi = weights[static_cast<std::size_t>(grid.Id(c_hi, r_hi))];
+  if (!(lo > 0.0) || !(mid > 0.0) || !(hi > 0.0)) return std::nullopt;
+  const double l_lo = std::log(lo), l_mid = std::log(mid), l_hi = std::log(hi);
+  const double curvature = l_lo - 2.0 * l_mid + l_hi;
+  if (!(curvature < 0.0)) return std::nullopt;
+  return std::clamp((l_lo - l_hi) / (2.0 * curvature), -0.5, 0.5);
+}
+
+// The peak's sub-cell position (PeakPosition::kLogQuadratic), each axis falling back to the
+// window mean's coordinate.
+Vec2 LogQuadraticPosition(const ParticleGrid& grid, std::span<const double> weights, int id, const Vec2& window_mean) {
+  const int c = grid.Column(id), r = grid.Row(id);
+  const Vec2 centre = grid.Position(id);
+  const double h = grid.resolution();
+  const std::optional<double> dx = LogQuadraticOffset(grid, weights, c, r, 1, 0);
+  const std::optional<double> dy = LogQuadraticOffset(grid, weights, c, r, 0, 1);
+  return {dx ? centre.x() + h * *dx : window_mean.x(), dy ? centre.y() + h * *dy : window_mean.y()};
+}
+
+// The cells whose window of half-width k holds one of `previous` (a previous estimate's cell
+// within k columns and k rows), as one flag per particle; empty when nothing is held.
+std::vector<char> HeldCells(const ParticleGrid& grid, std::span<const Vec2> previous, int k) {
+  std::vector<char> held;
+  if (previous.empty()) return held;
+  held.assign(static_cast<std::size_t>(grid.size()), 0);
+  for (const Vec2& x : previous) {
+    const std::optional<int> cell = grid.Locate(x);
+    if (!cell) continue;
+    const Window around = WindowAround(grid, *cell, k);
+    for (int row = around.row_lo; row <= around.row_hi; ++row) {
+      for (int column = around.column_lo; column <= around.column_hi; ++column) held[static_cast<std::size_t>(grid.Id(column, row))] = 1;
+    }
+  }
+  return held;
+}
+
+// The peak test's threshold at `id`: the hold threshold where a previous estimate is held,
+// else the window-mass or cell-weight threshold.
+double ThresholdAt(const ExtractionParams& params, const std::vector<char>& held, int id) {
+  if (params.hold_threshold && !held.empty() && held[static_cast<std::size_t>(id)] != 0) return *params.hold_threshold;
+  return params.cell_weight_threshold.value_or(params.window_mass_threshold);
+}
+
+std::vector<TargetEstimate> LocalMaxima(const ParticleGrid& grid, std::span<const double> weights, const ExtractionParams& params,
+                                        std::span<const Vec2> previous) {
+  const std::vector<char> held = params.hold_threshold ? HeldCells(grid, previous, params.window_half_width) : std::vector<char>{};
+  const bool on_cell = params.cell_weight_threshold.has_value();
   std::vector<TargetEstimate> estimates;
   for (int id = 0; id < grid.size(); ++id) {
     const double w = weights[static_cast<std::size_t>(id)];
     if (!(w > 0.0)) continue;
+    const double threshold = ThresholdAt(params, held, id);
+    if (on_cell && w < threshold) continue;
     const Window window = WindowAround(grid, id, params.window_half_width);
     // A window maximum's window holds at most cells · w_p, and rounding is monotone, so
     // fl(cells · w_p) < threshold rules the particle out exactly, without summing.
-    if (static_cast<double>(window.cells()) * w < params.window_mass_threshold) continue;
+    if (!on_cell && static_cast<double>(window.cells()) * w < threshold) continue;
     if (!IsWindowMaximum(grid, weights, id, window)) continue;
     TargetEstimate e = WindowEstimate(grid, weights, window);
-    if (e.mass >= params.window_mass_threshold) estimates.push_back(e);
+    if (!on_cell && e.mass < threshold) continue;
+    if (params.position == PeakPosition::kLogQuadratic) e.position = LogQuadraticPosition(grid, weights, id, e.position);
+    const double n = params.targets_per_peak == TargetsPerPeak::kRoundedMass
+                         ? std::max(1.0, std::round(WindowEstimate(grid, weights, WindowAround(grid, id, 1)).mass))
+                         : 1.0;
+    for (double k = 0.0; k < n; k += 1.0) estimates.push_back({e.position, e.mass / n});
   }
   return estimates;
+}
+
+void CheckThreshold(const std::optional<double>& threshold, const char* name) {
+  if (threshold && (!std::isfinite(*threshold) || !(*threshold > 0.0))) {
+    throw std::invalid_argument(std::string("ExtractionParams: ") + name + " must be finite and > 0");
+  }
 }
 
 }  // namespace
@@ -153,7 +223,7 @@ std::string_view ExtractionMethodName(ExtractionMethod method) {
 }
 
 std::vector<TargetEstimate> ExtractTargets(const ParticleGrid& grid, std::span<const double> weights,
-                                           const ExtractionParams& params) {
+                                           const ExtractionParams& params, std::span<const Vec2> previous) {
   if (weights.size() != static_cast<std::size_t>(grid.size())) {
     throw std::invalid_argument("ExtractTargets: weights must hold one weight per particle");
   }
@@ -164,13 +234,16 @@ std::vector<TargetEstimate> ExtractTargets(const ParticleGrid& grid, std::span<c
   if (!std::isfinite(params.window_mass_threshold) || !(params.window_mass_threshold > 0.0)) {
     throw std::invalid_argument("ExtractionParams: window_mass_threshold must be finite and > 0");
   }
-  return params.method == ExtractionMethod::kLocalMaxima ? LocalMaxima(grid, weights, params) : RoundedMass(grid, weights, params);
+  CheckThreshold(params.cell_weight_threshold, "cell_weight_threshold");
+  CheckThreshold(params.hold_threshold, "hold_threshold");
+  return params.method == ExtractionMethod::kLocalMaxima ? LocalMaxima(grid, weights, params, previous)
+                                                         : RoundedMass(grid, weights, params);
 }
 
 std::vector<Vec2> ExtractTargetPositions(const ParticleGrid& grid, std::span<const double> weights,
-                                         const ExtractionParams& params) {
+                                         const ExtractionParams& params, std::span<const Vec2> previous) {
   std::vector<Vec2> positions;
-  for (const TargetEstimate& e : ExtractTargets(grid, weights, params)) positions.push_back(e.position);
+  for (const TargetEstimate& e : ExtractTargets(grid, weights, params, previous)) positions.push_back(e.position);
   return positions;
 }
 

@@ -3,6 +3,7 @@
 /// Target-state extraction from the particle PHD, for OSPA: two rules, chosen by
 /// ExtractionParams::method.
 
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -20,6 +21,29 @@ enum class ExtractionMethod {
   kRoundedMass,
 };
 
+/// Where a local-maxima peak's estimate is placed.
+enum class PeakPosition {
+  /// The window's weighted mean Σ w_j x_j / Σ w_j (the default).
+  kWindowMean,
+  /// An option (ours): the vertex of the parabola through ln w at the peak cell and its two
+  /// neighbours, per axis (exact when the mass is a sampled Gaussian, which the product of
+  /// many scans' likelihoods around a static target is), so a mass that has collapsed onto a
+  /// few cells still gives a sub-cell position.
+  kLogQuadratic,
+};
+
+/// How many targets a local-maxima peak stands for.
+enum class TargetsPerPeak {
+  /// One (the lineage's rule; the default).
+  kOne,
+  /// An option (ours): n = max(1, round(M₁(p))), M₁ the mass of the 3 × 3 cells around the
+  /// peak rounded (half away from zero), so two targets within a cell of each other, whose
+  /// mass makes one peak of about 2, are two estimates (n copies of the peak's estimate, each
+  /// with mass M(p) / n). The inner 3 × 3, not the window: a neighbour's mass at the window's
+  /// edge would count twice, once in each peak's window.
+  kRoundedMass,
+};
+
 /// "local_maxima" or "rounded_mass".
 [[nodiscard]] std::string_view ExtractionMethodName(ExtractionMethod method);
 
@@ -34,6 +58,19 @@ struct ExtractionParams {
   /// mass is the expected number of targets in it, and 0.5 is where rounding that count, the
   /// kRoundedMass rule applied to one window, gives one target).
   double window_mass_threshold = 0.5;
+  /// kLocalMaxima, an option (off by default): when set, the peak test is the peak cell's own
+  /// weight, w_p ≥ cell_weight_threshold, instead of the window mass (the per-cell test of the
+  /// lineage's peak search; the window mass is then reported but not tested).
+  std::optional<double> cell_weight_threshold;
+  /// kLocalMaxima, an option (off by default; ours, not the paper's: it gives the extraction a
+  /// memory of one step): a peak whose window holds one of the `previous` estimates passed to
+  /// ExtractTargets is tested against hold_threshold instead of the threshold above (window mass
+  /// or cell weight), so a found target survives a step whose misses shrank its mass.
+  std::optional<double> hold_threshold;
+  /// kLocalMaxima: where the estimate is placed. Default kWindowMean.
+  PeakPosition position = PeakPosition::kWindowMean;
+  /// kLocalMaxima: how many targets a peak stands for. Default kOne.
+  TargetsPerPeak targets_per_peak = TargetsPerPeak::kOne;
   /// kRoundedMass: radius ρ_s in m of the neighbourhood a peak absorbs (non-maximum
   /// suppression) and over which its position is averaged. Default 2 m (ours: twice the grid
   /// resolution of Sec. 5.2, about the distance one target's mass spreads in a step on a 1 m
@@ -57,7 +94,15 @@ struct TargetEstimate {
 ///   lowest id wins),  and  M(p) = Σ_{j∈W(p)} w_j ≥ window_mass_threshold.
 /// Its estimate is the weighted mean Σ_{j∈W(p)} w_j x_j / M(p), its mass M(p) (exact sums).
 /// Diffuse mass (the initial weight, unobserved clutter) makes no peak however much of it
-/// there is in total. Estimates come out by ascending peak id.
+/// there is in total. Estimates come out by ascending peak id. Options: with
+/// cell_weight_threshold τ_c the test M(p) ≥ τ is replaced by w_p ≥ τ_c; with hold_threshold
+/// τ_h, a peak p with some previous estimate x in its window (the cell Locate(x) within k
+/// columns and k rows of p) is tested against τ_h instead (of τ or τ_c). With position
+/// kLogQuadratic the estimate's x is x_p + h (L₋ − L₊) / (2 (L₋ − 2 L₀ + L₊)), L the ln w of
+/// the peak's left neighbour, the peak and its right neighbour (y likewise with the rows), on
+/// an axis where all three weights are > 0 and L₋ − 2 L₀ + L₊ < 0; else that coordinate of
+/// the window mean. With targets_per_peak kRoundedMass a peak gives n = max(1, round(M₁(p)))
+/// copies of its estimate, each of mass M(p) / n (M₁: the mass of the 3 × 3 cells around p).
 ///
 /// **kRoundedMass.** N̂ = round(Σ_j w_j) (Σ exact, rounded half away from zero) by greedy
 /// peak selection with non-maximum suppression:
@@ -70,13 +115,16 @@ struct TargetEstimate {
 ///
 /// Both are deterministic. @throws std::invalid_argument ("weights") for a size other than
 /// the grid's, ("suppression_radius") for a negative or non-finite radius,
-/// ("window_half_width") for a negative half-width, or ("window_mass_threshold") for a
-/// threshold that is not finite and > 0.
+/// ("window_half_width") for a negative half-width, or ("window_mass_threshold",
+/// "cell_weight_threshold", "hold_threshold") for a threshold that is not finite and > 0.
+/// `previous` (the last step's estimates) matters only with hold_threshold.
 [[nodiscard]] std::vector<TargetEstimate> ExtractTargets(const ParticleGrid& grid, std::span<const double> weights,
-                                                         const ExtractionParams& params = {});
+                                                         const ExtractionParams& params = {},
+                                                         std::span<const Vec2> previous = {});
 
 /// The positions of ExtractTargets, for OSPA.
 [[nodiscard]] std::vector<Vec2> ExtractTargetPositions(const ParticleGrid& grid, std::span<const double> weights,
-                                                       const ExtractionParams& params = {});
+                                                       const ExtractionParams& params = {},
+                                                       std::span<const Vec2> previous = {});
 
 }  // namespace cuvtrack::phd

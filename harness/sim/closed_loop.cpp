@@ -364,7 +364,9 @@ void ClosedLoop::MeasureTracking(const std::vector<const robot::RobotAgent*>& ro
   }
   // Both extractions every step, so one run compares them; the scenario's drives the rest.
   for (const phd::ExtractionMethod method : {phd::ExtractionMethod::kLocalMaxima, phd::ExtractionMethod::kRoundedMass}) {
-    std::vector<Vec2> estimated = phd::ExtractTargetPositions(phd_->grid, weights_, ExtractionOf(s.metrics, method));
+    std::vector<Vec2>& previous = previous_estimates_[static_cast<std::size_t>(method)];
+    std::vector<Vec2> estimated = phd::ExtractTargetPositions(phd_->grid, weights_, ExtractionOf(s.metrics, method), previous);
+    previous = estimated;
     const double ospa = metrics::Ospa(targets_->positions(), estimated, s.metrics.ospa_cutoff, s.metrics.ospa_order);
     if (counted) ospa_sum_by_extraction_[static_cast<std::size_t>(method)] += ospa;
     if (method != s.metrics.extraction) continue;

@@ -266,6 +266,9 @@ class ClosedLoop final : public network::Driver {
   int ospa_count_ = 0, coverage_samples_ = 0;
   std::vector<double> weights_;  // the team's PHD after the last epoch
   std::vector<Vec2> estimated_targets_;
+  // The previous step's estimates of each extraction (by phd::ExtractionMethod), for the
+  // local maxima's hold threshold (MetricsConfig::hold_threshold).
+  std::array<std::vector<Vec2>, 2> previous_estimates_;
   TrialResult result_;
   // Oracles.
   std::optional<phd::PhdFilter> oracle_filter_;

@@ -41,8 +41,14 @@ constexpr std::array<std::string_view, 11> kFilterKeys = {"resolution",   "initi
                                                           "birth_rate",   "sensor_range",      "range_sigma",
                                                           "bearing_sigma_deg", "clutter_rate", "grid_spread",
                                                           "detection_probability", "pose_spread"};
-constexpr std::array<std::string_view, 6> kMetricKeys = {"from",       "ospa_cutoff",       "ospa_order",
-                                                          "extraction", "window_half_width", "window_mass_threshold"};
+constexpr std::array<std::string_view, 10> kMetricKeys = {"from",       "ospa_cutoff",       "ospa_order",
+                                                           "extraction", "window_half_width", "window_mass_threshold",
+                                                           "cell_weight_threshold", "hold_threshold", "position",
+                                                           "targets_per_peak"};
+// In the order of phd::PeakPosition.
+constexpr std::array<std::string_view, 2> kPeakPositionNames = {"window_mean", "log_quadratic"};
+// In the order of phd::TargetsPerPeak.
+constexpr std::array<std::string_view, 2> kTargetsPerPeakNames = {"one", "rounded_mass"};
 // In the order of phd::ExtractionMethod.
 constexpr std::array<std::string_view, 2> kExtractionNames = {"local_maxima", "rounded_mass"};
 constexpr int kMaxRobots = 1000;
@@ -218,7 +224,13 @@ void CheckModels(const SimScenario& s) {
 }  // namespace
 
 phd::ExtractionParams ExtractionOf(const MetricsConfig& metrics, phd::ExtractionMethod method) {
-  return {.method = method, .window_half_width = metrics.window_half_width, .window_mass_threshold = metrics.window_mass_threshold};
+  return {.method = method,
+          .window_half_width = metrics.window_half_width,
+          .window_mass_threshold = metrics.window_mass_threshold,
+          .cell_weight_threshold = metrics.cell_weight_threshold,
+          .hold_threshold = metrics.hold_threshold,
+          .position = metrics.position,
+          .targets_per_peak = metrics.targets_per_peak};
 }
 
 std::string_view MethodName(Method method) { return kMethodNames.at(static_cast<std::size_t>(method)); }
@@ -336,6 +348,24 @@ void ParseFilterSection(const json& body, SimScenario* s) {
   }
 }
 
+// The local-maxima options of the metrics block (MetricsConfig::cell_weight_threshold,
+// hold_threshold, position, targets_per_peak).
+void ParseExtractionOptions(const json& block, MetricsConfig* metrics) {
+  if (const json* y = Find(block, "cell_weight_threshold")) {
+    if (Find(block, "window_mass_threshold") != nullptr) {
+      throw ScenarioError("metrics.cell_weight_threshold", "given with metrics.window_mass_threshold: give one peak test");
+    }
+    metrics->cell_weight_threshold = Positive(*y, "metrics.cell_weight_threshold");
+  }
+  if (const json* y = Find(block, "hold_threshold")) metrics->hold_threshold = Positive(*y, "metrics.hold_threshold");
+  if (const json* y = Find(block, "position")) {
+    metrics->position = static_cast<phd::PeakPosition>(Choice(*y, kPeakPositionNames, "metrics.position"));
+  }
+  if (const json* y = Find(block, "targets_per_peak")) {
+    metrics->targets_per_peak = static_cast<phd::TargetsPerPeak>(Choice(*y, kTargetsPerPeakNames, "metrics.targets_per_peak"));
+  }
+}
+
 void ParseMetrics(const json& body, SimScenario* s) {
   if (const json* x = Find(body, "metrics")) {
     Object(*x, "metrics");
@@ -353,6 +383,7 @@ void ParseMetrics(const json& body, SimScenario* s) {
     if (const json* y = Find(*x, "window_mass_threshold")) {
       s->metrics.window_mass_threshold = Positive(*y, "metrics.window_mass_threshold");
     }
+    ParseExtractionOptions(*x, &s->metrics);
   }
   if (s->metrics.from >= s->duration) throw ScenarioError("metrics.from", "not before the end of the trial");
 }

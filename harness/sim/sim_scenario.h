@@ -148,6 +148,19 @@ struct MetricsConfig {
   /// default 0.5); phd::ExtractionParams.
   int window_half_width = 2;
   double window_mass_threshold = 0.5;
+  /// Local maxima, options (absent by default, the paper lineage; phd::ExtractionParams): the
+  /// peak cell's own weight as the test instead of the window mass
+  /// ("metrics.cell_weight_threshold", not together with window_mass_threshold), and a lower
+  /// threshold for a peak whose window holds one of the previous step's estimates
+  /// ("metrics.hold_threshold": one step of memory, ours).
+  std::optional<double> cell_weight_threshold;
+  std::optional<double> hold_threshold;
+  /// Local maxima: the estimate's position ("metrics.position": "window_mean", the default,
+  /// or "log_quadratic", an option; phd::PeakPosition).
+  phd::PeakPosition position = phd::PeakPosition::kWindowMean;
+  /// Local maxima: how many targets a peak stands for ("metrics.targets_per_peak": "one", the
+  /// default, or "rounded_mass", an option; phd::TargetsPerPeak).
+  phd::TargetsPerPeak targets_per_peak = phd::TargetsPerPeak::kOne;
 };
 
 /// The extraction parameters of `method` under the scenario's metrics block.

@@ -129,6 +129,34 @@ TEST(SimScenario, ExtractionWindowAndConstantDetectionProbabilityAreKeys) {
   EXPECT_NE(ErrorOf(d).find("filter.detection_probability"), std::string::npos) << ErrorOf(d);
 }
 
+TEST(SimScenario, ExtractionOptionsAreKeysAndOffByDefault) {
+  nlohmann::json d = Minimal();
+  const phd::ExtractionParams defaults = ExtractionOf(ParseSimScenarioJson(d).metrics, phd::ExtractionMethod::kLocalMaxima);
+  EXPECT_FALSE(defaults.cell_weight_threshold.has_value());
+  EXPECT_FALSE(defaults.hold_threshold.has_value());
+  EXPECT_EQ(defaults.position, phd::PeakPosition::kWindowMean);
+  EXPECT_EQ(defaults.targets_per_peak, phd::TargetsPerPeak::kOne);
+  d["metrics"] = {{"cell_weight_threshold", 0.02}, {"hold_threshold", 0.001}, {"position", "log_quadratic"},
+                  {"targets_per_peak", "rounded_mass"}};
+  const phd::ExtractionParams e = ExtractionOf(ParseSimScenarioJson(d).metrics, phd::ExtractionMethod::kLocalMaxima);
+  EXPECT_EQ(e.cell_weight_threshold, 0.02);
+  EXPECT_EQ(e.hold_threshold, 0.001);
+  EXPECT_EQ(e.position, phd::PeakPosition::kLogQuadratic);
+  EXPECT_EQ(e.targets_per_peak, phd::TargetsPerPeak::kRoundedMass);
+  d["metrics"] = {{"position", "vertex"}};
+  EXPECT_NE(ErrorOf(d).find("metrics.position"), std::string::npos) << ErrorOf(d);
+  d["metrics"] = {{"targets_per_peak", 2}};
+  EXPECT_NE(ErrorOf(d).find("metrics.targets_per_peak"), std::string::npos) << ErrorOf(d);
+  d["metrics"] = {{"cell_weight_threshold", 0.02}, {"window_mass_threshold", 0.2}};
+  EXPECT_NE(ErrorOf(d).find("give one peak test"), std::string::npos) << ErrorOf(d);
+  for (const char* key : {"cell_weight_threshold", "hold_threshold"}) {
+    for (const nlohmann::json& bad : {nlohmann::json(0), nlohmann::json(-1), nlohmann::json("0.1")}) {
+      d["metrics"] = {{key, bad}};
+      EXPECT_NE(ErrorOf(d).find(std::string("metrics.") + key), std::string::npos) << ErrorOf(d);
+    }
+  }
+}
+
 // A σ_env the quadrature cannot resolve gave OSP and DIP of 0 with exit 0; now it is refused
 // with the bound (1e-6 × diam(E)), and a σ at the bound is accepted.
 TEST(SimScenario, DensityBelowTheEnvironmentsResolutionIsRefused) {
