@@ -120,10 +120,49 @@ TEST(DocFigures, SweepFiguresAreComparedWithTheSweepsSummary) {
   EXPECT_NE(check.out.find("3 rerun and compared, 1 differ"), std::string::npos) << check.out;
   const ProcessResult unnamed = Figures("--check", page);  // without --sweeps: named only
   EXPECT_NE(unnamed.err.find("nothing was compared"), std::string::npos) << unnamed.err;
+  const fs::path ranges = WritePage("sweep_ranges.md",
+                                    "<!-- fig sweep:grid collisions.mean@robots.sigma>=0.15 -->4<!-- /fig --> "
+                                    "<!-- fig sweep:grid collisions.min@robots.sigma<=0.1 -->1<!-- /fig --> "
+                                    "<!-- fig sweep:grid collisions.count@robots.sigma=0.1|0.2 -->3<!-- /fig --> "
+                                    "<!-- fig sweep:grid collisions.sum@robots.sigma<=0.2,robots.sigma>=0.2 -->5<!-- /fig -->\n");
+  const ProcessResult ranged = RunProcess(kScript, {"--check", "--sweeps", sweeps.string(), "--cuv", kCuv, ranges.string()});
+  EXPECT_EQ(ranged.exit_code, 1) << ranged.err;  // only the last is wrong: the one trial at 0.2 has 4
+  EXPECT_NE(ranged.out.find("4 rerun and compared, 1 differ"), std::string::npos) << ranged.out;
+  EXPECT_NE(ranged.err.find("gives 4, the page says 5"), std::string::npos) << ranged.err;
   const fs::path bad = WritePage("sweep_bad.md", "<!-- fig sweep:grid collisions.median -->1<!-- /fig -->\n");
   const ProcessResult refused = RunProcess(kScript, {"--check", "--sweeps", sweeps.string(), "--cuv", kCuv, bad.string()});
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("a sweep key is METRIC.AGG"), std::string::npos) << refused.err;
+}
+
+// scenarios/pivot --fig marks a generated table for this check: the two agree on every cell
+// (the --where condition is part of each key), and a cell edited by hand is caught.
+TEST(DocFigures, APivotTableMarkedWithFigMatchesItsSweep) {
+  const fs::path sweeps = WritePage("pivot.md", "").parent_path() / "pivot_sweeps";
+  fs::create_directories(sweeps / "grid");
+  const fs::path summary = sweeps / "grid" / "summary.csv";
+  std::ofstream(summary) << "name,configuration,trial,seed,method,robots.count,robots.sigma,ospa\n"
+                         << "grid,0,0,1,cuv,10,0.1,1.25\ngrid,0,1,2,cuv,10,0.1,1.5\ngrid,1,0,3,cuv,10,0.2,2\n"
+                         << "grid,2,0,4,cuv,20,0.1,0.5\ngrid,3,0,5,baseline,20,0.1,9\n";
+  const std::string pivot = std::string(CUV_SCENARIOS_DIR) + "/pivot";
+  const ProcessResult table = RunProcess(pivot, {summary.string(), "ospa", "robots.count", "robots.sigma",
+                                                 "--where", "method=cuv", "--fig", "grid"});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("<!-- fig sweep:grid ospa.mean@method=cuv,robots.count=10,robots.sigma=0.1 -->1.38<!-- /fig -->"),
+            std::string::npos) << table.out;
+  const fs::path page = WritePage("pivot.md", table.out);
+  const ProcessResult check = RunProcess(kScript, {"--check", "--sweeps", sweeps.string(), "--cuv", kCuv, page.string()});
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_NE(check.out.find("3 figures marked, 3 rerun and compared, 0 differ"), std::string::npos) << check.out;
+  std::string edited = table.out;
+  edited.replace(edited.find("-->0.50<"), 8, "-->0.40<");
+  const ProcessResult caught = RunProcess(kScript, {"--check", "--sweeps", sweeps.string(), "--cuv", kCuv,
+                                                    WritePage("pivot_edited.md", edited).string()});
+  EXPECT_EQ(caught.exit_code, 1) << caught.out;
+  const ProcessResult refused = RunProcess(pivot, {summary.string(), "ospa", "robots.count", "robots.sigma",
+                                                   "--where", "robots.count>=robots.sigma", "--fig", "grid"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("cannot mark"), std::string::npos) << refused.err;
 }
 
 }  // namespace
