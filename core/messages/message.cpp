@@ -41,27 +41,60 @@ void CheckSum(const ExactSumPayload& sum) {
 
 // FNV-1a 64 of the bytes ByteWriter would write, without writing them: PayloadHash(m) is
 // Fnv1a64 of the encoding, and every delivery and every received message is hashed.
+// A byte b takes h ← (h ⊕ b) · P, one multiply in a chain no processor can shorten; but a
+// zero byte leaves the xor out, h ← h · P, so a run of k zero bytes is h ← h · P^k, one
+// multiply (the product is associative modulo 2⁶⁴, so the bits are the same). The counts,
+// ids and small integers of a message are mostly zero bytes: their high bytes, and the low
+// bytes of round coordinates.
 class FnvWriter {
  public:
-  void U8(std::uint8_t value) {
+  constexpr FnvWriter() = default;
+  /// Continues from a hash state (kHeaderState: the hash after the constant header bytes).
+  constexpr explicit FnvWriter(std::uint64_t state) : hash_(state) {}
+  constexpr void U8(std::uint8_t value) {
     hash_ ^= value;
-    hash_ *= 0x100000001b3ULL;
+    hash_ *= kPrime;
   }
-  void U32(std::uint32_t value) {
-    for (int k = 0; k < 4; ++k) U8(static_cast<std::uint8_t>(value >> (8 * k)));
-  }
+  void U32(std::uint32_t value) { Bytes(value, 4); }
   void I32(std::int32_t value) { U32(static_cast<std::uint32_t>(value)); }
-  void U64(std::uint64_t value) {
-    for (int k = 0; k < 8; ++k) U8(static_cast<std::uint8_t>(value >> (8 * k)));
-  }
+  void U64(std::uint64_t value) { Bytes(value, 8); }
   void F64(double value) { U64(std::bit_cast<std::uint64_t>(value)); }
   void I32List(std::span<const std::int32_t> values) {
     U32(static_cast<std::uint32_t>(values.size()));
     for (const std::int32_t v : values) I32(v);
   }
-  [[nodiscard]] std::uint64_t hash() const { return hash_; }
+  [[nodiscard]] constexpr std::uint64_t hash() const { return hash_; }
 
  private:
+  static constexpr std::uint64_t kPrime = 0x100000001b3ULL;
+  // kPowers[k] = P^k modulo 2⁶⁴, k = 0 … 8.
+  static constexpr std::array<std::uint64_t, 9> kPowers = [] {
+    std::array<std::uint64_t, 9> p{};
+    p[0] = 1;
+    for (std::size_t k = 1; k < p.size(); ++k) p[k] = p[k - 1] * kPrime;
+    return p;
+  }();
+
+  // The `count` low bytes of `value`, least significant first (as ByteWriter writes them).
+  void Bytes(std::uint64_t value, int count) {
+    while (count > 0) {
+      if (value == 0) {  // the remaining bytes are zero
+        hash_ *= kPowers[static_cast<std::size_t>(count)];
+        return;
+      }
+      if ((value & 0xff) == 0) {
+        // Zero bytes at the low end: fewer than `count`, since value ≠ 0 fits in them.
+        const int zeros = std::countr_zero(value) / 8;
+        hash_ *= kPowers[static_cast<std::size_t>(zeros)];
+        value >>= 8 * zeros;
+        count -= zeros;
+      }
+      hash_ = (hash_ ^ (value & 0xff)) * kPrime;
+      value >>= 8;
+      --count;
+    }
+  }
+
   std::uint64_t hash_ = 0xcbf29ce484222325ULL;  // Fnv1a64's default seed
 };
 
@@ -176,11 +209,9 @@ void CheckEncodable(const Message& message) {
   for (const ExactSumPayload& sum : message.sums) CheckSum(sum);
 }
 
-// The wire format, to a ByteWriter (the bytes) or an FnvWriter (their hash).
+// The wire format after the constant header (magic and version).
 template <typename Writer>
-void WriteMessage(const Message& message, Writer& w) {
-  for (const std::uint8_t b : kMagic) w.U8(b);
-  w.U8(kWireVersion);
+void WriteBody(const Message& message, Writer& w) {
   w.U8(static_cast<std::uint8_t>(message.kind));
   w.I32(message.from);
   w.I32(message.to);
@@ -193,6 +224,28 @@ void WriteMessage(const Message& message, Writer& w) {
   }
   AppendPayload(message, w);
 }
+
+// The constant header every encoding starts with.
+template <typename Writer>
+constexpr void WriteHeader(Writer& w) {
+  for (const std::uint8_t b : kMagic) w.U8(b);
+  w.U8(kWireVersion);
+}
+
+// The wire format, to a ByteWriter (the bytes) or an FnvWriter (their hash).
+template <typename Writer>
+void WriteMessage(const Message& message, Writer& w) {
+  WriteHeader(w);
+  WriteBody(message, w);
+}
+
+// FNV-1a 64 after the header bytes, computed by the compiler: PayloadHash's chain of one
+// multiply per byte starts five bytes in.
+constexpr std::uint64_t kHeaderState = [] {
+  FnvWriter h;
+  WriteHeader(h);
+  return h.hash();
+}();
 
 }  // namespace
 
@@ -278,8 +331,8 @@ std::uint64_t PayloadHash(const Message& message) {
   // Every message a robot receives and every traced delivery is hashed: the bytes are hashed
   // as they are produced, with the checks of AppendEncoded, and never stored.
   CheckEncodable(message);
-  FnvWriter h;
-  WriteMessage(message, h);
+  FnvWriter h(kHeaderState);
+  WriteBody(message, h);
   return h.hash();
 }
 

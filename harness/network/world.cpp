@@ -65,6 +65,10 @@ auto LowerBound(Row& row, std::int32_t to) {
 }  // namespace
 
 const World::Channel* World::Find(const ChannelKey& channel) const {
+  if (hint_row_ < rows_.size() && senders_[hint_row_] == channel.from && hint_at_ < rows_[hint_row_].size() &&
+      rows_[hint_row_][hint_at_].to == channel.to) {
+    return &rows_[hint_row_][hint_at_];
+  }
   const std::size_t row = RowOf(channel.from);
   if (row == std::string::npos) return nullptr;
   const auto it = LowerBound(rows_[row], channel.to);
@@ -127,6 +131,8 @@ ChannelKey World::NthEnabled(std::size_t k) const {
     pos += right ? step : 0;
     k -= right ? count : 0;
   }
+  hint_row_ = pos;
+  hint_at_ = k;
   return ChannelKey{senders_[pos], rows_[pos][k].to};
 }
 

@@ -264,6 +264,11 @@ class World {
   std::vector<std::uint32_t> row_counts_;
   std::size_t fenwick_top_ = 1;  // the tree's rows: the least power of two ≥ rows_.size()
   std::size_t in_flight_ = 0;  // channels in flight
+  // Where NthEnabled last found a channel (row, place in the row), for the Find of the step
+  // that follows: a hint, checked before use (the row's sender and the channel's receiver
+  // name the channel), so no change to rows_ needs to reset it.
+  mutable std::size_t hint_row_ = 0;
+  mutable std::size_t hint_at_ = 0;
   // The last openings (at most kOpenedLog; empty after a copy) and how many there were in all.
   std::vector<ChannelKey> opened_;
   std::uint64_t opened_total_ = 0;

@@ -1,5 +1,6 @@
 #include "core/messages/message.h"
 
+#include <bit>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -135,6 +136,57 @@ TEST(MessageTest, PayloadHashIsStable) {
   other.ids.push_back(9);
   EXPECT_NE(PayloadHash(other), PayloadHash(Sample()));
   EXPECT_EQ(Fnv1a64(std::string("a")), 0xaf63dc4c8601ec8cULL);
+}
+
+TEST(MessageTest, PayloadHashIsTheHashOfTheEncoding) {
+  // PayloadHash hashes the bytes as it would write them, from a precomputed header state.
+  Message with_sum = Sample();
+  with_sum.values = {0.5, -1.0};
+  with_sum.sums = {ExactSumPayload{.flags = 2, .limbs = {ExactSumLimb{.index = 66, .value = -3}}}};
+  Message start;
+  start.kind = Kind::kStart;
+  start.from = kDriverId;
+  for (const Message& m : {Sample(), with_sum, start, Message{}}) {
+    const std::vector<std::uint8_t> bytes = Encode(m);
+    EXPECT_EQ(PayloadHash(m), Fnv1a64(bytes));
+  }
+}
+
+// A random integer whose bytes are each zero half the time (PayloadHash skips zero runs).
+std::uint64_t SparseBytes(std::mt19937_64& rng) {
+  const std::uint64_t bits = rng();
+  const std::uint64_t keep = rng();
+  std::uint64_t value = 0;
+  for (int k = 0; k < 8; ++k) {
+    if ((keep >> k) & 1) value |= bits & (std::uint64_t{0xff} << (8 * k));
+  }
+  return value;
+}
+
+TEST(MessageTest, PayloadHashIsTheHashOfTheEncodingForEveryBytePattern) {
+  std::mt19937_64 rng(28);
+  for (int trial = 0; trial < 2000; ++trial) {
+    Message m;
+    m.kind = static_cast<Kind>(1 + trial % kMaxKind);
+    m.from = static_cast<std::int32_t>(SparseBytes(rng));
+    m.to = static_cast<std::int32_t>(SparseBytes(rng));
+    m.session = trial % 3 == 0 ? -1 : static_cast<std::int32_t>(SparseBytes(rng));
+    const std::uint64_t sizes = rng();
+    for (std::uint64_t k = 0; k < sizes % 5; ++k) m.ids.push_back(static_cast<std::int32_t>(SparseBytes(rng)));
+    for (std::uint64_t k = 0; k < (sizes >> 8) % 4; ++k) {
+      const double x = std::bit_cast<double>(SparseBytes(rng) & 0x3fffffffffffffffULL);  // finite
+      const double round = static_cast<double>(static_cast<int>((sizes >> (16 + k)) % 9)) * 0.25;
+      m.region.emplace_back(x, k % 2 == 0 ? round : -round);
+    }
+    for (std::uint64_t k = 0; k < (sizes >> 24) % 3; ++k) m.values.push_back(static_cast<double>(k) - 0.5);
+    if ((sizes >> 32) % 2 == 1) {
+      m.sums.push_back(ExactSumPayload{.flags = static_cast<std::uint8_t>((sizes >> 40) % 8),
+                                       .limbs = {ExactSumLimb{.index = 3, .value = static_cast<std::int64_t>(1 + SparseBytes(rng) % 0xffffffffULL)},
+                                                 ExactSumLimb{.index = 66, .value = -static_cast<std::int64_t>(1 + (SparseBytes(rng) >> 1))}}});
+    }
+    const std::vector<std::uint8_t> bytes = Encode(m);
+    ASSERT_EQ(PayloadHash(m), Fnv1a64(bytes)) << "trial " << trial;
+  }
 }
 
 TEST(MessageTest, ContentHashTellsApartEveryField) {
