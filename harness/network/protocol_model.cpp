@@ -1,7 +1,9 @@
 #include "harness/network/protocol_model.h"
 
 #include <algorithm>
+#include <iterator>
 #include <memory>
+#include <span>
 
 #include "core/agent/exchange_set_agent.h"
 #include "core/agent/naive_blocking_agent.h"
@@ -76,22 +78,48 @@ std::vector<Finding> CheckExchangeSets(const World& world, const std::vector<int
   return findings;
 }
 
-// What a robot received, and what it should have, for the exchange protocols.
-std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> Received(const agent::Agent& a) {
+// What a robot received, and what it should have, for the exchange protocols, as views of
+// the agent's sets (checked at the end of every explored schedule, so without copies): the
+// expected set is `want` without `self` (a sequential agent's exchange set holds itself).
+struct Receipts {
+  std::span<const std::int32_t> got;
+  std::span<const std::int32_t> want;
+  std::int32_t self = messages::kNoRobot;
+
+  [[nodiscard]] std::size_t WantSize() const {
+    return want.size() - static_cast<std::size_t>(std::binary_search(want.begin(), want.end(), self));
+  }
+  [[nodiscard]] bool Complete() const {
+    std::size_t k = 0;
+    for (const std::int32_t id : want) {
+      if (id == self) continue;
+      if (k == got.size() || got[k] != id) return false;
+      ++k;
+    }
+    return k == got.size();
+  }
+  [[nodiscard]] std::vector<std::int32_t> Wanted() const {
+    std::vector<std::int32_t> out;
+    std::remove_copy(want.begin(), want.end(), std::back_inserter(out), self);
+    return out;
+  }
+};
+
+Receipts Received(const agent::Agent& a) {
   if (const auto* s = dynamic_cast<const agent::SequentialExchangeAgent*>(&a)) {
-    std::vector<std::int32_t> others = s->exchange_set();
-    others.erase(std::remove(others.begin(), others.end(), a.id()), others.end());
-    return {s->received(), others};
+    return Receipts{.got = s->received(), .want = s->exchange_set(), .self = a.id()};
   }
   const auto& n = dynamic_cast<const agent::NaiveBlockingAgent&>(a);
-  return {n.received(), n.targets()};
+  return Receipts{.got = n.received(), .want = n.targets(), .self = messages::kNoRobot};
 }
 
 std::vector<Finding> CheckExchangeComplete(const World& world) {
   std::vector<Finding> findings;
   for (const auto& a : world.agents()) {
-    const auto [got, want] = Received(*a);
-    if (got != want) findings.push_back(Finding{"exchange_complete", Mismatch(a->id(), "received data from", got, want)});
+    const Receipts receipts = Received(*a);
+    if (receipts.Complete()) continue;
+    const std::vector<std::int32_t> got(receipts.got.begin(), receipts.got.end());
+    findings.push_back(Finding{"exchange_complete", Mismatch(a->id(), "received data from", got, receipts.Wanted())});
   }
   return findings;
 }
@@ -107,7 +135,7 @@ ExaminedCounts ExaminedExchange(const World& world, const std::vector<std::vecto
   }
   if (complete) {
     std::int64_t entries = 0;
-    for (const auto& a : world.agents()) entries += static_cast<std::int64_t>(Received(*a).second.size());
+    for (const auto& a : world.agents()) entries += static_cast<std::int64_t>(Received(*a).WantSize());
     counts["exchange_complete"] = Examined{"expected_receipts", entries};
   }
   return counts;

@@ -56,6 +56,9 @@ std::size_t World::RowOf(std::int32_t from) const {
 
 namespace {
 
+// Channels a row makes room for when its first one opens.
+constexpr std::size_t kFirstRowCapacity = 8;
+
 // The first channel of `row` whose receiver is not below `to`.
 template <typename Row>
 auto LowerBound(Row& row, std::int32_t to) {
@@ -96,7 +99,11 @@ World::Channel& World::OpenAt(std::size_t row, std::size_t at, std::int32_t to) 
   if (opened_.size() == kOpenedLog) opened_.clear();  // who follows falls back to listing
   opened_.push_back(ChannelKey{senders_[row], to});
   ++opened_total_;
-  return *rows_[row].insert(rows_[row].begin() + static_cast<std::ptrdiff_t>(at), std::move(channel));
+  Row& r = rows_[row];
+  // A copied world's rows come without capacity: one allocation for a robot's first few
+  // channels instead of a doubling series from one.
+  if (r.capacity() == 0) r.reserve(std::min<std::size_t>(kFirstRowCapacity, senders_.size()));
+  return *r.insert(r.begin() + static_cast<std::ptrdiff_t>(at), std::move(channel));
 }
 
 void World::Close(std::size_t row, const Channel* channel) {
