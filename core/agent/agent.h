@@ -50,6 +50,15 @@ class Agent {
   /// tolerated and ignored.
   [[nodiscard]] virtual Outbox OnMessage(const messages::Message& message) = 0;
 
+  /// OnTick, appending the messages to `*out` instead of returning them: a host that reuses
+  /// one outbox across events (its capacity kept) allocates none per event. By default the
+  /// messages of OnTick, moved in.
+  virtual void OnTickInto(const messages::Message& tick, Outbox* out) { AppendAll(OnTick(tick), out); }
+
+  /// OnMessage, appending to `*out` (as OnTickInto). By default the messages of OnMessage,
+  /// moved in; an agent that overrides it returns the same messages from both.
+  virtual void OnMessageInto(const messages::Message& message, Outbox* out) { AppendAll(OnMessage(message), out); }
+
   /// Messages this robot is blocked on, ascending by peer; empty when it is not blocked.
   [[nodiscard]] virtual std::vector<Wait> waiting_for() const = 0;
 
@@ -67,6 +76,15 @@ class Agent {
   Agent() = default;
   Agent(const Agent&) = default;
   Agent& operator=(const Agent&) = default;
+
+  /// Moves the messages of `from` to the end of `*out`.
+  static void AppendAll(Outbox from, Outbox* out) {
+    if (out->empty()) {
+      *out = std::move(from);
+      return;
+    }
+    for (messages::Message& m : from) out->push_back(std::move(m));
+  }
 };
 
 /// Sorted-vector id sets, the canonical representation of every set in agent state.

@@ -24,14 +24,15 @@ void SequentialExchangeAgent::Send(Outbox* out, Kind kind, std::int32_t to) cons
 }
 
 Outbox SequentialExchangeAgent::OnStart() {
-  if (started_) return {};
+  Outbox out;
+  if (started_) return out;
   started_ = true;
-  return Step();
+  Step(&out);
+  return out;
 }
 
-Outbox SequentialExchangeAgent::Step() {
-  Outbox out;
-  if (!started_) return out;
+void SequentialExchangeAgent::Step(Outbox* out) {
+  if (!started_) return;
   // Every pass of the loop either returns or retires the front of pending_: a pass that does
   // neither is a bug in the turn logic, and it must abort here rather than spin forever.
   const std::size_t passes = pending_.size();
@@ -44,64 +45,71 @@ Outbox SequentialExchangeAgent::Step() {
     if (m == id_) {
       if (!turn_started_) {
         turn_started_ = true;
-        out.reserve(out.size() + exchange_set_.size());  // one allocation for the requests
+        out->reserve(out->size() + exchange_set_.size());  // one allocation for the requests
         for (const std::int32_t j : exchange_set_) {
           if (j == id_) continue;
           awaiting_.push_back(j);
-          Send(&out, Kind::kRequest, j);
+          Send(out, Kind::kRequest, j);
         }
       }
-      if (!awaiting_.empty()) return out;
+      if (!awaiting_.empty()) return;
       turn_over_ = true;
-      for (const std::int32_t j : queriers_) Send(&out, Kind::kTurnDone, j);
+      for (const std::int32_t j : queriers_) Send(out, Kind::kTurnDone, j);
       queriers_.clear();
       pending_.erase(pending_.begin());
       continue;
     }
     if (variant_ == SequentialVariant::kPaper) {
-      if (!ids::Erase(&held_, m)) return out;  // line 8: wait for r_min's request
-      Send(&out, Kind::kReply, m);
+      if (!ids::Erase(&held_, m)) return;  // line 8: wait for r_min's request
+      Send(out, Kind::kReply, m);
     } else {
       if (!ids::Contains(turn_done_, m)) {
-        if (ids::Insert(&queried_, m)) Send(&out, Kind::kTurnQuery, m);
-        return out;
+        if (ids::Insert(&queried_, m)) Send(out, Kind::kTurnQuery, m);
+        return;
       }
     }
     pending_.erase(pending_.begin());
   }
-  return out;
 }
 
 Outbox SequentialExchangeAgent::OnMessage(const Message& message) {
+  Outbox out;
+  OnMessageInto(message, &out);
+  return out;
+}
+
+void SequentialExchangeAgent::OnMessageInto(const Message& message, Outbox* out) {
   CheckAddressedTo(message, id_);
   const std::int32_t from = message.from;
-  Outbox out;
   switch (message.kind) {
     case Kind::kRequest:
       if (variant_ == SequentialVariant::kFixed) {
-        Send(&out, Kind::kReply, from);
-        return out;
+        Send(out, Kind::kReply, from);
+        return;
       }
       ids::Insert(&held_, from);
-      return Step();
+      Step(out);
+      return;
     case Kind::kReply:
-      if (!ids::Erase(&awaiting_, from)) return out;
+      if (!ids::Erase(&awaiting_, from)) return;
       ids::Insert(&received_, from);
-      return Step();
+      Step(out);
+      return;
     case Kind::kTurnQuery:
-      if (variant_ != SequentialVariant::kFixed) return out;
+      if (variant_ != SequentialVariant::kFixed) return;
       if (turn_over_) {
-        Send(&out, Kind::kTurnDone, from);
+        Send(out, Kind::kTurnDone, from);
       } else {
         ids::Insert(&queriers_, from);
       }
-      return out;
+      return;
     case Kind::kTurnDone:
-      if (variant_ != SequentialVariant::kFixed) return out;
+      if (variant_ != SequentialVariant::kFixed) return;
       ids::Insert(&turn_done_, from);
-      return Step();
+      Step(out);
+      return;
     default:
-      return out;
+      return;
   }
 }
 

@@ -45,6 +45,7 @@ class SequentialExchangeAgent final : public Agent {
   [[nodiscard]] int id() const override { return id_; }
   [[nodiscard]] Outbox OnStart() override;
   [[nodiscard]] Outbox OnMessage(const messages::Message& message) override;
+  void OnMessageInto(const messages::Message& message, Outbox* out) override;
   [[nodiscard]] std::vector<Wait> waiting_for() const override;
   [[nodiscard]] bool finished() const override { return started_ && pending_.empty(); }
   [[nodiscard]] std::unique_ptr<Agent> Clone() const override {
@@ -58,8 +59,8 @@ class SequentialExchangeAgent final : public Agent {
   [[nodiscard]] const std::vector<std::int32_t>& received() const { return received_; }
 
  private:
-  // Works through pending_ until blocked or done.
-  Outbox Step();
+  // Works through pending_ until blocked or done, appending what it sends to `*out`.
+  void Step(Outbox* out);
   void Send(Outbox* out, messages::Kind kind, std::int32_t to) const;
 
   int id_ = 0;

@@ -292,7 +292,7 @@ void World::Tick(int id) {
   QueueStart(id);
 }
 
-void World::Post(int sender, agent::Outbox outbox) {
+void World::Post(int sender, std::span<messages::Message> outbox) {
   for (messages::Message& m : outbox) {
     if (m.from != sender) {
       throw std::runtime_error("robot " + std::to_string(sender) + " sent a message in the name of " + std::to_string(m.from));
@@ -355,8 +355,13 @@ void World::Deliver(const ChannelKey& channel) {
 
 void World::Dispatch(const messages::Message& message) {
   agent::Agent& receiver = MutableAgentAt(IndexOf(message.to));
-  agent::Outbox out = message.kind == messages::Kind::kStart ? receiver.OnTick(message) : receiver.OnMessage(message);
-  Post(receiver.id(), std::move(out));
+  outbox_.clear();
+  if (message.kind == messages::Kind::kStart) {
+    receiver.OnTickInto(message, &outbox_);
+  } else {
+    receiver.OnMessageInto(message, &outbox_);
+  }
+  Post(receiver.id(), outbox_);
 }
 
 TraceEntry World::Apply(const Step& step) {

@@ -201,7 +201,8 @@ class World {
   [[nodiscard]] std::size_t FindIndex(int id) const;
   // Apply for a kTimer step.
   TraceEntry ApplyTimer(const Step& step);
-  void Post(int sender, agent::Outbox outbox);
+  // Queues what `sender` sent (moving the messages out of `outbox`).
+  void Post(int sender, std::span<messages::Message> outbox);
   // Queues a broadcast from `sender` for each of `receivers` (ascending, checked).
   void PostBroadcast(int sender, messages::Message message, const std::vector<int>& receivers);
   void QueueStart(int id);
@@ -276,6 +277,9 @@ class World {
   // lockstep nearly every delivery empties a channel and nearly every send opens one. Never
   // copied; not part of the state.
   std::vector<std::vector<messages::Message>> spare_;
+  // The receiver's outbox of the event being dispatched, reused (capacity kept) so that an
+  // event allocates none: scratch, never copied, not part of the state.
+  agent::Outbox outbox_;
   // A message out of flight until a harness message of session ≥ `release` is queued.
   struct ParkedMessage {
     std::int64_t release = 0;
