@@ -17,10 +17,14 @@ SequentialExchangeAgent::SequentialExchangeAgent(SequentialConfig config)
 }
 
 void SequentialExchangeAgent::Send(Outbox* out, Kind kind, std::int32_t to) const {
-  // A reply carries this robot's data; here the data is its id.
-  std::vector<std::int32_t> payload;
-  if (kind == Kind::kReply) payload.push_back(id_);
-  out->push_back(MakeMessage(kind, id_, to, id_, std::move(payload)));
+  // Built in place (MakeMessage's fields). A reply carries this robot's data; here the data
+  // is its id.
+  Message& m = out->emplace_back();
+  m.kind = kind;
+  m.from = id_;
+  m.to = to;
+  m.session = id_;
+  if (kind == Kind::kReply) m.ids.push_back(id_);
 }
 
 Outbox SequentialExchangeAgent::OnStart() {
@@ -46,6 +50,7 @@ void SequentialExchangeAgent::Step(Outbox* out) {
       if (!turn_started_) {
         turn_started_ = true;
         out->reserve(out->size() + exchange_set_.size());  // one allocation for the requests
+        awaiting_.reserve(exchange_set_.size());            // and one for whom they wait on
         for (const std::int32_t j : exchange_set_) {
           if (j == id_) continue;
           awaiting_.push_back(j);

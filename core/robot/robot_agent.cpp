@@ -107,8 +107,13 @@ Outbox RobotAgent::OnTick(const Message& tick) {
 }
 
 Outbox RobotAgent::OnMessage(const Message& message) {
-  agent::CheckAddressedTo(message, config_.id);
   Outbox out;
+  OnMessageInto(message, &out);
+  return out;
+}
+
+void RobotAgent::OnMessageInto(const Message& message, Outbox* out) {
+  agent::CheckAddressedTo(message, config_.id);
   // No robot ever sends the same message twice (one beacon, cell, visit, return, request,
   // reply, scan, partial, normalizer per peer, walk and epoch), so a repeat is a link-layer
   // duplicate: handling it again would end a walk early with a set that misses robots.
@@ -117,12 +122,11 @@ Outbox RobotAgent::OnMessage(const Message& message) {
   const auto at = std::lower_bound(received_.begin(), received_.end(), key);
   if (at != received_.end() && *at == key) {
     ++duplicate_messages_;
-    return out;
+    return;
   }
   received_.insert(at, key);
-  if (!Handle(message, &out)) deferred_.push_back(message);
-  Advance(&out);
-  return out;
+  if (!Handle(message, out)) deferred_.push_back(message);
+  Advance(out);
 }
 
 bool RobotAgent::Handle(const Message& message, Outbox* out) {

@@ -93,6 +93,7 @@ class RobotAgent final : public agent::Agent {
   /// and counted.
   [[nodiscard]] agent::Outbox OnTick(const messages::Message& tick) override;
   [[nodiscard]] agent::Outbox OnMessage(const messages::Message& message) override;
+  void OnMessageInto(const messages::Message& message, agent::Outbox* out) override;
   [[nodiscard]] std::vector<agent::Wait> waiting_for() const override;
   [[nodiscard]] bool finished() const override;
   [[nodiscard]] std::unique_ptr<agent::Agent> Clone() const override { return std::make_unique<RobotAgent>(*this); }
