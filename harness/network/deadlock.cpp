@@ -51,6 +51,9 @@ std::vector<int> FindCycle(const Graph& graph, const std::vector<int>& ids) {
 
 std::optional<Deadlock> FindDeadlock(const World& world) {
   if (!world.Quiescent()) return std::nullopt;
+  // Checked at the end of every explored schedule, which nearly always finishes: nothing
+  // is built for a team that did.
+  if (std::all_of(world.agents().begin(), world.agents().end(), [](const auto& a) { return a->finished(); })) return std::nullopt;
   Deadlock deadlock;
   std::vector<int> ids;
   std::map<int, Vertex> vertex_of;
