@@ -378,7 +378,8 @@ TraceEntry World::Apply(const Step& step) {
   entry.session = queue.front().session;
   entry.hash = messages::PayloadHash(queue.front());
 
-  messages::Message message;
+  // Constructed only for the steps that dispatch it (moved, not assigned, out of the queue).
+  std::optional<messages::Message> message;
   switch (step.action) {
     case Action::kDrop:
       queue.erase(queue.begin());
@@ -387,11 +388,11 @@ TraceEntry World::Apply(const Step& step) {
       std::rotate(queue.begin(), queue.begin() + 1, queue.end());
       break;
     case Action::kDeliver:
-      message = std::move(queue.front());
+      message.emplace(std::move(queue.front()));
       queue.erase(queue.begin());
       break;
     case Action::kDuplicate:
-      message = queue.front();
+      message.emplace(queue.front());
       break;
     case Action::kLate:
       parked_.push_back(ParkedMessage{queue.front().session + std::int64_t{late_epochs_}, step.channel, std::move(queue.front())});
@@ -399,7 +400,7 @@ TraceEntry World::Apply(const Step& step) {
       break;
   }
   if (queue.empty()) Close(RowOf(step.channel.from), c);
-  if (step.action == Action::kDeliver || step.action == Action::kDuplicate) Dispatch(message);
+  if (message) Dispatch(*message);
   Refill();
   return entry;
 }
