@@ -56,6 +56,9 @@ std::size_t World::RowOf(std::int32_t from) const {
 
 namespace {
 
+// Channels a row makes room for when its first one opens.
+constexpr std::size_t kFirstRowCapacity = 8;
+
 // The first channel of `row` whose receiver is not below `to`.
 template <typename Row>
 auto LowerBound(Row& row, std::int32_t to) {
@@ -65,6 +68,10 @@ auto LowerBound(Row& row, std::int32_t to) {
 }  // namespace
 
 const World::Channel* World::Find(const ChannelKey& channel) const {
+  if (hint_row_ < rows_.size() && senders_[hint_row_] == channel.from && hint_at_ < rows_[hint_row_].size() &&
+      rows_[hint_row_][hint_at_].to == channel.to) {
+    return &rows_[hint_row_][hint_at_];
+  }
   const std::size_t row = RowOf(channel.from);
   if (row == std::string::npos) return nullptr;
   const auto it = LowerBound(rows_[row], channel.to);
@@ -92,7 +99,11 @@ World::Channel& World::OpenAt(std::size_t row, std::size_t at, std::int32_t to) 
   if (opened_.size() == kOpenedLog) opened_.clear();  // who follows falls back to listing
   opened_.push_back(ChannelKey{senders_[row], to});
   ++opened_total_;
-  return *rows_[row].insert(rows_[row].begin() + static_cast<std::ptrdiff_t>(at), std::move(channel));
+  Row& r = rows_[row];
+  // A copied world's rows come without capacity: one allocation for a robot's first few
+  // channels instead of a doubling series from one.
+  if (r.capacity() == 0) r.reserve(std::min<std::size_t>(kFirstRowCapacity, senders_.size()));
+  return *r.insert(r.begin() + static_cast<std::ptrdiff_t>(at), std::move(channel));
 }
 
 void World::Close(std::size_t row, const Channel* channel) {
@@ -127,6 +138,8 @@ ChannelKey World::NthEnabled(std::size_t k) const {
     pos += right ? step : 0;
     k -= right ? count : 0;
   }
+  hint_row_ = pos;
+  hint_at_ = k;
   return ChannelKey{senders_[pos], rows_[pos][k].to};
 }
 
@@ -279,7 +292,7 @@ void World::Tick(int id) {
   QueueStart(id);
 }
 
-void World::Post(int sender, agent::Outbox outbox) {
+void World::Post(int sender, std::span<messages::Message> outbox) {
   for (messages::Message& m : outbox) {
     if (m.from != sender) {
       throw std::runtime_error("robot " + std::to_string(sender) + " sent a message in the name of " + std::to_string(m.from));
@@ -342,8 +355,13 @@ void World::Deliver(const ChannelKey& channel) {
 
 void World::Dispatch(const messages::Message& message) {
   agent::Agent& receiver = MutableAgentAt(IndexOf(message.to));
-  agent::Outbox out = message.kind == messages::Kind::kStart ? receiver.OnTick(message) : receiver.OnMessage(message);
-  Post(receiver.id(), std::move(out));
+  outbox_.clear();
+  if (message.kind == messages::Kind::kStart) {
+    receiver.OnTickInto(message, &outbox_);
+  } else {
+    receiver.OnMessageInto(message, &outbox_);
+  }
+  Post(receiver.id(), outbox_);
 }
 
 TraceEntry World::Apply(const Step& step) {
@@ -360,7 +378,8 @@ TraceEntry World::Apply(const Step& step) {
   entry.session = queue.front().session;
   entry.hash = messages::PayloadHash(queue.front());
 
-  messages::Message message;
+  // Constructed only for the steps that dispatch it (moved, not assigned, out of the queue).
+  std::optional<messages::Message> message;
   switch (step.action) {
     case Action::kDrop:
       queue.erase(queue.begin());
@@ -369,11 +388,11 @@ TraceEntry World::Apply(const Step& step) {
       std::rotate(queue.begin(), queue.begin() + 1, queue.end());
       break;
     case Action::kDeliver:
-      message = std::move(queue.front());
+      message.emplace(std::move(queue.front()));
       queue.erase(queue.begin());
       break;
     case Action::kDuplicate:
-      message = queue.front();
+      message.emplace(queue.front());
       break;
     case Action::kLate:
       parked_.push_back(ParkedMessage{queue.front().session + std::int64_t{late_epochs_}, step.channel, std::move(queue.front())});
@@ -381,7 +400,7 @@ TraceEntry World::Apply(const Step& step) {
       break;
   }
   if (queue.empty()) Close(RowOf(step.channel.from), c);
-  if (step.action == Action::kDeliver || step.action == Action::kDuplicate) Dispatch(message);
+  if (message) Dispatch(*message);
   Refill();
   return entry;
 }
