@@ -201,7 +201,8 @@ class World {
   [[nodiscard]] std::size_t FindIndex(int id) const;
   // Apply for a kTimer step.
   TraceEntry ApplyTimer(const Step& step);
-  void Post(int sender, agent::Outbox outbox);
+  // Queues what `sender` sent (moving the messages out of `outbox`).
+  void Post(int sender, std::span<messages::Message> outbox);
   // Queues a broadcast from `sender` for each of `receivers` (ascending, checked).
   void PostBroadcast(int sender, messages::Message message, const std::vector<int>& receivers);
   void QueueStart(int id);
@@ -264,6 +265,11 @@ class World {
   std::vector<std::uint32_t> row_counts_;
   std::size_t fenwick_top_ = 1;  // the tree's rows: the least power of two ≥ rows_.size()
   std::size_t in_flight_ = 0;  // channels in flight
+  // Where NthEnabled last found a channel (row, place in the row), for the Find of the step
+  // that follows: a hint, checked before use (the row's sender and the channel's receiver
+  // name the channel), so no change to rows_ needs to reset it.
+  mutable std::size_t hint_row_ = 0;
+  mutable std::size_t hint_at_ = 0;
   // The last openings (at most kOpenedLog; empty after a copy) and how many there were in all.
   std::vector<ChannelKey> opened_;
   std::uint64_t opened_total_ = 0;
@@ -271,6 +277,9 @@ class World {
   // lockstep nearly every delivery empties a channel and nearly every send opens one. Never
   // copied; not part of the state.
   std::vector<std::vector<messages::Message>> spare_;
+  // The receiver's outbox of the event being dispatched, reused (capacity kept) so that an
+  // event allocates none: scratch, never copied, not part of the state.
+  agent::Outbox outbox_;
   // A message out of flight until a harness message of session ≥ `release` is queued.
   struct ParkedMessage {
     std::int64_t release = 0;
