@@ -159,10 +159,21 @@ TEST(DocFigures, APivotTableMarkedWithFigMatchesItsSweep) {
   const ProcessResult caught = RunProcess(kScript, {"--check", "--sweeps", sweeps.string(), "--cuv", kCuv,
                                                     WritePage("pivot_edited.md", edited).string()});
   EXPECT_EQ(caught.exit_code, 1) << caught.out;
+  // A KEY>=KEY2 condition on the shown keys (or a number) is fixed by each cell's key; on
+  // another column it cannot be written as a key.
   const ProcessResult refused = RunProcess(pivot, {summary.string(), "ospa", "robots.count", "robots.sigma",
-                                                   "--where", "robots.count>=robots.sigma", "--fig", "grid"});
+                                                   "--where", "robots.count>=seed", "--fig", "grid"});
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("cannot mark"), std::string::npos) << refused.err;
+  const ProcessResult shown = RunProcess(pivot, {summary.string(), "ospa", "robots.count", "robots.sigma",
+                                                 "--where", "robots.count>=15", "--where", "0.1>=robots.sigma", "--fig", "grid"});
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  EXPECT_NE(shown.out.find("<!-- fig sweep:grid ospa.mean@robots.count=20,robots.sigma=0.1 -->4.75<!-- /fig -->"),
+            std::string::npos) << shown.out;
+  EXPECT_EQ(shown.out.find("robots.count=10"), std::string::npos) << shown.out;
+  const ProcessResult shown_check = RunProcess(kScript, {"--check", "--sweeps", sweeps.string(), "--cuv", kCuv,
+                                                         WritePage("pivot_shown.md", shown.out).string()});
+  EXPECT_EQ(shown_check.exit_code, 0) << shown_check.err;
 }
 
 }  // namespace
