@@ -56,6 +56,26 @@ class Agent {
   /// True when the robot has completed its part of the protocol (it may still answer others).
   [[nodiscard]] virtual bool finished() const = 0;
 
+  /// The agent's commutation rule, for partial-order reduction: true only when, from every
+  /// state this agent can reach, handling `a` and `b` (messages from different senders, each
+  /// by OnMessage, or OnTick for a kStart) in either order leaves the same state
+  /// (AppendState), each of the two sends the same messages whichever comes first, and the
+  /// two send to no common robot (a broadcast reaches all): then swapping the two deliveries
+  /// changes nothing in any world (network::CheckCommutation tests exactly this). A pure,
+  /// symmetric function of the two messages and the agent's configuration; false by default.
+  [[nodiscard]] virtual bool Commutes(const messages::Message& a, const messages::Message& b) const {
+    static_cast<void>(a);
+    static_cast<void>(b);
+    return false;
+  }
+
+  /// False only when Commutes(a, b) is false for every b: a delivery of `a` is then ordered
+  /// with every other delivery to this agent. False by default, as the default Commutes.
+  [[nodiscard]] virtual bool MayCommute(const messages::Message& a) const {
+    static_cast<void>(a);
+    return false;
+  }
+
   /// A deep copy.
   [[nodiscard]] virtual std::unique_ptr<Agent> Clone() const = 0;
 

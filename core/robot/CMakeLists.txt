@@ -3,6 +3,7 @@
 # degraded epochs, retransmission, control and state.
 add_library(cuvtrack_robot
   robot_agent.cpp
+  commutation.cpp
   tick.cpp
   cells.cpp
   walks.cpp

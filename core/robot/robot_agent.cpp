@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "core/messages/wire.h"
 #include "core/robot/internal/walk_graphs.h"
@@ -120,7 +122,7 @@ Outbox RobotAgent::OnMessage(const Message& message) {
     return out;
   }
   received_.insert(at, key);
-  if (!Handle(message, &out)) deferred_.push_back(message);
+  if (!Handle(message, &out)) Defer(message);
   Advance(&out);
   return out;
 }
@@ -203,8 +205,22 @@ void RobotAgent::Redispatch(Outbox* out) {
   std::vector<Message> pending = std::move(deferred_);
   deferred_.clear();
   for (const Message& m : pending) {
-    if (!Handle(m, out)) deferred_.push_back(m);
+    if (!Handle(m, out)) Defer(m);
   }
+}
+
+void RobotAgent::Defer(const Message& message) {
+  if (message.kind != Kind::kBeacon) {
+    deferred_.push_back(message);
+    return;
+  }
+  auto at = deferred_.end();
+  while (at != deferred_.begin()) {
+    const Message& before = *std::prev(at);
+    if (before.kind != Kind::kBeacon || std::pair(before.session, before.from) < std::pair(message.session, message.from)) break;
+    --at;
+  }
+  deferred_.insert(at, message);
 }
 
 void RobotAgent::Advance(Outbox* out) {

@@ -95,6 +95,12 @@ class RobotAgent final : public agent::Agent {
   [[nodiscard]] agent::Outbox OnMessage(const messages::Message& message) override;
   [[nodiscard]] std::vector<agent::Wait> waiting_for() const override;
   [[nodiscard]] bool finished() const override;
+  /// The commutation rule (commutation.cpp), without retransmission only: a table of kind
+  /// pairs of one epoch (beacons; a beacon and the tick; requests with requests, scans and
+  /// partials; a scan and a partial; a walk's return with the PHD step's replies, scans and
+  /// partials), each pair from different senders.
+  [[nodiscard]] bool Commutes(const messages::Message& a, const messages::Message& b) const override;
+  [[nodiscard]] bool MayCommute(const messages::Message& a) const override;
   [[nodiscard]] std::unique_ptr<agent::Agent> Clone() const override { return std::make_unique<RobotAgent>(*this); }
   void AppendState(std::string* out) const override;
 
@@ -200,6 +206,11 @@ class RobotAgent final : public agent::Agent {
   // The beacon timer of `epoch` (EncodeTimer round 0, neighbours.cpp).
   [[nodiscard]] agent::Outbox OnBeaconTimer(int epoch);
   void Redispatch(agent::Outbox* out);
+  // Keeps a message for a later stage. Beacons are kept sorted by (epoch, sender) within the
+  // run of beacons at the end: handling beacons sends nothing and touches only beacon
+  // knowledge, so their order changes nothing but the state's encoding, which it makes
+  // independent of the order they arrived in (Commutes).
+  void Defer(const messages::Message& message);
   [[nodiscard]] agent::Outbox OnDeadline(int epoch);
   // Retransmission timer round `round` of `epoch` (retransmission.cpp).
   [[nodiscard]] agent::Outbox OnTimer(int epoch, double round);

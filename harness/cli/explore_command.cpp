@@ -48,6 +48,10 @@ Reductions (exhaustive; --reduction NAME):
   source-sets-epoch-cache  source sets + state matching at quiescent epoch boundaries only
   source-sets-cache        source sets + state matching everywhere, a matched state's subtree
                            summary racing with the new path (Yang et al. 2008)
+  source-sets-commute      source sets where two deliveries to one robot commute when its
+                           agent's rule says so (Agent::Commutes: a robot's beacons of one
+                           epoch, and a beacon and its epoch's tick)
+  source-sets-commute-cache  source-sets-commute + state matching everywhere
 --count-traces counts the Mazurkiewicz traces of the complete runs ("trace_classes").
 
 Faults (random, pct, lockstep): --faults KEY=VALUE,... with each key at most once:
@@ -107,7 +111,8 @@ net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
     const std::optional<net::Reduction> reduction = net::ReductionFromName(options.reduction);
     if (!reduction) {
       throw BadInput("--reduction: unknown reduction '" + options.reduction +
-                     "' (expected none, sleep-sets, sleep-sets-cache, source-sets, source-sets-epoch-cache, source-sets-cache)");
+                     "' (expected none, sleep-sets, sleep-sets-cache, source-sets, source-sets-epoch-cache, source-sets-cache, "
+                     "source-sets-commute, source-sets-commute-cache)");
     }
     o.reduction = *reduction;
   }
@@ -379,7 +384,8 @@ void AddExploreCommand(CLI::App& app, CommandResult& result) {
   explore->add_option("--faults", options->faults, "Faults, e.g. drop=0.05,dup=0.01,delay=0.2,partition=1+2@3-5,crash=4@2[,seed=N]")->type_name("SPEC");
   explore->add_option("--trace-out", options->trace_out, "Write the trace of every failing run into this directory")->type_name("DIR");
   explore->add_option("--reduction", options->reduction,
-                      "Exhaustive: none, sleep-sets, sleep-sets-cache, source-sets, source-sets-epoch-cache or source-sets-cache; default sleep-sets-cache")
+                      "Exhaustive: none, sleep-sets, sleep-sets-cache, source-sets, source-sets-epoch-cache, source-sets-cache, "
+                      "source-sets-commute or source-sets-commute-cache; default sleep-sets-cache")
       ->type_name("NAME");
   explore->add_flag("--count-traces", options->count_traces, "Exhaustive: count the Mazurkiewicz traces of the complete runs");
   explore->add_flag("--json", options->json, "Print one JSON object instead of the summary");

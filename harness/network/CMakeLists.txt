@@ -1,4 +1,5 @@
 add_library(cuvtrack_network
+  commutation.cpp
   deadlock.cpp
   draws.cpp
   explorer.cpp

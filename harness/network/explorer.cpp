@@ -247,17 +247,17 @@ std::string DescribeWait(const WaitEdge& w) {
          std::to_string(w.wait.peer);
 }
 
-bool IsSourceSets(Reduction r) {
-  return r == Reduction::kSourceSets || r == Reduction::kSourceSetsEpochCache || r == Reduction::kSourceSetsStateCache;
-}
+bool IsSourceSets(Reduction r) { return r != Reduction::kNone && r != Reduction::kSleepSets && r != Reduction::kSleepSetsStateCache; }
 
-constexpr std::array<std::pair<Reduction, std::string_view>, 6> kReductionNames{{
+constexpr std::array<std::pair<Reduction, std::string_view>, 8> kReductionNames{{
     {Reduction::kNone, "none"},
     {Reduction::kSleepSets, "sleep-sets"},
     {Reduction::kSleepSetsStateCache, "sleep-sets-cache"},
     {Reduction::kSourceSets, "source-sets"},
     {Reduction::kSourceSetsEpochCache, "source-sets-epoch-cache"},
     {Reduction::kSourceSetsStateCache, "source-sets-cache"},
+    {Reduction::kCommutingSourceSets, "source-sets-commute"},
+    {Reduction::kCommutingSourceSetsStateCache, "source-sets-commute-cache"},
 }};
 
 }  // namespace

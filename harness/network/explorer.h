@@ -28,10 +28,16 @@ enum class Reduction : std::uint8_t {
   /// kSourceSets plus state matching everywhere, each state keeping a summary of its subtree
   /// whose races with a new path are added on a match (Yang et al., SPIN 2008).
   kSourceSetsStateCache,
+  /// kSourceSets where, besides deliveries to different robots, two deliveries to one robot
+  /// commute when its agent's rule says so (agent::Agent::Commutes): fewer traces.
+  kCommutingSourceSets,
+  /// kSourceSetsStateCache with the independence of kCommutingSourceSets.
+  kCommutingSourceSetsStateCache,
 };
 
 /// The reduction's name on the command line: none, sleep-sets, sleep-sets-cache,
-/// source-sets, source-sets-epoch-cache, source-sets-cache.
+/// source-sets, source-sets-epoch-cache, source-sets-cache, source-sets-commute,
+/// source-sets-commute-cache.
 [[nodiscard]] std::string_view ReductionName(Reduction reduction);
 
 /// The reduction named `name` (ReductionName), or nullopt.

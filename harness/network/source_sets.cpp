@@ -129,7 +129,10 @@ bool IsSubset(const std::vector<ChannelKey>& a, const std::vector<ChannelKey>& b
 class SourceSetSearch {
  public:
   SourceSetSearch(const Model& model, const ExploreOptions& options, ExploreResult* result)
-      : model_(model), options_(options), ledger_(model, options, result) {}
+      : model_(model), options_(options), ledger_(model, options, result),
+        commute_(options.reduction == Reduction::kCommutingSourceSets || options.reduction == Reduction::kCommutingSourceSetsStateCache),
+        match_all_(options.reduction == Reduction::kSourceSetsStateCache || options.reduction == Reduction::kCommutingSourceSetsStateCache),
+        match_boundaries_(options.reduction != Reduction::kSourceSets && options.reduction != Reduction::kCommutingSourceSets) {}
 
   void Run() {
     Node root{.world = model_.initial, .enabled = {}, .backtrack = {}, .sleep = {}, .senders = {}, .segment = 0, .via = {},
@@ -178,7 +181,7 @@ class SourceSetSearch {
     const std::size_t depth = nodes_.size() - 1;
     events_.resize(depth);
     Event event = MakeEvent(nodes_.back(), t, depth);
-    DetectRaces(event, depth, nodes_.back().segment);
+    DetectRaces(event, nodes_.back().world, depth, nodes_.back().segment);
     Node& top = nodes_.back();
     const bool timer = IsTimer(t);
     Node child{.world = top.world, .enabled = {}, .backtrack = {}, .sleep = {}, .senders = {}, .segment = top.segment,
@@ -189,7 +192,7 @@ class SourceSetSearch {
     child.senders = NextSenders(top.senders, child.world, t, depth, &sync);
     if (!timer) {  // a timer commutes with nothing: nothing sleeps after it
       for (const ChannelKey& u : top.sleep) {
-        if (!Dependent(u, t)) child.sleep.push_back(u);
+        if (!DependentAt(top.world, u, top.world, t)) child.sleep.push_back(u);
       }
     }
     Add(&top.sleep, t);
@@ -198,11 +201,11 @@ class SourceSetSearch {
     if (sync) {
       if (!child.sleep.empty()) throw std::logic_error("source sets: a step slept across an epoch boundary");
       child.segment = depth + 1;
-      if (options_.reduction != Reduction::kSourceSets && !boundaries_.insert(KeyOf(child.world)).second) {
+      if (match_boundaries_ && !boundaries_.insert(KeyOf(child.world)).second) {
         ledger_.CountMerged();
         return;
       }
-    } else if (options_.reduction == Reduction::kSourceSetsStateCache && Matched(&child, depth + 1)) {
+    } else if (match_all_ && Matched(&child, depth + 1)) {
       ledger_.CountMerged();
       return;
     }
@@ -233,6 +236,10 @@ class SourceSetSearch {
   // The races a matched state's subtree (its summary) may have with the path's steps before
   // `depth`, scheduled conservatively (the file comment argues why).
   void ReplaySummary(const std::vector<ChannelKey>& summary, std::size_t depth) {
+    if (commute_) {
+      ReplaySummaryCommuting(summary, depth);
+      return;
+    }
     const std::size_t first = nodes_.back().segment;
     for (const ChannelKey& c : summary) {
       std::optional<std::size_t> last;  // the path's last step dependent on a step of channel c
@@ -258,6 +265,50 @@ class SourceSetSearch {
     }
   }
 
+  // ReplaySummary when deliveries to one robot may commute. A step e' below on robot X (of
+  // unknown message) may then race with any path step on X, or timer, from X's barrier on:
+  // the segment's last timer or step on X whose message commutes with none (MayCommute); each
+  // earlier one happens before the barrier, which e' depends on. For each such step e_j the
+  // reversal is scheduled as in ReplaySummary, where the initials of a v below the match are
+  // any channel of the summary (e' itself, or a step that may commute with e_j). A timer of the
+  // summary is handled as there: it races with the path's last step only.
+  void ReplaySummaryCommuting(const std::vector<ChannelKey>& summary, std::size_t depth) {
+    const std::size_t first = nodes_.back().segment;
+    if (depth == first) return;
+    DepthSet candidates;
+    bool any = false;
+    for (const ChannelKey& c : summary) {
+      if (IsTimer(c)) {
+        candidates.Set(depth - 1);
+        any = true;
+        continue;
+      }
+      for (std::size_t j = depth; j-- > first;) {
+        const ChannelKey& e = events_[j].channel;
+        if (!IsTimer(e) && e.to != c.to) continue;
+        candidates.Set(j);
+        any = true;
+        if (IsTimer(e) || !nodes_[j].world.agent(e.to).MayCommute(nodes_[j].world.Head(e))) break;  // the barrier
+      }
+    }
+    if (!any) return;
+    for (std::size_t i = first; i < depth; ++i) {
+      if (!candidates.Has(i)) continue;
+      std::vector<std::size_t> notdep;
+      for (std::size_t j = i + 1; j < depth; ++j) {
+        if (!events_[j].before.Has(i)) notdep.push_back(j);
+      }
+      Node& node = nodes_[i];
+      if (!notdep.empty()) {
+        ScheduleInitial(&node, notdep);
+        continue;
+      }
+      for (const ChannelKey& d : summary) {
+        if (Has(node.enabled, d) && (!IsTimer(d) || i == depth - 1)) Add(&node.backtrack, d);
+      }
+    }
+  }
+
   // Schedules at `node` an initial of the path's steps at `depths` unless one is scheduled.
   void ScheduleInitial(Node* node, const std::vector<std::size_t>& depths) {
     std::optional<ChannelKey> pick;
@@ -272,6 +323,21 @@ class SourceSetSearch {
     if (pick) Add(&node->backtrack, *pick);
   }
 
+  // Records that the step at depth `j` happens before `event`.
+  void Precede(Event* event, std::size_t j) const {
+    event->before.Join(events_[j].before);
+    event->before.Set(j);
+  }
+
+  // Whether step `a` in `wa` and step `b` in `wb` (each a channel in flight there, or a timer)
+  // are dependent: Dependent, except that under commute_ two deliveries to one robot from
+  // different senders are not when its agent's rule says they commute.
+  bool DependentAt(const World& wa, const ChannelKey& a, const World& wb, const ChannelKey& b) const {
+    if (!Dependent(a, b)) return false;
+    if (!commute_ || IsTimer(a) || IsTimer(b) || a.from == b.from) return true;
+    return !wa.agent(a.to).Commutes(wa.Head(a), wb.Head(b));
+  }
+
   // `t`'s event at `depth`: whom it acts on, who sent its message, and what happens before it.
   Event MakeEvent(const Node& node, const ChannelKey& t, std::size_t depth) const {
     Event event{.channel = t, .sender = std::nullopt, .before = {}};
@@ -281,6 +347,13 @@ class SourceSetSearch {
       return event;
     }
     if (const auto it = node.senders.find(t); it != node.senders.end() && !it->second.empty()) event.sender = it->second.front();
+    if (commute_) {  // every earlier dependent step of the segment is a direct predecessor
+      for (std::size_t j = first; j < depth; ++j) {
+        if (DependentAt(nodes_[j].world, events_[j].channel, node.world, t)) Precede(&event, j);
+      }
+      if (event.sender && *event.sender >= first) Precede(&event, *event.sender);
+      return event;
+    }
     // The direct predecessors: the segment's last step at the same robot and its last timer
     // (each happens after every earlier step dependent on it), and the sender.
     std::optional<std::size_t> same;
@@ -297,12 +370,13 @@ class SourceSetSearch {
     return event;
   }
 
-  // Every race of `event` (at `depth`) with an earlier step of its segment `first`..depth-1.
-  void DetectRaces(const Event& event, std::size_t depth, std::size_t first) {
+  // Every race of `event` (at `depth`, taken in `world`) with an earlier step of its segment
+  // `first`..depth-1.
+  void DetectRaces(const Event& event, const World& world, std::size_t depth, std::size_t first) {
     std::vector<std::size_t> dependent;
     DepthSet through;  // steps that happen before `event` through another step
     for (std::size_t j = first; j < depth; ++j) {
-      if (!Dependent(events_[j].channel, event.channel)) continue;
+      if (!DependentAt(nodes_[j].world, events_[j].channel, world, event.channel)) continue;
       dependent.push_back(j);
       through.Join(events_[j].before);
     }
@@ -401,6 +475,9 @@ class SourceSetSearch {
   const Model& model_;
   const ExploreOptions& options_;
   SearchLedger ledger_;
+  const bool commute_;           // deliveries to one robot may commute (agent::Agent::Commutes)
+  const bool match_all_;         // state matching everywhere
+  const bool match_boundaries_;  // state matching at epoch boundaries
   std::vector<Node> nodes_;    // nodes_[k]: the state before the step at depth k
   std::vector<Event> events_;  // events_[k]: the step taken at nodes_[k] on the current path
   std::unordered_set<StateKey, StateKeyHash> boundaries_;  // epoch-boundary states explored

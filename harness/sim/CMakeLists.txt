@@ -39,6 +39,10 @@ cuvtrack_add_test(sim_test unit
 target_link_libraries(sim_test PRIVATE cuvtrack_sim)
 target_compile_definitions(sim_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+cuvtrack_add_test(commutation_test unit test/commutation_test.cpp)
+target_link_libraries(commutation_test PRIVATE cuvtrack_sim)
+target_compile_definitions(commutation_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 cuvtrack_add_test(sim_claims_test claims test/headline_claims_test.cpp)
 target_link_libraries(sim_claims_test PRIVATE cuvtrack_sim)
 target_compile_definitions(sim_claims_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,63 @@
+// The robot's commutation rule (RobotAgent::Commutes), what the explorer's commuting
+// reductions trust; network::CheckCommutation and the commutation tests hold it to what the
+// robot does.
+#include <algorithm>
+#include <array>
+#include <utility>
+
+#include "core/robot/robot_agent.h"
+
+namespace cuvtrack::robot {
+
+using messages::Kind;
+using messages::Message;
+
+namespace {
+
+bool IsTick(const Message& m) { return m.kind == Kind::kStart && StartKindOf(m) == StartKind::kTick; }
+
+// The pairs of kinds (of one epoch, from different senders) whose handling never depends on
+// the order, each with why:
+//  - beacon, beacon: kept by sender; before the beacon timer, which comes only once every
+//    beacon has arrived, a beacon sends nothing, and an early one waits sorted (Defer);
+//  - tick (a kStart with a payload), beacon: an early beacon waits for the tick, a late one
+//    is kept; the tick's beacon goes out either way;
+//  - request with request, scan or partial: a request is answered at once from the last
+//    epoch's posterior, to its sender only, and changes nothing the others read;
+//  - scan, partial: a scan is kept by sender, a partial folded into an exact sum by sender;
+//  - return of a walk with reply, scan or partial: the walk and the PHD step share no state.
+constexpr std::array<std::pair<Kind, Kind>, 9> kCommuting{{
+    {Kind::kBeacon, Kind::kBeacon},
+    {Kind::kStart, Kind::kBeacon},
+    {Kind::kRequest, Kind::kRequest},
+    {Kind::kRequest, Kind::kScan},
+    {Kind::kRequest, Kind::kPartial},
+    {Kind::kScan, Kind::kPartial},
+    {Kind::kExgReturn, Kind::kReply},
+    {Kind::kExgReturn, Kind::kScan},
+    {Kind::kExgReturn, Kind::kPartial},
+}};
+
+bool Listed(Kind a, Kind b) {
+  return std::any_of(kCommuting.begin(), kCommuting.end(), [a, b](const std::pair<Kind, Kind>& p) {
+    return (p.first == a && p.second == b) || (p.first == b && p.second == a);
+  });
+}
+
+}  // namespace
+
+bool RobotAgent::Commutes(const Message& a, const Message& b) const {
+  // With retransmission the log of what was sent and timers ahead of quiescence join the
+  // state: nothing is claimed.
+  if (config_.retransmit || a.from == b.from || a.session != b.session) return false;
+  if ((a.kind == Kind::kStart && !IsTick(a)) || (b.kind == Kind::kStart && !IsTick(b))) return false;
+  return Listed(a.kind, b.kind);
+}
+
+bool RobotAgent::MayCommute(const Message& a) const {
+  if (config_.retransmit || (a.kind == Kind::kStart && !IsTick(a))) return false;
+  return std::any_of(kCommuting.begin(), kCommuting.end(),
+                     [&a](const std::pair<Kind, Kind>& p) { return p.first == a.kind || p.second == a.kind; });
+}
+
+}  // namespace cuvtrack::robot
