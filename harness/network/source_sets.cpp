@@ -41,6 +41,19 @@
 /// of the summary in flight before e_last: all of those are scheduled. The summary
 /// over-approximates e' (every channel below, not only the first step on X), which only adds
 /// exploration.
+///
+/// Commuting deliveries (Reduction::kCommutingSourceSets, kCommutingSourceSetsStateCache). Two
+/// deliveries to one robot from different senders are independent too when the robot's agent
+/// says they commute (agent::Agent::Commutes). Its contract makes that a valid independence:
+/// either order reaches the same state, neither disables the other (channels stay in flight),
+/// and each sends the same messages whichever comes first, so every message keeps its sender
+/// and send -> receive stays an order of the trace. The rule is a function of the two messages,
+/// so a past step's dependence is decided from its node's head message. What changes: a step's
+/// direct predecessors are every earlier dependent step of its segment (steps at one robot are
+/// no longer totally ordered), and the summary replay cannot take the path's last step on X as
+/// the only racing one: it takes every step on X (and timer) since X's barrier, the last step
+/// whose message commutes with nothing (Agent::MayCommute) or the last timer, before which every
+/// step happens before the barrier, on which a step below on X depends.
 
 #include <algorithm>
 #include <cstdint>
