@@ -231,9 +231,7 @@ std::vector<TargetEstimate> ExtractTargets(const ParticleGrid& grid, std::span<c
     throw std::invalid_argument("ExtractionParams: suppression_radius must be finite and >= 0");
   }
   if (params.window_half_width < 0) throw std::invalid_argument("ExtractionParams: window_half_width must be >= 0");
-  if (!std::isfinite(params.window_mass_threshold) || !(params.window_mass_threshold > 0.0)) {
-    throw std::invalid_argument("ExtractionParams: window_mass_threshold must be finite and > 0");
-  }
+  CheckThreshold(params.window_mass_threshold, "window_mass_threshold");
   CheckThreshold(params.cell_weight_threshold, "cell_weight_threshold");
   CheckThreshold(params.hold_threshold, "hold_threshold");
   return params.method == ExtractionMethod::kLocalMaxima ? LocalMaxima(grid, weights, params, previous)
