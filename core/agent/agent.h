@@ -85,6 +85,24 @@ class Agent {
     return false;
   }
 
+  /// The agent's rule for persistent-set reduction: true only when delivering `m` (in flight
+  /// to this agent, from a peer or the harness) now commutes with every delivery to this agent
+  /// that can come before it: for every message a peer or the harness can deliver here while
+  /// `m` is in flight, from every state this agent reaches through such deliveries, handling
+  /// the two in either order leaves the same state (AppendState) and the same messages, in the
+  /// same order, on every channel out of this agent (who of the two sent them does not
+  /// matter). Then {deliver m} alone is a persistent set: a search may take it first and drop
+  /// the other orders without losing a reachable quiescent state. `in_flight` holds every
+  /// message in flight to this agent, `m` included; the claim may rest on the harness's
+  /// discipline that its own messages (ticks, timers) are handed out only when nothing is in
+  /// flight (World::Refill). Conservative: false when unsure, and by default.
+  [[nodiscard]] virtual bool CommutesWithEveryPriorDelivery(const messages::Message& m,
+                                                            std::span<const messages::Message* const> in_flight) const {
+    static_cast<void>(m);
+    static_cast<void>(in_flight);
+    return false;
+  }
+
   /// A deep copy.
   [[nodiscard]] virtual std::unique_ptr<Agent> Clone() const = 0;
 

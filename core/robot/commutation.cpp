@@ -3,6 +3,7 @@
 // robot does.
 #include <algorithm>
 #include <array>
+#include <span>
 #include <utility>
 
 #include "core/robot/robot_agent.h"
@@ -58,6 +59,27 @@ bool RobotAgent::MayCommute(const Message& a) const {
   if (config_.retransmit || (a.kind == Kind::kStart && !IsTick(a))) return false;
   return std::any_of(kCommuting.begin(), kCommuting.end(),
                      [&a](const std::pair<Kind, Kind>& p) { return p.first == a.kind || p.second == a.kind; });
+}
+
+bool RobotAgent::BeforeBeaconTimer(int epoch) const {
+  if (epoch_ == epoch) return stage_ == Stage::kBeacons && !knowledge_.at(epoch).beacon_timer;
+  return epoch_ == epoch - 1 && (epoch_ < 0 || finished());
+}
+
+// The beacon round of epoch e: from the ticks of e (handed out at a quiescent point) to the
+// beacon timers of e, which the harness hands out only at the next quiescent point, after
+// every beacon of e has arrived. While a beacon or tick of e is in flight the network is not
+// quiet, so no robot has its beacon timer of e, and no robot sends anything but its beacon of
+// e (on its tick): what can reach this robot before m is beacons of e and its own tick of e.
+// Each pair of those commutes in the state sense (the table's beacon pairs: before the
+// timer a beacon sends nothing and waits sorted or is kept by sender; the tick's beacon goes
+// out whichever came first). The messages in flight here are checked to be of that round.
+bool RobotAgent::CommutesWithEveryPriorDelivery(const Message& m, std::span<const Message* const> in_flight) const {
+  if (config_.retransmit) return false;
+  const int epoch = m.session;
+  const auto of_round = [epoch](const Message& x) { return x.session == epoch && (x.kind == Kind::kBeacon || IsTick(x)); };
+  return of_round(m) && BeforeBeaconTimer(epoch) &&
+         std::all_of(in_flight.begin(), in_flight.end(), [&of_round](const Message* x) { return of_round(*x); });
 }
 
 }  // namespace cuvtrack::robot

@@ -102,6 +102,11 @@ class RobotAgent final : public agent::Agent {
   /// partials), each pair from different senders.
   [[nodiscard]] bool Commutes(const messages::Message& a, const messages::Message& b) const override;
   [[nodiscard]] bool MayCommute(const messages::Message& a) const override;
+  /// The persistent-set rule (commutation.cpp), without retransmission only: a beacon or the
+  /// tick of epoch e while this robot has not had its beacon timer of e, and everything in
+  /// flight to it is a beacon or tick of e (the beacon round, before any robot's timer).
+  [[nodiscard]] bool CommutesWithEveryPriorDelivery(const messages::Message& m,
+                                                    std::span<const messages::Message* const> in_flight) const override;
   [[nodiscard]] std::unique_ptr<agent::Agent> Clone() const override { return std::make_unique<RobotAgent>(*this); }
   void AppendState(std::string* out) const override;
 
@@ -182,6 +187,9 @@ class RobotAgent final : public agent::Agent {
   };
 
   [[nodiscard]] bool tracking() const { return config_.phd != nullptr; }
+  // True while epoch `epoch`'s beacon round is open here: in epoch `epoch` before its beacon
+  // timer, or finished with epoch − 1 (the tick not yet delivered).
+  [[nodiscard]] bool BeforeBeaconTimer(int epoch) const;
   [[nodiscard]] std::int64_t WalkKey(int epoch, std::int32_t origin, int graph) const;
   // Counts a message in traffic_, logs it (LogSent) and puts it in the outbox.
   void Send(agent::Outbox* out, messages::Message message);

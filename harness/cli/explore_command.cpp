@@ -52,6 +52,10 @@ Reductions (exhaustive; --reduction NAME):
                            agent's rule says so (Agent::Commutes: a robot's beacons of one
                            epoch, and a beacon and its epoch's tick)
   source-sets-commute-cache  source-sets-commute + state matching everywhere
+  persistent-cache         sleep-sets-cache where a state with a delivery that commutes with
+                           every delivery to its robot that can come before it (Agent::
+                           CommutesWithEveryPriorDelivery: a robot's beacon round) explores
+                           that delivery alone: fewer states
 --count-traces counts the Mazurkiewicz traces of the complete runs ("trace_classes").
 
 Faults (random, pct, lockstep): --faults KEY=VALUE,... with each key at most once:
@@ -112,7 +116,7 @@ net::ExploreOptions ToExploreOptions(const ExploreCommandOptions& options) {
     if (!reduction) {
       throw BadInput("--reduction: unknown reduction '" + options.reduction +
                      "' (expected none, sleep-sets, sleep-sets-cache, source-sets, source-sets-epoch-cache, source-sets-cache, "
-                     "source-sets-commute, source-sets-commute-cache)");
+                     "source-sets-commute, source-sets-commute-cache, persistent-cache)");
     }
     o.reduction = *reduction;
   }
@@ -385,7 +389,7 @@ void AddExploreCommand(CLI::App& app, CommandResult& result) {
   explore->add_option("--trace-out", options->trace_out, "Write the trace of every failing run into this directory")->type_name("DIR");
   explore->add_option("--reduction", options->reduction,
                       "Exhaustive: none, sleep-sets, sleep-sets-cache, source-sets, source-sets-epoch-cache, source-sets-cache, "
-                      "source-sets-commute or source-sets-commute-cache; default sleep-sets-cache")
+                      "source-sets-commute, source-sets-commute-cache or persistent-cache; default sleep-sets-cache")
       ->type_name("NAME");
   explore->add_flag("--count-traces", options->count_traces, "Exhaustive: count the Mazurkiewicz traces of the complete runs");
   explore->add_flag("--json", options->json, "Print one JSON object instead of the summary");

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <memory>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace cuvtrack::network {
 namespace {
@@ -17,6 +19,30 @@ bool ShareReceiver(const agent::Outbox& x, const agent::Outbox& y) {
     return std::any_of(y.begin(), y.end(), [&m](const messages::Message& n) {
       return m.to == messages::kBroadcastId || n.to == messages::kBroadcastId || m.to == n.to;
     });
+  });
+}
+
+// The messages of `x` then `y` that reach robot `to` (a broadcast reaches every robot).
+std::vector<messages::Message> ReachingOf(const agent::Outbox& x, const agent::Outbox& y, int to) {
+  std::vector<messages::Message> out;
+  for (const agent::Outbox* box : {&x, &y}) {
+    for (const messages::Message& m : *box) {
+      if (m.to == to || m.to == messages::kBroadcastId) out.push_back(m);
+    }
+  }
+  return out;
+}
+
+// Per receiver named in any outbox, and for every other robot (broadcasts only), the same
+// sequence after both orders.
+bool SameChannels(const agent::Outbox& first_ab, const agent::Outbox& second_ab, const agent::Outbox& first_ba,
+                  const agent::Outbox& second_ba) {
+  std::set<int> receivers{messages::kBroadcastId};  // stands for a robot no unicast names
+  for (const agent::Outbox* box : {&first_ab, &second_ab, &first_ba, &second_ba}) {
+    for (const messages::Message& m : *box) receivers.insert(m.to);
+  }
+  return std::all_of(receivers.begin(), receivers.end(), [&](int to) {
+    return ReachingOf(first_ab, second_ab, to) == ReachingOf(first_ba, second_ba, to);
   });
 }
 
@@ -35,7 +61,8 @@ CommuteCheck CheckCommutation(const agent::Agent& agent, const messages::Message
   ba->AppendState(&state_ba);
   return CommuteCheck{.same_state = state_ab == state_ba,
                       .same_outboxes = a_first == a_second && b_first == b_second,
-                      .disjoint = !ShareReceiver(a_first, b_first)};
+                      .disjoint = !ShareReceiver(a_first, b_first),
+                      .same_channels = SameChannels(a_first, b_second, b_first, a_second)};
 }
 
 }  // namespace cuvtrack::network

@@ -146,7 +146,12 @@ struct Frame {
 class ExhaustiveSearch {
  public:
   ExhaustiveSearch(const Model& model, const ExploreOptions& options, ExploreResult* result)
-      : model_(model), options_(options), ledger_(model, options, result) {}
+      : model_(model),
+        options_(options),
+        ledger_(model, options, result),
+        cache_(options.reduction == Reduction::kSleepSetsStateCache || options.reduction == Reduction::kPersistentStateCache),
+        persistent_(options.reduction == Reduction::kPersistentStateCache &&
+                    (model.initial.driver() == nullptr || !model.initial.driver()->HasTimerChoices())) {}
 
   void Run() {
     Push(Frame{.world = model_.initial, .enabled = {}, .sleep = {}, .next = 0, .via = {}, .trace_hash = detail::kEmptyPathHash});
@@ -185,7 +190,7 @@ class ExhaustiveSearch {
       }
       top.sleep.insert(std::upper_bound(top.sleep.begin(), top.sleep.end(), t), t);
     }
-    if (options_.reduction == Reduction::kSleepSetsStateCache && Merged(child)) {
+    if (cache_ && Merged(child)) {
       ledger_.CountMerged();
       return;
     }
@@ -213,6 +218,9 @@ class ExhaustiveSearch {
     frame.world.Enabled(&frame.enabled);
     const std::vector<ChannelKey> timers = frame.world.TimerChoices();  // kTimerSource sorts first
     frame.enabled.insert(frame.enabled.begin(), timers.begin(), timers.end());
+    if (persistent_ && frame.enabled.size() > 1) {
+      if (const std::optional<ChannelKey> eager = detail::EagerDelivery(frame.world, frame.enabled)) frame.enabled.assign(1, *eager);
+    }
     if (std::all_of(frame.enabled.begin(), frame.enabled.end(), [&frame](const ChannelKey& c) { return SortedContains(frame.sleep, c); })) {
       ledger_.CountSleepBlocked();
       return;
@@ -223,6 +231,8 @@ class ExhaustiveSearch {
   const Model& model_;
   const ExploreOptions& options_;
   detail::SearchLedger ledger_;
+  const bool cache_;       // visited-state matching
+  const bool persistent_;  // persistent singletons (never with timer choices)
   std::vector<Frame> stack_;
   std::unordered_map<detail::StateKey, std::vector<ChannelKey>, detail::StateKeyHash> visited_;
 };
@@ -247,9 +257,11 @@ std::string DescribeWait(const WaitEdge& w) {
          std::to_string(w.wait.peer);
 }
 
-bool IsSourceSets(Reduction r) { return r != Reduction::kNone && r != Reduction::kSleepSets && r != Reduction::kSleepSetsStateCache; }
+bool IsSourceSets(Reduction r) {
+  return r != Reduction::kNone && r != Reduction::kSleepSets && r != Reduction::kSleepSetsStateCache && r != Reduction::kPersistentStateCache;
+}
 
-constexpr std::array<std::pair<Reduction, std::string_view>, 8> kReductionNames{{
+constexpr std::array<std::pair<Reduction, std::string_view>, 9> kReductionNames{{
     {Reduction::kNone, "none"},
     {Reduction::kSleepSets, "sleep-sets"},
     {Reduction::kSleepSetsStateCache, "sleep-sets-cache"},
@@ -258,6 +270,7 @@ constexpr std::array<std::pair<Reduction, std::string_view>, 8> kReductionNames{
     {Reduction::kSourceSetsStateCache, "source-sets-cache"},
     {Reduction::kCommutingSourceSets, "source-sets-commute"},
     {Reduction::kCommutingSourceSetsStateCache, "source-sets-commute-cache"},
+    {Reduction::kPersistentStateCache, "persistent-cache"},
 }};
 
 }  // namespace

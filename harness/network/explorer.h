@@ -33,11 +33,16 @@ enum class Reduction : std::uint8_t {
   kCommutingSourceSets,
   /// kSourceSetsStateCache with the independence of kCommutingSourceSets.
   kCommutingSourceSetsStateCache,
+  /// kSleepSetsStateCache with a static persistent-set reduction: a state where some
+  /// delivery commutes with every delivery to its robot that can come before it (agent::
+  /// Agent::CommutesWithEveryPriorDelivery) explores that one delivery alone, the lowest
+  /// channel of them; fewer states, not only fewer transitions.
+  kPersistentStateCache,
 };
 
 /// The reduction's name on the command line: none, sleep-sets, sleep-sets-cache,
 /// source-sets, source-sets-epoch-cache, source-sets-cache, source-sets-commute,
-/// source-sets-commute-cache.
+/// source-sets-commute-cache, persistent-cache.
 [[nodiscard]] std::string_view ReductionName(Reduction reduction);
 
 /// The reduction named `name` (ReductionName), or nullopt.

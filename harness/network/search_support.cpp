@@ -12,6 +12,22 @@ StateKey KeyOf(const World& world) {
   return StateKey{d.a, d.b};
 }
 
+std::optional<ChannelKey> EagerDelivery(const World& world, std::span<const ChannelKey> enabled) {
+  std::vector<const messages::Message*> in_flight;
+  for (const ChannelKey& c : enabled) {
+    if (c.from == kTimerSource) return std::nullopt;  // a timer commutes with nothing
+  }
+  for (const ChannelKey& c : enabled) {
+    in_flight.clear();
+    for (const ChannelKey& other : enabled) {
+      if (other.to != c.to) continue;
+      for (const messages::Message& m : world.InFlight(other)) in_flight.push_back(&m);
+    }
+    if (world.agent(c.to).CommutesWithEveryPriorDelivery(world.Head(c), in_flight)) return c;
+  }
+  return std::nullopt;
+}
+
 std::uint64_t ExtendHash(std::uint64_t hash, const TraceEntry& e) {
   std::string bytes;
   messages::ByteWriter w(&bytes);

@@ -5,6 +5,7 @@
 /// to the network library.
 
 #include <cstdint>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -63,6 +64,23 @@ inline constexpr std::uint64_t kEmptyPathHash = 0xcbf29ce484222325ULL;
 /// robot's sequence. Two runs have equal keys iff they differ only by swapping adjacent
 /// independent steps (the projection lemma: equal projections on every dependent pair).
 [[nodiscard]] std::string TraceClassKey(std::span<const Step> steps, std::span<const int> robots);
+
+/// The persistent singleton of Reduction::kPersistentStateCache: the first channel of
+/// `enabled` (ascending, none a timer) whose head its receiver says commutes with every
+/// delivery to it that can come before it (agent::Agent::CommutesWithEveryPriorDelivery,
+/// given every message in flight to it), or nullopt.
+///
+/// Why exploring that delivery d alone loses no quiescent state (Godefroid's persistent
+/// sets): a delivery to another robot commutes with d in every state (another agent, other
+/// channels' heads and tails, a FIFO's head and tail), and, by the agent's claim, so does
+/// every delivery to d's robot that can come before d. So along any path from here that does
+/// not take d, d stays enabled and commutes with each step, and the path with d moved to the
+/// front ends in the same state. A quiescent state (where the driver checks an epoch and
+/// hands out ticks, and where a run ends) has nothing in flight, so every path to it takes
+/// d: by induction on its length it is reached from the state after d. The graph is acyclic
+/// (each step consumes a message), so no cycle proviso is needed, and the driver's checks
+/// run only at quiescent states (World::Refill), which are all kept.
+[[nodiscard]] std::optional<ChannelKey> EagerDelivery(const World& world, std::span<const ChannelKey> enabled);
 
 /// What a search ran: complete runs (checked and filed), merged paths, sleep-blocked paths,
 /// steps; copied into the ExploreResult at the end.

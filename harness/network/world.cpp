@@ -267,6 +267,12 @@ const messages::Message& World::Head(const ChannelKey& channel) const {
   return c->queue.front();
 }
 
+std::span<const messages::Message> World::InFlight(const ChannelKey& channel) const {
+  const Channel* c = Find(channel);
+  if (c == nullptr) return {};
+  return c->queue;
+}
+
 std::size_t World::FindIndex(int id) const {
   if (dense_ids_) {
     const std::int64_t k = static_cast<std::int64_t>(id) - ids_.front();

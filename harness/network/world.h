@@ -73,6 +73,10 @@ class Driver {
     static_cast<void>(world);
     return {};
   }
+  /// True when TimerChoices may be non-empty at some point of a run (timer steps ahead of
+  /// quiescence exist); false by default. A persistent-set reduction that rests on the
+  /// harness's messages coming only at quiescence is off then.
+  [[nodiscard]] virtual bool HasTimerChoices() const { return false; }
   /// The timer message (a kStart from the harness) for `robot`, one of TimerChoices; counts it.
   [[nodiscard]] virtual messages::Message FireTimer(const World& world, int robot);
   /// Called when nothing is in flight (and once at the start): the next ticks, kStart
@@ -147,6 +151,8 @@ class World {
   [[nodiscard]] std::size_t Pending(const ChannelKey& channel) const;
   /// The next message of `channel`. Throws std::invalid_argument when it has none.
   [[nodiscard]] const messages::Message& Head(const ChannelKey& channel) const;
+  /// The messages in flight on `channel`, oldest first (empty when none).
+  [[nodiscard]] std::span<const messages::Message> InFlight(const ChannelKey& channel) const;
   /// True when nothing is in flight (parked messages are not).
   [[nodiscard]] bool Quiescent() const { return in_flight_ == 0; }
   /// Messages parked by kLate steps and not yet back in their channels.

@@ -178,6 +178,8 @@ class ClosedLoop final : public network::Driver {
   /// While fewer than LoopOptions::early_timers were fired in this run: the live robots whose
   /// epoch is unfinished.
   [[nodiscard]] std::vector<int> TimerChoices(const network::World& world) const override;
+  /// True when LoopOptions::early_timers > 0.
+  [[nodiscard]] bool HasTimerChoices() const override { return options_.early_timers > 0; }
   [[nodiscard]] messages::Message FireTimer(const network::World& world, int robot) override;
   [[nodiscard]] std::vector<messages::Message> OnQuiet(const network::World& world) override;
   void AppendState(std::string* out) const override;

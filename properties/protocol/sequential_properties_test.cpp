@@ -120,7 +120,8 @@ std::optional<Reached> ReachExhaustively(const network::Model& base, network::Re
 // counts by memoized path counting. Source-set DPOR, alone and with state matching (subtree
 // summaries), reaches the same final states and failures as sleep sets; alone it runs one
 // complete run per Mazurkiewicz trace, as sleep sets do, and on enumerable teams exactly as
-// many as plain enumeration has traces; so does the commuting variant with state matching.
+// many as plain enumeration has traces; so does the commuting variant with state matching,
+// and the persistent-set search (whose agents here claim nothing) stores what the cache does.
 // Teams too large for sleep sets alone are discarded.
 RC_GTEST_PROP(SequentialProperties, ReductionsReachEveryFinalState, ()) {
   const ExchangeSets sets = *GenExchangeSets(2, 4);
@@ -149,6 +150,13 @@ RC_GTEST_PROP(SequentialProperties, ReductionsReachEveryFinalState, ()) {
   if (!commuting) RC_FAIL("commuting source sets with state matching did not finish where sleep sets alone did");
   RC_ASSERT(commuting->finals == sleep->finals);
   RC_ASSERT(commuting->failures == sleep->failures);
+  // Nor do they claim a persistent delivery: the persistent-set search must be sleep sets
+  // with state matching exactly, stored states included.
+  const std::optional<Reached> persistent = ReachExhaustively(base, network::Reduction::kPersistentStateCache, 300'000);
+  if (!persistent) RC_FAIL("the persistent-set search did not finish where sleep sets alone did");
+  RC_ASSERT(persistent->finals == sleep->finals);
+  RC_ASSERT(persistent->failures == sleep->failures);
+  RC_ASSERT(persistent->states == cache->states);
   const double interleavings = network::CountInterleavings(base);
   const bool enumerable = interleavings <= 20'000.0;
   if (enumerable) {
