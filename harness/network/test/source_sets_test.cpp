@@ -100,7 +100,8 @@ TEST(SourceSetsTest, StateMatchingKeepsEveryDeadlockOfAnAsymmetricTeam) {
 
 TEST(SourceSetsTest, ReductionNamesRoundTrip) {
   for (const Reduction r : {Reduction::kNone, Reduction::kSleepSets, Reduction::kSleepSetsStateCache, Reduction::kSourceSets,
-                            Reduction::kSourceSetsEpochCache, Reduction::kSourceSetsStateCache}) {
+                            Reduction::kSourceSetsEpochCache, Reduction::kSourceSetsStateCache, Reduction::kCommutingSourceSets,
+                            Reduction::kCommutingSourceSetsStateCache, Reduction::kPersistentStateCache}) {
     EXPECT_EQ(ReductionFromName(ReductionName(r)), r);
   }
   EXPECT_FALSE(ReductionFromName("dpor").has_value());

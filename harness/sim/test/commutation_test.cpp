@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <optional>
 #include <random>
@@ -45,6 +46,17 @@ struct PairCounts {
   std::uint64_t unclaimed = 0;  // pairs from different senders it says nothing of
 };
 
+// True when delivering t then u leaves the same world as u then t.
+bool WorldCommutes(const World& world, const ChannelKey& t, const ChannelKey& u) {
+  World tu = world;
+  tu.Deliver(t);
+  tu.Deliver(u);
+  World ut = world;
+  ut.Deliver(u);
+  ut.Deliver(t);
+  return tu.StateDigest() == ut.StateDigest();
+}
+
 // Checks every pair of deliveries to one robot enabled in `world` that the rule claims.
 void CheckPairs(const World& world, PairCounts* counts) {
   const std::vector<ChannelKey> enabled = world.Enabled();
@@ -68,27 +80,22 @@ void CheckPairs(const World& world, PairCounts* counts) {
                                     << messages::KindName(b.kind) << " from " << u.from;
       EXPECT_TRUE(check.same_outboxes) << messages::KindName(a.kind) << " / " << messages::KindName(b.kind);
       EXPECT_TRUE(check.disjoint) << messages::KindName(a.kind) << " / " << messages::KindName(b.kind);
-      World tu = world;
-      tu.Deliver(t);
-      tu.Deliver(u);
-      World ut = world;
-      ut.Deliver(u);
-      ut.Deliver(t);
-      EXPECT_TRUE(tu.StateDigest() == ut.StateDigest()) << messages::KindName(a.kind) << " / " << messages::KindName(b.kind);
+      EXPECT_TRUE(WorldCommutes(world, t, u)) << messages::KindName(a.kind) << " / " << messages::KindName(b.kind);
     }
   }
 }
 
-TEST(Commutation, EveryClaimedPairCommutesAlongRandomRuns) {
-  PairCounts counts;
-  std::mt19937_64 random(7);
+// Calls `check` at every state of 4 random runs of the loop of 2 and 3 robots, both epochs,
+// from placements 1 to 3 (`random_seed` picks the runs); stops at the first failure.
+void AlongRandomRuns(std::uint64_t random_seed, const std::function<void(const World&)>& check) {
+  std::mt19937_64 random(random_seed);
   for (const int robots : {2, 3}) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       const network::Model model = BuildClosedLoopModel(Loop(robots, seed));
       for (int run = 0; run < 4; ++run) {
         World world = model.initial;
         while (!world.Quiescent()) {
-          CheckPairs(world, &counts);
+          check(world);
           if (testing::Test::HasFailure()) return;
           const std::size_t k = std::uniform_int_distribution<std::size_t>(0, world.EnabledCount() - 1)(random);
           world.Deliver(world.NthEnabled(k));
@@ -96,6 +103,12 @@ TEST(Commutation, EveryClaimedPairCommutesAlongRandomRuns) {
       }
     }
   }
+}
+
+TEST(Commutation, EveryClaimedPairCommutesAlongRandomRuns) {
+  PairCounts counts;
+  AlongRandomRuns(7, [&counts](const World& world) { CheckPairs(world, &counts); });
+  if (testing::Test::HasFailure()) return;
   EXPECT_GT(counts.claimed, 0u) << "no claimed pair was met: this test checked nothing";
   EXPECT_GT(counts.unclaimed, 0u);
 }
@@ -168,17 +181,6 @@ std::vector<const messages::Message*> InFlightTo(const World& world, int to) {
   return in_flight;
 }
 
-// True when delivering t then u leaves the same world as u then t.
-bool WorldCommutes(const World& world, const ChannelKey& t, const ChannelKey& u) {
-  World tu = world;
-  tu.Deliver(t);
-  tu.Deliver(u);
-  World ut = world;
-  ut.Deliver(u);
-  ut.Deliver(t);
-  return tu.StateDigest() == ut.StateDigest();
-}
-
 // For every delivery the rule claims in `world`, checks it against every other delivery to
 // its robot enabled there, both orders: the agent's state and channels (CheckCommutation)
 // and the world's digest. Counts claimed and unclaimed deliveries.
@@ -210,21 +212,8 @@ void CheckPriorDeliveryClaims(const World& world, PairCounts* counts) {
 // on the searches below reaching what sleep sets reach).
 TEST(Commutation, EveryPriorDeliveryClaimCommutesAlongRandomRuns) {
   PairCounts counts;
-  std::mt19937_64 random(11);
-  for (const int robots : {2, 3}) {
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      const network::Model model = BuildClosedLoopModel(Loop(robots, seed));
-      for (int run = 0; run < 4; ++run) {
-        World world = model.initial;
-        while (!world.Quiescent()) {
-          CheckPriorDeliveryClaims(world, &counts);
-          if (testing::Test::HasFailure()) return;
-          const std::size_t k = std::uniform_int_distribution<std::size_t>(0, world.EnabledCount() - 1)(random);
-          world.Deliver(world.NthEnabled(k));
-        }
-      }
-    }
-  }
+  AlongRandomRuns(11, [&counts](const World& world) { CheckPriorDeliveryClaims(world, &counts); });
+  if (testing::Test::HasFailure()) return;
   EXPECT_GT(counts.claimed, 0u) << "no claimed delivery was met: this test checked nothing";
   EXPECT_GT(counts.unclaimed, 0u);
 }
