@@ -1,7 +1,15 @@
 #include "harness/network/explorer.h"
 
+#include <memory>
+#include <set>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
+#include "core/messages/wire.h"
 #include "harness/network/test/test_models.h"
 #include "harness/network/trace.h"
 
@@ -174,6 +182,99 @@ TEST(ExplorerTest, ShrinkKeepsTheKindOfFailure) {
   const ExploreResult result = Explore(model, o);
   ASSERT_FALSE(result.deadlocks.empty());
   for (const Report& report : result.deadlocks) EXPECT_TRUE(report.run.deadlock.has_value()) << report.detail;
+}
+
+}  // namespace
+}  // namespace cuvtrack::network
+
+namespace cuvtrack::network {
+namespace {
+
+// An agent that sends a message to every other robot of `team` on its start, keeps the
+// senders of what it receives in arrival order (so deliveries to it never commute), and
+// claims, falsely, that every delivery commutes with every one before it.
+class ClaimingAgent final : public agent::Agent {
+ public:
+  ClaimingAgent(int id, int team) : id_(id), team_(team) {}
+  [[nodiscard]] int id() const override { return id_; }
+  [[nodiscard]] agent::Outbox OnStart() override {
+    agent::Outbox out;
+    for (int k = 0; k < team_; ++k) {
+      if (k != id_) out.push_back(agent::MakeMessage(messages::Kind::kRequest, id_, k, 0));
+    }
+    return out;
+  }
+  [[nodiscard]] agent::Outbox OnMessage(const messages::Message& message) override {
+    received_.push_back(message.from);
+    return {};
+  }
+  [[nodiscard]] std::vector<agent::Wait> waiting_for() const override { return {}; }
+  [[nodiscard]] bool finished() const override { return true; }
+  [[nodiscard]] bool CommutesWithEveryPriorDelivery(const messages::Message& /*m*/,
+                                                    std::span<const messages::Message* const> /*in_flight*/) const override {
+    return true;
+  }
+  [[nodiscard]] std::unique_ptr<agent::Agent> Clone() const override { return std::make_unique<ClaimingAgent>(*this); }
+  void AppendState(std::string* out) const override { messages::ByteWriter(out).I32List(received_); }
+
+ private:
+  int id_;
+  int team_;
+  std::vector<std::int32_t> received_;
+};
+
+// Starts every robot of `team` once; says it has timer choices when `timers` (it fires none).
+class StartOnce final : public Driver {
+ public:
+  StartOnce(int team, bool timers) : team_(team), timers_(timers) {}
+  [[nodiscard]] std::unique_ptr<Driver> Clone() const override { return std::make_unique<StartOnce>(*this); }
+  [[nodiscard]] std::vector<int> Reach(int /*sender*/) const override { return {}; }
+  [[nodiscard]] bool HasTimerChoices() const override { return timers_; }
+  [[nodiscard]] std::vector<messages::Message> OnQuiet(const World& /*world*/) override {
+    std::vector<messages::Message> ticks;
+    for (int k = 0; k < team_ && !started_; ++k) ticks.push_back(agent::MakeMessage(messages::Kind::kStart, messages::kDriverId, k, 0));
+    started_ = true;
+    return ticks;
+  }
+  void AppendState(std::string* out) const override { messages::ByteWriter(out).U8(started_ ? 1 : 0); }
+
+ private:
+  int team_;
+  bool timers_;
+  bool started_ = false;
+};
+
+// The final states an exhaustive search under `reduction` reaches, and its stored states.
+std::pair<std::set<std::string>, std::uint64_t> FinalsOf(bool timers, Reduction reduction) {
+  std::vector<std::unique_ptr<agent::Agent>> agents;
+  for (int k = 0; k < 3; ++k) agents.push_back(std::make_unique<ClaimingAgent>(k, 3));
+  std::set<std::string> finals;
+  Model model{.initial = World(std::move(agents), std::make_unique<StartOnce>(3, timers)), .properties = {}, .check = {}, .examined = {}};
+  model.check = [&finals](const World& world) {
+    std::string state;
+    world.AppendState(&state);
+    finals.insert(state);
+    return std::vector<Finding>{};
+  };
+  ExploreOptions options = Options(Strategy::kExhaustive, 1'000'000);
+  options.reduction = reduction;
+  const ExploreResult result = Explore(model, options);
+  EXPECT_TRUE(result.complete);
+  return {finals, result.states};
+}
+
+// The persistent-set search trusts the agents' claim: with a false one it reaches one final
+// state of the 2^3 (each robot's two arrivals in either order). And it does not trust it when
+// the driver may fire timers ahead of quiescence: then it is sleep sets with state matching.
+TEST(ExplorerTest, PersistentSetsTrustTheClaimButNotWithTimerChoices) {
+  const auto [sleep_finals, sleep_states] = FinalsOf(false, Reduction::kSleepSetsStateCache);
+  EXPECT_EQ(sleep_finals.size(), 8u);
+  const auto [trusted, trusted_states] = FinalsOf(false, Reduction::kPersistentStateCache);
+  EXPECT_EQ(trusted.size(), 1u);
+  EXPECT_LT(trusted_states, sleep_states);
+  const auto [guarded, guarded_states] = FinalsOf(true, Reduction::kPersistentStateCache);
+  EXPECT_EQ(guarded, FinalsOf(true, Reduction::kSleepSetsStateCache).first);
+  EXPECT_EQ(guarded_states, FinalsOf(true, Reduction::kSleepSetsStateCache).second);
 }
 
 }  // namespace
