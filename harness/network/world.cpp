@@ -88,6 +88,39 @@ std::vector<messages::Message>& World::QueueOf(const ChannelKey& channel) {
   return OpenAt(row, static_cast<std::size_t>(it - rows_[row].begin()), channel.to).queue;
 }
 
+World::Row& World::Row::operator=(const Row& other) {
+  if (this != &other) {
+    slots_.assign(other.begin(), other.end());
+    head_ = 0;
+  }
+  return *this;
+}
+
+World::Channel& World::Row::Insert(std::size_t at, Channel channel) {
+  if (at == 0 && head_ > 0) {
+    --head_;
+    slots_[head_] = std::move(channel);
+    return slots_[head_];
+  }
+  if (head_ > 0 && slots_.size() == slots_.capacity()) {
+    slots_.erase(slots_.begin(), slots_.begin() + static_cast<std::ptrdiff_t>(head_));
+    head_ = 0;
+  }
+  return *slots_.insert(slots_.begin() + static_cast<std::ptrdiff_t>(head_ + at), std::move(channel));
+}
+
+void World::Row::Erase(std::size_t at) {
+  if (at > 0) {
+    slots_.erase(slots_.begin() + static_cast<std::ptrdiff_t>(head_ + at));
+    return;
+  }
+  ++head_;
+  if (head_ == slots_.size()) {
+    slots_.clear();
+    head_ = 0;
+  }
+}
+
 World::Channel& World::OpenAt(std::size_t row, std::size_t at, std::int32_t to) {
   Channel channel{.to = to, .queue = {}};
   if (!spare_.empty()) {
@@ -103,16 +136,16 @@ World::Channel& World::OpenAt(std::size_t row, std::size_t at, std::int32_t to) 
   // A copied world's rows come without capacity: one allocation for a robot's first few
   // channels instead of a doubling series from one.
   if (r.capacity() == 0) r.reserve(std::min<std::size_t>(kFirstRowCapacity, senders_.size()));
-  return *r.insert(r.begin() + static_cast<std::ptrdiff_t>(at), std::move(channel));
+  return r.Insert(at, std::move(channel));
 }
 
 void World::Close(std::size_t row, const Channel* channel) {
   // Bounded: after a burst of open channels the world keeps no more than this many queues.
   constexpr std::size_t kMaxSpares = 1 << 16;
   Row& r = rows_[row];
-  const auto it = r.begin() + (channel - r.data());
-  if (spare_.size() < kMaxSpares) spare_.push_back(std::move(it->queue));
-  r.erase(it);
+  const std::size_t at = r.PlaceOf(channel);
+  if (spare_.size() < kMaxSpares) spare_.push_back(std::move(r[at].queue));
+  r.Erase(at);
   CountRow(row, -1);
   --in_flight_;
 }

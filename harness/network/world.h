@@ -229,7 +229,42 @@ class World {
     std::vector<messages::Message> queue;
   };
   // A sender's channels in flight, ascending by receiver: a flat array, searched by bisection.
-  using Row = std::vector<Channel>;
+  // Closing its first channel (lockstep delivers a broadcast's channels in ascending order)
+  // moves the row's start instead of shifting the others down, so a broadcast to n robots
+  // closes in O(n) and not O(n²). The slots before the start are dead (their queues moved
+  // out); an opening in front reuses one, and they are dropped before the array would grow.
+  class Row {
+   public:
+    using iterator = std::vector<Channel>::iterator;
+    using const_iterator = std::vector<Channel>::const_iterator;
+    Row() = default;
+    // A copy holds the live channels only.
+    Row(const Row& other) : slots_(other.begin(), other.end()) {}
+    Row& operator=(const Row& other);
+    Row(Row&&) noexcept = default;
+    Row& operator=(Row&&) noexcept = default;
+    ~Row() = default;
+
+    [[nodiscard]] iterator begin() { return slots_.begin() + static_cast<std::ptrdiff_t>(head_); }
+    [[nodiscard]] iterator end() { return slots_.end(); }
+    [[nodiscard]] const_iterator begin() const { return slots_.begin() + static_cast<std::ptrdiff_t>(head_); }
+    [[nodiscard]] const_iterator end() const { return slots_.end(); }
+    [[nodiscard]] std::size_t size() const { return slots_.size() - head_; }
+    [[nodiscard]] std::size_t capacity() const { return slots_.capacity(); }
+    void reserve(std::size_t n) { slots_.reserve(n); }
+    [[nodiscard]] Channel& operator[](std::size_t k) { return slots_[head_ + k]; }
+    [[nodiscard]] const Channel& operator[](std::size_t k) const { return slots_[head_ + k]; }
+    // The place in the row of one of its channels.
+    [[nodiscard]] std::size_t PlaceOf(const Channel* channel) const { return static_cast<std::size_t>(channel - (slots_.data() + head_)); }
+    // Inserts `channel` at place `at` and returns it.
+    Channel& Insert(std::size_t at, Channel channel);
+    // Removes the channel at place `at`.
+    void Erase(std::size_t at);
+
+   private:
+    std::vector<Channel> slots_;
+    std::size_t head_ = 0;  // slots_' first live channel
+  };
   // Empties rows_ and the counts (a closed loop replaces the start events).
   void ResetChannels();
   // The row of sender `from` (rows ascend by sender id, the harness's row where −1 sorts), or
