@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
 #include "core/agent/naive_blocking_agent.h"
 #include "core/messages/wire.h"
 
@@ -170,6 +175,50 @@ TEST(WorldTest, DriverDigestFollowsTheDriver) {
   Lone().AppendState(&start);
   EXPECT_NE(a, b);
   EXPECT_EQ(a, start);  // the copy's driver changed, not the original's
+}
+
+// A row's channels close from the front by moving its start and reopen in the dead slots before
+// it (World::Row): whatever the order of openings and closings, the channels in flight, their
+// order and a copy's state are those of a plain sorted list of them.
+TEST(WorldTest, ChannelsInFlightFollowEveryOpeningAndClosing) {
+  constexpr int kRobots = 20;
+  std::vector<std::unique_ptr<agent::Agent>> agents;
+  for (int id = 0; id < kRobots; ++id) {
+    agents.push_back(std::make_unique<agent::NaiveBlockingAgent>(agent::NaiveBlockingConfig{.id = id, .targets = {}}));
+  }
+  World world(std::move(agents));
+  std::map<int, std::size_t> pending;  // the model: start events in flight per robot
+  for (int id = 0; id < kRobots; ++id) pending[id] = 1;
+  std::mt19937 rng(7);
+  for (int op = 0; op < 2000; ++op) {
+    const std::uint32_t draw = rng();
+    if (draw % 3 == 0 || world.Quiescent()) {
+      const int id = static_cast<int>((draw / 3) % kRobots);
+      world.Tick(id);
+      ++pending[id];
+    } else if (draw % 3 == 1) {
+      const ChannelKey first = world.Enabled().front();  // the front of the row closes first
+      (void)world.Apply(Step{first, Action::kDeliver});
+      if (--pending[first.to] == 0) pending.erase(first.to);
+    } else {
+      const ChannelKey chosen = world.NthEnabled((draw / 3) % world.EnabledCount());
+      (void)world.Apply(Step{chosen, Action::kDeliver});
+      if (--pending[chosen.to] == 0) pending.erase(chosen.to);
+    }
+    std::vector<ChannelKey> expected;
+    for (const auto& [id, count] : pending) {
+      expected.push_back({kDriverId, id});
+      ASSERT_EQ(world.Pending({kDriverId, id}), count);
+    }
+    const std::vector<ChannelKey> enabled = world.Enabled();
+    ASSERT_EQ(enabled, expected) << "after operation " << op;
+    for (std::size_t k = 0; k < enabled.size(); ++k) ASSERT_EQ(world.NthEnabled(k), enabled[k]);
+    std::string state;
+    std::string copied;
+    world.AppendState(&state);
+    World(world).AppendState(&copied);
+    ASSERT_EQ(copied, state);
+  }
 }
 
 TEST(WorldTest, RejectsRepeatedIds) {
