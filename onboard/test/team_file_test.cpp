@@ -94,5 +94,12 @@ TEST(TeamFile, RefusesMalformedFilesNamingTheField) {
             "environment: not an array of at least 3 points");
 }
 
+// A key repeated inside a nested object is bad input too, not only at the top level.
+TEST(TeamFile, RefusesARepeatedKeyInsideAnObject) {
+  const std::string good = FormatTeamFile(SmallTeam());
+  EXPECT_EQ(ErrorOf(Replace(good, "\"gain\":1.0", "\"gain\":1.0,\"gain\":2.0")), "gain: repeated key");
+  EXPECT_EQ(ErrorOf(Replace(good, "\"retransmit\":", "\"retransmit\":true,\"retransmit\":")), "retransmit: repeated key");
+}
+
 }  // namespace
 }  // namespace cuvtrack::onboard

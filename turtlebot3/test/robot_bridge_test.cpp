@@ -1,6 +1,8 @@
 #include "turtlebot3/robot_bridge.h"
 
 #include <cmath>
+#include <fstream>
+#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -9,6 +11,9 @@
 #include "core/messages/message.h"
 #include "core/messages/wire.h"
 #include "onboard/team_file.h"
+#include "turtlebot3/epoch_log.h"
+#include "turtlebot3/marker_detection.h"
+#include "turtlebot3/scan_render.h"
 
 namespace cuvtrack::tb3 {
 namespace {
@@ -127,6 +132,43 @@ TEST(RobotBridge, CommandsTheArcForOneEpochThenStops) {
   const BridgeTwist late = bridge->CommandAt(2.0);
   EXPECT_EQ(late.linear, 0.0) << "older than one epoch";
   EXPECT_EQ(late.angular, 0.0);
+}
+
+// A scan reaches the filter once, from epoch 1 on, measured from the base (not from the LiDAR,
+// mounted 3.2 cm behind it) and turned to the world frame by the pose's heading.
+// The epoch log shows what each tick carried: one marker 1 m ahead of a robot heading 0.6.
+TEST(RobotBridge, HandsEachScanToOneEpochFromTheBaseInTheWorldFrame) {
+  const double heading = 0.6;
+  const geometry::Vec2 q(1.0, 1.0);
+  const geometry::Vec2 ahead(std::cos(heading), std::sin(heading));
+  BridgeSettings s = Settings();
+  s.log = ::testing::TempDir() + "/robot_bridge_scan.log";
+  const std::unique_ptr<RobotBridge> bridge = MakeRobotBridge(s);
+  const std::array<double, 4> facing = {0.0, 0.0, std::sin(heading / 2), std::cos(heading / 2)};
+  const LidarParams lidar = Lds01();
+  const geometry::Vec2 sensor = q + kBurgerScanOffsetX * ahead;
+  const RenderedScan scan = RenderScan(sensor, heading, 4.0, 4.0, std::vector<geometry::Vec2>{q + ahead}, lidar, 360);
+  bridge->OnScan(0.95, scan.angle_min, scan.angle_increment, scan.ranges, scan.intensities);
+  for (int epoch = 0; epoch < 3; ++epoch) {
+    const double t = 1.0 + epoch;
+    ASSERT_TRUE(bridge->OnPose(t, q.x(), q.y(), facing, kCovariance));
+    ASSERT_FALSE(bridge->OnTimer(t).radio.empty()) << "epoch " << epoch << " ticks";
+    ASSERT_TRUE(bridge->OnTimer(t + 0.1).finished.has_value()) << "epoch " << epoch << " finishes alone";
+  }
+  std::ifstream log(s.log);
+  std::vector<EpochRecord> records;
+  for (std::string line; std::getline(log, line);) {
+    if (const std::optional<EpochRecord> r = ParseEpochRecord(line)) records.push_back(*r);
+  }
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_TRUE(records[0].scan.empty()) << "the filter's first step is epoch 1";
+  EXPECT_EQ(records[0].scan_stamp, -1.0);
+  ASSERT_EQ(records[1].scan.size(), 1u);
+  EXPECT_EQ(records[1].scan_stamp, 0.95);
+  EXPECT_NEAR(records[1].scan[0].range, 1.0, 1e-5) << "from the base, not from the LiDAR";
+  EXPECT_NEAR(phd::WrapAngle(records[1].scan[0].bearing - heading), 0.0, 1e-5) << "in the world frame";
+  EXPECT_TRUE(records[2].scan.empty()) << "no newer scan came: the old one is not used again";
+  EXPECT_EQ(records[2].scan_stamp, -1.0);
 }
 
 TEST(RobotBridge, RejectsBadConfiguration) {

@@ -17,6 +17,23 @@ TEST(RosMapping, YawOfQuaternions) {
   }
 }
 
+// A robot tilted by a ramp (roll, pitch) still reads the yaw of its ZYX Euler angles: the
+// quaternion's x and y enter the cosine term as y² + z², not x² + z².
+TEST(RosMapping, YawIgnoresRollAndPitch) {
+  for (const auto& [roll, pitch] : {std::pair{0.3, 0.0}, std::pair{0.0, -0.2}, std::pair{0.25, 0.15}}) {
+    for (const double yaw : {0.0, 0.8, -2.1, 3.0}) {
+      const double cr = std::cos(roll / 2), sr = std::sin(roll / 2);
+      const double cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
+      const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
+      const double w = cr * cp * cy + sr * sp * sy;
+      const double x = sr * cp * cy - cr * sp * sy;
+      const double y = cr * sp * cy + sr * cp * sy;
+      const double z = cr * cp * sy - sr * sp * cy;
+      EXPECT_NEAR(YawFromQuaternion(x, y, z, w), yaw, 1e-12) << "roll " << roll << ", pitch " << pitch;
+    }
+  }
+}
+
 TEST(RosMapping, RhoFromCovariance) {
   const double sigma = 0.033;
   EXPECT_NEAR(*RhoFromCovariance(sigma * sigma, 0.0, 0.0, sigma * sigma, 3.0), 3.0 * sigma, 1e-15);

@@ -60,6 +60,12 @@ TEST(ScenarioTest, ErrorsNameTheField) {
             "exchange_sets[0].set[0]: no robot 5");
 }
 
+// A key repeated inside a nested object is refused as at the top level, named by its path.
+TEST(ScenarioTest, ADuplicateKeyInsideAnObjectIsNamedByItsPath) {
+  EXPECT_EQ(ErrorOf(With("\"rho\": 0.2", "\"rho\": 0.2, \"rho\": 0.3")), "robots[1].rho: duplicate key");
+  EXPECT_EQ(ErrorOf(With("\"rho\": 0.2", "\"rho\": 0.2, \"sensor_range\": 4")), "robots[1].sensor_range: duplicate key");
+}
+
 TEST(ScenarioTest, NumberOverflowIsBadInputNotACrash) {
   // Found by fuzz_scenario_parse: nlohmann throws out_of_range for literals beyond a double.
   EXPECT_THROW((void)ParseScenario("[1e400]"), ScenarioError);
