@@ -124,10 +124,11 @@ PhdAgent::PhdAgent(PhdAgentConfig config)
   if (first_epoch_ < 1) throw std::invalid_argument("PhdAgent: first_epoch must be >= 1");
   first_plan_epoch_ = first_epoch_;
   epoch_ = first_epoch_ - 1;
-  ids_ = IdsIn(context_->grid, config.initial_cell);
-  weights_.assign(ids_.size(), context_->params.initial_weight);
-  designated_ = Designate(context_->grid, ids_, config.initial_lower_overlap_cells);
-  snapshots_[first_epoch_ - 1] = Snapshot{ids_, weights_, designated_, {}};
+  Particles& p = store_.mut();
+  p.ids = IdsIn(context_->grid, config.initial_cell);
+  p.weights.assign(p.ids.size(), context_->params.initial_weight);
+  p.designated = Designate(context_->grid, p.ids, config.initial_lower_overlap_cells);
+  snapshots_[first_epoch_ - 1] = Snapshot{store_, {}};
   for (const PhdStepPlan& plan : *config.steps) AppendStep(plan);
 }
 
@@ -203,7 +204,7 @@ void PhdAgent::StartEpoch(Outbox* out) {
       }
     }
     // What r holds needs no request, unless it re-gathers: then only what it was designated for.
-    for (const std::int32_t id : plan.regather ? designated_ : ids_) {
+    for (const std::int32_t id : plan.regather ? store_->designated : store_->ids) {
       if (id >= lo && id <= hi) needed[static_cast<std::size_t>(id - lo)] = 0;
     }
     for (std::size_t k = 0; k < needed.size(); ++k) {
@@ -246,10 +247,11 @@ void PhdAgent::Predict() {
   const auto slot = [lo](int id) { return static_cast<std::size_t>(id - lo); };
   std::vector<double> prior(n, 0.0);
   std::vector<char> have(n, 0);
-  for (std::size_t k = 0; k < ids_.size(); ++k) {
-    if (ids_[k] < lo || ids_[k] > hi) continue;
-    prior[slot(ids_[k])] = weights_[k];
-    have[slot(ids_[k])] = 1;
+  const Particles& held = *store_;
+  for (std::size_t k = 0; k < held.ids.size(); ++k) {
+    if (held.ids[k] < lo || held.ids[k] > hi) continue;
+    prior[slot(held.ids[k])] = held.weights[k];
+    have[slot(held.ids[k])] = 1;
   }
   std::stable_sort(gathered_.begin(), gathered_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (std::size_t k = 0; k < gathered_.size(); ++k) {
@@ -274,9 +276,10 @@ void PhdAgent::Predict() {
   predicted.reserve(cell_ids_.size());
   const auto lookup = [&prior, &slot](int source) { return prior[slot(source)]; };
   for (const std::int32_t id : cell_ids_) predicted.push_back(context_->target.PredictAt(id, lookup));
-  ids_ = cell_ids_;
-  weights_ = std::move(predicted);
-  designated_ = Designate(grid, ids_, Plan(epoch_).lower_overlap_cells);
+  Particles& p = store_.mut();
+  p.ids = cell_ids_;
+  p.weights = std::move(predicted);
+  p.designated = Designate(grid, p.ids, Plan(epoch_).lower_overlap_cells);
 }
 
 bool PhdAgent::UpdateStep(Outbox* out) {
@@ -289,7 +292,7 @@ bool PhdAgent::UpdateStep(Outbox* out) {
     const phd::SensorScan& scan = s == id_ ? plan.scan : scan_it->second;
     const std::size_t nz = scan.measurements.size();
     if (!partial_sent_) {
-      std::vector<phd::ExactSum> sums = HeldPartialSums(*context_, scan, ids_, designated_, weights_, &fov_slots_, &fov_pd_, &fov_psi_);
+      std::vector<phd::ExactSum> sums = HeldPartialSums(*context_, scan, store_->ids, store_->designated, store_->weights, &fov_slots_, &fov_pd_, &fov_psi_);
       partial_sent_ = true;
       if (s == id_) {
         partials_in_[key] = std::move(sums);
@@ -313,8 +316,9 @@ bool PhdAgent::UpdateStep(Outbox* out) {
       normalizers_in_.erase(it);
     }
     if (eta.size() == nz) {
+      std::vector<double>& weights = store_.mut().weights;
       for (std::size_t f = 0; f < fov_slots_.size(); ++f) {
-        double& w = weights_[fov_slots_[f]];
+        double& w = weights[fov_slots_[f]];
         w = phd::UpdatedWeightFromPsi(fov_pd_[f], std::span<const double>(fov_psi_).subspan(f * nz, nz), eta, w);
       }
     }
@@ -329,17 +333,18 @@ void PhdAgent::ApplyLocalShortcut() {
   const PhdStepPlan& plan = Plan(epoch_);
   const phd::ParticleGrid& grid = context_->grid;
   const std::vector<int> fov = phd::FieldOfViewIds(grid, context_->sensor, plan.scan);
+  Particles& p = store_.mut();
   std::vector<int> held;
   for (const int id : fov) {
-    if (Find(ids_, id)) held.push_back(id);
+    if (Find(p.ids, id)) held.push_back(id);
   }
   std::vector<double> dense(static_cast<std::size_t>(grid.size()), 0.0);
-  for (std::size_t k = 0; k < ids_.size(); ++k) dense[static_cast<std::size_t>(ids_[k])] = weights_[k];
+  for (std::size_t k = 0; k < p.ids.size(); ++k) dense[static_cast<std::size_t>(p.ids[k])] = p.weights[k];
   const std::vector<phd::ExactSum> sums = phd::PartialNormalizers(grid, context_->sensor, plan.scan, held, dense);
   const std::vector<double> eta = phd::Normalizers(context_->sensor, plan.scan, sums);
   for (const int id : held) {
-    const std::size_t k = *Find(ids_, id);
-    weights_[k] = phd::UpdatedWeight(context_->sensor, plan.scan, eta, grid.Position(id), weights_[k]);
+    const std::size_t k = *Find(p.ids, id);
+    p.weights[k] = phd::UpdatedWeight(context_->sensor, plan.scan, eta, grid.Position(id), p.weights[k]);
   }
 }
 
@@ -370,13 +375,13 @@ void PhdAgent::TryNormalize(int epoch, Outbox* out) {
 void PhdAgent::FinishEpoch(Outbox* out) {
   last_record_ = record_;
   if (record_history_) {
-    record_.ids = ids_;
-    record_.weights = weights_;
-    record_.designated = designated_;
-    history_.push_back(std::move(record_));
+    record_.ids = store_->ids;
+    record_.weights = store_->weights;
+    record_.designated = store_->designated;
+    history_.mut().push_back(std::move(record_));
   }
   record_ = PhdStepRecord{};
-  snapshots_[epoch_] = Snapshot{ids_, weights_, designated_, {}};
+  snapshots_[epoch_] = Snapshot{store_, {}};
   for (auto it = held_requests_.begin(); it != held_requests_.end();) {
     if (it->first.first == epoch_ + 1) {
       Reply(it->first.first, it->first.second, it->second, out);
@@ -395,9 +400,10 @@ void PhdAgent::Reply(int epoch, std::int32_t to, const std::vector<std::int32_t>
   const bool current = variant_ == PhdVariant::kPaperNoBarrier;
   const auto snapshot = snapshots_.find(epoch - 1);
   if (!current && snapshot == snapshots_.end()) return;
-  const std::vector<std::int32_t>& ids = current ? ids_ : snapshot->second.ids;
-  const std::vector<double>& weights = current ? weights_ : snapshot->second.weights;
-  const std::vector<std::int32_t>& designated = current ? designated_ : snapshot->second.designated;
+  const Particles& from = current ? *store_ : *snapshot->second.particles;
+  const std::vector<std::int32_t>& ids = from.ids;
+  const std::vector<double>& weights = from.weights;
+  const std::vector<std::int32_t>& designated = from.designated;
   Message m = MakeMessage(Kind::kReply, id_, to, epoch);
   std::size_t d = 0;
   std::size_t k = 0;
@@ -550,22 +556,27 @@ std::vector<Wait> PhdAgent::waiting_for() const {
 
 bool PhdAgent::finished() const { return phase_ == Phase::kDone && normalized_epochs_.size() == expected_normalizations_; }
 
+void PhdAgent::AppendParticles(const Particles& p, std::string* out) {
+  messages::ByteWriter w(out);
+  WriteIds(w, p.ids);
+  WriteValues(w, p.weights);
+  WriteIds(w, p.designated);
+}
+
+// The particles of the store and of each snapshot appear as the digests of their bytes
+// (internal::SharedPart), computed once per value.
 void PhdAgent::AppendState(std::string* out) const {
   messages::ByteWriter w(out);
   w.I32(id_);
   w.U8(static_cast<std::uint8_t>(variant_));
   w.U8(static_cast<std::uint8_t>(phase_));
   w.I32(epoch_);
-  WriteIds(w, ids_);
-  WriteValues(w, weights_);
-  WriteIds(w, designated_);
+  store_.AppendStateDigest(AppendParticles, out);
   WriteIds(w, cell_ids_);
   w.U32(static_cast<std::uint32_t>(snapshots_.size()));
   for (const auto& [epoch, s] : snapshots_) {
     w.I32(epoch);
-    WriteIds(w, s.ids);
-    WriteValues(w, s.weights);
-    WriteIds(w, s.designated);
+    s.particles.AppendStateDigest(AppendParticles, out);
     WriteIds(w, s.served);
   }
   WriteIds(w, requested_);
@@ -608,8 +619,8 @@ void PhdAgent::AppendState(std::string* out) const {
   }
   WriteIds(w, normalized_epochs_);
   // The history is what the harness checks, so paths with different histories stay apart.
-  w.U32(static_cast<std::uint32_t>(history_.size()));
-  for (const PhdStepRecord& r : history_) {
+  w.U32(static_cast<std::uint32_t>(history_->size()));
+  for (const PhdStepRecord& r : *history_) {
     WriteValues(w, r.weights);
     for (const std::int64_t c : {r.requested, r.received, r.duplicates, r.missing, r.unexpected}) w.U64(static_cast<std::uint64_t>(c));
   }

@@ -46,6 +46,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/agent/internal/shared_part.h"
 #include "core/agent/agent.h"
 #include "core/agent/phd_payload.h"
 #include "core/agent/phd_regions.h"
@@ -190,25 +191,32 @@ class PhdAgent final : public Agent {
   /// Own scans given up unnormalized by Degrade.
   [[nodiscard]] std::int64_t abandoned_normalizations() const { return abandoned_normalizations_; }
   /// Records of epochs 1 … completed_epochs() (empty unless record_history).
-  [[nodiscard]] const std::vector<PhdStepRecord>& history() const { return history_; }
+  [[nodiscard]] const std::vector<PhdStepRecord>& history() const { return *history_; }
   /// The current particles, ids ascending.
-  [[nodiscard]] const std::vector<std::int32_t>& particle_ids() const { return ids_; }
+  [[nodiscard]] const std::vector<std::int32_t>& particle_ids() const { return store_->ids; }
   /// Their weights, parallel to particle_ids().
-  [[nodiscard]] const std::vector<double>& particle_weights() const { return weights_; }
+  [[nodiscard]] const std::vector<double>& particle_weights() const { return store_->weights; }
   /// Messages and bytes sent.
   [[nodiscard]] const PhdTraffic& traffic() const { return traffic_; }
 
  private:
   enum class Phase : std::uint8_t { kIdle = 0, kGather = 1, kUpdate = 2, kDone = 3 };
 
-  // Posterior of one epoch, kept while customers may still ask for it.
-  struct Snapshot {
+  // Particles held: ids ascending, their weights, and the ids this robot is the designated
+  // holder of. Shared between the store, its snapshot and copies of the agent until written
+  // (internal::SharedPart): most messages change neither.
+  struct Particles {
     std::vector<std::int32_t> ids;
     std::vector<double> weights;
     std::vector<std::int32_t> designated;
+  };
+  // Posterior of one epoch, kept while customers may still ask for it.
+  struct Snapshot {
+    internal::SharedPart<Particles> particles;
     std::vector<std::int32_t> served;
   };
 
+  static void AppendParticles(const Particles& p, std::string* out);
   [[nodiscard]] const PhdStepPlan& Plan(int epoch) const;
   void ForgetOldPlans();
   void Send(Outbox* out, messages::Message message);
@@ -236,9 +244,7 @@ class PhdAgent final : public Agent {
   Phase phase_ = Phase::kIdle;
   int epoch_ = 0;  // the epoch being worked on, 1 … T; T + 1 when done
   // Current store: posterior of epoch_ − 1 until the prediction, then epoch_'s weights.
-  std::vector<std::int32_t> ids_;
-  std::vector<double> weights_;
-  std::vector<std::int32_t> designated_;
+  internal::SharedPart<Particles> store_{std::in_place};
   std::vector<std::int32_t> cell_ids_;  // P_r^{epoch_}, computed when the epoch starts
   std::map<int, Snapshot> snapshots_;  // by epoch (posterior of that epoch)
   // Gather of epoch_.
@@ -265,7 +271,7 @@ class PhdAgent final : public Agent {
   std::map<int, std::vector<double>> own_normalizers_;
   std::vector<std::int32_t> normalized_epochs_;
   std::size_t expected_normalizations_ = 0;
-  std::vector<PhdStepRecord> history_;
+  internal::SharedPart<std::vector<PhdStepRecord>> history_{std::in_place};
   PhdTraffic traffic_;
   int first_epoch_ = 1;
   std::int64_t abandoned_normalizations_ = 0;

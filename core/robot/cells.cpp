@@ -76,16 +76,16 @@ std::optional<Polygon> RobotAgent::ClearOfObstacles(const Polygon& car, const st
 
 std::vector<std::int32_t> RobotAgent::HeardBeacons() const {
   std::vector<std::int32_t> heard;
-  for (const auto& entry : knowledge_.at(epoch_).beacons) heard.push_back(entry.first);
+  for (const auto& entry : knowledge_.at(epoch_)->beacons) heard.push_back(entry.first);
   return heard;  // a std::map: ascending
 }
 
 void RobotAgent::ComputeCells(Outbox* out) {
   BuildOutput(HeardBeacons());
-  Knowledge& k = knowledge_.at(epoch_);
+  Knowledge& k = knowledge_.at(epoch_).mut();
   for (const std::int32_t j : k.output->heard) k.heard_cells += k.cells.contains(j) ? 1 : 0;
   // One broadcast: it reaches the same robots as the beacon (nobody moves within an epoch).
-  Send(out, agent::MakeMessage(Kind::kCell, config_.id, messages::kBroadcastId, epoch_, {}, knowledge_.at(epoch_).output->owned_cell));
+  Send(out, agent::MakeMessage(Kind::kCell, config_.id, messages::kBroadcastId, epoch_, {}, k.output->owned_cell));
   // The previous cells' walk finds the suppliers of a filter step: none before the filter runs.
   if (tracking() && phd_) StartWalks(kPreviousCells, out);
 }
@@ -101,7 +101,7 @@ bool RobotAgent::StaleShapes(const std::vector<geometry::RobotEstimate>& stale_b
 }
 
 void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
-  Knowledge& k = knowledge_.at(epoch_);
+  Knowledge& k = knowledge_.at(epoch_).mut();
   EpochOutput o;
   o.epoch = epoch_;
   o.heard = std::move(heard);
@@ -154,7 +154,7 @@ void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
 
 geometry::RobotCells RobotAgent::CellsOf(const std::map<std::int32_t, geometry::RobotEstimate>& beacons,
                                         std::vector<std::int32_t>* rejected) const {
-  std::vector<geometry::RobotEstimate> robots = KnownRobots(*config_.environment, knowledge_.at(epoch_).self, beacons, rejected);
+  std::vector<geometry::RobotEstimate> robots = KnownRobots(*config_.environment, knowledge_.at(epoch_)->self, beacons, rejected);
   const bool baseline = config_.method == control::CellMethod::kBaseline;
   if (baseline) {
     for (geometry::RobotEstimate& r : robots) r.rho = 0.0;
@@ -163,7 +163,7 @@ geometry::RobotCells RobotAgent::CellsOf(const std::map<std::int32_t, geometry::
   // Discovery starts from last epoch's cell when there is one: the same cells, built once.
   const auto before = knowledge_.find(epoch_ - 1);
   geometry::Polygon start;
-  if (before != knowledge_.end() && before->second.output) start = before->second.output->cells.cuv;
+  if (before != knowledge_.end() && before->second->output) start = before->second->output->cells.cuv;
   const std::size_t index = config_.seeded_bug == SeededBug::kCellOfLowestId ? 0 : static_cast<std::size_t>(self - robots.begin());
   geometry::RobotCells cells = geometry::ComputeRobotCellsFrom(*config_.environment, robots, index,
                                                                start, config_.seeded_bug == SeededBug::kBufferTooSmall ? 0.0 : config_.b_buffer);
@@ -172,7 +172,7 @@ geometry::RobotCells RobotAgent::CellsOf(const std::map<std::int32_t, geometry::
 }
 
 void RobotAgent::LearnGraph() {
-  Knowledge& k = knowledge_.at(epoch_);
+  Knowledge& k = knowledge_.at(epoch_).mut();
   EpochOutput& o = *k.output;
   o.overlap_neighbors.clear();
   for (const std::int32_t j : o.heard) {

@@ -62,7 +62,7 @@ bool RobotAgent::MayCommute(const Message& a) const {
 }
 
 bool RobotAgent::BeforeBeaconTimer(int epoch) const {
-  if (epoch_ == epoch) return stage_ == Stage::kBeacons && !knowledge_.at(epoch).beacon_timer;
+  if (epoch_ == epoch) return stage_ == Stage::kBeacons && !knowledge_.at(epoch)->beacon_timer;
   return epoch_ == epoch - 1 && (epoch_ < 0 || finished());
 }
 

@@ -28,7 +28,7 @@ Outbox RobotAgent::OnDeadline(int epoch) {
 }
 
 void RobotAgent::Degrade(Outbox* out) {
-  Knowledge& k = knowledge_.at(epoch_);
+  Knowledge& k = knowledge_.at(epoch_).mut();
   DegradedEpoch why;
   why.stage = kStageNames.at(static_cast<std::size_t>(stage_));
   for (const agent::Wait& w : waiting_for()) agent::ids::Insert(&why.silent_peers, w.peer);
@@ -46,7 +46,7 @@ void RobotAgent::Degrade(Outbox* out) {
       why.local_scan = RunHeldStep(out);
       why.held_plan = true;
     }
-    SendAll(out, phd_->Degrade());
+    SendAll(out, phd_.mut().Degrade());
     if (phd_->completed_epochs() >= epoch_) {
       const agent::PhdStepRecord& r = phd_->last_record();
       why.missing_particles = r.missing;
@@ -57,7 +57,7 @@ void RobotAgent::Degrade(Outbox* out) {
   ++degraded_epochs_;
   if (stage_ == Stage::kDone) {
     // Its command went out; only a walk it served or its own scan's normalization hung.
-    outputs_.back().degraded = why;
+    outputs_.mut().back().degraded = why;
     k.output->degraded = std::move(why);
   } else {
     k.output->degraded = std::move(why);

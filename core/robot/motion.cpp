@@ -28,19 +28,20 @@ std::optional<Vec2> RobotAgent::WeightedCentroid(const Polygon& cell) const {
 }
 
 void RobotAgent::FinishEpoch() {
-  EpochOutput o = *knowledge_.at(epoch_).output;
+  EpochOutput o = *knowledge_.at(epoch_)->output;
   const auto before = knowledge_.find(epoch_ - 1);
-  o.recovering = before != knowledge_.end() && before->second.output && before->second.output->degraded.has_value();
+  o.recovering = before != knowledge_.end() && before->second->output && before->second->output->degraded.has_value();
   o.target = control::ChooseTarget(o.owned_cell, config_.goal, WeightedCentroid(o.owned_cell));
-  if (o.degraded || knowledge_.at(epoch_).missed_peer) {
+  if (o.degraded || knowledge_.at(epoch_)->missed_peer) {
     o.command = HoldCommand();
   } else {
     const geometry::RobotCells& safe = o.safety_cells ? *o.safety_cells : o.cells;
     o.command = control::DecideMotion(config_.method, tick_.estimate, safe.voronoi, safe.car, o.target, config_.motion);
   }
-  knowledge_.at(epoch_).output = o;
-  if (!config_.record_history) outputs_.clear();
-  outputs_.push_back(std::move(o));
+  knowledge_.at(epoch_).mut().output = o;
+  std::vector<EpochOutput>& outputs = outputs_.mut();
+  if (!config_.record_history) outputs.clear();
+  outputs.push_back(std::move(o));
   stage_ = Stage::kDone;
 }
 

@@ -26,11 +26,11 @@ using agent::Outbox;
 std::vector<std::int32_t> RobotAgent::ExpectedPeers() const {
   std::vector<std::int32_t> expected;
   const auto before = knowledge_.find(epoch_ - 1);
-  if (before == knowledge_.end() || !before->second.output) return expected;
+  if (before == knowledge_.end() || !before->second->output) return expected;
   const double step = config_.motion.max_speed * config_.motion.time_step;
   const double diameter = config_.environment->diameter();  // nobody is farther away than E is wide
-  for (const std::int32_t j : before->second.output->heard) {
-    const geometry::RobotEstimate& b = before->second.beacons.at(j);
+  for (const std::int32_t j : before->second->output->heard) {
+    const geometry::RobotEstimate& b = before->second->beacons.at(j);
     if (std::min((b.position - tick_.estimate).norm() + b.rho + step + tick_.rho, diameter) <= config_.comm_range) expected.push_back(j);
   }
   return expected;  // heard is ascending
@@ -44,10 +44,11 @@ void RobotAgent::MissedBeaconOf(Knowledge& k) {
   k.unclean = true;
   k.missed_peer = true;
   k.output->certified = false;
-  if (stage_ == Stage::kDone && outputs_.back().epoch == epoch_) {
-    outputs_.back().certified = false;
-    outputs_.back().command = HoldCommand();
-    k.output->command = outputs_.back().command;
+  if (stage_ == Stage::kDone && outputs_->back().epoch == epoch_) {
+    EpochOutput& last = outputs_.mut().back();
+    last.certified = false;
+    last.command = HoldCommand();
+    k.output->command = last.command;
   }
 }
 
@@ -57,7 +58,7 @@ Outbox RobotAgent::OnBeaconTimer(int epoch) {
     ++ignored_ticks_;
     return out;
   }
-  knowledge_.at(epoch_).beacon_timer = true;
+  knowledge_.at(epoch_).mut().beacon_timer = true;
   Advance(&out);
   return out;
 }

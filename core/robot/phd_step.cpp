@@ -20,7 +20,7 @@ using internal::BoxesMeet;
 using internal::GrownBox;
 
 std::vector<Polygon> RobotAgent::LowerOverlapCells() const {
-  const Knowledge& k = knowledge_.at(epoch_);
+  const Knowledge& k = *knowledge_.at(epoch_);
   std::vector<Polygon> lower;
   for (const std::int32_t j : k.output->overlap_neighbors) {
     if (j < config_.id && config_.seeded_bug != SeededBug::kDesignatesOverlaps) lower.push_back(k.cells.at(j));
@@ -30,22 +30,22 @@ std::vector<Polygon> RobotAgent::LowerOverlapCells() const {
 
 agent::PhdStepPlan RobotAgent::LocalStepPlan() const {
   agent::PhdStepPlan plan;
-  plan.cell = knowledge_.at(epoch_).output->owned_cell;
+  plan.cell = knowledge_.at(epoch_)->output->owned_cell;
   plan.lower_overlap_cells = LowerOverlapCells();
   plan.scan = phd::SensorScan{config_.id, tick_.estimate, tick_.scan};
   return plan;
 }
 
 void RobotAgent::StartPhd(Outbox* out) {
-  phd_.emplace(agent::PhdAgentConfig{.id = config_.id,
+  phd_.emplace(agent::PhdAgent(agent::PhdAgentConfig{.id = config_.id,
                                      .context = config_.phd,
                                      .variant = agent::PhdVariant::kFixed,
-                                     .initial_cell = knowledge_.at(epoch_).output->owned_cell,
+                                     .initial_cell = knowledge_.at(epoch_)->output->owned_cell,
                                      .initial_lower_overlap_cells = LowerOverlapCells(),
                                      .steps = std::make_shared<const std::vector<agent::PhdStepPlan>>(),
                                      .record_history = config_.record_history,
-                                     .first_epoch = epoch_ + 1});
-  SendAll(out, phd_->OnStart());
+                                     .first_epoch = epoch_ + 1}));
+  SendAll(out, phd_.mut().OnStart());
 }
 
 bool RobotAgent::RunHeldStep(Outbox* out) {
@@ -60,15 +60,15 @@ bool RobotAgent::RunHeldStep(Outbox* out) {
     plan.scan_holders = {config_.id};
     plan.holder_scans = {config_.id};
   }
-  phd_->AppendStep(std::move(plan));
-  SendAll(out, phd_->OnStart());
+  phd_.mut().AppendStep(std::move(plan));
+  SendAll(out, phd_.mut().OnStart());
   return local_scan;
 }
 
 std::vector<std::int32_t> RobotAgent::CustomersOfOldCell() const {
-  const Knowledge& now = knowledge_.at(epoch_);
+  const Knowledge& now = *knowledge_.at(epoch_);
   const EpochOutput& o = *now.output;
-  const Polygon& old_cell = knowledge_.at(epoch_ - 1).output->owned_cell;
+  const Polygon& old_cell = knowledge_.at(epoch_ - 1)->output->owned_cell;
   const Eigen::AlignedBox2d old_box = GrownBox(old_cell, 0.0);
   const double expansion = agent::ExpandedCellReach(*config_.phd);
   std::vector<std::int32_t> customers;
@@ -80,7 +80,7 @@ std::vector<std::int32_t> RobotAgent::CustomersOfOldCell() const {
 }
 
 std::vector<std::int32_t> RobotAgent::ScansOnOwnCell() const {
-  const Knowledge& now = knowledge_.at(epoch_);
+  const Knowledge& now = *knowledge_.at(epoch_);
   const EpochOutput& o = *now.output;
   const agent::PhdContext& context = *config_.phd;
   std::vector<std::pair<std::int32_t, Vec2>> sensors = {{config_.id, tick_.estimate}};
@@ -96,7 +96,7 @@ std::vector<std::int32_t> RobotAgent::ScansOnOwnCell() const {
 }
 
 void RobotAgent::StartPhdStep(Outbox* out) {
-  Knowledge& now = knowledge_.at(epoch_);
+  Knowledge& now = knowledge_.at(epoch_).mut();
   EpochOutput& o = *now.output;
   o.suppliers = *walk_.result(WalkKey(epoch_, config_.id, kPreviousCells));
   agent::ids::Erase(&o.suppliers, config_.id);
@@ -112,15 +112,15 @@ void RobotAgent::StartPhdStep(Outbox* out) {
   if (config_.stale_beacon_epochs > 0) {
     // A robot heard again after a silence held its copies apart from ours: it counts as
     // unclean this epoch, and the next epoch's neighbours re-gather too.
-    const std::vector<std::int32_t>& heard_before = knowledge_.at(epoch_ - 1).output->heard;
+    const std::vector<std::int32_t>& heard_before = knowledge_.at(epoch_ - 1)->output->heard;
     for (const std::int32_t j : o.heard) {
       if (config_.seeded_bug != SeededBug::kRegatherLastHeardOnly || j == o.heard.back()) now.unclean = now.unclean || !agent::ids::Contains(heard_before, j);
     }
     plan.regather = (LastEpochUnclean() || !now.unclean_peers.empty() || now.unclean) && config_.seeded_bug != SeededBug::kRegatherSkipped;
     o.regathered = plan.regather;
   }
-  phd_->AppendStep(std::move(plan));
-  SendAll(out, phd_->OnStart());
+  phd_.mut().AppendStep(std::move(plan));
+  SendAll(out, phd_.mut().OnStart());
 }
 
 }  // namespace cuvtrack::robot

@@ -81,7 +81,7 @@ Outbox RobotAgent::OnTimer(int epoch, double round) {
   // Only the beacon timer ends collection: a round that comes first (a node's clock, an
   // explorer's timer choice) must not cut it short.
   if (stage_ == Stage::kBeacons && config_.seeded_bug == SeededBug::kTimerClosesCollection) {
-    knowledge_.at(epoch_).beacon_timer = true;
+    knowledge_.at(epoch_).mut().beacon_timer = true;
     Advance(&out);
     if (finished()) return out;
   }

@@ -20,6 +20,18 @@ using messages::Message;
 using internal::kCurrentCells;
 using internal::kPreviousCells;
 
+namespace {
+
+// Drops the entries of an ordered map part before `key`, writing the part only when it has some.
+template <class Map, class Key>
+void EraseBefore(agent::internal::SharedPart<Map>& part, const Key& key) {
+  if (part->empty() || !(part->begin()->first < key)) return;
+  Map& map = part.mut();
+  map.erase(map.begin(), map.lower_bound(key));
+}
+
+}  // namespace
+
 RobotAgent::RobotAgent(RobotConfig config) : config_(std::move(config)), walk_(config_.id) {
   if (!config_.environment) throw std::invalid_argument("RobotConfig.environment is required");
   if (config_.id < 0) throw std::invalid_argument("RobotConfig.id must be >= 0");
@@ -52,8 +64,8 @@ void RobotAgent::SendAll(Outbox* out, Outbox messages) {
 }
 
 const EpochOutput& RobotAgent::last_output() const {
-  if (outputs_.empty()) throw std::logic_error("RobotAgent::last_output: no epoch completed yet");
-  return outputs_.back();
+  if (outputs_->empty()) throw std::logic_error("RobotAgent::last_output: no epoch completed yet");
+  return outputs_->back();
 }
 
 Outbox RobotAgent::OnTick(const Message& tick) {
@@ -91,10 +103,10 @@ Outbox RobotAgent::OnTick(const Message& tick) {
   received_.erase(received_.begin(), std::lower_bound(received_.begin(), received_.end(),
                                                      std::tuple<int, int, int, std::uint64_t>{epoch_ - 1, std::numeric_limits<int>::min(), 0, 0}));
   walk_.ForgetResultsBefore(WalkKey(epoch_, 0, 0));
-  walk_regions_.erase(walk_regions_.begin(), walk_regions_.lower_bound(WalkKey(epoch_ - 1, 0, 0)));
-  expanded_.erase(expanded_.begin(), expanded_.lower_bound({epoch_ - 1, std::numeric_limits<std::int32_t>::min()}));
+  EraseBefore(walk_regions_, WalkKey(epoch_ - 1, 0, 0));
+  EraseBefore(expanded_, std::pair(epoch_ - 1, std::numeric_limits<std::int32_t>::min()));
   sent_.clear();
-  Knowledge& k = knowledge_[epoch_];
+  Knowledge& k = knowledge_.try_emplace(epoch_, agent::internal::SharedPart<Knowledge>(Knowledge{})).first->second.mut();
   k.self = geometry::RobotEstimate{config_.id, tick_.estimate, tick_.rho};
   k.expected = ExpectedPeers();
   Message beacon = agent::MakeMessage(Kind::kBeacon, config_.id, messages::kBroadcastId, epoch_);
@@ -139,7 +151,7 @@ bool RobotAgent::Handle(const Message& message, Outbox* out) {
     case Kind::kCell: {
       if (epoch > epoch_) return false;
       if (known == knowledge_.end() || epoch < epoch_) return true;  // stale
-      Knowledge& k = known->second;
+      Knowledge& k = known->second.mut();
       if (message.kind == Kind::kBeacon) {
         if (message.values.size() != 3 && !(message.values.size() == 4 && message.values[3] == 1.0)) {
           ++rejected_messages_;
@@ -187,7 +199,7 @@ bool RobotAgent::Handle(const Message& message, Outbox* out) {
       if (message.kind == Kind::kScan) {
         // Whether the scan is one to apply is known once this epoch's plan is made.
         if (epoch > epoch_ || (epoch == epoch_ && stage_ < Stage::kPhd)) return false;
-        if (epoch == epoch_ && !agent::ids::Contains(knowledge_.at(epoch).output->holder_scans, message.from)) {
+        if (epoch == epoch_ && !agent::ids::Contains(knowledge_.at(epoch)->output->holder_scans, message.from)) {
           // The sender's walk found this robot but its own geometry did not (knowledge that is
           // not certified): answer with nothing rather than let the sender wait forever.
           ++unexpected_scans_;
@@ -197,7 +209,7 @@ bool RobotAgent::Handle(const Message& message, Outbox* out) {
           return true;
         }
       }
-      SendAll(out, phd_->OnMessage(message));
+      SendAll(out, phd_.mut().OnMessage(message));
       return true;
     default:
       ++rejected_messages_;
@@ -230,7 +242,7 @@ void RobotAgent::Defer(const Message& message) {
 void RobotAgent::Advance(Outbox* out) {
   while (true) {
     const Stage before = stage_;
-    Knowledge* k = epoch_ >= 0 ? &knowledge_.at(epoch_) : nullptr;
+    const Knowledge* k = epoch_ >= 0 ? &*knowledge_.at(epoch_) : nullptr;
     switch (stage_) {
       case Stage::kWaitTick:
       case Stage::kDone:
@@ -273,7 +285,7 @@ void RobotAgent::Advance(Outbox* out) {
 std::vector<agent::Wait> RobotAgent::waiting_for() const {
   std::vector<agent::Wait> waits;
   if (epoch_ >= 0) {
-    const Knowledge& k = knowledge_.at(epoch_);
+    const Knowledge& k = *knowledge_.at(epoch_);
     if (stage_ == Stage::kBeacons) {
       for (const std::int32_t j : k.expected) {
         if (!k.beacons.contains(j)) waits.push_back(agent::Wait{j, Kind::kBeacon});

@@ -68,6 +68,7 @@
 #include "core/agent/exchange_walk.h"
 #include "core/agent/phd_agent.h"
 #include "core/robot/epoch_output.h"
+#include "core/agent/internal/shared_part.h"
 #include "core/robot/robot_config.h"
 #include "core/robot/tick.h"
 
@@ -119,9 +120,9 @@ class RobotAgent final : public agent::Agent {
   /// True while the current epoch still collects beacons (its beacon timer may end it).
   [[nodiscard]] bool collecting_beacons() const { return stage_ == Stage::kBeacons; }
   /// How many robots' beacons of the current epoch it heard (0 before the first tick).
-  [[nodiscard]] std::size_t beacons_heard() const { return epoch_ >= 0 ? knowledge_.at(epoch_).beacons.size() : 0; }
+  [[nodiscard]] std::size_t beacons_heard() const { return epoch_ >= 0 ? knowledge_.at(epoch_)->beacons.size() : 0; }
   /// Outputs of completed epochs (all of them with record_history, else the last).
-  [[nodiscard]] const std::vector<EpochOutput>& outputs() const { return outputs_; }
+  [[nodiscard]] const std::vector<EpochOutput>& outputs() const { return *outputs_; }
   /// The last completed epoch's output. Throws std::logic_error before the first.
   [[nodiscard]] const EpochOutput& last_output() const;
   /// The PHD agent (tracking, after epoch 0's cells); null otherwise.
@@ -185,6 +186,11 @@ class RobotAgent final : public agent::Agent {
     // A message came from a robot in range that it did not hear (MissedBeaconOf): it holds.
     bool missed_peer = false;
   };
+
+  using WalkRegions = std::map<std::int64_t, std::pair<geometry::Polygon, std::vector<double>>>;
+  // The state bytes of one epoch's knowledge and of the walk regions (state.cpp).
+  static void AppendKnowledge(const Knowledge& k, std::string* out);
+  static void AppendWalkRegions(const WalkRegions& regions, std::string* out);
 
   [[nodiscard]] bool tracking() const { return config_.phd != nullptr; }
   // True while epoch `epoch`'s beacon round is open here: in epoch `epoch` before its beacon
@@ -278,16 +284,18 @@ class RobotAgent final : public agent::Agent {
   int epoch_ = -1;
   Stage stage_ = Stage::kWaitTick;
   TickInput tick_;
-  std::map<int, Knowledge> knowledge_;  // epochs epoch_ − 1 and epoch_
+  // Epochs epoch_ − 1 and epoch_. The parts below are shared with copies until written
+  // (agent::internal::SharedPart): a step changes one or two of them.
+  std::map<int, agent::internal::SharedPart<Knowledge>> knowledge_;
   agent::ExchangeWalk walk_;
-  std::optional<agent::PhdAgent> phd_;
+  agent::internal::SharedPart<agent::PhdAgent> phd_;
   std::vector<messages::Message> deferred_;  // in arrival order
   // ExpandedCellOf's results by (epoch, robot): the cell and its expansion. A function of the
   // messages received, so not part of AppendState.
-  mutable std::map<std::pair<int, std::int32_t>, std::pair<geometry::Polygon, geometry::Polygon>> expanded_;
+  mutable agent::internal::SharedPart<std::map<std::pair<int, std::int32_t>, std::pair<geometry::Polygon, geometry::Polygon>>> expanded_{std::in_place};
   // The compact form of S of every walk passing through (cell or sensor position), by key.
-  std::map<std::int64_t, std::pair<geometry::Polygon, std::vector<double>>> walk_regions_;
-  std::vector<EpochOutput> outputs_;
+  agent::internal::SharedPart<WalkRegions> walk_regions_{std::in_place};
+  agent::internal::SharedPart<std::vector<EpochOutput>> outputs_{std::in_place};
   RobotTraffic traffic_;
   std::int64_t ignored_ticks_ = 0;
   std::int64_t rejoins_ = 0;

@@ -6,8 +6,8 @@ namespace cuvtrack::robot {
 
 bool RobotAgent::LastEpochUnclean() const {
   const auto before = knowledge_.find(epoch_ - 1);
-  if (before == knowledge_.end() || !before->second.output) return false;
-  if (before->second.unclean || before->second.output->degraded) return true;
+  if (before == knowledge_.end() || !before->second->output) return false;
+  if (before->second->unclean || before->second->output->degraded) return true;
   // Losses booked by its filter (a supplier that did not answer in full, a repeat).
   return phd_ && phd_->completed_epochs() == epoch_ - 1 && (phd_->last_record().missing != 0 || phd_->last_record().duplicates != 0);
 }

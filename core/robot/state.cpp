@@ -21,6 +21,47 @@ void WritePolygon(messages::ByteWriter& w, const Polygon& polygon) {
 
 }  // namespace
 
+void RobotAgent::AppendKnowledge(const Knowledge& k, std::string* out) {
+  messages::ByteWriter w(out);
+  w.I32List(k.expected);
+  w.U8(k.beacon_timer ? 1 : 0);
+  w.U32(static_cast<std::uint32_t>(k.beacons.size()));
+  for (const auto& [id, b] : k.beacons) {
+    w.I32(id);
+    w.F64(b.position.x());
+    w.F64(b.position.y());
+    w.F64(b.rho);
+  }
+  w.U32(static_cast<std::uint32_t>(k.cells.size()));
+  for (const auto& [id, cell] : k.cells) {
+    w.I32(id);
+    WritePolygon(w, cell);
+  }
+  w.U8(k.graph_ready ? 1 : 0);
+  w.U8(k.output ? 1 : 0);
+  if (k.output) {
+    const EpochOutput& o = *k.output;
+    WritePolygon(w, o.owned_cell);
+    w.I32List(o.overlap_neighbors);
+    w.F64(o.command.goal.x());
+    w.F64(o.command.goal.y());
+  }
+}
+
+void RobotAgent::AppendWalkRegions(const WalkRegions& regions, std::string* out) {
+  messages::ByteWriter w(out);
+  w.U32(static_cast<std::uint32_t>(regions.size()));
+  for (const auto& [key, compact] : regions) {
+    w.U64(static_cast<std::uint64_t>(key));
+    WritePolygon(w, compact.first);
+    w.U32(static_cast<std::uint32_t>(compact.second.size()));
+    for (const double v : compact.second) w.F64(v);
+  }
+}
+
+// The parts shared with copies (knowledge, walk regions, filter) appear as the 128-bit digests
+// of their bytes, computed once per value: equal bytes for equal states, as before, and a
+// false match needs a collision of the digest the explorer keys its states by anyway.
 void RobotAgent::AppendState(std::string* out) const {
   messages::ByteWriter w(out);
   w.I32(config_.id);
@@ -30,29 +71,7 @@ void RobotAgent::AppendState(std::string* out) const {
   w.U32(static_cast<std::uint32_t>(knowledge_.size()));
   for (const auto& [epoch, k] : knowledge_) {
     w.I32(epoch);
-    w.I32List(k.expected);
-    w.U8(k.beacon_timer ? 1 : 0);
-    w.U32(static_cast<std::uint32_t>(k.beacons.size()));
-    for (const auto& [id, b] : k.beacons) {
-      w.I32(id);
-      w.F64(b.position.x());
-      w.F64(b.position.y());
-      w.F64(b.rho);
-    }
-    w.U32(static_cast<std::uint32_t>(k.cells.size()));
-    for (const auto& [id, cell] : k.cells) {
-      w.I32(id);
-      WritePolygon(w, cell);
-    }
-    w.U8(k.graph_ready ? 1 : 0);
-    w.U8(k.output ? 1 : 0);
-    if (k.output) {
-      const EpochOutput& o = *k.output;
-      WritePolygon(w, o.owned_cell);
-      w.I32List(o.overlap_neighbors);
-      w.F64(o.command.goal.x());
-      w.F64(o.command.goal.y());
-    }
+    k.AppendStateDigest(AppendKnowledge, out);
   }
   w.U32(static_cast<std::uint32_t>(last_beacons_.size()));
   for (const auto& [id, last] : last_beacons_) {
@@ -63,19 +82,13 @@ void RobotAgent::AppendState(std::string* out) const {
     w.F64(last.second.rho);
   }
   walk_.AppendState(out);
-  w.U32(static_cast<std::uint32_t>(walk_regions_.size()));
-  for (const auto& [key, compact] : walk_regions_) {
-    w.U64(static_cast<std::uint64_t>(key));
-    WritePolygon(w, compact.first);
-    w.U32(static_cast<std::uint32_t>(compact.second.size()));
-    for (const double v : compact.second) w.F64(v);
-  }
+  walk_regions_.AppendStateDigest(AppendWalkRegions, out);
   w.U8(phd_ ? 1 : 0);
-  if (phd_) phd_->AppendState(out);
+  if (phd_) phd_.AppendStateDigest([](const agent::PhdAgent& phd, std::string* bytes) { phd.AppendState(bytes); }, out);
   w.U32(static_cast<std::uint32_t>(deferred_.size()));
   for (const Message& m : deferred_) messages::AppendEncoded(m, out);
-  w.U32(static_cast<std::uint32_t>(outputs_.size()));
-  for (const EpochOutput& o : outputs_) {
+  w.U32(static_cast<std::uint32_t>(outputs_->size()));
+  for (const EpochOutput& o : *outputs_) {
     w.I32(o.epoch);
     w.F64(o.command.velocity.x());
     w.F64(o.command.velocity.y());

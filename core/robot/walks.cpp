@@ -33,7 +33,7 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
     return true;
   }
   const int epoch = message.session;
-  if (epoch < epoch_ || (epoch == epoch_ && knowledge_.at(epoch).output && knowledge_.at(epoch).output->degraded)) {
+  if (epoch < epoch_ || (epoch == epoch_ && knowledge_.at(epoch)->output && knowledge_.at(epoch)->output->degraded)) {
     ++stale_messages_;  // its walk was abandoned at a deadline (never happens without faults)
     return true;
   }
@@ -50,7 +50,7 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
   const int cells_epoch = epoch - 1 + graph;
   if (cells_epoch > epoch_) return false;
   const auto known = knowledge_.find(cells_epoch);
-  if (known != knowledge_.end() && !known->second.graph_ready) return false;
+  if (known != knowledge_.end() && !known->second->graph_ready) return false;
   // Declines to join: what the walk decides when S misses the cell.
   const auto decline = [&] {
     checked = agent::ids::Canonical(std::move(checked));
@@ -60,11 +60,11 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
                                 .checked = std::move(checked)},
              out);
   };
-  if (known == knowledge_.end() || !known->second.output) {
+  if (known == knowledge_.end() || !known->second->output) {
     decline();  // cells too old to be kept (or never had)
     return true;
   }
-  const EpochOutput& o = *known->second.output;
+  const EpochOutput& o = *known->second->output;
   const bool well_formed = tracking() && (graph == kPreviousCells ? message.region.size() >= 3 && message.values.empty()
                                                                   : message.region.empty() && message.values.size() == 2);
   if (!well_formed) {
@@ -79,7 +79,7 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
     return true;
   }
   const Polygon region = ExpandWalkRegion(epoch, origin, graph, message.region, message.values);
-  walk_regions_.try_emplace(key, message.region, message.values);
+  if (!walk_regions_->contains(key)) walk_regions_.mut().try_emplace(key, message.region, message.values);
   const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
   SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry, std::move(checked)), out);
   return true;
@@ -92,9 +92,11 @@ Polygon RobotAgent::ExpandWalkRegion(int epoch, std::int32_t origin, int graph, 
 }
 
 const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const Polygon& cell) const {
-  auto [it, added] = expanded_.try_emplace({epoch, origin});
-  if (added || it->second.first != cell) it->second = {cell, agent::ExpandedCell(*config_.phd, cell)};
-  return it->second.second;
+  const auto it = expanded_->find({epoch, origin});
+  if (it != expanded_->end() && it->second.first == cell) return it->second.second;
+  auto& entry = expanded_.mut()[{epoch, origin}];
+  entry = {cell, agent::ExpandedCell(*config_.phd, cell)};
+  return entry.second;
 }
 
 void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
@@ -104,7 +106,7 @@ void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::option
   ids.insert(ids.end(), step->checked.begin(), step->checked.end());
   Message m = agent::MakeMessage(step->visit ? Kind::kExgVisit : Kind::kExgReturn, config_.id, step->to, epoch, std::move(ids));
   if (step->visit) {
-    const auto& [cell, position] = walk_regions_.at(WalkKey(epoch, origin, graph));
+    const auto& [cell, position] = walk_regions_->at(WalkKey(epoch, origin, graph));
     m.region = cell;
     m.values = position;
   }
@@ -112,10 +114,10 @@ void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::option
 }
 
 void RobotAgent::StartWalks(int graph, Outbox* out) {
-  const Knowledge& now = knowledge_.at(epoch_);
+  const Knowledge& now = *knowledge_.at(epoch_);
   const EpochOutput& o = *now.output;
   if (graph == kPreviousCells) {
-    const Knowledge& before = knowledge_.at(epoch_ - 1);
+    const Knowledge& before = *knowledge_.at(epoch_ - 1);
     const EpochOutput& b = *before.output;
     const Polygon region = ExpandedCellOf(epoch_, config_.id, o.owned_cell);
     // A walk starts at a robot that meets S; when the robot's own old cell does not, every
@@ -127,12 +129,12 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
       }
     }
     const agent::WalkGeometry geometry{.cell = &b.owned_cell, .neighbors = b.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
-    walk_regions_[WalkKey(epoch_, config_.id, graph)] = {o.owned_cell, {}};
+    walk_regions_.mut()[WalkKey(epoch_, config_.id, graph)] = {o.owned_cell, {}};
     SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, seeds), out);
   } else {
     const Polygon region = agent::FieldOfViewPolygon(*config_.phd, tick_.estimate);
     const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
-    walk_regions_[WalkKey(epoch_, config_.id, graph)] = {{}, {tick_.estimate.x(), tick_.estimate.y()}};
+    walk_regions_.mut()[WalkKey(epoch_, config_.id, graph)] = {{}, {tick_.estimate.x(), tick_.estimate.y()}};
     SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry), out);
   }
 }

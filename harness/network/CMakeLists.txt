@@ -12,7 +12,6 @@ add_library(cuvtrack_network
   scheduler.cpp
   search_support.cpp
   source_sets.cpp
-  state_digest.cpp
   trace.cpp
   world.cpp
 )
@@ -34,7 +33,6 @@ cuvtrack_add_test(network_test unit
   test/scenario_test.cpp
   test/scheduler_test.cpp
   test/source_sets_test.cpp
-  test/state_digest_test.cpp
   test/trace_test.cpp
   test/world_test.cpp
 )

@@ -16,10 +16,14 @@
 
 #include "core/agent/agent.h"
 #include "core/messages/message.h"
-#include "harness/network/state_digest.h"
+#include "core/messages/state_digest.h"
 #include "onboard/recording_line.h"
 
 namespace cuvtrack::network {
+
+using messages::Digest;
+using messages::DigestBuilder;
+using messages::DigestOf;
 
 /// A directed link; `from` is messages::kDriverId for the start events the harness injects.
 struct ChannelKey {

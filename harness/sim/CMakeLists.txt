@@ -42,6 +42,9 @@ target_compile_definitions(sim_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURC
 cuvtrack_add_test(commutation_test unit test/commutation_test.cpp)
 target_link_libraries(commutation_test PRIVATE cuvtrack_sim)
 target_compile_definitions(commutation_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cuvtrack_add_test(state_sharing_test unit test/state_sharing_test.cpp)
+target_link_libraries(state_sharing_test PRIVATE cuvtrack_sim)
+target_compile_definitions(state_sharing_test PRIVATE CUVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 cuvtrack_add_test(sim_claims_test claims test/headline_claims_test.cpp)
 target_link_libraries(sim_claims_test PRIVATE cuvtrack_sim)

@@ -1,13 +1,14 @@
 #pragma once
 /// @file
-/// A fast 128-bit digest of byte strings, for keying explored states (World::Digest). Two
+/// A fast 128-bit digest of byte strings, for keying explored states (network::World) and the
+/// parts of an agent's state that it keeps between copies (agent::internal::SharedPart). Two
 /// independent 64-bit lanes over 8-byte words; not an output: no digest is ever printed, so
 /// it may read words in the host's byte order.
 
 #include <cstdint>
 #include <string_view>
 
-namespace cuvtrack::network {
+namespace cuvtrack::messages {
 
 /// Two independent 64-bit hashes; a false match of two different inputs needs both to
 /// collide.
@@ -45,4 +46,4 @@ class DigestBuilder {
 /// The Digest of one byte string: DigestBuilder with Bytes(bytes) only.
 [[nodiscard]] Digest DigestOf(std::string_view bytes);
 
-}  // namespace cuvtrack::network
+}  // namespace cuvtrack::messages

@@ -1,11 +1,11 @@
-#include "harness/network/state_digest.h"
+#include "core/messages/state_digest.h"
 
 #include <bit>
 #include <cstring>
 
 #include "core/messages/wire.h"
 
-namespace cuvtrack::network {
+namespace cuvtrack::messages {
 namespace {
 
 constexpr std::uint64_t kA = 0x9fb21c651e98df25ULL;
@@ -62,4 +62,4 @@ Digest DigestOf(std::string_view bytes) {
   return builder.Finish();
 }
 
-}  // namespace cuvtrack::network
+}  // namespace cuvtrack::messages

@@ -1,4 +1,4 @@
-#include "harness/network/state_digest.h"
+#include "core/messages/state_digest.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <string>
 #include <utility>
 
-namespace cuvtrack::network {
+namespace cuvtrack::messages {
 namespace {
 
 std::pair<std::uint64_t, std::uint64_t> Lanes(const Digest& d) { return {d.a, d.b}; }
@@ -54,4 +54,4 @@ TEST(StateDigestTest, PartsAreOrdered) {
 }
 
 }  // namespace
-}  // namespace cuvtrack::network
+}  // namespace cuvtrack::messages
