@@ -52,8 +52,49 @@ void DriveWithPolicy(World& world, Policy& policy, FaultInjector* faults, std::i
   }
 }
 
+namespace {
+
+// The world of this thread's last run, kept for its buffers (World::operator=): the next run
+// copies its model's initial world into it. A run inside a run (a check that runs a model)
+// gets a world of its own.
+class ScratchWorld {
+ public:
+  explicit ScratchWorld(const World& initial) {
+    if (in_use_) {
+      own_.emplace(initial);
+      world_ = &*own_;
+      return;
+    }
+    in_use_ = true;
+    if (kept_) {
+      *kept_ = initial;
+    } else {
+      kept_.emplace(initial);
+    }
+    world_ = &*kept_;
+  }
+  ScratchWorld(const ScratchWorld&) = delete;
+  ScratchWorld& operator=(const ScratchWorld&) = delete;
+  ~ScratchWorld() {
+    if (!own_) in_use_ = false;
+  }
+  [[nodiscard]] World& world() { return *world_; }
+
+ private:
+  static thread_local std::optional<World> kept_;
+  static thread_local bool in_use_;
+  std::optional<World> own_;
+  World* world_ = nullptr;
+};
+
+thread_local std::optional<World> ScratchWorld::kept_;
+thread_local bool ScratchWorld::in_use_ = false;
+
+}  // namespace
+
 RunOutcome RunWithPolicy(const Model& model, Policy& policy, FaultInjector* faults, std::int64_t max_steps) {
-  World world = model.initial;
+  ScratchWorld scratch(model.initial);
+  World& world = scratch.world();
   RunOutcome outcome;
   // A protocol round takes a few hundred steps: one allocation each instead of a doubling series.
   outcome.trace.reserve(256);

@@ -8,7 +8,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <random>
 #include <set>
 #include <span>
 #include <string_view>
@@ -71,7 +70,7 @@ class RandomPolicy final : public Policy {
   [[nodiscard]] bool ReadsEnabled(const World& /*world*/) override { return false; }
 
  private:
-  std::mt19937_64 rng_;
+  Mt19937Lazy rng_;
 };
 
 /// Probabilistic concurrency testing (Burckhardt et al., ASPLOS 2010), with channels in the
@@ -106,7 +105,7 @@ class PctPolicy final : public Policy {
   // Sets `channel`'s priority (it is running).
   void Reprioritize(const ChannelKey& channel, std::uint64_t priority);
 
-  std::mt19937_64 rng_;
+  Mt19937Lazy rng_;
   int depth_;
   std::vector<std::int64_t> change_points_;  // ascending step indices
   std::map<ChannelKey, Seen> priority_;

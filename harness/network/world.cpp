@@ -38,7 +38,8 @@ World::World(std::vector<std::unique_ptr<agent::Agent>> agents, std::unique_ptr<
 }
 
 void World::ResetChannels() {
-  rows_.assign(senders_.size(), Row());
+  rows_.clear();
+  rows_.resize(senders_.size());
   // A power of two of rows (the rows past senders_ stay empty), so NthEnabled's descent never
   // leaves the tree and needs no bounds test.
   fenwick_top_ = 1;
@@ -88,14 +89,6 @@ std::vector<messages::Message>& World::QueueOf(const ChannelKey& channel) {
   return OpenAt(row, static_cast<std::size_t>(it - rows_[row].begin()), channel.to).queue;
 }
 
-World::Row& World::Row::operator=(const Row& other) {
-  if (this != &other) {
-    slots_.assign(other.begin(), other.end());
-    head_ = 0;
-  }
-  return *this;
-}
-
 World::Channel& World::Row::Insert(std::size_t at, Channel channel) {
   if (at == 0 && head_ > 0) {
     --head_;
@@ -121,12 +114,22 @@ void World::Row::Erase(std::size_t at) {
   }
 }
 
+std::vector<messages::Message> World::TakeSpare() {
+  if (spare_.empty()) return {};
+  std::vector<messages::Message> queue = std::move(spare_.back());
+  spare_.pop_back();
+  return queue;
+}
+
+void World::KeepSpare(std::vector<messages::Message> queue) {
+  // Bounded: after a burst of open channels the world keeps no more than this many queues.
+  constexpr std::size_t kMaxSpares = 1 << 16;
+  queue.clear();
+  if (spare_.size() < kMaxSpares) spare_.push_back(std::move(queue));
+}
+
 World::Channel& World::OpenAt(std::size_t row, std::size_t at, std::int32_t to) {
-  Channel channel{.to = to, .queue = {}};
-  if (!spare_.empty()) {
-    channel.queue = std::move(spare_.back());
-    spare_.pop_back();
-  }
+  Channel channel{.to = to, .queue = TakeSpare()};
   CountRow(row, 1);
   ++in_flight_;
   if (opened_.size() == kOpenedLog) opened_.clear();  // who follows falls back to listing
@@ -140,11 +143,9 @@ World::Channel& World::OpenAt(std::size_t row, std::size_t at, std::int32_t to) 
 }
 
 void World::Close(std::size_t row, const Channel* channel) {
-  // Bounded: after a burst of open channels the world keeps no more than this many queues.
-  constexpr std::size_t kMaxSpares = 1 << 16;
   Row& r = rows_[row];
   const std::size_t at = r.PlaceOf(channel);
-  if (spare_.size() < kMaxSpares) spare_.push_back(std::move(r[at].queue));
+  KeepSpare(std::move(r[at].queue));
   r.Erase(at);
   CountRow(row, -1);
   --in_flight_;
@@ -209,23 +210,7 @@ void World::set_late_epochs(int epochs) {
   late_epochs_ = epochs;
 }
 
-World::World(const World& other)
-    : agents_(other.agents_),
-      agent_digests_(other.agent_digests_),
-      driver_digest_(other.driver_digest_),
-      ids_(other.ids_),
-      dense_ids_(other.dense_ids_),
-      senders_(other.senders_),
-      driver_row_(other.driver_row_),
-      rows_(other.rows_),
-      row_counts_(other.row_counts_),
-      fenwick_top_(other.fenwick_top_),
-      in_flight_(other.in_flight_),
-      opened_total_(other.opened_total_),
-      parked_(other.parked_),
-      late_epochs_(other.late_epochs_),
-      steps_(other.steps_),
-      driver_(other.driver_) {}
+World::World(const World& other) { *this = other; }
 
 agent::Agent& World::MutableAgentAt(std::size_t k) {
   std::shared_ptr<agent::Agent>& a = agents_[k];
@@ -241,11 +226,39 @@ Driver& World::MutableDriver() {
 }
 
 World& World::operator=(const World& other) {
-  if (this != &other) {
-    World copy(other);
-    *this = std::move(copy);
-  }
+  if (this == &other) return *this;
+  agents_ = other.agents_;
+  agent_digests_ = other.agent_digests_;
+  driver_digest_ = other.driver_digest_;
+  ids_ = other.ids_;
+  dense_ids_ = other.dense_ids_;
+  senders_ = other.senders_;
+  driver_row_ = other.driver_row_;
+  CopyChannels(other);
+  row_counts_ = other.row_counts_;
+  fenwick_top_ = other.fenwick_top_;
+  in_flight_ = other.in_flight_;
+  hint_row_ = 0;
+  hint_at_ = 0;
+  opened_.clear();
+  opened_total_ = other.opened_total_;
+  parked_ = other.parked_;
+  late_epochs_ = other.late_epochs_;
+  steps_ = other.steps_;
+  driver_ = other.driver_;
   return *this;
+}
+
+void World::CopyChannels(const World& other) {
+  rows_.resize(other.rows_.size());
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    Row& row = rows_[r];
+    for (Channel& c : row) KeepSpare(std::move(c.queue));
+    row.Clear();
+    const Row& from = other.rows_[r];
+    row.reserve(from.size());
+    for (const Channel& c : from) row.Insert(row.size(), Channel{.to = c.to, .queue = TakeSpare()}).queue = c.queue;
+  }
 }
 
 std::vector<ChannelKey> World::Enabled() const {

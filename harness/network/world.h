@@ -113,6 +113,9 @@ class World {
   /// whenever the network falls quiet. Throws as the other constructor, or on a null driver.
   World(std::vector<std::unique_ptr<agent::Agent>> agents, std::unique_ptr<Driver> driver);
   World(const World& other);
+  /// A copy of `other` that keeps this world's buffers (the channels' queues, the rows, the
+  /// opening log's capacity): copying a model's initial world into the world of the previous
+  /// run allocates nothing for the channels.
   World& operator=(const World& other);
   World(World&&) noexcept = default;
   World& operator=(World&&) noexcept = default;
@@ -244,9 +247,9 @@ class World {
     using iterator = std::vector<Channel>::iterator;
     using const_iterator = std::vector<Channel>::const_iterator;
     Row() = default;
-    // A copy holds the live channels only.
-    Row(const Row& other) : slots_(other.begin(), other.end()) {}
-    Row& operator=(const Row& other);
+    // Copied channel by channel (World::CopyChannels), with spare queues.
+    Row(const Row& other) = delete;
+    Row& operator=(const Row& other) = delete;
     Row(Row&&) noexcept = default;
     Row& operator=(Row&&) noexcept = default;
     ~Row() = default;
@@ -266,6 +269,11 @@ class World {
     Channel& Insert(std::size_t at, Channel channel);
     // Removes the channel at place `at`.
     void Erase(std::size_t at);
+    // Removes every slot (capacity kept).
+    void Clear() {
+      slots_.clear();
+      head_ = 0;
+    }
 
    private:
     std::vector<Channel> slots_;
@@ -285,6 +293,12 @@ class World {
   Channel& OpenAt(std::size_t row, std::size_t at, std::int32_t to);
   // Takes an emptied channel out of flight and keeps its queue's capacity for the next one.
   void Close(std::size_t row, const Channel* channel);
+  // A spare queue (empty, with capacity) or a new one.
+  [[nodiscard]] std::vector<messages::Message> TakeSpare();
+  // Keeps `queue`'s capacity for a channel to come (emptied first).
+  void KeepSpare(std::vector<messages::Message> queue);
+  // Makes rows_ a copy of other.rows_, its queues taken from the spare ones.
+  void CopyChannels(const World& other);
   // Adds `delta` to the count of channels in flight of row `row` (a Fenwick tree).
   void CountRow(std::size_t row, int delta);
 

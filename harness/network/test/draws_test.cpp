@@ -53,5 +53,25 @@ TEST(DrawsTest, BoundedDrawDrawsAsTheTwoDivisionForm) {
   EXPECT_GT(rejected, 1000);  // the rejection was exercised, not only the common case
 }
 
+TEST(DrawsTest, LazyTwisterDrawsAsStdMt19937_64) {
+  // The seeds of random schedules (Mix64 of the schedule index) and edge seeds; 700 draws
+  // cross two twists of the 312-word state, where the word-by-word twist wraps around.
+  std::vector<std::uint64_t> seeds = {0, 1, 5489, std::numeric_limits<std::uint64_t>::max()};
+  for (std::uint64_t k = 0; k < 2000; ++k) seeds.push_back(Mix64(k));
+  for (const std::uint64_t seed : seeds) {
+    std::mt19937_64 expected(seed);
+    Mt19937Lazy lazy(seed);
+    for (int k = 0; k < 700; ++k) ASSERT_EQ(lazy(), expected()) << "seed " << seed << ", draw " << k;
+  }
+  std::mt19937_64 expected(Mix64(7));
+  Mt19937Lazy lazy(Mix64(7));
+  for (int k = 0; k < 100'000; ++k) ASSERT_EQ(lazy(), expected()) << "draw " << k;
+  Mt19937Lazy a(11);
+  std::mt19937_64 b(11);
+  for (const std::uint64_t bound : std::vector<std::uint64_t>{1, 7, 1000, std::numeric_limits<std::uint64_t>::max()}) {
+    for (int k = 0; k < 500; ++k) ASSERT_EQ(BoundedDraw(a, bound), BoundedDraw(b, bound)) << "bound " << bound;
+  }
+}
+
 }  // namespace
 }  // namespace cuvtrack::network
