@@ -106,6 +106,15 @@ class Agent {
   /// A deep copy.
   [[nodiscard]] virtual std::unique_ptr<Agent> Clone() const = 0;
 
+  /// Makes this agent a copy of `other` (as Clone would give) when `other` is of this agent's
+  /// type, keeping this one's buffers, and returns true; returns false, changing nothing, when
+  /// it cannot. For a host that copies a team run after run (network::World reuses the agents
+  /// of its previous run). False by default: the host clones instead.
+  [[nodiscard]] virtual bool AssignFrom(const Agent& other) {
+    static_cast<void>(other);
+    return false;
+  }
+
   /// Appends a canonical encoding of the complete state: two agents with equal encodings
   /// react identically to every future event.
   virtual void AppendState(std::string* out) const = 0;

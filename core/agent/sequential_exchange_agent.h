@@ -51,6 +51,13 @@ class SequentialExchangeAgent final : public Agent {
   [[nodiscard]] std::unique_ptr<Agent> Clone() const override {
     return std::make_unique<SequentialExchangeAgent>(*this);
   }
+  /// Copy assignment: the id sets keep their capacity, so a reused agent allocates nothing.
+  [[nodiscard]] bool AssignFrom(const Agent& other) override {
+    const auto* same = dynamic_cast<const SequentialExchangeAgent*>(&other);
+    if (same == nullptr) return false;
+    *this = *same;
+    return true;
+  }
   void AppendState(std::string* out) const override;
 
   /// E_r with r, ascending.

@@ -214,9 +214,23 @@ World::World(const World& other) { *this = other; }
 
 agent::Agent& World::MutableAgentAt(std::size_t k) {
   std::shared_ptr<agent::Agent>& a = agents_[k];
-  if (a.use_count() > 1) a = std::shared_ptr<agent::Agent>(a->Clone());
+  if (a.use_count() > 1) {
+    std::shared_ptr<agent::Agent>* spare = k < spare_agents_.size() && spare_agents_[k] ? &spare_agents_[k] : nullptr;
+    if (spare != nullptr && (*spare)->AssignFrom(*a)) {
+      a = std::move(*spare);
+    } else {
+      a = std::shared_ptr<agent::Agent>(a->Clone());
+    }
+  }
   agent_digests_[k].reset();
   return *a;
+}
+
+void World::KeepSpareAgents() {
+  spare_agents_.resize(agents_.size());
+  for (std::size_t k = 0; k < agents_.size(); ++k) {
+    if (agents_[k].use_count() == 1) spare_agents_[k] = std::move(agents_[k]);
+  }
 }
 
 Driver& World::MutableDriver() {
@@ -227,6 +241,7 @@ Driver& World::MutableDriver() {
 
 World& World::operator=(const World& other) {
   if (this == &other) return *this;
+  KeepSpareAgents();
   agents_ = other.agents_;
   agent_digests_ = other.agent_digests_;
   driver_digest_ = other.driver_digest_;

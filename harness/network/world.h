@@ -95,7 +95,8 @@ class Driver {
 /// agents and driver with the original until one of them changes (copy on write: the step
 /// that delivers to a robot clones that robot first, Agent::Clone, and the driver is cloned
 /// when it is asked for ticks or a timer while shared), so that a copy per explored step costs
-/// one agent and not the team.
+/// one agent and not the team. A world assigned another keeps the agents it owned alone and
+/// copies into them (Agent::AssignFrom) instead of cloning, when their types allow it.
 /// A message parked by a kLate step is not in flight: it goes back to the tail of its channel
 /// as soon as a harness message (tick, start or delivery report) of session ≥ its session +
 /// late_epochs() is queued, in the order the messages were parked; when the run ends first it
@@ -223,6 +224,8 @@ class World {
   // The agent at index k, cloned first when a copy of this world shares it; its digest is
   // dropped.
   agent::Agent& MutableAgentAt(std::size_t k);
+  // Moves the agents no copy shares into spare_agents_ (before agents_ is assigned).
+  void KeepSpareAgents();
   // The driver, cloned first when shared; its digest is dropped.
   Driver& MutableDriver();
   // Appends the channels' and parked messages' part of AppendState.
@@ -303,6 +306,10 @@ class World {
   void CountRow(std::size_t row, int delta);
 
   std::vector<std::shared_ptr<agent::Agent>> agents_;
+  // The agents this world owned alone when it was assigned another world, by index, for the
+  // copy on write of the agent at that index (Agent::AssignFrom instead of a Clone): scratch,
+  // never copied, not part of the state.
+  std::vector<std::shared_ptr<agent::Agent>> spare_agents_;
   // Per agent, the digest of its AppendState while it has not changed (StateDigest); the
   // driver's likewise. Caches, not state: copied along with what they digest.
   mutable std::vector<std::optional<Digest>> agent_digests_;
