@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "core/agent/naive_blocking_agent.h"
 #include "core/agent/test/agent_test_util.h"
 
 namespace cuvtrack::agent {
@@ -52,6 +55,33 @@ TEST(SequentialExchangeAgentTest, FixedCompletesWithAsymmetricSets) {
     ids::Erase(&others, a->id());
     EXPECT_EQ(As(a).received(), others);
   }
+}
+
+// AssignFrom makes an agent the state-for-state copy that Clone gives, keeping its own
+// buffers, and refuses (changing nothing) an agent of another type.
+TEST(SequentialExchangeAgentTest, AssignFromCopiesTheWholeStateOfTheSameType) {
+  auto agents = Team(SequentialVariant::kFixed, {{0, 1, 2}, {0, 1, 2}, {0, 1, 2}});
+  testing::RunFifo(agents);
+  SequentialExchangeAgent reused(SequentialConfig{.id = 7, .exchange_set = {3, 7}, .variant = SequentialVariant::kPaper});
+  (void)reused.OnStart();
+  for (const auto& a : agents) {
+    ASSERT_TRUE(reused.AssignFrom(*a));
+    std::string got;
+    std::string want;
+    reused.AppendState(&got);
+    a->Clone()->AppendState(&want);
+    EXPECT_EQ(got, want) << "robot " << a->id();
+    EXPECT_EQ(reused.id(), a->id());
+    EXPECT_EQ(reused.received(), As(a).received());
+  }
+  std::string before;
+  reused.AppendState(&before);
+  NaiveBlockingAgent other(NaiveBlockingConfig{.id = 1, .targets = {0}});
+  EXPECT_FALSE(reused.AssignFrom(other));
+  EXPECT_FALSE(other.AssignFrom(reused));  // agents without AssignFrom are cloned instead
+  std::string after;
+  reused.AppendState(&after);
+  EXPECT_EQ(before, after);
 }
 
 TEST(SequentialExchangeAgentTest, FixedAsksForTheTurnAndAnswersRequestsAtOnce) {

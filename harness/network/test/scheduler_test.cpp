@@ -22,6 +22,34 @@ TEST(SchedulerTest, LockstepDeliversRoundsInCanonicalOrder) {
   EXPECT_EQ(RunWithPolicy(model, again, nullptr, 10000).trace, run.trace);
 }
 
+// Runs reuse this thread's last world; a run inside a run (a check that runs another model)
+// gets a world of its own, so that neither sees the other's robots.
+TEST(SchedulerTest, RunsInsideARunAndRunsAfterOneAreUnaffected) {
+  const Model inner = BuildModel(testing::LineScenario("sequential", {{0, 1}, {0, 1}}));
+  RandomPolicy inner_policy(3);
+  const RunOutcome inner_alone = RunWithPolicy(inner, inner_policy, nullptr, 10000);
+  Model outer = BuildModel(testing::LineScenario("sequential", {{0, 1, 2, 3}, {1, 2}, {0, 1, 2}, {2, 3}}));
+  RandomPolicy outer_policy(9);
+  const RunOutcome outer_alone = RunWithPolicy(outer, outer_policy, nullptr, 10000);
+  std::vector<RunOutcome> nested;
+  outer.check = [&inner, &nested, check = outer.check](const World& world) {
+    RandomPolicy policy(3);
+    nested.push_back(RunWithPolicy(inner, policy, nullptr, 10000));
+    return check(world);
+  };
+  RandomPolicy again(9);
+  const RunOutcome outer_nested = RunWithPolicy(outer, again, nullptr, 10000);
+  ASSERT_EQ(nested.size(), 1u);
+  EXPECT_EQ(nested[0].trace, inner_alone.trace);
+  EXPECT_EQ(nested[0].examined, inner_alone.examined);
+  EXPECT_EQ(outer_nested.trace, outer_alone.trace);
+  EXPECT_EQ(outer_nested.violations, outer_alone.violations);
+  EXPECT_EQ(outer_nested.examined, outer_alone.examined);
+  EXPECT_EQ(outer_nested.examined.at("exchange_complete").count, 7);  // 3 + 1 + 2 + 1 receipts
+  RandomPolicy last(3);
+  EXPECT_EQ(RunWithPolicy(inner, last, nullptr, 10000).trace, inner_alone.trace);
+}
+
 TEST(SchedulerTest, DeliverInLockstepFollowsTheLockstepPolicy) {
   const Model model = BuildModel(testing::LineScenario("sequential", {{0, 1, 2}, {0, 1}, {1, 2}}));
   LockstepPolicy policy;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/agent/naive_blocking_agent.h"
+#include "core/agent/sequential_exchange_agent.h"
 #include "core/messages/wire.h"
 
 namespace cuvtrack::network {
@@ -132,6 +133,73 @@ TEST(WorldTest, CopiesShareUntilWrittenAndDigestsFollowEveryChange) {
   (void)c.mutable_agent(4);
   EXPECT_NE(c.agents()[1].get(), a.agents()[1].get());
   EXPECT_EQ(c.StateDigest(), start);
+}
+
+World SequentialTeam() {
+  std::vector<std::unique_ptr<agent::Agent>> agents;
+  for (int k = 0; k < 4; ++k) {
+    agents.push_back(std::make_unique<agent::SequentialExchangeAgent>(agent::SequentialConfig{.id = k, .exchange_set = {0, 1, 2, 3}}));
+  }
+  return World(std::move(agents));
+}
+
+// Applies up to `steps` deliveries to `world`, each on the channel a draw of `seed` picks.
+std::vector<TraceEntry> DeliverRandomly(World& world, std::uint64_t seed, int steps) {
+  std::mt19937_64 rng(seed);
+  std::vector<TraceEntry> trace;
+  for (int k = 0; k < steps && !world.Quiescent(); ++k) {
+    const std::uint64_t draw = rng();
+    trace.push_back(world.Apply(Step{world.NthEnabled(draw % world.EnabledCount()), Action::kDeliver}));
+  }
+  return trace;
+}
+
+std::string StateOf(const World& world) {
+  std::string out;
+  world.AppendState(&out);
+  return out;
+}
+
+// A world assigned another is a copy of it, whatever it held before (messages still in
+// flight, agents of another type): it runs step for step as a fresh copy does, leaves the
+// original as it was, and copies into the agents it owned alone instead of cloning them.
+TEST(WorldTest, AssignedWorldsRunAsFreshCopiesAndReuseTheirAgents) {
+  const World initial = SequentialTeam();
+  const std::string start = StateOf(initial);
+  World reused = Pair();
+  int reused_agents = 0;
+  for (std::uint64_t seed = 0; seed < 24; ++seed) {
+    // The agents reused owned alone and that are of the team's type (not Pair's, at first).
+    std::vector<const agent::Agent*> owned;
+    for (const auto& a : reused.agents()) owned.push_back(a.use_count() == 1 && seed > 0 ? a.get() : nullptr);
+    reused = initial;
+    ASSERT_EQ(StateOf(reused), start);
+    EXPECT_EQ(reused.Enabled(), initial.Enabled());
+    EXPECT_EQ(reused.steps(), 0);
+    EXPECT_TRUE(reused.OpenedSince(reused.OpenedCount())->empty());
+    World fresh = initial;
+    // Odd seeds stop half way, so that the next assignment finds messages in flight.
+    const int steps = seed % 2 == 1 ? 9 : 1000;
+    EXPECT_EQ(DeliverRandomly(reused, seed, steps), DeliverRandomly(fresh, seed, steps)) << "seed " << seed;
+    EXPECT_EQ(StateOf(reused), StateOf(fresh)) << "seed " << seed;
+    EXPECT_EQ(reused.Enabled(), fresh.Enabled()) << "seed " << seed;
+    EXPECT_EQ(StateOf(initial), start);
+    if (steps < 1000) continue;
+    ASSERT_TRUE(reused.Quiescent());
+    for (std::size_t k = 0; k < owned.size(); ++k) {
+      if (owned[k] == nullptr) continue;
+      EXPECT_EQ(reused.agents()[k].get(), owned[k]) << "seed " << seed << ", robot " << k;
+      ++reused_agents;
+    }
+  }
+  EXPECT_GT(reused_agents, 30);  // the reuse was exercised, not only the fallback to Clone
+  // Back to agents without AssignFrom: cloned, and still a copy.
+  const World pair = Pair();
+  reused = pair;
+  World fresh = pair;
+  EXPECT_EQ(DeliverRandomly(reused, 5, 1000), DeliverRandomly(fresh, 5, 1000));
+  EXPECT_EQ(StateOf(reused), StateOf(fresh));
+  EXPECT_NE(reused.agents()[0].get(), pair.agents()[0].get());
 }
 
 // Counts the times the network fell quiet; ticks robot 0 the first time only.
