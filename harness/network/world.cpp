@@ -121,10 +121,9 @@ std::vector<messages::Message> World::TakeSpare() {
   return queue;
 }
 
-void World::KeepSpare(std::vector<messages::Message> queue) {
+void World::KeepSpare(std::vector<messages::Message>& queue) {
   // Bounded: after a burst of open channels the world keeps no more than this many queues.
   constexpr std::size_t kMaxSpares = 1 << 16;
-  queue.clear();
   if (spare_.size() < kMaxSpares) spare_.push_back(std::move(queue));
 }
 
@@ -145,7 +144,7 @@ World::Channel& World::OpenAt(std::size_t row, std::size_t at, std::int32_t to) 
 void World::Close(std::size_t row, const Channel* channel) {
   Row& r = rows_[row];
   const std::size_t at = r.PlaceOf(channel);
-  KeepSpare(std::move(r[at].queue));
+  KeepSpare(r[at].queue);
   r.Erase(at);
   CountRow(row, -1);
   --in_flight_;
@@ -210,7 +209,23 @@ void World::set_late_epochs(int epochs) {
   late_epochs_ = epochs;
 }
 
-World::World(const World& other) { *this = other; }
+World::World(const World& other)
+    : agents_(other.agents_),
+      agent_digests_(other.agent_digests_),
+      driver_digest_(other.driver_digest_),
+      ids_(other.ids_),
+      dense_ids_(other.dense_ids_),
+      senders_(other.senders_),
+      driver_row_(other.driver_row_),
+      rows_(other.rows_),
+      row_counts_(other.row_counts_),
+      fenwick_top_(other.fenwick_top_),
+      in_flight_(other.in_flight_),
+      opened_total_(other.opened_total_),
+      parked_(other.parked_),
+      late_epochs_(other.late_epochs_),
+      steps_(other.steps_),
+      driver_(other.driver_) {}
 
 agent::Agent& World::MutableAgentAt(std::size_t k) {
   std::shared_ptr<agent::Agent>& a = agents_[k];
@@ -268,7 +283,10 @@ void World::CopyChannels(const World& other) {
   rows_.resize(other.rows_.size());
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     Row& row = rows_[r];
-    for (Channel& c : row) KeepSpare(std::move(c.queue));
+    for (Channel& c : row) {
+      c.queue.clear();
+      KeepSpare(c.queue);
+    }
     row.Clear();
     const Row& from = other.rows_[r];
     row.reserve(from.size());

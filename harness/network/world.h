@@ -250,8 +250,9 @@ class World {
     using iterator = std::vector<Channel>::iterator;
     using const_iterator = std::vector<Channel>::const_iterator;
     Row() = default;
-    // Copied channel by channel (World::CopyChannels), with spare queues.
-    Row(const Row& other) = delete;
+    // A copy holds the live channels only (a world's copy); World::operator= copies channel
+    // by channel into spare queues instead (CopyChannels).
+    Row(const Row& other) : slots_(other.begin(), other.end()) {}
     Row& operator=(const Row& other) = delete;
     Row(Row&&) noexcept = default;
     Row& operator=(Row&&) noexcept = default;
@@ -298,8 +299,8 @@ class World {
   void Close(std::size_t row, const Channel* channel);
   // A spare queue (empty, with capacity) or a new one.
   [[nodiscard]] std::vector<messages::Message> TakeSpare();
-  // Keeps `queue`'s capacity for a channel to come (emptied first).
-  void KeepSpare(std::vector<messages::Message> queue);
+  // Keeps the empty `queue`'s capacity for a channel to come (moves it out).
+  void KeepSpare(std::vector<messages::Message>& queue);
   // Makes rows_ a copy of other.rows_, its queues taken from the spare ones.
   void CopyChannels(const World& other);
   // Adds `delta` to the count of channels in flight of row `row` (a Fenwick tree).
