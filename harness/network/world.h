@@ -99,7 +99,8 @@ class Driver {
 /// agents and driver with the original until one of them changes (copy on write: the step
 /// that delivers to a robot clones that robot first, Agent::Clone, and the driver is cloned
 /// when it is asked for ticks or a timer while shared), so that a copy per explored step costs
-/// one agent and not the team.
+/// one agent and not the team. A world assigned another keeps the agents it owned alone and
+/// copies into them (Agent::AssignFrom) instead of cloning, when their types allow it.
 /// A message parked by a kLate step is not in flight: it goes back to the tail of its channel
 /// as soon as a harness message (tick, start or delivery report) of session ≥ its session +
 /// late_epochs() is queued, in the order the messages were parked; when the run ends first it
@@ -117,6 +118,9 @@ class World {
   /// whenever the network falls quiet. Throws as the other constructor, or on a null driver.
   World(std::vector<std::unique_ptr<agent::Agent>> agents, std::unique_ptr<Driver> driver);
   World(const World& other);
+  /// A copy of `other` that keeps this world's buffers (the channels' queues, the rows, the
+  /// opening log's capacity): copying a model's initial world into the world of the previous
+  /// run allocates nothing for the channels.
   World& operator=(const World& other);
   World(World&&) noexcept = default;
   World& operator=(World&&) noexcept = default;
@@ -224,6 +228,8 @@ class World {
   // The agent at index k, cloned first when a copy of this world shares it; its digest is
   // dropped.
   agent::Agent& MutableAgentAt(std::size_t k);
+  // Moves the agents no copy shares into spare_agents_ (before agents_ is assigned).
+  void KeepSpareAgents();
   // The driver, cloned first when shared; its digest is dropped.
   Driver& MutableDriver();
   // Appends the channels' and parked messages' part of AppendState.
@@ -248,9 +254,10 @@ class World {
     using iterator = std::vector<Channel>::iterator;
     using const_iterator = std::vector<Channel>::const_iterator;
     Row() = default;
-    // A copy holds the live channels only.
+    // A copy holds the live channels only (a world's copy); World::operator= copies channel
+    // by channel into spare queues instead (CopyChannels).
     Row(const Row& other) : slots_(other.begin(), other.end()) {}
-    Row& operator=(const Row& other);
+    Row& operator=(const Row& other) = delete;
     Row(Row&&) noexcept = default;
     Row& operator=(Row&&) noexcept = default;
     ~Row() = default;
@@ -270,6 +277,11 @@ class World {
     Channel& Insert(std::size_t at, Channel channel);
     // Removes the channel at place `at`.
     void Erase(std::size_t at);
+    // Removes every slot (capacity kept).
+    void Clear() {
+      slots_.clear();
+      head_ = 0;
+    }
 
    private:
     std::vector<Channel> slots_;
@@ -289,10 +301,20 @@ class World {
   Channel& OpenAt(std::size_t row, std::size_t at, std::int32_t to);
   // Takes an emptied channel out of flight and keeps its queue's capacity for the next one.
   void Close(std::size_t row, const Channel* channel);
+  // A spare queue (empty, with capacity) or a new one.
+  [[nodiscard]] std::vector<messages::Message> TakeSpare();
+  // Keeps the empty `queue`'s capacity for a channel to come (moves it out).
+  void KeepSpare(std::vector<messages::Message>& queue);
+  // Makes rows_ a copy of other.rows_, its queues taken from the spare ones.
+  void CopyChannels(const World& other);
   // Adds `delta` to the count of channels in flight of row `row` (a Fenwick tree).
   void CountRow(std::size_t row, int delta);
 
   std::vector<std::shared_ptr<agent::Agent>> agents_;
+  // The agents this world owned alone when it was assigned another world, by index, for the
+  // copy on write of the agent at that index (Agent::AssignFrom instead of a Clone): scratch,
+  // never copied, not part of the state.
+  std::vector<std::shared_ptr<agent::Agent>> spare_agents_;
   // Per agent, the digest of its AppendState while it has not changed (StateDigest); the
   // driver's likewise. Caches, not state: copied along with what they digest.
   mutable std::vector<std::optional<Digest>> agent_digests_;
