@@ -142,38 +142,48 @@ std::vector<int> ParticleGrid::IdsInDisc(const Vec2& centre, double radius) cons
 
 std::vector<int> ParticleGrid::IdsInDisc(const Vec2& centre, double radius, std::vector<Vec2>* positions) const {
   std::vector<int> ids;
+  IdsInDisc(centre, radius, &ids, positions);
+  return ids;
+}
+
+void ParticleGrid::IdsInDisc(const Vec2& centre, double radius, std::vector<int>* ids, std::vector<Vec2>* positions) const {
+  ids->clear();
   if (positions != nullptr) positions->clear();
   if (!centre.allFinite() || !std::isfinite(radius)) {
     throw std::invalid_argument("IdsInDisc: centre and radius must be finite");
   }
-  if (radius < 0.0) return ids;
+  if (radius < 0.0) return;
   const auto [column_first, column_last] =
       IndexRange(centre.x() - radius, centre.x() + radius, params_.origin.x(), columns_);
   const auto [row_first, row_last] = IndexRange(centre.y() - radius, centre.y() + radius, params_.origin.y(), rows_);
   const double radius_squared = radius * radius;
-  if (row_first > row_last || column_first > column_last) return ids;
+  if (row_first > row_last || column_first > column_last) return;
   // Every cell of the box written, the count advanced only for those in the disc: no branch
   // per cell (about one in five of the box's cells is outside, in no predictable pattern).
   const auto box = static_cast<std::size_t>(row_last - row_first + 1) * static_cast<std::size_t>(column_last - column_first + 1);
-  ids.resize(box);
+  ids->resize(box);
   if (positions != nullptr) positions->resize(box);
+  int* id_out = ids->data();
+  Vec2* position_out = positions != nullptr ? positions->data() : nullptr;
   std::size_t found = 0;
   // Position(Id(column, row)) without its division: the same expressions, so the same bits.
   const double h = params_.resolution;
   for (int row = row_first; row <= row_last; ++row) {
     const double y = params_.origin.y() + (row + 0.5) * h;
     const double dy = y - centre.y();
+    const double dy_squared = dy * dy;
+    // fl(fl(dx²) + dy²) ≥ dy² > r²: no cell of the row is in the disc.
+    if (dy_squared > radius_squared) continue;
     for (int column = column_first; column <= column_last; ++column) {
       const double x = params_.origin.x() + (column + 0.5) * h;
       const double dx = x - centre.x();
-      ids[found] = Id(column, row);
-      if (positions != nullptr) (*positions)[found] = Vec2(x, y);
-      found += dx * dx + dy * dy <= radius_squared ? 1 : 0;
+      id_out[found] = Id(column, row);
+      if (position_out != nullptr) position_out[found] = Vec2(x, y);
+      found += dx * dx + dy_squared <= radius_squared ? 1 : 0;
     }
   }
-  ids.resize(found);
+  ids->resize(found);
   if (positions != nullptr) positions->resize(found);
-  return ids;
 }
 
 Polygon ParticleGrid::Boundary() const {

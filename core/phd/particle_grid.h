@@ -96,6 +96,9 @@ class ParticleGrid {
   /// bit, from the same pass (no division per id).
   [[nodiscard]] std::vector<int> IdsInDisc(const Vec2& centre, double radius, std::vector<Vec2>* positions) const;
 
+  /// IdsInDisc(centre, radius, positions), into *ids (replaced; its capacity reused).
+  void IdsInDisc(const Vec2& centre, double radius, std::vector<int>* ids, std::vector<Vec2>* positions) const;
+
   /// The grid rectangle as a counter-clockwise polygon.
   [[nodiscard]] Polygon Boundary() const;
 

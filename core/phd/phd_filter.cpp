@@ -69,19 +69,28 @@ std::vector<int> FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sen
   return grid.IdsInDisc(scan.position, sensor.params().range, positions);
 }
 
+void FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, std::vector<int>* ids,
+                    std::vector<Vec2>* positions) {
+  grid.IdsInDisc(scan.position, sensor.params().range, ids, positions);
+}
+
 void ApplyScan(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, std::span<double> weights) {
   if (weights.size() != static_cast<std::size_t>(grid.size())) {
     throw std::invalid_argument("ApplyScan: weights must hold one weight per particle");
   }
-  std::vector<Vec2> positions;
-  const std::vector<int> ids = FieldOfViewIds(grid, sensor, scan, &positions);
+  // Per-thread scratch, its capacity reused from scan to scan (the update runs for every scan
+  // of every step).
+  thread_local std::vector<int> ids;
+  thread_local std::vector<Vec2> positions;
+  thread_local std::vector<double> pd;
+  thread_local std::vector<double> psi;
+  thread_local std::vector<ExactSum> sums;
+  FieldOfViewIds(grid, sensor, scan, &ids, &positions);
   const std::size_t measurements = scan.measurements.size();
   // p_d and ψ once per (particle, measurement), for both the normalizers and the update, by
   // the call agent::PhdAgent makes.
-  std::vector<double> pd;
-  std::vector<double> psi;
   sensor.DetectionsAndPsi(positions, scan.position, scan.measurements, &pd, &psi);
-  std::vector<ExactSum> sums(measurements);
+  sums.assign(measurements, ExactSum());
   for (std::size_t k = 0; k < ids.size(); ++k) {
     const double w = weights[static_cast<std::size_t>(ids[k])];
     for (std::size_t z = 0; z < measurements; ++z) sums[z].Add(psi[k * measurements + z] * w);

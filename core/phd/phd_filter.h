@@ -74,6 +74,10 @@ struct SensorScan {
 [[nodiscard]] std::vector<int> FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan,
                                               std::vector<Vec2>* positions);
 
+/// FieldOfViewIds(grid, sensor, scan, positions), into *ids (replaced; its capacity reused).
+void FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, std::vector<int>* ids,
+                    std::vector<Vec2>* positions);
+
 /// Applies one scan's update (10b)–(10d) to all particles.
 /// @throws std::invalid_argument ("weights") if the size is not the grid's.
 void ApplyScan(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan,

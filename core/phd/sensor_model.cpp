@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "core/geometry/angles.h"
 #include "core/phd/random.h"
@@ -35,10 +37,31 @@ void Validate(const SensorParams& p, double cell_size) {
   }
 }
 
-double Gaussian(double error, double sigma) {
+// Below this std::exp returns +0: e^−746 < 2⁻¹⁰⁷⁶ is under half the least subnormal
+// 2⁻¹⁰⁷⁴, and glibc's exp (the same library under GCC and Clang) rounds it to +0: for
+// x ≤ −1024 by its underflow return, for −1024 < x ≤ −746 by its subnormal case, which
+// rounds e^x · 2¹⁰²² (< 2⁻⁵⁴) against 1 before scaling (its test checks the library).
+constexpr double kExpZeroBelow = -746.0;
+
+// std::exp(x), bit for bit, without the library call where x ≤ kExpZeroBelow (the subnormal
+// and underflow cases, glibc's slowest: a tenth of the bearing terms at the edge of the field
+// of view).
+double ExpOrZero(double x) { return x <= kExpZeroBelow ? 0.0 : std::exp(x); }
+
+// N(e; σ) = exp(−e²/(2σ²)) / (σ√(2π)), with σ√(2π) given (for a σ shared by many terms).
+double Gaussian(double error, double sigma, double normalizer) {
   const double t = error / sigma;
-  return std::exp(-0.5 * t * t) / (sigma * std::sqrt(2.0 * std::numbers::pi));
+  return ExpOrZero(-0.5 * t * t) / normalizer;
 }
+
+double GaussianNormalizer(double sigma) { return sigma * std::sqrt(2.0 * std::numbers::pi); }
+
+double Gaussian(double error, double sigma) { return Gaussian(error, sigma, GaussianNormalizer(sigma)); }
+
+// A bucket count that leaves at most two table ranges in every bucket, searched up to this.
+constexpr std::size_t kMaxTableBuckets = 4096;
+// Relative margin of a bucket's range interval: ≫ the roundings of b / s and of r · s.
+constexpr double kBucketMargin = 1e-9;
 
 // The variance of a bearing uniform on [−π, π).
 constexpr double kUniformBearingVariance = std::numbers::pi * std::numbers::pi / 3.0;
@@ -59,15 +82,62 @@ SensorModel::SensorModel(const SensorParams& params, double cell_size) : params_
   for (const double r : params.detection_table_range) table_range_.push_back(r * scale);
   table_range_.back() = params.range;
   if (params.grid_spread_in_likelihood) cell_variance_ = cell_size * cell_size / 12.0;
+  BuildTableBuckets();
 }
 
-double SensorModel::DetectionProbability(double range) const {
+// Bucket b = min(⌊fl(r · s)⌋, B − 1), s = B / R, holds every r with b ≤ fl(r · s) < b + 1, so
+// b (1 − 2⁻⁵³) / s ≤ r < (b + 1) / s (and r ≤ R in the last): inside [lo, hi] below, whose
+// margin exceeds the roundings. The count of table ranges ≤ r is then the count below lo plus
+// those of [lo, hi] that are ≤ r, whatever r of the bucket.
+void SensorModel::BuildTableBuckets() {
+  const double infinity = std::numeric_limits<double>::infinity();
+  for (std::size_t count = 64; count <= kMaxTableBuckets; count *= 2) {
+    const double scale = static_cast<double>(count) / params_.range;
+    if (!std::isfinite(scale)) return;
+    std::vector<TableBucket> buckets;
+    buckets.reserve(count);
+    bool fits = true;
+    for (std::size_t b = 0; b < count && fits; ++b) {
+      const double lo = static_cast<double>(b) / scale * (1.0 - kBucketMargin);
+      const double upper = static_cast<double>(b + 1) / scale * (1.0 + kBucketMargin);
+      const double hi = b + 1 == count ? std::max(params_.range, upper) : upper;
+      TableBucket bucket{0, infinity, infinity};
+      std::size_t inside = 0;
+      for (const double t : table_range_) {
+        if (t < lo) {
+          ++bucket.below;
+        } else if (t <= hi) {
+          (inside == 0 ? bucket.first : bucket.second) = t;
+          ++inside;
+        }
+      }
+      fits = inside <= 2;
+      buckets.push_back(bucket);
+    }
+    if (fits) {
+      buckets_ = std::move(buckets);
+      bucket_scale_ = scale;
+      return;
+    }
+  }
+}
+
+inline std::size_t SensorModel::TableIndex(double range) const {
+  if (buckets_.empty()) {
+    std::size_t k = 0;
+    for (const double r : table_range_) k += r <= range ? 1 : 0;
+    return k;
+  }
+  // One bucket and two comparisons instead of a comparison per table range.
+  const auto b = std::min(static_cast<std::size_t>(range * bucket_scale_), buckets_.size() - 1);
+  const TableBucket& bucket = buckets_[b];
+  return bucket.below + (bucket.first <= range ? 1 : 0) + (bucket.second <= range ? 1 : 0);
+}
+
+inline double SensorModel::DetectionAt(double range) const {
   if (!(range >= 0.0) || range > params_.range) return 0.0;
-  // std::upper_bound's index as the count of table ranges ≤ range (the table increases
-  // strictly): independent comparisons without branches, where a bisection's loads and
-  // comparisons wait on each other (the ranges of a field of view are all over the table).
-  std::size_t k = 0;
-  for (const double r : table_range_) k += r <= range ? 1 : 0;
+  // std::upper_bound's index (the table increases strictly).
+  const std::size_t k = TableIndex(range);
   if (k == table_range_.size()) return params_.detection_table_probability.back();
   const double r0 = table_range_[k - 1];
   const double r1 = table_range_[k];
@@ -75,6 +145,8 @@ double SensorModel::DetectionProbability(double range) const {
   const double p1 = params_.detection_table_probability[k];
   return p0 + (p1 - p0) * ((range - r0) / (r1 - r0));
 }
+
+double SensorModel::DetectionProbability(double range) const { return DetectionAt(range); }
 
 double SensorModel::DetectionProbability(const Vec2& x, const Vec2& q) const {
   return DetectionProbability((x - q).norm());
@@ -85,16 +157,22 @@ SensorModel::ExpectedReading SensorModel::Expect(const Vec2& x, const Vec2& q) c
   return ExpectFrom(d, d.norm());
 }
 
-SensorModel::ExpectedReading SensorModel::ExpectFrom(const Vec2& d, double range) const {
-  const double bearing = std::atan2(d.y(), d.x());
+double SensorModel::RangeSigma() const {
   const double spread = cell_variance_ + params_.pose_variance;
-  const double sigma_r = std::sqrt(params_.range_sigma * params_.range_sigma + spread);
+  return std::sqrt(params_.range_sigma * params_.range_sigma + spread);
+}
+
+double SensorModel::BearingSigma(double range) const {
+  const double spread = cell_variance_ + params_.pose_variance;
   // h²/(12 r̂²) is the bearing variance of a target uniform in the cell while the cell
   // subtends a small angle; as the sensor comes into the cell the bearing becomes uniform
   // on the circle, whose variance π²/3 caps it (finding 33).
   const double tangential = spread > 0.0 ? std::min(spread / (range * range), kUniformBearingVariance) : 0.0;
-  const double sigma_b = std::sqrt(params_.bearing_sigma * params_.bearing_sigma + tangential);
-  return {range, bearing, sigma_r, sigma_b};
+  return std::sqrt(params_.bearing_sigma * params_.bearing_sigma + tangential);
+}
+
+SensorModel::ExpectedReading SensorModel::ExpectFrom(const Vec2& d, double range) const {
+  return {range, std::atan2(d.y(), d.x()), RangeSigma(), BearingSigma(range)};
 }
 
 double SensorModel::Likelihood(const Measurement& z, const ExpectedReading& expected) const {
@@ -117,21 +195,39 @@ void SensorModel::DetectionsAndPsi(std::span<const Vec2> positions, const Vec2& 
   const std::size_t nz = measurements.size();
   // Per-thread scratch: the update runs this for every scan of every step.
   thread_local std::vector<double> ranges;
-  thread_local std::vector<ExpectedReading> expected;
   ranges.resize(n);
-  for (std::size_t k = 0; k < n; ++k) ranges[k] = (positions[k] - q).norm();  // DetectionProbability(x, q)'s range
+  // DetectionProbability(x, q)'s range ‖x − q‖ = √(squaredNorm) (Eigen's norm()), the roots
+  // two at a time (IEEE square roots, correctly rounded, so the same bits).
+  for (std::size_t k = 0; k < n; ++k) ranges[k] = (positions[k] - q).squaredNorm();
+  Eigen::Map<Eigen::ArrayXd> roots(ranges.data(), static_cast<Eigen::Index>(n));
+  roots = roots.sqrt();
   pd->resize(n);
-  for (std::size_t k = 0; k < n; ++k) (*pd)[k] = DetectionProbability(ranges[k]);
+  for (std::size_t k = 0; k < n; ++k) (*pd)[k] = DetectionAt(ranges[k]);
   psi->assign(n * nz, 0.0);
   if (nz == 0) return;
-  expected.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    if ((*pd)[k] != 0.0) expected[k] = ExpectFrom(positions[k] - q, ranges[k]);
-  }
+  // ExpectFrom's σ_r′ is the same for every particle: its root and Gaussian normalizer once.
+  const double sigma_r = RangeSigma();
+  const double normalizer_r = GaussianNormalizer(sigma_r);
   for (std::size_t k = 0; k < n; ++k) {
     const double p = (*pd)[k];
     if (p == 0.0) continue;
-    for (std::size_t z = 0; z < nz; ++z) (*psi)[k * nz + z] = Likelihood(measurements[z], expected[k]) * p;
+    const Vec2 d = positions[k] - q;
+    const double range = ranges[k];
+    const double expected_bearing = std::atan2(d.y(), d.x());  // ExpectFrom's, without σ_r′
+    const double sigma_b = BearingSigma(range);
+    const double normalizer_b = GaussianNormalizer(sigma_b);
+    double* out = psi->data() + k * nz;
+    for (std::size_t z = 0; z < nz; ++z) {
+      const Measurement& m = measurements[z];
+      // Likelihood(m, e) · p, its bearing factor first: when that is 0, the range factor
+      // (finite for a finite range) cannot change g = 0, so its exp is skipped.
+      const double bearing = Gaussian(WrapAngle(m.bearing - expected_bearing), sigma_b, normalizer_b);
+      if (bearing == 0.0 && std::isfinite(m.range)) {
+        out[z] = 0.0 * p;
+        continue;
+      }
+      out[z] = Gaussian(m.range - range, sigma_r, normalizer_r) * bearing * p;
+    }
   }
 }
 

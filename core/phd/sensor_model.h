@@ -126,12 +126,37 @@ class SensorModel {
                                                   std::mt19937_64& rng, std::vector<int>* detected = nullptr) const;
 
  private:
+  // σ_r′ = √(σ_r² + h²/12 + s²), the same for every particle.
+  [[nodiscard]] double RangeSigma() const;
+
+  // σ_b′ = √(σ_b² + min((h²/12 + s²)/r̂², π²/3)) at r̂ = range (σ_b without the spread).
+  [[nodiscard]] double BearingSigma(double range) const;
+
   // Expect(x, q) from d = x − q and r̂ = ‖d‖.
   [[nodiscard]] ExpectedReading ExpectFrom(const Vec2& d, double range) const;
+
+  // The count of table ranges ≤ range, for 0 ≤ range ≤ R (std::upper_bound's index).
+  [[nodiscard]] std::size_t TableIndex(double range) const;
+
+  // DetectionProbability(range), inline in sensor_model.cpp (its loops call it per particle).
+  [[nodiscard]] double DetectionAt(double range) const;
+
+  // Fills buckets_ (or leaves it empty when no bucket count up to 4096 works).
+  void BuildTableBuckets();
+
+  // One of B equal parts of [0, R]: the table ranges below all that can fall in it, and the
+  // (at most two, padded with +∞) that lie in it, margins included.
+  struct TableBucket {
+    std::size_t below;
+    double first;
+    double second;
+  };
 
   SensorParams params_;
   std::vector<double> table_range_;  // scaled to R
   double cell_variance_ = 0.0;       // h²/12 or 0
+  std::vector<TableBucket> buckets_;
+  double bucket_scale_ = 0.0;  // B / R
 };
 
 /// b wrapped to (−π, π].
