@@ -2,6 +2,8 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -84,6 +86,96 @@ TEST(SensorModel, TargetInTheSensorsOwnCellIsNotTakenForClutter) {
   EXPECT_TRUE(std::isfinite(at_centre));
   const double sigma_b2 = std::pow(SensorParams{}.bearing_sigma, 2) + std::numbers::pi * std::numbers::pi / 3.0;
   EXPECT_NEAR(opposite / at_centre, std::exp(-0.5 * std::numbers::pi * std::numbers::pi / sigma_b2), 1e-6);
+}
+
+// p_d by the table's definition: the count of (scaled) table ranges ≤ r, then the
+// interpolation of its segment, the reference the bucketed search must reproduce bit for bit.
+double TableDetection(const SensorParams& p, double r) {
+  if (!(r >= 0.0) || r > p.range) return 0.0;
+  std::vector<double> t;
+  for (const double x : p.detection_table_range) t.push_back(x * (p.range / p.detection_table_range.back()));
+  t.back() = p.range;
+  std::size_t k = 0;
+  while (k < t.size() && t[k] <= r) ++k;
+  const auto& pd = p.detection_table_probability;
+  if (k == t.size()) return pd.back();
+  return pd[k - 1] + (pd[k] - pd[k - 1]) * ((r - t[k - 1]) / (t[k] - t[k - 1]));
+}
+
+// The default table, one whose ranges crowd (entries 10⁻⁹ R apart: more buckets, or none),
+// and random tables; at every table range, its neighbours, and random ranges.
+TEST(SensorModel, DetectionProbabilityIsTheTablesInterpolationBitForBit) {
+  std::vector<SensorParams> tables(1);
+  SensorParams crowded;
+  crowded.detection_table_range = {0.0, 1.0, 1.0 + 1e-9, 1.0 + 2e-9, 1.0 + 3e-9, 5.0};
+  crowded.detection_table_probability = {0.9, 0.8, 0.7, 0.6, 0.5, 0.4};
+  tables.push_back(crowded);
+  std::mt19937_64 rng(11);
+  for (int n = 0; n < 20; ++n) {
+    SensorParams p;
+    p.range = 0.5 + 10.0 * UniformUnit(rng);
+    p.detection_table_range = {0.0};
+    p.detection_table_probability = {UniformUnit(rng)};
+    const int entries = 2 + static_cast<int>(30.0 * UniformUnit(rng));
+    for (int k = 0; k < entries; ++k) {
+      p.detection_table_range.push_back(p.detection_table_range.back() + 0.01 + UniformUnit(rng));
+      p.detection_table_probability.push_back(UniformUnit(rng));
+    }
+    tables.push_back(p);
+  }
+  for (const SensorParams& p : tables) {
+    const SensorModel sensor(p, 1.0);
+    std::vector<double> ranges = {0.0, p.range, -1.0, std::nextafter(p.range, 2.0 * p.range)};
+    for (const double x : p.detection_table_range) {
+      const double r = x * (p.range / p.detection_table_range.back());
+      ranges.insert(ranges.end(), {r, std::nextafter(r, 0.0), std::nextafter(r, 2.0 * p.range)});
+    }
+    for (int k = 0; k < 20000; ++k) ranges.push_back(p.range * UniformUnit(rng));
+    for (const double r : ranges) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(sensor.DetectionProbability(r)), std::bit_cast<std::uint64_t>(TableDetection(p, r)))
+          << "r = " << r << ", R = " << p.range;
+    }
+  }
+}
+
+// The update skips std::exp where its argument is ≤ −746, taking the library's result to be
+// +0 there (sensor_model.cpp): checked on this library, at the edges and on a sweep.
+TEST(SensorModel, ExpIsPositiveZeroWhereTheUpdateSkipsIt) {
+  std::vector<double> xs = {-746.0, std::nextafter(-746.0, -800.0), -1024.0, std::nextafter(-1024.0, 0.0),
+                            std::nextafter(-1024.0, -2000.0), -1e300, -std::numeric_limits<double>::max()};
+  for (int k = 0; k <= 100000; ++k) xs.push_back(-746.0 - 400.0 * k / 100000.0);
+  for (const double x : xs) ASSERT_EQ(std::bit_cast<std::uint64_t>(std::exp(x)), std::uint64_t{0}) << "x = " << x;
+  EXPECT_GT(std::exp(-745.0), 0.0);  // the threshold is not loose by a whole unit
+}
+
+// DetectionsAndPsi against DetectionProbability and Likelihood · p_d one particle at a time,
+// bit for bit, with particles all around the sensor (bearing factors that underflow to 0 on
+// the far side of a measurement, whose range factor DetectionsAndPsi skips), at R's edge and
+// beyond it.
+TEST(SensorModel, DetectionsAndPsiAreTheSingleCallsBitForBit) {
+  const SensorModel sensor(SensorParams{}, 1.0);
+  std::mt19937_64 rng(3);
+  const Vec2 q(30.2, 29.7);
+  std::vector<Vec2> positions;
+  for (int k = 0; k < 3000; ++k) positions.push_back(UniformInBox(rng, q - Vec2(7.0, 7.0), q + Vec2(7.0, 7.0)));
+  positions.emplace_back(q + Vec2(6.0, 0.0));
+  positions.push_back(q);
+  const std::vector<Measurement> z = {{3.0, 0.4}, {5.9, -2.9}, {0.1, 3.1}, {std::numeric_limits<double>::infinity(), 1.0}};
+  std::vector<double> pd;
+  std::vector<double> psi;
+  sensor.DetectionsAndPsi(positions, q, z, &pd, &psi);
+  ASSERT_EQ(psi.size(), positions.size() * z.size());
+  int zeros = 0;
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    const double p = sensor.DetectionProbability(positions[k], q);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(pd[k]), std::bit_cast<std::uint64_t>(p));
+    for (std::size_t m = 0; m < z.size(); ++m) {
+      const double expected = p == 0.0 ? 0.0 : sensor.Likelihood(z[m], sensor.Expect(positions[k], q)) * p;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(psi[k * z.size() + m]), std::bit_cast<std::uint64_t>(expected)) << k << " " << m;
+      zeros += p != 0.0 && expected == 0.0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(zeros, 100);  // the skipped factors were reached
 }
 
 TEST(SensorModel, SimulationIsDeterministicAndWithinTheFieldOfView) {
