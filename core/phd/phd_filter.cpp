@@ -91,14 +91,22 @@ void ApplyScan(const ParticleGrid& grid, const SensorModel& sensor, const Sensor
   // the call agent::PhdAgent makes.
   sensor.DetectionsAndPsi(positions, scan.position, scan.measurements, &pd, &psi);
   sums.assign(measurements, ExactSum());
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    const double w = weights[static_cast<std::size_t>(ids[k])];
-    for (std::size_t z = 0; z < measurements; ++z) sums[z].Add(psi[k * measurements + z] * w);
+  // Plain pointers: the buffers' addresses stay in registers across the out-of-line Add.
+  const int* id = ids.data();
+  const std::size_t count = ids.size();
+  if (measurements > 0) {
+    const double* terms = psi.data();
+    ExactSum* sum = sums.data();
+    for (std::size_t k = 0; k < count; ++k) {
+      const double w = weights[static_cast<std::size_t>(id[k])];
+      for (std::size_t z = 0; z < measurements; ++z) sum[z].Add(terms[k * measurements + z] * w);
+    }
   }
   const std::vector<double> eta = Normalizers(sensor, scan, sums);
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    auto& w = weights[static_cast<std::size_t>(ids[k])];
-    w = UpdatedWeightFromPsi(pd[k], std::span<const double>(psi).subspan(k * measurements, measurements), eta, w);
+  const std::span<const double> all_psi(psi);
+  for (std::size_t k = 0; k < count; ++k) {
+    auto& w = weights[static_cast<std::size_t>(id[k])];
+    w = UpdatedWeightFromPsi(pd[k], all_psi.subspan(k * measurements, measurements), eta, w);
   }
 }
 
