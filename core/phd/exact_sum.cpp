@@ -41,13 +41,17 @@ bool AnyBitBelow(const Limbs& limbs, int position) {
   return bits > 0 && (limbs[limb] & ((std::int64_t{1} << bits) - 1)) != 0;
 }
 
-// Bits [low, low + 53) of the magnitude as an integer.
+// Bits [low, low + 53) of the magnitude as an integer: the three limbs they lie in (limbs of a
+// normalized magnitude are in [0, 2³²)), shifted down and masked, in place of 53 single bits.
+// Precondition: low ≥ 0 and low + 53 ≤ 32 · kLimbs.
 std::uint64_t Mantissa(const Limbs& limbs, int low) {
-  std::uint64_t m = 0;
-  for (int k = kMantissaBits - 1; k >= 0; --k) {
-    m = (m << 1) | static_cast<std::uint64_t>(Bit(limbs, low + k));
-  }
-  return m;
+  const int limb = low / ExactSum::kLimbBits;
+  const int shift = low % ExactSum::kLimbBits;
+  const auto word = [&](int i) { return i < ExactSum::kLimbs ? static_cast<std::uint64_t>(limbs[i]) : std::uint64_t{0}; };
+  const std::uint64_t below = word(limb) | (word(limb + 1) << ExactSum::kLimbBits);  // bits [32 limb, 32 limb + 64)
+  const std::uint64_t above = word(limb + 2);
+  const std::uint64_t bits = (below >> shift) | (shift == 0 ? 0 : above << (64 - shift));
+  return bits & ((std::uint64_t{1} << kMantissaBits) - 1);
 }
 
 // Rounds a non-negative normalized magnitude to the nearest double, ties to even.
