@@ -107,8 +107,10 @@ class SensorModel {
   /// update uses them (phd::ApplyScan and agent::PhdAgent): pd[k] = p_d(x_k | q) and
   /// psi[k · |Z| + z] = pd[k] == 0 ? 0 : Likelihood(z, Expect(x_k, q)) · pd[k], bit for bit the
   /// values of those calls (r̂ = ‖x_k − q‖ computed once for p_d and the reading). Computed in
-  /// passes over the particles (ranges, p_d, expected readings, terms), so that the square
-  /// roots, divisions and library calls of different particles overlap. Replaces *pd and *psi.
+  /// passes over the particles (ranges, their roots two at a time; p_d; then per particle its
+  /// expected reading and terms), so that the work of different particles overlaps; a term's
+  /// range factor is not computed where its bearing factor is 0 (g = 0 whatever it is, for a
+  /// finite r_z). Replaces *pd and *psi.
   void DetectionsAndPsi(std::span<const Vec2> positions, const Vec2& q, std::span<const Measurement> measurements,
                         std::vector<double>* pd, std::vector<double>* psi) const;
 
