@@ -69,27 +69,44 @@ std::vector<int> FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sen
   return grid.IdsInDisc(scan.position, sensor.params().range, positions);
 }
 
+void FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, std::vector<int>* ids,
+                    std::vector<Vec2>* positions) {
+  grid.IdsInDisc(scan.position, sensor.params().range, ids, positions);
+}
+
 void ApplyScan(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, std::span<double> weights) {
   if (weights.size() != static_cast<std::size_t>(grid.size())) {
     throw std::invalid_argument("ApplyScan: weights must hold one weight per particle");
   }
-  std::vector<Vec2> positions;
-  const std::vector<int> ids = FieldOfViewIds(grid, sensor, scan, &positions);
+  // Per-thread scratch, its capacity reused from scan to scan (the update runs for every scan
+  // of every step).
+  thread_local std::vector<int> ids;
+  thread_local std::vector<Vec2> positions;
+  thread_local std::vector<double> pd;
+  thread_local std::vector<double> psi;
+  thread_local std::vector<ExactSum> sums;
+  FieldOfViewIds(grid, sensor, scan, &ids, &positions);
   const std::size_t measurements = scan.measurements.size();
   // p_d and ψ once per (particle, measurement), for both the normalizers and the update, by
   // the call agent::PhdAgent makes.
-  std::vector<double> pd;
-  std::vector<double> psi;
   sensor.DetectionsAndPsi(positions, scan.position, scan.measurements, &pd, &psi);
-  std::vector<ExactSum> sums(measurements);
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    const double w = weights[static_cast<std::size_t>(ids[k])];
-    for (std::size_t z = 0; z < measurements; ++z) sums[z].Add(psi[k * measurements + z] * w);
+  sums.assign(measurements, ExactSum());
+  // Plain pointers: the buffers' addresses stay in registers across the out-of-line Add.
+  const int* id = ids.data();
+  const std::size_t count = ids.size();
+  if (measurements > 0) {
+    const double* terms = psi.data();
+    ExactSum* sum = sums.data();
+    for (std::size_t k = 0; k < count; ++k) {
+      const double w = weights[static_cast<std::size_t>(id[k])];
+      for (std::size_t z = 0; z < measurements; ++z) sum[z].Add(terms[k * measurements + z] * w);
+    }
   }
   const std::vector<double> eta = Normalizers(sensor, scan, sums);
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    auto& w = weights[static_cast<std::size_t>(ids[k])];
-    w = UpdatedWeightFromPsi(pd[k], std::span<const double>(psi).subspan(k * measurements, measurements), eta, w);
+  const std::span<const double> all_psi(psi);
+  for (std::size_t k = 0; k < count; ++k) {
+    auto& w = weights[static_cast<std::size_t>(id[k])];
+    w = UpdatedWeightFromPsi(pd[k], all_psi.subspan(k * measurements, measurements), eta, w);
   }
 }
 

@@ -107,8 +107,10 @@ class SensorModel {
   /// update uses them (phd::ApplyScan and agent::PhdAgent): pd[k] = p_d(x_k | q) and
   /// psi[k · |Z| + z] = pd[k] == 0 ? 0 : Likelihood(z, Expect(x_k, q)) · pd[k], bit for bit the
   /// values of those calls (r̂ = ‖x_k − q‖ computed once for p_d and the reading). Computed in
-  /// passes over the particles (ranges, p_d, expected readings, terms), so that the square
-  /// roots, divisions and library calls of different particles overlap. Replaces *pd and *psi.
+  /// passes over the particles (ranges, their roots two at a time; p_d; then per particle its
+  /// expected reading and terms), so that the work of different particles overlaps; a term's
+  /// range factor is not computed where its bearing factor is 0 (g = 0 whatever it is, for a
+  /// finite r_z). Replaces *pd and *psi.
   void DetectionsAndPsi(std::span<const Vec2> positions, const Vec2& q, std::span<const Measurement> measurements,
                         std::vector<double>* pd, std::vector<double>* psi) const;
 
@@ -126,12 +128,37 @@ class SensorModel {
                                                   std::mt19937_64& rng, std::vector<int>* detected = nullptr) const;
 
  private:
+  // σ_r′ = √(σ_r² + h²/12 + s²), the same for every particle.
+  [[nodiscard]] double RangeSigma() const;
+
+  // σ_b′ = √(σ_b² + min((h²/12 + s²)/r̂², π²/3)) at r̂ = range (σ_b without the spread).
+  [[nodiscard]] double BearingSigma(double range) const;
+
   // Expect(x, q) from d = x − q and r̂ = ‖d‖.
   [[nodiscard]] ExpectedReading ExpectFrom(const Vec2& d, double range) const;
+
+  // The count of table ranges ≤ range, for 0 ≤ range ≤ R (std::upper_bound's index).
+  [[nodiscard]] std::size_t TableIndex(double range) const;
+
+  // DetectionProbability(range), inline in sensor_model.cpp (its loops call it per particle).
+  [[nodiscard]] double DetectionAt(double range) const;
+
+  // Fills buckets_ (or leaves it empty when no bucket count up to 4096 works).
+  void BuildTableBuckets();
+
+  // One of B equal parts of [0, R]: the table ranges below all that can fall in it, and the
+  // (at most two, padded with +∞) that lie in it, margins included.
+  struct TableBucket {
+    std::size_t below;
+    double first;
+    double second;
+  };
 
   SensorParams params_;
   std::vector<double> table_range_;  // scaled to R
   double cell_variance_ = 0.0;       // h²/12 or 0
+  std::vector<TableBucket> buckets_;
+  double bucket_scale_ = 0.0;  // B / R
 };
 
 /// b wrapped to (−π, π].
