@@ -1,5 +1,6 @@
 #include "core/agent/exchange_set.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -110,6 +111,99 @@ geometry::Polygon ExpandPolygon(const geometry::Polygon& polygon, double distanc
     }
   }
   return geometry::ConvexHull(std::move(points));
+}
+
+namespace {
+
+/// ‖x − [a, b]‖² ≤ h², without a division or a root.
+bool WithinOfSegment(const geometry::Vec2& x, const geometry::Vec2& a, const geometry::Vec2& b, double h) {
+  const geometry::Vec2 d = b - a;
+  const geometry::Vec2 r = x - a;
+  const double along = r.dot(d);
+  const double length2 = d.squaredNorm();
+  if (along <= 0.0 || length2 == 0.0) return r.squaredNorm() <= h * h;
+  if (along >= length2) return (x - b).squaredNorm() <= h * h;
+  const double across = geometry::Cross(d, r);
+  return across * across <= h * h * length2;
+}
+
+/// x lies at most `slack` outside every edge line of `polygon` (counter-clockwise normals).
+bool InsideEveryEdgeLine(const geometry::Polygon& polygon, const geometry::Vec2& x, double slack) {
+  const std::size_t n = polygon.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const geometry::Vec2 d = polygon[(k + 1) % n] - polygon[k];
+    const double left = geometry::Cross(d, x - polygon[k]);  // ‖d‖ × the signed distance inside
+    if (left < 0.0 && left * left > slack * slack * d.squaredNorm()) return false;
+  }
+  return true;
+}
+
+/// A point p of `cell` that no edge line of `cell` has more than `slack` outside (a convex
+/// combination of vertices that are) lies within h of a vertex of `polygon`, or a vertex of
+/// `cell` inside every edge line lies within h of an edge of `polygon`.
+bool NearPointOfCell(const geometry::Polygon& polygon, const geometry::Polygon& cell, double h, double slack) {
+  const std::size_t m = cell.size();
+  for (const geometry::Vec2& v : polygon) {
+    for (std::size_t k = 0; k < m; ++k) {
+      const geometry::Vec2& a = cell[k];
+      const geometry::Vec2& b = cell[(k + 1) % m];
+      if (WithinOfSegment(v, a, b, h) && InsideEveryEdgeLine(cell, a, slack) && InsideEveryEdgeLine(cell, b, slack)) return true;
+    }
+  }
+  const std::size_t n = polygon.size();
+  for (const geometry::Vec2& w : cell) {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (WithinOfSegment(w, polygon[k], polygon[(k + 1) % n], h) && InsideEveryEdgeLine(cell, w, slack)) return true;
+    }
+  }
+  return false;
+}
+
+/// An edge of `cell` has every point of `points` more than `gap` beyond its line.
+bool EdgeSeparatesBy(const geometry::Polygon& cell, const geometry::Polygon& points, double gap) {
+  const std::size_t n = cell.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const geometry::Vec2& u = cell[k];
+    const geometry::Vec2& v = cell[(k + 1) % n];
+    if (u == v) continue;
+    const geometry::Vec2 d = (v - u).normalized();
+    const geometry::Vec2 normal(d.y(), -d.x());
+    const double limit = normal.dot(u) + gap;
+    bool beyond = true;
+    for (const geometry::Vec2& x : points) {
+      if (normal.dot(x) <= limit) {
+        beyond = false;
+        break;
+      }
+    }
+    if (beyond) return true;
+  }
+  return false;
+}
+
+double LargestCoordinate(const geometry::Polygon& a, const geometry::Polygon& b) {
+  double m = 0.0;
+  for (const geometry::Vec2& v : a) m = std::max({m, std::abs(v.x()), std::abs(v.y())});
+  for (const geometry::Vec2& v : b) m = std::max({m, std::abs(v.x()), std::abs(v.y())});
+  return m;
+}
+
+}  // namespace
+
+std::optional<bool> ExpandedPolygonMeetsIfClear(const geometry::Polygon& polygon, double distance, int sides,
+                                                const geometry::Polygon& cell) {
+  if (polygon.empty() || cell.empty()) return false;  // C̃ is empty with `polygon`
+  const double scale = 1.0 + LargestCoordinate(polygon, cell);
+  if (!std::isfinite(scale) || polygon.size() < 3 || cell.size() < 3 || sides < 3 || !(distance >= 1e-6 * scale) ||
+      !std::isfinite(distance)) {
+    return std::nullopt;
+  }
+  const double slack = 1e-9 * scale;
+  // Most tests of a walk or a customer meet: the hit bound first.
+  if (NearPointOfCell(polygon, cell, distance * (1.0 - 1e-6) - slack, slack)) return true;
+  const double circumradius = distance / std::cos(std::numbers::pi / sides);
+  if (EdgeSeparatesBy(cell, polygon, circumradius * (1.0 + 1e-9) + slack)) return false;
+  return std::nullopt;
 }
 
 bool CellsOverlap(const geometry::Polygon& a, const geometry::Polygon& b, double environment_diameter) {

@@ -1,6 +1,7 @@
 #include "core/agent/exchange_walk.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "core/agent/exchange_set.h"
 #include "core/messages/wire.h"
@@ -14,10 +15,15 @@ std::optional<WalkMessage> ExchangeWalk::Start(std::int64_t key, const geometry:
 
 std::optional<WalkMessage> ExchangeWalk::Start(std::int64_t key, const geometry::Polygon& region,
                                                const WalkGeometry& geometry, std::span<const std::int32_t> seeds) {
+  return Start(key, DecidedRegion{.kept = &region, .meets = RegionMeetsCell(region, *geometry.cell)}, geometry, seeds);
+}
+
+std::optional<WalkMessage> ExchangeWalk::Start(std::int64_t key, DecidedRegion region, const WalkGeometry& geometry,
+                                               std::span<const std::int32_t> seeds) {
   Frame frame;
-  frame.walk_region = region;
+  frame.walk_region = *region.kept;
   frame.skip_checked = geometry.skip_checked;
-  if (RegionMeetsCell(region, *geometry.cell)) frame.found.push_back(self_);
+  if (region.meets) frame.found.push_back(self_);
   frame.order.assign(seeds.begin(), seeds.end());
   frame.order.insert(frame.order.end(), geometry.neighbors.begin(), geometry.neighbors.end());
   frames_[key] = std::move(frame);
@@ -28,8 +34,21 @@ WalkMessage ExchangeWalk::OnVisit(std::int64_t key, std::int32_t from, std::vect
                                   const geometry::Polygon& region, const WalkGeometry& geometry,
                                   std::vector<std::int32_t> checked) {
   found = ids::Canonical(std::move(found));
-  checked = geometry.skip_checked ? ids::Canonical(std::move(checked)) : std::vector<std::int32_t>{};
   const bool joins = !ids::Contains(found, self_) && RegionMeetsCell(region, *geometry.cell);
+  return Visit(key, from, std::move(found), joins, region, geometry, std::move(checked));
+}
+
+WalkMessage ExchangeWalk::OnVisit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found, DecidedRegion region,
+                                  const WalkGeometry& geometry, std::vector<std::int32_t> checked) {
+  if (geometry.walk_own_cell) throw std::invalid_argument("ExchangeWalk::OnVisit: a decided region walks on with S, not C_i");
+  found = ids::Canonical(std::move(found));
+  const bool joins = !ids::Contains(found, self_) && region.meets;
+  return Visit(key, from, std::move(found), joins, *region.kept, geometry, std::move(checked));
+}
+
+WalkMessage ExchangeWalk::Visit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found, bool joins,
+                                const geometry::Polygon& region, const WalkGeometry& geometry, std::vector<std::int32_t> checked) {
+  checked = geometry.skip_checked ? ids::Canonical(std::move(checked)) : std::vector<std::int32_t>{};
   if (joins) ids::Insert(&found, self_);
   // Already walking this key (only possible with duplicated messages): answer at once.
   if (!joins || frames_.contains(key)) {
@@ -100,7 +119,11 @@ std::vector<std::int32_t> ExchangeWalk::waiting_on() const {
   return ids::Canonical(std::move(peers));
 }
 
-void ExchangeWalk::AppendState(std::string* out) const {
+void ExchangeWalk::AppendState(std::string* out) const { AppendStateWith(out, nullptr); }
+
+void ExchangeWalk::AppendState(std::string* out, const RegionOf& region_of) const { AppendStateWith(out, &region_of); }
+
+void ExchangeWalk::AppendStateWith(std::string* out, const RegionOf* region_of) const {
   messages::ByteWriter w(out);
   w.I32(self_);
   w.U32(static_cast<std::uint32_t>(frames_.size()));
@@ -113,10 +136,17 @@ void ExchangeWalk::AppendState(std::string* out) const {
     w.I32List(frame.order);
     w.U32(static_cast<std::uint32_t>(frame.next));
     w.I32(frame.waiting_on);
-    w.U32(static_cast<std::uint32_t>(frame.walk_region.size()));
-    for (const geometry::Vec2& p : frame.walk_region) {
-      w.F64(p.x());
-      w.F64(p.y());
+    const auto write = [&w](const geometry::Polygon& region) {
+      w.U32(static_cast<std::uint32_t>(region.size()));
+      for (const geometry::Vec2& p : region) {
+        w.F64(p.x());
+        w.F64(p.y());
+      }
+    };
+    if (region_of) {
+      write((*region_of)(key, frame.walk_region));
+    } else {
+      write(frame.walk_region);
     }
   }
   w.U32(static_cast<std::uint32_t>(results_.size()));

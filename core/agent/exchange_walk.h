@@ -10,6 +10,7 @@
 /// return, then returns the enlarged set to whoever visited it. The origin ends with E(S).
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <span>
@@ -44,6 +45,15 @@ struct WalkGeometry {
   bool skip_checked = false;
 };
 
+/// S for a robot that tests C_i ∩ S ≠ ∅ itself: `meets` is that test's result, and `kept` the
+/// form of S its frame keeps (any form the robot rebuilds S from bit for bit, such as the
+/// compact form a visit carries; ExchangeWalk::AppendState's `region_of` rebuilds it). Only for
+/// geometries without walk_own_cell.
+struct DecidedRegion {
+  const geometry::Polygon* kept = nullptr;
+  bool meets = false;
+};
+
 /// The frames of the walks passing through one robot, keyed by a caller-chosen session key.
 class ExchangeWalk {
  public:
@@ -57,10 +67,17 @@ class ExchangeWalk {
   /// neighbours: robots known to meet S when the robot's own cell may not.
   [[nodiscard]] std::optional<WalkMessage> Start(std::int64_t key, const geometry::Polygon& region,
                                                  const WalkGeometry& geometry, std::span<const std::int32_t> seeds);
+  /// Start with the test decided by the caller (DecidedRegion).
+  [[nodiscard]] std::optional<WalkMessage> Start(std::int64_t key, DecidedRegion region, const WalkGeometry& geometry,
+                                                 std::span<const std::int32_t> seeds);
   /// A visit from `from` carrying `found` and `region`.
   [[nodiscard]] WalkMessage OnVisit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found,
                                     const geometry::Polygon& region, const WalkGeometry& geometry,
                                     std::vector<std::int32_t> checked = {});
+  /// A visit with the test decided by the caller (DecidedRegion; `meets` is read only when
+  /// this robot is not in `found` yet).
+  [[nodiscard]] WalkMessage OnVisit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found, DecidedRegion region,
+                                    const WalkGeometry& geometry, std::vector<std::int32_t> checked = {});
   /// A return from `from`; nothing when it is stale or duplicated.
   [[nodiscard]] std::optional<WalkMessage> OnReturn(std::int64_t key, std::int32_t from,
                                                     std::vector<std::int32_t> found, std::vector<std::int32_t> checked = {});
@@ -78,6 +95,10 @@ class ExchangeWalk {
   [[nodiscard]] bool idle() const { return frames_.empty(); }
   /// Canonical encoding of the state.
   void AppendState(std::string* out) const;
+  /// S rebuilt from the form a frame of `key` keeps (DecidedRegion).
+  using RegionOf = std::function<geometry::Polygon(std::int64_t key, const geometry::Polygon& kept)>;
+  /// The same encoding with every frame's region as region_of(key, kept) (DecidedRegion).
+  void AppendState(std::string* out, const RegionOf& region_of) const;
 
  private:
   struct Frame {
@@ -91,6 +112,10 @@ class ExchangeWalk {
     std::int32_t waiting_on = messages::kNoRobot;
   };
   std::optional<WalkMessage> Advance(std::int64_t key);
+  void AppendStateWith(std::string* out, const RegionOf* region_of) const;
+  // OnVisit once `found` is canonical and `joins` decided.
+  WalkMessage Visit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found, bool joins, const geometry::Polygon& region,
+                    const WalkGeometry& geometry, std::vector<std::int32_t> checked);
 
   std::int32_t self_;
   std::map<std::int64_t, Frame> frames_;

@@ -30,6 +30,12 @@ geometry::Polygon ExpandedCell(const PhdContext& context, const geometry::Polygo
   return ExpandPolygon(cell, ExpansionMargin(context), kExpansionSides);
 }
 
+std::optional<bool> ExpandedCellMeetsIfClear(const PhdContext& context, const geometry::Polygon& cell,
+                                             const geometry::Polygon& other) {
+  if (context.target.kernel_radius_cells() == 0) return std::nullopt;  // C̃_r = C_r: the test itself is cheap
+  return ExpandedPolygonMeetsIfClear(cell, ExpansionMargin(context), kExpansionSides, other);
+}
+
 geometry::Polygon FieldOfViewPolygon(const PhdContext& context, const geometry::Vec2& position) {
   return DiscPolygon(position, context.sensor.params().range * (1.0 + kRangeMargin), kFieldOfViewSides);
 }

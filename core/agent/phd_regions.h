@@ -5,6 +5,8 @@
 /// field-of-view polygon ⊇ F_r (who holds particles its scan updates). Both are conservative
 /// supersets, so an exchange set found over them can only hold extra robots, never miss one.
 
+#include <optional>
+
 #include "core/geometry/types.h"
 
 namespace cuvtrack::agent {
@@ -14,6 +16,11 @@ struct PhdContext;  // core/agent/phd_agent.h
 /// C̃_r = conv(C_r ⊕ B(ε)), ε = v_max Δt (1 + 10⁻⁶) + 10⁻⁹ h: contains every source x − o of
 /// the motion kernel for x ∈ C_r; C_r itself for static targets.
 [[nodiscard]] geometry::Polygon ExpandedCell(const PhdContext& context, const geometry::Polygon& cell);
+
+/// RegionMeetsCell(ExpandedCell(context, cell), other) when cheap bounds settle it without
+/// building C̃_r (ExpandedPolygonMeetsIfClear), nullopt otherwise.
+[[nodiscard]] std::optional<bool> ExpandedCellMeetsIfClear(const PhdContext& context, const geometry::Polygon& cell,
+                                                           const geometry::Polygon& other);
 
 /// A convex polygon containing the closed sensor disc F_r = B(q̂, R) with a relative margin
 /// of 10⁻⁹ (so every particle phd::FieldOfViewIds returns lies inside).

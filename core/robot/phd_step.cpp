@@ -74,7 +74,7 @@ std::vector<std::int32_t> RobotAgent::CustomersOfOldCell() const {
   std::vector<std::int32_t> customers;
   for (const auto& [j, cell] : now.cells) {
     if (!agent::ids::Contains(o.heard, j) || !BoxesMeet(GrownBox(cell, expansion), old_box)) continue;
-    if (agent::RegionMeetsCell(ExpandedCellOf(epoch_, j, cell), old_cell)) customers.push_back(j);
+    if (ExpandedCellMeets(epoch_, j, cell, old_cell)) customers.push_back(j);
   }
   return customers;
 }

@@ -200,12 +200,13 @@ class RobotAgent final : public agent::Agent {
   bool Handle(const messages::Message& message, agent::Outbox* out);
   bool HandleWalk(const messages::Message& message, agent::Outbox* out);
   void SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, agent::Outbox* out);
-  // S of a walk from its compact form (well-formed: a cell for graph 0, (x, y) for graph 1).
-  [[nodiscard]] geometry::Polygon ExpandWalkRegion(int epoch, std::int32_t origin, int graph, const geometry::Polygon& cell,
-                                                   std::span<const double> position);
   // agent::ExpandedCell of robot `origin`'s cell of `epoch`, computed once: the walk visits
-  // and the customer test both need it.
+  // and the customer test both need it when the bounds do not settle it.
   const geometry::Polygon& ExpandedCellOf(int epoch, std::int32_t origin, const geometry::Polygon& cell) const;
+  // agent::RegionMeetsCell(ExpandedCell(cell), mine), by the bounds of
+  // agent::ExpandedCellMeetsIfClear where they settle it (most visits and customers), else
+  // on ExpandedCellOf.
+  [[nodiscard]] bool ExpandedCellMeets(int epoch, std::int32_t origin, const geometry::Polygon& cell, const geometry::Polygon& mine) const;
   void Advance(agent::Outbox* out);
   // X_i^t: the robots heard at t − 1 that are in radio range at t whatever they did (file
   // comment, step 1), ascending.

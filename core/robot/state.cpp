@@ -1,7 +1,9 @@
 // The canonical bytes of a robot's state (what exhaustive exploration merges on).
 #include "core/robot/robot_agent.h"
 
+#include "core/agent/phd_regions.h"
 #include "core/messages/wire.h"
+#include "core/robot/internal/walk_graphs.h"
 
 namespace cuvtrack::robot {
 
@@ -62,7 +64,10 @@ void RobotAgent::AppendState(std::string* out) const {
     w.F64(last.second.position.y());
     w.F64(last.second.rho);
   }
-  walk_.AppendState(out);
+  // A frame of graph 0 keeps the origin's cell (HandleWalk, StartWalks): S is its expansion.
+  walk_.AppendState(out, [this](std::int64_t key, const geometry::Polygon& kept) {
+    return (key & 1) == internal::kPreviousCells ? agent::ExpandedCell(*config_.phd, kept) : kept;
+  });
   w.U32(static_cast<std::uint32_t>(walk_regions_.size()));
   for (const auto& [key, compact] : walk_regions_) {
     w.U64(static_cast<std::uint64_t>(key));

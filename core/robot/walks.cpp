@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "core/agent/exchange_set.h"
+#include "core/agent/phd_regions.h"
 #include "core/robot/internal/bounds.h"
 #include "core/robot/internal/walk_graphs.h"
 
@@ -78,23 +79,28 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
     decline();  // S cannot meet the cell: settled without building S
     return true;
   }
-  const Polygon region = ExpandWalkRegion(epoch, origin, graph, message.region, message.values);
   walk_regions_.try_emplace(key, message.region, message.values);
   const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
-  SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry, std::move(checked)), out);
+  if (graph == kPreviousCells) {
+    // The frame keeps the origin's cell, the compact form (AppendState expands it).
+    const agent::DecidedRegion region{.kept = &message.region, .meets = ExpandedCellMeets(epoch, origin, message.region, o.owned_cell)};
+    SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry, std::move(checked)), out);
+  } else {
+    const Polygon region = agent::FieldOfViewPolygon(*config_.phd, Vec2(message.values[0], message.values[1]));
+    SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry, std::move(checked)), out);
+  }
   return true;
-}
-
-Polygon RobotAgent::ExpandWalkRegion(int epoch, std::int32_t origin, int graph, const Polygon& cell,
-                                     std::span<const double> position) {
-  if (graph == kPreviousCells) return ExpandedCellOf(epoch, origin, cell);
-  return agent::FieldOfViewPolygon(*config_.phd, Vec2(position[0], position[1]));
 }
 
 const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const Polygon& cell) const {
   auto [it, added] = expanded_.try_emplace({epoch, origin});
   if (added || it->second.first != cell) it->second = {cell, agent::ExpandedCell(*config_.phd, cell)};
   return it->second.second;
+}
+
+bool RobotAgent::ExpandedCellMeets(int epoch, std::int32_t origin, const Polygon& cell, const Polygon& mine) const {
+  if (const std::optional<bool> settled = agent::ExpandedCellMeetsIfClear(*config_.phd, cell, mine)) return *settled;
+  return agent::RegionMeetsCell(ExpandedCellOf(epoch, origin, cell), mine);
 }
 
 void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
@@ -117,17 +123,18 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
   if (graph == kPreviousCells) {
     const Knowledge& before = knowledge_.at(epoch_ - 1);
     const EpochOutput& b = *before.output;
-    const Polygon region = ExpandedCellOf(epoch_, config_.id, o.owned_cell);
     // A walk starts at a robot that meets S; when the robot's own old cell does not, every
     // robot it knows to meet S (from the cells it heard at t − 1) is a first visit.
+    const bool meets = ExpandedCellMeets(epoch_, config_.id, o.owned_cell, b.owned_cell);
     std::vector<std::int32_t> seeds;
-    if (!agent::RegionMeetsCell(region, b.owned_cell)) {
+    if (!meets) {
       for (const auto& [j, cell] : before.cells) {
-        if (agent::RegionMeetsCell(region, cell)) seeds.push_back(j);
+        if (ExpandedCellMeets(epoch_, config_.id, o.owned_cell, cell)) seeds.push_back(j);
       }
     }
     const agent::WalkGeometry geometry{.cell = &b.owned_cell, .neighbors = b.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
     walk_regions_[WalkKey(epoch_, config_.id, graph)] = {o.owned_cell, {}};
+    const agent::DecidedRegion region{.kept = &o.owned_cell, .meets = meets};
     SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, seeds), out);
   } else {
     const Polygon region = agent::FieldOfViewPolygon(*config_.phd, tick_.estimate);
