@@ -190,20 +190,32 @@ double LargestCoordinate(const geometry::Polygon& a, const geometry::Polygon& b)
 
 }  // namespace
 
-std::optional<bool> ExpandedPolygonMeetsIfClear(const geometry::Polygon& polygon, double distance, int sides,
-                                                const geometry::Polygon& cell) {
-  if (polygon.empty() || cell.empty()) return false;  // C̃ is empty with `polygon`
-  const double scale = 1.0 + LargestCoordinate(polygon, cell);
-  if (!std::isfinite(scale) || polygon.size() < 3 || cell.size() < 3 || sides < 3 || !(distance >= 1e-6 * scale) ||
-      !std::isfinite(distance)) {
-    return std::nullopt;
-  }
+namespace {
+
+// The bounds of ExpandedPolygonMeetsIfClear for a convex region that holds the disc of radius
+// `apothem` around every one of `points` and lies within `circumradius` of them.
+std::optional<bool> MeetsIfClear(const geometry::Polygon& points, double apothem, double circumradius, const geometry::Polygon& cell) {
+  if (points.empty() || cell.empty()) return false;  // the region is empty with `points`
+  const double scale = 1.0 + LargestCoordinate(points, cell);
+  if (!std::isfinite(scale) || cell.size() < 3 || !(apothem >= 1e-6 * scale) || !std::isfinite(circumradius)) return std::nullopt;
   const double slack = 1e-9 * scale;
   // Most tests of a walk or a customer meet: the hit bound first.
-  if (NearPointOfCell(polygon, cell, distance * (1.0 - 1e-6) - slack, slack)) return true;
-  const double circumradius = distance / std::cos(std::numbers::pi / sides);
-  if (EdgeSeparatesBy(cell, polygon, circumradius * (1.0 + 1e-9) + slack)) return false;
+  if (NearPointOfCell(points, cell, apothem * (1.0 - 1e-6) - slack, slack)) return true;
+  if (EdgeSeparatesBy(cell, points, circumradius * (1.0 + 1e-9) + slack)) return false;
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<bool> ExpandedPolygonMeetsIfClear(const geometry::Polygon& polygon, double distance, int sides,
+                                                const geometry::Polygon& cell) {
+  if (sides < 3 || !std::isfinite(distance)) return std::nullopt;
+  return MeetsIfClear(polygon, distance, distance / std::cos(std::numbers::pi / sides), cell);
+}
+
+std::optional<bool> DiscPolygonMeetsIfClear(const geometry::Vec2& center, double radius, int sides, const geometry::Polygon& cell) {
+  if (sides < 3 || !std::isfinite(radius)) return std::nullopt;
+  return MeetsIfClear({center}, radius, radius / std::cos(std::numbers::pi / sides), cell);
 }
 
 bool CellsOverlap(const geometry::Polygon& a, const geometry::Polygon& b, double environment_diameter) {

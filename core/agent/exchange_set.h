@@ -43,4 +43,10 @@ namespace cuvtrack::agent {
 [[nodiscard]] std::optional<bool> ExpandedPolygonMeetsIfClear(const geometry::Polygon& polygon, double distance, int sides,
                                                               const geometry::Polygon& cell);
 
+/// RegionMeetsCell(DiscPolygon(center, radius, sides), cell) where the same bounds settle it
+/// (the disc polygon holds B(center, radius) and lies within radius / cos(π / sides) of it),
+/// nullopt otherwise.
+[[nodiscard]] std::optional<bool> DiscPolygonMeetsIfClear(const geometry::Vec2& center, double radius, int sides,
+                                                          const geometry::Polygon& cell);
+
 }  // namespace cuvtrack::agent

@@ -40,6 +40,10 @@ geometry::Polygon FieldOfViewPolygon(const PhdContext& context, const geometry::
   return DiscPolygon(position, context.sensor.params().range * (1.0 + kRangeMargin), kFieldOfViewSides);
 }
 
+std::optional<bool> FieldOfViewMeetsIfClear(const PhdContext& context, const geometry::Vec2& position, const geometry::Polygon& cell) {
+  return DiscPolygonMeetsIfClear(position, context.sensor.params().range * (1.0 + kRangeMargin), kFieldOfViewSides, cell);
+}
+
 double ExpandedCellReach(const PhdContext& context) {
   if (context.target.kernel_radius_cells() == 0) return 0.0;
   return Circumradius(ExpansionMargin(context), kExpansionSides);

@@ -22,6 +22,11 @@ struct PhdContext;  // core/agent/phd_agent.h
 [[nodiscard]] std::optional<bool> ExpandedCellMeetsIfClear(const PhdContext& context, const geometry::Polygon& cell,
                                                            const geometry::Polygon& other);
 
+/// RegionMeetsCell(FieldOfViewPolygon(context, position), cell) when cheap bounds settle it
+/// without building the polygon (DiscPolygonMeetsIfClear), nullopt otherwise.
+[[nodiscard]] std::optional<bool> FieldOfViewMeetsIfClear(const PhdContext& context, const geometry::Vec2& position,
+                                                          const geometry::Polygon& cell);
+
 /// A convex polygon containing the closed sensor disc F_r = B(q̂, R) with a relative margin
 /// of 10⁻⁹ (so every particle phd::FieldOfViewIds returns lies inside).
 [[nodiscard]] geometry::Polygon FieldOfViewPolygon(const PhdContext& context, const geometry::Vec2& position);

@@ -90,7 +90,7 @@ std::vector<std::int32_t> RobotAgent::ScansOnOwnCell() const {
   std::vector<std::int32_t> scans;
   for (const auto& [s, position] : sensors) {
     if (!BoxesMeet(GrownBox({position}, agent::FieldOfViewReach(context)), cell_box)) continue;
-    if (agent::RegionMeetsCell(agent::FieldOfViewPolygon(context, position), o.owned_cell)) scans.push_back(s);
+    if (FieldOfViewMeets(position, o.owned_cell)) scans.push_back(s);
   }
   return scans;
 }

@@ -53,7 +53,10 @@
 /// (agent::WalkGeometry::skip_checked), so each robot is visited at most once a walk. A visit
 /// carries S in a compact form every robot expands the same way, bit for bit: graph 0 the
 /// origin's owned cell C_o^t in `region` (S = agent::ExpandedCell of it), graph 1 the origin's
-/// q̂_o^t in `values` (S = agent::FieldOfViewPolygon around it).
+/// q̂_o^t in `values` (S = agent::FieldOfViewPolygon around it). A robot keeps that form in its
+/// walk frames and settles S ∩ C_i ≠ ∅ by cheap bounds where they decide it
+/// (agent::ExpandedCellMeetsIfClear, agent::FieldOfViewMeetsIfClear), building S only where
+/// they do not, and for its state's encoding.
 
 #include <cstdint>
 #include <map>
@@ -200,6 +203,11 @@ class RobotAgent final : public agent::Agent {
   bool Handle(const messages::Message& message, agent::Outbox* out);
   bool HandleWalk(const messages::Message& message, agent::Outbox* out);
   void SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, agent::Outbox* out);
+  // The walk's answer to a well-formed visit of a robot with cells `o`.
+  [[nodiscard]] agent::WalkMessage VisitWalk(const messages::Message& visit, const EpochOutput& o, std::vector<std::int32_t> found,
+                                             std::vector<std::int32_t> checked);
+  // walk_'s state, with the expanded cell of every frame that keeps a cell (graph 0).
+  void AppendWalkFrames(std::string* out) const;
   // agent::ExpandedCell of robot `origin`'s cell of `epoch`, computed once: the walk visits
   // and the customer test both need it when the bounds do not settle it.
   const geometry::Polygon& ExpandedCellOf(int epoch, std::int32_t origin, const geometry::Polygon& cell) const;
@@ -207,6 +215,9 @@ class RobotAgent final : public agent::Agent {
   // agent::ExpandedCellMeetsIfClear where they settle it (most visits and customers), else
   // on ExpandedCellOf.
   [[nodiscard]] bool ExpandedCellMeets(int epoch, std::int32_t origin, const geometry::Polygon& cell, const geometry::Polygon& mine) const;
+  // agent::RegionMeetsCell(FieldOfViewPolygon(position), mine), by the bounds of
+  // agent::FieldOfViewMeetsIfClear where they settle it.
+  [[nodiscard]] bool FieldOfViewMeets(const geometry::Vec2& position, const geometry::Polygon& mine) const;
   void Advance(agent::Outbox* out);
   // X_i^t: the robots heard at t − 1 that are in radio range at t whatever they did (file
   // comment, step 1), ascending.

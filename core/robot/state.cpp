@@ -23,6 +23,15 @@ void WritePolygon(messages::ByteWriter& w, const Polygon& polygon) {
 
 }  // namespace
 
+void RobotAgent::AppendWalkFrames(std::string* out) const {
+  // A frame keeps the origin's cell (graph 0: S is its expansion) or q̂_o (graph 1: S is the
+  // field-of-view polygon around it); see VisitWalk and StartWalks.
+  walk_.AppendState(out, [this](std::int64_t key, const geometry::Polygon& kept) {
+    return (key & 1) == internal::kPreviousCells ? agent::ExpandedCell(*config_.phd, kept)
+                                                 : agent::FieldOfViewPolygon(*config_.phd, kept.front());
+  });
+}
+
 void RobotAgent::AppendState(std::string* out) const {
   messages::ByteWriter w(out);
   w.I32(config_.id);
@@ -64,10 +73,7 @@ void RobotAgent::AppendState(std::string* out) const {
     w.F64(last.second.position.y());
     w.F64(last.second.rho);
   }
-  // A frame of graph 0 keeps the origin's cell (HandleWalk, StartWalks): S is its expansion.
-  walk_.AppendState(out, [this](std::int64_t key, const geometry::Polygon& kept) {
-    return (key & 1) == internal::kPreviousCells ? agent::ExpandedCell(*config_.phd, kept) : kept;
-  });
+  AppendWalkFrames(out);
   w.U32(static_cast<std::uint32_t>(walk_regions_.size()));
   for (const auto& [key, compact] : walk_regions_) {
     w.U64(static_cast<std::uint64_t>(key));

@@ -80,16 +80,26 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
     return true;
   }
   walk_regions_.try_emplace(key, message.region, message.values);
+  SendWalk(epoch, origin, graph, VisitWalk(message, o, std::move(found), std::move(checked)), out);
+  return true;
+}
+
+agent::WalkMessage RobotAgent::VisitWalk(const Message& visit, const EpochOutput& o, std::vector<std::int32_t> found,
+                                         std::vector<std::int32_t> checked) {
+  const std::int32_t origin = visit.ids[0];
+  const int graph = visit.ids[1];
+  const std::int64_t key = WalkKey(visit.session, origin, graph);
   const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
   if (graph == kPreviousCells) {
-    // The frame keeps the origin's cell, the compact form (AppendState expands it).
-    const agent::DecidedRegion region{.kept = &message.region, .meets = ExpandedCellMeets(epoch, origin, message.region, o.owned_cell)};
-    SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry, std::move(checked)), out);
-  } else {
-    const Polygon region = agent::FieldOfViewPolygon(*config_.phd, Vec2(message.values[0], message.values[1]));
-    SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry, std::move(checked)), out);
+    // The frame keeps the origin's cell, the compact form (AppendWalkFrames expands it).
+    const agent::DecidedRegion region{.kept = &visit.region, .meets = ExpandedCellMeets(visit.session, origin, visit.region, o.owned_cell)};
+    return walk_.OnVisit(key, visit.from, std::move(found), region, geometry, std::move(checked));
   }
-  return true;
+  // Graph 1: the frame keeps q̂_o as a one-vertex polygon (AppendWalkFrames builds F_o).
+  const Vec2 position(visit.values[0], visit.values[1]);
+  const Polygon kept = {position};
+  const agent::DecidedRegion region{.kept = &kept, .meets = FieldOfViewMeets(position, o.owned_cell)};
+  return walk_.OnVisit(key, visit.from, std::move(found), region, geometry, std::move(checked));
 }
 
 const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const Polygon& cell) const {
@@ -101,6 +111,11 @@ const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const 
 bool RobotAgent::ExpandedCellMeets(int epoch, std::int32_t origin, const Polygon& cell, const Polygon& mine) const {
   if (const std::optional<bool> settled = agent::ExpandedCellMeetsIfClear(*config_.phd, cell, mine)) return *settled;
   return agent::RegionMeetsCell(ExpandedCellOf(epoch, origin, cell), mine);
+}
+
+bool RobotAgent::FieldOfViewMeets(const Vec2& position, const Polygon& mine) const {
+  if (const std::optional<bool> settled = agent::FieldOfViewMeetsIfClear(*config_.phd, position, mine)) return *settled;
+  return agent::RegionMeetsCell(agent::FieldOfViewPolygon(*config_.phd, position), mine);
 }
 
 void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
@@ -137,10 +152,11 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
     const agent::DecidedRegion region{.kept = &o.owned_cell, .meets = meets};
     SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, seeds), out);
   } else {
-    const Polygon region = agent::FieldOfViewPolygon(*config_.phd, tick_.estimate);
+    const Polygon kept = {tick_.estimate};
+    const agent::DecidedRegion region{.kept = &kept, .meets = FieldOfViewMeets(tick_.estimate, o.owned_cell)};
     const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
     walk_regions_[WalkKey(epoch_, config_.id, graph)] = {{}, {tick_.estimate.x(), tick_.estimate.y()}};
-    SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry), out);
+    SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, {}), out);
   }
 }
 

@@ -149,5 +149,36 @@ TEST(ExchangeSetTest, ExpandedPolygonMeetsIfClearLeavesTheBandBetweenApothemAndC
   EXPECT_EQ(ExpandedPolygonMeetsIfClear(square, d, 16, Polygon{}), std::optional<bool>(false));
 }
 
+// The same bounds for a disc polygon around a point: settled where they can be, and right.
+TEST(ExchangeSetTest, DiscPolygonMeetsIfClearAgreesWithThePolygon) {
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> coordinate(-3.0, 3.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int settled = 0, hits = 0, misses = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    std::vector<Vec2> points;
+    for (int k = 0; k < 3 + trial % 9; ++k) {
+      const double x = 10.0 + coordinate(rng);
+      points.emplace_back(x, -5.0 + coordinate(rng));
+    }
+    const Polygon cell = geometry::ConvexHull(points);
+    if (cell.size() < 3) continue;
+    const double radius = 0.5 + 5.0 * unit(rng);
+    const double angle = 6.283185307179586 * unit(rng);
+    // Centres from inside the cell to 1.3 radii beyond its centroid's reach.
+    const double reach = (8.0 + 1.3 * radius) * unit(rng);
+    const Vec2 center = geometry::Centroid(cell) + reach * Vec2(std::cos(angle), std::sin(angle));
+    const int sides = trial % 2 == 0 ? 24 : 9;
+    const std::optional<bool> got = DiscPolygonMeetsIfClear(center, radius, sides, cell);
+    if (!got) continue;
+    ++settled;
+    (*got ? hits : misses) += 1;
+    ASSERT_EQ(*got, RegionMeetsCell(DiscPolygon(center, radius, sides), cell)) << "trial " << trial;
+  }
+  EXPECT_GT(settled, 1200);
+  EXPECT_GT(hits, 250);
+  EXPECT_GT(misses, 250);
+}
+
 }  // namespace
 }  // namespace cuvtrack::agent

@@ -2,10 +2,14 @@
 
 #include <deque>
 #include <map>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "core/agent/exchange_set.h"
 
 namespace cuvtrack::agent {
 namespace {
@@ -89,6 +93,57 @@ TEST(ExchangeWalk, TheWalkAsPrintedRevisitsNonMembers) {
   EXPECT_EQ(run.visits.at(3), 3);
   EXPECT_EQ(run.visits.at(4), 3);
   EXPECT_GT(run.messages, 8);
+}
+
+// A robot that decides C_i ∩ S ≠ ∅ itself and keeps S in another form sends what the walk
+// over S itself sends, and its state with the kept form mapped back to S is the same bytes.
+TEST(ExchangeWalk, ADecidedRegionWalksAndEncodesAsTheRegionItself) {
+  constexpr std::int64_t kKey = 3;
+  const std::vector<Polygon> cells = {Box(0, 1), Box(1, 2), Box(5, 6)};
+  const std::vector<std::vector<std::int32_t>> neighbors = {{1, 2}, {0, 2}, {0, 1}};
+  const Polygon region = {Vec2(0.1, 0), Vec2(1.5, 0), Vec2(1.5, 1), Vec2(0.1, 1)};
+  const Polygon kept = {Vec2(9, 9), Vec2(10, 9), Vec2(9, 10)};  // stands for S
+  const ExchangeWalk::RegionOf region_of = [&](std::int64_t key, const Polygon& p) {
+    EXPECT_EQ(key, kKey);
+    EXPECT_EQ(p, kept);
+    return region;
+  };
+  const auto geometry = [&](std::size_t k) {
+    return WalkGeometry{.cell = &cells[k], .neighbors = neighbors[k], .walk_own_cell = false, .skip_checked = true};
+  };
+  const auto decided = [&](std::size_t k) { return DecidedRegion{.kept = &kept, .meets = RegionMeetsCell(region, cells[k])}; };
+  const auto same = [](const WalkMessage& a, const WalkMessage& b) {
+    EXPECT_EQ(a.visit, b.visit);
+    EXPECT_EQ(a.to, b.to);
+    EXPECT_EQ(a.found, b.found);
+    EXPECT_EQ(a.checked, b.checked);
+  };
+  const auto same_state = [&](const ExchangeWalk& plain, const ExchangeWalk& mapped) {
+    std::string a, b;
+    plain.AppendState(&a);
+    mapped.AppendState(&b, region_of);
+    EXPECT_EQ(a, b);
+  };
+  std::vector<ExchangeWalk> plain = {ExchangeWalk(0), ExchangeWalk(1), ExchangeWalk(2)};
+  std::vector<ExchangeWalk> mapped = plain;
+  const std::optional<WalkMessage> p0 = plain[0].Start(kKey, region, geometry(0));
+  const std::optional<WalkMessage> m0 = mapped[0].Start(kKey, decided(0), geometry(0), {});
+  ASSERT_TRUE(p0 && m0);
+  same(*p0, *m0);
+  same_state(plain[0], mapped[0]);
+  ASSERT_EQ(p0->to, 1);
+  const WalkMessage p1 = plain[1].OnVisit(kKey, 0, p0->found, region, geometry(1), p0->checked);
+  const WalkMessage m1 = mapped[1].OnVisit(kKey, 0, m0->found, decided(1), geometry(1), m0->checked);
+  same(p1, m1);
+  same_state(plain[1], mapped[1]);
+  ASSERT_TRUE(p1.visit);  // robot 1 joined and walks on to robot 2, which turns it down
+  const WalkMessage p2 = plain[2].OnVisit(kKey, 1, p1.found, region, geometry(2), p1.checked);
+  const WalkMessage m2 = mapped[2].OnVisit(kKey, 1, m1.found, decided(2), geometry(2), m1.checked);
+  same(p2, m2);
+  EXPECT_EQ(m2.checked, (std::vector<std::int32_t>{2}));
+  WalkGeometry own = geometry(1);
+  own.walk_own_cell = true;
+  EXPECT_THROW((void)ExchangeWalk(1).OnVisit(kKey, 0, {0}, decided(1), own), std::invalid_argument);
 }
 
 }  // namespace
