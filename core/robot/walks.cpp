@@ -120,7 +120,9 @@ bool RobotAgent::FieldOfViewMeets(const Vec2& position, const Polygon& mine) con
 
 void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
   if (!step) return;
-  std::vector<std::int32_t> ids = {origin, graph, static_cast<std::int32_t>(step->found.size())};
+  std::vector<std::int32_t> ids;
+  ids.reserve(3 + step->found.size() + step->checked.size());
+  ids.insert(ids.end(), {origin, graph, static_cast<std::int32_t>(step->found.size())});
   ids.insert(ids.end(), step->found.begin(), step->found.end());
   ids.insert(ids.end(), step->checked.begin(), step->checked.end());
   Message m = agent::MakeMessage(step->visit ? Kind::kExgVisit : Kind::kExgReturn, config_.id, step->to, epoch, std::move(ids));
