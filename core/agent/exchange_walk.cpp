@@ -1,6 +1,7 @@
 #include "core/agent/exchange_walk.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "core/agent/exchange_set.h"
 #include "core/messages/wire.h"
@@ -14,10 +15,15 @@ std::optional<WalkMessage> ExchangeWalk::Start(std::int64_t key, const geometry:
 
 std::optional<WalkMessage> ExchangeWalk::Start(std::int64_t key, const geometry::Polygon& region,
                                                const WalkGeometry& geometry, std::span<const std::int32_t> seeds) {
+  return Start(key, DecidedRegion{.kept = &region, .meets = RegionMeetsCell(region, *geometry.cell)}, geometry, seeds);
+}
+
+std::optional<WalkMessage> ExchangeWalk::Start(std::int64_t key, DecidedRegion region, const WalkGeometry& geometry,
+                                               std::span<const std::int32_t> seeds) {
   Frame frame;
-  frame.walk_region = region;
+  frame.walk_region = *region.kept;
   frame.skip_checked = geometry.skip_checked;
-  if (RegionMeetsCell(region, *geometry.cell)) frame.found.push_back(self_);
+  if (region.meets) frame.found.push_back(self_);
   frame.order.assign(seeds.begin(), seeds.end());
   frame.order.insert(frame.order.end(), geometry.neighbors.begin(), geometry.neighbors.end());
   frames_[key] = std::move(frame);
@@ -28,8 +34,21 @@ WalkMessage ExchangeWalk::OnVisit(std::int64_t key, std::int32_t from, std::vect
                                   const geometry::Polygon& region, const WalkGeometry& geometry,
                                   std::vector<std::int32_t> checked) {
   found = ids::Canonical(std::move(found));
-  checked = geometry.skip_checked ? ids::Canonical(std::move(checked)) : std::vector<std::int32_t>{};
   const bool joins = !ids::Contains(found, self_) && RegionMeetsCell(region, *geometry.cell);
+  return Visit(key, from, std::move(found), joins, region, geometry, std::move(checked));
+}
+
+WalkMessage ExchangeWalk::OnVisit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found, DecidedRegion region,
+                                  const WalkGeometry& geometry, std::vector<std::int32_t> checked) {
+  if (geometry.walk_own_cell) throw std::invalid_argument("ExchangeWalk::OnVisit: a decided region walks on with S, not C_i");
+  found = ids::Canonical(std::move(found));
+  const bool joins = !ids::Contains(found, self_) && region.meets;
+  return Visit(key, from, std::move(found), joins, *region.kept, geometry, std::move(checked));
+}
+
+WalkMessage ExchangeWalk::Visit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found, bool joins,
+                                const geometry::Polygon& region, const WalkGeometry& geometry, std::vector<std::int32_t> checked) {
+  checked = geometry.skip_checked ? ids::Canonical(std::move(checked)) : std::vector<std::int32_t>{};
   if (joins) ids::Insert(&found, self_);
   // Already walking this key (only possible with duplicated messages): answer at once.
   if (!joins || frames_.contains(key)) {

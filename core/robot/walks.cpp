@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "core/agent/exchange_set.h"
+#include "core/agent/phd_regions.h"
 #include "core/robot/internal/bounds.h"
 #include "core/robot/internal/walk_graphs.h"
 
@@ -78,17 +79,27 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
     decline();  // S cannot meet the cell: settled without building S
     return true;
   }
-  const Polygon region = ExpandWalkRegion(epoch, origin, graph, message.region, message.values);
   if (!walk_regions_->contains(key)) walk_regions_.mut().try_emplace(key, message.region, message.values);
-  const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
-  SendWalk(epoch, origin, graph, walk_.OnVisit(key, message.from, std::move(found), region, geometry, std::move(checked)), out);
+  SendWalk(epoch, origin, graph, VisitWalk(message, o, std::move(found), std::move(checked)), out);
   return true;
 }
 
-Polygon RobotAgent::ExpandWalkRegion(int epoch, std::int32_t origin, int graph, const Polygon& cell,
-                                     std::span<const double> position) {
-  if (graph == kPreviousCells) return ExpandedCellOf(epoch, origin, cell);
-  return agent::FieldOfViewPolygon(*config_.phd, Vec2(position[0], position[1]));
+agent::WalkMessage RobotAgent::VisitWalk(const Message& visit, const EpochOutput& o, std::vector<std::int32_t> found,
+                                         std::vector<std::int32_t> checked) {
+  const std::int32_t origin = visit.ids[0];
+  const int graph = visit.ids[1];
+  const std::int64_t key = WalkKey(visit.session, origin, graph);
+  const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
+  if (graph == kPreviousCells) {
+    // The frame keeps the origin's cell, the compact form, and the state encodes it.
+    const agent::DecidedRegion region{.kept = &visit.region, .meets = ExpandedCellMeets(visit.session, origin, visit.region, o.owned_cell)};
+    return walk_.OnVisit(key, visit.from, std::move(found), region, geometry, std::move(checked));
+  }
+  // Graph 1: the frame keeps q̂_o as a one-vertex polygon.
+  const Vec2 position(visit.values[0], visit.values[1]);
+  const Polygon kept = {position};
+  const agent::DecidedRegion region{.kept = &kept, .meets = FieldOfViewMeets(position, o.owned_cell)};
+  return walk_.OnVisit(key, visit.from, std::move(found), region, geometry, std::move(checked));
 }
 
 const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const Polygon& cell) const {
@@ -99,9 +110,21 @@ const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const 
   return entry.second;
 }
 
+bool RobotAgent::ExpandedCellMeets(int epoch, std::int32_t origin, const Polygon& cell, const Polygon& mine) const {
+  if (const std::optional<bool> settled = agent::ExpandedCellMeetsIfClear(*config_.phd, cell, mine)) return *settled;
+  return agent::RegionMeetsCell(ExpandedCellOf(epoch, origin, cell), mine);
+}
+
+bool RobotAgent::FieldOfViewMeets(const Vec2& position, const Polygon& mine) const {
+  if (const std::optional<bool> settled = agent::FieldOfViewMeetsIfClear(*config_.phd, position, mine)) return *settled;
+  return agent::RegionMeetsCell(agent::FieldOfViewPolygon(*config_.phd, position), mine);
+}
+
 void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
   if (!step) return;
-  std::vector<std::int32_t> ids = {origin, graph, static_cast<std::int32_t>(step->found.size())};
+  std::vector<std::int32_t> ids;
+  ids.reserve(3 + step->found.size() + step->checked.size());
+  ids.insert(ids.end(), {origin, graph, static_cast<std::int32_t>(step->found.size())});
   ids.insert(ids.end(), step->found.begin(), step->found.end());
   ids.insert(ids.end(), step->checked.begin(), step->checked.end());
   Message m = agent::MakeMessage(step->visit ? Kind::kExgVisit : Kind::kExgReturn, config_.id, step->to, epoch, std::move(ids));
@@ -119,23 +142,25 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
   if (graph == kPreviousCells) {
     const Knowledge& before = *knowledge_.at(epoch_ - 1);
     const EpochOutput& b = *before.output;
-    const Polygon region = ExpandedCellOf(epoch_, config_.id, o.owned_cell);
     // A walk starts at a robot that meets S; when the robot's own old cell does not, every
     // robot it knows to meet S (from the cells it heard at t − 1) is a first visit.
+    const bool meets = ExpandedCellMeets(epoch_, config_.id, o.owned_cell, b.owned_cell);
     std::vector<std::int32_t> seeds;
-    if (!agent::RegionMeetsCell(region, b.owned_cell)) {
+    if (!meets) {
       for (const auto& [j, cell] : before.cells) {
-        if (agent::RegionMeetsCell(region, cell)) seeds.push_back(j);
+        if (ExpandedCellMeets(epoch_, config_.id, o.owned_cell, cell)) seeds.push_back(j);
       }
     }
     const agent::WalkGeometry geometry{.cell = &b.owned_cell, .neighbors = b.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
     walk_regions_.mut()[WalkKey(epoch_, config_.id, graph)] = {o.owned_cell, {}};
+    const agent::DecidedRegion region{.kept = &o.owned_cell, .meets = meets};
     SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, seeds), out);
   } else {
-    const Polygon region = agent::FieldOfViewPolygon(*config_.phd, tick_.estimate);
+    const Polygon kept = {tick_.estimate};
+    const agent::DecidedRegion region{.kept = &kept, .meets = FieldOfViewMeets(tick_.estimate, o.owned_cell)};
     const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
     walk_regions_.mut()[WalkKey(epoch_, config_.id, graph)] = {{}, {tick_.estimate.x(), tick_.estimate.y()}};
-    SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry), out);
+    SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, {}), out);
   }
 }
 
