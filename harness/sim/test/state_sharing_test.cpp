@@ -4,7 +4,9 @@
 //  (a) a write reaches a part another copy still holds: every world the search keeps must
 //      still encode as it did when it was made;
 //  (b) a digest outlives a write: every world's encoding must equal that of a world built
-//      anew and replayed to the same point, whose parts were never shared or digested before.
+//      anew and replayed to the same point, whose parts were never shared or digested before,
+//      both for the copies the search makes and for a world stepped in place after each
+//      digest (its parts are its own, so a write keeps the block and must drop the digest).
 #include <cstdint>
 #include <random>
 #include <string>
@@ -55,6 +57,7 @@ TEST(StateSharing, KeptCopiesNeverChangeAndDigestsFollowEveryWrite) {
       std::vector<std::pair<World, std::string>> kept;
       std::vector<ChannelKey> steps;
       World world = model.initial;
+      World in_place = BuildClosedLoopModel(scenario).initial;
       while (!world.Quiescent()) {
         (void)world.StateDigest();
         kept.emplace_back(world, Encoding(world));
@@ -64,7 +67,11 @@ TEST(StateSharing, KeptCopiesNeverChangeAndDigestsFollowEveryWrite) {
         next.Deliver(c);
         steps.push_back(c);
         world = std::move(next);
-        ASSERT_EQ(Encoding(world), ReplayedEncoding(scenario, steps)) << robots << " robots, placement " << seed << ", step " << steps.size();
+        (void)Encoding(in_place);
+        in_place.Deliver(c);
+        const std::string replayed = ReplayedEncoding(scenario, steps);
+        ASSERT_EQ(Encoding(world), replayed) << robots << " robots, placement " << seed << ", step " << steps.size();
+        ASSERT_EQ(Encoding(in_place), replayed) << "in place: " << robots << " robots, placement " << seed << ", step " << steps.size();
         ++compared;
       }
       for (std::size_t i = 0; i < kept.size(); ++i) {
