@@ -26,6 +26,7 @@
 #include "harness/network/explorer.h"
 #include "harness/sim/closed_loop.h"
 #include "harness/sim/sim_scenario.h"
+#include "harness/sim/test/exhaustive_loop.h"
 
 namespace cuvtrack::sim {
 namespace {
@@ -33,13 +34,7 @@ namespace {
 using network::ChannelKey;
 using network::World;
 
-// scenarios/robot_loop_exhaustive.json with `robots` robots, placed from `seed`.
-SimScenario Loop(int robots, std::uint64_t seed) {
-  SimScenario s = ReadSimScenario(std::string(CUVTRACK_SOURCE_DIR) + "/scenarios/robot_loop_exhaustive.json");
-  s.robots.count = robots;
-  s.seed = seed;
-  return s;
-}
+using test::ExhaustiveLoop;
 
 struct PairCounts {
   std::uint64_t claimed = 0;    // pairs the rule says commute
@@ -91,7 +86,7 @@ void AlongRandomRuns(std::uint64_t random_seed, const std::function<void(const W
   std::mt19937_64 random(random_seed);
   for (const int robots : {2, 3}) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      const network::Model model = BuildClosedLoopModel(Loop(robots, seed));
+      const network::Model model = BuildClosedLoopModel(ExhaustiveLoop(robots, seed));
       for (int run = 0; run < 4; ++run) {
         World world = model.initial;
         while (!world.Quiescent()) {
@@ -158,15 +153,15 @@ void ExpectSameOutcomes(const network::Model& model, network::Reduction reductio
 // robots, from several placements; without state matching on epoch 0 of 2 robots.
 TEST(Commutation, CommutingSearchesReachEveryFinalStateOfSleepSets) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    ExpectSameOutcomes(BuildClosedLoopModel(Loop(3, seed), 0), network::Reduction::kCommutingSourceSetsStateCache, true);
-    ExpectSameOutcomes(BuildClosedLoopModel(Loop(2, seed)), network::Reduction::kCommutingSourceSetsStateCache, false);
-    ExpectSameOutcomes(BuildClosedLoopModel(Loop(2, seed), 0), network::Reduction::kCommutingSourceSets, false);
+    ExpectSameOutcomes(BuildClosedLoopModel(ExhaustiveLoop(3, seed), 0), network::Reduction::kCommutingSourceSetsStateCache, true);
+    ExpectSameOutcomes(BuildClosedLoopModel(ExhaustiveLoop(2, seed)), network::Reduction::kCommutingSourceSetsStateCache, false);
+    ExpectSameOutcomes(BuildClosedLoopModel(ExhaustiveLoop(2, seed), 0), network::Reduction::kCommutingSourceSets, false);
   }
 }
 
 // Both epochs of the shipped 3-robot loop, where the PHD exchange's commuting pairs meet.
 TEST(Commutation, CommutingSearchReachesEveryFinalStateOfTheThreeRobotLoop) {
-  ExpectSameOutcomes(BuildClosedLoopModel(Loop(3, 3)), network::Reduction::kCommutingSourceSetsStateCache, false);
+  ExpectSameOutcomes(BuildClosedLoopModel(ExhaustiveLoop(3, 3)), network::Reduction::kCommutingSourceSetsStateCache, false);
 }
 
 // ---- the persistent-set rule (RobotAgent::CommutesWithEveryPriorDelivery) ----------------
@@ -223,14 +218,14 @@ TEST(Commutation, EveryPriorDeliveryClaimCommutesAlongRandomRuns) {
 // placements.
 TEST(Commutation, PersistentSearchReachesEveryFinalStateOfSleepSets) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    ExpectSameOutcomes(BuildClosedLoopModel(Loop(2, seed)), network::Reduction::kPersistentStateCache, true);
-    ExpectSameOutcomes(BuildClosedLoopModel(Loop(3, seed), 0), network::Reduction::kPersistentStateCache, true);
+    ExpectSameOutcomes(BuildClosedLoopModel(ExhaustiveLoop(2, seed)), network::Reduction::kPersistentStateCache, true);
+    ExpectSameOutcomes(BuildClosedLoopModel(ExhaustiveLoop(3, seed), 0), network::Reduction::kPersistentStateCache, true);
   }
 }
 
 // Both epochs of the shipped 3-robot loop; the stored states of both searches are reported.
 TEST(Commutation, PersistentSearchReachesEveryFinalStateOfTheThreeRobotLoop) {
-  const network::Model model = BuildClosedLoopModel(Loop(3, 3));
+  const network::Model model = BuildClosedLoopModel(ExhaustiveLoop(3, 3));
   const Reached sleep = Reach(model, network::Reduction::kSleepSetsStateCache);
   const Reached persistent = Reach(model, network::Reduction::kPersistentStateCache);
   EXPECT_EQ(persistent.finals, sleep.finals);
@@ -251,7 +246,7 @@ TEST(Commutation, PersistentSearchReachesEveryFinalStateOfTheThreeRobotLoop) {
 // claims; by kind (start/N: a kStart with N values). Every claimed one must be among the first.
 TEST(Commutation, DISABLED_MeasurePersistentCandidates) {
   const char* robots_env = std::getenv("CUVTRACK_MEASURE_ROBOTS");
-  const network::Model model = BuildClosedLoopModel(Loop(robots_env != nullptr ? std::atoi(robots_env) : 3, 3));
+  const network::Model model = BuildClosedLoopModel(ExhaustiveLoop(robots_env != nullptr ? std::atoi(robots_env) : 3, 3));
   std::set<std::pair<std::uint64_t, std::uint64_t>> seen;
   std::vector<World> stack{model.initial};
   std::map<std::string, std::array<std::uint64_t, 3>> by_kind;  // deliveries, commuting with every enabled one, claimed

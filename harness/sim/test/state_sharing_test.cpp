@@ -18,6 +18,7 @@
 #include "harness/network/world.h"
 #include "harness/sim/closed_loop.h"
 #include "harness/sim/sim_scenario.h"
+#include "harness/sim/test/exhaustive_loop.h"
 
 namespace cuvtrack::sim {
 namespace {
@@ -25,12 +26,7 @@ namespace {
 using network::ChannelKey;
 using network::World;
 
-SimScenario Loop(int robots, std::uint64_t seed) {
-  SimScenario s = ReadSimScenario(std::string(CUVTRACK_SOURCE_DIR) + "/scenarios/robot_loop_exhaustive.json");
-  s.robots.count = robots;
-  s.seed = seed;
-  return s;
-}
+using test::ExhaustiveLoop;
 
 std::string Encoding(const World& world) {
   std::string bytes;
@@ -50,7 +46,7 @@ TEST(StateSharing, KeptCopiesNeverChangeAndDigestsFollowEveryWrite) {
   std::uint64_t compared = 0;
   for (const int robots : {2, 3}) {
     for (std::uint64_t seed = 1; seed <= 2; ++seed) {
-      const SimScenario scenario = Loop(robots, seed);
+      const SimScenario scenario = ExhaustiveLoop(robots, seed);
       const network::Model model = BuildClosedLoopModel(scenario);
       // As the search does: each step on a copy of the last world, every world kept and
       // digested, so that parts are shared between them and their digests cached.
