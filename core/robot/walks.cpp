@@ -90,15 +90,13 @@ agent::WalkMessage RobotAgent::VisitWalk(const Message& visit, const EpochOutput
   const int graph = visit.ids[1];
   const std::int64_t key = WalkKey(visit.session, origin, graph);
   const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
-  if (graph == kPreviousCells) {
-    // The frame keeps the origin's cell, the compact form, and the state encodes it.
-    const agent::DecidedRegion region{.kept = &visit.region, .meets = ExpandedCellMeets(visit.session, origin, visit.region, o.owned_cell)};
-    return walk_.OnVisit(key, visit.from, std::move(found), region, geometry, std::move(checked));
-  }
-  // Graph 1: the frame keeps q̂_o as a one-vertex polygon.
-  const Vec2 position(visit.values[0], visit.values[1]);
-  const Polygon kept = {position};
-  const agent::DecidedRegion region{.kept = &kept, .meets = FieldOfViewMeets(position, o.owned_cell)};
+  // The frame keeps the compact form, and the state encodes it: the origin's cell (graph 0), or
+  // q̂_o as a one-vertex polygon (graph 1).
+  const bool previous = graph == kPreviousCells;
+  const Polygon position = previous ? Polygon{} : Polygon{Vec2(visit.values[0], visit.values[1])};
+  const agent::DecidedRegion region = previous ? agent::DecidedRegion{.kept = &visit.region,
+                                                                      .meets = ExpandedCellMeets(visit.session, origin, visit.region, o.owned_cell)}
+                                               : agent::DecidedRegion{.kept = &position, .meets = FieldOfViewMeets(position.front(), o.owned_cell)};
   return walk_.OnVisit(key, visit.from, std::move(found), region, geometry, std::move(checked));
 }
 

@@ -41,7 +41,7 @@ class SharedPart {
   /// The value, to read. Precondition: not empty.
   [[nodiscard]] const T& operator*() const { return block_->value; }
   [[nodiscard]] const T* operator->() const { return &block_->value; }
-  /// The value, to write: copied first when another copy shares it; its encoding forgotten.
+  /// The value, to write: copied first when another copy shares it; its digest forgotten.
   /// Throws std::logic_error when empty.
   [[nodiscard]] T& mut() {
     if (!block_) throw std::logic_error("SharedPart::mut on an empty part");
