@@ -14,6 +14,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/agent/agent.h"
@@ -30,6 +31,20 @@ struct WalkMessage {
   /// Robots visited that did not join, ascending (WalkGeometry::skip_checked only).
   std::vector<std::int32_t> checked;
 };
+
+/// What a walk asks its robot to send, with the ids appended to a list of the caller's (the
+/// *Into calls): the set so far (ascending), then the checked robots (ascending). The same
+/// step as a WalkMessage, without building its vectors: a robot writes the ids straight into
+/// its message, and the region it passes on is its own to attach.
+struct WalkStep {
+  bool visit = true;       ///< kExgVisit when true, kExgReturn otherwise.
+  std::int32_t to = 0;     ///< Receiver.
+  std::size_t found = 0;   ///< How many of the appended ids are the set so far.
+};
+
+/// Appends the sorted, duplicate-free copy of `values` to `out`: the canonical set
+/// (ids::Canonical) without a vector of its own.
+void AppendCanonical(std::span<const std::int32_t> values, std::vector<std::int32_t>* out);
 
 /// The robot's own geometry for one graph: its cell and the neighbours a walk visits.
 struct WalkGeometry {
@@ -81,6 +96,17 @@ class ExchangeWalk {
   [[nodiscard]] std::optional<WalkMessage> OnReturn(std::int64_t key, std::int32_t from,
                                                     std::vector<std::int32_t> found, std::vector<std::int32_t> checked = {});
 
+  /// Start with a decided region, the step's ids appended to `ids` (WalkStep).
+  [[nodiscard]] std::optional<WalkStep> StartInto(std::int64_t key, DecidedRegion region, const WalkGeometry& geometry,
+                                                  std::span<const std::int32_t> seeds, std::vector<std::int32_t>* ids);
+  /// OnVisit with a decided region, the step's ids appended to `ids` (WalkStep).
+  [[nodiscard]] WalkStep OnVisitInto(std::int64_t key, std::int32_t from, std::span<const std::int32_t> found,
+                                     DecidedRegion region, const WalkGeometry& geometry,
+                                     std::span<const std::int32_t> checked, std::vector<std::int32_t>* ids);
+  /// OnReturn, the step's ids appended to `ids` (WalkStep).
+  [[nodiscard]] std::optional<WalkStep> OnReturnInto(std::int64_t key, std::int32_t from, std::span<const std::int32_t> found,
+                                                     std::span<const std::int32_t> checked, std::vector<std::int32_t>* ids);
+
   /// E(S) of this robot's own walk of `key`, once it ended.
   [[nodiscard]] std::optional<std::vector<std::int32_t>> result(std::int64_t key) const;
   /// Drops the results of walks whose key is below `key`.
@@ -106,14 +132,42 @@ class ExchangeWalk {
     std::size_t next = 0;
     std::int32_t waiting_on = messages::kNoRobot;
   };
-  std::optional<WalkMessage> Advance(std::int64_t key);
-  // OnVisit once `found` is canonical and `joins` decided.
-  WalkMessage Visit(std::int64_t key, std::int32_t from, std::vector<std::int32_t> found, bool joins, const geometry::Polygon& region,
-                    const WalkGeometry& geometry, std::vector<std::int32_t> checked);
+  using Frames = std::vector<std::pair<std::int64_t, Frame>>;
+  // Frames no walk uses, their vectors' capacity kept for the next walks: scratch, not state,
+  // so a copy of the walk starts without them.
+  struct Spares {
+    std::vector<Frame> frames;
+    Spares() = default;
+    Spares(const Spares& /*other*/) {}
+    Spares& operator=(const Spares& /*other*/) { return *this; }
+    Spares(Spares&&) noexcept = default;
+    Spares& operator=(Spares&&) noexcept = default;
+    ~Spares() = default;
+  };
+  // The frame of `key`, or frames_.end().
+  [[nodiscard]] Frames::iterator FrameOf(std::int64_t key);
+  // A frame with empty vectors (a spare one when there is one).
+  [[nodiscard]] Frame TakeFrame();
+  // Keeps `frame`'s vectors' capacity for a frame to come.
+  void KeepSpare(Frame frame);
+  // Stores `frame` as the frame of `key` (replacing one there) and returns its place.
+  Frames::iterator Store(std::int64_t key, Frame frame);
+  // Visits the next robot of the frame at `at`, or ends the frame (its result, or the return
+  // to its parent); the step's ids appended to `ids`.
+  std::optional<WalkStep> Advance(Frames::iterator at, std::vector<std::int32_t>* ids);
+  // OnVisit once `frame` holds the canonical found and the visit's checked, and `joins` is decided.
+  WalkStep Visit(std::int64_t key, std::int32_t from, Frame frame, bool joins, const geometry::Polygon& region,
+                 const WalkGeometry& geometry, std::vector<std::int32_t>* ids);
+  // A frame holding the canonical `found` and `checked` as given.
+  [[nodiscard]] Frame VisitFrame(std::span<const std::int32_t> found, std::span<const std::int32_t> checked);
+  // The WalkMessage of a step whose ids are `ids` (a visit's region is its frame's).
+  [[nodiscard]] std::optional<WalkMessage> ToMessage(std::int64_t key, const std::optional<WalkStep>& step,
+                                                     const std::vector<std::int32_t>& ids) const;
 
   std::int32_t self_;
-  std::map<std::int64_t, Frame> frames_;
+  Frames frames_;  // ascending by key
   std::map<std::int64_t, std::vector<std::int32_t>> results_;
+  Spares spares_;
 };
 
 }  // namespace cuvtrack::agent

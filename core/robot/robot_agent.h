@@ -213,10 +213,13 @@ class RobotAgent final : public agent::Agent {
   // Handles one message; returns false when it must wait for a later stage (then deferred).
   bool Handle(const messages::Message& message, agent::Outbox* out);
   bool HandleWalk(const messages::Message& message, agent::Outbox* out);
-  void SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, agent::Outbox* out);
-  // The walk's answer to a well-formed visit of a robot with cells `o`.
-  [[nodiscard]] agent::WalkMessage VisitWalk(const messages::Message& visit, const EpochOutput& o, std::vector<std::int32_t> found,
-                                             std::vector<std::int32_t> checked);
+  // Sends the walk step whose message ids are `ids` (origin, graph, a slot for |found|, then
+  // the step's found and checked), nothing when there is no step.
+  void SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkStep> step, std::vector<std::int32_t> ids,
+                agent::Outbox* out);
+  // The walk's answer to a well-formed visit of a robot with cells `o`, its ids appended to `ids`.
+  [[nodiscard]] agent::WalkStep VisitWalk(const messages::Message& visit, const EpochOutput& o, std::span<const std::int32_t> found,
+                                          std::span<const std::int32_t> checked, std::vector<std::int32_t>* ids);
   // agent::ExpandedCell of robot `origin`'s cell of `epoch`, computed once: the walk visits
   // and the customer test both need it when the bounds do not settle it.
   const geometry::Polygon& ExpandedCellOf(int epoch, std::int32_t origin, const geometry::Polygon& cell) const;

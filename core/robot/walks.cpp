@@ -2,6 +2,9 @@
 // owned cells of t − 1, graph 1 over those of t), and the compact form of S they carry.
 #include "core/robot/robot_agent.h"
 
+#include <algorithm>
+#include <span>
+
 #include <Eigen/Geometry>
 
 #include "core/agent/exchange_set.h"
@@ -25,6 +28,27 @@ std::int64_t RobotAgent::WalkKey(int epoch, std::int32_t origin, int graph) cons
   return (static_cast<std::int64_t>(epoch) << 33) | (static_cast<std::int64_t>(static_cast<std::uint32_t>(origin)) << 1) | graph;
 }
 
+namespace {
+
+// The ids of a walk message before its step's: (origin, graph, |found| to be set), with room
+// for `capacity` ids in all.
+std::vector<std::int32_t> WalkIds(std::int32_t origin, int graph, std::size_t capacity) {
+  std::vector<std::int32_t> ids;
+  ids.reserve(capacity);
+  ids.insert(ids.end(), {origin, graph, 0});
+  return ids;
+}
+
+// Appends the canonical `checked` with `self` added: what a robot that declines a walk returns.
+void AppendCheckedWith(std::span<const std::int32_t> checked, std::int32_t self, std::vector<std::int32_t>* ids) {
+  const auto first = static_cast<std::ptrdiff_t>(ids->size());
+  agent::AppendCanonical(checked, ids);
+  const auto at = std::lower_bound(ids->begin() + first, ids->end(), self);
+  if (at == ids->end() || *at != self) ids->insert(at, self);
+}
+
+}  // namespace
+
 bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
   // ids = (origin, graph, |found|, found…, checked…).
   const std::vector<std::int32_t>& ids = message.ids;
@@ -40,12 +64,15 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
   }
   const std::int32_t origin = ids[0];
   const int graph = ids[1];
-  const auto split = ids.begin() + 3 + ids[2];
-  std::vector<std::int32_t> found(ids.begin() + 3, split);
-  std::vector<std::int32_t> checked(split, ids.end());
+  const std::span<const std::int32_t> found = std::span<const std::int32_t>(ids).subspan(3, static_cast<std::size_t>(ids[2]));
+  const std::span<const std::int32_t> checked = std::span<const std::int32_t>(ids).subspan(3 + static_cast<std::size_t>(ids[2]));
   const std::int64_t key = WalkKey(epoch, origin, graph);
+  // A step's sets are those received with at most this robot added.
+  const std::size_t capacity = ids.size() + 1;
   if (message.kind == Kind::kExgReturn) {
-    SendWalk(epoch, origin, graph, walk_.OnReturn(key, message.from, std::move(found), std::move(checked)), out);
+    std::vector<std::int32_t> next = WalkIds(origin, graph, capacity);
+    const std::optional<agent::WalkStep> step = walk_.OnReturnInto(key, message.from, found, checked, &next);
+    SendWalk(epoch, origin, graph, step, std::move(next), out);
     return true;
   }
   const int cells_epoch = epoch - 1 + graph;
@@ -54,12 +81,11 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
   if (known != knowledge_.end() && !known->second->graph_ready) return false;
   // Declines to join: what the walk decides when S misses the cell.
   const auto decline = [&] {
-    checked = agent::ids::Canonical(std::move(checked));
-    agent::ids::Insert(&checked, config_.id);
-    SendWalk(epoch, origin, graph,
-             agent::WalkMessage{.visit = false, .to = message.from, .found = agent::ids::Canonical(std::move(found)), .region = {},
-                                .checked = std::move(checked)},
-             out);
+    std::vector<std::int32_t> next = WalkIds(origin, graph, capacity);
+    agent::AppendCanonical(found, &next);
+    const agent::WalkStep step{.visit = false, .to = message.from, .found = next.size() - 3};
+    AppendCheckedWith(checked, config_.id, &next);
+    SendWalk(epoch, origin, graph, step, std::move(next), out);
   };
   if (known == knowledge_.end() || !known->second->output) {
     decline();  // cells too old to be kept (or never had)
@@ -80,12 +106,14 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
     return true;
   }
   if (!walk_regions_->contains(key)) walk_regions_.mut().try_emplace(key, message.region, message.values);
-  SendWalk(epoch, origin, graph, VisitWalk(message, o, std::move(found), std::move(checked)), out);
+  std::vector<std::int32_t> next = WalkIds(origin, graph, capacity);
+  const agent::WalkStep step = VisitWalk(message, o, found, checked, &next);
+  SendWalk(epoch, origin, graph, step, std::move(next), out);
   return true;
 }
 
-agent::WalkMessage RobotAgent::VisitWalk(const Message& visit, const EpochOutput& o, std::vector<std::int32_t> found,
-                                         std::vector<std::int32_t> checked) {
+agent::WalkStep RobotAgent::VisitWalk(const Message& visit, const EpochOutput& o, std::span<const std::int32_t> found,
+                                      std::span<const std::int32_t> checked, std::vector<std::int32_t>* ids) {
   const std::int32_t origin = visit.ids[0];
   const int graph = visit.ids[1];
   const std::int64_t key = WalkKey(visit.session, origin, graph);
@@ -97,7 +125,7 @@ agent::WalkMessage RobotAgent::VisitWalk(const Message& visit, const EpochOutput
   const agent::DecidedRegion region = previous ? agent::DecidedRegion{.kept = &visit.region,
                                                                       .meets = ExpandedCellMeets(visit.session, origin, visit.region, o.owned_cell)}
                                                : agent::DecidedRegion{.kept = &position, .meets = FieldOfViewMeets(position.front(), o.owned_cell)};
-  return walk_.OnVisit(key, visit.from, std::move(found), region, geometry, std::move(checked));
+  return walk_.OnVisitInto(key, visit.from, found, region, geometry, checked, ids);
 }
 
 const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const Polygon& cell) const {
@@ -118,13 +146,10 @@ bool RobotAgent::FieldOfViewMeets(const Vec2& position, const Polygon& mine) con
   return agent::RegionMeetsCell(agent::FieldOfViewPolygon(*config_.phd, position), mine);
 }
 
-void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkMessage> step, Outbox* out) {
+void RobotAgent::SendWalk(int epoch, std::int32_t origin, int graph, std::optional<agent::WalkStep> step, std::vector<std::int32_t> ids,
+                          Outbox* out) {
   if (!step) return;
-  std::vector<std::int32_t> ids;
-  ids.reserve(3 + step->found.size() + step->checked.size());
-  ids.insert(ids.end(), {origin, graph, static_cast<std::int32_t>(step->found.size())});
-  ids.insert(ids.end(), step->found.begin(), step->found.end());
-  ids.insert(ids.end(), step->checked.begin(), step->checked.end());
+  ids[2] = static_cast<std::int32_t>(step->found);
   Message m = agent::MakeMessage(step->visit ? Kind::kExgVisit : Kind::kExgReturn, config_.id, step->to, epoch, std::move(ids));
   if (step->visit) {
     const auto& [cell, position] = walk_regions_->at(WalkKey(epoch, origin, graph));
@@ -152,13 +177,17 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
     const agent::WalkGeometry geometry{.cell = &b.owned_cell, .neighbors = b.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
     walk_regions_.mut()[WalkKey(epoch_, config_.id, graph)] = {o.owned_cell, {}};
     const agent::DecidedRegion region{.kept = &o.owned_cell, .meets = meets};
-    SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, seeds), out);
+    std::vector<std::int32_t> ids = WalkIds(config_.id, graph, 4);
+    const std::optional<agent::WalkStep> step = walk_.StartInto(WalkKey(epoch_, config_.id, graph), region, geometry, seeds, &ids);
+    SendWalk(epoch_, config_.id, graph, step, std::move(ids), out);
   } else {
     const Polygon kept = {tick_.estimate};
     const agent::DecidedRegion region{.kept = &kept, .meets = FieldOfViewMeets(tick_.estimate, o.owned_cell)};
     const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
     walk_regions_.mut()[WalkKey(epoch_, config_.id, graph)] = {{}, {tick_.estimate.x(), tick_.estimate.y()}};
-    SendWalk(epoch_, config_.id, graph, walk_.Start(WalkKey(epoch_, config_.id, graph), region, geometry, {}), out);
+    std::vector<std::int32_t> ids = WalkIds(config_.id, graph, 4);
+    const std::optional<agent::WalkStep> step = walk_.StartInto(WalkKey(epoch_, config_.id, graph), region, geometry, {}, &ids);
+    SendWalk(epoch_, config_.id, graph, step, std::move(ids), out);
   }
 }
 
