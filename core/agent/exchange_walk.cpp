@@ -182,7 +182,7 @@ ExchangeWalk::Frame ExchangeWalk::TakeFrame() {
 
 void ExchangeWalk::KeepSpare(Frame frame) {
   // A few suffice: a robot serves a few walks at once.
-  constexpr std::size_t kMaxSpares = 8;
+  constexpr std::size_t kMaxSpares = 32;
   if (spares_.frames.size() >= kMaxSpares) return;
   frame.parent = messages::kNoRobot;
   frame.walk_region.clear();

@@ -192,7 +192,7 @@ class RobotAgent final : public agent::Agent {
     bool missed_peer = false;
   };
 
-  using WalkRegions = std::map<std::int64_t, std::pair<geometry::Polygon, std::vector<double>>>;
+  using WalkRegions = internal::IdMap<std::pair<geometry::Polygon, std::vector<double>>, std::int64_t>;
   // The state bytes of one epoch's knowledge and of the walk regions (state.cpp).
   static void AppendKnowledge(const Knowledge& k, std::string* out);
   static void AppendWalkRegions(const WalkRegions& regions, std::string* out);

@@ -105,7 +105,7 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
     decline();  // S cannot meet the cell: settled without building S
     return true;
   }
-  if (!walk_regions_->contains(key)) walk_regions_.mut().try_emplace(key, message.region, message.values);
+  if (!walk_regions_->contains(key)) walk_regions_.mut().emplace(key, std::pair(message.region, message.values));
   std::vector<std::int32_t> next = WalkIds(origin, graph, capacity);
   const agent::WalkStep step = VisitWalk(message, o, found, checked, &next);
   SendWalk(epoch, origin, graph, step, std::move(next), out);
@@ -175,7 +175,7 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
       }
     }
     const agent::WalkGeometry geometry{.cell = &b.owned_cell, .neighbors = b.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
-    walk_regions_.mut()[WalkKey(epoch_, config_.id, graph)] = {o.owned_cell, {}};
+    walk_regions_.mut().insert_or_assign(WalkKey(epoch_, config_.id, graph), std::pair(o.owned_cell, std::vector<double>{}));
     const agent::DecidedRegion region{.kept = &o.owned_cell, .meets = meets};
     std::vector<std::int32_t> ids = WalkIds(config_.id, graph, 4);
     const std::optional<agent::WalkStep> step = walk_.StartInto(WalkKey(epoch_, config_.id, graph), region, geometry, seeds, &ids);
@@ -184,7 +184,7 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
     const Polygon kept = {tick_.estimate};
     const agent::DecidedRegion region{.kept = &kept, .meets = FieldOfViewMeets(tick_.estimate, o.owned_cell)};
     const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
-    walk_regions_.mut()[WalkKey(epoch_, config_.id, graph)] = {{}, {tick_.estimate.x(), tick_.estimate.y()}};
+    walk_regions_.mut().insert_or_assign(WalkKey(epoch_, config_.id, graph), std::pair(Polygon{}, std::vector<double>{tick_.estimate.x(), tick_.estimate.y()}));
     std::vector<std::int32_t> ids = WalkIds(config_.id, graph, 4);
     const std::optional<agent::WalkStep> step = walk_.StartInto(WalkKey(epoch_, config_.id, graph), region, geometry, {}, &ids);
     SendWalk(epoch_, config_.id, graph, step, std::move(ids), out);

@@ -87,5 +87,22 @@ TEST(IdMap, InsertAbsentKeepsTheTargetsValues) {
   }
 }
 
+// A walk's key is 64 bits wide: keys above 2^32 stay apart, and erasing a prefix (the walks of
+// an epoch gone) keeps the later keys in ascending order.
+TEST(IdMap, Int64KeysStayApartAndErasePrefixes) {
+  IdMap<int, std::int64_t> flat;
+  const std::int64_t high = std::int64_t{1} << 33;
+  EXPECT_TRUE(flat.emplace(high + 1, 1).second);
+  EXPECT_TRUE(flat.emplace(1, 2).second);
+  EXPECT_TRUE(flat.emplace(high, 3).second);
+  EXPECT_FALSE(flat.emplace(high, 4).second);
+  EXPECT_EQ(flat.at(high), 3);
+  EXPECT_EQ(flat.at(1), 2);
+  flat.erase(flat.begin(), flat.lower_bound(high));
+  const std::vector<std::pair<std::int64_t, int>> left(flat.begin(), flat.end());
+  EXPECT_EQ(left, (std::vector<std::pair<std::int64_t, int>>{{high, 3}, {high + 1, 1}}));
+  EXPECT_THROW((void)flat.at(1), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace cuvtrack::robot::internal
