@@ -109,6 +109,8 @@ class ExchangeWalk {
 
   /// E(S) of this robot's own walk of `key`, once it ended.
   [[nodiscard]] std::optional<std::vector<std::int32_t>> result(std::int64_t key) const;
+  /// True when this robot's own walk of `key` ended (result(key) is set), without copying E(S).
+  [[nodiscard]] bool ended(std::int64_t key) const { return results_.contains(key); }
   /// Drops the results of walks whose key is below `key`.
   void ForgetResultsBefore(std::int64_t key);
   /// Abandons the walks in progress whose key is below `key` (their epoch ended degraded):

@@ -280,7 +280,7 @@ void RobotAgent::Advance(Outbox* out) {
         }
         break;
       case Stage::kWalks:
-        if (walk_.result(WalkKey(epoch_, config_.id, kPreviousCells)) && walk_.result(WalkKey(epoch_, config_.id, kCurrentCells))) {
+        if (walk_.ended(WalkKey(epoch_, config_.id, kPreviousCells)) && walk_.ended(WalkKey(epoch_, config_.id, kCurrentCells))) {
           StartPhdStep(out);
           stage_ = Stage::kPhd;
         }

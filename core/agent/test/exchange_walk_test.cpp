@@ -146,5 +146,84 @@ TEST(ExchangeWalk, ADecidedRegionWalksAsTheRegionItselfAndEncodesTheKeptForm) {
   EXPECT_THROW((void)ExchangeWalk(1).OnVisit(kKey, 0, {0}, decided(1), own), std::invalid_argument);
 }
 
+TEST(ExchangeWalk, AppendCanonicalAppendsTheSortedDistinctIds) {
+  std::vector<std::int32_t> out = {9, 7};
+  AppendCanonical(std::vector<std::int32_t>{5, 2, 5, 3}, &out);
+  EXPECT_EQ(out, (std::vector<std::int32_t>{9, 7, 2, 3, 5}));
+  AppendCanonical(std::vector<std::int32_t>{1, 4}, &out);
+  EXPECT_EQ(out, (std::vector<std::int32_t>{9, 7, 2, 3, 5, 1, 4}));
+  AppendCanonical(std::vector<std::int32_t>{}, &out);
+  EXPECT_EQ(out.size(), 7u);
+}
+
+// The steps a robot writes into its message's ids (the *Into calls) are the WalkMessages'
+// steps, and the states match after every step, also when frames of earlier walks are reused
+// (walk after walk on the same robots) and the sets arrive out of order.
+TEST(ExchangeWalk, StepsWrittenIntoIdsAreTheMessagesSteps) {
+  constexpr int kRobots = 5;
+  std::vector<Polygon> cells;
+  std::vector<std::vector<std::int32_t>> neighbors(kRobots);
+  std::vector<ExchangeWalk> reused;
+  for (std::int32_t k = 0; k < kRobots; ++k) {
+    cells.push_back(Box(k, k + 1));
+    reused.emplace_back(k);
+    for (std::int32_t j = kRobots - 1; j >= 0; --j) {
+      if (j != k) neighbors[static_cast<std::size_t>(k)].push_back(j);
+    }
+  }
+  const auto geometry = [&](std::int32_t k) {
+    const auto i = static_cast<std::size_t>(k);
+    return WalkGeometry{.cell = &cells[i], .neighbors = neighbors[i], .walk_own_cell = false, .skip_checked = true};
+  };
+  const std::vector<Polygon> regions = {{Vec2(0.1, 0), Vec2(2.9, 0), Vec2(2.9, 1), Vec2(0.1, 1)},
+                                        {Vec2(1.5, 0), Vec2(4.5, 0), Vec2(4.5, 1), Vec2(1.5, 1)}};
+  for (std::int64_t key = 0; key < 2; ++key) {
+    const Polygon& region = regions[static_cast<std::size_t>(key)];
+    const auto decided = [&](std::int32_t k) {
+      return DecidedRegion{.kept = &region, .meets = RegionMeetsCell(region, cells[static_cast<std::size_t>(k)])};
+    };
+    std::vector<ExchangeWalk> fresh;
+    for (std::int32_t k = 0; k < kRobots; ++k) fresh.emplace_back(k);
+    std::vector<std::int32_t> ids;
+    std::optional<WalkStep> step = reused[0].StartInto(key, decided(0), geometry(0), {}, &ids);
+    std::optional<WalkMessage> message = fresh[0].Start(key, decided(0), geometry(0), {});
+    std::int32_t from = 0;
+    int steps = 0;
+    while (message) {
+      ASSERT_TRUE(step.has_value());
+      ASSERT_EQ(step->visit, message->visit);
+      ASSERT_EQ(step->to, message->to);
+      const auto split = ids.begin() + static_cast<std::ptrdiff_t>(step->found);
+      ASSERT_EQ(std::vector<std::int32_t>(ids.begin(), split), message->found);
+      ASSERT_EQ(std::vector<std::int32_t>(split, ids.end()), message->checked);
+      const std::int32_t to = message->to;
+      // Sets arrive reversed: the receiver sorts them.
+      std::vector<std::int32_t> found(message->found.rbegin(), message->found.rend());
+      std::vector<std::int32_t> checked(message->checked.rbegin(), message->checked.rend());
+      std::vector<std::int32_t> next;
+      if (message->visit) {
+        step = reused[static_cast<std::size_t>(to)].OnVisitInto(key, from, found, decided(to), geometry(to), checked, &next);
+        message = fresh[static_cast<std::size_t>(to)].OnVisit(key, from, found, decided(to), geometry(to), checked);
+      } else {
+        step = reused[static_cast<std::size_t>(to)].OnReturnInto(key, from, found, checked, &next);
+        message = fresh[static_cast<std::size_t>(to)].OnReturn(key, from, found, checked);
+      }
+      ids = std::move(next);
+      from = to;
+      ++steps;
+      std::string a, b;
+      reused[static_cast<std::size_t>(to)].AppendState(&a);
+      fresh[static_cast<std::size_t>(to)].AppendState(&b);
+      // Only the origin holds more than a fresh robot: the first walk's result.
+      if (key == 0 || to != 0) EXPECT_EQ(a, b) << "walk " << key << " step " << steps;
+    }
+    EXPECT_FALSE(step.has_value());
+    EXPECT_GT(steps, 2);
+    EXPECT_EQ(reused[0].result(key), fresh[0].result(key));
+    EXPECT_TRUE(reused[0].ended(key));
+    for (const ExchangeWalk& walk : reused) EXPECT_TRUE(walk.idle());
+  }
+}
+
 }  // namespace
 }  // namespace cuvtrack::agent
