@@ -39,12 +39,17 @@ std::vector<std::int32_t> WalkIds(std::int32_t origin, int graph, std::size_t ca
   return ids;
 }
 
-// Appends the canonical `checked` with `self` added: what a robot that declines a walk returns.
-void AppendCheckedWith(std::span<const std::int32_t> checked, std::int32_t self, std::vector<std::int32_t>* ids) {
+// A robot's return when it declines a walk, its ids in `ids` (WalkIds): the set so far as
+// received (canonical), then the canonical checked robots with `self` added.
+agent::WalkStep Declined(std::int32_t to, std::span<const std::int32_t> found, std::span<const std::int32_t> checked, std::int32_t self,
+                         std::vector<std::int32_t>* ids) {
+  agent::AppendCanonical(found, ids);
   const auto first = static_cast<std::ptrdiff_t>(ids->size());
+  const agent::WalkStep step{.visit = false, .to = to, .found = ids->size() - 3};
   agent::AppendCanonical(checked, ids);
   const auto at = std::lower_bound(ids->begin() + first, ids->end(), self);
   if (at == ids->end() || *at != self) ids->insert(at, self);
+  return step;
 }
 
 }  // namespace
@@ -64,8 +69,8 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
   }
   const std::int32_t origin = ids[0];
   const int graph = ids[1];
-  const std::span<const std::int32_t> found = std::span<const std::int32_t>(ids).subspan(3, static_cast<std::size_t>(ids[2]));
-  const std::span<const std::int32_t> checked = std::span<const std::int32_t>(ids).subspan(3 + static_cast<std::size_t>(ids[2]));
+  const auto found = std::span<const std::int32_t>(ids).subspan(3, static_cast<std::size_t>(ids[2]));
+  const auto checked = std::span<const std::int32_t>(ids).subspan(3 + found.size());
   const std::int64_t key = WalkKey(epoch, origin, graph);
   // A step's sets are those received with at most this robot added.
   const std::size_t capacity = ids.size() + 1;
@@ -82,9 +87,7 @@ bool RobotAgent::HandleWalk(const Message& message, Outbox* out) {
   // Declines to join: what the walk decides when S misses the cell.
   const auto decline = [&] {
     std::vector<std::int32_t> next = WalkIds(origin, graph, capacity);
-    agent::AppendCanonical(found, &next);
-    const agent::WalkStep step{.visit = false, .to = message.from, .found = next.size() - 3};
-    AppendCheckedWith(checked, config_.id, &next);
+    const agent::WalkStep step = Declined(message.from, found, checked, config_.id, &next);
     SendWalk(epoch, origin, graph, step, std::move(next), out);
   };
   if (known == knowledge_.end() || !known->second->output) {

@@ -159,22 +159,31 @@ TEST(ExchangeWalk, AppendCanonicalAppendsTheSortedDistinctIds) {
 // The steps a robot writes into its message's ids (the *Into calls) are the WalkMessages'
 // steps, and the states match after every step, also when frames of earlier walks are reused
 // (walk after walk on the same robots) and the sets arrive out of order.
-TEST(ExchangeWalk, StepsWrittenIntoIdsAreTheMessagesSteps) {
-  constexpr int kRobots = 5;
+// Robots 0..n−1 with cells [k, k+1] × [0, 1], each listing all the others, highest first.
+struct Row {
   std::vector<Polygon> cells;
-  std::vector<std::vector<std::int32_t>> neighbors(kRobots);
-  std::vector<ExchangeWalk> reused;
-  for (std::int32_t k = 0; k < kRobots; ++k) {
-    cells.push_back(Box(k, k + 1));
-    reused.emplace_back(k);
-    for (std::int32_t j = kRobots - 1; j >= 0; --j) {
-      if (j != k) neighbors[static_cast<std::size_t>(k)].push_back(j);
+  std::vector<std::vector<std::int32_t>> neighbors;
+  explicit Row(int n) : neighbors(static_cast<std::size_t>(n)) {
+    for (std::int32_t k = 0; k < n; ++k) {
+      cells.push_back(Box(k, k + 1));
+      for (std::int32_t j = n - 1; j >= 0; --j) {
+        if (j != k) neighbors[static_cast<std::size_t>(k)].push_back(j);
+      }
     }
   }
-  const auto geometry = [&](std::int32_t k) {
+  [[nodiscard]] WalkGeometry geometry(std::int32_t k) const {
     const auto i = static_cast<std::size_t>(k);
     return WalkGeometry{.cell = &cells[i], .neighbors = neighbors[i], .walk_own_cell = false, .skip_checked = true};
-  };
+  }
+};
+
+TEST(ExchangeWalk, StepsWrittenIntoIdsAreTheMessagesSteps) {
+  constexpr int kRobots = 5;
+  const Row row(kRobots);
+  const auto& cells = row.cells;
+  const auto geometry = [&](std::int32_t k) { return row.geometry(k); };
+  std::vector<ExchangeWalk> reused;
+  for (std::int32_t k = 0; k < kRobots; ++k) reused.emplace_back(k);
   const std::vector<Polygon> regions = {{Vec2(0.1, 0), Vec2(2.9, 0), Vec2(2.9, 1), Vec2(0.1, 1)},
                                         {Vec2(1.5, 0), Vec2(4.5, 0), Vec2(4.5, 1), Vec2(1.5, 1)}};
   for (std::int64_t key = 0; key < 2; ++key) {
