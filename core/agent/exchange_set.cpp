@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -140,7 +141,7 @@ bool InsideEveryEdgeLine(const geometry::Polygon& polygon, const geometry::Vec2&
 
 /// The bounding box of `polygon` grown by `g`: a point outside it is more than g from every
 /// point of the polygon (by one coordinate alone).
-Eigen::AlignedBox2d BoxGrownBy(const geometry::Polygon& polygon, double g) {
+Eigen::AlignedBox2d BoxGrownBy(std::span<const geometry::Vec2> polygon, double g) {
   Eigen::AlignedBox2d box;
   for (const geometry::Vec2& v : polygon) box.extend(v);
   return Eigen::AlignedBox2d(box.min() - geometry::Vec2(g, g), box.max() + geometry::Vec2(g, g));
@@ -152,7 +153,7 @@ Eigen::AlignedBox2d BoxGrownBy(const geometry::Polygon& polygon, double g) {
 /// other polygon's box grown by h + 10⁻⁶ (h + scale) (scale ≥ every |coordinate|) is skipped:
 /// it is that far from each of its edges, and the rounding of WithinOfSegment (relative 10⁻¹⁵
 /// of the squared lengths) is far below that margin, so it finds no hit there either.
-bool NearPointOfCell(const geometry::Polygon& polygon, const geometry::Polygon& cell, double h, double slack, double scale) {
+bool NearPointOfCell(std::span<const geometry::Vec2> polygon, const geometry::Polygon& cell, double h, double slack, double scale) {
   const double reach = h + 1e-6 * (h + scale);
   const std::size_t m = cell.size();
   const Eigen::AlignedBox2d near_cell = BoxGrownBy(cell, reach);
@@ -176,7 +177,7 @@ bool NearPointOfCell(const geometry::Polygon& polygon, const geometry::Polygon& 
 }
 
 /// An edge of `cell` has every point of `points` more than `gap` beyond its line.
-bool EdgeSeparatesBy(const geometry::Polygon& cell, const geometry::Polygon& points, double gap) {
+bool EdgeSeparatesBy(const geometry::Polygon& cell, std::span<const geometry::Vec2> points, double gap) {
   const std::size_t n = cell.size();
   for (std::size_t k = 0; k < n; ++k) {
     const geometry::Vec2& u = cell[k];
@@ -197,7 +198,7 @@ bool EdgeSeparatesBy(const geometry::Polygon& cell, const geometry::Polygon& poi
   return false;
 }
 
-double LargestCoordinate(const geometry::Polygon& a, const geometry::Polygon& b) {
+double LargestCoordinate(std::span<const geometry::Vec2> a, std::span<const geometry::Vec2> b) {
   double m = 0.0;
   for (const geometry::Vec2& v : a) m = std::max({m, std::abs(v.x()), std::abs(v.y())});
   for (const geometry::Vec2& v : b) m = std::max({m, std::abs(v.x()), std::abs(v.y())});
@@ -210,7 +211,7 @@ namespace {
 
 // The bounds of ExpandedPolygonMeetsIfClear for a convex region that holds the disc of radius
 // `apothem` around every one of `points` and lies within `circumradius` of them.
-std::optional<bool> MeetsIfClear(const geometry::Polygon& points, double apothem, double circumradius, const geometry::Polygon& cell) {
+std::optional<bool> MeetsIfClear(std::span<const geometry::Vec2> points, double apothem, double circumradius, const geometry::Polygon& cell) {
   if (points.empty() || cell.empty()) return false;  // the region is empty with `points`
   const double scale = 1.0 + LargestCoordinate(points, cell);
   if (!std::isfinite(scale) || cell.size() < 3 || !(apothem >= 1e-6 * scale) || !std::isfinite(circumradius)) return std::nullopt;
@@ -231,7 +232,8 @@ std::optional<bool> ExpandedPolygonMeetsIfClear(const geometry::Polygon& polygon
 
 std::optional<bool> DiscPolygonMeetsIfClear(const geometry::Vec2& center, double radius, int sides, const geometry::Polygon& cell) {
   if (sides < 3 || !std::isfinite(radius)) return std::nullopt;
-  return MeetsIfClear({center}, radius, radius / std::cos(std::numbers::pi / sides), cell);
+  // The centre as a one-point span: no one-vertex polygon to allocate.
+  return MeetsIfClear(std::span<const geometry::Vec2>(&center, 1), radius, radius / std::cos(std::numbers::pi / sides), cell);
 }
 
 bool CellsOverlap(const geometry::Polygon& a, const geometry::Polygon& b, double environment_diameter) {
