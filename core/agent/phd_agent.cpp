@@ -26,31 +26,77 @@ std::optional<std::size_t> Find(std::span<const std::int32_t> ids, std::int32_t 
   return static_cast<std::size_t>(it - ids.begin());
 }
 
-// Particles of `cell` whose position no lower overlap cell contains (the lowest-id holder).
-std::vector<std::int32_t> Designate(const phd::ParticleGrid& grid, std::span<const std::int32_t> ids,
-                                    std::span<const geometry::Polygon> lower_cells) {
+// Calls f(k, column, row) for each of the ascending ids id_at(0 … count − 1), the row found
+// once per row the ids enter (no division per id). An id < 0 gets a column or row < 0.
+template <class IdAt, class F>
+void ForEachCell(int columns, std::size_t count, IdAt id_at, F f) {
+  int row = 0;
+  std::int64_t row_start = 0;
+  std::int64_t row_end = 0;  // the ids of `row` are [row_start, row_end)
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::int64_t id = id_at(k);
+    if (id < row_start || id >= row_end) {
+      row = static_cast<int>(id / columns);
+      row_start = std::int64_t{row} * columns;
+      row_end = row_start + columns;
+    }
+    f(k, static_cast<int>(id - row_start), row);
+  }
+}
+
+void ForEachCell(int columns, std::span<const std::int32_t> ids, const auto& f) {
+  ForEachCell(columns, ids.size(), [ids](std::size_t k) { return ids[k]; }, f);
+}
+
+bool InWindow(const phd::GridWindow& window, int column, int row) {
+  return column >= window.column0 && column < window.column0 + window.width && row >= window.row0 && row < window.row0 + window.height;
+}
+
+// The first and last rows of `cell` with particles; nullopt when it has none.
+std::optional<std::pair<int, int>> FilledRows(const RowSpans& cell) {
+  std::optional<std::pair<int, int>> rows;
+  for (std::size_t k = 0; k < cell.spans.size(); ++k) {
+    if (cell.spans[k].first > cell.spans[k].second) continue;
+    const int row = cell.first_row + static_cast<int>(k);
+    rows = std::pair<int, int>{rows ? rows->first : row, row};
+  }
+  return rows;
+}
+
+// Appends row_start + c for the columns first ≤ c ≤ last that no run of *covered holds,
+// ascending (the runs sorted in place).
+void AppendUncovered(int row_start, int first, int last, std::vector<std::pair<int, int>>* covered, std::vector<std::int32_t>* out) {
+  std::sort(covered->begin(), covered->end());
+  int column = first;
+  for (const auto& [lo, hi] : *covered) {
+    for (; column <= last && column < lo; ++column) out->push_back(row_start + column);
+    column = std::max(column, hi + 1);
+  }
+  for (; column <= last; ++column) out->push_back(row_start + column);
+}
+
+// The particles of `cell` whose position no lower overlap cell contains (the lowest-id holder),
+// ascending: each row's run of columns minus the lower cells' runs on that row.
+std::vector<std::int32_t> Designate(const phd::ParticleGrid& grid, const RowSpans& cell, std::span<const geometry::Polygon> lower_cells) {
+  std::vector<std::int32_t> designated;
+  const std::optional<std::pair<int, int>> rows = FilledRows(cell);
+  if (!rows) return designated;
   std::vector<RowSpans> spans;
   spans.reserve(lower_cells.size());
-  // Only the rows of `ids` are asked about.
-  const int row_lo = ids.empty() ? 0 : grid.Row(ids.front());
-  const int row_hi = ids.empty() ? -1 : grid.Row(ids.back());
-  for (const geometry::Polygon& cell : lower_cells) spans.push_back(ComputeRowSpans(grid, cell, row_lo, row_hi));
-  std::vector<std::int32_t> designated;
-  designated.reserve(ids.size());
-  // The row of each id, found once per row the ascending ids enter (no division per id).
-  int row = 0;
-  int row_start = 0;
-  int row_end = 0;  // the ids of `row` are [row_start, row_end)
-  for (const std::int32_t id : ids) {
-    if (id < row_start || id >= row_end) {
-      row = grid.Row(id);
-      row_start = grid.Id(0, row);
-      row_end = row_start + grid.columns();
+  // Only the rows of the cell are asked about.
+  for (const geometry::Polygon& lower : lower_cells) spans.push_back(ComputeRowSpans(grid, lower, rows->first, rows->second));
+  std::vector<std::pair<int, int>> covered;  // the lower cells' runs on one row
+  for (std::size_t k = 0; k < cell.spans.size(); ++k) {
+    const auto [first, last] = cell.spans[k];
+    const int row = cell.first_row + static_cast<int>(k);
+    covered.clear();
+    for (const RowSpans& s : spans) {
+      const int j = row - s.first_row;
+      if (j < 0 || j >= static_cast<int>(s.spans.size())) continue;
+      const auto run = s.spans[static_cast<std::size_t>(j)];
+      if (run.first <= run.second && run.first <= last && run.second >= first) covered.push_back(run);
     }
-    const int column = id - row_start;
-    if (std::none_of(spans.begin(), spans.end(), [&](const RowSpans& s) { return s.Holds(column, row); })) {
-      designated.push_back(id);
-    }
+    AppendUncovered(grid.Id(0, row), first, last, &covered, &designated);
   }
   return designated;
 }
@@ -65,17 +111,18 @@ std::vector<phd::ExactSum> HeldPartialSums(const PhdContext& context, const phd:
   thread_local std::vector<geometry::Vec2> fov_positions;
   thread_local std::vector<geometry::Vec2> positions;
   thread_local std::vector<char> summed;  // designated: its ψ goes into the partial sums
-  phd::FieldOfViewIds(context.grid, context.sensor, scan, &fov, &fov_positions);
+  // Only the part of F_s in the window of the held ids.
+  phd::FieldOfViewIds(context.grid, context.sensor, scan, index.window, &fov, &fov_positions);
   held->clear();
   positions.clear();
   summed.clear();
-  for (std::size_t f = 0; f < fov.size(); ++f) {
-    const std::int32_t code = index.At(fov[f]);
-    if (code < 0) continue;
+  ForEachCell(context.grid.columns(), fov, [&](std::size_t f, int column, int row) {
+    const std::int32_t code = index.At(column, row);
+    if (code < 0) return;
     held->push_back(static_cast<std::size_t>(code >> 1));
     positions.push_back(fov_positions[f]);
     summed.push_back(static_cast<char>(code & 1));
-  }
+  });
   context.sensor.DetectionsAndPsi(positions, scan.position, scan.measurements, pd, psi);
   const std::size_t nz = scan.measurements.size();
   std::vector<phd::ExactSum> sums(nz);
@@ -87,42 +134,52 @@ std::vector<phd::ExactSum> HeldPartialSums(const PhdContext& context, const phd:
   return sums;
 }
 
-// The grid box that holds every in-grid kernel source of the sorted, non-empty `ids`: their
-// rows and columns widened by the kernel radius r (|dx|, |dy| ≤ r), clipped to the grid. Its
-// slots run row-major, so ascending slots are ascending ids. Its size is the cell's extent,
-// not a band of whole grid rows (which grew with the grid's width, i.e. the team).
-struct SourceBox {
-  SourceBox(const phd::ParticleGrid& grid, std::span<const std::int32_t> ids, int r) : columns(grid.columns()) {
-    int lo = grid.Column(ids.front()), hi = lo;
-    for (const std::int32_t id : ids) {
-      lo = std::min(lo, grid.Column(id));
-      hi = std::max(hi, grid.Column(id));
+// Sorts the replies' (id, weight) pairs by id, stably (the earlier copy of an id first): each
+// reply is ascending, so its run is merged into the runs before it.
+void MergeReplies(std::vector<std::pair<std::int32_t, double>>* gathered) {
+  thread_local std::vector<std::pair<std::int32_t, double>> merged;
+  std::vector<std::pair<std::int32_t, double>>& g = *gathered;
+  const auto by_id = [](const auto& a, const auto& b) { return a.first < b.first; };
+  std::size_t sorted = 0;  // g[0, sorted) is sorted
+  while (sorted < g.size()) {
+    std::size_t end = sorted + 1;  // the next ascending run is [sorted, end)
+    while (end < g.size() && g[end - 1].first < g[end].first) ++end;
+    if (sorted > 0 && g[sorted].first < g[sorted - 1].first) {
+      merged.clear();
+      std::merge(g.begin(), g.begin() + static_cast<std::ptrdiff_t>(sorted), g.begin() + static_cast<std::ptrdiff_t>(sorted),
+                 g.begin() + static_cast<std::ptrdiff_t>(end), std::back_inserter(merged), by_id);
+      std::copy(merged.begin(), merged.end(), g.begin());
     }
-    column0 = std::max(0, lo - r);
-    width = std::min(grid.columns() - 1, hi + r) - column0 + 1;
-    row0 = std::max(0, grid.Row(ids.front()) - r);
-    height = std::min(grid.rows() - 1, grid.Row(ids.back()) + r) - row0 + 1;
+    sorted = end;
   }
-  [[nodiscard]] std::size_t size() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
-  [[nodiscard]] bool Holds(std::int32_t id) const {
-    const int column = id % columns - column0, row = id / columns - row0;
-    return id >= 0 && column >= 0 && column < width && row >= 0 && row < height;
-  }
-  // The slot of an id the box holds.
-  [[nodiscard]] std::size_t Slot(std::int32_t id) const {
-    return static_cast<std::size_t>((id / columns - row0) * width + (id % columns - column0));
-  }
-  [[nodiscard]] std::int32_t IdAt(std::size_t slot) const {
-    const int k = static_cast<int>(slot);
-    return (row0 + k / width) * columns + column0 + k % width;
-  }
-  int columns, column0 = 0, row0 = 0, width = 0, height = 0;
-};
+}
 
-// Marks needed[box.Slot(s)] for every in-grid source s of the kernel around the particles of
-// `cell` (column c − dx, row j − dy), a row's run of columns at a time (consecutive slots).
-void MarkSources(const phd::ParticleGrid& grid, std::span<const phd::KernelOffset> kernel, const RowSpans& cell, const SourceBox& box,
-                 std::vector<char>* needed) {
+// The grid window that holds every in-grid kernel source of `cell` (with particles): its rows
+// and columns widened by the kernel radius r (|dx|, |dy| ≤ r), clipped to the grid. Its size is
+// the cell's extent, not a band of whole grid rows (which grew with the grid's width, i.e. the
+// team).
+phd::GridWindow SourceWindow(int columns, int rows, const RowSpans& cell, int r) {
+  const std::optional<std::pair<int, int>> filled = FilledRows(cell);
+  if (!filled) return {};
+  int lo = std::numeric_limits<int>::max();
+  int hi = std::numeric_limits<int>::min();
+  for (const auto& [first, last] : cell.spans) {
+    if (first > last) continue;
+    lo = std::min(lo, first);
+    hi = std::max(hi, last);
+  }
+  phd::GridWindow window;
+  window.column0 = std::max(0, lo - r);
+  window.width = std::min(columns - 1, hi + r) - window.column0 + 1;
+  window.row0 = std::max(0, filled->first - r);
+  window.height = std::min(rows - 1, filled->second + r) - window.row0 + 1;
+  return window;
+}
+
+// Marks needed[slot] for every in-grid source s of the kernel around the particles of `cell`
+// (column c − dx, row j − dy), a row's run of columns at a time (consecutive slots).
+void MarkSources(const phd::ParticleGrid& grid, std::span<const phd::KernelOffset> kernel, const RowSpans& cell,
+                 const phd::GridWindow& window, std::vector<char>* needed) {
   for (std::size_t k = 0; k < cell.spans.size(); ++k) {
     const auto [first, last] = cell.spans[k];
     if (first > last) continue;
@@ -132,15 +189,15 @@ void MarkSources(const phd::ParticleGrid& grid, std::span<const phd::KernelOffse
       if (source_row < 0 || source_row >= grid.rows()) continue;
       const int from = std::max(first - o.dx, 0);
       const int to = std::min(last - o.dx, grid.columns() - 1);
-      // Columns from … to of one row: consecutive ids.
-      if (from <= to) std::memset(needed->data() + box.Slot(grid.Id(from, source_row)), 1, static_cast<std::size_t>(to - from + 1));
+      // Columns from … to of one row: consecutive slots.
+      if (from <= to) std::memset(needed->data() + window.Slot(from, source_row), 1, static_cast<std::size_t>(to - from + 1));
     }
   }
 }
 
-// Appends box.IdAt(k) for every marks[k] ≠ 0, ascending; runs of unmarked bytes are skipped
-// eight at a time.
-void AppendMarked(const std::vector<char>& marks, const SourceBox& box, std::vector<std::int32_t>* out) {
+// Appends the grid id of every slot k with marks[k] ≠ 0, ascending; runs of unmarked bytes are
+// skipped eight at a time.
+void AppendMarked(const std::vector<char>& marks, const phd::GridWindow& window, int columns, std::vector<std::int32_t>* out) {
   const std::size_t n = marks.size();
   std::size_t k = 0;
   while (k < n) {
@@ -152,13 +209,12 @@ void AppendMarked(const std::vector<char>& marks, const SourceBox& box, std::vec
         continue;
       }
     }
-    if (marks[k] != 0) out->push_back(box.IdAt(k));
+    if (marks[k] != 0) {
+      const int slot = static_cast<int>(k);
+      out->push_back((window.row0 + slot / window.width) * columns + window.column0 + slot % window.width);
+    }
     ++k;
   }
-}
-
-std::vector<std::int32_t> IdsIn(const phd::ParticleGrid& grid, const geometry::Polygon& polygon) {
-  return CellIds(grid, polygon);
 }
 
 void WriteIds(messages::ByteWriter& w, std::span<const std::int32_t> ids) { w.I32List(ids); }
@@ -183,16 +239,23 @@ void WriteSums(messages::ByteWriter& w, std::span<const phd::ExactSum> sums) {
 
 }  // namespace
 
-HeldIndex HeldIndex::Of(std::span<const std::int32_t> ids, std::span<const std::int32_t> designated) {
+HeldIndex HeldIndex::Of(int columns, const RowSpans& cell, std::span<const std::int32_t> designated) {
   HeldIndex index;
-  if (ids.empty()) return index;
-  index.lo = ids.front();
-  index.code.assign(static_cast<std::size_t>(ids.back() - ids.front() + 1), -1);
-  for (std::size_t k = 0; k < ids.size(); ++k) index.code[static_cast<std::size_t>(ids[k] - index.lo)] = static_cast<std::int32_t>(2 * k);
-  for (const std::int32_t id : designated) {
-    std::int32_t& code = index.code[static_cast<std::size_t>(id - index.lo)];
-    if (code >= 0) code |= 1;  // designated ⊆ ids
+  index.columns = columns;
+  // The window of the cell's particles: SourceWindow without widening.
+  index.window = SourceWindow(columns, std::numeric_limits<int>::max(), cell, 0);
+  index.code.assign(index.window.size(), -1);
+  std::int32_t code = 0;  // 2k for the k-th id
+  for (std::size_t j = 0; j < cell.spans.size(); ++j) {
+    const auto [first, last] = cell.spans[j];
+    const int row = cell.first_row + static_cast<int>(j);
+    for (int column = first; column <= last; ++column, code += 2) index.code[index.window.Slot(column, row)] = code;
   }
+  ForEachCell(columns, designated, [&](std::size_t, int column, int row) {
+    if (!InWindow(index.window, column, row)) return;
+    std::int32_t& c = index.code[index.window.Slot(column, row)];
+    if (c >= 0) c |= 1;  // designated ⊆ ids
+  });
   return index;
 }
 
@@ -214,10 +277,11 @@ PhdAgent::PhdAgent(PhdAgentConfig config)
   first_plan_epoch_ = first_epoch_;
   epoch_ = first_epoch_ - 1;
   Particles& p = store_.mut();
-  p.ids = IdsIn(context_->grid, config.initial_cell);
+  const RowSpans cell = ComputeRowSpans(context_->grid, config.initial_cell);
+  p.ids = SpanIds(context_->grid, cell);
   p.weights.assign(p.ids.size(), context_->params.initial_weight);
-  p.designated = Designate(context_->grid, p.ids, config.initial_lower_overlap_cells);
-  p.Reindex();
+  p.designated = Designate(context_->grid, cell, config.initial_lower_overlap_cells);
+  p.Reindex(context_->grid.columns(), cell);
   snapshots_[first_epoch_ - 1] = Snapshot{store_, {}};
   for (const PhdStepPlan& plan : *config.steps) AppendStep(plan);
 }
@@ -277,20 +341,20 @@ void PhdAgent::StartEpoch(Outbox* out) {
     Send(out, std::move(m));
   }
   const phd::ParticleGrid& grid = context_->grid;
-  const RowSpans cell = ComputeRowSpans(grid, plan.cell);
-  cell_ids_ = SpanIds(grid, cell);
+  cell_spans_ = ComputeRowSpans(grid, plan.cell);
+  cell_ids_ = SpanIds(grid, cell_spans_);
   // N_r: every in-grid source of the kernel around P_r^t; T = N_r minus what r holds. Marks
-  // live in the grid box that can hold sources (SourceBox).
+  // live in the grid window that can hold sources (SourceWindow).
   requested_.clear();
+  source_window_ = SourceWindow(grid.columns(), grid.rows(), cell_spans_, context_->target.kernel_radius_cells());
   if (!cell_ids_.empty()) {
-    const SourceBox box(grid, cell_ids_, context_->target.kernel_radius_cells());
-    std::vector<char> needed(box.size(), 0);
-    MarkSources(grid, context_->target.kernel(), cell, box, &needed);
+    std::vector<char> needed(source_window_.size(), 0);
+    MarkSources(grid, context_->target.kernel(), cell_spans_, source_window_, &needed);
     // What r holds needs no request, unless it re-gathers: then only what it was designated for.
-    for (const std::int32_t id : plan.regather ? store_->designated : store_->ids) {
-      if (box.Holds(id)) needed[box.Slot(id)] = 0;
-    }
-    AppendMarked(needed, box, &requested_);
+    ForEachCell(grid.columns(), plan.regather ? store_->designated : store_->ids, [&](std::size_t, int column, int row) {
+      if (InWindow(source_window_, column, row)) needed[source_window_.Slot(column, row)] = 0;
+    });
+    AppendMarked(needed, source_window_, grid.columns(), &requested_);
   }
   record_ = PhdStepRecord{};
   record_.requested = static_cast<std::int64_t>(requested_.size());
@@ -319,57 +383,56 @@ void PhdAgent::Advance(Outbox* out) {
 }
 
 void PhdAgent::Predict() {
-  const phd::ParticleGrid& grid = context_->grid;
-  // The prior on the grid box that holds every source of P_r^t (as in StartEpoch).
-  const std::optional<SourceBox> box =
-      cell_ids_.empty() ? std::nullopt : std::optional<SourceBox>(std::in_place, grid, cell_ids_, context_->target.kernel_radius_cells());
-  const std::size_t n = box ? box->size() : 0;
-  const auto slot = [&box](int id) { return box->Slot(id); };
   // Scratch whose capacity is reused from epoch to epoch (one agent runs at a time per thread).
   thread_local std::vector<double> prior;
-  thread_local std::vector<char> have;
-  thread_local std::vector<char> asked;  // requested_, as marks
-  prior.assign(n, 0.0);
-  have.assign(n, 0);
-  asked.assign(n, 0);
-  for (const std::int32_t id : requested_) asked[slot(id)] = 1;  // requested_ lies in the box
-  const Particles& held = *store_;
-  for (std::size_t k = 0; k < held.ids.size(); ++k) {
-    if (!box || !box->Holds(held.ids[k])) continue;
-    prior[slot(held.ids[k])] = held.weights[k];
-    have[slot(held.ids[k])] = 1;
-  }
-  std::stable_sort(gathered_.begin(), gathered_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (std::size_t k = 0; k < gathered_.size(); ++k) {
-    const auto [id, weight] = gathered_[k];
-    if (k > 0 && gathered_[k - 1].first == id) {
-      ++record_.duplicates;
-      continue;
-    }
-    ++record_.received;
-    if (!box || !box->Holds(id) || asked[slot(id)] == 0) {
-      ++record_.unexpected;
-      continue;
-    }
-    prior[slot(id)] = weight;
-    have[slot(id)] = 1;
-  }
-  for (const std::int32_t id : requested_) {
-    if (have[slot(id)] == 0) ++record_.missing;
-  }
-  gathered_.clear();
-  std::vector<double> predicted;
-  predicted.reserve(cell_ids_.size());
-  const auto lookup = [&slot](int source) { return prior[slot(source)]; };
-  for (const std::int32_t id : cell_ids_) predicted.push_back(context_->target.PredictAt(id, lookup));
+  GatherPrior(&prior);
+  std::vector<double> predicted(cell_ids_.size());
+  context_->target.PredictRows(cell_spans_.first_row, cell_spans_.spans, source_window_, prior, predicted.data());
   // A new value rather than mut(): the store is shared with its snapshot, and a copy of it
   // would be overwritten whole.
   Particles p;
   p.ids = cell_ids_;
   p.weights = std::move(predicted);
-  p.designated = Designate(grid, p.ids, Plan(epoch_).lower_overlap_cells);
-  p.Reindex();
+  p.designated = Designate(context_->grid, cell_spans_, Plan(epoch_).lower_overlap_cells);
+  p.Reindex(context_->grid.columns(), cell_spans_);
   store_ = internal::SharedPart<Particles>(std::move(p));
+}
+
+// The prior on the source window: the held weights, overwritten by those gathered (the first
+// copy of each id; ids outside T are unexpected), and the gather's counts in record_.
+void PhdAgent::GatherPrior(std::vector<double>* prior) {
+  const phd::GridWindow& window = source_window_;
+  const int columns = context_->grid.columns();
+  prior->assign(window.size(), 0.0);
+  const Particles& held = *store_;
+  ForEachCell(columns, held.ids, [&](std::size_t k, int column, int row) {
+    if (InWindow(window, column, row)) (*prior)[window.Slot(column, row)] = held.weights[k];
+  });
+  MergeReplies(&gathered_);
+  // gathered_ and requested_ (which lies in the window) ascending, side by side; a requested id
+  // neither received nor held is missing.
+  std::size_t j = 0;
+  const auto pass_to = [&](std::int64_t id) {
+    for (; j < requested_.size() && requested_[j] < id; ++j) record_.missing += held.index.At(requested_[j]) < 0 ? 1 : 0;
+  };
+  const auto gathered_id = [this](std::size_t k) { return gathered_[k].first; };
+  ForEachCell(columns, gathered_.size(), gathered_id, [&](std::size_t k, int column, int row) {
+    const std::int32_t id = gathered_[k].first;
+    if (k > 0 && gathered_[k - 1].first == id) {
+      ++record_.duplicates;
+      return;
+    }
+    ++record_.received;
+    pass_to(id);
+    if (j == requested_.size() || requested_[j] != id) {
+      ++record_.unexpected;
+      return;
+    }
+    ++j;
+    (*prior)[window.Slot(column, row)] = gathered_[k].second;
+  });
+  pass_to(std::numeric_limits<std::int64_t>::max());
+  gathered_.clear();
 }
 
 bool PhdAgent::UpdateStep(Outbox* out) {
@@ -497,12 +560,12 @@ void PhdAgent::Reply(int epoch, std::int32_t to, const std::vector<std::int32_t>
   m.ids.reserve(most);
   m.values.reserve(most);
   // The requested ids it is the designated holder of, ascending, with their weights.
-  for (const std::int32_t id : requested) {
-    const std::int32_t code = from.index.At(id);
-    if (code < 0 || (code & 1) == 0) continue;
-    m.ids.push_back(id);
+  ForEachCell(context_->grid.columns(), requested, [&](std::size_t k, int column, int row) {
+    const std::int32_t code = from.index.At(column, row);
+    if (code < 0 || (code & 1) == 0) return;
+    m.ids.push_back(requested[k]);
     m.values.push_back(from.weights[static_cast<std::size_t>(code >> 1)]);
-  }
+  });
   Send(out, std::move(m));
   if (!current) {
     ids::Insert(&snapshot->second.served, to);

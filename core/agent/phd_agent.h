@@ -20,8 +20,9 @@
 ///     snapshot is kept until the plan of epoch t + 1 is streamed and every known customer of
 ///     epoch t is served (a customer the robot did not know of is still answered).
 ///  2. Predict (Alg. 5 lines 12–13): v̄_j = TargetModel::PredictAt(j, prior) for j ∈ P_r^t
-///     only. Every holder computes its copies from full support, so the write-back of
-///     lines 14–16 is not needed (and would be wrong outside C_r).
+///     only, by TargetModel::PredictRows over the rows of C_r (the centralized filter's call).
+///     Every holder computes its copies from full support, so the write-back of lines 14–16 is
+///     not needed (and would be wrong outside C_r).
 ///  3. Update (Alg. 6 without the local shortcut, order of Sec. 4.4 across all robots whose
 ///     fields of view meet the cell). r walks the scans s whose disc F_s meets C_r^t in
 ///     ascending robot id; for each it computes the partial normalizers
@@ -156,20 +157,26 @@ struct PhdTraffic {
   std::int64_t bytes = 0;  ///< Wire bytes.
 };
 
-/// Where each held particle lies in the held ids: for the ids lo ≤ id < lo + |code|,
-/// code[id − lo] = 2k + d when id = ids[k] (d = 1 when designated), −1 when not held. Built
-/// once per epoch from the held ids, so that a scan's field of view and a request find their
-/// particles by one look-up each instead of a merge per scan or request.
+/// Where each held particle lies in the held ids: over the grid window of the held ids (the
+/// rows and columns they span), code[slot] = 2k + d for the particle ids[k] there (d = 1 when
+/// designated), −1 when not held. Built once per epoch from the held ids, so that a scan's
+/// field of view and a request find their particles by one look-up each instead of a merge per
+/// scan or request; its size is the cell's extent, not a band of whole grid rows.
 struct HeldIndex {
-  int lo = 0;                       ///< The least held id.
-  std::vector<std::int32_t> code;   ///< As above.
-  /// The index of `ids` (ascending) and their subset `designated` (ascending).
-  [[nodiscard]] static HeldIndex Of(std::span<const std::int32_t> ids, std::span<const std::int32_t> designated);
-  /// code[id − lo], −1 outside the window.
-  [[nodiscard]] std::int32_t At(std::int32_t id) const {
-    const auto k = static_cast<std::uint64_t>(static_cast<std::int64_t>(id) - lo);
-    return k < code.size() ? code[static_cast<std::size_t>(k)] : -1;
+  int columns = 0;                  ///< The grid's columns.
+  phd::GridWindow window;           ///< The rows and columns of the held ids.
+  std::vector<std::int32_t> code;   ///< As above, by window slot.
+  /// The index of ids = SpanIds(cell) on a grid of `columns` columns and of their subset
+  /// `designated` (ascending).
+  [[nodiscard]] static HeldIndex Of(int columns, const RowSpans& cell, std::span<const std::int32_t> designated);
+  /// The code of the particle at (column, row), −1 outside the window.
+  [[nodiscard]] std::int32_t At(int column, int row) const {
+    const auto c = static_cast<std::uint32_t>(column - window.column0);
+    const auto r = static_cast<std::uint32_t>(row - window.row0);
+    return c < static_cast<std::uint32_t>(window.width) && r < static_cast<std::uint32_t>(window.height) ? code[window.Slot(column, row)] : -1;
   }
+  /// The code of `id`, −1 outside the window (and for id < 0).
+  [[nodiscard]] std::int32_t At(std::int32_t id) const { return id < 0 || columns <= 0 ? -1 : At(id % columns, id / columns); }
 };
 
 /// One robot of the distributed PHD filter; see the file comment for the protocol.
@@ -228,7 +235,8 @@ class PhdAgent final : public Agent {
     std::vector<double> weights;
     std::vector<std::int32_t> designated;
     HeldIndex index;
-    void Reindex() { index = HeldIndex::Of(ids, designated); }
+    // `cell` is the RowSpans of ids.
+    void Reindex(int columns, const RowSpans& cell) { index = HeldIndex::Of(columns, cell, designated); }
   };
   // Posterior of one epoch, kept while customers may still ask for it.
   struct Snapshot {
@@ -243,6 +251,7 @@ class PhdAgent final : public Agent {
   void StartEpoch(Outbox* out);
   void Advance(Outbox* out);
   void Predict();
+  void GatherPrior(std::vector<double>* prior);
   bool UpdateStep(Outbox* out);
   void FinishEpoch(Outbox* out);
   void ApplyLocalShortcut();
@@ -266,6 +275,10 @@ class PhdAgent final : public Agent {
   // Current store: posterior of epoch_ − 1 until the prediction, then epoch_'s weights.
   internal::SharedPart<Particles> store_{std::in_place};
   std::vector<std::int32_t> cell_ids_;  // P_r^{epoch_}, computed when the epoch starts
+  // The same as row spans, and the grid window that holds every kernel source of them: functions
+  // of the plan's cell, so not part of AppendState.
+  RowSpans cell_spans_;
+  phd::GridWindow source_window_;
   std::map<int, Snapshot> snapshots_;  // by epoch (posterior of that epoch)
   // Gather of epoch_.
   std::vector<std::int32_t> requested_;

@@ -147,15 +147,24 @@ std::vector<int> ParticleGrid::IdsInDisc(const Vec2& centre, double radius, std:
 }
 
 void ParticleGrid::IdsInDisc(const Vec2& centre, double radius, std::vector<int>* ids, std::vector<Vec2>* positions) const {
+  IdsInDisc(centre, radius, Window(), ids, positions);
+}
+
+void ParticleGrid::IdsInDisc(const Vec2& centre, double radius, const GridWindow& window, std::vector<int>* ids,
+                             std::vector<Vec2>* positions) const {
   ids->clear();
   if (positions != nullptr) positions->clear();
   if (!centre.allFinite() || !std::isfinite(radius)) {
     throw std::invalid_argument("IdsInDisc: centre and radius must be finite");
   }
   if (radius < 0.0) return;
-  const auto [column_first, column_last] =
+  const auto [column_first_all, column_last_all] =
       IndexRange(centre.x() - radius, centre.x() + radius, params_.origin.x(), columns_);
-  const auto [row_first, row_last] = IndexRange(centre.y() - radius, centre.y() + radius, params_.origin.y(), rows_);
+  const auto [row_first_all, row_last_all] = IndexRange(centre.y() - radius, centre.y() + radius, params_.origin.y(), rows_);
+  const int column_first = std::max(column_first_all, window.column0);
+  const int column_last = std::min(column_last_all, window.column0 + window.width - 1);
+  const int row_first = std::max(row_first_all, window.row0);
+  const int row_last = std::min(row_last_all, window.row0 + window.height - 1);
   const double radius_squared = radius * radius;
   if (row_first > row_last || column_first > column_last) return;
   // Every cell of the box written, the count advanced only for those in the disc: no branch

@@ -2,7 +2,9 @@
 /// @file
 /// The fixed particle grid of the PHD (Sec. 5.2): particles at cell centres, stable ids.
 
+#include <cstddef>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "core/geometry/types.h"
@@ -40,6 +42,22 @@ struct GridParams {
 /// closed cells belongs to both (cells overlap, copies agree); the agent layer picks one copy
 /// per id when counting.
 [[nodiscard]] bool ContainsClosed(const Polygon& polygon, const Vec2& x);
+
+/// A window of the grid: the columns column0 … column0 + width − 1 of the rows row0 … row0 +
+/// height − 1, its slots row-major, slot(column, row) = (row − row0) · width + column − column0
+/// (ascending slots are ascending ids).
+struct GridWindow {
+  int column0 = 0;  ///< The window's first column.
+  int row0 = 0;     ///< Its first row.
+  int width = 0;    ///< Its columns.
+  int height = 0;   ///< Its rows.
+  /// width · height.
+  [[nodiscard]] std::size_t size() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+  /// The slot of (column, row), which the window holds.
+  [[nodiscard]] std::size_t Slot(int column, int row) const {
+    return static_cast<std::size_t>(row - row0) * static_cast<std::size_t>(width) + static_cast<std::size_t>(column - column0);
+  }
+};
 
 /// The particle grid: n_x · n_y particles, n_x = W/h, n_y = H/h, particle (i, j) at the cell
 /// centre x_{ij} = (x₀ + (i + ½) h, y₀ + (j + ½) h), with the stable row-major id
@@ -98,6 +116,14 @@ class ParticleGrid {
 
   /// IdsInDisc(centre, radius, positions), into *ids (replaced; its capacity reused).
   void IdsInDisc(const Vec2& centre, double radius, std::vector<int>* ids, std::vector<Vec2>* positions) const;
+
+  /// The ids of IdsInDisc(centre, radius, positions) that `window` holds, into *ids and
+  /// *positions (replaced), from the same expressions; the call above is this on the whole grid.
+  void IdsInDisc(const Vec2& centre, double radius, const GridWindow& window, std::vector<int>* ids,
+                 std::vector<Vec2>* positions) const;
+
+  /// The whole grid as a window.
+  [[nodiscard]] GridWindow Window() const { return GridWindow{0, 0, columns_, rows_}; }
 
   /// The grid rectangle as a counter-clockwise polygon.
   [[nodiscard]] Polygon Boundary() const;

@@ -71,7 +71,12 @@ std::vector<int> FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sen
 
 void FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, std::vector<int>* ids,
                     std::vector<Vec2>* positions) {
-  grid.IdsInDisc(scan.position, sensor.params().range, ids, positions);
+  FieldOfViewIds(grid, sensor, scan, grid.Window(), ids, positions);
+}
+
+void FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, const GridWindow& window,
+                    std::vector<int>* ids, std::vector<Vec2>* positions) {
+  grid.IdsInDisc(scan.position, sensor.params().range, window, ids, positions);
 }
 
 void ApplyScan(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, std::span<double> weights) {

@@ -78,6 +78,10 @@ struct SensorScan {
 void FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, std::vector<int>* ids,
                     std::vector<Vec2>* positions);
 
+/// The particles of FieldOfViewIds(grid, sensor, scan, ids, positions) that `window` holds.
+void FieldOfViewIds(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan, const GridWindow& window,
+                    std::vector<int>* ids, std::vector<Vec2>* positions);
+
 /// Applies one scan's update (10b)–(10d) to all particles.
 /// @throws std::invalid_argument ("weights") if the size is not the grid's.
 void ApplyScan(const ParticleGrid& grid, const SensorModel& sensor, const SensorScan& scan,

@@ -105,28 +105,37 @@ std::vector<double> TargetModel::Predict(std::span<const double> prior) const {
     throw std::invalid_argument("TargetModel::Predict: prior must have one weight per particle");
   }
   std::vector<double> predicted(prior.size());
-  const auto lookup = [&](int source) { return prior[static_cast<std::size_t>(source)]; };
-  // Interior particles (all sources in the grid) by precomputed id offsets: the same terms in
-  // the same order as PredictAt, so the same bits.
-  std::vector<int> id_offsets;
-  for (const KernelOffset& o : kernel_) id_offsets.push_back(-(o.dy * grid_.columns() + o.dx));
-  const int r = kernel_radius_;
-  for (int row = 0; row < grid_.rows(); ++row) {
-    for (int column = 0; column < grid_.columns(); ++column) {
-      const int id = grid_.Id(column, row);
-      const bool interior = row >= r && row < grid_.rows() - r && column >= r && column < grid_.columns() - r;
-      if (!interior) {
-        predicted[static_cast<std::size_t>(id)] = PredictAt(id, lookup);
-        continue;
-      }
-      double sum = 0.0;
-      for (std::size_t k = 0; k < kernel_.size(); ++k) {
-        sum += kernel_[k].weight * (params_.survival * prior[static_cast<std::size_t>(id + id_offsets[k])]);
-      }
-      predicted[static_cast<std::size_t>(id)] = birth_[static_cast<std::size_t>(id)] + sum;
-    }
-  }
+  const std::vector<std::pair<int, int>> every_column(static_cast<std::size_t>(grid_.rows()), {0, grid_.columns() - 1});
+  PredictRows(0, every_column, GridWindow{0, 0, grid_.columns(), grid_.rows()}, prior, predicted.data());
   return predicted;
+}
+
+void TargetModel::PredictRows(int first_row, std::span<const std::pair<int, int>> columns, const GridWindow& window,
+                              std::span<const double> prior, double* out) const {
+  const auto lookup = [&](int source) { return prior[window.Slot(grid_.Column(source), grid_.Row(source))]; };
+  // Slot offsets of the sources i − o in the window.
+  thread_local std::vector<std::ptrdiff_t> slot_offsets;
+  slot_offsets.clear();
+  for (const KernelOffset& o : kernel_) slot_offsets.push_back(-(static_cast<std::ptrdiff_t>(o.dy) * window.width + o.dx));
+  const int r = kernel_radius_;
+  const std::size_t taps = kernel_.size();
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const int row = first_row + static_cast<int>(k);
+    const auto [first, last] = columns[k];
+    // The interior columns [lo, hi] of an interior row by the offsets, the others by PredictAt.
+    const bool interior_row = row >= r && row < grid_.rows() - r;
+    const int lo = interior_row ? std::max(first, r) : last + 1;
+    const int hi = interior_row ? std::min(last, grid_.columns() - 1 - r) : last;
+    int column = first;
+    for (; column <= last && column < lo; ++column) *out++ = PredictAt(grid_.Id(column, row), lookup);
+    for (; column <= hi; ++column) {
+      const double* source = prior.data() + window.Slot(column, row);
+      double sum = 0.0;
+      for (std::size_t t = 0; t < taps; ++t) sum += kernel_[t].weight * (params_.survival * source[slot_offsets[t]]);
+      *out++ = birth_[static_cast<std::size_t>(grid_.Id(column, row))] + sum;
+    }
+    for (; column <= last; ++column) *out++ = PredictAt(grid_.Id(column, row), lookup);
+  }
 }
 
 }  // namespace cuvtrack::phd

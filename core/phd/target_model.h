@@ -3,6 +3,7 @@
 /// Target models of the PHD prediction, eq. (10a): motion f(x | ξ), survival p_s, birth b(x).
 
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/phd/particle_grid.h"
@@ -123,6 +124,14 @@ class TargetModel {
     }
     return birth_[static_cast<std::size_t>(id)] + sum;
   }
+
+  /// v̄ = PredictAt(id, prior) for the ids of the columns columns[k].first … columns[k].second
+  /// of the rows first_row + k, ascending, written to `out` in that order, `prior` given on
+  /// `window` (it must hold every in-grid source of these ids). Interior particles (all sources
+  /// in the grid) by slot offsets: the same terms in the same order as PredictAt, so the same
+  /// bits. Predict runs it on the whole grid; agent::PhdAgent on its cell.
+  void PredictRows(int first_row, std::span<const std::pair<int, int>> columns, const GridWindow& window,
+                   std::span<const double> prior, double* out) const;
 
   /// (10a) for every particle: v̄ = Predict(v^{t−1}).
   /// @throws std::invalid_argument ("prior") if the size is not the grid's.
