@@ -27,16 +27,21 @@ std::optional<std::size_t> Find(std::span<const std::int32_t> ids, std::int32_t 
 }
 
 // Calls f(k, column, row) for each of the ascending ids id_at(0 … count − 1), the row found
-// once per row the ids enter (no division per id). An id < 0 gets a column or row < 0.
+// when the ids enter it: the next row by a step, another by one division. An id < 0 gets a
+// column or row < 0.
 template <class IdAt, class F>
 void ForEachCell(int columns, std::size_t count, IdAt id_at, F f) {
   int row = 0;
   std::int64_t row_start = 0;
   std::int64_t row_end = 0;  // the ids of `row` are [row_start, row_end)
   for (std::size_t k = 0; k < count; ++k) {
-    const std::int64_t id = id_at(k);
-    if (id < row_start || id >= row_end) {
-      row = static_cast<int>(id / columns);
+    const std::int32_t id = id_at(k);
+    if (id >= row_end && id - row_end < columns && k > 0) {
+      ++row;
+      row_start = row_end;
+      row_end += columns;
+    } else if (id < row_start || id >= row_end) {
+      row = id / columns;
       row_start = std::int64_t{row} * columns;
       row_end = row_start + columns;
     }
@@ -557,15 +562,22 @@ void PhdAgent::Reply(int epoch, std::int32_t to, const std::vector<std::int32_t>
   const Particles& from = current ? *store_ : *snapshot->second.particles;
   Message m = MakeMessage(Kind::kReply, id_, to, epoch);
   const std::size_t most = std::min(requested.size(), from.designated.size());
-  m.ids.reserve(most);
-  m.values.reserve(most);
-  // The requested ids it is the designated holder of, ascending, with their weights.
+  m.ids.resize(most);
+  m.values.resize(most);
+  // The requested ids it is the designated holder of, ascending, with their weights (written
+  // through plain pointers, which stay in registers).
+  std::int32_t* ids = m.ids.data();
+  double* values = m.values.data();
+  const double* weights = from.weights.data();
+  std::size_t n = 0;
   ForEachCell(context_->grid.columns(), requested, [&](std::size_t k, int column, int row) {
     const std::int32_t code = from.index.At(column, row);
     if (code < 0 || (code & 1) == 0) return;
-    m.ids.push_back(requested[k]);
-    m.values.push_back(from.weights[static_cast<std::size_t>(code >> 1)]);
+    ids[n] = requested[k];
+    values[n++] = weights[static_cast<std::size_t>(code >> 1)];
   });
+  m.ids.resize(n);
+  m.values.resize(n);
   Send(out, std::move(m));
   if (!current) {
     ids::Insert(&snapshot->second.served, to);

@@ -119,6 +119,11 @@ void TargetModel::PredictRows(int first_row, std::span<const std::pair<int, int>
   for (const KernelOffset& o : kernel_) slot_offsets.push_back(-(static_cast<std::ptrdiff_t>(o.dy) * window.width + o.dx));
   const int r = kernel_radius_;
   const std::size_t taps = kernel_.size();
+  // Plain pointers and copies: the stores through `out` cannot then alias them.
+  const KernelOffset* kernel = kernel_.data();
+  const std::ptrdiff_t* offsets = slot_offsets.data();
+  const double* birth = birth_.data();
+  const double survival = params_.survival;
   for (std::size_t k = 0; k < columns.size(); ++k) {
     const int row = first_row + static_cast<int>(k);
     const auto [first, last] = columns[k];
@@ -131,8 +136,8 @@ void TargetModel::PredictRows(int first_row, std::span<const std::pair<int, int>
     for (; column <= hi; ++column) {
       const double* source = prior.data() + window.Slot(column, row);
       double sum = 0.0;
-      for (std::size_t t = 0; t < taps; ++t) sum += kernel_[t].weight * (params_.survival * source[slot_offsets[t]]);
-      *out++ = birth_[static_cast<std::size_t>(grid_.Id(column, row))] + sum;
+      for (std::size_t t = 0; t < taps; ++t) sum += kernel[t].weight * (survival * source[offsets[t]]);
+      *out++ = birth[grid_.Id(column, row)] + sum;
     }
     for (; column <= last; ++column) *out++ = PredictAt(grid_.Id(column, row), lookup);
   }

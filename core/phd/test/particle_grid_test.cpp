@@ -134,5 +134,31 @@ TEST(ParticleGrid, IdsInDisc) {
   EXPECT_THROW((void)grid.IdsInDisc(Vec2(0, 0), std::nan("")), std::invalid_argument);
 }
 
+TEST(ParticleGrid, IdsInDiscWithinAWindowAreTheDiscsIdsTheWindowHolds) {
+  const ParticleGrid grid(GridParams{});
+  const Vec2 centre(30.2, 29.7);
+  std::vector<Vec2> all_positions;
+  const std::vector<int> all = grid.IdsInDisc(centre, 6.0, &all_positions);
+  const GridWindow window{27, 33, 10, 8};  // columns 27 … 36, rows 33 … 40: the disc's top edge
+  std::vector<int> ids;
+  std::vector<Vec2> positions;
+  grid.IdsInDisc(centre, 6.0, window, &ids, &positions);
+  std::vector<int> expected;
+  std::vector<Vec2> expected_positions;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const int column = grid.Column(all[k]), row = grid.Row(all[k]);
+    if (column < 27 || column > 36 || row < 33 || row > 40) continue;
+    expected.push_back(all[k]);
+    expected_positions.push_back(all_positions[k]);
+  }
+  ASSERT_FALSE(expected.empty());
+  EXPECT_LT(expected.size(), all.size());
+  EXPECT_EQ(ids, expected);
+  EXPECT_EQ(positions, expected_positions);
+  grid.IdsInDisc(centre, 6.0, GridWindow{50, 0, 5, 5}, &ids, &positions);  // apart from the disc
+  EXPECT_TRUE(ids.empty());
+  EXPECT_TRUE(positions.empty());
+}
+
 }  // namespace
 }  // namespace cuvtrack::phd

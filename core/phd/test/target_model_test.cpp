@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -125,6 +126,36 @@ TEST(TargetModel, WholeGridPredictionEqualsPerParticlePrediction) {
       const double single = model.PredictAt(id, [&](int source) { return prior[static_cast<std::size_t>(source)]; });
       ASSERT_EQ(predicted[static_cast<std::size_t>(id)], single) << id;
     }
+  }
+}
+
+TEST(TargetModel, PredictionOnRowsOfAWindowEqualsPerParticlePrediction) {
+  const ParticleGrid grid(GridParams{});
+  for (const double speed : {0.0, 1.0, 2.5}) {
+    TargetModelParams p;
+    p.max_speed = speed;
+    const TargetModel model(p, grid);
+    const int r = model.kernel_radius_cells();
+    // Rows 0 … 5 of a cell at the grid's bottom-left corner, ragged, one row empty; the prior
+    // given on the window of its sources only.
+    const int first_row = 0;
+    const std::vector<std::pair<int, int>> columns = {{0, 4}, {1, 6}, {3, 2}, {0, 8}, {2, 7}, {5, 5}};
+    const GridWindow window{0, 0, 8 + r + 1, 6 + r};
+    std::vector<double> prior(window.size());
+    for (std::size_t i = 0; i < prior.size(); ++i) prior[i] = 1e-3 * static_cast<double>((i * 7919) % 101);
+    std::vector<double> predicted(27, std::nan(""));
+    model.PredictRows(first_row, columns, window, prior, predicted.data());
+    std::size_t k = 0;
+    for (std::size_t j = 0; j < columns.size(); ++j) {
+      const int row = first_row + static_cast<int>(j);
+      for (int column = columns[j].first; column <= columns[j].second; ++column, ++k) {
+        const double single = model.PredictAt(grid.Id(column, row), [&](int source) {
+          return prior[window.Slot(grid.Column(source), grid.Row(source))];
+        });
+        ASSERT_EQ(predicted[k], single) << speed << " " << column << " " << row;
+      }
+    }
+    EXPECT_EQ(k, predicted.size());
   }
 }
 
