@@ -159,6 +159,17 @@ void MergeReplies(std::vector<std::pair<std::int32_t, double>>* gathered) {
   }
 }
 
+// The part of the ascending `ids` from the first to the last id of the index's window.
+std::span<const std::int32_t> WindowIds(const HeldIndex& index, std::span<const std::int32_t> ids) {
+  const phd::GridWindow& w = index.window;
+  if (w.width <= 0 || w.height <= 0) return {};
+  const std::int64_t first = std::int64_t{w.row0} * index.columns + w.column0;
+  const std::int64_t last = std::int64_t{w.row0 + w.height - 1} * index.columns + w.column0 + w.width - 1;
+  const auto begin = std::lower_bound(ids.begin(), ids.end(), first, [](std::int32_t id, std::int64_t v) { return id < v; });
+  const auto end = std::upper_bound(begin, ids.end(), last, [](std::int64_t v, std::int32_t id) { return v < id; });
+  return {begin, end};
+}
+
 // The grid window that holds every in-grid kernel source of `cell` (with particles): its rows
 // and columns widened by the kernel radius r (|dx|, |dy| ≤ r), clipped to the grid. Its size is
 // the cell's extent, not a band of whole grid rows (which grew with the grid's width, i.e. the
@@ -570,10 +581,12 @@ void PhdAgent::Reply(int epoch, std::int32_t to, const std::vector<std::int32_t>
   double* values = m.values.data();
   const double* weights = from.weights.data();
   std::size_t n = 0;
-  ForEachCell(context_->grid.columns(), requested, [&](std::size_t k, int column, int row) {
+  // Only the requested ids between the first and the last id of the held window can be held.
+  const std::span<const std::int32_t> near = WindowIds(from.index, requested);
+  ForEachCell(from.index.columns, near, [&](std::size_t k, int column, int row) {
     const std::int32_t code = from.index.At(column, row);
     if (code < 0 || (code & 1) == 0) return;
-    ids[n] = requested[k];
+    ids[n] = near[k];
     values[n++] = weights[static_cast<std::size_t>(code >> 1)];
   });
   m.ids.resize(n);
