@@ -572,25 +572,18 @@ void PhdAgent::Reply(int epoch, std::int32_t to, const std::vector<std::int32_t>
   if (!current && snapshot == snapshots_.end()) return;
   const Particles& from = current ? *store_ : *snapshot->second.particles;
   Message m = MakeMessage(Kind::kReply, id_, to, epoch);
-  const std::size_t most = std::min(requested.size(), from.designated.size());
-  m.ids.resize(most);
-  m.values.resize(most);
-  // The requested ids it is the designated holder of, ascending, with their weights (written
-  // through plain pointers, which stay in registers).
-  std::int32_t* ids = m.ids.data();
-  double* values = m.values.data();
-  const double* weights = from.weights.data();
-  std::size_t n = 0;
-  // Only the requested ids between the first and the last id of the held window can be held.
+  // The requested ids it is the designated holder of, ascending, with their weights; only the
+  // requested ids from the first to the last id of the held window can be held.
   const std::span<const std::int32_t> near = WindowIds(from.index, requested);
+  const std::size_t most = std::min(near.size(), from.designated.size());
+  m.ids.reserve(most);
+  m.values.reserve(most);
   ForEachCell(from.index.columns, near, [&](std::size_t k, int column, int row) {
     const std::int32_t code = from.index.At(column, row);
     if (code < 0 || (code & 1) == 0) return;
-    ids[n] = near[k];
-    values[n++] = weights[static_cast<std::size_t>(code >> 1)];
+    m.ids.push_back(near[k]);
+    m.values.push_back(from.weights[static_cast<std::size_t>(code >> 1)]);
   });
-  m.ids.resize(n);
-  m.values.resize(n);
   Send(out, std::move(m));
   if (!current) {
     ids::Insert(&snapshot->second.served, to);
