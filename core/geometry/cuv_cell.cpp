@@ -42,16 +42,19 @@ double ResidualFrom(const Constraint& c, const Vec2& x, double r, double s) {
   return (2.0 * c.p.dot(x) - c.p2) / (r + s) - c.a;
 }
 
-double Residual(const Constraint& c, const Vec2& x) { return ResidualFrom(c, x, x.norm(), (x - c.p).norm()); }
+/// g(x) and ∇g(x) = x/‖x‖ − (x − p)/‖x − p‖ (zero where undefined), from one r and s.
+struct Linearised {
+  double g;
+  Vec2 gradient;
+};
 
-/// ∇g = x/‖x‖ − (x − p)/‖x − p‖ (zero where undefined).
-Vec2 Gradient(const Constraint& c, const Vec2& x) {
+Linearised Linearise(const Constraint& c, const Vec2& x) {
   const double r = x.norm();
   const double s = (x - c.p).norm();
-  Vec2 g = Vec2::Zero();
-  if (r > 0.0) g += x / r;
-  if (s > 0.0) g -= (x - c.p) / s;
-  return g;
+  Vec2 gradient = Vec2::Zero();
+  if (r > 0.0) gradient += x / r;
+  if (s > 0.0) gradient -= (x - c.p) / s;
+  return {ResidualFrom(c, x, r, s), gradient};
 }
 
 /// A point where one or two constraints are active, and which ones (indices into the
@@ -77,30 +80,41 @@ constexpr double kWallPolishReach = 1e-6;
 /// remove the cancellation of the squared forms when a ≈ 0 or a ≈ ‖p‖. Returns the polished
 /// parameter, not clamped.
 double PolishOnSegment(const Constraint& c, const Vec2& s, const Vec2& d, double t) {
+  Linearised at = Linearise(c, s + t * d);
   for (int iteration = 0; iteration < 2; ++iteration) {
-    const Vec2 x = s + t * d;
-    const double slope = Gradient(c, x).dot(d);
+    const double slope = at.gradient.dot(d);
     if (slope == 0.0) break;
-    const double next = t - Residual(c, x) / slope;
-    if (!std::isfinite(next) || std::abs(Residual(c, s + next * d)) >= std::abs(Residual(c, x))) break;
+    const double next = t - at.g / slope;
+    if (!std::isfinite(next)) break;
+    const Linearised there = Linearise(c, s + next * d);
+    if (std::abs(there.g) >= std::abs(at.g)) break;
     t = next;
+    at = there;
   }
   return t;
 }
 
+/// Newton steps on the pair g_j = g_k = 0; each point's residuals and gradients are formed
+/// once and carried to the next step.
 Vec2 PolishPair(const Constraint& cj, const Constraint& ck, Vec2 x) {
+  Linearised lj = Linearise(cj, x);
+  Linearised lk = Linearise(ck, x);
   for (int iteration = 0; iteration < 4; ++iteration) {
-    const Vec2 gj = Gradient(cj, x);
-    const Vec2 gk = Gradient(ck, x);
+    const Vec2& gj = lj.gradient;
+    const Vec2& gk = lk.gradient;
     const double det = Cross(gj, gk);
     if (det == 0.0) break;
-    const double fj = Residual(cj, x);
-    const double fk = Residual(ck, x);
+    const double fj = lj.g;
+    const double fk = lk.g;
     const Vec2 step((fj * gk.y() - fk * gj.y()) / det, (gj.x() * fk - gk.x() * fj) / det);
     const Vec2 next = x - step;
-    const auto size = [&](const Vec2& y) { return std::max(std::abs(Residual(cj, y)), std::abs(Residual(ck, y))); };
-    if (!next.allFinite() || size(next) >= size(x)) break;
+    if (!next.allFinite()) break;
+    const Linearised nj = Linearise(cj, next);
+    const Linearised nk = Linearise(ck, next);
+    if (std::max(std::abs(nj.g), std::abs(nk.g)) >= std::max(std::abs(fj), std::abs(fk))) break;
     x = next;
+    lj = nj;
+    lk = nk;
   }
   return x;
 }
@@ -209,6 +223,36 @@ std::optional<Vec2> Polish(const std::vector<Constraint>& constraints, const Can
 /// Rounding in g (ResidualFrom) relative to ‖p‖ + a: a violation this small is noise, not distance.
 constexpr double kResidualRounding = 1e-14;
 
+/// One wall of E about q̂_i: from `a` along `d`, its length and outward unit normal, formed once
+/// per cell (every candidate is tested against every wall).
+struct Wall {
+  Vec2 a;
+  Vec2 d;
+  double length;
+  Vec2 outward;
+};
+
+/// E's walls in coordinates centred on q̂_i (E is CCW: inside is left of each wall).
+void WallsAbout(const Environment& environment, const Vec2& self, std::vector<Wall>& walls) {
+  walls.clear();
+  const Polygon& e = environment.polygon();
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    const Vec2 a = e[k] - self;
+    const Vec2 d = (e[(k + 1) % e.size()] - self) - a;
+    const double length = d.norm();
+    walls.push_back({a, d, length, length == 0.0 ? Vec2::Zero() : Vec2(d.y() / length, -d.x() / length)});
+  }
+}
+
+/// Contains(E − q̂_i, x, tolerance) from the walls' precomputed lengths (E has ≥ 3 vertices).
+bool InsideWalls(const std::vector<Wall>& walls, const Vec2& x, double tolerance) {
+  for (const Wall& w : walls) {
+    if (w.length == 0.0) continue;
+    if (Cross(w.d, x - w.a) / w.length < -tolerance) return false;
+  }
+  return true;
+}
+
 /// x satisfies every constraint up to a distance `tolerance`: a violation g(x) > 0 is judged by
 /// its first-order distance g/‖∇g‖ to the branch, since ‖∇g‖ → 0 in the thin bite of nearly
 /// touching balls and a residual test would keep points far outside U_i. `order` lists the
@@ -270,7 +314,7 @@ bool DiscMeetsHalfPlanes(const std::vector<HalfPlane>& planes, double radius) {
 /// or another branch at a small angle θ, a point within the tolerance of each can be
 /// tolerance / sin θ from their meeting point, the corner of U_i (finding 25), and chains of
 /// such points a few tolerances away. The candidate's own constraints are among those kept.
-bool NearUvCell(const std::vector<Constraint>& constraints, const Polygon& walls, const Vec2& x, double tolerance) {
+bool NearUvCell(const std::vector<Constraint>& constraints, const std::vector<Wall>& walls, const Vec2& x, double tolerance) {
   thread_local std::vector<HalfPlane> planes;
   planes.clear();
   const double r = x.norm();
@@ -282,15 +326,11 @@ bool NearUvCell(const std::vector<Constraint>& constraints, const Polygon& walls
     if (g < -tolerance * gradient.norm()) continue;
     planes.push_back({gradient, g <= kResidualRounding * c.size ? std::max(-g, 0.0) : -g});
   }
-  for (std::size_t k = 0; k < walls.size(); ++k) {
-    const Vec2& a = walls[k];
-    const Vec2 d = walls[(k + 1) % walls.size()] - a;
-    const double length = d.norm();
-    if (length == 0.0) continue;
-    const Vec2 outward(d.y() / length, -d.x() / length);  // E is CCW: inside is left of each wall
-    const double out = outward.dot(x - a);
+  for (const Wall& w : walls) {
+    if (w.length == 0.0) continue;
+    const double out = w.outward.dot(x - w.a);
     if (out < -tolerance) continue;
-    planes.push_back({outward, out <= kResidualRounding * (a.norm() + x.norm()) ? std::max(-out, 0.0) : -out});
+    planes.push_back({w.outward, out <= kResidualRounding * (w.a.norm() + x.norm()) ? std::max(-out, 0.0) : -out});
   }
   return DiscMeetsHalfPlanes(planes, tolerance);
 }
@@ -301,10 +341,11 @@ bool NearUvCell(const std::vector<Constraint>& constraints, const Polygon& walls
 /// it into arcs; an arc lies on ∂U_i exactly when its middle point is in U_i. The middle point
 /// is where the ray through the chord midpoint meets the branch: t = h / (u·p − a).
 bool BoundsAnArc(const std::vector<Constraint>& constraints, const std::vector<std::size_t>& order, std::size_t j,
-                 const std::vector<Candidate>& accepted, const Polygon& walls, double tolerance, double min_arc) {
+                 const std::vector<Candidate>& accepted, const std::vector<Wall>& walls, double tolerance, double min_arc) {
   const Constraint& c = constraints[j];
   const int index = static_cast<int>(j);
-  std::vector<std::pair<double, Vec2>> on_branch;
+  thread_local std::vector<std::pair<double, Vec2>> on_branch;
+  on_branch.clear();
   for (const Candidate& candidate : accepted)
     if (candidate.first == index || candidate.second == index)
       on_branch.emplace_back(std::atan2(Cross(c.p, candidate.x), c.p.dot(candidate.x)), candidate.x);
@@ -320,7 +361,7 @@ bool BoundsAnArc(const std::vector<Constraint>& constraints, const std::vector<s
     if (facing <= 0.0) continue;
     const Vec2 on_arc = (c.h / facing) * u;
     // on_arc is on branch j by construction; near-touching balls make its own residual noise.
-    if (Contains(walls, on_arc, tolerance) && Satisfies(constraints, order, on_arc, tolerance, j)) return true;
+    if (InsideWalls(walls, on_arc, tolerance) && Satisfies(constraints, order, on_arc, tolerance, j)) return true;
   }
   return false;
 }
@@ -342,79 +383,121 @@ double FarthestVertex(const Polygon& polygon, const Vec2& from) {
   return best;
 }
 
-}  // namespace
-
-CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimate& self,
-                              std::span<const RobotEstimate> others, const CuvOptions& options) {
-  CuvCell cell;
-  const double tolerance = options.tolerance_fraction * environment.diameter();
-  // Canonical order: the same team gives bit-identical cells however it was gathered.
+/// The working vectors of one cell computation, kept per thread between calls (cleared,
+/// capacity kept): a robot builds a cell or two every epoch, and fresh vectors each time were a
+/// fifteenth of a density step (the candidates) and a tenth of a cell (the rest).
+struct CellScratch {
+  std::vector<RobotEstimate> sorted;
   std::vector<Constraint> constraints;
-  for (const RobotEstimate& other : SortedById(others)) {
+  std::vector<Wall> walls;
+  std::vector<Candidate> candidates;
+  std::vector<std::size_t> nearest_first;
+  std::vector<Candidate> accepted;
+  std::vector<Vec2> corners;
+};
+
+CellScratch& ThreadScratch() {
+  thread_local CellScratch scratch;
+  return scratch;
+}
+
+/// The UV constraints of `self` against `others` in canonical order (ascending id: the same team
+/// gives bit-identical cells however it was gathered); robots whose ball overlaps self's go to
+/// `overlaps` instead (H_ij = ℝ²: the constraint is vacuous).
+void Constrain(const RobotEstimate& self, std::span<const RobotEstimate> others, CellScratch& scratch,
+               std::vector<int>& overlaps) {
+  scratch.sorted.assign(others.begin(), others.end());
+  std::sort(scratch.sorted.begin(), scratch.sorted.end(),
+            [](const RobotEstimate& l, const RobotEstimate& r) { return l.id < r.id; });
+  scratch.constraints.clear();
+  for (const RobotEstimate& other : scratch.sorted) {
     if (other.id == self.id) continue;
     const Vec2 p = other.position - self.position;
     const double a = self.rho + other.rho;
     if (p.norm() <= a) {
-      cell.ball_overlaps.push_back(other.id);  // H_ij = ℝ²: the constraint is vacuous
+      overlaps.push_back(other.id);
       continue;
     }
-    constraints.push_back(
+    scratch.constraints.push_back(
         {other.id, p, a, 0.5 * (p.squaredNorm() - a * a), other.position, other.rho, p.squaredNorm(), p.norm() + a});
   }
+}
 
-  Polygon walls = environment.polygon();
-  for (Vec2& v : walls) v -= self.position;
-
-  // Reused between calls (cleared, capacity kept): with 50 neighbours there are thousands of
-  // candidates, and growing a fresh vector each call was a fifteenth of a density step.
-  thread_local std::vector<Candidate> candidates;
+/// Every candidate corner: E's corners and wall crossings (wall by wall), then the branch
+/// pairs' crossings, in that order.
+void GatherCandidates(CellScratch& scratch) {
+  const std::vector<Constraint>& constraints = scratch.constraints;
+  std::vector<Candidate>& candidates = scratch.candidates;
   candidates.clear();
-  for (std::size_t k = 0; k < walls.size(); ++k) {
-    const Vec2& s = walls[k];
-    const Vec2 d = walls[(k + 1) % walls.size()] - s;
-    candidates.push_back({s, -1, -1});
+  for (const Wall& wall : scratch.walls) {
+    candidates.push_back({wall.a, -1, -1});
     for (std::size_t j = 0; j < constraints.size(); ++j)
-      WallBranchPoints(constraints[j], static_cast<int>(j), s, d, candidates);
+      WallBranchPoints(constraints[j], static_cast<int>(j), wall.a, wall.d, candidates);
   }
   for (std::size_t j = 0; j < constraints.size(); ++j)
     for (std::size_t k = j + 1; k < constraints.size(); ++k)
       BranchBranchPoints(constraints[j], static_cast<int>(j), constraints[k], static_cast<int>(k), candidates);
+}
 
-  // Most candidates lie far outside U_i: reject them on the raw root, polish only survivors.
-  const double screening = std::max(1e-6 * environment.diameter(), 1e3 * tolerance);
-  const double min_arc = 1e-9 * environment.diameter();
-  std::vector<std::size_t> nearest_first(constraints.size());
+/// The candidates that are corners of U_i (within the tolerance), polished, in candidate order;
+/// also orders the constraints nearest first (scratch.nearest_first) for Satisfies.
+void AcceptCorners(const Environment& environment, double tolerance, CellScratch& scratch) {
+  const std::vector<Constraint>& constraints = scratch.constraints;
+  std::vector<std::size_t>& nearest_first = scratch.nearest_first;
+  nearest_first.resize(constraints.size());
   for (std::size_t k = 0; k < nearest_first.size(); ++k) nearest_first[k] = k;
   std::sort(nearest_first.begin(), nearest_first.end(), [&](std::size_t l, std::size_t r) {
     return constraints[l].p.squaredNorm() - constraints[l].a * constraints[l].a <
            constraints[r].p.squaredNorm() - constraints[r].a * constraints[r].a;
   });
-  std::vector<Candidate> accepted;
-  for (Candidate& candidate : candidates) {
-    if (!Contains(walls, candidate.x, screening) || !Satisfies(constraints, nearest_first, candidate.x, screening))
+  // Most candidates lie far outside U_i: reject them on the raw root, polish only survivors.
+  const double screening = std::max(1e-6 * environment.diameter(), 1e3 * tolerance);
+  const std::vector<Wall>& walls = scratch.walls;
+  scratch.accepted.clear();
+  for (Candidate& candidate : scratch.candidates) {
+    if (!InsideWalls(walls, candidate.x, screening) || !Satisfies(constraints, nearest_first, candidate.x, screening))
       continue;
     const std::optional<Vec2> polished = Polish(constraints, candidate);
     if (!polished) continue;
     candidate.x = *polished;
-    if (Contains(walls, candidate.x, tolerance) && Satisfies(constraints, nearest_first, candidate.x, tolerance) &&
+    if (InsideWalls(walls, candidate.x, tolerance) && Satisfies(constraints, nearest_first, candidate.x, tolerance) &&
         NearUvCell(constraints, walls, candidate.x, tolerance))
-      accepted.push_back(candidate);
+      scratch.accepted.push_back(candidate);
   }
-  std::vector<Vec2> corners;
-  corners.reserve(accepted.size() + 1);
-  for (const Candidate& candidate : accepted) corners.push_back(candidate.x);
-  for (std::size_t j = 0; j < constraints.size(); ++j)
-    if (BoundsAnArc(constraints, nearest_first, j, accepted, walls, tolerance, min_arc))
-      cell.cuv_neighbors.push_back(constraints[j].id);
-  // q̂_i is always interior to U_i, so the hull is never degenerate.
-  corners.push_back(Vec2::Zero());
+}
 
-  // Dilate, drop the near-duplicate vertices the dilation leaves (the margin absorbs that),
-  // then clip in world coordinates so that the wall vertices lie exactly on E's walls. Walls
-  // carry no margin, so after the clip only exact repeats and rounding-reflex vertices go.
-  Polygon hull = RemoveNearlyCollinear(DilateBySquare(ConvexHull(std::move(corners)), tolerance), 0.1 * tolerance);
-  for (Vec2& v : hull) v += self.position;
-  cell.polygon = RemoveNearlyCollinear(Intersect(hull, environment.polygon()), 1e-15 * environment.diameter());
+/// C_i in world coordinates from the accepted corners and q̂_i (always interior to U_i, so the
+/// hull is never degenerate). Dilate, drop the near-duplicate vertices the dilation leaves (the
+/// margin absorbs that), then clip in world coordinates so that the wall vertices lie exactly
+/// on E's walls. Walls carry no margin, so after the clip only exact repeats and
+/// rounding-reflex vertices go.
+Polygon HullOfCorners(const Environment& environment, const Vec2& self, double tolerance, CellScratch& scratch) {
+  std::vector<Vec2>& corners = scratch.corners;
+  corners.clear();
+  for (const Candidate& candidate : scratch.accepted) corners.push_back(candidate.x);
+  corners.push_back(Vec2::Zero());
+  Polygon hull = RemoveNearlyCollinear(DilateBySquare(ConvexHull(corners), tolerance), 0.1 * tolerance);
+  for (Vec2& v : hull) v += self;
+  return RemoveNearlyCollinear(Intersect(hull, environment.polygon()), 1e-15 * environment.diameter());
+}
+
+}  // namespace
+
+CuvCell ComputeCuvCellAgainst(const Environment& environment, const RobotEstimate& self,
+                              std::span<const RobotEstimate> others, const CuvOptions& options) {
+  CuvCell cell;
+  CellScratch& scratch = ThreadScratch();
+  const double tolerance = options.tolerance_fraction * environment.diameter();
+  Constrain(self, others, scratch, cell.ball_overlaps);
+  WallsAbout(environment, self.position, scratch.walls);
+  GatherCandidates(scratch);
+  AcceptCorners(environment, tolerance, scratch);
+  const std::vector<Constraint>& constraints = scratch.constraints;
+  const double min_arc = 1e-9 * environment.diameter();
+  for (std::size_t j = 0; j < constraints.size(); ++j)
+    if (BoundsAnArc(constraints, scratch.nearest_first, j, scratch.accepted, scratch.walls, tolerance, min_arc))
+      cell.cuv_neighbors.push_back(constraints[j].id);
+  cell.polygon = HullOfCorners(environment, self.position, tolerance, scratch);
   return cell;
 }
 
