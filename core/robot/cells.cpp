@@ -161,10 +161,16 @@ geometry::RobotCells RobotAgent::CellsOf(const internal::IdMap<geometry::RobotEs
     for (geometry::RobotEstimate& r : robots) r.rho = 0.0;
   }
   const auto self = std::find_if(robots.begin(), robots.end(), [this](const auto& r) { return r.id == config_.id; });
-  // Discovery starts from last epoch's cell when there is one: the same cells, built once.
+  // Discovery starts from last epoch's cell when there is one, grown by half a step of motion:
+  // the robots have moved since, so the new cell's shaping robots lie a little beyond the old
+  // one's. The same cells (the local rule does not depend on where it starts), mostly built
+  // once instead of twice.
   const auto before = knowledge_.find(epoch_ - 1);
   geometry::Polygon start;
-  if (before != knowledge_.end() && before->second->output) start = before->second->output->cells.cuv;
+  if (before != knowledge_.end() && before->second->output) {
+    const double half_step = 0.5 * config_.motion.max_speed * config_.motion.time_step;
+    start = geometry::DilateBySquare(before->second->output->cells.cuv, half_step);
+  }
   const std::size_t index = config_.seeded_bug == SeededBug::kCellOfLowestId ? 0 : static_cast<std::size_t>(self - robots.begin());
   geometry::RobotCells cells = geometry::ComputeRobotCellsFrom(*config_.environment, robots, index,
                                                                start, config_.seeded_bug == SeededBug::kBufferTooSmall ? 0.0 : config_.b_buffer);
