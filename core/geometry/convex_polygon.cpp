@@ -99,37 +99,53 @@ Vec2 SnapToLine(Vec2 x, const Vec2& normal, const Vec2& on) {
   return x;
 }
 
-/// One Sutherland–Hodgman pass keeping n·x ≤ offset. With `snap_anchor` (a point on the cut
-/// line), crossing points are put on the line (SnapToLine) so that clipped cells share the
-/// clipping polygon's edges exactly.
-Polygon Clip(const Polygon& polygon, const Vec2& normal, double offset, const Vec2* snap_anchor) {
-  Polygon out;
-  out.reserve(polygon.size() + 1);
+/// One Sutherland–Hodgman pass keeping n·x ≤ offset, into `out` (its previous content
+/// dropped). With `snap_anchor` (a point on the cut line), crossing points are put on the line
+/// (SnapToLine) so that clipped cells share the clipping polygon's edges exactly. Exact repeats
+/// (a vertex on the line) are dropped as they come.
+void ClipInto(const Polygon& polygon, const Vec2& normal, double offset, const Vec2* snap_anchor, Polygon& out) {
+  out.clear();
+  const auto push = [&out](const Vec2& v) {
+    if (out.empty() || v != out.back()) out.push_back(v);
+  };
   for (std::size_t k = 0; k < polygon.size(); ++k) {
     const Vec2& a = polygon[k];
     const Vec2& b = Next(polygon, k);
     const double fa = normal.dot(a) - offset;
     const double fb = normal.dot(b) - offset;
-    if (fa <= 0.0) out.push_back(a);
+    if (fa <= 0.0) push(a);
     if ((fa < 0.0 && fb > 0.0) || (fa > 0.0 && fb < 0.0)) {
       Vec2 x = a + (fa / (fa - fb)) * (b - a);
       if (snap_anchor != nullptr) x = SnapToLine(x, normal, *snap_anchor);
-      out.push_back(x);
+      push(x);
     }
   }
-  // Drop exact repeats created when a vertex lies on the line.
-  Polygon unique;
-  unique.reserve(out.size());
-  for (const Vec2& v : out)
-    if (unique.empty() || v != unique.back()) unique.push_back(v);
-  while (unique.size() > 1 && unique.front() == unique.back()) unique.pop_back();
-  return unique;
+  while (out.size() > 1 && out.front() == out.back()) out.pop_back();
+}
+
+/// True when ClipInto would return `polygon` itself: every vertex on the kept side (a NaN
+/// is not), and no exact repeat to drop. Successive clips skip such a pass.
+bool ClipKeepsAll(const Polygon& polygon, const Vec2& normal, double offset) {
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    if (!(normal.dot(polygon[k]) - offset <= 0.0) || (polygon.size() > 1 && polygon[k] == Next(polygon, k))) return false;
+  }
+  return true;
+}
+
+/// `polygon` ← ClipInto(polygon, …), `spare` holding the other buffer; a no-op pass is skipped.
+void ClipInPlace(Polygon& polygon, const Vec2& normal, double offset, const Vec2* snap_anchor, Polygon& spare) {
+  if (ClipKeepsAll(polygon, normal, offset)) return;
+  ClipInto(polygon, normal, offset, snap_anchor, spare);
+  polygon.swap(spare);
 }
 
 }  // namespace
 
 Polygon ClipByHalfPlane(const Polygon& polygon, const Vec2& normal, double offset) {
-  return Clip(polygon, normal, offset, nullptr);
+  Polygon out;
+  out.reserve(polygon.size() + 1);
+  ClipInto(polygon, normal, offset, nullptr, out);
+  return out;
 }
 
 Polygon ConvexHull(std::vector<Vec2> points) {
@@ -155,11 +171,13 @@ Polygon ConvexHull(std::vector<Vec2> points) {
 
 Polygon Intersect(const Polygon& p, const Polygon& q) {
   Polygon out = p;
+  Polygon spare;
+  spare.reserve(p.size() + q.size());
   for (std::size_t k = 0; k < q.size() && !out.empty(); ++k) {
     // The unnormalised normal keeps axis-aligned edges exact.
     const Vec2 d = Next(q, k) - q[k];
     const Vec2 n(d.y(), -d.x());
-    out = Clip(out, n, n.dot(q[k]), &q[k]);
+    ClipInPlace(out, n, n.dot(q[k]), &q[k], spare);
   }
   return out;
 }
@@ -232,12 +250,13 @@ double DirectedHausdorff(const Polygon& a, const Polygon& b) {
 
 Polygon Erode(const Polygon& polygon, double d) {
   Polygon out = polygon;
+  Polygon next;
   for (std::size_t k = 0; k < polygon.size() && !out.empty(); ++k) {
     const Vec2& a = polygon[k];
     const Vec2& b = Next(polygon, k);
     if (a == b) continue;
     const Vec2 n = OutwardNormal(a, b);
-    out = ClipByHalfPlane(out, n, n.dot(a) - d);
+    ClipInPlace(out, n, n.dot(a) - d, nullptr, next);
   }
   return out.size() >= 3 ? out : Polygon{};
 }
