@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -27,13 +29,18 @@ class IndexedTeam {
   [[nodiscard]] RegionQuery Query(std::size_t index) const {
     return [this, index](std::span<const Disc> discs, const Disc& within) {
       const Disc overlaps{robots_[index].position, robots_[index].rho + max_rho_};
-      std::vector<std::size_t> near = positions_.InDiscs(discs, within);
-      const std::vector<std::size_t> touching = positions_.InDiscs({&overlaps, 1});
-      near.insert(near.end(), touching.begin(), touching.end());
-      std::sort(near.begin(), near.end());
-      near.erase(std::unique(near.begin(), near.end()), near.end());
+      const Disc everywhere{Vec2::Zero(), std::numeric_limits<double>::infinity()};
+      // Both answers ascending, each index once: their union is a merge.
+      thread_local std::vector<std::size_t> near;
+      thread_local std::vector<std::size_t> touching;
+      thread_local std::vector<std::size_t> both;
+      positions_.InDiscsInto(discs, within, near);
+      positions_.InDiscsInto({&overlaps, 1}, everywhere, touching);
+      both.clear();
+      std::set_union(near.begin(), near.end(), touching.begin(), touching.end(), std::back_inserter(both));
       std::vector<RobotEstimate> found;
-      for (const std::size_t j : near)
+      found.reserve(both.size());
+      for (const std::size_t j : both)
         if (j != index) found.push_back(robots_[j]);
       return found;
     };

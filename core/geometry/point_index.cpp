@@ -1,6 +1,7 @@
 #include "core/geometry/point_index.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -71,23 +72,34 @@ std::vector<std::size_t> PointIndex::InDiscs(std::span<const Disc> discs) const 
 
 std::vector<std::size_t> PointIndex::InDiscs(std::span<const Disc> discs, const Disc& within) const {
   std::vector<std::size_t> out;
-  if (nodes_.empty() || discs.empty()) return out;
-  std::vector<double> reach(discs.size());
+  InDiscsInto(discs, within, out);
+  return out;
+}
+
+void PointIndex::InDiscsInto(std::span<const Disc> discs, const Disc& within, std::vector<std::size_t>& out) const {
+  out.clear();
+  if (nodes_.empty() || discs.empty()) return;
+  thread_local std::vector<double> reach;
+  reach.resize(discs.size());
   for (std::size_t d = 0; d < discs.size(); ++d) reach[d] = SlackSquared(discs[d].radius);
   const double bound = SlackSquared(within.radius);
   const bool bounded = std::isfinite(within.radius);
-  std::vector<std::int32_t> stack{0};
-  while (!stack.empty()) {
-    const Node& node = nodes_[static_cast<std::size_t>(stack.back())];
-    stack.pop_back();
+  // Depth-first, a pending sibling per level: the tree is balanced (median splits), so its
+  // depth stays below 32 for any index (fewer than 2^31 points) and the stack below kMaxDepth.
+  constexpr std::size_t kMaxDepth = 64;
+  std::array<std::int32_t, kMaxDepth> stack;
+  std::size_t top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[static_cast<std::size_t>(stack[--top])];
     if (bounded && SquaredDistanceToBox(within.centre, node.lo, node.hi) > bound) continue;
     bool meets = false;
     for (std::size_t d = 0; d < discs.size() && !meets; ++d)
       meets = SquaredDistanceToBox(discs[d].centre, node.lo, node.hi) <= reach[d];
     if (!meets) continue;
     if (node.left >= 0) {
-      stack.push_back(node.left);
-      stack.push_back(node.right);
+      stack[top++] = node.left;
+      stack[top++] = node.right;
       continue;
     }
     for (std::uint32_t k = node.begin; k < node.end; ++k) {
@@ -102,7 +114,6 @@ std::vector<std::size_t> PointIndex::InDiscs(std::span<const Disc> discs, const 
     }
   }
   std::sort(out.begin(), out.end());
-  return out;
 }
 
 double PointIndex::LeafReach(std::size_t k) const {

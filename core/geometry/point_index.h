@@ -30,6 +30,10 @@ class PointIndex {
   /// InDiscs(discs), restricted to the points in `within` (with the same slack).
   [[nodiscard]] std::vector<std::size_t> InDiscs(std::span<const Disc> discs, const Disc& within) const;
 
+  /// InDiscs(discs, within) into `out` (its previous content dropped, its capacity kept): for
+  /// callers that query in a loop.
+  void InDiscsInto(std::span<const Disc> discs, const Disc& within, std::vector<std::size_t>& out) const;
+
   /// The distance from points[k] to the farthest point of its leaf: a local spacing (the
   /// distance to about the kLeafSize-th nearest point), 0 when k is alone.
   [[nodiscard]] double LeafReach(std::size_t k) const;

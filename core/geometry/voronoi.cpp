@@ -20,10 +20,12 @@ std::string RobotName(std::span<const RobotEstimate> robots, std::size_t k) {
 }
 
 /// Clips V_i by robot j's half-plane ‖x − q̂_i‖ ≤ ‖x − q̂_j‖ ⇔ (q̂_j − q̂_i)·x ≤ (q̂_j − q̂_i)·(q̂_i + q̂_j)/2.
-void ClipBy(internal::LabelledPolygon& cell, std::span<const RobotEstimate> robots, std::size_t index, std::size_t j) {
+/// `spare` is a second buffer for the clip (any content).
+void ClipBy(internal::LabelledPolygon& cell, std::span<const RobotEstimate> robots, std::size_t index, std::size_t j,
+            internal::LabelledPolygon& spare) {
   const Vec2& self = robots[index].position;
   const Vec2 normal = robots[j].position - self;
-  cell = internal::ClipLabelled(cell, normal, normal.dot(0.5 * (self + robots[j].position)), static_cast<int>(j));
+  internal::ClipLabelledInPlace(cell, normal, normal.dot(0.5 * (self + robots[j].position)), static_cast<int>(j), spare);
 }
 
 /// Rounding depends on the order of the clips, so clip in a canonical order that does not
@@ -79,9 +81,10 @@ VoronoiCell ComputeVoronoiCell(const Environment& environment, std::span<const R
     if (j != index) order.push_back(j);
   }
   SortCanonically(order, robots, robots[index].position);
+  internal::LabelledPolygon spare;
   for (const std::size_t j : order) {
     if (cell.empty()) break;
-    ClipBy(cell, robots, index, j);
+    ClipBy(cell, robots, index, j, spare);
   }
   return Finish(std::move(cell), environment, robots);
 }
@@ -99,15 +102,20 @@ VoronoiCell ComputeVoronoiCellNear(const Environment& environment, std::span<con
   double done = -1.0;
   double next = positions.LeafReach(index) * positions.LeafReach(index);
   std::vector<Disc> circles;
+  std::vector<std::size_t> found;
+  std::vector<std::size_t> ring;
+  LabelledPolygon spare;
+  const Disc everywhere{Vec2::Zero(), std::numeric_limits<double>::infinity()};
   while (!cell.empty()) {
-    std::vector<std::size_t> ring;
+    ring.clear();
     const Disc reach{self, std::sqrt(next)};
-    for (const std::size_t j : positions.InDiscs({&reach, 1}))
+    positions.InDiscsInto({&reach, 1}, everywhere, found);
+    for (const std::size_t j : found)
       if (j != index && distance2(j) > done && distance2(j) <= next) ring.push_back(j);
     SortCanonically(ring, robots, self);
     for (const std::size_t j : ring) {
       if (cell.empty()) break;
-      ClipBy(cell, robots, index, j);
+      ClipBy(cell, robots, index, j, spare);
     }
     done = next;
     // Robot j cuts the cell only where ‖x − q̂_j‖ < ‖x − q̂_i‖, a half-plane, which a convex
@@ -116,7 +124,8 @@ VoronoiCell ComputeVoronoiCellNear(const Environment& environment, std::span<con
     circles.clear();
     for (const LabelledVertex& v : cell) circles.push_back({v.point, (v.point - self).norm() + margin});
     double beyond = std::numeric_limits<double>::infinity();
-    for (const std::size_t j : positions.InDiscs(circles))
+    positions.InDiscsInto(circles, everywhere, found);
+    for (const std::size_t j : found)
       if (j != index && distance2(j) > done) beyond = std::min(beyond, distance2(j));
     if (beyond == std::numeric_limits<double>::infinity()) break;
     next = std::max(4.0 * done, beyond);

@@ -2,6 +2,8 @@
 
 #include "core/geometry/internal/flat_vertices.h"
 
+#include <algorithm>
+
 namespace cuvtrack::geometry::internal {
 
 LabelledPolygon LabelAsWalls(const Polygon& polygon) {
@@ -11,9 +13,12 @@ LabelledPolygon LabelAsWalls(const Polygon& polygon) {
   return out;
 }
 
-LabelledPolygon ClipLabelled(const LabelledPolygon& polygon, const Vec2& normal, double offset, int label) {
-  LabelledPolygon out;
-  out.reserve(polygon.size() + 1);
+namespace {
+
+/// The pass of ClipLabelled into `out` (cleared first); false when fewer than three vertices
+/// are left (the result is then the empty polygon).
+bool ClipLabelledInto(const LabelledPolygon& polygon, const Vec2& normal, double offset, int label, LabelledPolygon& out) {
+  out.clear();
   const std::size_t n = polygon.size();
   for (std::size_t k = 0; k < n; ++k) {
     const LabelledVertex& a = polygon[k];
@@ -34,7 +39,27 @@ LabelledPolygon ClipLabelled(const LabelledPolygon& polygon, const Vec2& normal,
       out.push_back({crossing(), a.edge_label});
     }
   }
-  return out.size() >= 3 ? out : LabelledPolygon{};
+  return out.size() >= 3;
+}
+
+}  // namespace
+
+LabelledPolygon ClipLabelled(const LabelledPolygon& polygon, const Vec2& normal, double offset, int label) {
+  LabelledPolygon out;
+  out.reserve(polygon.size() + 1);
+  return ClipLabelledInto(polygon, normal, offset, label, out) ? out : LabelledPolygon{};
+}
+
+void ClipLabelledInPlace(LabelledPolygon& polygon, const Vec2& normal, double offset, int label, LabelledPolygon& spare) {
+  // Every vertex kept (fa ≤ 0, so no NaN): each edge copies its first vertex, nothing else.
+  const bool keeps_all = std::all_of(polygon.begin(), polygon.end(),
+                                     [&](const LabelledVertex& v) { return normal.dot(v.point) - offset <= 0.0; });
+  if (keeps_all && polygon.size() >= 3) return;
+  if (ClipLabelledInto(polygon, normal, offset, label, spare)) {
+    polygon.swap(spare);
+  } else {
+    polygon.clear();
+  }
 }
 
 LabelledPolygon RemoveNearlyCollinear(LabelledPolygon polygon, double tolerance) {

@@ -27,6 +27,10 @@ using LabelledPolygon = std::vector<LabelledVertex>;
 [[nodiscard]] LabelledPolygon ClipLabelled(const LabelledPolygon& polygon, const Vec2& normal, double offset,
                                            int label);
 
+/// polygon ← ClipLabelled(polygon, normal, offset, label), bit for bit, without a copy when
+/// every vertex is kept (then the clip changes nothing); `spare` is a second buffer (any content).
+void ClipLabelledInPlace(LabelledPolygon& polygon, const Vec2& normal, double offset, int label, LabelledPolygon& spare);
+
 /// RemoveNearlyCollinear for labelled polygons: a dropped vertex merges its two edges into one
 /// that keeps the label of the longer.
 [[nodiscard]] LabelledPolygon RemoveNearlyCollinear(LabelledPolygon polygon, double tolerance);
