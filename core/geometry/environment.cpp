@@ -56,10 +56,21 @@ Environment::Environment(std::vector<Vec2> vertices) {
   polygon_ = DropCollinear(vertices, scale);
   if (!IsConvexCcw(polygon_)) throw std::invalid_argument("is not convex");
   diameter_ = Diameter(polygon_);
+  for (std::size_t k = 0; k < polygon_.size(); ++k) {
+    const Vec2 along = polygon_[(k + 1) % polygon_.size()] - polygon_[k];
+    walls_.push_back({polygon_[k], along, along.norm()});
+  }
 }
 
 bool Environment::Contains(const Vec2& x) const {
-  return geometry::Contains(polygon_, x, 1e-12 * diameter_);
+  // geometry::Contains(polygon_, x, 1e-12 · diameter) with the walls' lengths formed once (E
+  // has at least three vertices): the signed distance of x to the left of each wall.
+  const double tolerance = 1e-12 * diameter_;
+  for (const Wall& w : walls_) {
+    if (w.length == 0.0) continue;
+    if (Cross(w.along, x - w.start) / w.length < -tolerance) return false;
+  }
+  return true;
 }
 
 }  // namespace cuvtrack::geometry

@@ -30,8 +30,16 @@ class Environment {
   [[nodiscard]] bool Contains(const Vec2& x) const;
 
  private:
+  /// A wall from `start` along `along`, and its length: formed once, not at every Contains.
+  struct Wall {
+    Vec2 start;
+    Vec2 along;
+    double length;
+  };
+
   Polygon polygon_;
   double diameter_ = 0.0;
+  std::vector<Wall> walls_;
 };
 
 }  // namespace cuvtrack::geometry

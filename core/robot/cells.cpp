@@ -105,9 +105,15 @@ void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
   EpochOutput o;
   o.epoch = epoch_;
   o.heard = std::move(heard);
+  // o.heard is ascending, as k.beacons: its beacons are found by one walk along them (at(j)
+  // otherwise, which throws for a robot not heard).
+  auto beacon_of = [&k, b = k.beacons.begin()](std::int32_t j) mutable -> const geometry::RobotEstimate& {
+    while (b != k.beacons.end() && b->first < j) ++b;
+    return b != k.beacons.end() && b->first == j ? b->second : k.beacons.at(j);
+  };
   internal::IdMap<geometry::RobotEstimate> used;
   used.reserve(o.heard.size());
-  for (const std::int32_t j : o.heard) used.emplace(j, k.beacons.at(j));
+  for (const std::int32_t j : o.heard) used.emplace(j, beacon_of(j));
   o.cells = CellsOf(used, &o.rejected);
   internal::IdMap<geometry::RobotEstimate> silent;
   AddStaleBeacons(used, &silent, &o.stale);
@@ -131,8 +137,8 @@ void RobotAgent::BuildOutput(std::vector<std::int32_t> heard) {
     if (config_.seeded_bug == SeededBug::kSilentOwnsRegion) o.cells = *o.safety_cells;
   }
   if (config_.stale_beacon_epochs > 0) {
-    for (const std::int32_t j : o.heard) {
-      last_beacons_[j] = {epoch_, k.beacons.at(j)};
+    for (const auto& [j, beacon] : used) {
+      last_beacons_[j] = {epoch_, beacon};
       gone_.erase(j);
     }
   }
