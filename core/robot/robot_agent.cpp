@@ -119,9 +119,12 @@ Outbox RobotAgent::OnTick(const Message& tick) {
   Knowledge& k = knowledge_.try_emplace(epoch_, agent::internal::SharedPart<Knowledge>(Knowledge{})).first->second.mut();
   k.self = geometry::RobotEstimate{config_.id, tick_.estimate, tick_.rho};
   k.expected = ExpectedPeers();
-  // Room for the robots it waits for and a few more: the entries arrive one by one.
-  k.beacons.reserve(k.expected.size() + 8);
-  k.cells.reserve(k.expected.size() + 8);
+  // Room for the robots it waits for, or as many as it heard last epoch (it hears more than
+  // it waits for), and a few more: the entries arrive one by one.
+  const auto last = knowledge_.find(epoch_ - 1);
+  const std::size_t room = std::max(k.expected.size(), last != knowledge_.end() ? last->second->beacons.size() : 0) + 8;
+  k.beacons.reserve(room);
+  k.cells.reserve(room);
   Message beacon = agent::MakeMessage(Kind::kBeacon, config_.id, messages::kBroadcastId, epoch_);
   beacon.values = {tick_.estimate.x(), tick_.estimate.y(), tick_.rho};
   // Under faults a beacon says when the sender's last epoch was unclean, so that its
