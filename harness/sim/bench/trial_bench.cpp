@@ -6,7 +6,7 @@
 ///  - BM_RobotFilterStep: the TOTAL CPU of one closed-loop filter step of ALL 20 robots on the
 ///    paper's 60 m × 60 m field, 1 m grid (3,600 particles), 20 dynamic targets, random
 ///    placement, every robot in radio range (no comm_range, as the paper): one iteration is one
-///    epoch t ≥ 2 of the robot agents, i.e. network::DeliverInLockstep from the ticks of epoch t
+///    epoch t ≥ 2 of the robot agents (epochs 2 … 301), i.e. network::DeliverInLockstep from the ticks of epoch t
 ///    until every robot has decided its motion. It includes the virtual network's own work
 ///    (World::Deliver: queues, broadcast copies, and Driver::Reach, the radio model, also
 ///    reported alone as reach_us per step). It EXCLUDES the world simulation: ClosedLoop::OnQuiet
@@ -34,6 +34,13 @@
 ///        counted in at the same rate.
 ///    floor_us = (taps · 0.64 ns + (terms + particles in view) · 1.3 ns) per step; the issue's
 ///    estimate of about 25 µs is this with ~10k terms.
+///    Its scene is not BM_RobotFilterStep's: its robots move at random and its targets stand
+///    still, while the closed loop's robots close in on the targets, so the loop's scans see
+///    more particles and hold more measurements (compare the two benchmarks' terms counters).
+///  - BM_CentralizedFilterOnRobotScans: phd::PhdFilter::Step on the scans of the very epochs
+///    BM_RobotFilterStep times (the same scenario and ticks, epochs 2 … 301 in both); the robot
+///    agents deliver each epoch untimed. Its ratio to BM_RobotFilterStep compares the same
+///    likelihood terms; counters terms, in_view and floor_us as above.
 ///  - BM_RobotScaling/<robots>: as BM_RobotFilterStep for 20, 100 and 1000 robots at CONSTANT
 ///    density, one robot and one target per 100 m² (side = round(sqrt(100 n)) m: 45, 100, 316;
 ///    tracking task, 1 m grid, i.e. 2k / 10k / 100k particles), comm_range 35 m (see
@@ -46,11 +53,14 @@
 
 #include <ctime>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,6 +71,7 @@
 #include "core/geometry/environment.h"
 #include "core/oracle/phd_plans.h"
 #include "core/robot/robot_agent.h"
+#include "core/robot/tick.h"
 #include "harness/network/scheduler.h"
 #include "harness/network/strict_json.h"
 #include "harness/network/world.h"
@@ -84,6 +95,15 @@ namespace robot = cuvtrack::robot;
 // start (3 % at epoch 0, 0.4 % at epochs 1–2), 40 m none from epoch 2 at ~8 % more traffic.
 // A robot then hears ~38 others (π 35² / 100), independent of the team size.
 constexpr double kSwarmCommRange = 35.0;
+
+// The arithmetic floor's unit costs (the file comment): a kernel tap (phd_bench's BM_Predict),
+// and a likelihood term or p_d with the transcendentals vectorised.
+constexpr double kTapNs = 0.64;
+constexpr double kTermNs = 1.3;
+
+// Epochs BM_RobotFilterStep and BM_CentralizedFilterOnRobotScans time: the same epochs
+// 2 … 301 of the same loop in every repetition, so that their ratio compares the same work.
+constexpr int kLoopEpochs = 300;
 
 double ThreadCpuSeconds() {
   timespec t{};
@@ -272,7 +292,7 @@ sim::SimScenario Swarm(int robots, int steps) {
 }
 
 void BM_RobotFilterStep(benchmark::State& state) { TimeEpochs(state, PaperField(400), 2); }
-BENCHMARK(BM_RobotFilterStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RobotFilterStep)->Iterations(kLoopEpochs)->Unit(benchmark::kMillisecond);
 
 void BM_RobotScaling(benchmark::State& state) {
   const int robots = static_cast<int>(state.range(0));
@@ -346,13 +366,68 @@ void BM_CentralizedFilterStep(benchmark::State& state) {
   }
   const double steps = static_cast<double>(state.iterations());
   const double taps = static_cast<double>(filter.grid().size()) * static_cast<double>(filter.target_model().kernel().size());
-  constexpr double kTapNs = 0.64;   // BM_Predict, per tap
-  constexpr double kTermNs = 1.3;   // per likelihood term or p_d, vectorised
   state.counters["terms"] = terms / steps;
   state.counters["in_view"] = in_view / steps;
   state.counters["floor_us"] = 1e-3 * (taps * kTapNs + (terms + in_view) / steps * kTermNs);
 }
 BENCHMARK(BM_CentralizedFilterStep)->Unit(benchmark::kMillisecond);
+
+// The scans of one epoch's ticks (robot id, q̂, Z), as the centralized filter takes them; the
+// epoch's other kStart messages (timers) carry none.
+std::vector<cuvtrack::phd::SensorScan> ScansOfTicks(const std::vector<cuvtrack::messages::Message>& ticks) {
+  std::vector<cuvtrack::phd::SensorScan> scans;
+  for (const cuvtrack::messages::Message& tick : ticks) {
+    if (robot::StartKindOf(tick) != robot::StartKind::kTick) continue;  // a timer or deadline
+    std::string error;
+    std::optional<robot::TickInput> in = robot::DecodeTick(tick, &error);
+    if (!in) throw std::runtime_error("trial_bench: a tick does not decode: " + error);
+    scans.push_back({tick.to, in->estimate, std::move(in->scan)});
+  }
+  std::sort(scans.begin(), scans.end(), [](const auto& a, const auto& b) { return a.robot_id < b.robot_id; });
+  return scans;
+}
+
+// The centralized filter on the very epochs BM_RobotFilterStep times (the same scenario, the
+// same ticks), so that the ratio of the two compares the same likelihood terms: the epochs
+// are delivered to the robot agents untimed, and only phd::PhdFilter::Step on each epoch's
+// scans is timed. From the same prior and the same scans it is the team's filter bit for bit
+// (the closed loop's phd_matches_centralized check).
+void BM_CentralizedFilterOnRobotScans(benchmark::State& state) {
+  const sim::SimScenario scenario = PaperField(400);
+  constexpr int kWarmup = 2;  // as BM_RobotFilterStep: epoch 0 has no filter step
+  Stepped s = MakeStepped(scenario);
+  cuvtrack::phd::PhdFilter filter(scenario.filter);
+  for (int k = 0; k < kWarmup; ++k) {
+    std::vector<cuvtrack::messages::Message> ticks = s.driver->TakeTicks();
+    if (k >= 1) filter.Step(ScansOfTicks(ticks));
+    for (cuvtrack::messages::Message& tick : ticks) s.world->Tick(std::move(tick));
+    static_cast<void>(network::DeliverInLockstep(*s.world, std::int64_t{1} << 40));
+  }
+  double terms = 0.0, in_view = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::vector<cuvtrack::messages::Message> ticks = s.driver->TakeTicks();
+    const std::vector<cuvtrack::phd::SensorScan> scans = ScansOfTicks(ticks);
+    for (const cuvtrack::phd::SensorScan& scan : scans) {
+      const auto ids = cuvtrack::phd::FieldOfViewIds(filter.grid(), filter.sensor_model(), scan);
+      in_view += static_cast<double>(ids.size());
+      terms += static_cast<double>(ids.size() * scan.measurements.size());
+    }
+    state.ResumeTiming();
+    filter.Step(scans);
+    benchmark::DoNotOptimize(filter.weights().data());
+    state.PauseTiming();
+    for (cuvtrack::messages::Message& tick : ticks) s.world->Tick(std::move(tick));
+    static_cast<void>(network::DeliverInLockstep(*s.world, std::int64_t{1} << 40));
+    state.ResumeTiming();
+  }
+  const double steps = static_cast<double>(state.iterations());
+  const double taps = static_cast<double>(filter.grid().size()) * static_cast<double>(filter.target_model().kernel().size());
+  state.counters["terms"] = terms / steps;
+  state.counters["in_view"] = in_view / steps;
+  state.counters["floor_us"] = 1e-3 * (taps * kTapNs + (terms + in_view) / steps * kTermNs);
+}
+BENCHMARK(BM_CentralizedFilterOnRobotScans)->Iterations(kLoopEpochs)->Unit(benchmark::kMillisecond);
 
 sim::SimScenario Trial(const char* file, int robots, int steps) {
   nlohmann::json d = cuvtrack::network::ParseStrictJson(
