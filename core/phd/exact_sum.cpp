@@ -9,8 +9,6 @@ namespace cuvtrack::phd {
 namespace {
 
 constexpr std::int64_t kLimbMask = (std::int64_t{1} << ExactSum::kLimbBits) - 1;
-// Each Add changes one limb by less than 2³³, so 2²⁹ adds keep |limb| < 2⁶³ with a margin.
-constexpr std::int64_t kMaxPending = std::int64_t{1} << 29;
 constexpr int kMantissaBits = 53;
 constexpr int kLowestExponent = -1074;
 
@@ -92,43 +90,14 @@ ExactSum::ExactSum(const Canonical& canonical)
   }
 }
 
-void ExactSum::Add(double x) {
-  if (!std::isfinite(x)) {
-    if (std::isnan(x)) {
-      has_nan_ = true;
-    } else if (x > 0) {
-      has_positive_infinity_ = true;
-    } else {
-      has_negative_infinity_ = true;
-    }
-    return;
-  }
-  const auto bits = std::bit_cast<std::uint64_t>(x);
-  const auto exponent_field = static_cast<int>((bits >> 52) & 0x7FF);
-  std::uint64_t mantissa = bits & ((std::uint64_t{1} << 52) - 1);
-  if (mantissa == 0 && exponent_field == 0) return;  // ±0
-  int position = 0;  // bit position of the mantissa's lowest bit, in units of 2⁻¹⁰⁷⁴
-  if (exponent_field != 0) {
-    mantissa |= std::uint64_t{1} << 52;
-    position = exponent_field - 1;
-  }
-  const int limb = position / kLimbBits;
-  const int shift = position % kLimbBits;
-  const std::uint64_t low = (mantissa & static_cast<std::uint64_t>(kLimbMask)) << shift;  // < 2⁶⁴
-  const std::uint64_t high = (mantissa >> kLimbBits) << shift;                             // < 2⁵³
-  const auto part0 = static_cast<std::int64_t>(low & static_cast<std::uint64_t>(kLimbMask));
-  const auto part1 = static_cast<std::int64_t>((low >> kLimbBits) + (high & static_cast<std::uint64_t>(kLimbMask)));
-  const auto part2 = static_cast<std::int64_t>(high >> kLimbBits);
-  if ((bits >> 63) != 0) {
-    limbs_[limb] -= part0;
-    limbs_[limb + 1] -= part1;
-    limbs_[limb + 2] -= part2;
+void ExactSum::AddNonFinite(double x) {
+  if (std::isnan(x)) {
+    has_nan_ = true;
+  } else if (x > 0) {
+    has_positive_infinity_ = true;
   } else {
-    limbs_[limb] += part0;
-    limbs_[limb + 1] += part1;
-    limbs_[limb + 2] += part2;
+    has_negative_infinity_ = true;
   }
-  if (++pending_ >= kMaxPending) Normalize();
 }
 
 void ExactSum::Add(const ExactSum& other) {

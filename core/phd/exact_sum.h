@@ -3,6 +3,7 @@
 /// Exact, order-independent summation of doubles.
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <span>
 
@@ -49,8 +50,40 @@ class ExactSum {
   /// @throws std::invalid_argument ("canonical") if a lower limb lies outside [0, 2³²).
   explicit ExactSum(const Canonical& canonical);
 
-  /// S ← S + x, exactly.
-  void Add(double x);
+  /// S ← S + x, exactly. Inline: the PHD update adds one term per likelihood.
+  void Add(double x) {
+    const auto bits = std::bit_cast<std::uint64_t>(x);
+    const auto exponent_field = static_cast<int>((bits >> 52) & 0x7FF);
+    if (exponent_field == 0x7FF) {
+      AddNonFinite(x);
+      return;
+    }
+    std::uint64_t mantissa = bits & ((std::uint64_t{1} << 52) - 1);
+    if (mantissa == 0 && exponent_field == 0) return;  // ±0
+    int position = 0;  // bit position of the mantissa's lowest bit, in units of 2⁻¹⁰⁷⁴
+    if (exponent_field != 0) {
+      mantissa |= std::uint64_t{1} << 52;
+      position = exponent_field - 1;
+    }
+    constexpr std::uint64_t kMask = (std::uint64_t{1} << kLimbBits) - 1;
+    const int limb = position / kLimbBits;
+    const int shift = position % kLimbBits;
+    const std::uint64_t low = (mantissa & kMask) << shift;           // < 2⁶⁴
+    const std::uint64_t high = (mantissa >> kLimbBits) << shift;     // < 2⁵³
+    const auto part0 = static_cast<std::int64_t>(low & kMask);
+    const auto part1 = static_cast<std::int64_t>((low >> kLimbBits) + (high & kMask));
+    const auto part2 = static_cast<std::int64_t>(high >> kLimbBits);
+    if ((bits >> 63) != 0) {
+      limbs_[limb] -= part0;
+      limbs_[limb + 1] -= part1;
+      limbs_[limb + 2] -= part2;
+    } else {
+      limbs_[limb] += part0;
+      limbs_[limb + 1] += part1;
+      limbs_[limb + 2] += part2;
+    }
+    if (++pending_ >= kMaxPending) Normalize();
+  }
 
   /// S ← S + T, exactly (merging a partial sum).
   void Add(const ExactSum& other);
@@ -81,8 +114,14 @@ class ExactSum {
   friend bool operator==(const ExactSum& a, const ExactSum& b) { return a.ToCanonical() == b.ToCanonical(); }
 
  private:
+  // Each Add changes one limb by less than 2³³, so 2²⁹ adds keep |limb| < 2⁶³ with a margin.
+  static constexpr std::int64_t kMaxPending = std::int64_t{1} << 29;
+
   // Carry propagation: limbs 0 … kLimbs−2 into [0, 2³²), the value unchanged.
   void Normalize();
+
+  // Add(x) for x = ±∞ or NaN: the flags.
+  void AddNonFinite(double x);
 
   std::array<std::int64_t, kLimbs> limbs_{};
   std::int64_t pending_ = 0;

@@ -122,6 +122,12 @@ class ParticleGrid {
   void IdsInDisc(const Vec2& centre, double radius, const GridWindow& window, std::vector<int>* ids,
                  std::vector<Vec2>* positions) const;
 
+  /// IdsInDisc(centre, radius, window, ids, positions), with each particle's squared distance
+  /// Δx·Δx + Δy·Δy (the disc test's value, bit for bit (Position(id) − centre).squaredNorm())
+  /// in *squared_distances (replaced) when it is not null.
+  void IdsInDisc(const Vec2& centre, double radius, const GridWindow& window, std::vector<int>* ids,
+                 std::vector<Vec2>* positions, std::vector<double>* squared_distances) const;
+
   /// The whole grid as a window.
   [[nodiscard]] GridWindow Window() const { return GridWindow{0, 0, columns_, rows_}; }
 
@@ -131,6 +137,11 @@ class ParticleGrid {
  private:
   // Column/row index range whose cell centres can lie in [lo, hi] along one axis.
   [[nodiscard]] std::pair<int, int> IndexRange(double lo, double hi, double origin, int count) const;
+
+  // The columns of the row at vertical offset dy (dy² = dy_squared) whose centres can lie in the
+  // disc, within [first, last]: IndexRange of the chord, a superset of the disc test's columns.
+  [[nodiscard]] std::pair<int, int> ChordColumns(const Vec2& centre, double radius, double dy_squared, int first,
+                                                 int last) const;
 
   GridParams params_;
   int columns_ = 0;

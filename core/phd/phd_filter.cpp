@@ -90,11 +90,13 @@ void ApplyScan(const ParticleGrid& grid, const SensorModel& sensor, const Sensor
   thread_local std::vector<double> pd;
   thread_local std::vector<double> psi;
   thread_local std::vector<ExactSum> sums;
-  FieldOfViewIds(grid, sensor, scan, &ids, &positions);
+  thread_local std::vector<double> squared_ranges;
+  // FieldOfViewIds's particles, with their squared distances from the same pass.
+  grid.IdsInDisc(scan.position, sensor.params().range, grid.Window(), &ids, &positions, &squared_ranges);
   const std::size_t measurements = scan.measurements.size();
-  // p_d and ψ once per (particle, measurement), for both the normalizers and the update, by
-  // the call agent::PhdAgent makes.
-  sensor.DetectionsAndPsi(positions, scan.position, scan.measurements, &pd, &psi);
+  // p_d and ψ once per (particle, measurement), for both the normalizers and the update, as
+  // the call agent::PhdAgent makes gives them.
+  sensor.DetectionsAndPsi(positions, scan.position, squared_ranges, scan.measurements, &pd, &psi);
   sums.assign(measurements, ExactSum());
   // Plain pointers: the buffers' addresses stay in registers across the out-of-line Add.
   const int* id = ids.data();
@@ -135,7 +137,14 @@ void PhdFilter::set_weights(std::vector<double> weights) {
   weights_ = std::move(weights);
 }
 
-void PhdFilter::Predict() { weights_ = target_.Predict(weights_); }
+void PhdFilter::Predict() {
+  // TargetModel::Predict's rows (every column of every row), into a buffer kept from step to
+  // step instead of a new zeroed vector: PredictRows writes every particle.
+  predicted_.resize(weights_.size());
+  every_column_.assign(static_cast<std::size_t>(grid_.rows()), {0, grid_.columns() - 1});
+  target_.PredictRows(0, every_column_, grid_.Window(), weights_, predicted_.data());
+  weights_.swap(predicted_);
+}
 
 void PhdFilter::Update(std::span<const SensorScan> scans) {
   std::vector<const SensorScan*> order;

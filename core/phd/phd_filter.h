@@ -3,6 +3,7 @@
 /// The centralized particle PHD filter, eqs. (10a)–(10d): the oracle for the distributed one.
 
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/phd/exact_sum.h"
@@ -135,6 +136,9 @@ class PhdFilter {
   TargetModel target_;
   SensorModel sensor_;
   std::vector<double> weights_;
+  // Predict's output buffer and its rows' column ranges, kept from step to step.
+  std::vector<double> predicted_;
+  std::vector<std::pair<int, int>> every_column_;
 };
 
 }  // namespace cuvtrack::phd

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -83,6 +84,15 @@ SensorModel::SensorModel(const SensorParams& params, double cell_size) : params_
   table_range_.back() = params.range;
   if (params.grid_spread_in_likelihood) cell_variance_ = cell_size * cell_size / 12.0;
   BuildTableBuckets();
+  BuildTableSegments();
+}
+
+void SensorModel::BuildTableSegments() {
+  const std::vector<double>& p = params_.detection_table_probability;
+  segments_.clear();
+  for (std::size_t k = 0; k + 1 < table_range_.size(); ++k) {
+    segments_.push_back({table_range_[k], table_range_[k + 1] - table_range_[k], p[k], p[k + 1] - p[k]});
+  }
 }
 
 // Bucket b = min(⌊fl(r · s)⌋, B − 1), s = B / R, holds every r with b ≤ fl(r · s) < b + 1, so
@@ -129,7 +139,8 @@ inline std::size_t SensorModel::TableIndex(double range) const {
     return k;
   }
   // One bucket and two comparisons instead of a comparison per table range.
-  const auto b = std::min(static_cast<std::size_t>(range * bucket_scale_), buckets_.size() - 1);
+  // 0 ≤ range · B / R ≤ B (1 + ε): a signed conversion, the same value.
+  const auto b = std::min(static_cast<std::size_t>(static_cast<std::int64_t>(range * bucket_scale_)), buckets_.size() - 1);
   const TableBucket& bucket = buckets_[b];
   return bucket.below + (bucket.first <= range ? 1 : 0) + (bucket.second <= range ? 1 : 0);
 }
@@ -139,11 +150,9 @@ inline double SensorModel::DetectionAt(double range) const {
   // std::upper_bound's index (the table increases strictly).
   const std::size_t k = TableIndex(range);
   if (k == table_range_.size()) return params_.detection_table_probability.back();
-  const double r0 = table_range_[k - 1];
-  const double r1 = table_range_[k];
-  const double p0 = params_.detection_table_probability[k - 1];
-  const double p1 = params_.detection_table_probability[k];
-  return p0 + (p1 - p0) * ((range - r0) / (r1 - r0));
+  // p₀ + (p₁ − p₀) · ((r − r₀) / (r₁ − r₀)), its differences rounded once, in BuildTableSegments.
+  const TableSegment& segment = segments_[k - 1];
+  return segment.probability + segment.rise * ((range - segment.start) / segment.width);
 }
 
 double SensorModel::DetectionProbability(double range) const { return DetectionAt(range); }
@@ -191,30 +200,59 @@ double SensorModel::Psi(const Measurement& z, const Vec2& x, const Vec2& q) cons
 
 void SensorModel::DetectionsAndPsi(std::span<const Vec2> positions, const Vec2& q, std::span<const Measurement> measurements,
                                    std::vector<double>* pd, std::vector<double>* psi) const {
-  const std::size_t n = positions.size();
-  const std::size_t nz = measurements.size();
   // Per-thread scratch: the update runs this for every scan of every step.
+  thread_local std::vector<double> squared;
+  squared.resize(positions.size());
+  // DetectionProbability(x, q)'s range ‖x − q‖ = √(squaredNorm) (Eigen's norm()).
+  for (std::size_t k = 0; k < positions.size(); ++k) squared[k] = (positions[k] - q).squaredNorm();
+  DetectionsAndPsi(positions, q, squared, measurements, pd, psi);
+}
+
+void SensorModel::DetectionsAndPsi(std::span<const Vec2> positions, const Vec2& q, std::span<const double> squared_ranges,
+                                   std::span<const Measurement> measurements, std::vector<double>* pd,
+                                   std::vector<double>* psi) const {
+  const std::size_t n = positions.size();
+  if (squared_ranges.size() != n) throw std::invalid_argument("DetectionsAndPsi: one squared range per position");
   thread_local std::vector<double> ranges;
   ranges.resize(n);
-  // DetectionProbability(x, q)'s range ‖x − q‖ = √(squaredNorm) (Eigen's norm()), the roots
-  // two at a time (IEEE square roots, correctly rounded, so the same bits).
-  for (std::size_t k = 0; k < n; ++k) ranges[k] = (positions[k] - q).squaredNorm();
-  Eigen::Map<Eigen::ArrayXd> roots(ranges.data(), static_cast<Eigen::Index>(n));
-  roots = roots.sqrt();
+  // The roots two at a time (IEEE square roots, correctly rounded, so the same bits).
+  const Eigen::Map<const Eigen::ArrayXd> squares(squared_ranges.data(), static_cast<Eigen::Index>(n));
+  Eigen::Map<Eigen::ArrayXd>(ranges.data(), static_cast<Eigen::Index>(n)) = squares.sqrt();
   pd->resize(n);
   for (std::size_t k = 0; k < n; ++k) (*pd)[k] = DetectionAt(ranges[k]);
-  psi->assign(n * nz, 0.0);
-  if (nz == 0) return;
+  psi->assign(n * measurements.size(), 0.0);
+  if (!measurements.empty()) PsiTerms(positions, q, ranges, measurements, *pd, psi);
+}
+
+void SensorModel::PsiTerms(std::span<const Vec2> positions, const Vec2& q, std::span<const double> ranges,
+                           std::span<const Measurement> measurements, const std::vector<double>& pd,
+                           std::vector<double>* psi) const {
+  const std::size_t nz = measurements.size();
+  // The particles seen (p_d ≠ 0), then their bearings in a pass of their own (the atan2 calls
+  // independent of each other and of the terms' exp calls, so that they overlap), then σ_b′.
+  thread_local std::vector<std::size_t> seen;
+  thread_local std::vector<double> bearings;
+  thread_local std::vector<double> sigmas;
+  seen.clear();
+  for (std::size_t k = 0; k < pd.size(); ++k) {
+    if (pd[k] != 0.0) seen.push_back(k);
+  }
+  bearings.resize(seen.size());
+  sigmas.resize(seen.size());
+  for (std::size_t j = 0; j < seen.size(); ++j) {
+    const Vec2 d = positions[seen[j]] - q;
+    bearings[j] = std::atan2(d.y(), d.x());  // ExpectFrom's, without σ_r′
+  }
+  for (std::size_t j = 0; j < seen.size(); ++j) sigmas[j] = BearingSigma(ranges[seen[j]]);
   // ExpectFrom's σ_r′ is the same for every particle: its root and Gaussian normalizer once.
   const double sigma_r = RangeSigma();
   const double normalizer_r = GaussianNormalizer(sigma_r);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double p = (*pd)[k];
-    if (p == 0.0) continue;
-    const Vec2 d = positions[k] - q;
+  for (std::size_t j = 0; j < seen.size(); ++j) {
+    const std::size_t k = seen[j];
+    const double p = pd[k];
     const double range = ranges[k];
-    const double expected_bearing = std::atan2(d.y(), d.x());  // ExpectFrom's, without σ_r′
-    const double sigma_b = BearingSigma(range);
+    const double expected_bearing = bearings[j];
+    const double sigma_b = sigmas[j];
     const double normalizer_b = GaussianNormalizer(sigma_b);
     double* out = psi->data() + k * nz;
     for (std::size_t z = 0; z < nz; ++z) {

@@ -114,6 +114,12 @@ class SensorModel {
   void DetectionsAndPsi(std::span<const Vec2> positions, const Vec2& q, std::span<const Measurement> measurements,
                         std::vector<double>* pd, std::vector<double>* psi) const;
 
+  /// DetectionsAndPsi(positions, q, measurements, pd, psi) given squared_ranges[k] =
+  /// (x_k − q).squaredNorm() (as ParticleGrid::IdsInDisc gives them), bit for bit the same.
+  void DetectionsAndPsi(std::span<const Vec2> positions, const Vec2& q, std::span<const double> squared_ranges,
+                        std::span<const Measurement> measurements, std::vector<double>* pd,
+                        std::vector<double>* psi) const;
+
   /// c(z | q) = λ / (2π R) for 0 ≤ r_z ≤ R, else 0.
   [[nodiscard]] double ClutterDensity(const Measurement& z) const;
 
@@ -146,6 +152,22 @@ class SensorModel {
   // Fills buckets_ (or leaves it empty when no bucket count up to 4096 works).
   void BuildTableBuckets();
 
+  // Fills segments_ from table_range_ and the probabilities.
+  void BuildTableSegments();
+
+  // The terms of DetectionsAndPsi for the particles of *pd with p_d ≠ 0 (*psi zeroed).
+  void PsiTerms(std::span<const Vec2> positions, const Vec2& q, std::span<const double> ranges,
+                std::span<const Measurement> measurements, const std::vector<double>& pd, std::vector<double>* psi) const;
+
+  // Table segment k (ranges r_k … r_{k+1}): r_k, r_{k+1} − r_k, p_k and p_{k+1} − p_k as
+  // DetectionAt's expression rounds them; one past the last (r = R exactly): p_last, rise 0.
+  struct TableSegment {
+    double start;
+    double width;
+    double probability;
+    double rise;
+  };
+
   // One of B equal parts of [0, R]: the table ranges below all that can fall in it, and the
   // (at most two, padded with +∞) that lie in it, margins included.
   struct TableBucket {
@@ -158,6 +180,7 @@ class SensorModel {
   std::vector<double> table_range_;  // scaled to R
   double cell_variance_ = 0.0;       // h²/12 or 0
   std::vector<TableBucket> buckets_;
+  std::vector<TableSegment> segments_;
   double bucket_scale_ = 0.0;  // B / R
 };
 

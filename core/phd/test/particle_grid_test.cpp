@@ -1,6 +1,8 @@
 #include "core/phd/particle_grid.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -158,6 +160,39 @@ TEST(ParticleGrid, IdsInDiscWithinAWindowAreTheDiscsIdsTheWindowHolds) {
   grid.IdsInDisc(centre, 6.0, GridWindow{50, 0, 5, 5}, &ids, &positions);  // apart from the disc
   EXPECT_TRUE(ids.empty());
   EXPECT_TRUE(positions.empty());
+}
+
+
+// IdsInDisc with squared distances against the disc test on every particle of the grid, for
+// centres on, off and outside the grid and radii from below a cell to beyond the grid: the
+// same ids (the chords it walks hold every particle of the disc) and, bit for bit, the
+// positions and (Position(id) − c).squaredNorm().
+TEST(ParticleGrid, IdsInDiscWithSquaredDistancesIsTheDiscTestOnEveryParticle) {
+  const ParticleGrid grid(GridParams{Vec2(-3.25, 1.5), 40.0, 30.0, 0.5});
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> coordinate(-10.0, 45.0);
+  std::uniform_real_distribution<double> size(0.0, 12.0);
+  std::vector<int> ids;
+  std::vector<Vec2> positions;
+  std::vector<double> squared;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec2 centre = trial % 7 == 0 ? grid.Position(trial * 13 % grid.size()) : Vec2(coordinate(rng), coordinate(rng));
+    const double radius = trial % 11 == 0 ? 0.5 * (trial % 5) : (trial % 13 == 0 ? 60.0 : size(rng));
+    grid.IdsInDisc(centre, radius, grid.Window(), &ids, &positions, &squared);
+    std::vector<int> expected;
+    for (int id = 0; id < grid.size(); ++id) {
+      const Vec2 d = grid.Position(id) - centre;
+      if (d.x() * d.x() + d.y() * d.y() <= radius * radius) expected.push_back(id);
+    }
+    ASSERT_EQ(ids, expected) << trial;
+    ASSERT_EQ(positions.size(), ids.size());
+    ASSERT_EQ(squared.size(), ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      ASSERT_EQ(positions[k], grid.Position(ids[k]));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(squared[k]),
+                std::bit_cast<std::uint64_t>((grid.Position(ids[k]) - centre).squaredNorm()));
+    }
+  }
 }
 
 }  // namespace

@@ -176,6 +176,15 @@ TEST(SensorModel, DetectionsAndPsiAreTheSingleCallsBitForBit) {
     }
   }
   EXPECT_GT(zeros, 100);  // the skipped factors were reached
+  // Given the squared ranges, the same bits.
+  std::vector<double> squared;
+  for (const Vec2& x : positions) squared.push_back((x - q).squaredNorm());
+  std::vector<double> pd_given;
+  std::vector<double> psi_given;
+  sensor.DetectionsAndPsi(positions, q, squared, z, &pd_given, &psi_given);
+  EXPECT_EQ(pd_given, pd);
+  ASSERT_EQ(psi_given.size(), psi.size());
+  for (std::size_t k = 0; k < psi.size(); ++k) ASSERT_EQ(std::bit_cast<std::uint64_t>(psi_given[k]), std::bit_cast<std::uint64_t>(psi[k]));
 }
 
 TEST(SensorModel, SimulationIsDeterministicAndWithinTheFieldOfView) {
