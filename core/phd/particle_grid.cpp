@@ -16,8 +16,6 @@ namespace {
 constexpr double kEpsilon = 1.1102230246251565e-16;
 constexpr double kOrientationBound = (3.0 + 16.0 * kEpsilon) * kEpsilon;
 constexpr double kIntegerTolerance = 1e-9;
-// Relative widening of a chord in IdsInDisc (≫ √ε, the error of its root).
-constexpr double kChordSlack = 1e-6;
 
 // Number of cells along one side; throws unless length / h is an integer.
 int CellCount(double length, double resolution, const char* name) {
@@ -157,23 +155,6 @@ void ParticleGrid::IdsInDisc(const Vec2& centre, double radius, const GridWindow
   IdsInDisc(centre, radius, window, ids, positions, nullptr);
 }
 
-std::pair<int, int> ParticleGrid::ChordColumns(const Vec2& centre, double radius, double dy_squared, int first,
-                                               int last) const {
-  // Half the chord, √(r² − dy²), widened by far more than the roundings: the disc test admits
-  // |Δx| up to about √(3ε) r beyond it, and its root errs by as much. A disc column c has
-  // |x₀ + (c + ½) h − c_x| ≤ that half, up to the roundings of the positions (≪ h); the bounds
-  // below, in columns, have two columns to spare on each side, so no floor or ceil is needed.
-  const double h = params_.resolution;
-  const double slack = kChordSlack * (radius + std::abs(centre.x()) + std::abs(params_.origin.x()));
-  const double half = std::sqrt(std::max(0.0, radius * radius - dy_squared)) + slack;
-  const double offset = centre.x() - params_.origin.x();
-  const double lo = std::clamp((offset - half) / h - 0.5 - 2.0, static_cast<double>(first), static_cast<double>(last));
-  const double hi = std::clamp((offset + half) / h - 0.5 + 2.0, static_cast<double>(first), static_cast<double>(last));
-  // Truncation of values in [first, last] (first ≥ 0): lo rounds down, hi down to a column
-  // still above every disc column (hi − 1 exceeds them).
-  return {static_cast<int>(lo), static_cast<int>(hi)};
-}
-
 void ParticleGrid::IdsInDisc(const Vec2& centre, double radius, const GridWindow& window, std::vector<int>* ids,
                              std::vector<Vec2>* positions, std::vector<double>* squared_distances) const {
   ids->clear();
@@ -192,15 +173,21 @@ void ParticleGrid::IdsInDisc(const Vec2& centre, double radius, const GridWindow
   const int row_last = std::min(row_last_all, window.row0 + window.height - 1);
   const double radius_squared = radius * radius;
   if (row_first > row_last || column_first > column_last) return;
-  // Every cell of a row's chord written, the count advanced only for those in the disc: no
-  // branch per cell.
+  // Every cell of the box written, the count advanced only for those in the disc: no branch
+  // per cell (about one in five of the box's cells is outside, in no predictable pattern).
+  // Positions and squared distances always written (into per-thread spares when not asked
+  // for), so the loop tests nothing but the disc.
+  thread_local std::vector<Vec2> spare_positions;
+  thread_local std::vector<double> spare_squared;
+  std::vector<Vec2>& position_buffer = positions != nullptr ? *positions : spare_positions;
+  std::vector<double>& squared_buffer = squared_distances != nullptr ? *squared_distances : spare_squared;
   const auto box = static_cast<std::size_t>(row_last - row_first + 1) * static_cast<std::size_t>(column_last - column_first + 1);
   ids->resize(box);
-  if (positions != nullptr) positions->resize(box);
-  if (squared_distances != nullptr) squared_distances->resize(box);
+  position_buffer.resize(box);
+  squared_buffer.resize(box);
   int* id_out = ids->data();
-  Vec2* position_out = positions != nullptr ? positions->data() : nullptr;
-  double* squared_out = squared_distances != nullptr ? squared_distances->data() : nullptr;
+  Vec2* position_out = position_buffer.data();
+  double* squared_out = squared_buffer.data();
   std::size_t found = 0;
   // Position(Id(column, row)) without its division: the same expressions, so the same bits
   // (locals, so that the stores do not reload them).
@@ -214,20 +201,19 @@ void ParticleGrid::IdsInDisc(const Vec2& centre, double radius, const GridWindow
     const double dy_squared = dy * dy;
     // fl(fl(dx²) + dy²) ≥ dy² > r²: no cell of the row is in the disc.
     if (dy_squared > radius_squared) continue;
-    const auto [first, last] = ChordColumns(centre, radius, dy_squared, column_first, column_last);
-    for (int column = first; column <= last; ++column) {
+    for (int column = column_first; column <= column_last; ++column) {
       const double x = origin_x + (column + 0.5) * h;
       const double dx = x - centre_x;
       const double distance_squared = dx * dx + dy_squared;
       id_out[found] = row * columns + column;
-      if (position_out != nullptr) position_out[found] = Vec2(x, y);
-      if (squared_out != nullptr) squared_out[found] = distance_squared;
+      position_out[found] = Vec2(x, y);
+      squared_out[found] = distance_squared;
       found += distance_squared <= radius_squared ? 1 : 0;
     }
   }
   ids->resize(found);
-  if (positions != nullptr) positions->resize(found);
-  if (squared_distances != nullptr) squared_distances->resize(found);
+  position_buffer.resize(found);
+  squared_buffer.resize(found);
 }
 
 Polygon ParticleGrid::Boundary() const {

@@ -138,11 +138,6 @@ class ParticleGrid {
   // Column/row index range whose cell centres can lie in [lo, hi] along one axis.
   [[nodiscard]] std::pair<int, int> IndexRange(double lo, double hi, double origin, int count) const;
 
-  // The columns of the row at vertical offset dy (dy² = dy_squared) whose centres can lie in the
-  // disc, within [first, last]: IndexRange of the chord, a superset of the disc test's columns.
-  [[nodiscard]] std::pair<int, int> ChordColumns(const Vec2& centre, double radius, double dy_squared, int first,
-                                                 int last) const;
-
   GridParams params_;
   int columns_ = 0;
   int rows_ = 0;

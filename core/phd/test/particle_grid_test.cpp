@@ -165,8 +165,7 @@ TEST(ParticleGrid, IdsInDiscWithinAWindowAreTheDiscsIdsTheWindowHolds) {
 
 // IdsInDisc with squared distances against the disc test on every particle of the grid, for
 // centres on, off and outside the grid and radii from below a cell to beyond the grid: the
-// same ids (the chords it walks hold every particle of the disc) and, bit for bit, the
-// positions and (Position(id) − c).squaredNorm().
+// same ids and, bit for bit, the positions and (Position(id) − c).squaredNorm().
 TEST(ParticleGrid, IdsInDiscWithSquaredDistancesIsTheDiscTestOnEveryParticle) {
   const ParticleGrid grid(GridParams{Vec2(-3.25, 1.5), 40.0, 30.0, 0.5});
   std::mt19937_64 rng(11);
