@@ -118,16 +118,22 @@ std::vector<phd::ExactSum> HeldPartialSums(const PhdContext& context, const phd:
   thread_local std::vector<char> summed;  // designated: its ψ goes into the partial sums
   // Only the part of F_s in the window of the held ids.
   phd::FieldOfViewIds(context.grid, context.sensor, scan, index.window, &fov, &fov_positions);
-  held->clear();
-  positions.clear();
-  summed.clear();
+  // Sized for every id of F_s, then cut to the held ones.
+  held->resize(fov.size());
+  positions.resize(fov.size());
+  summed.resize(fov.size());
+  std::size_t n = 0;
   ForEachCell(context.grid.columns(), fov, [&](std::size_t f, int column, int row) {
     const std::int32_t code = index.At(column, row);
     if (code < 0) return;
-    held->push_back(static_cast<std::size_t>(code >> 1));
-    positions.push_back(fov_positions[f]);
-    summed.push_back(static_cast<char>(code & 1));
+    (*held)[n] = static_cast<std::size_t>(code >> 1);
+    positions[n] = fov_positions[f];
+    summed[n] = static_cast<char>(code & 1);
+    ++n;
   });
+  held->resize(n);
+  positions.resize(n);
+  summed.resize(n);
   context.sensor.DetectionsAndPsi(positions, scan.position, scan.measurements, pd, psi);
   const std::size_t nz = scan.measurements.size();
   std::vector<phd::ExactSum> sums(nz);
@@ -262,16 +268,19 @@ HeldIndex HeldIndex::Of(int columns, const RowSpans& cell, std::span<const std::
   index.window = SourceWindow(columns, std::numeric_limits<int>::max(), cell, 0);
   index.code.assign(index.window.size(), -1);
   std::int32_t code = 0;  // 2k for the k-th id
+  std::size_t d = 0;      // designated[d] is the first designated id ≥ the current one
   for (std::size_t j = 0; j < cell.spans.size(); ++j) {
     const auto [first, last] = cell.spans[j];
+    if (first > last) continue;
     const int row = cell.first_row + static_cast<int>(j);
-    for (int column = first; column <= last; ++column, code += 2) index.code[index.window.Slot(column, row)] = code;
+    const std::int64_t row_start = std::int64_t{row} * columns;
+    std::int32_t* slot = index.code.data() + index.window.Slot(first, row);
+    for (int column = first; column <= last; ++column, code += 2) {
+      const std::int64_t id = row_start + column;
+      while (d < designated.size() && designated[d] < id) ++d;
+      *slot++ = code | (d < designated.size() && designated[d] == id ? 1 : 0);
+    }
   }
-  ForEachCell(columns, designated, [&](std::size_t, int column, int row) {
-    if (!InWindow(index.window, column, row)) return;
-    std::int32_t& c = index.code[index.window.Slot(column, row)];
-    if (c >= 0) c |= 1;  // designated ⊆ ids
-  });
   return index;
 }
 

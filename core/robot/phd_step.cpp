@@ -74,7 +74,8 @@ std::vector<std::int32_t> RobotAgent::CustomersOfOldCell() const {
   std::vector<std::int32_t> customers;
   for (const auto& [j, cell] : now.cells) {
     if (!agent::ids::Contains(o.heard, j) || !BoxesMeet(GrownBox(cell, expansion), old_box)) continue;
-    if (ExpandedCellMeets(epoch_, j, cell, old_cell)) customers.push_back(j);
+    const std::optional<bool> visited = VisitAnswerOf(epoch_ - 1, WalkKey(epoch_, j, kPreviousCells), old_cell, cell, {});
+    if (visited ? *visited : ExpandedCellMeets(epoch_, j, cell, old_cell)) customers.push_back(j);
   }
   return customers;
 }
@@ -90,7 +91,8 @@ std::vector<std::int32_t> RobotAgent::ScansOnOwnCell() const {
   std::vector<std::int32_t> scans;
   for (const auto& [s, position] : sensors) {
     if (!BoxesMeet(GrownBox(position, agent::FieldOfViewReach(context)), cell_box)) continue;
-    if (FieldOfViewMeets(position, o.owned_cell)) scans.push_back(s);
+    const std::optional<bool> visited = VisitAnswerOf(epoch_, WalkKey(epoch_, s, kCurrentCells), o.owned_cell, {}, std::span<const double>(position.data(), 2));
+    if (visited ? *visited : FieldOfViewMeets(position, o.owned_cell)) scans.push_back(s);
   }
   return scans;
 }

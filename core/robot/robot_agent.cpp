@@ -115,6 +115,7 @@ Outbox RobotAgent::OnTick(const Message& tick) {
   walk_.ForgetResultsBefore(WalkKey(epoch_, 0, 0));
   EraseBefore(walk_regions_, WalkKey(epoch_ - 1, 0, 0));
   EraseBefore(expanded_, std::pair(epoch_ - 1, std::numeric_limits<std::int32_t>::min()));
+  EraseBefore(visit_answers_, epoch_ - 1);
   sent_.clear();
   Knowledge& k = knowledge_.try_emplace(epoch_, agent::internal::SharedPart<Knowledge>(Knowledge{})).first->second.mut();
   k.self = geometry::RobotEstimate{config_.id, tick_.estimate, tick_.rho};

@@ -230,6 +230,16 @@ class RobotAgent final : public agent::Agent {
   // agent::RegionMeetsCell(FieldOfViewPolygon(position), mine), by the bounds of
   // agent::FieldOfViewMeetsIfClear where they settle it.
   [[nodiscard]] bool FieldOfViewMeets(const geometry::Vec2& position, const geometry::Polygon& mine) const;
+  // walk_regions_ holds (cell, position) for walk `key`, bit for bit.
+  [[nodiscard]] bool WalkRegionIs(std::int64_t key, const geometry::Polygon& cell, std::span<const double> position) const;
+  // Keeps the answer `meets` of walk `key`'s test of `region` (cell, or position as values)
+  // against `mine`, the owned cell of `cells_epoch`, when walk_regions_ holds that region.
+  void KeepVisitAnswer(int cells_epoch, std::int64_t key, const geometry::Polygon& mine, const geometry::Polygon& cell,
+                       std::span<const double> position, bool meets);
+  // The kept answer of walk `key` against `mine` of `cells_epoch` when walk_regions_ holds
+  // `cell` (graph 0) or `position` (graph 1) for it, nullopt otherwise.
+  [[nodiscard]] std::optional<bool> VisitAnswerOf(int cells_epoch, std::int64_t key, const geometry::Polygon& mine, const geometry::Polygon& cell,
+                                                  std::span<const double> position) const;
   void Advance(agent::Outbox* out);
   // X_i^t: the robots heard at t − 1 that are in radio range at t whatever they did (file
   // comment, step 1), ascending.
@@ -313,6 +323,16 @@ class RobotAgent final : public agent::Agent {
   mutable agent::internal::SharedPart<std::map<std::pair<int, std::int32_t>, std::pair<geometry::Polygon, geometry::Polygon>>> expanded_{std::in_place};
   // The compact form of S of every walk passing through (cell or sensor position), by key.
   agent::internal::SharedPart<WalkRegions> walk_regions_{std::in_place};
+  // The answers of the walk visits' meets-tests (VisitWalk) against the owned cell `mine` of
+  // one epoch, by walk key (ascending), each kept only when the visit's region is the one in
+  // walk_regions_; the customer and scan tests of StartPhdStep reuse them. A function of the
+  // messages received, so not part of AppendState.
+  struct VisitAnswers {
+    geometry::Polygon mine;
+    std::vector<std::pair<std::int64_t, bool>> meets;
+  };
+  // By the epoch of the cells tested against.
+  agent::internal::SharedPart<std::map<int, VisitAnswers>> visit_answers_{std::in_place};
   agent::internal::SharedPart<std::vector<EpochOutput>> outputs_{std::in_place};
   RobotTraffic traffic_;
   std::int64_t ignored_ticks_ = 0;

@@ -3,6 +3,7 @@
 #include "core/robot/robot_agent.h"
 
 #include <algorithm>
+#include <cstring>
 #include <span>
 
 #include <Eigen/Geometry>
@@ -51,6 +52,17 @@ agent::WalkStep Declined(std::int32_t to, std::span<const std::int32_t> found, s
   if (at == ids->end() || *at != self) ids->insert(at, self);
   return step;
 }
+
+// Bit for bit the same coordinates (so that a test on one gives the other's answer).
+bool SameBits(std::span<const double> a, std::span<const double> b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0);
+}
+
+// The vertices' coordinates, x₀ y₀ x₁ y₁ … (Vec2 is two packed doubles).
+static_assert(sizeof(Vec2) == 2 * sizeof(double));
+std::span<const double> Coordinates(const Polygon& p) { return {p.empty() ? nullptr : p.front().data(), 2 * p.size()}; }
+
+bool SameBits(const Polygon& a, const Polygon& b) { return SameBits(Coordinates(a), Coordinates(b)); }
 
 }  // namespace
 
@@ -128,7 +140,39 @@ agent::WalkStep RobotAgent::VisitWalk(const Message& visit, const EpochOutput& o
   const agent::DecidedRegion region = previous ? agent::DecidedRegion{.kept = &visit.region,
                                                                       .meets = ExpandedCellMeets(visit.session, origin, visit.region, o.owned_cell)}
                                                : agent::DecidedRegion{.kept = &position, .meets = FieldOfViewMeets(position.front(), o.owned_cell)};
+  KeepVisitAnswer(visit.session - 1 + graph, key, o.owned_cell, visit.region, visit.values, region.meets);
   return walk_.OnVisitInto(key, visit.from, found, region, geometry, checked, ids);
+}
+
+// walk_regions_ holds (cell, position) for walk `key`, bit for bit.
+bool RobotAgent::WalkRegionIs(std::int64_t key, const Polygon& cell, std::span<const double> position) const {
+  const auto it = walk_regions_->find(key);
+  if (it == walk_regions_->end()) return false;
+  const auto& [kept_cell, kept_position] = it->second;
+  return SameBits(kept_cell, cell) && SameBits(kept_position, position);
+}
+
+void RobotAgent::KeepVisitAnswer(int cells_epoch, std::int64_t key, const Polygon& mine, const Polygon& cell, std::span<const double> position,
+                                 bool meets) {
+  if (!WalkRegionIs(key, cell, position)) return;
+  VisitAnswers& answers = visit_answers_.mut()[cells_epoch];
+  if (!SameBits(answers.mine, mine)) answers = VisitAnswers{.mine = mine, .meets = {}};
+  const auto at = std::lower_bound(answers.meets.begin(), answers.meets.end(), key, [](const auto& e, std::int64_t k) { return e.first < k; });
+  if (at != answers.meets.end() && at->first == key) {
+    at->second = meets;
+  } else {
+    answers.meets.insert(at, {key, meets});
+  }
+}
+
+std::optional<bool> RobotAgent::VisitAnswerOf(int cells_epoch, std::int64_t key, const Polygon& mine, const Polygon& cell,
+                                              std::span<const double> position) const {
+  const auto answers = visit_answers_->find(cells_epoch);
+  if (answers == visit_answers_->end() || !SameBits(answers->second.mine, mine)) return std::nullopt;
+  const std::vector<std::pair<std::int64_t, bool>>& meets = answers->second.meets;
+  const auto at = std::lower_bound(meets.begin(), meets.end(), key, [](const auto& e, std::int64_t k) { return e.first < k; });
+  if (at == meets.end() || at->first != key || !WalkRegionIs(key, cell, position)) return std::nullopt;
+  return at->second;
 }
 
 const Polygon& RobotAgent::ExpandedCellOf(int epoch, std::int32_t origin, const Polygon& cell) const {
@@ -188,6 +232,8 @@ void RobotAgent::StartWalks(int graph, Outbox* out) {
     const agent::DecidedRegion region{.kept = &kept, .meets = FieldOfViewMeets(tick_.estimate, o.owned_cell)};
     const agent::WalkGeometry geometry{.cell = &o.owned_cell, .neighbors = o.overlap_neighbors, .walk_own_cell = false, .skip_checked = true};
     walk_regions_.mut().insert_or_assign(WalkKey(epoch_, config_.id, graph), std::pair(Polygon{}, std::vector<double>{tick_.estimate.x(), tick_.estimate.y()}));
+    const std::vector<double> position = {tick_.estimate.x(), tick_.estimate.y()};
+    KeepVisitAnswer(epoch_, WalkKey(epoch_, config_.id, graph), o.owned_cell, Polygon{}, position, region.meets);
     std::vector<std::int32_t> ids = WalkIds(config_.id, graph, 4);
     const std::optional<agent::WalkStep> step = walk_.StartInto(WalkKey(epoch_, config_.id, graph), region, geometry, {}, &ids);
     SendWalk(epoch_, config_.id, graph, step, std::move(ids), out);
