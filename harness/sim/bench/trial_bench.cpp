@@ -53,7 +53,6 @@
 
 #include <ctime>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -383,8 +382,7 @@ std::vector<cuvtrack::phd::SensorScan> ScansOfTicks(const std::vector<cuvtrack::
     if (!in) throw std::runtime_error("trial_bench: a tick does not decode: " + error);
     scans.push_back({tick.to, in->estimate, std::move(in->scan)});
   }
-  std::sort(scans.begin(), scans.end(), [](const auto& a, const auto& b) { return a.robot_id < b.robot_id; });
-  return scans;
+  return scans;  // phd::PhdFilter::Step orders the scans by robot id itself
 }
 
 // The centralized filter on the very epochs BM_RobotFilterStep times (the same scenario, the
